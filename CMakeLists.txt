@@ -1,0 +1,38 @@
+# vapr: narrow-float converter units, a GPU motion planner, and the model that joins them.
+cmake_minimum_required(VERSION 3.25)
+project(vapr VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+include(cmake/VaprOptions.cmake)
+
+# Folders in dependency order (a folder may use only those before it).
+add_subdirectory(core)
+add_subdirectory(verify)
+foreach(part rtl sim gpu_model planner traces)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
+    add_subdirectory(${part})
+  endif()
+endforeach()
+add_subdirectory(cli)
+
+if(VAPR_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(VAPR_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+if(VAPR_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
+endif()
+
+message(STATUS "vapr: CUDA=${VAPR_CUDA} hardware tools=${VAPR_HW} "
+               "(verilator=${VAPR_HAVE_VERILATOR} systemc=${VAPR_HAVE_SYSTEMC} yosys=${VAPR_HAVE_YOSYS}) "
+               "CUDA host references=${VAPR_HAVE_CUDA_HEADERS} fuzzers=${VAPR_BUILD_FUZZERS}")

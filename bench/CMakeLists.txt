@@ -1,0 +1,4 @@
+# Google Benchmark programs. Figures are stored with the machine they ran on (see README).
+add_executable(format_bench format_bench.cc)
+target_link_libraries(format_bench PRIVATE vapr::core benchmark::benchmark)
+vapr_warnings(format_bench)

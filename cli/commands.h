@@ -1,0 +1,14 @@
+// Each `vapr` subcommand registers itself on the CLI11 app through one of these functions.
+// A command's callback throws vapr::Error for anything the user got wrong; main() turns that
+// into one line on stderr and a non-zero exit.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace vapr::cli {
+
+void add_formats_command(CLI::App& app);
+void add_convert_command(CLI::App& app);
+void add_verify_formats_command(CLI::App& app);
+
+}  // namespace vapr::cli

@@ -1,0 +1,34 @@
+// vapr: the command-line entry point. Subcommands live in cli/*_command.cpp.
+#include <fmt/format.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <exception>
+
+#include "cli/commands.h"
+#include "vapr/core/error.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "vapr: what would hardware FP32<->FPn converters (FP4..FP10) buy a GPU motion planner, "
+      "and what would they cost?"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "vapr 0.1.0");
+  vapr::cli::add_formats_command(app);
+  vapr::cli::add_convert_command(app);
+  vapr::cli::add_verify_formats_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const vapr::Error& e) {
+    std::fflush(stdout);
+    fmt::print(stderr, "vapr: error: {}\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fflush(stdout);
+    fmt::print(stderr, "vapr: internal error: {}\n", e.what());
+    return 3;
+  }
+  return 0;
+}

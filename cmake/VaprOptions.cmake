@@ -1,0 +1,113 @@
+# Options that switch themselves on when their tools are found and can be forced off.
+#   -DVAPR_ENABLE_CUDA=AUTO|ON|OFF   CUDA backend of the planner (nvcc)
+#   -DVAPR_ENABLE_HW=AUTO|ON|OFF     hardware parts: Verilator, SystemC, Yosys
+# AUTO uses what is found; ON fails when it is missing; OFF never builds it.
+include(CheckLanguage)
+include(CMakeDependentOption)
+
+set(VAPR_ENABLE_CUDA AUTO CACHE STRING "CUDA backend: AUTO, ON or OFF")
+set(VAPR_ENABLE_HW AUTO CACHE STRING "Hardware tools (Verilator, SystemC, Yosys): AUTO, ON or OFF")
+set_property(CACHE VAPR_ENABLE_CUDA PROPERTY STRINGS AUTO ON OFF)
+set_property(CACHE VAPR_ENABLE_HW PROPERTY STRINGS AUTO ON OFF)
+option(VAPR_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(VAPR_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(VAPR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+# Pinned library dependencies (Debian packages; see README).
+find_package(fmt REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(Threads REQUIRED)
+if(VAPR_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+if(VAPR_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+endif()
+
+# Debian's yaml-cpp 0.7 exports the target as `yaml-cpp`; newer releases as yaml-cpp::yaml-cpp.
+if(TARGET yaml-cpp::yaml-cpp)
+  set(VAPR_YAML_TARGET yaml-cpp::yaml-cpp)
+else()
+  set(VAPR_YAML_TARGET yaml-cpp)
+endif()
+
+# CUDA's conversion headers serve as host-side references even without nvcc or a GPU.
+find_path(VAPR_CUDA_INCLUDE_DIR cuda_fp8.h
+  HINTS $ENV{CUDA_HOME}/include $ENV{CUDA_PATH}/include /usr/local/cuda/include)
+if(VAPR_CUDA_INCLUDE_DIR AND EXISTS ${VAPR_CUDA_INCLUDE_DIR}/cuda_fp6.h AND EXISTS ${VAPR_CUDA_INCLUDE_DIR}/cuda_fp4.h)
+  set(VAPR_HAVE_CUDA_HEADERS ON)
+else()
+  set(VAPR_HAVE_CUDA_HEADERS OFF)
+endif()
+
+# CUDA backend.
+set(VAPR_CUDA OFF)
+if(NOT VAPR_ENABLE_CUDA STREQUAL "OFF")
+  if(NOT CMAKE_CUDA_COMPILER AND EXISTS /usr/local/cuda/bin/nvcc)
+    set(CMAKE_CUDA_COMPILER /usr/local/cuda/bin/nvcc)
+  endif()
+  check_language(CUDA)
+  if(CMAKE_CUDA_COMPILER)
+    if(NOT DEFINED CMAKE_CUDA_ARCHITECTURES)
+      # Hopper (H100/H200), Turing (RTX 2080 Ti), Orin (Jetson AGX Orin).
+      set(CMAKE_CUDA_ARCHITECTURES 90 75 87)
+    endif()
+    enable_language(CUDA)
+    set(CMAKE_CUDA_STANDARD 20)
+    set(CMAKE_CUDA_STANDARD_REQUIRED ON)
+    set(VAPR_CUDA ON)
+  elseif(VAPR_ENABLE_CUDA STREQUAL "ON")
+    message(FATAL_ERROR "VAPR_ENABLE_CUDA=ON but no CUDA compiler was found")
+  endif()
+endif()
+
+# Hardware tools.
+set(VAPR_HAVE_VERILATOR OFF)
+set(VAPR_HAVE_SYSTEMC OFF)
+set(VAPR_HAVE_YOSYS OFF)
+if(NOT VAPR_ENABLE_HW STREQUAL "OFF")
+  find_package(verilator HINTS $ENV{VERILATOR_ROOT} /usr/share/verilator QUIET)
+  if(verilator_FOUND)
+    set(VAPR_HAVE_VERILATOR ON)
+  endif()
+  find_package(PkgConfig QUIET)
+  if(PkgConfig_FOUND)
+    pkg_check_modules(SYSTEMC QUIET IMPORTED_TARGET systemc)
+    if(SYSTEMC_FOUND)
+      set(VAPR_HAVE_SYSTEMC ON)
+    endif()
+  endif()
+  find_program(VAPR_YOSYS yosys)
+  find_program(VAPR_STA sta)
+  if(VAPR_YOSYS)
+    set(VAPR_HAVE_YOSYS ON)
+  endif()
+  if(VAPR_ENABLE_HW STREQUAL "ON" AND NOT (VAPR_HAVE_VERILATOR AND VAPR_HAVE_SYSTEMC AND VAPR_HAVE_YOSYS))
+    message(FATAL_ERROR "VAPR_ENABLE_HW=ON but Verilator, SystemC or Yosys is missing")
+  endif()
+endif()
+if(VAPR_HAVE_VERILATOR OR VAPR_HAVE_SYSTEMC OR VAPR_HAVE_YOSYS)
+  set(VAPR_HW ON)
+else()
+  set(VAPR_HW OFF)
+endif()
+
+# libFuzzer targets need clang.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  set(VAPR_BUILD_FUZZERS ON)
+else()
+  set(VAPR_BUILD_FUZZERS OFF)
+endif()
+
+if(VAPR_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Warnings for vapr's own targets.
+function(vapr_warnings target)
+  target_compile_options(${target} PRIVATE $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic -Wshadow>)
+endfunction()

@@ -1,0 +1,16 @@
+# vapr::core_headers: the header-only format library (host and CUDA device code).
+# vapr::core: plus name parsing and precision configurations (host only).
+add_library(vapr_core_headers INTERFACE)
+add_library(vapr::core_headers ALIAS vapr_core_headers)
+target_include_directories(vapr_core_headers INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_compile_features(vapr_core_headers INTERFACE cxx_std_20)
+
+add_library(vapr_core STATIC
+  src/format_name.cpp
+  src/precision_config.cpp
+  src/atomic_file.cpp
+  src/provenance.cpp)
+add_library(vapr::core ALIAS vapr_core)
+target_link_libraries(vapr_core PUBLIC vapr_core_headers fmt::fmt
+  PRIVATE nlohmann_json::nlohmann_json ${VAPR_YAML_TARGET})
+vapr_warnings(vapr_core)

@@ -1,0 +1,49 @@
+// A precision configuration: the storage format of each of the five tensors.
+//
+// File schema `vapr.precision/1` (YAML or JSON, chosen by the file extension):
+//
+//   schema: vapr.precision/1        # required
+//   name: vapr-default              # optional label
+//   tensors:                        # required; tensors left out stay FP32
+//     out_spheres: fp16:sat
+//     grad_out_spheres: e4m3fn
+//
+// Every format is a name in the grammar of format_name.h. Unknown keys, unknown tensors,
+// non-string formats and bad format names are errors naming the file, the key and its line
+// (YAML) or key path (JSON).
+#pragma once
+
+#include <array>
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+#include "vapr/core/catalog.h"
+#include "vapr/core/fp_format.h"
+#include "vapr/core/tensors.h"
+
+namespace vapr::core {
+
+inline constexpr std::string_view kPrecisionSchema = "vapr.precision/1";
+
+struct PrecisionConfig {
+  std::string name = "fp32";
+  std::array<FpFormat, kTensorCount> formats = {kFp32, kFp32, kFp32, kFp32, kFp32};
+
+  const FpFormat& format(Tensor t) const { return formats[static_cast<int>(t)]; }
+  FpFormat& format(Tensor t) { return formats[static_cast<int>(t)]; }
+};
+
+enum class ConfigSyntax { kYaml, kJson };
+
+/// Parses configuration text; `source` names it in error messages.
+PrecisionConfig parse_precision_config(std::string_view text, ConfigSyntax syntax,
+                                       std::string_view source);
+
+/// Reads a .yaml/.yml/.json file; throws vapr::ConfigError.
+PrecisionConfig load_precision_config(const std::filesystem::path& path);
+
+/// The configuration as JSON text (schema vapr.precision/1), canonical format names.
+std::string precision_config_to_json(const PrecisionConfig& config);
+
+}  // namespace vapr::core

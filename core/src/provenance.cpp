@@ -1,0 +1,58 @@
+// Provenance helpers; see provenance.h.
+#include "vapr/core/provenance.h"
+
+#include <fmt/format.h>
+
+#include <array>
+#include <cstdio>
+#include <ctime>
+#include <fstream>
+#include <thread>
+
+namespace vapr {
+namespace {
+
+std::string run_and_read(const char* command) {
+  std::FILE* pipe = ::popen(command, "r");
+  if (!pipe) return {};
+  std::string out;
+  std::array<char, 256> buffer;
+  while (std::fgets(buffer.data(), buffer.size(), pipe)) out += buffer.data();
+  ::pclose(pipe);
+  while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
+  return out;
+}
+
+}  // namespace
+
+std::string cpu_description() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  std::string model = "unknown CPU";
+  while (std::getline(in, line)) {
+    if (line.rfind("model name", 0) == 0) {
+      const size_t colon = line.find(':');
+      if (colon != std::string::npos) model = line.substr(colon + 2);
+      break;
+    }
+  }
+  return fmt::format("{} ({} cores)", model, std::thread::hardware_concurrency());
+}
+
+std::string git_revision() {
+  const std::string rev = run_and_read("git rev-parse --short=12 HEAD 2>/dev/null");
+  if (rev.empty()) return "unknown";
+  const std::string dirty = run_and_read("git status --porcelain --untracked-files=no 2>/dev/null");
+  return dirty.empty() ? rev : rev + "-dirty";
+}
+
+std::string utc_timestamp() {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  ::gmtime_r(&now, &tm);
+  char buffer[32];
+  std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buffer;
+}
+
+}  // namespace vapr

@@ -1,0 +1,3 @@
+vapr_add_test(cli_test cli_test.cc)
+target_compile_definitions(cli_test PRIVATE VAPR_BINARY="$<TARGET_FILE:vapr>")
+add_dependencies(cli_test vapr)

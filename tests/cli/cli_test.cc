@@ -1,0 +1,83 @@
+// The `vapr` binary as a user runs it: outputs of good commands, and a table of bad inputs
+// that must each give one clear line on stderr and a non-zero exit, never a crash.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace {
+
+struct CommandResult {
+  int exit_code;
+  std::string out;  // stdout and stderr together
+};
+
+CommandResult run(const std::string& args) {
+  const std::string command = std::string(VAPR_BINARY) + " " + args + " 2>&1";
+  std::FILE* pipe = ::popen(command.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buffer;
+  while (std::fgets(buffer.data(), buffer.size(), pipe)) out += buffer.data();
+  const int status = ::pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), out};
+}
+
+TEST(Cli, FormatsListsPresetsAndCatalog) {
+  const CommandResult r = run("formats");
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find("e4m3fn"), std::string::npos);
+  EXPECT_NE(r.out.find("E8M23"), std::string::npos);
+  const CommandResult j = run("formats --json");
+  ASSERT_EQ(j.exit_code, 0);
+  const auto parsed = nlohmann::json::parse(j.out);
+  EXPECT_EQ(parsed.size(), 8u + 21u);
+  EXPECT_EQ(parsed[0]["max_finite"].get<double>(), 448.0);
+}
+
+TEST(Cli, ConvertPrintsBitsAndJson) {
+  const CommandResult r = run("convert --format e4m3fn 1.0 0x3fc00000 -2.5 inf nan");
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find("code 0x38"), std::string::npos) << r.out;
+  const CommandResult j = run("convert --format e4m3fn --json 448 500");
+  ASSERT_EQ(j.exit_code, 0) << j.out;
+  const auto first = nlohmann::json::parse(j.out.substr(0, j.out.find('\n')));
+  EXPECT_EQ(first["input_bits"], "0x43e00000");
+  EXPECT_EQ(first["code"], "0x7e");
+  EXPECT_EQ(first["decoded_bits"], "0x43e00000");
+  const CommandResult sr = run("convert --format fp16 --rounding sr --random 0x60000000 --json 1.0006103515625");
+  EXPECT_NE(sr.out.find("\"code\":\"0x3c01\""), std::string::npos) << sr.out;
+}
+
+struct BadCall {
+  const char* args;
+  const char* message_part;
+};
+void PrintTo(const BadCall& b, std::ostream* os) { *os << b.args; }
+class CliBadInput : public ::testing::TestWithParam<BadCall> {};
+
+TEST_P(CliBadInput, FailsCleanly) {
+  const CommandResult r = run(GetParam().args);
+  EXPECT_NE(r.exit_code, 0) << r.out;
+  EXPECT_LT(r.exit_code, 128) << "crashed: " << r.out;
+  EXPECT_NE(r.out.find(GetParam().message_part), std::string::npos) << r.out;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Table, CliBadInput,
+    ::testing::Values(BadCall{"convert --format fp7 1.0", "unknown format name 'fp7'"},
+                      BadCall{"convert --format E9M2 1.0", "E = 9 is outside 1..8"},
+                      BadCall{"convert --format e4m3fn abc", "value 'abc': not a number"},
+                      BadCall{"convert --format e4m3fn 1e40", "outside the FP32 range"},
+                      BadCall{"convert --format e4m3fn 0x123456789", "expected a 32-bit pattern"},
+                      BadCall{"convert --format e4m3fn 0xZZ", "expected a 32-bit pattern"},
+                      BadCall{"convert --format e4m3fn --random -1 1.0", "--random"},
+                      BadCall{"convert --format e4m3fn --rounding up 1.0", "rounding"},
+                      BadCall{"convert --format e4m3fn", "values is required"},
+                      BadCall{"verify-formats --format e4m3fn:sr", "stochastic rounding is verified"},
+                      BadCall{"verify-formats --threads 0 --format e2m1fn", "--threads must be at least 1"},
+                      BadCall{"frobnicate", "subcommand"}));
+
+}  // namespace

@@ -1,0 +1,8 @@
+vapr_add_test(core_test
+  fp_format_test.cc
+  convert_test.cc
+  format_name_test.cc
+  pack_test.cc
+  precision_config_test.cc
+  atomic_file_test.cc)
+target_link_libraries(core_test PRIVATE vapr::core)

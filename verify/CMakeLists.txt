@@ -1,0 +1,12 @@
+# vapr::verify: the independent oracle, external references and the checks that use them.
+add_library(vapr_verify STATIC src/oracle.cpp src/reference.cpp src/checks.cpp)
+add_library(vapr::verify ALIAS vapr_verify)
+target_include_directories(vapr_verify PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(vapr_verify PUBLIC vapr::core Threads::Threads)
+if(VAPR_HAVE_CUDA_HEADERS)
+  target_include_directories(vapr_verify SYSTEM PRIVATE ${VAPR_CUDA_INCLUDE_DIR})
+  target_compile_definitions(vapr_verify PRIVATE VAPR_HAVE_CUDA_HEADERS=1)
+else()
+  target_compile_definitions(vapr_verify PRIVATE VAPR_HAVE_CUDA_HEADERS=0)
+endif()
+vapr_warnings(vapr_verify)
