@@ -65,7 +65,11 @@ INSTANTIATE_TEST_SUITE_P(AllFormats, FormatSuite, ::testing::ValuesIn(formats_to
                          });
 
 TEST(FormatSuiteCoverage, ReferencesExistWhereTheDesignNamesThem) {
-  EXPECT_EQ(external_references(core::kFp16).size(), have_cuda_host_references() ? 2u : 1u);
+  EXPECT_EQ(external_references(core::kFp16).size(),
+            (have_cuda_host_references() ? 1u : 0u) + (have_compiler_float16() ? 1u : 0u));
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+  EXPECT_TRUE(have_compiler_float16());  // GCC on x86-64 always has it: don't lose it silently
+#endif
   if (!have_cuda_host_references()) return;
   for (const char* name : {"e4m3fn", "e4m3fn:nosat", "e5m2", "e5m2:nosat", "e2m3fn", "e2m3fn:rtz",
                            "e3m2fn", "e3m2fn:rtz", "e2m1fn", "e2m1fn:rtz", "bf16"})

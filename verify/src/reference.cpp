@@ -31,6 +31,10 @@ uint32_t as_bits(float f) {
   return u;
 }
 
+// _Float16 exists where the compiler defines __FLT16_MAX__ (GCC 12 on x86-64; clang 14 only
+// with AVX512-FP16).
+#if defined(__FLT16_MAX__)
+#define VAPR_HAVE_FLOAT16 1
 uint32_t gcc_float16_encode(uint32_t bits) {
   const _Float16 h = static_cast<_Float16>(as_float(bits));
   uint16_t code;
@@ -43,6 +47,9 @@ uint32_t gcc_float16_decode(uint32_t code) {
   std::memcpy(&h, &c, 2);
   return as_bits(static_cast<float>(h));
 }
+#else
+#define VAPR_HAVE_FLOAT16 0
+#endif
 
 #if VAPR_HAVE_CUDA_HEADERS
 uint32_t half_raw_to_fp32(__half_raw raw) { return as_bits(__half2float(__half(raw))); }
@@ -102,12 +109,15 @@ core::FpFormat with(core::FpFormat f, core::Rounding r) {
 }  // namespace
 
 bool have_cuda_host_references() { return VAPR_HAVE_CUDA_HEADERS != 0; }
+bool have_compiler_float16() { return VAPR_HAVE_FLOAT16 != 0; }
 
 std::vector<Reference> external_references(const core::FpFormat& f) {
   using core::Overflow;
   using core::Rounding;
   std::vector<Reference> refs;
+#if VAPR_HAVE_FLOAT16
   if (same_format(f, core::kFp16)) refs.push_back({"gcc:_Float16", gcc_float16_encode, gcc_float16_decode});
+#endif
 #if VAPR_HAVE_CUDA_HEADERS
   if (same_format(f, core::kE4M3Fn))
     refs.push_back({"cuda:__nv_cvt_float_to_fp8(SATFINITE,E4M3)", cuda_fp8_encode<__NV_SATFINITE, __NV_E4M3>, cuda_fp8_decode<__NV_E4M3>});

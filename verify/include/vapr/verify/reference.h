@@ -24,5 +24,7 @@ std::vector<Reference> external_references(const core::FpFormat& format);
 
 /// True when CUDA's conversion headers were found at build time.
 bool have_cuda_host_references();
+/// True when the compiler has _Float16 (GCC on x86-64; not clang 14).
+bool have_compiler_float16();
 
 }  // namespace vapr::verify
