@@ -14,3 +14,8 @@ add_library(vapr::core ALIAS vapr_core)
 target_link_libraries(vapr_core PUBLIC vapr_core_headers fmt::fmt
   PRIVATE nlohmann_json::nlohmann_json ${VAPR_YAML_TARGET})
 vapr_warnings(vapr_core)
+
+# Coverage feedback for the libFuzzer targets in tests/fuzz (clang builds only).
+if(VAPR_BUILD_FUZZERS)
+  target_compile_options(vapr_core PRIVATE -fsanitize=fuzzer-no-link)
+endif()
