@@ -113,6 +113,8 @@ PrecisionConfig parse_json(std::string_view text, std::string_view source) {
     root = nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
     builder.fail(fmt::format("byte {}", e.byte), fmt::format("malformed JSON: {}", e.what()));
+  } catch (const nlohmann::json::exception& e) {  // e.g. out_of_range for 1e99999
+    builder.fail("top level", fmt::format("malformed JSON: {}", e.what()));
   }
   if (!root.is_object()) builder.fail("top level", "expected an object with keys schema, name, tensors");
   auto string_of = [&](const nlohmann::json& value, const std::string& key) {

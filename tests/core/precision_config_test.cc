@@ -89,7 +89,9 @@ INSTANTIATE_TEST_SUITE_P(
         BadConfig{J, R"({"schema": "vapr.precision/1", "tensors": {"out_vec": "e2m1fn:nosat"}})",
                   "a finite format has no Inf or NaN"},
         BadConfig{J, R"([1, 2])", "expected an object"},
-        BadConfig{J, "", "malformed JSON"}));
+        BadConfig{J, "", "malformed JSON"},
+        // Found by fuzz_precision_config: a number beyond double's range threw out_of_range.
+        BadConfig{J, "66e66666", "malformed JSON"}));
 
 }  // namespace
 }  // namespace vapr::core
