@@ -6,7 +6,13 @@
 #include <array>
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <fstream>
 #include <string>
+#include <vector>
+
+#include "vapr/core/catalog.h"
+#include "vapr/core/convert.h"
+#include "vapr/core/pack.h"
 
 namespace {
 
@@ -49,6 +55,26 @@ TEST(Cli, ConvertPrintsBitsAndJson) {
   EXPECT_EQ(first["decoded_bits"], "0x43e00000");
   const CommandResult sr = run("convert --format fp16 --rounding sr --random 0x60000000 --json 1.0006103515625");
   EXPECT_NE(sr.out.find("\"code\":\"0x3c01\""), std::string::npos) << sr.out;
+}
+
+TEST(Cli, EncodeFileMatchesTheLibraryAndRejectsTruncatedInput) {
+  const std::string dir = ::testing::TempDir();
+  const std::vector<float> values = {0.1f, -3.0f, 1e9f, 0.0f, -0.0f, 7.0f, 1e-30f};
+  std::ofstream(dir + "/in.f32", std::ios::binary)
+      .write(reinterpret_cast<const char*>(values.data()), static_cast<std::streamsize>(values.size() * 4));
+  const CommandResult r = run("encode-file --format E3M2 --packed " + dir + "/in.f32 " + dir + "/out.bin");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  std::vector<uint32_t> words(2);
+  std::ifstream(dir + "/out.bin", std::ios::binary).read(reinterpret_cast<char*>(words.data()), 8);
+  std::vector<uint32_t> expected(2);
+  vapr::core::encode_packed(values.data(), values.size(), vapr::core::kE3M2Fn, nullptr, expected.data());
+  EXPECT_EQ(words, expected);
+  std::ofstream(dir + "/short.f32", std::ios::binary) << "abcdef";
+  const CommandResult bad = run("encode-file --format E3M2 " + dir + "/short.f32 " + dir + "/x.bin");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.out.find("6 bytes is not a whole number of 32-bit words"), std::string::npos) << bad.out;
+  const CommandResult sr = run("encode-file --format E3M2:sr " + dir + "/in.f32 " + dir + "/x.bin");
+  EXPECT_NE(sr.out.find("pass --random-file"), std::string::npos) << sr.out;
 }
 
 struct BadCall {
