@@ -1,0 +1,310 @@
+// CUDA launchers of the planner kernels (declared in cuda_kernels.h). The kernels here only
+// stage data and index threads; every computation is a body from planner/kernels/.
+#include "planner/cuda/cuda_check.h"
+#include "planner/cuda/cuda_kernels.h"
+#include "planner/kernels/collision.h"
+#include "planner/kernels/costs.h"
+#include "planner/kernels/kinematics.h"
+#include "planner/kernels/quant_check.h"
+
+namespace vapr::planner::cuda {
+namespace {
+
+using core::Tensor;
+
+/// Raw shared storage for types with default member initialisers (not allowed in __shared__).
+template <class T, int N>
+struct SharedArray {
+  alignas(16) unsigned char bytes[sizeof(T) * N];
+  __device__ T& operator[](int i) { return reinterpret_cast<T*>(bytes)[i]; }
+  __device__ T* data() { return reinterpret_cast<T*>(bytes); }
+};
+
+constexpr int kItemThreads = kItemsPerBlock * kSphereSlots;
+
+int item_blocks(const KernelContext& ctx) { return (ctx.items() + kItemsPerBlock - 1) / kItemsPerBlock; }
+
+__global__ void __launch_bounds__(kItemThreads) fk_kernel(KernelContext ctx, const float* __restrict__ q,
+                                                          Transform* __restrict__ poses) {
+  __shared__ SharedArray<Transform, kItemsPerBlock * kMaxPoseSlots> frames;
+  const KinematicModel& m = *ctx.model.ptr;
+  const int local = threadIdx.x / kSphereSlots, s = threadIdx.x % kSphereSlots;
+  const int first = blockIdx.x * kItemsPerBlock;
+  const int item = first + local;
+  const int slots = ctx.model.dof + 1;
+  const bool valid = item < ctx.items();
+  if (valid && s == 0) {
+    float qi[kMaxDof];
+    for (int j = 0; j < ctx.model.dof; ++j) {
+      qi[j] = q[static_cast<size_t>(item) * ctx.model.dof + j];
+      if (!isfinite(qi[j]) && ctx.status != nullptr) atomicOr(ctx.status, kStatusNonFiniteJoint);
+    }
+    fk_frames(m, qi, &frames[local * kMaxPoseSlots]);
+  }
+  __syncthreads();
+  if (valid && s < ctx.model.spheres)
+    store_row(ctx.plan, Tensor::kOutSpheres, ctx.tensors[Tensor::kOutSpheres], item / ctx.horizon,
+              (item % ctx.horizon) * ctx.model.spheres + s, fk_sphere_row(m, &frames[local * kMaxPoseSlots], s),
+              ctx.step);
+  // Poses of the block's items are contiguous: copy them out float by float, coalesced.
+  const int n_items = min(kItemsPerBlock, ctx.items() - first);
+  const int floats_per_item = slots * 12;
+  float* out = reinterpret_cast<float*>(poses + static_cast<size_t>(first) * slots);
+  for (int f = threadIdx.x; f < n_items * floats_per_item; f += blockDim.x) {
+    const int it = f / floats_per_item, k = f % floats_per_item;
+    const float* src = reinterpret_cast<const float*>(&frames[it * kMaxPoseSlots]);
+    out[f] = src[k];
+  }
+}
+
+__global__ void __launch_bounds__(kRowThreads) world_kernel(KernelContext ctx, WorldView world, CollisionParams p) {
+  __shared__ SharedArray<Obb, kMaxObstacles> boxes;
+  for (int i = threadIdx.x; i < world.count; i += blockDim.x) boxes[i] = world.boxes[i];
+  __syncthreads();
+  const int S = ctx.model.spheres, rows = ctx.horizon * S;
+  const int64_t idx = static_cast<int64_t>(blockIdx.x) * blockDim.x + threadIdx.x;
+  if (idx >= static_cast<int64_t>(ctx.batch) * rows) return;
+  const int b = static_cast<int>(idx / rows), r = static_cast<int>(idx % rows);
+  const Row4 sphere = load_row(ctx.plan, Tensor::kOutSpheres, ctx.tensors[Tensor::kOutSpheres], b, r);
+  store_row(ctx.plan, Tensor::kClosestPt, ctx.tensors[Tensor::kClosestPt], b, r,
+            world_collision_row(*ctx.model.ptr, boxes.data(), world.count, p, r % S, sphere), ctx.step);
+}
+
+__global__ void __launch_bounds__(kRowThreads) swept_kernel(KernelContext ctx, WorldView world, CollisionParams p) {
+  __shared__ SharedArray<Obb, kMaxObstacles> boxes;
+  for (int i = threadIdx.x; i < world.count; i += blockDim.x) boxes[i] = world.boxes[i];
+  __syncthreads();
+  const int S = ctx.model.spheres, H = ctx.horizon, rows = H * S;
+  const int64_t idx = static_cast<int64_t>(blockIdx.x) * blockDim.x + threadIdx.x;
+  if (idx >= static_cast<int64_t>(ctx.batch) * rows) return;
+  const int b = static_cast<int>(idx / rows), r = static_cast<int>(idx % rows);
+  const int h = r / S, s = r % S;
+  const void* in = ctx.tensors[Tensor::kOutSpheres];
+  const Row4 cur = load_row(ctx.plan, Tensor::kOutSpheres, in, b, r);
+  const Row4 prev = h > 0 ? load_row(ctx.plan, Tensor::kOutSpheres, in, b, r - S) : cur;
+  const Row4 next = h + 1 < H ? load_row(ctx.plan, Tensor::kOutSpheres, in, b, r + S) : cur;
+  store_row(ctx.plan, Tensor::kClosestPtSwept, ctx.tensors[Tensor::kClosestPtSwept], b, r,
+            swept_collision_row(*ctx.model.ptr, boxes.data(), world.count, p, s, h, H, prev, cur, next), ctx.step);
+}
+
+__global__ void __launch_bounds__(kItemThreads) self_kernel(KernelContext ctx, SelfCollisionParams p) {
+  __shared__ SharedArray<Row4, kItemsPerBlock * kSphereSlots> spheres;
+  const int local = threadIdx.x / kSphereSlots, s = threadIdx.x % kSphereSlots;
+  const int item = blockIdx.x * kItemsPerBlock + local;
+  const int S = ctx.model.spheres;
+  const bool valid = item < ctx.items() && s < S;
+  const int b = item / ctx.horizon, row = (item % ctx.horizon) * S + s;
+  if (valid) spheres[threadIdx.x] = load_row(ctx.plan, Tensor::kOutSpheres, ctx.tensors[Tensor::kOutSpheres], b, row);
+  __syncthreads();
+  if (valid)
+    store_row(ctx.plan, Tensor::kOutVec, ctx.tensors[Tensor::kOutVec], b, row,
+              self_collision_row(*ctx.model.ptr, p, &spheres[local * kSphereSlots], s), ctx.step);
+}
+
+__global__ void __launch_bounds__(kItemThreads) gradient_sum_kernel(KernelContext ctx, Tensor world,
+                                                                    float* __restrict__ sphere_cost) {
+  __shared__ float world_cost[kItemsPerBlock * kSphereSlots];
+  __shared__ float self_cost[kItemsPerBlock * kSphereSlots];
+  const int local = threadIdx.x / kSphereSlots, s = threadIdx.x % kSphereSlots;
+  const int item = blockIdx.x * kItemsPerBlock + local;
+  const int S = ctx.model.spheres;
+  const bool valid = item < ctx.items();
+  if (valid && s < S) {
+    const int b = item / ctx.horizon, row = (item % ctx.horizon) * S + s;
+    const Row4 w = load_row(ctx.plan, world, ctx.tensors[world], b, row);
+    const Row4 v = load_row(ctx.plan, Tensor::kOutVec, ctx.tensors[Tensor::kOutVec], b, row);
+    store_row(ctx.plan, Tensor::kGradOutSpheres, ctx.tensors[Tensor::kGradOutSpheres], b, row,
+              gradient_sum_row(w, v), ctx.step);
+    world_cost[threadIdx.x] = w.w;
+    self_cost[threadIdx.x] = v.w;
+  }
+  __syncthreads();
+  if (valid && s == 0 && sphere_cost != nullptr) {
+    float cost = 0.f;  // index order, as the CPU backend adds
+    for (int k = 0; k < S; ++k) {
+      cost += world_cost[threadIdx.x + k];
+      cost += self_cost[threadIdx.x + k];
+    }
+    sphere_cost[item] = cost;
+  }
+}
+
+__global__ void pose_kernel(KernelContext ctx, const Transform* __restrict__ poses, PoseParams p,
+                            float* __restrict__ cost, float* __restrict__ grad) {
+  const int item = blockIdx.x * blockDim.x + threadIdx.x;
+  if (item >= ctx.items()) return;
+  float g[6] = {0.f, 0.f, 0.f, 0.f, 0.f, 0.f};
+  float c = 0.f;
+  if (!p.last_step_only || item % ctx.horizon == ctx.horizon - 1) {
+    const int dof = ctx.model.dof;
+    const Transform ee = poses[static_cast<size_t>(item) * (dof + 1) + dof];
+    c = planner::pose_cost(p, ee, g);
+  }
+  cost[item] = c;
+  for (int i = 0; i < 6; ++i) grad[static_cast<size_t>(item) * 6 + i] = g[i];
+}
+
+__global__ void limit_kernel(KernelContext ctx, const float* __restrict__ q, LimitParams p, float* __restrict__ cost,
+                             float* __restrict__ grad_q) {
+  const int item = blockIdx.x * blockDim.x + threadIdx.x;
+  if (item >= ctx.items()) return;
+  const KinematicModel& m = *ctx.model.ptr;
+  float c = 0.f;
+  for (int j = 0; j < ctx.model.dof; ++j) {
+    const size_t i = static_cast<size_t>(item) * ctx.model.dof + j;
+    c += planner::limit_cost(m, p, j, q[i], &grad_q[i]);
+  }
+  cost[item] = c;
+}
+
+__global__ void __launch_bounds__(kItemThreads) backward_kernel(KernelContext ctx, const Transform* __restrict__ poses,
+                                                                const float* __restrict__ pose_grad,
+                                                                float* __restrict__ grad_q, bool accumulate) {
+  __shared__ SharedArray<Transform, kItemsPerBlock * kMaxPoseSlots> frames;
+  __shared__ float terms[kItemsPerBlock * kSphereSlots][6];
+  __shared__ uint8_t active[kItemsPerBlock * kSphereSlots];
+  const KinematicModel& m = *ctx.model.ptr;
+  const int local = threadIdx.x / kSphereSlots, s = threadIdx.x % kSphereSlots;
+  const int first = blockIdx.x * kItemsPerBlock;
+  const int item = first + local;
+  const int slots = ctx.model.dof + 1, S = ctx.model.spheres;
+  const int n_items = min(kItemsPerBlock, ctx.items() - first);
+  const int floats_per_item = slots * 12;
+  const float* src = reinterpret_cast<const float*>(poses + static_cast<size_t>(first) * slots);
+  for (int f = threadIdx.x; f < n_items * floats_per_item; f += blockDim.x) {
+    const int it = f / floats_per_item, k = f % floats_per_item;
+    reinterpret_cast<float*>(&frames[it * kMaxPoseSlots])[k] = src[f];
+  }
+  __syncthreads();
+  const bool valid = item < ctx.items();
+  active[threadIdx.x] = 0;
+  if (valid && s < S) {
+    const Row4 g = load_row(ctx.plan, Tensor::kGradOutSpheres, ctx.tensors[Tensor::kGradOutSpheres],
+                            item / ctx.horizon, (item % ctx.horizon) * S + s);
+    active[threadIdx.x] = bk_sphere_terms(m, &frames[local * kMaxPoseSlots], s, g, terms[threadIdx.x]) ? 1 : 0;
+  }
+  __syncthreads();
+  if (valid && s < ctx.model.dof) {
+    const float* pg = pose_grad != nullptr ? pose_grad + static_cast<size_t>(item) * 6 : nullptr;
+    const float g = bk_joint_gradient(m, &frames[local * kMaxPoseSlots], &terms[local * kSphereSlots],
+                                      &active[local * kSphereSlots], pg, s);
+    float& out = grad_q[static_cast<size_t>(item) * ctx.model.dof + s];
+    out = accumulate ? out + g : g;
+  }
+}
+
+__global__ void fake_quantize_kernel(const uint32_t* __restrict__ in, uint32_t* __restrict__ out, size_t count,
+                                     core::FpFormat format) {
+  const size_t i = static_cast<size_t>(blockIdx.x) * blockDim.x + threadIdx.x;
+  if (i < count) out[i] = quant_check_output(in[i], format);
+}
+
+__global__ void checksum_kernel(uint64_t count, int shift, uint64_t chunk, core::FpFormat format, uint64_t* sums) {
+  const uint64_t begin = static_cast<uint64_t>(blockIdx.x) * chunk;
+  uint64_t acc = 0;
+  for (uint64_t i = begin + threadIdx.x; i < begin + chunk && i < count; i += blockDim.x)
+    acc += quant_check_term(i, quant_check_output(quant_check_input(i, shift), format));
+  for (int offset = 16; offset > 0; offset /= 2) acc += __shfl_down_sync(0xFFFFFFFFu, acc, offset);
+  if ((threadIdx.x & 31) == 0) atomicAdd(reinterpret_cast<unsigned long long*>(&sums[blockIdx.x]), acc);
+}
+
+__global__ void storage_kernel(const float* __restrict__ in, float* __restrict__ out, int rows, PrecisionPlan plan,
+                               void* scratch) {
+  const int r = blockIdx.x * blockDim.x + threadIdx.x;
+  if (r >= rows) return;
+  const Row4 v{in[4 * r], in[4 * r + 1], in[4 * r + 2], in[4 * r + 3]};
+  store_row(plan, Tensor::kOutSpheres, scratch, 0, r, v, 0);
+  const Row4 back = load_row(plan, Tensor::kOutSpheres, scratch, 0, r);
+  out[4 * r] = back.x;
+  out[4 * r + 1] = back.y;
+  out[4 * r + 2] = back.z;
+  out[4 * r + 3] = back.w;
+}
+
+unsigned grid_for(int64_t threads, int block) { return static_cast<unsigned>((threads + block - 1) / block); }
+
+}  // namespace
+
+void forward_kinematics(const KernelContext& ctx, const float* q, Transform* poses, Stream stream) {
+  if (ctx.items() == 0) return;
+  fk_kernel<<<item_blocks(ctx), kItemThreads, 0, stream>>>(ctx, q, poses);
+  VAPR_CUDA_CHECK(cudaGetLastError(), "fk_kernel");
+}
+
+void world_collision(const KernelContext& ctx, WorldView world, const CollisionParams& p, Stream stream) {
+  const int64_t rows = static_cast<int64_t>(ctx.items()) * ctx.model.spheres;
+  if (rows == 0) return;
+  world_kernel<<<grid_for(rows, kRowThreads), kRowThreads, 0, stream>>>(ctx, world, p);
+  VAPR_CUDA_CHECK(cudaGetLastError(), "world_kernel");
+}
+
+void swept_collision(const KernelContext& ctx, WorldView world, const CollisionParams& p, Stream stream) {
+  const int64_t rows = static_cast<int64_t>(ctx.items()) * ctx.model.spheres;
+  if (rows == 0) return;
+  swept_kernel<<<grid_for(rows, kRowThreads), kRowThreads, 0, stream>>>(ctx, world, p);
+  VAPR_CUDA_CHECK(cudaGetLastError(), "swept_kernel");
+}
+
+void self_collision(const KernelContext& ctx, const SelfCollisionParams& p, Stream stream) {
+  if (ctx.items() == 0) return;
+  self_kernel<<<item_blocks(ctx), kItemThreads, 0, stream>>>(ctx, p);
+  VAPR_CUDA_CHECK(cudaGetLastError(), "self_kernel");
+}
+
+void gradient_sum(const KernelContext& ctx, Tensor world, float* sphere_cost, Stream stream) {
+  if (ctx.items() == 0) return;
+  gradient_sum_kernel<<<item_blocks(ctx), kItemThreads, 0, stream>>>(ctx, world, sphere_cost);
+  VAPR_CUDA_CHECK(cudaGetLastError(), "gradient_sum_kernel");
+}
+
+void pose_cost(const KernelContext& ctx, const Transform* poses, const PoseParams& p, float* cost, float* grad,
+               Stream stream) {
+  if (ctx.items() == 0) return;
+  pose_kernel<<<grid_for(ctx.items(), 128), 128, 0, stream>>>(ctx, poses, p, cost, grad);
+  VAPR_CUDA_CHECK(cudaGetLastError(), "pose_kernel");
+}
+
+void limit_cost(const KernelContext& ctx, const float* q, const LimitParams& p, float* cost, float* grad_q,
+                Stream stream) {
+  if (ctx.items() == 0) return;
+  limit_kernel<<<grid_for(ctx.items(), 128), 128, 0, stream>>>(ctx, q, p, cost, grad_q);
+  VAPR_CUDA_CHECK(cudaGetLastError(), "limit_kernel");
+}
+
+void backward_kinematics(const KernelContext& ctx, const Transform* poses, const float* pose_grad, float* grad_q,
+                         bool accumulate, Stream stream) {
+  if (ctx.items() == 0) return;
+  backward_kernel<<<item_blocks(ctx), kItemThreads, 0, stream>>>(ctx, poses, pose_grad, grad_q, accumulate);
+  VAPR_CUDA_CHECK(cudaGetLastError(), "backward_kernel");
+}
+
+void fake_quantize_bits(const uint32_t* in, uint32_t* out, size_t count, core::FpFormat format, Stream stream) {
+  if (count == 0) return;
+  fake_quantize_kernel<<<grid_for(static_cast<int64_t>(count), 256), 256, 0, stream>>>(in, out, count, format);
+  VAPR_CUDA_CHECK(cudaGetLastError(), "fake_quantize_kernel");
+}
+
+void fake_quantize_checksums(uint64_t count, int shift, uint64_t chunk, core::FpFormat format, uint64_t* sums,
+                             Stream stream) {
+  const uint64_t chunks = (count + chunk - 1) / chunk;
+  if (chunks == 0) return;
+  VAPR_CUDA_CHECK(cudaMemsetAsync(sums, 0, chunks * sizeof(uint64_t), stream), "checksum_kernel (memset)");
+  checksum_kernel<<<static_cast<unsigned>(chunks), 256, 0, stream>>>(count, shift, chunk, format, sums);
+  VAPR_CUDA_CHECK(cudaGetLastError(), "checksum_kernel");
+}
+
+void storage_round_trip(const float* in, float* out, int rows, Storage storage, Stream stream) {
+  if (rows == 0) return;
+  PrecisionPlan plan;
+  plan.slice_count = 1;
+  plan.batch_per_slice = 1;
+  plan.rows_per_batch[0] = rows;
+  plan.codec[0][0] = {storage, native_format(storage)};
+  void* scratch = nullptr;
+  VAPR_CUDA_CHECK(cudaMallocAsync(&scratch, static_cast<size_t>(rows) * 16, stream), "storage_kernel (alloc)");
+  storage_kernel<<<grid_for(rows, 256), 256, 0, stream>>>(in, out, rows, plan, scratch);
+  VAPR_CUDA_CHECK(cudaGetLastError(), "storage_kernel");
+  VAPR_CUDA_CHECK(cudaFreeAsync(scratch, stream), "storage_kernel (free)");
+}
+
+}  // namespace vapr::planner::cuda
