@@ -2,3 +2,9 @@
 add_executable(format_bench format_bench.cc)
 target_link_libraries(format_bench PRIVATE vapr::core benchmark::benchmark)
 vapr_warnings(format_bench)
+
+if(TARGET vapr::planner)
+  add_executable(planner_kernels_bench planner_kernels_bench.cc)
+  target_link_libraries(planner_kernels_bench PRIVATE vapr::planner benchmark::benchmark)
+  vapr_warnings(planner_kernels_bench)
+endif()
