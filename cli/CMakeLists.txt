@@ -4,7 +4,8 @@ add_executable(vapr
   formats_command.cpp
   convert_command.cpp
   verify_formats_command.cpp
-  encode_file_command.cpp)
+  encode_file_command.cpp
+  trace_command.cpp)
 target_include_directories(vapr PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(vapr PRIVATE vapr::core vapr::verify CLI11::CLI11 nlohmann_json::nlohmann_json)
 vapr_warnings(vapr)

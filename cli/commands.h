@@ -11,5 +11,6 @@ void add_formats_command(CLI::App& app);
 void add_convert_command(CLI::App& app);
 void add_verify_formats_command(CLI::App& app);
 void add_encode_file_command(CLI::App& app);
+void add_trace_command(CLI::App& app);
 
 }  // namespace vapr::cli

@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   vapr::cli::add_convert_command(app);
   vapr::cli::add_verify_formats_command(app);
   vapr::cli::add_encode_file_command(app);
+  vapr::cli::add_trace_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -9,7 +9,8 @@ add_library(vapr_core STATIC
   src/format_name.cpp
   src/precision_config.cpp
   src/atomic_file.cpp
-  src/provenance.cpp)
+  src/provenance.cpp
+  src/trace.cpp)
 add_library(vapr::core ALIAS vapr_core)
 target_link_libraries(vapr_core PUBLIC vapr_core_headers fmt::fmt
   PRIVATE nlohmann_json::nlohmann_json ${VAPR_YAML_TARGET})

@@ -4,5 +4,6 @@ vapr_add_test(core_test
   format_name_test.cc
   pack_test.cc
   precision_config_test.cc
-  atomic_file_test.cc)
+  atomic_file_test.cc
+  trace_test.cc)
 target_link_libraries(core_test PRIVATE vapr::core)

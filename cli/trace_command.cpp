@@ -1,0 +1,87 @@
+// `vapr trace`: validate, summarise, fold and export kernel traces (schema vapr.trace/1).
+#include <fmt/format.h>
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "cli/commands.h"
+#include "vapr/core/atomic_file.h"
+#include "vapr/core/trace.h"
+
+namespace vapr::cli {
+namespace {
+
+void print_summary(const std::string& path, const core::Trace& trace) {
+  struct Row {
+    uint64_t calls = 0;
+    double time_us = 0;
+    uint64_t tensor_bytes = 0;
+  };
+  std::map<std::pair<int, std::string>, Row> rows;
+  uint64_t calls = 0;
+  double total_us = 0;
+  for (const core::KernelInvocation& k : trace.invocations) {
+    Row& row = rows[{static_cast<int>(k.phase), k.kernel}];
+    row.calls += k.repeat;
+    row.time_us += k.time_us * k.repeat;
+    row.tensor_bytes += k.tensor_bytes() * k.repeat;
+    calls += k.repeat;
+    total_us += k.time_us * k.repeat;
+  }
+  fmt::print("{}: {} records, {} invocations, {:.1f} us in kernels (gpu: {}, storage: {})\n", path,
+             trace.invocations.size(), calls, total_us, trace.source_field("gpu"), trace.source_field("storage"));
+  fmt::print("  {:<9} {:<24} {:>9} {:>12} {:>7} {:>14}\n", "phase", "kernel", "calls", "time us", "share",
+             "tensor MB");
+  for (const auto& [key, row] : rows)
+    fmt::print("  {:<9} {:<24} {:>9} {:>12.1f} {:>6.1f}% {:>14.3f}\n", core::kPhaseNames[key.first], key.second,
+               row.calls, row.time_us, total_us > 0 ? 100.0 * row.time_us / total_us : 0.0,
+               static_cast<double>(row.tensor_bytes) / 1e6);
+}
+
+}  // namespace
+
+void add_trace_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand("trace", "Validate, summarise, fold and export kernel traces (vapr.trace/1)");
+  cmd->require_subcommand(1);
+
+  auto files = std::make_shared<std::vector<std::string>>();
+  auto* validate = cmd->add_subcommand("validate", "Check trace files against the schema; exit non-zero on the first bad one");
+  validate->add_option("files", *files, "Trace files")->required()->check(CLI::ExistingFile);
+  validate->callback([files] {
+    for (const std::string& f : *files) {
+      const core::Trace t = core::read_trace(f);
+      fmt::print("{}: ok, {} records\n", f, t.invocations.size());
+    }
+  });
+
+  auto summary_file = std::make_shared<std::string>();
+  auto* summary = cmd->add_subcommand("summary", "Time and tensor bytes per phase and kernel");
+  summary->add_option("file", *summary_file, "Trace file")->required()->check(CLI::ExistingFile);
+  summary->callback([summary_file] { print_summary(*summary_file, core::read_trace(*summary_file)); });
+
+  struct InOut {
+    std::string in, out;
+  };
+  auto fold_args = std::make_shared<InOut>();
+  auto* fold = cmd->add_subcommand("fold", "Fold identical consecutive invocations into repeat records (lossless for the model)");
+  fold->add_option("input", fold_args->in, "Trace file")->required()->check(CLI::ExistingFile);
+  fold->add_option("output", fold_args->out, "Folded trace, written atomically")->required();
+  fold->callback([fold_args] {
+    const core::Trace t = core::read_trace(fold_args->in);
+    const core::Trace folded = core::fold_repeats(t);
+    write_file_atomically(fold_args->out, core::trace_to_json(folded));
+    fmt::print("{} records -> {} records: {}\n", t.invocations.size(), folded.invocations.size(), fold_args->out);
+  });
+
+  auto perfetto_args = std::make_shared<InOut>();
+  auto* perfetto = cmd->add_subcommand("perfetto", "Export Chrome/Perfetto trace-event JSON (ui.perfetto.dev)");
+  perfetto->add_option("input", perfetto_args->in, "Trace file")->required()->check(CLI::ExistingFile);
+  perfetto->add_option("output", perfetto_args->out, "Trace-event JSON, written atomically")->required();
+  perfetto->callback([perfetto_args] {
+    write_file_atomically(perfetto_args->out, core::trace_to_perfetto(core::read_trace(perfetto_args->in)));
+    fmt::print("wrote {}\n", perfetto_args->out);
+  });
+}
+
+}  // namespace vapr::cli

@@ -1,0 +1,107 @@
+// Kernel traces: what the planner did, kernel by kernel, for the memory-traffic model.
+//
+// Schema `vapr.trace/1` (JSON). One trace is one planner run (a set of problems planned with
+// one precision configuration and storage mode on one GPU):
+//
+// {
+//   "schema": "vapr.trace/1",
+//   "source": {"gpu": "NVIDIA H100 80GB HBM3", "command": "...", "git_revision": "...",
+//              "date": "...", "storage": "fp32|fake-quant|fp16|fp8"},     // free-form strings
+//   "precision": { ...a vapr.precision/1 object... },                     // optional
+//   "invocations": [
+//     {"kernel": "forward_kinematics",      // required, non-empty
+//      "phase": "ik",                       // required: ik | geometric | trajopt | other
+//      "attempt": 0, "iteration": 3,        // required integers >= 0
+//      "repeat": 12,                        // optional (default 1): identical consecutive
+//                                           //   invocations folded into one record
+//      "grid": [x, y, z], "block": [x, y, z],   // optional launch shape
+//      "time_us": 14.2,                     // required: mean time of one invocation (>= 0)
+//      "time_us_min": 13.9, "time_us_max": 15.0,  // optional spread over the repeats
+//      "start_us": 1234.5,                  // optional start of the first repeat
+//      "other_read_bytes": 4096, "other_write_bytes": 0,   // optional: non-tensor buffers
+//      "dram_bytes": 123456, "l2_hit_rate": 0.71,          // optional: measured by ncu
+//      "tensors": [                          // the five tensors it touches (may be empty)
+//        {"name": "out_spheres", "access": "read|write", "elements": 23600,
+//         "bytes": 94400, "nonzero": 0.98}]}
+//   ]
+// }
+//
+// Folding repeats is lossless for what the model reads: the shape, tensors and bytes of every
+// folded invocation are identical, and time_us is their mean (the total is time_us * repeat).
+// read_trace() rejects malformed, truncated or inconsistent traces with vapr::TraceError naming
+// the file and the JSON position (byte offset for syntax, JSON pointer for content).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "vapr/core/tensors.h"
+
+namespace vapr::core {
+
+inline constexpr std::string_view kTraceSchema = "vapr.trace/1";
+
+enum class Phase { kIk, kGeometric, kTrajopt, kOther };
+inline constexpr std::array<std::string_view, 4> kPhaseNames = {"ik", "geometric", "trajopt", "other"};
+
+enum class Access { kRead, kWrite };
+
+struct TensorAccess {
+  Tensor tensor = Tensor::kOutSpheres;
+  Access access = Access::kRead;
+  uint64_t elements = 0;  ///< values (four per sphere row)
+  uint64_t bytes = 0;     ///< bytes at the stored format
+  double nonzero = 1.0;   ///< fraction of non-zero values, 0..1
+};
+
+struct KernelInvocation {
+  std::string kernel;
+  Phase phase = Phase::kOther;
+  uint32_t attempt = 0;
+  uint32_t iteration = 0;
+  uint32_t repeat = 1;
+  std::array<uint32_t, 3> grid = {0, 0, 0};   ///< 0: not recorded
+  std::array<uint32_t, 3> block = {0, 0, 0};
+  double time_us = 0;
+  std::optional<double> time_us_min, time_us_max, start_us;
+  uint64_t other_read_bytes = 0;
+  uint64_t other_write_bytes = 0;
+  std::optional<uint64_t> dram_bytes;
+  std::optional<double> l2_hit_rate;
+  std::vector<TensorAccess> tensors;
+
+  /// Bytes of the five tensors this invocation reads and writes.
+  uint64_t tensor_bytes() const;
+};
+
+struct Trace {
+  std::string source_json = "{}";     ///< the "source" object, kept as JSON text
+  std::string precision_json;         ///< the "precision" object, or empty
+  std::vector<KernelInvocation> invocations;
+
+  /// A string field of "source" ("gpu", "storage", ...), or "" when absent.
+  std::string source_field(std::string_view key) const;
+};
+
+/// Parses trace JSON text; `source` names it in errors. Throws TraceError.
+Trace parse_trace(std::string_view text, std::string_view source);
+/// Reads a trace file. Throws TraceError.
+Trace read_trace(const std::filesystem::path& path);
+/// Serialises a trace (schema vapr.trace/1), one invocation per line for diff-friendly files.
+std::string trace_to_json(const Trace& trace);
+
+/// Folds runs of consecutive invocations that differ only in iteration and time into one
+/// record with `repeat` (time_us becomes their mean, min/max kept). Lossless for the model.
+Trace fold_repeats(const Trace& trace);
+
+/// The trace as Chrome/Perfetto trace-event JSON (open in ui.perfetto.dev or chrome://tracing):
+/// one complete event per invocation record, one track per phase, laid end to end in record
+/// order where start_us is absent.
+std::string trace_to_perfetto(const Trace& trace);
+
+}  // namespace vapr::core

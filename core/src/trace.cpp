@@ -1,0 +1,292 @@
+// Kernel traces: parsing with validation, writing, folding repeats, Perfetto export.
+// See trace.h for the schema.
+#include "vapr/core/trace.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+
+#include "vapr/core/error.h"
+
+namespace vapr::core {
+namespace {
+
+using Json = nlohmann::json;
+using OrderedJson = nlohmann::ordered_json;
+
+// Validation helpers: every error names the source and the JSON pointer of the bad value.
+class Reader {
+ public:
+  explicit Reader(std::string_view source) : source_(source) {}
+
+  [[noreturn]] void fail(const std::string& where, const std::string& what) const {
+    throw TraceError(fmt::format("{}: {}: {}", source_, where.empty() ? "/" : where, what));
+  }
+
+  void only_keys(const Json& object, const std::string& where, std::initializer_list<std::string_view> keys) const {
+    for (const auto& [key, value] : object.items()) {
+      if (std::find(keys.begin(), keys.end(), key) == keys.end()) {
+        std::string allowed;
+        for (std::string_view k : keys) allowed += (allowed.empty() ? "" : ", ") + std::string(k);
+        fail(where + "/" + key, fmt::format("unknown key (expected one of: {})", allowed));
+      }
+    }
+  }
+  const Json& required(const Json& object, const std::string& where, const char* key) const {
+    const auto it = object.find(key);
+    if (it == object.end()) fail(where, fmt::format("missing required key '{}'", key));
+    return *it;
+  }
+  uint64_t unsigned_int(const Json& value, const std::string& where) const {
+    const bool ok = value.is_number_unsigned() || (value.is_number_integer() && value.get<int64_t>() >= 0);
+    if (!ok) fail(where, fmt::format("expected an integer >= 0, found {}", value.dump()));
+    return value.get<uint64_t>();
+  }
+  uint32_t unsigned_32(const Json& value, const std::string& where) const {
+    const uint64_t v = unsigned_int(value, where);
+    if (v > 0xFFFFFFFFull) fail(where, fmt::format("{} does not fit 32 bits", v));
+    return static_cast<uint32_t>(v);
+  }
+  double number(const Json& value, const std::string& where, double lo, double hi) const {
+    if (!value.is_number()) fail(where, fmt::format("expected a number, found {}", value.dump()));
+    const double v = value.get<double>();
+    if (!std::isfinite(v) || v < lo || v > hi) fail(where, fmt::format("{} is outside [{}, {}]", v, lo, hi));
+    return v;
+  }
+  std::string string(const Json& value, const std::string& where) const {
+    if (!value.is_string() || value.get<std::string>().empty())
+      fail(where, fmt::format("expected a non-empty string, found {}", value.dump()));
+    return value.get<std::string>();
+  }
+
+ private:
+  std::string source_;
+};
+
+constexpr double kHuge = 1e300;
+
+TensorAccess read_tensor(const Json& j, const std::string& where, const Reader& r) {
+  if (!j.is_object()) r.fail(where, "expected an object");
+  r.only_keys(j, where, {"name", "access", "elements", "bytes", "nonzero"});
+  TensorAccess t;
+  const std::string name = r.string(r.required(j, where, "name"), where + "/name");
+  const auto it = std::find(kTensorNames.begin(), kTensorNames.end(), name);
+  if (it == kTensorNames.end())
+    r.fail(where + "/name", fmt::format("unknown tensor '{}' (expected out_spheres, grad_out_spheres, "
+                                        "out_vec, closest_pt or closest_pt_swept)", name));
+  t.tensor = static_cast<Tensor>(it - kTensorNames.begin());
+  const std::string access = r.string(r.required(j, where, "access"), where + "/access");
+  if (access != "read" && access != "write") r.fail(where + "/access", fmt::format("'{}' is not read or write", access));
+  t.access = access == "read" ? Access::kRead : Access::kWrite;
+  t.elements = r.unsigned_int(r.required(j, where, "elements"), where + "/elements");
+  t.bytes = r.unsigned_int(r.required(j, where, "bytes"), where + "/bytes");
+  if (j.contains("nonzero")) t.nonzero = r.number(j["nonzero"], where + "/nonzero", 0.0, 1.0);
+  // A stored tensor needs between 4 bits (E2M1) and 32 bits per value.
+  if (t.elements != 0 && (t.bytes * 8 < t.elements * 4 || t.bytes > t.elements * 4 + 64))
+    r.fail(where + "/bytes", fmt::format("{} bytes cannot hold {} values of 4 to 32 bits", t.bytes, t.elements));
+  return t;
+}
+
+std::array<uint32_t, 3> read_shape(const Json& j, const std::string& where, const Reader& r) {
+  if (!j.is_array() || j.size() != 3) r.fail(where, "expected [x, y, z]");
+  return {r.unsigned_32(j[0], where + "/0"), r.unsigned_32(j[1], where + "/1"), r.unsigned_32(j[2], where + "/2")};
+}
+
+KernelInvocation read_invocation(const Json& j, const std::string& where, const Reader& r) {
+  if (!j.is_object()) r.fail(where, "expected an object");
+  r.only_keys(j, where,
+              {"kernel", "phase", "attempt", "iteration", "repeat", "grid", "block", "time_us", "time_us_min",
+               "time_us_max", "start_us", "other_read_bytes", "other_write_bytes", "dram_bytes", "l2_hit_rate",
+               "tensors"});
+  KernelInvocation k;
+  k.kernel = r.string(r.required(j, where, "kernel"), where + "/kernel");
+  const std::string phase = r.string(r.required(j, where, "phase"), where + "/phase");
+  const auto it = std::find(kPhaseNames.begin(), kPhaseNames.end(), phase);
+  if (it == kPhaseNames.end())
+    r.fail(where + "/phase", fmt::format("unknown phase '{}' (expected ik, geometric, trajopt or other)", phase));
+  k.phase = static_cast<Phase>(it - kPhaseNames.begin());
+  k.attempt = r.unsigned_32(r.required(j, where, "attempt"), where + "/attempt");
+  k.iteration = r.unsigned_32(r.required(j, where, "iteration"), where + "/iteration");
+  if (j.contains("repeat")) {
+    k.repeat = r.unsigned_32(j["repeat"], where + "/repeat");
+    if (k.repeat == 0) r.fail(where + "/repeat", "must be at least 1");
+  }
+  if (j.contains("grid")) k.grid = read_shape(j["grid"], where + "/grid", r);
+  if (j.contains("block")) k.block = read_shape(j["block"], where + "/block", r);
+  k.time_us = r.number(r.required(j, where, "time_us"), where + "/time_us", 0.0, kHuge);
+  if (j.contains("time_us_min")) k.time_us_min = r.number(j["time_us_min"], where + "/time_us_min", 0.0, k.time_us);
+  if (j.contains("time_us_max")) k.time_us_max = r.number(j["time_us_max"], where + "/time_us_max", k.time_us, kHuge);
+  if (j.contains("start_us")) k.start_us = r.number(j["start_us"], where + "/start_us", 0.0, kHuge);
+  if (j.contains("other_read_bytes")) k.other_read_bytes = r.unsigned_int(j["other_read_bytes"], where + "/other_read_bytes");
+  if (j.contains("other_write_bytes")) k.other_write_bytes = r.unsigned_int(j["other_write_bytes"], where + "/other_write_bytes");
+  if (j.contains("dram_bytes")) k.dram_bytes = r.unsigned_int(j["dram_bytes"], where + "/dram_bytes");
+  if (j.contains("l2_hit_rate")) k.l2_hit_rate = r.number(j["l2_hit_rate"], where + "/l2_hit_rate", 0.0, 1.0);
+  if (j.contains("tensors")) {
+    const Json& tensors = j["tensors"];
+    if (!tensors.is_array()) r.fail(where + "/tensors", "expected an array");
+    std::set<std::pair<int, int>> seen;
+    for (size_t i = 0; i < tensors.size(); ++i) {
+      const std::string at = fmt::format("{}/tensors/{}", where, i);
+      const TensorAccess t = read_tensor(tensors[i], at, r);
+      if (!seen.insert({static_cast<int>(t.tensor), static_cast<int>(t.access)}).second)
+        r.fail(at, fmt::format("tensor '{}' is listed twice with the same access", tensor_name(t.tensor)));
+      k.tensors.push_back(t);
+    }
+  }
+  return k;
+}
+
+OrderedJson invocation_json(const KernelInvocation& k) {
+  OrderedJson j;
+  j["kernel"] = k.kernel;
+  j["phase"] = kPhaseNames[static_cast<int>(k.phase)];
+  j["attempt"] = k.attempt;
+  j["iteration"] = k.iteration;
+  if (k.repeat != 1) j["repeat"] = k.repeat;
+  if (k.grid != std::array<uint32_t, 3>{0, 0, 0}) j["grid"] = k.grid;
+  if (k.block != std::array<uint32_t, 3>{0, 0, 0}) j["block"] = k.block;
+  j["time_us"] = k.time_us;
+  if (k.time_us_min) j["time_us_min"] = *k.time_us_min;
+  if (k.time_us_max) j["time_us_max"] = *k.time_us_max;
+  if (k.start_us) j["start_us"] = *k.start_us;
+  if (k.other_read_bytes) j["other_read_bytes"] = k.other_read_bytes;
+  if (k.other_write_bytes) j["other_write_bytes"] = k.other_write_bytes;
+  if (k.dram_bytes) j["dram_bytes"] = *k.dram_bytes;
+  if (k.l2_hit_rate) j["l2_hit_rate"] = *k.l2_hit_rate;
+  j["tensors"] = OrderedJson::array();
+  for (const TensorAccess& t : k.tensors)
+    j["tensors"].push_back({{"name", tensor_name(t.tensor)},
+                            {"access", t.access == Access::kRead ? "read" : "write"},
+                            {"elements", t.elements},
+                            {"bytes", t.bytes},
+                            {"nonzero", t.nonzero}});
+  return j;
+}
+
+bool same_work(const KernelInvocation& a, const KernelInvocation& b) {
+  if (a.kernel != b.kernel || a.phase != b.phase || a.attempt != b.attempt || a.grid != b.grid ||
+      a.block != b.block || a.other_read_bytes != b.other_read_bytes || a.other_write_bytes != b.other_write_bytes ||
+      a.tensors.size() != b.tensors.size() || a.dram_bytes || b.dram_bytes)
+    return false;
+  for (size_t i = 0; i < a.tensors.size(); ++i) {
+    const TensorAccess& x = a.tensors[i];
+    const TensorAccess& y = b.tensors[i];
+    if (x.tensor != y.tensor || x.access != y.access || x.elements != y.elements || x.bytes != y.bytes ||
+        x.nonzero != y.nonzero)
+      return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+uint64_t KernelInvocation::tensor_bytes() const {
+  uint64_t total = 0;
+  for (const TensorAccess& t : tensors) total += t.bytes;
+  return total;
+}
+
+std::string Trace::source_field(std::string_view key) const {
+  const Json j = Json::parse(source_json);
+  const auto it = j.find(key);
+  return it != j.end() && it->is_string() ? it->get<std::string>() : std::string();
+}
+
+Trace parse_trace(std::string_view text, std::string_view source) {
+  const Reader r(source);
+  Json root;
+  try {
+    root = Json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    r.fail(fmt::format("byte {}", e.byte), fmt::format("malformed or truncated JSON: {}", e.what()));
+  } catch (const nlohmann::json::exception& e) {
+    r.fail("", fmt::format("malformed JSON: {}", e.what()));
+  }
+  if (!root.is_object()) r.fail("", "expected an object with keys schema, source, precision, invocations");
+  r.only_keys(root, "", {"schema", "source", "precision", "invocations"});
+  const Json& schema = r.required(root, "", "schema");
+  if (!schema.is_string() || schema.get<std::string>() != kTraceSchema)
+    r.fail("/schema", fmt::format("{} is not supported (expected \"{}\")", schema.dump(), kTraceSchema));
+  Trace trace;
+  if (root.contains("source")) {
+    if (!root["source"].is_object()) r.fail("/source", "expected an object");
+    trace.source_json = root["source"].dump();
+  }
+  if (root.contains("precision")) {
+    if (!root["precision"].is_object()) r.fail("/precision", "expected an object");
+    trace.precision_json = root["precision"].dump();
+  }
+  const Json& invocations = r.required(root, "", "invocations");
+  if (!invocations.is_array()) r.fail("/invocations", "expected an array");
+  trace.invocations.reserve(invocations.size());
+  for (size_t i = 0; i < invocations.size(); ++i)
+    trace.invocations.push_back(read_invocation(invocations[i], fmt::format("/invocations/{}", i), r));
+  return trace;
+}
+
+Trace read_trace(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw TraceError(fmt::format("{}: cannot open trace file", path.string()));
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return parse_trace(buffer.str(), path.string());
+}
+
+std::string trace_to_json(const Trace& trace) {
+  std::string out = fmt::format("{{\n\"schema\": \"{}\",\n\"source\": {},\n", kTraceSchema,
+                                Json::parse(trace.source_json).dump());
+  if (!trace.precision_json.empty()) out += fmt::format("\"precision\": {},\n", Json::parse(trace.precision_json).dump());
+  out += "\"invocations\": [\n";
+  for (size_t i = 0; i < trace.invocations.size(); ++i)
+    out += invocation_json(trace.invocations[i]).dump() + (i + 1 < trace.invocations.size() ? ",\n" : "\n");
+  out += "]\n}\n";
+  return out;
+}
+
+Trace fold_repeats(const Trace& trace) {
+  Trace out;
+  out.source_json = trace.source_json;
+  out.precision_json = trace.precision_json;
+  for (const KernelInvocation& k : trace.invocations) {
+    if (!out.invocations.empty() && same_work(out.invocations.back(), k)) {
+      KernelInvocation& last = out.invocations.back();
+      const double total = last.time_us * last.repeat + k.time_us * k.repeat;
+      last.time_us_min = std::min(last.time_us_min.value_or(last.time_us), k.time_us_min.value_or(k.time_us));
+      last.time_us_max = std::max(last.time_us_max.value_or(last.time_us), k.time_us_max.value_or(k.time_us));
+      last.repeat += k.repeat;
+      last.time_us = total / last.repeat;
+      continue;
+    }
+    out.invocations.push_back(k);
+  }
+  return out;
+}
+
+std::string trace_to_perfetto(const Trace& trace) {
+  OrderedJson events = OrderedJson::array();
+  for (size_t p = 0; p < kPhaseNames.size(); ++p)
+    events.push_back({{"name", "thread_name"}, {"ph", "M"}, {"pid", 1}, {"tid", p},
+                      {"args", {{"name", std::string(kPhaseNames[p])}}}});
+  double clock = 0;
+  for (const KernelInvocation& k : trace.invocations) {
+    const double start = k.start_us.value_or(clock);
+    const double duration = k.time_us * k.repeat;
+    OrderedJson args = {{"attempt", k.attempt}, {"iteration", k.iteration}, {"repeat", k.repeat},
+                        {"tensor_bytes", k.tensor_bytes()}};
+    for (const TensorAccess& t : k.tensors)
+      args[fmt::format("{}.{}", tensor_name(t.tensor), t.access == Access::kRead ? "read" : "write")] = t.bytes;
+    events.push_back({{"name", k.kernel}, {"cat", std::string(kPhaseNames[static_cast<int>(k.phase)])},
+                      {"ph", "X"}, {"ts", start}, {"dur", duration}, {"pid", 1},
+                      {"tid", static_cast<int>(k.phase)}, {"args", args}});
+    clock = start + duration;
+  }
+  OrderedJson out = {{"displayTimeUnit", "ns"}, {"traceEvents", events}};
+  return out.dump() + "\n";
+}
+
+}  // namespace vapr::core

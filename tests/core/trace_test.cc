@@ -1,0 +1,111 @@
+// Traces: round trip, folding, Perfetto export, and a table of malformed traces that must be
+// rejected with the offending position.
+#include "vapr/core/trace.h"
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "vapr/core/error.h"
+
+namespace vapr::core {
+namespace {
+
+const char* kGood = R"({"schema": "vapr.trace/1", "source": {"gpu": "test GPU", "storage": "fp32"},
+ "invocations": [
+  {"kernel": "forward_kinematics", "phase": "ik", "attempt": 0, "iteration": 0, "time_us": 10.0,
+   "grid": [4, 1, 1], "block": [128, 1, 1], "other_read_bytes": 2800,
+   "tensors": [{"name": "out_spheres", "access": "write", "elements": 23600, "bytes": 94400, "nonzero": 1.0}]},
+  {"kernel": "forward_kinematics", "phase": "ik", "attempt": 0, "iteration": 1, "time_us": 12.0,
+   "grid": [4, 1, 1], "block": [128, 1, 1], "other_read_bytes": 2800,
+   "tensors": [{"name": "out_spheres", "access": "write", "elements": 23600, "bytes": 94400, "nonzero": 1.0}]},
+  {"kernel": "self_collision", "phase": "ik", "attempt": 0, "iteration": 1, "time_us": 7.5,
+   "tensors": [{"name": "out_spheres", "access": "read", "elements": 23600, "bytes": 47200},
+               {"name": "out_vec", "access": "write", "elements": 23600, "bytes": 23600, "nonzero": 0.01}]}
+ ]})";
+
+TEST(Trace, ParsesAndRoundTrips) {
+  const Trace t = parse_trace(kGood, "good");
+  ASSERT_EQ(t.invocations.size(), 3u);
+  EXPECT_EQ(t.source_field("gpu"), "test GPU");
+  EXPECT_EQ(t.invocations[2].tensor_bytes(), 47200u + 23600u);
+  EXPECT_EQ(t.invocations[2].tensors[0].nonzero, 1.0);  // default
+  const Trace back = parse_trace(trace_to_json(t), "back");
+  ASSERT_EQ(back.invocations.size(), 3u);
+  EXPECT_EQ(back.invocations[1].time_us, 12.0);
+  EXPECT_EQ(back.invocations[0].grid, (std::array<uint32_t, 3>{4, 1, 1}));
+}
+
+TEST(Trace, FoldingKeepsTotalsAndShapes) {
+  const Trace folded = fold_repeats(parse_trace(kGood, "good"));
+  ASSERT_EQ(folded.invocations.size(), 2u);
+  const KernelInvocation& fk = folded.invocations[0];
+  EXPECT_EQ(fk.repeat, 2u);
+  EXPECT_DOUBLE_EQ(fk.time_us, 11.0);
+  EXPECT_EQ(*fk.time_us_min, 10.0);
+  EXPECT_EQ(*fk.time_us_max, 12.0);
+  EXPECT_EQ(fk.tensor_bytes(), 94400u);
+  EXPECT_EQ(parse_trace(trace_to_json(folded), "f").invocations[0].repeat, 2u);
+}
+
+TEST(Trace, PerfettoExportHasOneEventPerRecord) {
+  const auto j = nlohmann::json::parse(trace_to_perfetto(parse_trace(kGood, "good")));
+  int complete = 0;
+  double last_end = 0;
+  for (const auto& e : j["traceEvents"]) {
+    if (e["ph"] != "X") continue;
+    ++complete;
+    EXPECT_GE(e["ts"].get<double>(), last_end);  // laid end to end
+    last_end = e["ts"].get<double>() + e["dur"].get<double>();
+  }
+  EXPECT_EQ(complete, 3);
+  EXPECT_DOUBLE_EQ(last_end, 29.5);
+}
+
+struct BadTrace {
+  const char* text;
+  const char* message_part;
+};
+void PrintTo(const BadTrace& b, std::ostream* os) { *os << b.message_part; }
+class MalformedTrace : public ::testing::TestWithParam<BadTrace> {};
+
+TEST_P(MalformedTrace, IsRejectedWithThePosition) {
+  try {
+    parse_trace(GetParam().text, "t.json");
+    FAIL() << "accepted";
+  } catch (const TraceError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("t.json: ", 0), 0u) << e.what();
+    EXPECT_NE(std::string(e.what()).find(GetParam().message_part), std::string::npos) << e.what();
+  }
+}
+
+#define INV(body) R"({"schema": "vapr.trace/1", "invocations": [)" body "]}"
+INSTANTIATE_TEST_SUITE_P(
+    Table, MalformedTrace,
+    ::testing::Values(
+        BadTrace{R"({"schema": "vapr.trace/1", "invocations": [{"kernel": "fk", "phase": "ik")", "malformed or truncated JSON"},
+        BadTrace{"", "malformed or truncated JSON"},
+        BadTrace{R"({"schema": "vapr.trace/2", "invocations": []})", "/schema: \"vapr.trace/2\" is not supported"},
+        BadTrace{R"({"invocations": []})", "missing required key 'schema'"},
+        BadTrace{R"({"schema": "vapr.trace/1"})", "missing required key 'invocations'"},
+        BadTrace{R"({"schema": "vapr.trace/1", "invocations": [], "extra": 1})", "/extra: unknown key"},
+        BadTrace{INV(R"({"phase": "ik", "attempt": 0, "iteration": 0, "time_us": 1})"), "/invocations/0: missing required key 'kernel'"},
+        BadTrace{INV(R"({"kernel": "fk", "phase": "warmup", "attempt": 0, "iteration": 0, "time_us": 1})"), "/invocations/0/phase: unknown phase 'warmup'"},
+        BadTrace{INV(R"({"kernel": "fk", "phase": "ik", "attempt": -1, "iteration": 0, "time_us": 1})"), "/invocations/0/attempt: expected an integer >= 0"},
+        BadTrace{INV(R"({"kernel": "fk", "phase": "ik", "attempt": 0, "iteration": 0.5, "time_us": 1})"), "/invocations/0/iteration: expected an integer"},
+        BadTrace{INV(R"({"kernel": "fk", "phase": "ik", "attempt": 0, "iteration": 0, "time_us": -1})"), "/invocations/0/time_us: -1 is outside"},
+        BadTrace{INV(R"({"kernel": "fk", "phase": "ik", "attempt": 0, "iteration": 0, "time_us": "fast"})"), "/invocations/0/time_us: expected a number"},
+        BadTrace{INV(R"({"kernel": "fk", "phase": "ik", "attempt": 0, "iteration": 0, "time_us": 1, "repeat": 0})"), "/invocations/0/repeat: must be at least 1"},
+        BadTrace{INV(R"({"kernel": "fk", "phase": "ik", "attempt": 0, "iteration": 0, "time_us": 1, "time_us_min": 2})"), "/invocations/0/time_us_min: 2 is outside"},
+        BadTrace{INV(R"({"kernel": "fk", "phase": "ik", "attempt": 0, "iteration": 0, "time_us": 1, "grid": [1, 2]})"), "/invocations/0/grid: expected [x, y, z]"},
+        BadTrace{INV(R"({"kernel": "fk", "phase": "ik", "attempt": 0, "iteration": 0, "time_us": 1, "l2_hit_rate": 1.5})"), "/invocations/0/l2_hit_rate: 1.5 is outside"},
+        BadTrace{INV(R"({"kernel": "fk", "phase": "ik", "attempt": 0, "iteration": 0, "time_us": 1, "tensors": [{"name": "spheres", "access": "read", "elements": 4, "bytes": 16}]})"), "/invocations/0/tensors/0/name: unknown tensor 'spheres'"},
+        BadTrace{INV(R"({"kernel": "fk", "phase": "ik", "attempt": 0, "iteration": 0, "time_us": 1, "tensors": [{"name": "out_vec", "access": "modify", "elements": 4, "bytes": 16}]})"), "/invocations/0/tensors/0/access: 'modify' is not read or write"},
+        BadTrace{INV(R"({"kernel": "fk", "phase": "ik", "attempt": 0, "iteration": 0, "time_us": 1, "tensors": [{"name": "out_vec", "access": "read", "elements": 400, "bytes": 100}]})"), "/invocations/0/tensors/0/bytes: 100 bytes cannot hold 400 values"},
+        BadTrace{INV(R"({"kernel": "fk", "phase": "ik", "attempt": 0, "iteration": 0, "time_us": 1, "tensors": [{"name": "out_vec", "access": "read", "elements": 4, "bytes": 16}, {"name": "out_vec", "access": "read", "elements": 4, "bytes": 16}]})"), "/invocations/0/tensors/1: tensor 'out_vec' is listed twice"},
+        BadTrace{INV(R"({"kernel": "fk", "phase": "ik", "attempt": 0, "iteration": 0, "time_us": 1, "speed": 3})"), "/invocations/0/speed: unknown key"},
+        BadTrace{INV(R"({"kernel": "fk", "phase": "ik", "attempt": 0, "iteration": 0, "time_us": 1}, 7)"), "/invocations/1: expected an object"}));
+#undef INV
+
+}  // namespace
+}  // namespace vapr::core
