@@ -9,3 +9,8 @@ add_executable(vapr
 target_include_directories(vapr PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(vapr PRIVATE vapr::core vapr::verify CLI11::CLI11 nlohmann_json::nlohmann_json)
 vapr_warnings(vapr)
+if(VAPR_HAVE_YOSYS)
+  target_sources(vapr PRIVATE synth_command.cpp)
+  target_link_libraries(vapr PRIVATE vapr::synth)
+  target_compile_definitions(vapr PRIVATE VAPR_WITH_SYNTH=1)
+endif()

@@ -12,5 +12,8 @@ void add_convert_command(CLI::App& app);
 void add_verify_formats_command(CLI::App& app);
 void add_encode_file_command(CLI::App& app);
 void add_trace_command(CLI::App& app);
+#if VAPR_WITH_SYNTH
+void add_synth_command(CLI::App& app);
+#endif
 
 }  // namespace vapr::cli

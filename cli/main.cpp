@@ -19,6 +19,9 @@ int main(int argc, char** argv) {
   vapr::cli::add_verify_formats_command(app);
   vapr::cli::add_encode_file_command(app);
   vapr::cli::add_trace_command(app);
+#if VAPR_WITH_SYNTH
+  vapr::cli::add_synth_command(app);
+#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,109 @@
+// `vapr synth`: synthesise one unit (unit, format, library, clock) or, with --all, the whole
+// issue-7 sweep, writing reports/area_latency.{md,csv,json} and reports/synth/*.svg.
+// Runs are cached by input hash under the work folder, so a rerun redoes only what changed.
+#include <fmt/format.h>
+
+#include <CLI/CLI.hpp>
+#include <memory>
+
+#include "cli/commands.h"
+#include "vapr/core/error.h"
+#include "vapr/core/format_name.h"
+#include "vapr/synth/report.h"
+#include "vapr/synth/sweep.h"
+
+namespace vapr::cli {
+namespace {
+
+struct SynthArgs {
+  bool all = false;
+  std::string unit = "encode";
+  std::string format = "e4m3fn";
+  std::string library = "asap7";
+  std::vector<std::string> libraries;
+  double clock_ghz = 1.98;
+  int pipe_regs = 0;
+  bool decode = false;
+  int per_sm = 32;
+  int max_pipe_regs = 6;
+  bool quiet = false;
+  std::string work_dir, rtl_dir, liberty_dir, osu_lib, report_dir;
+};
+
+void run(const SynthArgs& a) {
+  synth::SweepOptions opt;
+  if (!a.work_dir.empty()) opt.flow.work_dir = a.work_dir;
+  if (!a.rtl_dir.empty()) opt.rtl_dir = a.rtl_dir;
+  if (!a.liberty_dir.empty()) opt.libraries.liberty_dir = a.liberty_dir;
+  if (!a.osu_lib.empty()) opt.libraries.osu018_lib = a.osu_lib;
+  if (a.per_sm < 1) throw ConfigError(fmt::format("--per-sm {}: expected at least 1", a.per_sm));
+  if (a.clock_ghz <= 0) throw ConfigError(fmt::format("--clock-ghz {}: expected a positive frequency", a.clock_ghz));
+  if (a.pipe_regs < 0 || a.max_pipe_regs < 0) throw ConfigError("--pipe-regs/--max-pipe-regs: expected >= 0");
+  if (!a.quiet) opt.progress = [](const std::string& line) { fmt::print("{}\n", line), std::fflush(stdout); };
+
+  if (a.all) {
+    opt.only_libraries = a.libraries;
+    opt.max_pipe_regs = a.max_pipe_regs;
+    const synth::SweepResult sweep = synth::run_sweep(opt);
+    synth::ReportOptions ro;
+    ro.report_dir = a.report_dir.empty() ? synth::default_report_dir() : std::filesystem::path(a.report_dir);
+    ro.plot_dir = ro.report_dir / "synth";
+    ro.converters_per_sm = a.per_sm;
+    synth::write_reports(sweep, ro);
+    fmt::print("wrote {}/area_latency.{{md,csv,json}} and {}/*.svg ({} runs, {} cached)\n",
+               ro.report_dir.string(), ro.plot_dir.string(), sweep.runs, sweep.cached_runs);
+    return;
+  }
+  const synth::CellLibrary lib =
+      synth::unpack_library(synth::find_library(opt.libraries, a.library), opt.flow.work_dir);
+  synth::UnitSpec spec;
+  spec.kind = synth::parse_unit(a.unit);
+  spec.format = core::parse_format(a.format);
+  spec.num_pipe_regs = a.pipe_regs;
+  spec.decode = a.decode;
+  if (spec.kind == synth::UnitKind::kMulti)
+    throw ConfigError("--unit multi: synthesise the configurable unit with --all (it needs its format set)");
+  synth::SynthJob job = synth::make_unit_job(spec, lib, 1000.0 / a.clock_ghz, opt.rtl_dir);
+  if (!job.clock_port.empty()) {
+    const synth::Calibration cal = synth::calibrate(lib, opt.flow);
+    job.input_delay_ps = cal.clk_to_q_ps;
+    job.output_delay_ps = cal.setup_ps;
+  }
+  const synth::SynthResult r = synth::run_synthesis(job, opt.flow);
+  fmt::print("{}: {}\n", job.label, r.from_cache ? "cached" : fmt::format("{:.1f} s", r.seconds));
+  fmt::print("  area            {:.4f} um^2, {} cells ({} flops)\n", r.area_um2, r.cells, r.flops);
+  fmt::print("  ABC delay       {:.1f} ps\n", r.abc_delay_ps);
+  fmt::print("  STA worst path  {:.1f} ps arrival, {} -> {}\n", r.sta_arrival_ps, r.sta_startpoint, r.sta_endpoint);
+  fmt::print("  STA min period  {:.1f} ps ({:.3f} GHz) against target {:.1f} ps: {}\n", r.sta_min_period_ps,
+             1000.0 / r.sta_min_period_ps, job.target_ps, r.sta_slack_ps >= 0 ? "met" : "VIOLATED");
+  if (r.sta_reg2reg_ps) fmt::print("  STA reg-to-reg  {:.1f} ps\n", *r.sta_reg2reg_ps);
+  fmt::print("  run folder      {}\n", r.run_dir.string());
+}
+
+}  // namespace
+
+void add_synth_command(CLI::App& app) {
+  auto args = std::make_shared<SynthArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "synth", "Synthesise converter units with Yosys+ABC and time them with OpenSTA (area/latency reports)");
+  cmd->add_flag("--all", args->all, "Run the full sweep and write reports/area_latency.{md,csv,json} and plots");
+  cmd->add_option("--unit", args->unit, "encode, decode, pack, unpack or pipe")->capture_default_str();
+  cmd->add_option("--format", args->format, "Format name, e.g. e4m3fn, E5M10, bf16:rtz")->capture_default_str();
+  cmd->add_option("--library", args->library, "osu018, nangate45 or asap7")->capture_default_str();
+  cmd->add_option("--libraries", args->libraries, "--all: only these libraries");
+  cmd->add_option("--clock-ghz", args->clock_ghz, "Target clock (ABC -D and the STA period)")->capture_default_str();
+  cmd->add_option("--pipe-regs", args->pipe_regs, "--unit pipe: NumPipeRegs")->capture_default_str();
+  cmd->add_flag("--decode", args->decode, "--unit pipe: FPn -> FP32 direction");
+  cmd->add_option("--per-sm", args->per_sm, "Converters per SM for the GPU-scale table")->capture_default_str();
+  cmd->add_option("--max-pipe-regs", args->max_pipe_regs, "Deepest pipeline the depth search tries")
+      ->capture_default_str();
+  cmd->add_option("--work-dir", args->work_dir, "Cache and run folders (default: in the build tree)");
+  cmd->add_option("--rtl-dir", args->rtl_dir, "Folder with the vapr_*.sv units");
+  cmd->add_option("--liberty-dir", args->liberty_dir, "Folder with the ASAP7 and Nangate45 .lib.gz files");
+  cmd->add_option("--osu-lib", args->osu_lib, "osu018_stdcells.lib");
+  cmd->add_option("--report-dir", args->report_dir, "--all: where area_latency.* go (default: reports/)");
+  cmd->add_flag("--quiet", args->quiet, "No progress lines");
+  cmd->callback([args] { run(*args); });
+}
+
+}  // namespace vapr::cli

@@ -1,0 +1,117 @@
+// The full area/latency sweep of issue 7 and the figures derived from it: which units,
+// formats and libraries are synthesised, the pipeline depth each target clock needs, the
+// configurable unit beside the fixed ones, and the cost at GPU scale.
+#pragma once
+
+#include <array>
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "vapr/core/fp_format.h"
+#include "vapr/synth/cell_library.h"
+#include "vapr/synth/flow.h"
+#include "vapr/synth/unit.h"
+
+namespace vapr::synth {
+
+struct ClockTarget {
+  const char* device;
+  double ghz;
+  double period_ps() const { return 1000.0 / ghz; }
+};
+/// Target clocks: Jetson AGX Orin GPU max, RTX 2080 Ti boost, H100 SXM boost.
+inline constexpr std::array<ClockTarget, 3> kClockTargets = {{
+    {"Jetson AGX Orin", 1.3}, {"RTX 2080 Ti", 1.545}, {"H100", 1.98}}};
+
+/// Published dies the GPU-scale table compares with.
+struct GpuDie {
+  const char* chip;
+  const char* node;
+  double node_nm;  ///< for the stated scaling rule only (4N counted as 5 nm)
+  double die_mm2;
+  int sms;         ///< SMs on the full die
+};
+inline constexpr std::array<GpuDie, 2> kGpuDies = {{
+    {"TU102 (RTX 2080 Ti)", "TSMC 12 nm FFN", 12, 754, 72},
+    {"GH100 (H100)", "TSMC 4N", 5, 814, 144}}};
+
+/// The representative formats of issue 7.
+inline constexpr std::array<const char*, 7> kRepresentative = {"E2M1", "E3M2", "E4M3", "E5M2",
+                                                               "E5M4", "E5M10", "E8M7"};
+
+struct SweepOptions {
+  LibrarySettings libraries = default_library_settings();
+  FlowSettings flow = default_flow_settings();
+  std::filesystem::path rtl_dir = default_rtl_dir();
+  std::vector<std::string> only_libraries;  ///< empty: every available library
+  int max_pipe_regs = 6;                    ///< deepest pipeline the depth search tries
+  std::function<void(const std::string&)> progress;  ///< one line per run
+};
+
+/// One synthesised configuration.
+struct Measurement {
+  std::string library;
+  UnitKind unit;
+  std::string format;  ///< format_name of the format; for kMulti, the list of formats
+  std::string aliases; ///< other names with the same hardware ("e4m3fn")
+  int width = 0;       ///< code bits (0 for kMulti)
+  int pipe_regs = 0;
+  double target_ps = 0;
+  SynthResult result;
+};
+
+/// Flip-flop overhead of one library, from the register-to-register calibration module.
+struct Calibration {
+  std::string library;
+  double clk_to_q_ps = 0;
+  double setup_ps = 0;
+  double overhead_ps() const { return clk_to_q_ps + setup_ps; }
+};
+
+/// Pipeline depth for one target clock. vapr_cast_pipe puts its registers before and after
+/// the datapath, and Yosys 0.23 does not retime them into it (see the report), so the depth
+/// is derived from measured figures under an ideal-retiming rule and then re-synthesised:
+///   logic   = STA period of the unit with NumPipeRegs = 0, ports launched/captured by flops,
+///             minus the library's flop overhead;
+///   stages  = ceil(logic / (period - overhead)); registers = stages - 1
+///             (0: the conversion fits in one cycle between the surrounding pipeline's flops);
+/// the unit is then re-synthesised with that NumPipeRegs at -D = period for its area and
+/// flops, and OpenSTA says whether that netlist meets the period as built (no retiming).
+struct DepthResult {
+  std::string library;
+  UnitKind unit;
+  std::string format;
+  ClockTarget target;
+  double logic_ps = 0;             ///< measured datapath delay at this -D
+  std::optional<int> regs;         ///< nullopt: overhead alone leaves no time for logic
+  std::optional<Measurement> at;   ///< the re-synthesis at `regs` (kPipe only)
+};
+
+struct SweepResult {
+  std::string yosys_version, sta_version, git_revision, timestamp, command;
+  std::vector<CellLibrary> libraries;
+  std::vector<Calibration> calibrations;
+  std::vector<Measurement> measurements;  ///< unpipelined runs at kMapTargetPs
+  std::vector<DepthResult> depths;
+  std::vector<std::string> notes;         ///< what could not be run, and why
+  double map_target_ps = 0;
+  int runs = 0, cached_runs = 0;
+};
+
+/// ABC's -D for unpipelined runs: the fastest target clock's period (H100, 1.98 GHz).
+double map_target_ps();
+
+/// Distinct formats to synthesise encode/decode for: catalog plus presets, merged where the
+/// hardware is the same (decode ignores overflow and rounding). Each entry: format, aliases.
+std::vector<std::pair<core::FpFormat, std::string>> sweep_formats(UnitKind kind);
+
+/// Runs the whole sweep (cached runs are reused). Throws vapr::Error on a tool failure.
+SweepResult run_sweep(const SweepOptions& options);
+
+/// Flip-flop overhead of `library`, measured with the calibration module.
+Calibration calibrate(const CellLibrary& library, const FlowSettings& flow);
+
+}  // namespace vapr::synth

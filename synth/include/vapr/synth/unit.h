@@ -1,0 +1,49 @@
+// The vapr RTL units the flow synthesises, and how a unit plus a format becomes a SynthJob:
+// which files to read, which top module, which parameter values (rtl/vapr_pkg.sv encodings).
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "vapr/core/fp_format.h"
+#include "vapr/synth/flow.h"
+
+namespace vapr::synth {
+
+enum class UnitKind {
+  kEncode,  ///< vapr_encode: FP32 -> FPn, combinational
+  kDecode,  ///< vapr_decode: FPn -> FP32, combinational
+  kPack,    ///< vapr_pack: lanes of FPn codes -> one 32-bit word
+  kUnpack,  ///< vapr_unpack: one 32-bit word -> lanes of FPn codes
+  kPipe,    ///< vapr_cast_pipe: encode or decode behind valid/ready, NumPipeRegs registers
+  kMulti,   ///< vapr_cast_multi: one runtime-configurable unit, every format, both directions
+};
+
+inline constexpr std::string_view kUnitNames[] = {"encode", "decode", "pack", "unpack", "pipe", "multi"};
+
+std::string_view unit_name(UnitKind kind);
+/// Parses "encode", "decode", ...; throws vapr::ConfigError listing the names.
+UnitKind parse_unit(std::string_view text);
+
+struct UnitSpec {
+  UnitKind kind = UnitKind::kEncode;
+  core::FpFormat format;             ///< the unit's format (not used by kMulti)
+  int num_pipe_regs = 0;             ///< kPipe only
+  bool decode = false;               ///< kPipe: Direction 1 (FPn -> FP32) instead of encode
+};
+
+/// The RTL files a unit reads, in order (vapr_pkg.sv first); throws vapr::ConfigError naming
+/// a missing file under `rtl_dir`.
+std::vector<std::filesystem::path> unit_sources(UnitKind kind, const std::filesystem::path& rtl_dir);
+
+/// A job for `spec` on `library` at `target_ps`, labelled "<lib>-<unit>-<format>[-pN]".
+/// Registered units get clock port clk_i; timing overheads are left at zero for the caller.
+SynthJob make_unit_job(const UnitSpec& spec, const CellLibrary& library, double target_ps,
+                       const std::filesystem::path& rtl_dir);
+
+/// The build's rtl/ folder.
+std::filesystem::path default_rtl_dir();
+
+}  // namespace vapr::synth

@@ -1,0 +1,138 @@
+// Maps vapr units and formats onto the RTL's top modules and parameters (rtl/*.sv headers).
+#include "vapr/synth/unit.h"
+
+#include <fmt/format.h>
+
+#include "vapr/core/error.h"
+#include "vapr/core/format_name.h"
+
+#ifndef VAPR_RTL_DIR
+#define VAPR_RTL_DIR "rtl"
+#endif
+
+namespace vapr::synth {
+namespace fs = std::filesystem;
+
+std::string_view unit_name(UnitKind kind) { return kUnitNames[static_cast<int>(kind)]; }
+
+UnitKind parse_unit(std::string_view text) {
+  for (int i = 0; i < static_cast<int>(std::size(kUnitNames)); ++i)
+    if (text == kUnitNames[i]) return static_cast<UnitKind>(i);
+  throw ConfigError(fmt::format("unit '{}' is not known; expected encode, decode, pack, unpack, pipe or multi",
+                                text));
+}
+
+fs::path default_rtl_dir() { return VAPR_RTL_DIR; }
+
+namespace {
+
+std::vector<std::string> files_of(UnitKind kind) {
+  switch (kind) {
+    case UnitKind::kEncode: return {"vapr_pkg.sv", "vapr_encode.sv"};
+    case UnitKind::kDecode: return {"vapr_pkg.sv", "vapr_decode.sv"};
+    case UnitKind::kPack: return {"vapr_pkg.sv", "vapr_encode.sv", "vapr_pack.sv"};
+    case UnitKind::kUnpack: return {"vapr_pkg.sv", "vapr_decode.sv", "vapr_unpack.sv"};
+    case UnitKind::kPipe:
+      return {"vapr_pkg.sv", "vapr_encode.sv", "vapr_decode.sv", "vapr_pipe_stage.sv", "vapr_cast_pipe.sv"};
+    case UnitKind::kMulti: return {"vapr_pkg.sv", "vapr_cast_multi.sv"};
+  }
+  return {};
+}
+
+const char* top_of(UnitKind kind) {
+  switch (kind) {
+    case UnitKind::kEncode: return "vapr_encode";
+    case UnitKind::kDecode: return "vapr_decode";
+    case UnitKind::kPack: return "vapr_pack";
+    case UnitKind::kUnpack: return "vapr_unpack";
+    case UnitKind::kPipe: return "vapr_cast_pipe";
+    case UnitKind::kMulti: return "vapr_cast_multi";
+  }
+  return "";
+}
+
+std::string specials_code(core::Specials s) {
+  switch (s) {
+    case core::Specials::kIeee: return "0";     // vapr_pkg::SPECIALS_IEEE
+    case core::Specials::kNanOnly: return "1";  // SPECIALS_NANONLY
+    case core::Specials::kFinite: return "2";   // SPECIALS_FINITE
+  }
+  return "0";
+}
+std::string rounding_code(core::Rounding r) {
+  switch (r) {
+    case core::Rounding::kNearestEven: return "0";  // vapr_pkg::RND_RNE
+    case core::Rounding::kTowardZero: return "1";   // RND_RTZ
+    case core::Rounding::kStochastic: return "2";   // RND_SR
+  }
+  return "0";
+}
+
+std::vector<std::pair<std::string, std::string>> format_params(const core::FpFormat& f, bool full) {
+  std::vector<std::pair<std::string, std::string>> p = {
+      {"ExpBits", std::to_string(f.exp_bits)},
+      {"ManBits", std::to_string(f.man_bits)},
+      {"Specials", specials_code(f.specials)}};
+  if (full) {
+    p.emplace_back("Saturate", f.overflow == core::Overflow::kSaturate ? "1" : "0");
+    p.emplace_back("Rounding", rounding_code(f.rounding));
+    p.emplace_back("FlushSubnormals", f.subnormals == core::Subnormals::kFlush ? "1" : "0");
+  }
+  return p;
+}
+
+}  // namespace
+
+std::vector<fs::path> unit_sources(UnitKind kind, const fs::path& rtl_dir) {
+  std::vector<fs::path> out;
+  for (const std::string& name : files_of(kind)) {
+    const fs::path p = rtl_dir / name;
+    if (!fs::is_regular_file(p))
+      throw ConfigError(fmt::format("unit {}: RTL file {} not found (set --rtl-dir)", unit_name(kind), p.string()));
+    out.push_back(p);
+  }
+  return out;
+}
+
+SynthJob make_unit_job(const UnitSpec& spec, const CellLibrary& library, double target_ps, const fs::path& rtl_dir) {
+  SynthJob job;
+  job.top = top_of(spec.kind);
+  job.sources = unit_sources(spec.kind, rtl_dir);
+  job.library = library;
+  job.target_ps = target_ps;
+  std::string what;
+  switch (spec.kind) {
+    case UnitKind::kEncode:
+    case UnitKind::kPack:
+    case UnitKind::kPipe:
+      job.parameters = format_params(spec.format, true);
+      what = core::format_name(spec.format);
+      break;
+    case UnitKind::kDecode:
+    case UnitKind::kUnpack:
+      job.parameters = format_params(spec.format, false);
+      what = core::format_name(spec.format);
+      break;
+    case UnitKind::kMulti:  // no parameters: every vapr_pkg::FORMATS entry, both directions
+      what = "all";
+      break;
+  }
+  if (spec.kind == UnitKind::kPipe) {
+    // PipeConfig 2 (DISTRIBUTED): half the registers before the datapath, the rest after.
+    job.parameters.emplace_back("Direction", spec.decode ? "1" : "0");
+    job.parameters.emplace_back("PipeConfig", "2");
+    what += spec.decode ? "-dec" : "-enc";
+  }
+  if (spec.kind == UnitKind::kPipe) {
+    job.parameters.emplace_back("NumPipeRegs", std::to_string(spec.num_pipe_regs));
+    job.clock_port = "clk_i";
+  }
+  for (char& c : what)
+    if (c == ':') c = '_';
+  job.label = fmt::format("{}-{}-{}", library.name, unit_name(spec.kind), what);
+  if (spec.kind == UnitKind::kPipe) job.label += fmt::format("-p{}", spec.num_pipe_regs);
+  job.label += fmt::format("-{:.0f}ps", target_ps);
+  return job;
+}
+
+}  // namespace vapr::synth

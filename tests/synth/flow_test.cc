@@ -1,0 +1,184 @@
+// Tests of vapr::synth: the Yosys/ABC/OpenSTA output parsers on canned text, then real runs
+// on the OSU 0.18 um library (always installed with the hardware tools): a test adder and a
+// few vapr units, checking that areas and delays parse, move the right way and are cached.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "vapr/core/error.h"
+#include "vapr/core/format_name.h"
+#include "vapr/synth/flow.h"
+#include "vapr/synth/sweep.h"
+#include "vapr/synth/unit.h"
+
+namespace vapr::synth {
+namespace {
+namespace fs = std::filesystem;
+
+TEST(SynthParse, YosysStat) {
+  const char* text =
+      "=== top ===\n   Number of cells:                 96\n     AND2x2    3\n\n"
+      "   Chip area for module '\\top': 12.013920\n";
+  const auto [area, cells] = parse_yosys_stat(text, "stat.txt");
+  EXPECT_DOUBLE_EQ(area, 12.01392);
+  EXPECT_EQ(cells, 96);
+  try {
+    parse_yosys_stat("Number of cells: 3\n", "x/stat.txt");
+    FAIL() << "no throw";
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "x/stat.txt: no \"Chip area for module\" line (stat -liberty)");
+  }
+}
+
+TEST(SynthParse, AbcDelayTakesTheLast) {
+  const char* log =
+      "ABC: WireLoad = \"none\"  Gates =  79 ( 39.2 %)   Cap =  1.1 ff ( 13.3 %)   Area = 7.06 ( 60.8 %)   "
+      "Delay =   477.20 ps  ( 21.5 %)\nABC: ... Delay =   12.50 ps  ( 1 %)\n";
+  EXPECT_DOUBLE_EQ(parse_abc_delay(log, "yosys.log"), 12.5);
+  EXPECT_THROW(parse_abc_delay("no delay here", "yosys.log"), Error);
+}
+
+TEST(SynthParse, StaPath) {
+  const char* report =
+      "Startpoint: a_i[0] (input port clocked by clk)\nEndpoint: _146_ (rising edge-triggered flip-flop)\n"
+      "   0.00    0.00 ^ input external delay\n  29.57  476.04 ^ _124_/Y (MAJx2_ASAP7_75t_R)\n"
+      "         476.04   data arrival time\n\n 500.00  500.00   clock clk (rise edge)\n"
+      " -18.80  481.20   library setup time\n         481.20   data required time\n"
+      "---------------------------------------------------------\n         481.20   data required time\n"
+      "        -476.04   data arrival time\n-----\n           5.16   slack (MET)\n";
+  const auto p = parse_sta_path(report, "sta.log");
+  ASSERT_TRUE(p);
+  EXPECT_EQ(p->startpoint, "a_i[0]");
+  EXPECT_EQ(p->endpoint, "_146_");
+  EXPECT_DOUBLE_EQ(p->arrival, 476.04);
+  EXPECT_DOUBLE_EQ(p->required, 481.20);
+  EXPECT_DOUBLE_EQ(p->slack, 5.16);
+  EXPECT_FALSE(parse_sta_path("No paths found.\n", "sta.log"));
+  EXPECT_THROW(parse_sta_path("Startpoint: a\n", "sta.log"), Error);
+}
+
+TEST(SynthParse, SplitConcatAssigns) {
+  const char* netlist =
+      "module m(a, b, c);\n  assign { a, b, c } = { x_1_, 2'b01 };\n  assign d = e;\nendmodule\n";
+  EXPECT_EQ(split_concat_assigns(netlist, "n.v"),
+            "module m(a, b, c);\n  assign a = x_1_;\n  assign b = 1'b0;\n  assign c = 1'b1;\n"
+            "  assign d = e;\nendmodule\n");
+  try {
+    split_concat_assigns("  assign { a, b } = { c };\n", "n.v");
+    FAIL() << "no throw";
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "n.v:1: assign of 2 bits from 1 bits");
+  }
+}
+
+TEST(SynthParse, FnvKnownValues) {
+  EXPECT_EQ(fnv1a64(""), 0xcbf29ce484222325ull);
+  EXPECT_EQ(fnv1a64("a"), 0xaf63dc4c8601ec8cull);
+}
+
+TEST(SynthUnit, NamesAndParameters) {
+  EXPECT_EQ(parse_unit("pack"), UnitKind::kPack);
+  try {
+    parse_unit("adder");
+    FAIL() << "no throw";
+  } catch (const ConfigError& e) {
+    EXPECT_STREQ(e.what(), "unit 'adder' is not known; expected encode, decode, pack, unpack, pipe or multi");
+  }
+  const CellLibrary lib = find_library(default_library_settings(), "osu018");
+  UnitSpec spec;
+  spec.format = core::parse_format("bf16");
+  const SynthJob job = make_unit_job(spec, lib, 2000, default_rtl_dir());
+  EXPECT_EQ(job.top, "vapr_encode");
+  EXPECT_EQ(job.label, "osu018-encode-bf16-2000ps");
+  const std::vector<std::pair<std::string, std::string>> want = {
+      {"ExpBits", "8"}, {"ManBits", "7"}, {"Specials", "0"}, {"Saturate", "0"}, {"Rounding", "0"},
+      {"FlushSubnormals", "0"}};
+  EXPECT_EQ(job.parameters, want);
+  EXPECT_THROW(find_library(default_library_settings(), "tsmc3"), ConfigError);
+  LibrarySettings nowhere{"/nonexistent/osu.lib", "/nonexistent"};
+  EXPECT_THROW(find_library(nowhere, "osu018"), ConfigError);
+}
+
+TEST(SynthUnit, SweepFormatsMergeSameHardware) {
+  // 21 catalog formats + fp16 and bf16 (which differ from E5M10/E8M7 in overflow); the other
+  // presets are catalog formats under another name.
+  EXPECT_EQ(sweep_formats(UnitKind::kEncode).size(), 23u);
+  // Decode ignores overflow, so fp16 and bf16 merge with E5M10 and E8M7.
+  EXPECT_EQ(sweep_formats(UnitKind::kDecode).size(), 21u);
+}
+
+class SynthOsu : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    flow_ = default_flow_settings();
+    flow_.work_dir = VAPR_SYNTH_TEST_WORK;
+    lib_ = unpack_library(find_library(default_library_settings(), "osu018"), flow_.work_dir);
+  }
+  SynthResult adder(int width) {
+    SynthJob job;
+    job.label = "osu018-fixture-w" + std::to_string(width);
+    job.top = "synth_fixture";
+    job.sources = {fs::path(VAPR_SYNTH_TEST_DATA) / "synth_fixture.sv"};
+    job.parameters = {{"Width", std::to_string(width)}, {"NumRegs", "0"}};
+    job.library = lib_;
+    job.target_ps = 3000;
+    return run_synthesis(job, flow_);
+  }
+  SynthResult unit(UnitKind kind, const char* format) {
+    UnitSpec spec;
+    spec.kind = kind;
+    spec.format = core::parse_format(format);
+    return run_synthesis(make_unit_job(spec, lib_, 3000, default_rtl_dir()), flow_);
+  }
+  FlowSettings flow_;
+  CellLibrary lib_;
+};
+
+TEST_F(SynthOsu, AdderAreaAndDelayGrowWithWidthAndAreCached) {
+  fs::remove_all(flow_.work_dir / "runs");
+  const SynthResult small = adder(4), big = adder(16);
+  EXPECT_FALSE(small.from_cache);
+  EXPECT_GT(small.area_um2, 0);
+  EXPECT_GT(big.area_um2, 2.5 * small.area_um2);
+  EXPECT_GT(big.abc_delay_ps, small.abc_delay_ps);
+  EXPECT_GT(big.sta_arrival_ps, small.sta_arrival_ps);
+  EXPECT_EQ(big.flops, 0);
+  EXPECT_FALSE(big.sta_reg2reg_ps);
+  // ABC and OpenSTA time the same netlist: they must roughly agree.
+  EXPECT_NEAR(big.sta_arrival_ps, big.abc_delay_ps, 0.25 * big.abc_delay_ps);
+  const SynthResult again = adder(16);
+  EXPECT_TRUE(again.from_cache);
+  EXPECT_EQ(again.hash, big.hash);
+  EXPECT_DOUBLE_EQ(again.area_um2, big.area_um2);
+  EXPECT_DOUBLE_EQ(again.sta_arrival_ps, big.sta_arrival_ps);
+}
+
+TEST_F(SynthOsu, FlopOverheadIsMeasured) {
+  const Calibration cal = calibrate(lib_, flow_);
+  // OSU 0.18 um flops take a few hundred ps; the figure must be positive and sane.
+  EXPECT_GT(cal.clk_to_q_ps, 50);
+  EXPECT_GT(cal.setup_ps, 0);
+  EXPECT_LT(cal.overhead_ps(), 3000);
+}
+
+TEST_F(SynthOsu, EncodeAreaGrowsWithMantissa) {
+  // At a fixed exponent width the rounder and the packer widen with M.
+  const SynthResult e5m2 = unit(UnitKind::kEncode, "E5M2");
+  const SynthResult e5m4 = unit(UnitKind::kEncode, "E5M4");
+  const SynthResult e5m10 = unit(UnitKind::kEncode, "E5M10");
+  EXPECT_LT(e5m2.area_um2, e5m4.area_um2);
+  EXPECT_LT(e5m4.area_um2, e5m10.area_um2);
+  for (const SynthResult* r : {&e5m2, &e5m4, &e5m10}) {
+    EXPECT_EQ(r->flops, 0);
+    EXPECT_GT(r->abc_delay_ps, 200);  // more than a couple of 0.18 um gates
+    EXPECT_LT(r->abc_delay_ps, 20000);
+    EXPECT_NEAR(r->sta_arrival_ps, r->abc_delay_ps, 0.25 * r->abc_delay_ps);
+  }
+  // Decode is exact (no rounding), so it is smaller than the encoder of the same format.
+  const SynthResult dec = unit(UnitKind::kDecode, "E5M10");
+  EXPECT_GT(dec.area_um2, 0);
+  EXPECT_LT(dec.area_um2, e5m10.area_um2);
+}
+
+}  // namespace
+}  // namespace vapr::synth
