@@ -1,0 +1,25 @@
+# vapr::planner_motion: the motion planner on part 1's kernels (L-BFGS, IK, trajectory
+# optimisation, seeding, attempts, the independent validator, the benchmark runner).
+find_package(Eigen3 REQUIRED NO_MODULE)
+add_library(vapr_planner_motion STATIC
+  motion_backend.cpp
+  lbfgs_solver.cpp
+  cpu/motion_kernels_cpu.cpp)
+add_library(vapr::planner_motion ALIAS vapr_planner_motion)
+target_link_libraries(vapr_planner_motion
+  PUBLIC vapr::planner vapr::core Eigen3::Eigen
+  PRIVATE ${VAPR_YAML_TARGET} nlohmann_json::nlohmann_json fmt::fmt)
+vapr_warnings(vapr_planner_motion)
+if(VAPR_CUDA)
+  target_sources(vapr_planner_motion PRIVATE cuda/motion_kernels.cu cuda/cuda_motion_backend.cpp)
+  target_compile_options(vapr_planner_motion PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr -lineinfo>)
+else()
+  target_sources(vapr_planner_motion PRIVATE cuda/no_cuda_motion.cpp)
+endif()
+
+# The tests mirror this folder in tests/planner/motion. tests/planner/CMakeLists.txt belongs to
+# part 1 and tests/ is added after the source folders, so the motion tests are added from here
+# (GTest is found by cmake/VaprOptions.cmake before any folder).
+if(VAPR_BUILD_TESTS)
+  add_subdirectory(${PROJECT_SOURCE_DIR}/tests/planner/motion ${PROJECT_BINARY_DIR}/tests/planner/motion)
+endif()

@@ -1,0 +1,158 @@
+// The CUDA motion backend (motion_backend.h): device memory on its own stream, part 1's CUDA
+// launchers and the motion launchers on that stream, timed with CUDA events from a pool.
+#include <cuda_runtime_api.h>
+
+#include "planner/cuda/cuda_check.h"
+#include "planner/cuda/cuda_kernels.h"
+#include "planner/motion/motion_backend.h"
+
+namespace vapr::planner::motion {
+namespace {
+
+class EventClock final : public Clock {
+ public:
+  explicit EventClock(cudaStream_t stream) : stream_(stream) {}
+  ~EventClock() override {
+    for (cudaEvent_t e : events_) cudaEventDestroy(e);
+  }
+  int record() override {
+    if (used_ == events_.size()) {
+      cudaEvent_t e;
+      VAPR_CUDA_CHECK(cudaEventCreate(&e), "cudaEventCreate");
+      events_.push_back(e);
+    }
+    VAPR_CUDA_CHECK(cudaEventRecord(events_[used_], stream_), "cudaEventRecord");
+    return static_cast<int>(used_++);
+  }
+  void wait() override {
+    if (used_ > 0) VAPR_CUDA_CHECK(cudaEventSynchronize(events_[used_ - 1]), "cudaEventSynchronize");
+  }
+  double elapsed_ms(int from, int to) override {
+    float ms = 0.f;
+    VAPR_CUDA_CHECK(cudaEventElapsedTime(&ms, events_[from], events_[to]), "cudaEventElapsedTime");
+    return ms;
+  }
+  void reset() override { used_ = 0; }
+
+ private:
+  cudaStream_t stream_;
+  std::vector<cudaEvent_t> events_;
+  size_t used_ = 0;
+};
+
+cudaStream_t make_stream(int device) {
+  VAPR_CUDA_CHECK(cudaSetDevice(device), "cudaSetDevice");
+  cudaStream_t s = nullptr;
+  VAPR_CUDA_CHECK(cudaStreamCreateWithFlags(&s, cudaStreamNonBlocking), "cudaStreamCreate");
+  return s;
+}
+
+class CudaMotionBackend final : public MotionBackend {
+ public:
+  explicit CudaMotionBackend(int device) : stream_(make_stream(device)), clock_(stream_), profiler_(clock_) {
+    cudaDeviceProp prop{};
+    VAPR_CUDA_CHECK(cudaGetDeviceProperties(&prop, device), "cudaGetDeviceProperties");
+    name_ = std::string("cuda:") + prop.name;
+  }
+  ~CudaMotionBackend() override { cudaStreamDestroy(stream_); }
+
+  std::string name() const override { return name_; }
+  bool is_device() const override { return true; }
+
+  void* allocate(size_t bytes) override {
+    void* p = nullptr;
+    VAPR_CUDA_CHECK(cudaMalloc(&p, bytes == 0 ? 1 : bytes), "cudaMalloc");
+    VAPR_CUDA_CHECK(cudaMemset(p, 0, bytes == 0 ? 1 : bytes), "cudaMemset");
+    return p;
+  }
+  void release(void* ptr) override { cudaFree(ptr); }
+  void upload(void* dst, const void* src, size_t bytes) override {
+    VAPR_CUDA_CHECK(cudaMemcpyAsync(dst, src, bytes, cudaMemcpyHostToDevice, stream_), "upload");
+    VAPR_CUDA_CHECK(cudaStreamSynchronize(stream_), "upload");
+  }
+  void download(void* dst, const void* src, size_t bytes) override {
+    VAPR_CUDA_CHECK(cudaMemcpyAsync(dst, src, bytes, cudaMemcpyDeviceToHost, stream_), "download");
+    VAPR_CUDA_CHECK(cudaStreamSynchronize(stream_), "download");
+  }
+  void fill_zero(void* dst, size_t bytes) override {
+    VAPR_CUDA_CHECK(cudaMemsetAsync(dst, 0, bytes, stream_), "fill_zero");
+  }
+  void copy(void* dst, const void* src, size_t bytes) override {
+    VAPR_CUDA_CHECK(cudaMemcpyAsync(dst, src, bytes, cudaMemcpyDeviceToDevice, stream_), "copy");
+  }
+  void synchronize() override { VAPR_CUDA_CHECK(cudaStreamSynchronize(stream_), "synchronize"); }
+
+  void forward_kinematics(const KernelContext& ctx, const float* q, Transform* poses) override {
+    KernelScope t(profiler_, "forward_kinematics");
+    planner::cuda::forward_kinematics(ctx, q, poses, stream_);
+  }
+  void world_collision(const KernelContext& ctx, WorldView world, const CollisionParams& p) override {
+    KernelScope t(profiler_, "world_collision");
+    planner::cuda::world_collision(ctx, world, p, stream_);
+  }
+  void swept_collision(const KernelContext& ctx, WorldView world, const CollisionParams& p) override {
+    KernelScope t(profiler_, "swept_collision");
+    planner::cuda::swept_collision(ctx, world, p, stream_);
+  }
+  void self_collision(const KernelContext& ctx, const SelfCollisionParams& p) override {
+    KernelScope t(profiler_, "self_collision");
+    planner::cuda::self_collision(ctx, p, stream_);
+  }
+  void gradient_sum(const KernelContext& ctx, core::Tensor world, float* sphere_cost) override {
+    KernelScope t(profiler_, "gradient_sum");
+    planner::cuda::gradient_sum(ctx, world, sphere_cost, stream_);
+  }
+  void pose_cost(const KernelContext& ctx, const Transform* poses, const PoseParams& p, float* cost,
+                 float* grad) override {
+    KernelScope t(profiler_, "pose_cost");
+    planner::cuda::pose_cost(ctx, poses, p, cost, grad, stream_);
+  }
+  void limit_cost(const KernelContext& ctx, const float* q, const LimitParams& p, float* cost,
+                  float* grad_q) override {
+    KernelScope t(profiler_, "limit_cost");
+    planner::cuda::limit_cost(ctx, q, p, cost, grad_q, stream_);
+  }
+  void backward_kinematics(const KernelContext& ctx, const Transform* poses, const float* pose_grad, float* grad_q,
+                           bool accumulate) override {
+    KernelScope t(profiler_, "backward_kinematics");
+    planner::cuda::backward_kinematics(ctx, poses, pose_grad, grad_q, accumulate, stream_);
+  }
+
+  void lbfgs_direction(const LbfgsView& v, const LineSearch& ls) override {
+    KernelScope t(profiler_, "lbfgs_direction");
+    cuda::lbfgs_direction(v, ls, stream_);
+  }
+  void lbfgs_candidates(const LbfgsView& v, const LineSearch& ls, float* q) override {
+    KernelScope t(profiler_, "lbfgs_candidates");
+    cuda::lbfgs_candidates(v, ls, q, stream_);
+  }
+  void smoothness(const SmoothnessParams& sp, int candidates, const float* q, float* grad, float* cost) override {
+    KernelScope t(profiler_, "smoothness");
+    cuda::smoothness(sp, candidates, q, grad, cost, stream_);
+  }
+  void candidate_reduce(const LbfgsView& v, const LineSearch& ls, const CandidateView& cv,
+                        const ReduceInputs& in) override {
+    KernelScope t(profiler_, "candidate_reduce");
+    cuda::candidate_reduce(v, ls, cv, in, stream_);
+  }
+  void line_search_select(const LbfgsView& v, const LineSearch& ls, const CandidateView& cv, bool first) override {
+    KernelScope t(profiler_, "line_search_select");
+    cuda::line_search_select(v, ls, cv, first, stream_);
+  }
+  Profiler& profiler() override { return profiler_; }
+
+ private:
+  cudaStream_t stream_;
+  EventClock clock_;
+  Profiler profiler_;
+  std::string name_;
+};
+
+}  // namespace
+
+std::unique_ptr<MotionBackend> make_cuda_motion_backend(int device) {
+  if (cuda_device_count() <= device) throw vapr::Error("no CUDA device " + std::to_string(device) + " present");
+  return std::make_unique<CudaMotionBackend>(device);
+}
+
+}  // namespace vapr::planner::motion

@@ -1,0 +1,105 @@
+// The backend the motion planner runs on: part 1's KernelBackend (the cost kernels) plus the
+// motion kernels (L-BFGS, line search, smoothness), all on one stream, with a profiler that
+// times every kernel call per phase.
+//
+// The CUDA variant owns its stream and calls part 1's CUDA launchers (planner/cuda/
+// cuda_kernels.h) and the motion launchers on it, so the optimiser's kernels and the cost
+// kernels are ordered without host synchronisation. Timing: CUDA events around each call on
+// the GPU, steady_clock on the CPU; events are resolved only when the profile is taken.
+#pragma once
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "planner/backend.h"
+#include "planner/motion/motion_launchers.h"
+
+namespace vapr::planner::motion {
+
+struct KernelStat {
+  long calls = 0;
+  double ms = 0;
+};
+
+struct PhaseStat {
+  long count = 0;  ///< times the phase ran
+  double ms = 0;   ///< total time between its begin and end markers
+  std::map<std::string, KernelStat> kernels;
+};
+
+/// Per-phase times and per-kernel times and call counts, accumulated until taken.
+using Profile = std::map<std::string, PhaseStat>;
+
+/// Markers in the backend's time line (events on the GPU, clock readings on the CPU).
+class Clock {
+ public:
+  virtual ~Clock() = default;
+  virtual int record() = 0;
+  /// Waits for every recorded marker; then elapsed_ms may be read.
+  virtual void wait() = 0;
+  virtual double elapsed_ms(int from, int to) = 0;
+  /// Forgets every marker (their slots are reused).
+  virtual void reset() = 0;
+};
+
+class Profiler {
+ public:
+  explicit Profiler(Clock& clock) : clock_(clock) {}
+  void set_kernel_timing(bool on) { kernel_timing_ = on; }
+  bool kernel_timing() const { return kernel_timing_; }
+  void begin_phase(const std::string& name);
+  void end_phase();
+  const std::string& phase() const { return phase_; }
+  /// Brackets one kernel call; a no-op for the timing when kernel timing is off (counted still).
+  int kernel_begin();
+  void kernel_end(const char* kernel, int begin_marker);
+  /// Waits for the markers, folds them into totals and returns and clears them.
+  Profile take();
+
+ private:
+  struct Pending {
+    std::string phase, kernel;
+    int from, to;
+  };
+  Clock& clock_;
+  bool kernel_timing_ = true;
+  std::string phase_ = "other";
+  int phase_begin_ = -1;
+  std::vector<Pending> pending_;
+  Profile totals_;
+};
+
+class MotionBackend : public KernelBackend {
+ public:
+  virtual void lbfgs_direction(const LbfgsView& v, const LineSearch& ls) = 0;
+  virtual void lbfgs_candidates(const LbfgsView& v, const LineSearch& ls, float* q) = 0;
+  virtual void smoothness(const SmoothnessParams& sp, int candidates, const float* q, float* grad, float* cost) = 0;
+  virtual void candidate_reduce(const LbfgsView& v, const LineSearch& ls, const CandidateView& cv,
+                                const ReduceInputs& in) = 0;
+  virtual void line_search_select(const LbfgsView& v, const LineSearch& ls, const CandidateView& cv, bool first) = 0;
+  virtual Profiler& profiler() = 0;
+};
+
+std::unique_ptr<MotionBackend> make_cpu_motion_backend();
+/// Throws vapr::Error when built without CUDA or when no GPU is present.
+std::unique_ptr<MotionBackend> make_cuda_motion_backend(int device = 0);
+/// "cpu" or "cuda"; throws ConfigError naming the value otherwise.
+std::unique_ptr<MotionBackend> make_motion_backend(const std::string& name);
+
+/// RAII bracket of one timed kernel call.
+class KernelScope {
+ public:
+  KernelScope(Profiler& p, const char* kernel) : p_(p), kernel_(kernel), marker_(p.kernel_begin()) {}
+  ~KernelScope() { p_.kernel_end(kernel_, marker_); }
+  KernelScope(const KernelScope&) = delete;
+  KernelScope& operator=(const KernelScope&) = delete;
+
+ private:
+  Profiler& p_;
+  const char* kernel_;
+  int marker_;
+};
+
+}  // namespace vapr::planner::motion
