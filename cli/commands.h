@@ -10,6 +10,7 @@ namespace vapr::cli {
 void add_formats_command(CLI::App& app);
 void add_convert_command(CLI::App& app);
 void add_verify_formats_command(CLI::App& app);
+void add_rtl_verify_command(CLI::App& app);
 void add_encode_file_command(CLI::App& app);
 void add_trace_command(CLI::App& app);
 #if VAPR_WITH_SYNTH

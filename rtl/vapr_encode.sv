@@ -112,6 +112,10 @@ module vapr_encode #(
       logic [32:0] sum;
       assign sum = {1'b0, window} + {1'b0, rand_i};
       assign round_up = sum[32];
+      // verilator lint_off UNUSED
+      logic unused_sum;
+      assign unused_sum = ^sum[31:0];
+      // verilator lint_on UNUSED
     end else begin : gen_rtz
       assign round_up = 1'b0;
     end

@@ -1,0 +1,148 @@
+// C++ harness around the Verilated RTL verification tops (rtl/verif/*.sv).
+//
+// The Verilated classes stay behind these wrappers, so users need no Verilator headers.
+// Every wrapper owns its own VerilatedContext and model: a model is not thread-safe, so
+// create one instance per thread. The fixed-format and multi-format wrappers read their
+// format tables from the model's own output ports (slots_o, formats_o): the RTL's tables are
+// the single source of which formats exist, and the harness cannot disagree with them.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "vapr/core/fp_format.h"
+#include "vapr/verify/checks.h"
+
+namespace vapr::rtl {
+
+/// vapr_verif_fixed_top: every fixed-format vapr_encode/vapr_decode (kLanes each), and one
+/// vapr_pack/vapr_unpack per slot. One eval converts kLanes inputs into every slot.
+class FixedModel {
+ public:
+  static constexpr int kLanes = 4;
+  static constexpr int kPackLanes = 8;
+
+  FixedModel();
+  ~FixedModel();
+  FixedModel(const FixedModel&) = delete;
+  FixedModel& operator=(const FixedModel&) = delete;
+
+  /// The format of each slot, as the RTL's SLOTS table defines it.
+  const std::vector<core::FpFormat>& slots() const { return slots_; }
+  /// The slot implementing `format` exactly, or -1.
+  int slot_of(const core::FpFormat& format) const;
+
+  /// out[slot * stride + i] = slot's code of FP32 bits in[i], for i < n and every slot.
+  /// `random` holds one word per input for stochastic slots (null: zeros).
+  void encode(const uint32_t* in, const uint32_t* random, size_t n, uint32_t* out, size_t stride);
+  /// out[slot * stride + i] = FP32 bits of code in[i] (low bits used) in every slot.
+  void decode(const uint32_t* in, size_t n, uint32_t* out, size_t stride);
+  /// words[slot] = every slot's vapr_pack of values[0..k) (k = slot's lanes; values and
+  /// random hold kPackLanes entries; random may be null).
+  void pack(const uint32_t* values, const uint32_t* random, uint32_t* words);
+  /// out[slot * kPackLanes + lane] = every slot's vapr_unpack of `word` (lanes >= k are zero).
+  void unpack(uint32_t word, uint32_t* out);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  std::vector<core::FpFormat> slots_;
+};
+
+/// vapr_verif_multi_top: kLanes vapr_cast_multi units sharing one select.
+class MultiModel {
+ public:
+  static constexpr int kLanes = 16;
+  /// How the unit is told to convert one format.
+  struct Select {
+    int fmt_sel = 0;   ///< index into vapr_pkg::FORMATS
+    int rounding = 0;  ///< vapr_pkg::RND_*
+    bool ftz = false;
+  };
+
+  MultiModel();
+  ~MultiModel();
+  MultiModel(const MultiModel&) = delete;
+  MultiModel& operator=(const MultiModel&) = delete;
+
+  /// vapr_pkg::FORMATS as read from the model (rounding nearest-even, subnormals kept).
+  const std::vector<core::FpFormat>& table() const { return table_; }
+  /// The select that makes the unit convert `format` (first matching table entry), if any.
+  std::optional<Select> select_for(const core::FpFormat& format) const;
+
+  void encode(const Select& select, const uint32_t* in, const uint32_t* random, uint32_t* out,
+              size_t n);
+  void decode(const Select& select, const uint32_t* in, uint32_t* out, size_t n);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  std::vector<core::FpFormat> table_;
+};
+
+/// vapr_verif_pipe_top: four vapr_cast_pipe units driven cycle by cycle; writes an FST
+/// waveform when constructed with a path (or when the VAPR_TRACE environment variable names
+/// one and the path is empty).
+class PipeModel {
+ public:
+  static constexpr int kUnits = 4;
+  struct UnitConfig {
+    core::FpFormat format;
+    bool decode = false;
+    int num_pipe_regs = 0;
+  };
+  /// The configuration of each unit (mirrors vapr_verif_pipe_top's parameter arrays; the
+  /// tests check the results against vapr::core, so a mismatch here fails them).
+  static const std::array<UnitConfig, kUnits>& units();
+
+  struct Inputs {
+    uint32_t operand = 0;
+    uint32_t random = 0;
+    uint16_t tag = 0;
+    bool in_valid = false;
+    bool out_ready = false;
+  };
+  struct Outputs {
+    bool in_ready = false;
+    bool out_valid = false;
+    bool busy = false;
+    uint32_t result = 0;
+    uint16_t tag = 0;
+  };
+
+  explicit PipeModel(std::string trace_path = {});
+  ~PipeModel();
+  PipeModel(const PipeModel&) = delete;
+  PipeModel& operator=(const PipeModel&) = delete;
+
+  /// Path of the waveform being written, empty when not tracing.
+  const std::string& trace_path() const { return trace_path_; }
+  /// Applies reset for two cycles.
+  void reset();
+  /// Sets unit `unit`'s inputs for the current cycle (clock low).
+  void set_inputs(int unit, const Inputs& in);
+  void set_flush(bool flush);
+  /// Settles the combinational logic and returns unit `unit`'s outputs for this cycle.
+  Outputs outputs(int unit);
+  /// Rising edge: the transfers the current outputs show take place; then the next cycle.
+  void tick();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  std::string trace_path_;
+};
+
+/// A verify::BatchEncoder that runs the fixed-format RTL slot of `format` (throws
+/// vapr::Error when the model has no such slot).
+verify::EncoderFactory fixed_rtl_encoder(const core::FpFormat& format);
+/// A verify::BatchEncoder that runs vapr_cast_multi configured for `format` (throws when the
+/// table cannot express it).
+verify::EncoderFactory multi_rtl_encoder(const core::FpFormat& format);
+
+}  // namespace vapr::rtl

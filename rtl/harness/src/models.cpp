@@ -1,0 +1,337 @@
+// Verilated-model wrappers; see vapr/rtl/models.h.
+#include "vapr/rtl/models.h"
+
+#include <fmt/format.h>
+
+#include <cstdlib>
+#include <cstring>
+
+#include "Vvapr_verif_codec_top.h"
+#include "Vvapr_verif_fixed_top.h"
+#include "Vvapr_verif_multi_top.h"
+#include "Vvapr_verif_pipe_top.h"
+#include "verilated.h"
+#include "verilated_fst_c.h"
+#include "vapr/core/error.h"
+#include "vapr/core/format_name.h"
+
+namespace vapr::rtl {
+namespace {
+
+// Bits [lsb, lsb + width) of a little-endian array of 32-bit words (width <= 32).
+uint32_t bits_of(const uint32_t* words, int lsb, int width) {
+  uint64_t v = words[lsb / 32];
+  if ((lsb % 32) + width > 32) v |= uint64_t{words[lsb / 32 + 1]} << 32;
+  return static_cast<uint32_t>((v >> (lsb % 32)) & ((uint64_t{1} << width) - 1));
+}
+
+core::FpFormat format_from_fields(int e, int m, int specials, bool saturate, int rounding,
+                                  bool ftz) {
+  core::FpFormat f;
+  f.exp_bits = static_cast<int8_t>(e);
+  f.man_bits = static_cast<int8_t>(m);
+  f.specials = static_cast<core::Specials>(specials);
+  f.overflow = saturate ? core::Overflow::kSaturate : core::Overflow::kInfOrNan;
+  f.rounding = static_cast<core::Rounding>(rounding);
+  f.subnormals = ftz ? core::Subnormals::kFlush : core::Subnormals::kKeep;
+  return f;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------- FixedModel
+
+struct FixedModel::Impl {
+  VerilatedContext context;
+  Vvapr_verif_fixed_top top{&context, "fixed"};   // encoders
+  Vvapr_verif_codec_top codec{&context, "codec"};  // decoders, packers, unpackers
+};
+
+FixedModel::FixedModel() : impl_(std::make_unique<Impl>()) {
+  impl_->top.eval();
+  const uint32_t* words = impl_->top.slots_o.data();
+  const int count = static_cast<int>(sizeof(impl_->top.slots_o) / 2);  // 16 bits per slot
+  for (int s = 0; s < count; ++s) {
+    const uint32_t d = bits_of(words, 16 * s, 16);
+    slots_.push_back(format_from_fields((d >> 11) & 0xF, (d >> 6) & 0x1F, (d >> 4) & 3,
+                                        (d >> 3) & 1, (d >> 1) & 3, d & 1));
+  }
+}
+FixedModel::~FixedModel() = default;
+
+int FixedModel::slot_of(const core::FpFormat& format) const {
+  for (size_t s = 0; s < slots_.size(); ++s)
+    if (slots_[s] == format) return static_cast<int>(s);
+  return -1;
+}
+
+void FixedModel::encode(const uint32_t* in, const uint32_t* random, size_t n, uint32_t* out,
+                        size_t stride) {
+  Vvapr_verif_fixed_top& top = impl_->top;
+  const size_t slots = slots_.size();
+  const uint32_t* results = top.enc_out_o.data();
+  for (size_t i = 0; i < n; i += kLanes) {
+    const size_t lanes = std::min<size_t>(kLanes, n - i);
+    for (size_t l = 0; l < kLanes; ++l) {
+      top.enc_in_i[l] = l < lanes ? in[i + l] : 0u;
+      top.enc_rand_i[l] = (random && l < lanes) ? random[i + l] : 0u;
+    }
+    top.eval();
+    for (size_t s = 0; s < slots; ++s)
+      for (size_t l = 0; l < lanes; ++l) out[s * stride + i + l] = results[s * kLanes + l];
+  }
+}
+
+void FixedModel::decode(const uint32_t* in, size_t n, uint32_t* out, size_t stride) {
+  Vvapr_verif_codec_top& top = impl_->codec;
+  const size_t slots = slots_.size();
+  const uint32_t* results = top.dec_out_o.data();
+  for (size_t i = 0; i < n; i += kLanes) {
+    const size_t lanes = std::min<size_t>(kLanes, n - i);
+    for (size_t l = 0; l < kLanes; ++l) top.dec_in_i[l] = l < lanes ? in[i + l] : 0u;
+    top.eval();
+    for (size_t s = 0; s < slots; ++s)
+      for (size_t l = 0; l < lanes; ++l) out[s * stride + i + l] = results[s * kLanes + l];
+  }
+}
+
+void FixedModel::pack(const uint32_t* values, const uint32_t* random, uint32_t* words) {
+  Vvapr_verif_codec_top& top = impl_->codec;
+  for (int l = 0; l < kPackLanes; ++l) {
+    top.pack_in_i[l] = values[l];
+    top.pack_rand_i[l] = random ? random[l] : 0u;
+  }
+  top.eval();
+  for (size_t s = 0; s < slots_.size(); ++s) words[s] = top.pack_out_o[s];
+}
+
+void FixedModel::unpack(uint32_t word, uint32_t* out) {
+  Vvapr_verif_codec_top& top = impl_->codec;
+  top.unpack_in_i = word;
+  top.eval();
+  for (size_t i = 0; i < slots_.size() * kPackLanes; ++i) out[i] = top.unpack_out_o[i];
+}
+
+// ---------------------------------------------------------------- MultiModel
+
+struct MultiModel::Impl {
+  VerilatedContext context;
+  Vvapr_verif_multi_top top{&context, "multi"};
+};
+
+MultiModel::MultiModel() : impl_(std::make_unique<Impl>()) {
+  impl_->top.eval();
+  const uint32_t* words = impl_->top.formats_o.data();
+  constexpr int kEntryBits = 12;
+  const int count = static_cast<int>(sizeof(impl_->top.formats_o) * 8 / kEntryBits);
+  for (int i = 0; i < count; ++i) {
+    const uint32_t d = bits_of(words, kEntryBits * i, kEntryBits);
+    if (d == 0) break;  // padding beyond NUM_FORMATS
+    table_.push_back(format_from_fields((d >> 8) & 0xF, (d >> 3) & 0x1F, (d >> 1) & 3, d & 1, 0,
+                                        false));
+  }
+}
+MultiModel::~MultiModel() = default;
+
+std::optional<MultiModel::Select> MultiModel::select_for(const core::FpFormat& format) const {
+  for (size_t i = 0; i < table_.size(); ++i) {
+    core::FpFormat f = table_[i];
+    f.rounding = format.rounding;
+    f.subnormals = format.subnormals;
+    if (f == format)
+      return Select{static_cast<int>(i), static_cast<int>(format.rounding),
+                    format.subnormals == core::Subnormals::kFlush};
+  }
+  return std::nullopt;
+}
+
+void MultiModel::encode(const Select& select, const uint32_t* in, const uint32_t* random,
+                        uint32_t* out, size_t n) {
+  Vvapr_verif_multi_top& top = impl_->top;
+  top.fmt_sel_i = static_cast<uint8_t>(select.fmt_sel);
+  top.rnd_mode_i = static_cast<uint8_t>(select.rounding);
+  top.ftz_i = select.ftz;
+  top.op_i = 0;
+  for (size_t i = 0; i < n; i += kLanes) {
+    const size_t lanes = std::min<size_t>(kLanes, n - i);
+    for (size_t l = 0; l < kLanes; ++l) {
+      top.operand_i[l] = l < lanes ? in[i + l] : 0u;
+      top.rand_i[l] = (random && l < lanes) ? random[i + l] : 0u;
+    }
+    top.eval();
+    for (size_t l = 0; l < lanes; ++l) out[i + l] = top.result_o[l];
+  }
+}
+
+void MultiModel::decode(const Select& select, const uint32_t* in, uint32_t* out, size_t n) {
+  Vvapr_verif_multi_top& top = impl_->top;
+  top.fmt_sel_i = static_cast<uint8_t>(select.fmt_sel);
+  top.rnd_mode_i = static_cast<uint8_t>(select.rounding);
+  top.ftz_i = select.ftz;
+  top.op_i = 1;
+  for (size_t i = 0; i < n; i += kLanes) {
+    const size_t lanes = std::min<size_t>(kLanes, n - i);
+    for (size_t l = 0; l < kLanes; ++l) {
+      top.operand_i[l] = l < lanes ? in[i + l] : 0u;
+      top.rand_i[l] = 0u;
+    }
+    top.eval();
+    for (size_t l = 0; l < lanes; ++l) out[i + l] = top.result_o[l];
+  }
+}
+
+// ---------------------------------------------------------------- PipeModel
+
+struct PipeModel::Impl {
+  VerilatedContext context;
+  std::unique_ptr<Vvapr_verif_pipe_top> top;
+  std::unique_ptr<VerilatedFstC> trace;
+  uint64_t time = 0;
+  void dump() {
+    if (trace) trace->dump(time);
+  }
+};
+
+const std::array<PipeModel::UnitConfig, PipeModel::kUnits>& PipeModel::units() {
+  static const std::array<UnitConfig, kUnits> configs = {{
+      {core::parse_format("fp16"), false, 0},
+      {core::parse_format("e4m3fn"), false, 1},
+      {core::parse_format("e2m1fn:sr"), false, 2},
+      {core::parse_format("e5m2"), true, 3},
+  }};
+  return configs;
+}
+
+PipeModel::PipeModel(std::string trace_path) : impl_(std::make_unique<Impl>()) {
+  if (trace_path.empty()) {
+    if (const char* env = std::getenv("VAPR_TRACE")) trace_path = env;
+  }
+  trace_path_ = trace_path;
+  if (!trace_path_.empty()) impl_->context.traceEverOn(true);
+  impl_->top = std::make_unique<Vvapr_verif_pipe_top>(&impl_->context, "pipe");
+  if (!trace_path_.empty()) {
+    impl_->trace = std::make_unique<VerilatedFstC>();
+    impl_->top->trace(impl_->trace.get(), 99);
+    impl_->trace->open(trace_path_.c_str());
+    if (!impl_->trace->isOpen()) throw Error(fmt::format("cannot open trace file '{}'", trace_path_));
+  }
+  Vvapr_verif_pipe_top& top = *impl_->top;
+  top.clk_i = 0;
+  top.rst_ni = 1;
+  top.flush_i = 0;
+  top.in_valid_i = 0;
+  top.out_ready_i = 0;
+  top.eval();
+}
+
+PipeModel::~PipeModel() {
+  if (impl_->trace) impl_->trace->close();
+}
+
+void PipeModel::reset() {
+  Vvapr_verif_pipe_top& top = *impl_->top;
+  top.rst_ni = 0;
+  top.eval();
+  impl_->dump();
+  tick();
+  tick();
+  top.rst_ni = 1;
+  top.eval();
+}
+
+void PipeModel::set_inputs(int unit, const Inputs& in) {
+  Vvapr_verif_pipe_top& top = *impl_->top;
+  top.operand_i[unit] = in.operand;
+  top.rand_i[unit] = in.random;
+  uint64_t tags = top.tag_i;
+  tags &= ~(uint64_t{0xFFFF} << (16 * unit));
+  tags |= uint64_t{in.tag} << (16 * unit);
+  top.tag_i = tags;
+  const uint8_t bit = static_cast<uint8_t>(1u << unit);
+  top.in_valid_i = static_cast<uint8_t>(in.in_valid ? (top.in_valid_i | bit) : (top.in_valid_i & ~bit));
+  top.out_ready_i = static_cast<uint8_t>(in.out_ready ? (top.out_ready_i | bit) : (top.out_ready_i & ~bit));
+}
+
+void PipeModel::set_flush(bool flush) { impl_->top->flush_i = flush; }
+
+PipeModel::Outputs PipeModel::outputs(int unit) {
+  Vvapr_verif_pipe_top& top = *impl_->top;
+  top.eval();
+  Outputs o;
+  o.in_ready = (top.in_ready_o >> unit) & 1;
+  o.out_valid = (top.out_valid_o >> unit) & 1;
+  o.busy = (top.busy_o >> unit) & 1;
+  o.result = top.result_o[unit];
+  o.tag = static_cast<uint16_t>(top.tag_o >> (16 * unit));
+  return o;
+}
+
+void PipeModel::tick() {
+  Vvapr_verif_pipe_top& top = *impl_->top;
+  top.eval();
+  impl_->time += 5;
+  impl_->dump();
+  top.clk_i = 1;
+  top.eval();
+  impl_->time += 5;
+  impl_->dump();
+  top.clk_i = 0;
+  top.eval();
+}
+
+// ---------------------------------------------------------------- BatchEncoder adapters
+
+namespace {
+
+class FixedRtlEncoder final : public verify::BatchEncoder {
+ public:
+  explicit FixedRtlEncoder(const core::FpFormat& format) {
+    slot_ = model_.slot_of(format);
+    if (slot_ < 0)
+      throw Error(fmt::format("the fixed-format RTL top has no unit for '{}'", core::format_name(format)));
+  }
+  void encode(const uint32_t* in, uint32_t* out, size_t n) override {
+    constexpr size_t kBlock = 4096;
+    const size_t slots = model_.slots().size();
+    buffer_.resize(slots * kBlock);
+    for (size_t i = 0; i < n; i += kBlock) {
+      const size_t m = std::min(kBlock, n - i);
+      model_.encode(in + i, nullptr, m, buffer_.data(), kBlock);
+      std::memcpy(out + i, buffer_.data() + static_cast<size_t>(slot_) * kBlock, m * 4);
+    }
+  }
+
+ private:
+  FixedModel model_;
+  int slot_ = -1;
+  std::vector<uint32_t> buffer_;
+};
+
+class MultiRtlEncoder final : public verify::BatchEncoder {
+ public:
+  explicit MultiRtlEncoder(const core::FpFormat& format) {
+    const auto select = model_.select_for(format);
+    if (!select)
+      throw Error(fmt::format("vapr_cast_multi's table has no entry for '{}'", core::format_name(format)));
+    select_ = *select;
+  }
+  void encode(const uint32_t* in, uint32_t* out, size_t n) override {
+    model_.encode(select_, in, nullptr, out, n);
+  }
+
+ private:
+  MultiModel model_;
+  MultiModel::Select select_;
+};
+
+}  // namespace
+
+verify::EncoderFactory fixed_rtl_encoder(const core::FpFormat& format) {
+  return [format] { return std::make_unique<FixedRtlEncoder>(format); };
+}
+
+verify::EncoderFactory multi_rtl_encoder(const core::FpFormat& format) {
+  return [format] { return std::make_unique<MultiRtlEncoder>(format); };
+}
+
+}  // namespace vapr::rtl

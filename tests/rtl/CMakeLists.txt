@@ -1,0 +1,62 @@
+# RTL checks: Verilator lint and Yosys readability of every unit (CTest commands), and the
+# Verilated models against vapr::core (GoogleTest, only when Verilator is found).
+set(_rtl_dir ${PROJECT_SOURCE_DIR}/rtl)
+
+if(VAPR_HAVE_VERILATOR)
+  find_program(VAPR_VERILATOR_BIN verilator HINTS $ENV{VERILATOR_ROOT}/bin)
+  # Every module file as the top of a -Wall lint run with all units visible (the package is
+  # linted in each of them).
+  foreach(_file ${VAPR_RTL_UNIT_SOURCES} ${VAPR_RTL_VERIF_SOURCES})
+    get_filename_component(_top ${_file} NAME_WE)
+    if(_top STREQUAL "vapr_pkg")
+      continue()
+    endif()
+    set(_lint_sources ${VAPR_RTL_UNIT_SOURCES})
+    if(NOT _file IN_LIST VAPR_RTL_UNIT_SOURCES)
+      list(APPEND _lint_sources ${_file})
+    endif()
+    add_test(NAME rtl_lint_${_top}
+      COMMAND ${VAPR_VERILATOR_BIN} --lint-only -Wall ${_lint_sources} --top-module ${_top})
+  endforeach()
+
+  vapr_add_test(rtl_test rtl_equivalence_test.cc cast_pipe_test.cc)
+  target_link_libraries(rtl_test PRIVATE vapr::rtl_model vapr::verify)
+endif()
+
+if(VAPR_HAVE_YOSYS)
+  string(REPLACE ";" " " _srcs "${VAPR_RTL_UNIT_SOURCES}")
+  # name | top | chparam arguments (several parameterisations per unit).
+  set(_configs
+    "encode_e4m3fn|vapr_encode|-set ExpBits 4 -set ManBits 3 -set Specials 1"
+    "encode_fp16_nosat|vapr_encode|-set ExpBits 5 -set ManBits 10 -set Specials 0 -set Saturate 0"
+    "encode_e2m1fn_sr_ftz|vapr_encode|-set ExpBits 2 -set ManBits 1 -set Specials 2 -set Rounding 2 -set FlushSubnormals 1"
+    "encode_bf16_rtz|vapr_encode|-set ExpBits 8 -set ManBits 7 -set Specials 0 -set Saturate 0 -set Rounding 1"
+    "encode_fp32|vapr_encode|-set ExpBits 8 -set ManBits 23 -set Specials 0 -set Saturate 0"
+    "decode_e4m3fn|vapr_decode|-set ExpBits 4 -set ManBits 3 -set Specials 1"
+    "decode_fp16|vapr_decode|-set ExpBits 5 -set ManBits 10 -set Specials 0"
+    "decode_e3m2fn|vapr_decode|-set ExpBits 3 -set ManBits 2 -set Specials 2"
+    "decode_bf16|vapr_decode|-set ExpBits 8 -set ManBits 7 -set Specials 0"
+    "pack_e2m1fn|vapr_pack|-set ExpBits 2 -set ManBits 1 -set Specials 2"
+    "pack_e5m2|vapr_pack|-set ExpBits 5 -set ManBits 2 -set Specials 0"
+    "unpack_e3m2fn|vapr_unpack|-set ExpBits 3 -set ManBits 2 -set Specials 2"
+    "unpack_fp16|vapr_unpack|-set ExpBits 5 -set ManBits 10 -set Specials 0"
+    "pipe_stage|vapr_pipe_stage|-set Width 40"
+    "cast_pipe_0|vapr_cast_pipe|-set NumPipeRegs 0"
+    "cast_pipe_3_distributed_decode|vapr_cast_pipe|-set NumPipeRegs 3 -set PipeConfig 2 -set Direction 1"
+    "cast_pipe_2_after_sr|vapr_cast_pipe|-set NumPipeRegs 2 -set PipeConfig 1 -set Rounding 2"
+    "cast_multi|vapr_cast_multi|")
+  foreach(_config ${_configs})
+    string(REPLACE "|" ";" _fields "${_config}")
+    list(GET _fields 0 _name)
+    list(GET _fields 1 _top)
+    list(GET _fields 2 _params)
+    if(_params STREQUAL "")
+      set(_chparam "")
+    else()
+      set(_chparam "chparam ${_params} ${_top}; ")
+    endif()
+    add_test(NAME rtl_yosys_${_name}
+      COMMAND ${VAPR_YOSYS} -q -p "read_verilog -sv ${_srcs}; ${_chparam}synth -top ${_top}")
+    set_tests_properties(rtl_yosys_${_name} PROPERTIES FAIL_REGULAR_EXPRESSION "ERROR")
+  endforeach()
+endif()
