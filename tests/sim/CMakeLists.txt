@@ -1,0 +1,5 @@
+if(NOT TARGET vapr::sim)
+  return()
+endif()
+vapr_add_test(sim_test sim_test.cc)
+target_link_libraries(sim_test PRIVATE vapr::sim)
