@@ -23,11 +23,12 @@ void print_summary(const std::string& path, const core::Trace& trace) {
   double total_us = 0;
   for (const core::KernelInvocation& k : trace.invocations) {
     Row& row = rows[{static_cast<int>(k.phase), k.kernel}];
-    row.calls += k.repeat;
-    row.time_us += k.time_us * k.repeat;
-    row.tensor_bytes += k.tensor_bytes() * k.repeat;
-    calls += k.repeat;
-    total_us += k.time_us * k.repeat;
+    const double n = static_cast<double>(k.count());
+    row.calls += k.count();
+    row.time_us += k.time_us * n;
+    row.tensor_bytes += k.tensor_bytes() * k.count();
+    calls += k.count();
+    total_us += k.time_us * n;
   }
   fmt::print("{}: {} records, {} invocations, {:.1f} us in kernels (gpu: {}, storage: {})\n", path,
              trace.invocations.size(), calls, total_us, trace.source_field("gpu"), trace.source_field("storage"));
@@ -64,12 +65,12 @@ void add_trace_command(CLI::App& app) {
     std::string in, out;
   };
   auto fold_args = std::make_shared<InOut>();
-  auto* fold = cmd->add_subcommand("fold", "Fold identical consecutive invocations into repeat records (lossless for the model)");
+  auto* fold = cmd->add_subcommand("fold", "Fold repeated invocations and identical planner iterations into repeat and loop records (lossless for the model)");
   fold->add_option("input", fold_args->in, "Trace file")->required()->check(CLI::ExistingFile);
   fold->add_option("output", fold_args->out, "Folded trace, written atomically")->required();
   fold->callback([fold_args] {
     const core::Trace t = core::read_trace(fold_args->in);
-    const core::Trace folded = core::fold_repeats(t);
+    const core::Trace folded = core::fold_iterations(t);
     write_file_atomically(fold_args->out, core::trace_to_json(folded));
     fmt::print("{} records -> {} records: {}\n", t.invocations.size(), folded.invocations.size(), fold_args->out);
   });

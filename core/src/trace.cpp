@@ -102,7 +102,7 @@ KernelInvocation read_invocation(const Json& j, const std::string& where, const 
   r.only_keys(j, where,
               {"kernel", "phase", "attempt", "iteration", "repeat", "grid", "block", "time_us", "time_us_min",
                "time_us_max", "start_us", "other_read_bytes", "other_write_bytes", "dram_bytes", "l2_hit_rate",
-               "tensors"});
+               "tensors", "loop"});
   KernelInvocation k;
   k.kernel = r.string(r.required(j, where, "kernel"), where + "/kernel");
   const std::string phase = r.string(r.required(j, where, "phase"), where + "/phase");
@@ -115,6 +115,13 @@ KernelInvocation read_invocation(const Json& j, const std::string& where, const 
   if (j.contains("repeat")) {
     k.repeat = r.unsigned_32(j["repeat"], where + "/repeat");
     if (k.repeat == 0) r.fail(where + "/repeat", "must be at least 1");
+  }
+  if (j.contains("loop")) {
+    const Json& loop = j["loop"];
+    if (!loop.is_array() || loop.size() != 2) r.fail(where + "/loop", "expected [id, count]");
+    k.loop_id = r.unsigned_32(loop[0], where + "/loop/0");
+    k.loop_count = r.unsigned_32(loop[1], where + "/loop/1");
+    if (k.loop_id == 0 || k.loop_count == 0) r.fail(where + "/loop", "id and count must be at least 1");
   }
   if (j.contains("grid")) k.grid = read_shape(j["grid"], where + "/grid", r);
   if (j.contains("block")) k.block = read_shape(j["block"], where + "/block", r);
@@ -148,6 +155,7 @@ OrderedJson invocation_json(const KernelInvocation& k) {
   j["attempt"] = k.attempt;
   j["iteration"] = k.iteration;
   if (k.repeat != 1) j["repeat"] = k.repeat;
+  if (k.loop_id != 0) j["loop"] = {k.loop_id, k.loop_count};
   if (k.grid != std::array<uint32_t, 3>{0, 0, 0}) j["grid"] = k.grid;
   if (k.block != std::array<uint32_t, 3>{0, 0, 0}) j["block"] = k.block;
   j["time_us"] = k.time_us;
@@ -168,7 +176,9 @@ OrderedJson invocation_json(const KernelInvocation& k) {
   return j;
 }
 
-bool same_work(const KernelInvocation& a, const KernelInvocation& b) {
+// Same kernel, launch shape and bytes: only iteration and timing may differ. Records with
+// measured DRAM bytes stay apart (each measurement is its own sample).
+bool same_kernel_work(const KernelInvocation& a, const KernelInvocation& b) {
   if (a.kernel != b.kernel || a.phase != b.phase || a.attempt != b.attempt || a.grid != b.grid ||
       a.block != b.block || a.other_read_bytes != b.other_read_bytes || a.other_write_bytes != b.other_write_bytes ||
       a.tensors.size() != b.tensors.size() || a.dram_bytes || b.dram_bytes)
@@ -181,6 +191,14 @@ bool same_work(const KernelInvocation& a, const KernelInvocation& b) {
       return false;
   }
   return true;
+}
+
+// Folds `k` (standing for k.repeat invocations) into `into`: times become the mean.
+void merge_timing(KernelInvocation& into, const KernelInvocation& k, uint64_t into_weight, uint64_t k_weight) {
+  const double total = into.time_us * static_cast<double>(into_weight) + k.time_us * static_cast<double>(k_weight);
+  into.time_us_min = std::min(into.time_us_min.value_or(into.time_us), k.time_us_min.value_or(k.time_us));
+  into.time_us_max = std::max(into.time_us_max.value_or(into.time_us), k.time_us_max.value_or(k.time_us));
+  into.time_us = total / static_cast<double>(into_weight + k_weight);
 }
 
 }  // namespace
@@ -224,8 +242,21 @@ Trace parse_trace(std::string_view text, std::string_view source) {
   const Json& invocations = r.required(root, "", "invocations");
   if (!invocations.is_array()) r.fail("/invocations", "expected an array");
   trace.invocations.reserve(invocations.size());
-  for (size_t i = 0; i < invocations.size(); ++i)
-    trace.invocations.push_back(read_invocation(invocations[i], fmt::format("/invocations/{}", i), r));
+  std::set<uint32_t> finished_loops;
+  for (size_t i = 0; i < invocations.size(); ++i) {
+    const std::string where = fmt::format("/invocations/{}", i);
+    KernelInvocation k = read_invocation(invocations[i], where, r);
+    const KernelInvocation* previous = trace.invocations.empty() ? nullptr : &trace.invocations.back();
+    if (previous && previous->loop_id != 0 && previous->loop_id != k.loop_id) finished_loops.insert(previous->loop_id);
+    if (k.loop_id != 0) {
+      if (finished_loops.count(k.loop_id))
+        r.fail(where + "/loop", fmt::format("loop {} resumes after other records (a loop is one contiguous run)", k.loop_id));
+      if (previous && previous->loop_id == k.loop_id && previous->loop_count != k.loop_count)
+        r.fail(where + "/loop", fmt::format("loop {} has count {} here and {} before", k.loop_id, k.loop_count,
+                                            previous->loop_count));
+    }
+    trace.invocations.push_back(std::move(k));
+  }
   return trace;
 }
 
@@ -253,16 +284,57 @@ Trace fold_repeats(const Trace& trace) {
   out.source_json = trace.source_json;
   out.precision_json = trace.precision_json;
   for (const KernelInvocation& k : trace.invocations) {
-    if (!out.invocations.empty() && same_work(out.invocations.back(), k)) {
+    if (!out.invocations.empty()) {
       KernelInvocation& last = out.invocations.back();
-      const double total = last.time_us * last.repeat + k.time_us * k.repeat;
-      last.time_us_min = std::min(last.time_us_min.value_or(last.time_us), k.time_us_min.value_or(k.time_us));
-      last.time_us_max = std::max(last.time_us_max.value_or(last.time_us), k.time_us_max.value_or(k.time_us));
-      last.repeat += k.repeat;
-      last.time_us = total / last.repeat;
-      continue;
+      if (last.loop_id == k.loop_id && same_kernel_work(last, k)) {
+        merge_timing(last, k, last.repeat, k.repeat);
+        last.repeat += k.repeat;
+        continue;
+      }
     }
     out.invocations.push_back(k);
+  }
+  return out;
+}
+
+Trace fold_iterations(const Trace& trace) {
+  const Trace flat = fold_repeats(trace);
+  // Split into iterations: maximal runs sharing (phase, attempt, iteration), loops kept whole.
+  std::vector<std::vector<KernelInvocation>> groups;
+  for (const KernelInvocation& k : flat.invocations) {
+    const bool same_group = !groups.empty() && [&] {
+      const KernelInvocation& p = groups.back().back();
+      if (p.loop_id != 0 || k.loop_id != 0) return p.loop_id == k.loop_id;
+      return p.phase == k.phase && p.attempt == k.attempt && p.iteration == k.iteration;
+    }();
+    if (!same_group) groups.emplace_back();
+    groups.back().push_back(k);
+  }
+  auto same_group_work = [](const std::vector<KernelInvocation>& a, const std::vector<KernelInvocation>& b) {
+    if (a.size() != b.size() || a[0].loop_id != 0 || b[0].loop_id != 0) return false;
+    for (size_t i = 0; i < a.size(); ++i)
+      if (a[i].repeat != b[i].repeat || !same_kernel_work(a[i], b[i])) return false;
+    return true;
+  };
+  Trace out;
+  out.source_json = trace.source_json;
+  out.precision_json = trace.precision_json;
+  uint32_t next_id = 1;
+  for (const KernelInvocation& k : flat.invocations) next_id = std::max(next_id, k.loop_id + 1);
+  for (size_t g = 0; g < groups.size();) {
+    size_t end = g + 1;
+    while (end < groups.size() && same_group_work(groups[g], groups[end])) ++end;
+    std::vector<KernelInvocation> body = groups[g];
+    if (end - g > 1) {
+      for (size_t i = 0; i < body.size(); ++i) {
+        for (size_t h = g + 1; h < end; ++h) merge_timing(body[i], groups[h][i], h - g, 1);
+        body[i].loop_id = next_id;
+        body[i].loop_count = static_cast<uint32_t>(end - g);
+      }
+      ++next_id;
+    }
+    for (KernelInvocation& k : body) out.invocations.push_back(std::move(k));
+    g = end;
   }
   return out;
 }
@@ -272,18 +344,34 @@ std::string trace_to_perfetto(const Trace& trace) {
   for (size_t p = 0; p < kPhaseNames.size(); ++p)
     events.push_back({{"name", "thread_name"}, {"ph", "M"}, {"pid", 1}, {"tid", p},
                       {"args", {{"name", std::string(kPhaseNames[p])}}}});
+  // Loops are expanded pass by pass (each pass with the records' mean times) unless that would
+  // exceed kMaxEvents; then each record becomes one event spanning all its passes.
+  constexpr uint64_t kMaxEvents = 500000;
+  uint64_t expanded = 0;
+  for (const KernelInvocation& k : trace.invocations) expanded += k.loop_count;
+  const bool expand = expanded <= kMaxEvents;
   double clock = 0;
-  for (const KernelInvocation& k : trace.invocations) {
-    const double start = k.start_us.value_or(clock);
-    const double duration = k.time_us * k.repeat;
-    OrderedJson args = {{"attempt", k.attempt}, {"iteration", k.iteration}, {"repeat", k.repeat},
-                        {"tensor_bytes", k.tensor_bytes()}};
+  auto emit = [&](const KernelInvocation& k, uint64_t passes, uint32_t pass) {
+    const double start = (pass == 0 && k.start_us) ? *k.start_us : clock;
+    const double duration = k.time_us * static_cast<double>(k.repeat * passes);
+    OrderedJson args = {{"attempt", k.attempt}, {"iteration", k.iteration + pass}, {"repeat", k.repeat},
+                        {"loop_count", k.loop_count}, {"tensor_bytes", k.tensor_bytes()}};
     for (const TensorAccess& t : k.tensors)
       args[fmt::format("{}.{}", tensor_name(t.tensor), t.access == Access::kRead ? "read" : "write")] = t.bytes;
     events.push_back({{"name", k.kernel}, {"cat", std::string(kPhaseNames[static_cast<int>(k.phase)])},
                       {"ph", "X"}, {"ts", start}, {"dur", duration}, {"pid", 1},
                       {"tid", static_cast<int>(k.phase)}, {"args", args}});
     clock = start + duration;
+  };
+  const std::vector<KernelInvocation>& records = trace.invocations;
+  for (size_t i = 0; i < records.size();) {
+    size_t end = i + 1;
+    if (records[i].loop_id != 0)
+      while (end < records.size() && records[end].loop_id == records[i].loop_id) ++end;
+    const uint32_t passes = expand ? records[i].loop_count : 1;
+    for (uint32_t pass = 0; pass < passes; ++pass)
+      for (size_t r = i; r < end; ++r) emit(records[r], expand ? 1 : records[r].loop_count, pass);
+    i = end;
   }
   OrderedJson out = {{"displayTimeUnit", "ns"}, {"traceEvents", events}};
   return out.dump() + "\n";

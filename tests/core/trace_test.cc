@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
+#include <tuple>
 
 #include "vapr/core/error.h"
 
@@ -46,6 +47,54 @@ TEST(Trace, FoldingKeepsTotalsAndShapes) {
   EXPECT_EQ(*fk.time_us_max, 12.0);
   EXPECT_EQ(fk.tensor_bytes(), 94400u);
   EXPECT_EQ(parse_trace(trace_to_json(folded), "f").invocations[0].repeat, 2u);
+}
+
+// Three identical planner iterations of two kernels, then a different one.
+Trace iterations_trace() {
+  Trace t;
+  for (uint32_t it = 0; it < 4; ++it) {
+    for (const char* kernel : {"fk", "coll"}) {
+      KernelInvocation k;
+      k.kernel = kernel;
+      k.phase = Phase::kIk;
+      k.iteration = it;
+      k.time_us = 10.0 + it;
+      const uint64_t elements = it < 3 ? 400 : 800;
+      k.tensors.push_back({Tensor::kOutSpheres, Access::kWrite, elements, elements * 4, 1.0});
+      t.invocations.push_back(k);
+    }
+  }
+  return t;
+}
+
+TEST(Trace, IterationFoldingMakesLoops) {
+  const Trace folded = fold_iterations(iterations_trace());
+  ASSERT_EQ(folded.invocations.size(), 4u);
+  EXPECT_EQ(folded.invocations[0].loop_count, 3u);
+  EXPECT_EQ(folded.invocations[1].loop_id, folded.invocations[0].loop_id);
+  EXPECT_DOUBLE_EQ(folded.invocations[0].time_us, 11.0);  // mean of 10, 11, 12
+  EXPECT_EQ(*folded.invocations[0].time_us_max, 12.0);
+  EXPECT_EQ(folded.invocations[2].loop_id, 0u);
+  EXPECT_EQ(folded.invocations[0].count(), 3u);
+  // Lossless for the model: total invocations, time and bytes are unchanged.
+  auto totals = [](const Trace& t) {
+    double time = 0;
+    uint64_t calls = 0, bytes = 0;
+    for (const KernelInvocation& k : t.invocations) {
+      time += k.time_us * static_cast<double>(k.count());
+      calls += k.count();
+      bytes += k.tensor_bytes() * k.count();
+    }
+    return std::tuple(time, calls, bytes);
+  };
+  EXPECT_EQ(totals(folded), totals(iterations_trace()));
+  const Trace back = parse_trace(trace_to_json(folded), "loops");
+  EXPECT_EQ(back.invocations[1].loop_count, 3u);
+  // The Perfetto export expands the loop again: 8 events.
+  const auto j = nlohmann::json::parse(trace_to_perfetto(folded));
+  int complete = 0;
+  for (const auto& e : j["traceEvents"]) complete += e["ph"] == "X";
+  EXPECT_EQ(complete, 8);
 }
 
 TEST(Trace, PerfettoExportHasOneEventPerRecord) {
@@ -104,7 +153,13 @@ INSTANTIATE_TEST_SUITE_P(
         BadTrace{INV(R"({"kernel": "fk", "phase": "ik", "attempt": 0, "iteration": 0, "time_us": 1, "tensors": [{"name": "out_vec", "access": "read", "elements": 400, "bytes": 100}]})"), "/invocations/0/tensors/0/bytes: 100 bytes cannot hold 400 values"},
         BadTrace{INV(R"({"kernel": "fk", "phase": "ik", "attempt": 0, "iteration": 0, "time_us": 1, "tensors": [{"name": "out_vec", "access": "read", "elements": 4, "bytes": 16}, {"name": "out_vec", "access": "read", "elements": 4, "bytes": 16}]})"), "/invocations/0/tensors/1: tensor 'out_vec' is listed twice"},
         BadTrace{INV(R"({"kernel": "fk", "phase": "ik", "attempt": 0, "iteration": 0, "time_us": 1, "speed": 3})"), "/invocations/0/speed: unknown key"},
-        BadTrace{INV(R"({"kernel": "fk", "phase": "ik", "attempt": 0, "iteration": 0, "time_us": 1}, 7)"), "/invocations/1: expected an object"}));
+        BadTrace{INV(R"({"kernel": "fk", "phase": "ik", "attempt": 0, "iteration": 0, "time_us": 1}, 7)"), "/invocations/1: expected an object"},
+        BadTrace{INV(R"({"kernel": "fk", "phase": "ik", "attempt": 0, "iteration": 0, "time_us": 1, "loop": [1, 0]})"), "/invocations/0/loop: id and count must be at least 1"},
+        BadTrace{INV(R"({"kernel": "a", "phase": "ik", "attempt": 0, "iteration": 0, "time_us": 1, "loop": [1, 3]},
+                     {"kernel": "b", "phase": "ik", "attempt": 0, "iteration": 0, "time_us": 1, "loop": [1, 4]})"), "/invocations/1/loop: loop 1 has count 4 here and 3 before"},
+        BadTrace{INV(R"({"kernel": "a", "phase": "ik", "attempt": 0, "iteration": 0, "time_us": 1, "loop": [1, 3]},
+                     {"kernel": "b", "phase": "ik", "attempt": 0, "iteration": 3, "time_us": 1},
+                     {"kernel": "a", "phase": "ik", "attempt": 0, "iteration": 4, "time_us": 1, "loop": [1, 3]})"), "/invocations/2/loop: loop 1 resumes after other records"}));
 #undef INV
 
 }  // namespace

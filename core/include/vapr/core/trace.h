@@ -14,6 +14,9 @@
 //      "attempt": 0, "iteration": 3,        // required integers >= 0
 //      "repeat": 12,                        // optional (default 1): identical consecutive
 //                                           //   invocations folded into one record
+//      "loop": [7, 40],                     // optional [id, count]: this record belongs to
+//                                           //   loop 7, a run of consecutive records (one
+//                                           //   planner iteration) executed 40 times
 //      "grid": [x, y, z], "block": [x, y, z],   // optional launch shape
 //      "time_us": 14.2,                     // required: mean time of one invocation (>= 0)
 //      "time_us_min": 13.9, "time_us_max": 15.0,  // optional spread over the repeats
@@ -26,8 +29,9 @@
 //   ]
 // }
 //
-// Folding repeats is lossless for what the model reads: the shape, tensors and bytes of every
-// folded invocation are identical, and time_us is their mean (the total is time_us * repeat).
+// Folding is lossless for what the model reads: the kernel order, shapes, tensors and bytes of
+// every folded invocation are identical, and time_us is their mean. A record stands for
+// repeat * loop count invocations; in a loop, `iteration` is that of the loop's first pass.
 // read_trace() rejects malformed, truncated or inconsistent traces with vapr::TraceError naming
 // the file and the JSON position (byte offset for syntax, JSON pointer for content).
 #pragma once
@@ -65,6 +69,8 @@ struct KernelInvocation {
   uint32_t attempt = 0;
   uint32_t iteration = 0;
   uint32_t repeat = 1;
+  uint32_t loop_id = 0;     ///< 0: not in a loop
+  uint32_t loop_count = 1;  ///< executions of the loop this record belongs to
   std::array<uint32_t, 3> grid = {0, 0, 0};   ///< 0: not recorded
   std::array<uint32_t, 3> block = {0, 0, 0};
   double time_us = 0;
@@ -75,8 +81,10 @@ struct KernelInvocation {
   std::optional<double> l2_hit_rate;
   std::vector<TensorAccess> tensors;
 
-  /// Bytes of the five tensors this invocation reads and writes.
+  /// Bytes of the five tensors one invocation reads and writes.
   uint64_t tensor_bytes() const;
+  /// Invocations this record stands for: repeat * loop_count.
+  uint64_t count() const { return uint64_t{repeat} * loop_count; }
 };
 
 struct Trace {
@@ -98,6 +106,10 @@ std::string trace_to_json(const Trace& trace);
 /// Folds runs of consecutive invocations that differ only in iteration and time into one
 /// record with `repeat` (time_us becomes their mean, min/max kept). Lossless for the model.
 Trace fold_repeats(const Trace& trace);
+
+/// Folds consecutive planner iterations (records sharing phase, attempt and iteration) whose
+/// kernel sequences do the same work into loops, after fold_repeats. Lossless for the model.
+Trace fold_iterations(const Trace& trace);
 
 /// The trace as Chrome/Perfetto trace-event JSON (open in ui.perfetto.dev or chrome://tracing):
 /// one complete event per invocation record, one track per phase, laid end to end in record
