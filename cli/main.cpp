@@ -22,8 +22,14 @@ int main(int argc, char** argv) {
 #endif
   vapr::cli::add_encode_file_command(app);
   vapr::cli::add_trace_command(app);
+#if VAPR_WITH_PLANNER
+  vapr::cli::add_plan_bench_command(app);
+#endif
 #if VAPR_WITH_SYNTH
   vapr::cli::add_synth_command(app);
+#endif
+#if VAPR_WITH_SIM
+  vapr::cli::add_sim_command(app);
 #endif
   try {
     app.parse(argc, argv);

@@ -1,0 +1,99 @@
+// `vapr plan-bench`: the motion planner on MotionBenchMaker problems (planner/motion/
+// plan_bench.h): success rates with and without the grasp-target rule, planning-time
+// percentiles, attempts, path length and motion time per environment and overall, under one
+// or more precision x seed-setting runs; prints the table, writes JSON/CSV/markdown/plot files.
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "cli/commands.h"
+#include "planner/motion/plan_bench.h"
+#include "vapr/core/error.h"
+#include "vapr/core/format_name.h"
+
+namespace vapr::cli {
+namespace {
+
+using planner::motion::BenchOptions;
+using planner::motion::BenchRun;
+
+/// fp32 | fp16 (native half storage of all five tensors) | e4m3 / e5m2 (native FP8 storage) |
+/// fake:<format> (fake quantisation of all five) | a vapr.precision/1 file (fake quantisation).
+BenchRun parse_precision(const std::string& text) {
+  BenchRun run;
+  run.precision_name = text;
+  auto all = [&](const core::FpFormat& f) {
+    for (auto& x : run.precision.formats) x = f;
+  };
+  if (text == "fp32") return run;
+  if (text == "fp16" || text == "e4m3" || text == "e5m2") {
+    all(core::parse_format(text == "fp16" ? "fp16" : (text == "e4m3" ? "e4m3fn" : "e5m2")));
+    run.precision.name = text;
+    run.storage = planner::StorageMode::kNative;
+    return run;
+  }
+  if (text.rfind("fake:", 0) == 0) {
+    all(core::parse_format(text.substr(5)));
+    run.precision.name = text;
+    return run;
+  }
+  if (std::filesystem::exists(text)) {
+    run.precision = core::load_precision_config(text);
+    run.precision_name = std::filesystem::path(text).stem().string();
+    return run;
+  }
+  throw ConfigError(fmt::format("--precision {}: expected fp32, fp16, e4m3, e5m2, fake:<format> or a precision file",
+                                text));
+}
+
+}  // namespace
+
+void add_plan_bench_command(CLI::App& app) {
+  auto opts = std::make_shared<BenchOptions>();
+  auto precisions = std::make_shared<std::vector<std::string>>();
+  auto seeds = std::make_shared<std::vector<std::string>>();
+  auto out = std::make_shared<std::string>();
+  auto dataset = std::make_shared<std::string>();
+  CLI::App* cmd = app.add_subcommand("plan-bench", "Plan MotionBenchMaker problems and report success and time");
+  cmd->add_option("--dataset", *dataset, "MotionBenchMaker problem file (mb_set.json schema)")->required();
+  cmd->add_option("--envs", opts->envs, "environments (problem sets) to run; default all");
+  cmd->add_option("--problems", opts->problems, "problems per environment (0: all)");
+  cmd->add_option("--precision", *precisions,
+                  "fp32 | fp16 | e4m3 | e5m2 (native storage) | fake:<format> | precision file; several: one run each");
+  cmd->add_option("--seeds", *seeds, "default | large; several: one run each");
+  cmd->add_option("--backend", opts->backend, "cpu | cuda")->check(CLI::IsMember({"cpu", "cuda"}));
+  cmd->add_option("--out", *out, "output prefix: PREFIX.json .csv .md _times.dat _times.gp");
+  cmd->add_option("--ik-seeds", opts->ik_seeds_override, "override the seed setting's IK seeds");
+  cmd->add_option("--to-seeds", opts->to_seeds_override, "override the seed setting's TO seeds");
+  cmd->add_option("--attempts", opts->planner.max_attempts, "attempts with fresh seeds");
+  cmd->add_option("--ik-iterations", opts->planner.ik_iterations, "L-BFGS iterations of IK");
+  cmd->add_option("--to-iterations", opts->planner.to_iterations, "L-BFGS iterations of trajectory optimisation");
+  cmd->add_option("--sphere-buffer", opts->sphere_buffer, "sphere buffer of the validator and the checks (m)");
+  cmd->add_option("--seed", opts->planner.seed, "random key of the seeds");
+  cmd->add_flag("--no-geometric", [opts](int64_t) { opts->planner.geometric = false; }, "no graph seeding");
+  cmd->add_flag("--no-kernel-timing", [opts](int64_t) { opts->planner.kernel_timing = false; },
+                "time phases only (no events around every kernel)");
+  cmd->add_flag("--quiet", [opts](int64_t) { opts->progress = false; }, "no per-problem lines on stderr");
+  cmd->callback([opts, precisions, seeds, out, dataset] {
+    opts->dataset = *dataset;
+    opts->out_prefix = *out;
+    const std::vector<std::string> ps = precisions->empty() ? std::vector<std::string>{"fp32"} : *precisions;
+    const std::vector<std::string> ss = seeds->empty() ? std::vector<std::string>{"default"} : *seeds;
+    for (const std::string& s : ss) {
+      if (s != "default" && s != "large") throw ConfigError("--seeds " + s + ": expected default or large");
+      for (const std::string& p : ps) {
+        BenchRun run = parse_precision(p);
+        run.seeds = s;
+        opts->runs.push_back(run);
+      }
+    }
+    const planner::motion::BenchReport report = planner::motion::run_plan_bench(*opts);
+    planner::motion::write_bench_outputs(report, *opts);
+    std::fputs(planner::motion::bench_markdown(report, *opts).c_str(), stdout);
+  });
+}
+
+}  // namespace vapr::cli

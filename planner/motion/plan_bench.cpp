@@ -1,0 +1,292 @@
+// MotionBenchMaker benchmark runner (plan_bench.h).
+#include "planner/motion/plan_bench.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+
+#include "vapr/core/atomic_file.h"
+#include "vapr/core/error.h"
+
+namespace vapr::planner::motion {
+
+double percentile(std::vector<double> v, double pct) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const size_t rank = static_cast<size_t>(std::ceil(pct / 100.0 * static_cast<double>(v.size())));
+  return v[std::clamp<size_t>(rank, 1, v.size()) - 1];
+}
+
+namespace {
+
+double mean(const std::vector<double>& v) {
+  if (v.empty()) return 0;
+  double s = 0;
+  for (double x : v) s += x;
+  return s / static_cast<double>(v.size());
+}
+
+BenchSummary summarise(const std::string& run, const std::string& set, const std::vector<const ProblemRecord*>& rs) {
+  BenchSummary s;
+  s.run = run;
+  s.set = set;
+  std::vector<double> times, attempts, lengths, motion;
+  for (const ProblemRecord* r : rs) {
+    if (r->skipped) {
+      ++s.skipped;
+      continue;
+    }
+    ++s.problems;
+    s.success += r->success;
+    s.success_no_rule += r->success_no_rule;
+    times.push_back(r->planning_ms);
+    attempts.push_back(r->attempts);
+    if (r->success) {
+      lengths.push_back(r->path_length);
+      motion.push_back(r->motion_time);
+    }
+  }
+  s.time_median = percentile(times, 50);
+  s.time_p75 = percentile(times, 75);
+  s.time_p98 = percentile(times, 98);
+  s.time_mean = mean(times);
+  s.attempts_median = percentile(attempts, 50);
+  s.attempts_p75 = percentile(attempts, 75);
+  s.attempts_mean = mean(attempts);
+  s.path_length_mean = mean(lengths);
+  s.motion_time_mean = mean(motion);
+  return s;
+}
+
+double phase_ms(const Profile& p, const std::string& name) {
+  const auto it = p.find(name);
+  return it == p.end() ? 0.0 : it->second.ms;
+}
+
+void add_profile(Profile* into, const Profile& p) {
+  for (const auto& [phase, st] : p) {
+    PhaseStat& d = (*into)[phase];
+    d.count += st.count;
+    d.ms += st.ms;
+    for (const auto& [k, ks] : st.kernels) {
+      d.kernels[k].calls += ks.calls;
+      d.kernels[k].ms += ks.ms;
+    }
+  }
+}
+
+}  // namespace
+
+BenchReport run_plan_bench(const BenchOptions& o) {
+  if (o.runs.empty()) throw ConfigError("plan-bench: no runs");
+  const std::vector<MbmProblem> all = load_mbm(o.dataset);
+  std::vector<std::string> sets;
+  for (const MbmProblem& p : all)
+    if (std::find(sets.begin(), sets.end(), p.set) == sets.end()) sets.push_back(p.set);
+  std::vector<std::string> chosen = o.envs.empty() ? sets : o.envs;
+  for (const std::string& e : chosen)
+    if (std::find(sets.begin(), sets.end(), e) == sets.end())
+      throw ConfigError(fmt::format("{}: no environment \"{}\" (sets: {})", o.dataset.string(), e, fmt::join(sets, ", ")));
+  const Robot robot = load_default_robot();
+  const Validator validator(robot, shared_data_dir() / "robots" / "franka" / "spheres.yaml");
+  std::unique_ptr<MotionBackend> backend = make_motion_backend(o.backend);
+  BenchReport report;
+  report.backend = o.backend;
+  report.device = backend->name();
+  for (const BenchRun& run : o.runs) {
+    const std::string label = run.precision_name + "/" + run.seeds;
+    Profile run_profile;
+    for (const std::string& env : chosen) {
+      PlannerOptions po = o.planner;
+      apply_seed_setting(run.seeds, env, &po);
+      if (o.ik_seeds_override > 0) po.ik_seeds = o.ik_seeds_override;
+      if (o.to_seeds_override > 0) po.to_seeds = o.to_seeds_override;
+      po.precision = run.precision;
+      po.storage = run.storage;
+      po.check_buffer = static_cast<float>(o.sphere_buffer);
+      MotionPlanner planner(*backend, robot, po);
+      std::vector<const MbmProblem*> problems;
+      for (const MbmProblem& p : all)
+        if (p.set == env && (o.problems <= 0 || static_cast<int>(problems.size()) < o.problems)) problems.push_back(&p);
+      // One-time warm-up (first launches, plan caches, allocator): timed and reported apart.
+      for (const MbmProblem* p : problems)
+        if (!p->skipped()) {
+          report.warm_up_ms.push_back({label + " " + env, planner.warm_up(*p)});
+          break;
+        }
+      for (const MbmProblem* p : problems) {
+        ProblemRecord r;
+        r.run = label;
+        r.set = env;
+        r.index = p->index;
+        r.ik_seeds = po.ik_seeds;
+        r.to_seeds = po.to_seeds;
+        if (p->skipped()) {
+          r.skipped = true;
+          report.records.push_back(r);
+          continue;
+        }
+        const PlanResult res = planner.plan(*p);
+        r.planned = res.success;
+        r.attempts = res.attempts;
+        r.planning_ms = res.planning_ms;
+        r.ik_ms = phase_ms(res.profile, "ik");
+        r.geometric_ms = phase_ms(res.profile, "geometric");
+        r.trajopt_ms = phase_ms(res.profile, "trajopt");
+        r.seed_kind = res.seed_kind;
+        add_profile(&run_profile, res.profile);
+        if (res.success) {
+          ValidatorOptions vo;
+          vo.sphere_buffer = o.sphere_buffer;
+          vo.position_tolerance = po.position_tolerance;
+          vo.rotation_tolerance = po.rotation_tolerance;
+          vo.step = po.interpolation_step;
+          vo.exclude_grasp_target = true;
+          vo.grasp = po.grasp;
+          const Verdict with_rule = validator.check(*p, res.trajectory, res.dt, vo);
+          vo.exclude_grasp_target = false;
+          const Verdict no_rule = validator.check(*p, res.trajectory, res.dt, vo);
+          r.success = with_rule.success;
+          r.success_no_rule = no_rule.success;
+          r.reason = with_rule.reason;
+          r.reason_no_rule = no_rule.reason;
+          r.position_error = with_rule.position_error;
+          r.rotation_error = with_rule.rotation_error;
+          r.path_length = res.path_length;
+          r.motion_time = res.motion_time;
+        } else {
+          r.reason = r.reason_no_rule = res.ik_solutions == 0 ? "no IK solution" : "no feasible trajectory";
+        }
+        if (o.progress)
+          std::cerr << fmt::format("[{}] {}[{}]: {} ({}) {:.1f} ms, {} attempt(s), seed {}\n", label, env, p->index,
+                                   r.success ? "ok" : "FAIL", r.success ? "valid" : r.reason, r.planning_ms,
+                                   r.attempts, r.seed_kind.empty() ? "-" : r.seed_kind);
+        report.records.push_back(r);
+      }
+    }
+    report.profiles.push_back({label, run_profile});
+    std::vector<const ProblemRecord*> run_records;
+    for (const ProblemRecord& r : report.records)
+      if (r.run == label) run_records.push_back(&r);
+    for (const std::string& env : chosen) {
+      std::vector<const ProblemRecord*> rs;
+      for (const ProblemRecord* r : run_records)
+        if (r->set == env) rs.push_back(r);
+      report.summaries.push_back(summarise(label, env, rs));
+    }
+    report.summaries.push_back(summarise(label, "all", run_records));
+  }
+  return report;
+}
+
+std::string bench_markdown(const BenchReport& report, const BenchOptions& o) {
+  std::ostringstream md;
+  md << fmt::format("# plan-bench: {} ({}), sphere buffer {} m, dataset {}\n\n", report.device, report.backend,
+                    o.sphere_buffer, o.dataset.filename().string());
+  md << "Success: validator with the grasp-target rule (rule) and without it (all obstacles). Planning time "
+        "(ms) over all planned problems, warm-up excluded.\n\n";
+  md << "| run | env | n | skip | success (rule) | success (no rule) | t50 | t75 | t98 | attempts 50/75/mean | "
+        "path (rad) | motion (s) |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const BenchSummary& s : report.summaries)
+    md << fmt::format("| {} | {} | {} | {} | {:.1f}% | {:.1f}% | {:.1f} | {:.1f} | {:.1f} | {:.0f}/{:.0f}/{:.2f} | {:.2f} | {:.2f} |\n",
+                      s.run, s.set, s.problems, s.skipped, s.problems ? 100.0 * s.success / s.problems : 0.0,
+                      s.problems ? 100.0 * s.success_no_rule / s.problems : 0.0, s.time_median, s.time_p75,
+                      s.time_p98, s.attempts_median, s.attempts_p75, s.attempts_mean, s.path_length_mean,
+                      s.motion_time_mean);
+  md << "\nWarm-up (ms, excluded from planning time): ";
+  for (size_t i = 0; i < report.warm_up_ms.size(); ++i)
+    md << (i ? ", " : "") << fmt::format("{} {:.1f}", report.warm_up_ms[i].first, report.warm_up_ms[i].second);
+  md << "\n\n## Phase and kernel time (summed over problems)\n\n| run | phase | kernel | calls | ms |\n|---|---|---|---|---|\n";
+  for (const auto& [run, prof] : report.profiles)
+    for (const auto& [phase, st] : prof) {
+      md << fmt::format("| {} | {} | (phase) | {} | {:.1f} |\n", run, phase, st.count, st.ms);
+      for (const auto& [k, ks] : st.kernels) md << fmt::format("| {} | {} | {} | {} | {:.1f} |\n", run, phase, k, ks.calls, ks.ms);
+    }
+  return md.str();
+}
+
+void write_bench_outputs(const BenchReport& report, const BenchOptions& o) {
+  if (o.out_prefix.empty()) return;
+  const std::string pre = o.out_prefix.string();
+  using nlohmann::json;
+  json j;
+  j["schema"] = "vapr.plan_bench/1";
+  j["backend"] = report.backend;
+  j["device"] = report.device;
+  j["dataset"] = o.dataset.string();
+  j["policies"] = {{"sphere_buffer_validator", o.sphere_buffer},
+                   {"sphere_buffer_optimiser", o.planner.opt_buffer},
+                   {"base_link_spheres_in_world_collision", false},
+                   {"grasp_rule", "obstacle with every extent <= 10 cm within 6 cm of the goal moved 10 cm along "
+                                  "the hand z axis is left out (planning world; 'success'); 'success_no_rule' keeps it"},
+                   {"position_tolerance_m", o.planner.position_tolerance},
+                   {"rotation_tolerance_rad", o.planner.rotation_tolerance},
+                   {"interpolation_step_rad", o.planner.interpolation_step},
+                   {"planning_time", "host wall clock of plan(), synchronised; warm-up excluded"}};
+  j["planner"] = {{"horizon", o.planner.horizon}, {"ik_iterations", o.planner.ik_iterations},
+                  {"to_iterations", o.planner.to_iterations}, {"max_attempts", o.planner.max_attempts},
+                  {"ik_history", o.planner.ik_lbfgs.history}, {"to_history", o.planner.to_lbfgs.history},
+                  {"line_search_points", o.planner.ik_lbfgs.line_search.count}, {"geometric", o.planner.geometric}};
+  for (const BenchSummary& s : report.summaries)
+    j["summaries"].push_back({{"run", s.run}, {"env", s.set}, {"problems", s.problems}, {"skipped", s.skipped},
+                              {"success", s.success}, {"success_no_rule", s.success_no_rule},
+                              {"success_rate", s.problems ? double(s.success) / s.problems : 0.0},
+                              {"success_rate_no_rule", s.problems ? double(s.success_no_rule) / s.problems : 0.0},
+                              {"time_ms", {{"median", s.time_median}, {"p75", s.time_p75}, {"p98", s.time_p98}, {"mean", s.time_mean}}},
+                              {"attempts", {{"median", s.attempts_median}, {"p75", s.attempts_p75}, {"mean", s.attempts_mean}}},
+                              {"path_length_rad_mean", s.path_length_mean}, {"motion_time_s_mean", s.motion_time_mean}});
+  for (const auto& [k, v] : report.warm_up_ms) j["warm_up_ms"][k] = v;
+  for (const auto& [run, prof] : report.profiles)
+    for (const auto& [phase, st] : prof) {
+      json& pj = j["profiles"][run][phase];
+      pj["count"] = st.count;
+      pj["ms"] = st.ms;
+      for (const auto& [k, ks] : st.kernels) pj["kernels"][k] = {{"calls", ks.calls}, {"ms", ks.ms}};
+    }
+  write_file_atomically(pre + ".json", j.dump(1) + "\n");
+
+  std::ostringstream csv;
+  csv << "run,env,index,skipped,planned,success,success_no_rule,attempts,ik_seeds,to_seeds,planning_ms,ik_ms,"
+         "geometric_ms,trajopt_ms,path_length_rad,motion_time_s,position_error_m,rotation_error_rad,seed,reason,"
+         "reason_no_rule\n";
+  for (const ProblemRecord& r : report.records)
+    csv << fmt::format("{},{},{},{},{},{},{},{},{},{},{:.3f},{:.3f},{:.3f},{:.3f},{:.4f},{:.4f},{:.6f},{:.6f},{},\"{}\",\"{}\"\n",
+                       r.run, r.set, r.index, int(r.skipped), int(r.planned), int(r.success), int(r.success_no_rule),
+                       r.attempts, r.ik_seeds, r.to_seeds, r.planning_ms, r.ik_ms, r.geometric_ms, r.trajopt_ms,
+                       r.path_length, r.motion_time, r.position_error, r.rotation_error, r.seed_kind, r.reason,
+                       r.reason_no_rule);
+  write_file_atomically(pre + ".csv", csv.str());
+  write_file_atomically(pre + ".md", bench_markdown(report, o));
+
+  // Time distribution: per run, sorted planning times with their cumulative fraction.
+  std::ostringstream dat, gp;
+  std::vector<std::string> runs;
+  for (const auto& [run, prof] : report.profiles) runs.push_back(run);
+  for (const std::string& run : runs) {
+    std::vector<double> t;
+    for (const ProblemRecord& r : report.records)
+      if (r.run == run && !r.skipped) t.push_back(r.planning_ms);
+    std::sort(t.begin(), t.end());
+    dat << "# " << run << "\n";
+    for (size_t i = 0; i < t.size(); ++i) dat << fmt::format("{:.3f} {:.5f}\n", t[i], double(i + 1) / t.size());
+    dat << "\n\n";
+  }
+  write_file_atomically(pre + "_times.dat", dat.str());
+  const std::string base = o.out_prefix.filename().string();
+  gp << "# gnuplot " << base << "_times.gp  ->  " << base << "_times.png\n"
+     << "set terminal pngcairo size 900,600\nset output '" << base << "_times.png'\n"
+     << "set logscale x\nset xlabel 'planning time (ms)'\nset ylabel 'fraction of problems'\nset key bottom right\n"
+     << "set title 'plan-bench: " << report.device << "'\nplot ";
+  for (size_t i = 0; i < runs.size(); ++i)
+    gp << (i ? ", " : "") << "'" << base << "_times.dat' index " << i << " with steps title '" << runs[i] << "'";
+  gp << "\n";
+  write_file_atomically(pre + "_times.gp", gp.str());
+}
+
+}  // namespace vapr::planner::motion

@@ -1,0 +1,76 @@
+// The MotionBenchMaker benchmark runner behind `vapr plan-bench`: plans every selected problem
+// under one or more runs (precision x seed setting), judges each trajectory with the
+// independent validator with and without the grasp-target rule, and summarises per
+// environment and overall (success rates, planning-time percentiles, attempts, path length,
+// motion time, phase and kernel times). Writes PREFIX.json, PREFIX.csv (one row per problem
+// and run), PREFIX.md (tables), PREFIX_times.dat and PREFIX_times.gp (gnuplot: planning-time
+// distribution), each atomically.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "planner/motion/motion_planner.h"
+#include "planner/motion/validator.h"
+
+namespace vapr::planner::motion {
+
+struct BenchRun {
+  std::string precision_name = "fp32";   ///< label
+  core::PrecisionConfig precision;
+  StorageMode storage = StorageMode::kFakeQuant;
+  std::string seeds = "default";         ///< default | large
+};
+
+struct BenchOptions {
+  std::filesystem::path dataset;
+  std::vector<std::string> envs;         ///< empty: all sets in the file
+  int problems = 0;                      ///< per environment, 0: all
+  std::vector<BenchRun> runs;
+  std::string backend = "cpu";
+  std::filesystem::path out_prefix;      ///< empty: no files
+  PlannerOptions planner;                ///< seeds and precision are set per run
+  double sphere_buffer = 0.0;            ///< the validator's (and the planner checks') sphere buffer
+  bool progress = true;                  ///< one line per problem on stderr
+  int ik_seeds_override = 0, to_seeds_override = 0;  ///< > 0: replace the seed setting's counts
+};
+
+struct ProblemRecord {
+  std::string run, set;
+  int index = 0;
+  bool skipped = false;
+  bool planned = false;                  ///< the planner's own checks passed
+  bool success = false;                  ///< validator, with the grasp-target rule
+  bool success_no_rule = false;          ///< validator, every obstacle
+  std::string reason, reason_no_rule;
+  int attempts = 0, ik_seeds = 0, to_seeds = 0;
+  double planning_ms = 0, ik_ms = 0, geometric_ms = 0, trajopt_ms = 0;
+  double path_length = 0, motion_time = 0, position_error = 0, rotation_error = 0;
+  std::string seed_kind;
+};
+
+struct BenchSummary {
+  std::string run, set;                  ///< set "all" for the overall row
+  int problems = 0, skipped = 0, success = 0, success_no_rule = 0;
+  double time_median = 0, time_p75 = 0, time_p98 = 0, time_mean = 0;
+  double attempts_median = 0, attempts_p75 = 0, attempts_mean = 0;
+  double path_length_mean = 0, motion_time_mean = 0;
+};
+
+struct BenchReport {
+  std::string backend, device;
+  std::vector<ProblemRecord> records;
+  std::vector<BenchSummary> summaries;
+  std::vector<std::pair<std::string, double>> warm_up_ms;  ///< per run and environment
+  std::vector<std::pair<std::string, Profile>> profiles;   ///< per run: phases and kernels summed
+};
+
+BenchReport run_plan_bench(const BenchOptions& options);
+/// Markdown tables of a report (what the command prints).
+std::string bench_markdown(const BenchReport& report, const BenchOptions& options);
+void write_bench_outputs(const BenchReport& report, const BenchOptions& options);
+/// Nearest-rank percentile (0..100) of values; 0 for none.
+double percentile(std::vector<double> values, double pct);
+
+}  // namespace vapr::planner::motion
