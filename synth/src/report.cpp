@@ -12,6 +12,7 @@
 
 #include "vapr/core/atomic_file.h"
 #include "vapr/core/error.h"
+#include "vapr/core/format_name.h"
 
 #ifndef VAPR_REPORT_DIR
 #define VAPR_REPORT_DIR "reports"
@@ -27,7 +28,10 @@ namespace {
 
 constexpr double kTwoGhzPeriodPs = 500.0;
 
-const Measurement* find(const SweepResult& s, const std::string& lib, UnitKind unit, const std::string& format) {
+// The run of `unit` for the format called `name` (any spelling parse_format accepts: the
+// sweep stores the canonical format_name, e.g. "e4m3fn" for E4M3).
+const Measurement* find(const SweepResult& s, const std::string& lib, UnitKind unit, const std::string& name) {
+  const std::string format = core::format_name(core::parse_format(name));
   for (const Measurement& m : s.measurements)
     if (m.library == lib && m.unit == unit && m.format == format) return &m;
   return nullptr;
@@ -55,7 +59,10 @@ void run_gnuplot(const ReportOptions& o, const std::string& name, const std::str
   write_file_atomically(o.plot_dir / (name + ".gp"), script);
   const std::string cmd = fmt::format("cd '{}' && '{}' '{}.gp' > '{}.gnuplot.log' 2>&1", o.plot_dir.string(),
                                       o.gnuplot, name, name);
-  if (std::system(cmd.c_str()) != 0) notes.push_back(fmt::format("gnuplot failed for {}.svg", name));
+  if (std::system(cmd.c_str()) != 0)
+    notes.push_back(fmt::format("gnuplot failed for {}.svg; see reports/synth/{}.gnuplot.log", name, name));
+  else
+    fs::remove(o.plot_dir / (name + ".gnuplot.log"));
 }
 
 }  // namespace
@@ -90,12 +97,26 @@ std::string write_reports(const SweepResult& s, const ReportOptions& o) {
 
   out("\n## Flip-flop overhead per pipeline stage\n\n");
   out("Measured on a register-to-register path with no logic (synth/fixtures/reg_to_reg.sv).\n\n");
-  out("| library | clock-to-Q ps | setup ps | overhead ps | against a 2 GHz (500 ps) period |\n|---|---|---|---|---|\n");
-  for (const Calibration& c : s.calibrations)
-    out("| {} | {} | {} | {} | {} |\n", c.library, f1(c.clk_to_q_ps), f1(c.setup_ps), f1(c.overhead_ps()),
-        c.overhead_ps() >= kTwoGhzPeriodPs
-            ? "**flop overhead alone exceeds the period**: no pipeline depth reaches 2 GHz"
-            : fmt::format("leaves {} ps for logic", f1(kTwoGhzPeriodPs - c.overhead_ps())));
+  out("The last two columns take the slowest representative encoder (STA, unpipelined) and add the "
+      "overhead: the fastest clock that encoder reaches unpipelined, and the stages an ideally "
+      "retimed version needs for 2 GHz.\n\n");
+  out("| library | clock-to-Q ps | setup ps | overhead ps | against a 2 GHz (500 ps) period | slowest encoder + overhead | "
+      "stages for 2 GHz |\n|---|---|---|---|---|---|---|\n");
+  for (const Calibration& c : s.calibrations) {
+    const Measurement* slowest = nullptr;
+    for (const char* name : kRepresentative)
+      if (const Measurement* e = find(s, c.library, UnitKind::kEncode, name))
+        if (!slowest || sta_delay(*e) > sta_delay(*slowest)) slowest = e;
+    const double budget = kTwoGhzPeriodPs - c.overhead_ps();
+    out("| {} | {} | {} | {} | {} | {} | {} |\n", c.library, f1(c.clk_to_q_ps), f1(c.setup_ps), f1(c.overhead_ps()),
+        budget <= 0 ? std::string("**flop overhead alone exceeds the period**: no pipeline depth reaches 2 GHz")
+                    : fmt::format("leaves {} ps for logic", f1(budget)),
+        slowest ? fmt::format("{} {} ps = {:.2f} GHz", slowest->format, f1(sta_delay(*slowest) + c.overhead_ps()),
+                              1000.0 / (sta_delay(*slowest) + c.overhead_ps()))
+                : std::string("-"),
+        slowest && budget > 0 ? std::to_string(static_cast<int>(std::ceil(sta_delay(*slowest) / budget)))
+                              : std::string("-"));
+  }
 
   out("\n## Representative formats, unpipelined\n\n");
   out("Area um^2 (cells); delay ps as ABC / STA.\n");
@@ -191,7 +212,8 @@ std::string write_reports(const SweepResult& s, const ReportOptions& o) {
   // GPU scale.
   out("\n## Cost at GPU scale\n\n");
   out("{} converters per SM (one FP32<->FPn pair, encode + decode, per load/store lane; `--per-sm` sets it). "
-      "Per chip = per SM x the full die's SMs. Area is ASAP7's; the share of die uses it two ways: "
+      "Per chip = per SM x the full die's SMs (TU102 72, GH100 144; the RTX 2080 Ti enables 68 and the H100 SXM "
+      "132). Die areas are NVIDIA's published figures. Area is ASAP7's; the share of die uses it two ways: "
       "**as is** (no node scaling) and **scaled** by the stated rule *area x (node nm / 7)^2* "
       "(ideal quadratic shrink; 4N counted as 5 nm), which is a rough bound, not a foundry figure.\n\n",
       o.converters_per_sm);
@@ -244,6 +266,33 @@ std::string write_reports(const SweepResult& s, const ReportOptions& o) {
         "own delay and reads the library's wire-load settings, so small differences are expected.\n",
         n, f1(sum / n), f1(worst), unit_name(worst_m->unit), worst_m->format, worst_m->library);
 
+  out("\n## Flow notes\n\n");
+  out("- Pipelining: vapr_cast_pipe places its registers before and after the datapath (PipeConfig "
+      "BEFORE/AFTER/DISTRIBUTED), and Yosys 0.23 cannot move them into it: it has no `synth -retime`; "
+      "`abc -dff` with a Liberty library crashed ABC (exit 139) on vapr_cast_pipe after `dfflegalize`, and "
+      "without `dfflegalize` it partitions the flops by their enable signal, so each stage's registers stay "
+      "where they are. The register counts above therefore use the stated ideal-retiming rule; the as-built "
+      "column shows the real netlist. A register placement inside the datapath (cvfpu's INSIDE, e.g. between "
+      "the rounder and the packer) would let this flow verify a depth directly.\n");
+  out("- Unpipelined units are mapped at `-D` = the 1.98 GHz period; where ABC cannot reach it, its "
+      "delay-driven sizing raises area a little (compare the Orin rows of the pipeline table, mapped at "
+      "769 ps).\n");
+  out("- OpenSTA applies nangate45_typ.lib's default wire-load model (5K_hvratio_1_1); ABC reports "
+      "`WireLoad = \"none\"`. OpenSTA also counts the input driver cell's own delay from an ideal edge, "
+      "which is most of the gap on the smallest (decode) netlists.\n");
+  out("- ASAP7 areas are the Liberty cell areas, without placement utilisation or wiring.\n");
+  out("- The shared Liberty README quotes 4.96 um^2 / 216 ps for a small FP32->BF16 narrowing unit; vapr_encode "
+      "for bf16 (round-to-nearest-even, subnormals kept, overflow to Inf, NaN handling) measures {} / {} ps "
+      "here on ASAP7.\n",
+      [&] {
+        const Measurement* b = find(s, "asap7", UnitKind::kEncode, "bf16");
+        return b ? fmt::format("{} um^2", f3(b->result.area_um2)) : std::string("-");
+      }(),
+      [&] {
+        const Measurement* b = find(s, "asap7", UnitKind::kEncode, "bf16");
+        return b ? f1(sta_delay(*b)) : std::string("-");
+      }());
+
   if (!notes.empty()) {
     out("\n## Not measured\n\n");
     for (const std::string& note : notes) out("- {}\n", note);
@@ -288,7 +337,7 @@ std::string write_reports(const SweepResult& s, const ReportOptions& o) {
                 "set style data histograms\nset style histogram rowstacked\nset style fill solid 0.7 border -1\n"
                 "set boxwidth 0.6\nset key top left\nset grid y\n"
                 "plot 'fixed_units.dat' using 2:xtic(1) title 'fixed encode', '' using 3 title 'fixed decode', "
-                "newhistogram 'totals', 'configurable.dat' using 2:xtic(1) title 'total'\n",
+                "newhistogram '', 'configurable.dat' using 2:xtic(1) title 'total'\n",
                 notes);
   }
   if (!notes.empty() && notes.size() != s.notes.size()) {

@@ -37,7 +37,7 @@ std::vector<std::pair<core::FpFormat, std::string>> sweep_formats(UnitKind kind)
         }
         return;
       }
-    out.emplace_back(f, std::string());
+    out.emplace_back(f, core::format_name(f) != name ? std::string(name) : std::string());
   };
   for (const auto& e : core::kCatalog) add(e.format, e.name);
   for (const auto& e : core::kPresets) add(e.format, e.name);

@@ -135,7 +135,10 @@ class SynthOsu : public ::testing::Test {
 };
 
 TEST_F(SynthOsu, AdderAreaAndDelayGrowWithWidthAndAreCached) {
-  fs::remove_all(flow_.work_dir / "runs");
+  // Start from an empty cache for this test's own runs only (ctest may run the others at once).
+  if (fs::exists(flow_.work_dir / "runs"))
+    for (const auto& entry : fs::directory_iterator(flow_.work_dir / "runs"))
+      if (entry.path().filename().string().rfind("osu018-fixture-w", 0) == 0) fs::remove_all(entry.path());
   const SynthResult small = adder(4), big = adder(16);
   EXPECT_FALSE(small.from_cache);
   EXPECT_GT(small.area_um2, 0);
