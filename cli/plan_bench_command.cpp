@@ -73,6 +73,10 @@ void add_plan_bench_command(CLI::App& app) {
   cmd->add_option("--to-iterations", opts->planner.to_iterations, "L-BFGS iterations of trajectory optimisation");
   cmd->add_option("--sphere-buffer", opts->sphere_buffer, "sphere buffer of the validator and the checks (m)");
   cmd->add_option("--seed", opts->planner.seed, "random key of the seeds");
+  cmd->add_option("--time-limit", opts->time_limit_s, "seconds; plan no new problem after this (0: none)");
+  cmd->add_option("--formats", opts->formats, "files to write: json csv md plot (default all)")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"json", "csv", "md", "plot"}));
   cmd->add_flag("--no-geometric", [opts](int64_t) { opts->planner.geometric = false; }, "no graph seeding");
   cmd->add_flag("--no-kernel-timing", [opts](int64_t) { opts->planner.kernel_timing = false; },
                 "time phases only (no events around every kernel)");

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <iostream>
 #include <map>
@@ -96,6 +97,11 @@ BenchReport run_plan_bench(const BenchOptions& o) {
   const Robot robot = load_default_robot();
   const Validator validator(robot, shared_data_dir() / "robots" / "franka" / "spheres.yaml");
   std::unique_ptr<MotionBackend> backend = make_motion_backend(o.backend);
+  const auto t_start = std::chrono::steady_clock::now();
+  auto out_of_time = [&] {
+    return o.time_limit_s > 0 &&
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count() > o.time_limit_s;
+  };
   BenchReport report;
   report.backend = o.backend;
   report.device = backend->name();
@@ -116,11 +122,15 @@ BenchReport run_plan_bench(const BenchOptions& o) {
         if (p.set == env && (o.problems <= 0 || static_cast<int>(problems.size()) < o.problems)) problems.push_back(&p);
       // One-time warm-up (first launches, plan caches, allocator): timed and reported apart.
       for (const MbmProblem* p : problems)
-        if (!p->skipped()) {
+        if (!p->skipped() && !out_of_time()) {
           report.warm_up_ms.push_back({label + " " + env, planner.warm_up(*p)});
           break;
         }
       for (const MbmProblem* p : problems) {
+        if (out_of_time()) {
+          ++report.not_run;
+          continue;
+        }
         ProblemRecord r;
         r.run = label;
         r.set = env;
@@ -189,6 +199,8 @@ std::string bench_markdown(const BenchReport& report, const BenchOptions& o) {
   std::ostringstream md;
   md << fmt::format("# plan-bench: {} ({}), sphere buffer {} m, dataset {}\n\n", report.device, report.backend,
                     o.sphere_buffer, o.dataset.filename().string());
+  if (report.not_run > 0)
+    md << fmt::format("**Time limit reached: {} problems not run (not counted below).**\n\n", report.not_run);
   md << "Success: validator with the grasp-target rule (rule) and without it (all obstacles). Planning time "
         "(ms) over all planned problems, warm-up excluded.\n\n";
   md << "| run | env | n | skip | success (rule) | success (no rule) | t50 | t75 | t98 | attempts 50/75/mean | "
@@ -219,6 +231,7 @@ void write_bench_outputs(const BenchReport& report, const BenchOptions& o) {
   j["schema"] = "vapr.plan_bench/1";
   j["backend"] = report.backend;
   j["device"] = report.device;
+  j["not_run_time_limit"] = report.not_run;
   j["dataset"] = o.dataset.string();
   j["policies"] = {{"sphere_buffer_validator", o.sphere_buffer},
                    {"sphere_buffer_optimiser", o.planner.opt_buffer},
@@ -249,7 +262,8 @@ void write_bench_outputs(const BenchReport& report, const BenchOptions& o) {
       pj["ms"] = st.ms;
       for (const auto& [k, ks] : st.kernels) pj["kernels"][k] = {{"calls", ks.calls}, {"ms", ks.ms}};
     }
-  write_file_atomically(pre + ".json", j.dump(1) + "\n");
+  auto wanted = [&](const char* f) { return std::find(o.formats.begin(), o.formats.end(), f) != o.formats.end(); };
+  if (wanted("json")) write_file_atomically(pre + ".json", j.dump(1) + "\n");
 
   std::ostringstream csv;
   csv << "run,env,index,skipped,planned,success,success_no_rule,attempts,ik_seeds,to_seeds,planning_ms,ik_ms,"
@@ -261,8 +275,9 @@ void write_bench_outputs(const BenchReport& report, const BenchOptions& o) {
                        r.attempts, r.ik_seeds, r.to_seeds, r.planning_ms, r.ik_ms, r.geometric_ms, r.trajopt_ms,
                        r.path_length, r.motion_time, r.position_error, r.rotation_error, r.seed_kind, r.reason,
                        r.reason_no_rule);
-  write_file_atomically(pre + ".csv", csv.str());
-  write_file_atomically(pre + ".md", bench_markdown(report, o));
+  if (wanted("csv")) write_file_atomically(pre + ".csv", csv.str());
+  if (wanted("md")) write_file_atomically(pre + ".md", bench_markdown(report, o));
+  if (!wanted("plot")) return;
 
   // Time distribution: per run, sorted planning times with their cumulative fraction.
   std::ostringstream dat, gp;

@@ -34,6 +34,8 @@ struct BenchOptions {
   double sphere_buffer = 0.0;            ///< the validator's (and the planner checks') sphere buffer
   bool progress = true;                  ///< one line per problem on stderr
   int ik_seeds_override = 0, to_seeds_override = 0;  ///< > 0: replace the seed setting's counts
+  double time_limit_s = 0;               ///< > 0: plan no new problem after this much wall time
+  std::vector<std::string> formats = {"json", "csv", "md", "plot"};  ///< files to write
 };
 
 struct ProblemRecord {
@@ -64,6 +66,7 @@ struct BenchReport {
   std::vector<BenchSummary> summaries;
   std::vector<std::pair<std::string, double>> warm_up_ms;  ///< per run and environment
   std::vector<std::pair<std::string, Profile>> profiles;   ///< per run: phases and kernels summed
+  int not_run = 0;                       ///< problems left out by the time limit
 };
 
 BenchReport run_plan_bench(const BenchOptions& options);
