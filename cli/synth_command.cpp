@@ -61,8 +61,6 @@ void run(const SynthArgs& a) {
   spec.format = core::parse_format(a.format);
   spec.num_pipe_regs = a.pipe_regs;
   spec.decode = a.decode;
-  if (spec.kind == synth::UnitKind::kMulti)
-    throw ConfigError("--unit multi: synthesise the configurable unit with --all (it needs its format set)");
   synth::SynthJob job = synth::make_unit_job(spec, lib, 1000.0 / a.clock_ghz, opt.rtl_dir);
   if (!job.clock_port.empty()) {
     const synth::Calibration cal = synth::calibrate(lib, opt.flow);
@@ -87,7 +85,7 @@ void add_synth_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "synth", "Synthesise converter units with Yosys+ABC and time them with OpenSTA (area/latency reports)");
   cmd->add_flag("--all", args->all, "Run the full sweep and write reports/area_latency.{md,csv,json} and plots");
-  cmd->add_option("--unit", args->unit, "encode, decode, pack, unpack or pipe")->capture_default_str();
+  cmd->add_option("--unit", args->unit, "encode, decode, pack, unpack, pipe or multi (multi ignores --format)")->capture_default_str();
   cmd->add_option("--format", args->format, "Format name, e.g. e4m3fn, E5M10, bf16:rtz")->capture_default_str();
   cmd->add_option("--library", args->library, "osu018, nangate45 or asap7")->capture_default_str();
   cmd->add_option("--libraries", args->libraries, "--all: only these libraries");

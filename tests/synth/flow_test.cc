@@ -8,6 +8,7 @@
 #include "vapr/core/error.h"
 #include "vapr/core/format_name.h"
 #include "vapr/synth/flow.h"
+#include "vapr/synth/report.h"
 #include "vapr/synth/sweep.h"
 #include "vapr/synth/unit.h"
 
@@ -105,6 +106,40 @@ TEST(SynthUnit, SweepFormatsMergeSameHardware) {
   EXPECT_EQ(sweep_formats(UnitKind::kEncode).size(), 23u);
   // Decode ignores overflow, so fp16 and bf16 merge with E5M10 and E8M7.
   EXPECT_EQ(sweep_formats(UnitKind::kDecode).size(), 21u);
+}
+
+// The report derives per-SM, per-chip and die-share figures from measured areas; check that
+// arithmetic and the configurable-vs-fixed ratio on a hand-made sweep.
+TEST(SynthReport, GpuScaleArithmetic) {
+  SweepResult s;
+  s.yosys_version = "Yosys test";
+  s.sta_version = "OpenSTA test";
+  auto add = [&](UnitKind unit, const char* format, double area) {
+    Measurement m;
+    m.library = "asap7";
+    m.unit = unit;
+    m.format = core::format_name(core::parse_format(format));
+    m.result.area_um2 = area;
+    s.measurements.push_back(m);
+  };
+  for (const char* f : kRepresentative) {
+    add(UnitKind::kEncode, f, 10.0);
+    add(UnitKind::kDecode, f, 2.5);
+  }
+  add(UnitKind::kMulti, "E4M3", 70.0);
+  ReportOptions o;
+  o.report_dir = fs::path(VAPR_SYNTH_TEST_WORK) / "report";
+  o.plot_dir = o.report_dir / "synth";
+  o.converters_per_sm = 32;
+  o.gnuplot = "true";  // plots are not under test here
+  const std::string md = write_reports(s, o);
+  // Pair 12.5 um^2 x 32 = 400 um^2 per SM; TU102: x 72 SMs = 0.0288 mm^2 = 0.0038% of 754 mm^2.
+  EXPECT_NE(md.find("| E5M10 (reference: FP32<->FP16) | 12.500 | 400.0 | 0.0288 /"), std::string::npos) << md;
+  EXPECT_NE(md.find("0.0038% /"), std::string::npos);
+  // Configurable 70 um^2 against 7 x 12.5 = 87.5 um^2.
+  EXPECT_NE(md.find("Configurable / representative fixed sum = 0.80"), std::string::npos);
+  EXPECT_TRUE(fs::exists(o.report_dir / "area_latency.csv"));
+  EXPECT_TRUE(fs::exists(o.report_dir / "area_latency.json"));
 }
 
 class SynthOsu : public ::testing::Test {
