@@ -19,5 +19,8 @@ void add_plan_bench_command(CLI::App& app);
 #if VAPR_WITH_SYNTH
 void add_synth_command(CLI::App& app);
 #endif
+#if VAPR_WITH_SIM
+void add_sim_command(CLI::App& app);
+#endif
 
 }  // namespace vapr::cli

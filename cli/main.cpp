@@ -28,6 +28,9 @@ int main(int argc, char** argv) {
 #if VAPR_WITH_SYNTH
   vapr::cli::add_synth_command(app);
 #endif
+#if VAPR_WITH_SIM
+  vapr::cli::add_sim_command(app);
+#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

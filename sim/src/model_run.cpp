@@ -240,6 +240,7 @@ CastPipeRun run_cast_pipe(int num_pipe_regs, const std::vector<uint32_t>& inputs
 
 SimResult simulate(const SimConfig& input) {
   SimConfig config = input;
+  if (config.placement == Placement::kNone) config.converter.format = "fp32";
   validate(config);
   const core::FpFormat format = core::parse_format(config.converter.format);
   if (config.path.sm_ops_per_value < 0)

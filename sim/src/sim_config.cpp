@@ -238,6 +238,8 @@ nlohmann::json to_json(const SimResult& r) {
           {"values_per_second", r.values_per_second}};
 }
 
+std::string result_json(const SimResult& r) { return to_json(r).dump(1); }
+
 SimResult result_from_json(const nlohmann::json& j, const SimConfig& config) {
   SimResult r;
   r.config = config;

@@ -153,6 +153,9 @@ CastPipeRun run_cast_pipe(int num_pipe_regs, const std::vector<uint32_t>& inputs
                           bool output_stalls = false);
 std::vector<int> available_cast_pipe_regs();
 
+/// `result` as JSON text (the same fields as SimResult).
+std::string result_json(const SimResult& result);
+
 std::string to_string(Placement placement);
 std::string to_string(Direction direction);
 Placement parse_placement(const std::string& text);
