@@ -271,7 +271,8 @@ std::string write_reports(const SweepResult& s, const ReportOptions& o) {
       "BEFORE/AFTER/DISTRIBUTED), and Yosys 0.23 cannot move them into it: it has no `synth -retime`; "
       "`abc -dff` with a Liberty library crashed ABC (exit 139) on vapr_cast_pipe after `dfflegalize`, and "
       "without `dfflegalize` it partitions the flops by their enable signal, so each stage's registers stay "
-      "where they are. The register counts above therefore use the stated ideal-retiming rule; the as-built "
+      "where they are; `dffunmap` followed by ABC's generic (unit-delay) `abc -dff` ran but did not shorten "
+      "the mapped path in exploratory runs, since the stall muxes hold each register in place. The register counts above therefore use the stated ideal-retiming rule; the as-built "
       "column shows the real netlist. A register placement inside the datapath (cvfpu's INSIDE, e.g. between "
       "the rounder and the packer) would let this flow verify a depth directly.\n");
   out("- Unpipelined units are mapped at `-D` = the 1.98 GHz period; where ABC cannot reach it, its "

@@ -95,6 +95,13 @@ std::vector<fs::path> unit_sources(UnitKind kind, const fs::path& rtl_dir) {
 }
 
 SynthJob make_unit_job(const UnitSpec& spec, const CellLibrary& library, double target_ps, const fs::path& rtl_dir) {
+  if (spec.kind != UnitKind::kMulti) {
+    if (const char* why = spec.format.invalid_reason())
+      throw ConfigError(fmt::format("format {}: {}", core::format_name(spec.format), why));
+    if (spec.format.man_bits < 1)  // vapr_encode/vapr_decode: 1 <= ManBits <= 23
+      throw ConfigError(fmt::format("format {}: the RTL units need at least 1 mantissa bit",
+                                    core::format_name(spec.format)));
+  }
   SynthJob job;
   job.top = top_of(spec.kind);
   job.sources = unit_sources(spec.kind, rtl_dir);

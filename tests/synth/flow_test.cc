@@ -95,6 +95,13 @@ TEST(SynthUnit, NamesAndParameters) {
       {"ExpBits", "8"}, {"ManBits", "7"}, {"Specials", "0"}, {"Saturate", "0"}, {"Rounding", "0"},
       {"FlushSubnormals", "0"}};
   EXPECT_EQ(job.parameters, want);
+  spec.format = core::parse_format("E4M0");
+  try {
+    make_unit_job(spec, lib, 2000, default_rtl_dir());
+    FAIL() << "no throw";
+  } catch (const ConfigError& e) {
+    EXPECT_STREQ(e.what(), "format E4M0: the RTL units need at least 1 mantissa bit");
+  }
   EXPECT_THROW(find_library(default_library_settings(), "tsmc3"), ConfigError);
   LibrarySettings nowhere{"/nonexistent/osu.lib", "/nonexistent"};
   EXPECT_THROW(find_library(nowhere, "osu018"), ConfigError);
