@@ -177,6 +177,18 @@ class Checker {
     if (need_multi) multi_.emplace();
     if (fixed_) buffer_.resize(fixed_->slots().size() * kBlock);
     multi_out_.resize(kBlock);
+    // Targets of the same format (fixed and multi) share vapr::core's expected codes.
+    group_.resize(targets.size());
+    for (size_t t = 0; t < targets.size(); ++t) {
+      group_[t] = t;
+      for (size_t u = 0; u < t; ++u)
+        if (targets[u].format == targets[t].format) {
+          group_[t] = group_[u];
+          break;
+        }
+    }
+    expected_.resize(targets.size());
+    expected_block_.assign(targets.size(), ~size_t{0});
   }
 
   void check(const uint32_t* in, size_t n, const std::vector<size_t>& which, std::vector<Target>& local) {
@@ -184,6 +196,7 @@ class Checker {
     for (size_t t : which) any_fixed |= targets_[t].unit == "fixed";
     for (size_t i = 0; i < n; i += kBlock) {
       const size_t m = std::min(kBlock, n - i);
+      ++block_serial_;
       if (any_fixed) {
         const double start = now_seconds();
         fixed_->encode(in + i, nullptr, m, buffer_.data(), kBlock);
@@ -203,10 +216,15 @@ class Checker {
           got = multi_out_.data();
         }
         Target& out = local[t];
+        std::vector<uint32_t>& want = expected_[group_[t]];
+        if (expected_block_[group_[t]] != block_serial_) {
+          want.resize(kBlock);
+          for (size_t k = 0; k < m; ++k) want[k] = core::fp32_to_fpn(in[i + k], target.format);
+          expected_block_[group_[t]] = block_serial_;
+        }
         for (size_t k = 0; k < m; ++k) {
-          const uint32_t want = core::fp32_to_fpn(in[i + k], target.format);
-          if (got[k] != want && !verify::same_result(got[k], want, target.format))
-            add_mismatch(out, in[i + k], got[k], want);
+          if (got[k] != want[k] && !verify::same_result(got[k], want[k], target.format))
+            add_mismatch(out, in[i + k], got[k], want[k]);
         }
         out.inputs += m;
         out.seconds += now_seconds() - start;
@@ -224,6 +242,10 @@ class Checker {
   std::optional<rtl::FixedModel> fixed_;
   std::optional<rtl::MultiModel> multi_;
   std::vector<uint32_t> buffer_, multi_out_;
+  std::vector<size_t> group_;                  // first target with the same format
+  std::vector<std::vector<uint32_t>> expected_;  // per group: core's codes for the block
+  std::vector<size_t> expected_block_;         // block serial the codes belong to
+  size_t block_serial_ = 0;
 };
 
 void merge(Target& into, const Target& from) {

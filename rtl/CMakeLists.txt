@@ -51,3 +51,5 @@ verilate(vapr_rtl_model TRACE_FST
   SOURCES ${VAPR_RTL_UNIT_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/verif/vapr_verif_pipe_top.sv
   TOP_MODULE vapr_verif_pipe_top PREFIX Vvapr_verif_pipe_top
   VERILATOR_ARGS ${VAPR_VERILATOR_ARGS})
+# Verilator's own headers are not held to vapr's warning flags.
+target_include_directories(vapr_rtl_model SYSTEM PUBLIC ${VERILATOR_ROOT}/include ${VERILATOR_ROOT}/include/vltstd)
