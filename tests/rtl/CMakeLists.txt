@@ -21,6 +21,11 @@ if(VAPR_HAVE_VERILATOR)
 
   vapr_add_test(rtl_test rtl_equivalence_test.cc cast_pipe_test.cc)
   target_link_libraries(rtl_test PRIVATE vapr::rtl_model vapr::verify)
+
+  vapr_add_test(rtl_verify_command_test rtl_verify_command_test.cc)
+  target_link_libraries(rtl_verify_command_test PRIVATE nlohmann_json::nlohmann_json)
+  target_compile_definitions(rtl_verify_command_test PRIVATE VAPR_CLI_PATH="$<TARGET_FILE:vapr>")
+  add_dependencies(rtl_verify_command_test vapr)
 endif()
 
 if(VAPR_HAVE_YOSYS)
