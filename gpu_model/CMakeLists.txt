@@ -1,6 +1,6 @@
 # gpu_model/: the GPU memory-traffic model (issue 8). For now: device profiles (devices/*.yaml,
 # schema vapr.device/1) and their loader, shared with sim/.
-add_library(vapr_gpu_model STATIC src/device_profile.cpp)
+add_library(vapr_gpu_model STATIC src/device_profile.cpp src/traffic_model.cpp)
 add_library(vapr::gpu_model ALIAS vapr_gpu_model)
 target_include_directories(vapr_gpu_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(vapr_gpu_model PUBLIC vapr::core PRIVATE fmt::fmt ${VAPR_YAML_TARGET})

@@ -1,0 +1,96 @@
+// The memory-traffic model: from an FP32 kernel trace measured on one GPU to the predicted
+// time of every kernel under a precision configuration, on any device profile.
+//
+// Per kernel invocation the model splits the measured FP32 time into a fixed launch part, a
+// compute part and a DRAM part, t = launch + max(c, m) + (1 - overlap) * min(c, m), where m is
+// the DRAM bytes over the bandwidth. DRAM bytes come from an L2 model that follows the five
+// tensors across the kernel sequence: a tensor written by one kernel and read by a later one
+// is served from L2 if it is still resident (LRU over whole tensors, capacity = usable
+// fraction of L2); evicting a written tensor costs its write-back. Other buffers (joint
+// angles, poses, the world) always go to DRAM and do not change with the format.
+//
+// Calibration uses the FP32 trace alone: c is solved from the measured time, and when the
+// measured time is below launch + m (the L2 model overestimated the DRAM traffic) the DRAM
+// part is scaled down by the ratio, and that scale is kept for the other configurations.
+// Under a configuration the tensors shrink to their packed bytes (core/pack.h), and the
+// converter cost enters where the conversion happens:
+//   - Placement::kLoadStoreUnit (the proposed unit): a stage of the memory path converting
+//     values_per_cycle_per_sm values per SM cycle; the DRAM part becomes max(m, conversion
+//     time), plus the pipeline latency once per kernel;
+//   - Placement::kSmInstructions (today's FP16/FP8 paths): issue slots per converted value
+//     are added to the compute part.
+// Moving to another device scales c by SMs x clock, m by bandwidth and the L2 model by its
+// capacity. Every parameter is stated in ModelOptions; none is fitted to the prediction.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "vapr/core/precision_config.h"
+#include "vapr/core/trace.h"
+#include "vapr/gpu_model/device_profile.h"
+
+namespace vapr::gpu_model {
+
+enum class Placement { kLoadStoreUnit, kSmInstructions };
+
+/// What converting one value costs (from the SystemC model's measurements, or stated).
+struct ConverterCost {
+  double latency_cycles = 2;             ///< LSU placement: pipeline latency, SM cycles
+  double values_per_cycle_per_sm = 32;   ///< LSU placement: sustained conversions per SM cycle
+  double sm_issue_slots_per_value = 1;   ///< SM placement: instruction issue slots per value
+};
+
+struct ModelOptions {
+  Placement placement = Placement::kLoadStoreUnit;
+  ConverterCost converter;
+  double l2_usable_fraction = 0.75;  ///< share of L2 that keeps the five tensors between kernels
+  double overlap = 0.8;              ///< how far compute and DRAM time overlap, 0..1
+  double launch_us = 2.0;            ///< fixed time of one kernel launch that neither scales
+  bool measured_bandwidth = true;    ///< use measured copy bandwidth where a profile has one
+};
+
+/// One trace record's prediction (times are for all record.count() invocations).
+struct KernelPrediction {
+  std::string kernel;
+  core::Phase phase = core::Phase::kOther;
+  uint64_t invocations = 0;
+  double measured_us = 0;         ///< the trace's FP32 time on the trace's device
+  double fp32_us = 0;             ///< model: FP32 on the target device
+  double predicted_us = 0;        ///< model: the configuration on the target device
+  double dram_bytes_fp32 = 0;     ///< model: DRAM bytes at FP32 (target device's L2)
+  double dram_bytes = 0;          ///< model: DRAM bytes under the configuration
+  double tensor_bytes_fp32 = 0;   ///< the five tensors' bytes at FP32 (before L2)
+  double tensor_bytes = 0;        ///< ... under the configuration
+  double convert_us = 0;          ///< converter time inside predicted_us (exposed part)
+};
+
+struct Prediction {
+  std::string device;
+  std::string config;
+  std::vector<KernelPrediction> kernels;
+
+  double total_fp32_us() const;
+  double total_us() const;
+  double speedup() const { return total_fp32_us() / total_us(); }
+  double phase_fp32_us(core::Phase phase) const;
+  double phase_us(core::Phase phase) const;
+};
+
+class TrafficModel {
+ public:
+  /// `trace_device`: where the FP32 trace was measured; `target`: the device to predict.
+  TrafficModel(DeviceProfile trace_device, DeviceProfile target, ModelOptions options);
+
+  /// Throws vapr::ConfigError for options out of range and vapr::TraceError for a trace that
+  /// is not FP32 (source.storage must be "fp32" or absent, every tensor 4 bytes a value).
+  Prediction predict(const core::Trace& fp32_trace, const core::PrecisionConfig& config) const;
+
+  const ModelOptions& options() const { return options_; }
+
+ private:
+  DeviceProfile trace_device_, target_;
+  ModelOptions options_;
+};
+
+}  // namespace vapr::gpu_model

@@ -1,0 +1,254 @@
+// The memory-traffic model; see traffic_model.h for the equations.
+#include "vapr/gpu_model/traffic_model.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <list>
+
+#include "vapr/core/error.h"
+#include "vapr/core/pack.h"
+
+namespace vapr::gpu_model {
+namespace {
+
+using core::Access;
+using core::KernelInvocation;
+using core::Tensor;
+
+// LRU over whole tensors; sizes in bytes at the current configuration.
+class L2State {
+ public:
+  explicit L2State(double capacity) : capacity_(capacity) {}
+
+  /// DRAM bytes of one invocation's tensor accesses, given each tensor's bytes.
+  double access(const KernelInvocation& k, const std::array<double, core::kTensorCount>& bytes) {
+    double dram = 0;
+    for (const core::TensorAccess& t : k.tensors) {
+      const int id = static_cast<int>(t.tensor);
+      const double size = bytes[id];
+      if (size > capacity_) {  // streams through: never resident
+        erase(id);
+        dram += size;
+        continue;
+      }
+      const bool resident = find(id) != lru_.end();
+      if (t.access == Access::kRead) {
+        if (!resident) dram += size;
+        touch(id, size, /*dirty=*/resident && find(id)->dirty);
+      } else {
+        touch(id, size, /*dirty=*/true);
+      }
+      dram += evict();
+    }
+    return dram;
+  }
+
+ private:
+  struct Entry {
+    int id;
+    double size;
+    bool dirty;
+  };
+  std::list<Entry>::iterator find(int id) {
+    return std::find_if(lru_.begin(), lru_.end(), [id](const Entry& e) { return e.id == id; });
+  }
+  void erase(int id) {
+    if (auto it = find(id); it != lru_.end()) {
+      used_ -= it->size;
+      lru_.erase(it);
+    }
+  }
+  void touch(int id, double size, bool dirty) {
+    erase(id);
+    lru_.push_front({id, size, dirty});
+    used_ += size;
+  }
+  double evict() {
+    double written = 0;
+    while (used_ > capacity_ && !lru_.empty()) {
+      const Entry& last = lru_.back();
+      if (last.dirty) written += last.size;
+      used_ -= last.size;
+      lru_.pop_back();
+    }
+    return written;
+  }
+  double capacity_;
+  double used_ = 0;
+  std::list<Entry> lru_;
+};
+
+// DRAM bytes of every record (all its invocations), following loops and repeats: the first
+// execution, then the steady state of a second one for the remaining executions.
+std::vector<double> dram_bytes(const core::Trace& trace, double capacity,
+                               const std::array<core::FpFormat, core::kTensorCount>& formats) {
+  L2State l2(capacity);
+  std::vector<double> out(trace.invocations.size(), 0.0);
+  auto bytes_of = [&](const KernelInvocation& k) {
+    std::array<double, core::kTensorCount> b{};
+    for (const core::TensorAccess& t : k.tensors)
+      b[static_cast<int>(t.tensor)] = static_cast<double>(core::packed_bytes(t.elements, formats[static_cast<int>(t.tensor)]));
+    return b;
+  };
+  auto run_record = [&](size_t i) {
+    const KernelInvocation& k = trace.invocations[i];
+    const auto b = bytes_of(k);
+    const double other = static_cast<double>(k.other_read_bytes + k.other_write_bytes);
+    const double first = l2.access(k, b) + other;
+    const double again = k.repeat > 1 ? l2.access(k, b) + other : 0.0;
+    return first + again * (k.repeat - 1);
+  };
+  const auto& records = trace.invocations;
+  for (size_t i = 0; i < records.size();) {
+    size_t end = i + 1;
+    if (records[i].loop_id != 0)
+      while (end < records.size() && records[end].loop_id == records[i].loop_id) ++end;
+    for (size_t r = i; r < end; ++r) out[r] = run_record(r);
+    const uint32_t passes = records[i].loop_count;
+    if (passes > 1)
+      for (size_t r = i; r < end; ++r) out[r] += run_record(r) * (passes - 1);
+    i = end;
+  }
+  return out;
+}
+
+double bandwidth_bytes_per_us(const DeviceProfile& d, bool measured) {
+  const double gbps = measured && d.measured_copy_bandwidth_gbps ? d.measured_copy_bandwidth_gbps->value
+                                                                 : d.dram_bandwidth_gbps.value;
+  return gbps * 1e3;  // 1e9 B/s = 1e3 B/us
+}
+
+double sm_cycles_per_us(const DeviceProfile& d) { return d.sms.value * d.sm_clock_mhz.value; }
+
+void check_options(const ModelOptions& o) {
+  auto in = [](double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; };
+  if (!in(o.l2_usable_fraction, 0.0, 1.0)) throw ConfigError(fmt::format("model option l2_usable_fraction = {} is outside [0, 1]", o.l2_usable_fraction));
+  if (!in(o.overlap, 0.0, 1.0)) throw ConfigError(fmt::format("model option overlap = {} is outside [0, 1]", o.overlap));
+  if (!in(o.launch_us, 0.0, 1e6)) throw ConfigError(fmt::format("model option launch_us = {} must be finite and >= 0", o.launch_us));
+  const ConverterCost& c = o.converter;
+  if (!in(c.latency_cycles, 0.0, 1e6)) throw ConfigError(fmt::format("converter latency_cycles = {} must be finite and >= 0", c.latency_cycles));
+  if (!in(c.values_per_cycle_per_sm, 1e-9, 1e6)) throw ConfigError(fmt::format("converter values_per_cycle_per_sm = {} must be finite and > 0", c.values_per_cycle_per_sm));
+  if (!in(c.sm_issue_slots_per_value, 0.0, 1e6)) throw ConfigError(fmt::format("converter sm_issue_slots_per_value = {} must be finite and >= 0", c.sm_issue_slots_per_value));
+}
+
+// t = launch + max(c, m) + (1 - o) * min(c, m)
+double combine(double launch, double c, double m, double overlap) {
+  return launch + std::max(c, m) + (1.0 - overlap) * std::min(c, m);
+}
+
+}  // namespace
+
+double Prediction::total_fp32_us() const {
+  double t = 0;
+  for (const KernelPrediction& k : kernels) t += k.fp32_us;
+  return t;
+}
+double Prediction::total_us() const {
+  double t = 0;
+  for (const KernelPrediction& k : kernels) t += k.predicted_us;
+  return t;
+}
+double Prediction::phase_fp32_us(core::Phase phase) const {
+  double t = 0;
+  for (const KernelPrediction& k : kernels) t += k.phase == phase ? k.fp32_us : 0.0;
+  return t;
+}
+double Prediction::phase_us(core::Phase phase) const {
+  double t = 0;
+  for (const KernelPrediction& k : kernels) t += k.phase == phase ? k.predicted_us : 0.0;
+  return t;
+}
+
+TrafficModel::TrafficModel(DeviceProfile trace_device, DeviceProfile target, ModelOptions options)
+    : trace_device_(std::move(trace_device)), target_(std::move(target)), options_(options) {
+  check_options(options_);
+}
+
+Prediction TrafficModel::predict(const core::Trace& trace, const core::PrecisionConfig& config) const {
+  const std::string storage = trace.source_field("storage");
+  if (!storage.empty() && storage != "fp32")
+    throw TraceError(fmt::format("the model calibrates on FP32 traces; this trace's storage is '{}'", storage));
+  for (size_t i = 0; i < trace.invocations.size(); ++i)
+    for (const core::TensorAccess& t : trace.invocations[i].tensors)
+      if (t.bytes < t.elements * 4 || t.bytes > t.elements * 4 + 64)  // FP32, maybe aligned
+        throw TraceError(fmt::format("/invocations/{}: tensor '{}' has {} bytes for {} values: not an FP32 trace", i,
+                                     core::tensor_name(t.tensor), t.bytes, t.elements));
+  std::array<core::FpFormat, core::kTensorCount> fp32{};
+  fp32.fill(core::kFp32);
+  const double trace_l2 = trace_device_.l2_bytes() * options_.l2_usable_fraction;
+  const double target_l2 = target_.l2_bytes() * options_.l2_usable_fraction;
+  const std::vector<double> calib_bytes = dram_bytes(trace, trace_l2, fp32);
+  const std::vector<double> target_fp32_bytes = dram_bytes(trace, target_l2, fp32);
+  const std::vector<double> target_bytes = dram_bytes(trace, target_l2, config.formats);
+
+  const double trace_bw = bandwidth_bytes_per_us(trace_device_, options_.measured_bandwidth);
+  const double target_bw = bandwidth_bytes_per_us(target_, options_.measured_bandwidth);
+  const double compute_scale = sm_cycles_per_us(trace_device_) / sm_cycles_per_us(target_);
+  const double o = options_.overlap;
+
+  Prediction p;
+  p.device = target_.name;
+  p.config = config.name;
+  for (size_t i = 0; i < trace.invocations.size(); ++i) {
+    const KernelInvocation& k = trace.invocations[i];
+    const double n = static_cast<double>(k.count());
+    KernelPrediction kp;
+    kp.kernel = k.kernel;
+    kp.phase = k.phase;
+    kp.invocations = k.count();
+    kp.measured_us = k.time_us * n;
+    // Calibrate on the trace device: solve for the compute part c (all invocations together).
+    const double launch = options_.launch_us * n;
+    const double busy = std::max(kp.measured_us - launch, 0.0);
+    double m = calib_bytes[i] / trace_bw;
+    double memory_scale = 1.0;
+    double c;
+    if (busy < m) {  // faster than the L2 model's DRAM traffic allows: scale the DRAM part
+      memory_scale = m > 0 ? busy / m : 1.0;
+      m = busy;
+      c = 0.0;
+    } else if (busy >= (2.0 - o) * m) {
+      c = busy - (1.0 - o) * m;
+    } else {
+      c = o < 1.0 ? (busy - m) / (1.0 - o) : 0.0;
+    }
+    // Predict on the target device.
+    const double c_target = c * compute_scale;
+    const double m_fp32 = memory_scale * target_fp32_bytes[i] / target_bw;
+    const double m_cfg = memory_scale * target_bytes[i] / target_bw;
+    double converted = 0;  // values that pass through a converter
+    for (const core::TensorAccess& t : k.tensors)
+      if (!config.formats[static_cast<int>(t.tensor)].is_fp32()) converted += static_cast<double>(t.elements);
+    converted *= n;
+    double c_cfg = c_target;
+    double m_path = m_cfg;
+    double latency = 0;
+    if (converted > 0) {
+      const ConverterCost& cc = options_.converter;
+      if (options_.placement == Placement::kLoadStoreUnit) {
+        const double convert_time = converted / (cc.values_per_cycle_per_sm * sm_cycles_per_us(target_));
+        m_path = std::max(m_cfg, convert_time);
+        latency = n * cc.latency_cycles / target_.sm_clock_mhz.value;
+      } else {
+        c_cfg += converted * cc.sm_issue_slots_per_value /
+                 (target_.warp_schedulers_per_sm.value * sm_cycles_per_us(target_));
+      }
+    }
+    kp.fp32_us = combine(launch, c_target, m_fp32, o);
+    kp.predicted_us = combine(launch, c_cfg, m_path, o) + latency;
+    kp.convert_us = kp.predicted_us - combine(launch, c_target, m_cfg, o);
+    kp.dram_bytes_fp32 = target_fp32_bytes[i];
+    kp.dram_bytes = target_bytes[i];
+    for (const core::TensorAccess& t : k.tensors) {
+      kp.tensor_bytes_fp32 += static_cast<double>(t.bytes) * n;
+      kp.tensor_bytes += static_cast<double>(core::packed_bytes(t.elements, config.formats[static_cast<int>(t.tensor)])) * n;
+    }
+    p.kernels.push_back(kp);
+  }
+  return p;
+}
+
+}  // namespace vapr::gpu_model
