@@ -1,6 +1,8 @@
 // FormatOracle; see oracle.h. Written from DESIGN.md's definition of a format alone.
 #include "vapr/verify/oracle.h"
 
+#include "vapr/core/host_device.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -11,11 +13,8 @@
 namespace vapr::verify {
 namespace {
 
-double fp32_value(uint32_t bits) {
-  float f;
-  std::memcpy(&f, &bits, 4);
-  return f;
-}
+// The bit cast is the only piece shared with vapr::core (no conversion logic).
+double fp32_value(uint32_t bits) { return core::detail::float_from_bits(bits); }
 
 }  // namespace
 

@@ -8,6 +8,7 @@
 #include <cstring>
 
 #include "vapr/core/catalog.h"
+#include "vapr/core/host_device.h"
 
 #if VAPR_HAVE_CUDA_HEADERS
 #include <cuda_bf16.h>
@@ -20,16 +21,8 @@
 namespace vapr::verify {
 namespace {
 
-float as_float(uint32_t bits) {
-  float f;
-  std::memcpy(&f, &bits, 4);
-  return f;
-}
-uint32_t as_bits(float f) {
-  uint32_t u;
-  std::memcpy(&u, &f, 4);
-  return u;
-}
+float as_float(uint32_t bits) { return core::detail::float_from_bits(bits); }
+uint32_t as_bits(float f) { return core::detail::bits_from_float(f); }
 
 // _Float16 exists where the compiler defines __FLT16_MAX__ (GCC 12 on x86-64; clang 14 only
 // with AVX512-FP16).
