@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# The planner's GPU checks with the least device time: build the CUDA test and benchmark
+# binaries on this (CPU) machine for sm_90, bundle them with their non-libc shared libraries,
+# and print the command to run on the GPU machine (carry .gpu_bundle and shared/ with it).
+#   scripts/gpu/bundle_planner_checks.sh [BUILD_DIR]
+# This is how reports/planner_gpu/ was produced; run_planner_checks.sh does the same on the
+# GPU machine itself (building there, plus the CPU suite and every benchmark size).
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+build="${1:-build-gpu}"
+cmake -S . -B "$build" -G Ninja -DVAPR_ENABLE_HW=OFF -DCMAKE_CUDA_ARCHITECTURES=90 -DCMAKE_BUILD_TYPE=Release >/dev/null
+ninja -C "$build" planner_cuda_test planner_motion_cuda_test planner_kernels_bench
+rm -rf .gpu_bundle && mkdir -p .gpu_bundle/bin .gpu_bundle/lib
+cp "$build/tests/planner/planner_cuda_test" "$build/tests/planner/motion/planner_motion_cuda_test" \
+   "$build/bench/planner_kernels_bench" .gpu_bundle/bin/
+ldd .gpu_bundle/bin/* | awk '/=>/ {print $3}' | sort -u |
+  grep -vE '/(libc|libm|libdl|libpthread|librt|libgcc_s|libstdc\+\+)\.so' | xargs -r -I{} cp -L {} .gpu_bundle/lib/
+mkdir -p shared && cp -r ../shared/robots ../shared/mbm shared/ && rm -f shared/mbm/*.tar.bz2
+cat <<'CMD'
+On the GPU machine (carry .gpu_bundle and shared), from the repository root:
+export LD_LIBRARY_PATH=$PWD/.gpu_bundle/lib VAPR_SHARED_DIR=$PWD/shared
+VAPR_FAKEQUANT_INPUTS=$((1<<28)) .gpu_bundle/bin/planner_cuda_test --gtest_output=json:$OUT/planner_cuda_tests.json
+.gpu_bundle/bin/planner_motion_cuda_test --gtest_output=json:$OUT/planner_motion_cuda_tests.json
+.gpu_bundle/bin/planner_kernels_bench --benchmark_min_time=0.05 \
+  --benchmark_filter='copy_bandwidth|/B(100|2000)/|/B(2|100)xH32/' > $OUT/planner_kernels_bench.txt
+CMD
