@@ -25,6 +25,7 @@ struct VerifyOptions {
   std::string report;
   bool json = false;
   std::string command_line;
+  std::string revision;  ///< taken when the run starts, so it names the code that ran
 };
 
 
@@ -39,7 +40,7 @@ std::string markdown_report(const VerifyOptions& o, const std::vector<verify::Ch
       "host conversion functions compiled with g++; `gcc:_Float16` is GCC's conversion. NaN "
       "results count as equal when both are NaN codes.\n\n"
       "| format | check | reference | inputs | mismatches | seconds |\n|---|---|---|---:|---:|---:|\n",
-      o.exhaustive ? "exhaustive" : "sampled", o.command_line, git_revision(), cpu_description(),
+      o.exhaustive ? "exhaustive" : "sampled", o.command_line, o.revision, cpu_description(),
       o.threads, utc_timestamp(), seconds,
       o.exhaustive ? "all 2^32 FP32 inputs" : "the 2^22-input boundary set");
   for (size_t i = 0; i < results.size(); ++i) {
@@ -56,7 +57,7 @@ nlohmann::ordered_json json_report(const VerifyOptions& o, const std::vector<ver
   j["schema"] = "vapr.verify-formats/1";
   j["mode"] = o.exhaustive ? "exhaustive" : "sampled";
   j["command"] = o.command_line;
-  j["git_revision"] = git_revision();
+  j["git_revision"] = o.revision;
   j["cpu"] = cpu_description();
   j["threads"] = o.threads;
   j["date"] = utc_timestamp();
@@ -84,6 +85,7 @@ nlohmann::ordered_json json_report(const VerifyOptions& o, const std::vector<ver
 
 void run(VerifyOptions o) {
   if (o.threads < 1) throw ConfigError("--threads must be at least 1");
+  o.revision = git_revision();
   std::vector<verify::VerifiedFormat> targets;
   if (o.formats.empty()) {
     targets = verify::formats_to_verify();
