@@ -1,31 +1,14 @@
 // The CPU backend: host memory and the CPU launchers.
-#include <cstdlib>
-#include <cstring>
-#include <new>
-
 #include "planner/backend.h"
 #include "planner/cpu/cpu_kernels.h"
+#include "planner/cpu/host_memory.h"
 
 namespace vapr::planner {
 namespace {
 
-class CpuBackend final : public KernelBackend {
+class CpuBackend final : public cpu::HostMemory<KernelBackend> {
  public:
   std::string name() const override { return "cpu"; }
-  bool is_device() const override { return false; }
-
-  void* allocate(size_t bytes) override {
-    void* p = std::aligned_alloc(256, (bytes + 255) / 256 * 256 + 256);
-    if (p == nullptr) throw std::bad_alloc();
-    std::memset(p, 0, (bytes + 255) / 256 * 256 + 256);
-    return p;
-  }
-  void release(void* ptr) override { std::free(ptr); }
-  void upload(void* dst, const void* src, size_t bytes) override { std::memcpy(dst, src, bytes); }
-  void download(void* dst, const void* src, size_t bytes) override { std::memcpy(dst, src, bytes); }
-  void fill_zero(void* dst, size_t bytes) override { std::memset(dst, 0, bytes); }
-  void copy(void* dst, const void* src, size_t bytes) override { std::memcpy(dst, src, bytes); }
-  void synchronize() override {}
 
   void forward_kinematics(const KernelContext& ctx, const float* q, Transform* poses) override {
     cpu::forward_kinematics(ctx, q, poses);

@@ -4,46 +4,20 @@
 #include "planner/backend.h"
 #include "planner/cuda/cuda_check.h"
 #include "planner/cuda/cuda_kernels.h"
+#include "planner/cuda/stream_memory.h"
 
 namespace vapr::planner {
 namespace {
 
-class CudaBackend final : public KernelBackend {
+class CudaBackend final : public cuda::StreamMemory<KernelBackend> {
  public:
-  explicit CudaBackend(int device) : device_(device) {
-    VAPR_CUDA_CHECK(cudaSetDevice(device), "cudaSetDevice");
-    VAPR_CUDA_CHECK(cudaStreamCreateWithFlags(&stream_, cudaStreamNonBlocking), "cudaStreamCreate");
+  explicit CudaBackend(int device) : StreamMemory(device), device_(device) {
     cudaDeviceProp prop{};
     VAPR_CUDA_CHECK(cudaGetDeviceProperties(&prop, device), "cudaGetDeviceProperties");
     name_ = std::string("cuda:") + prop.name;
   }
-  ~CudaBackend() override { cudaStreamDestroy(stream_); }
 
   std::string name() const override { return name_; }
-  bool is_device() const override { return true; }
-
-  void* allocate(size_t bytes) override {
-    void* p = nullptr;
-    VAPR_CUDA_CHECK(cudaMalloc(&p, bytes == 0 ? 1 : bytes), "cudaMalloc");
-    VAPR_CUDA_CHECK(cudaMemset(p, 0, bytes == 0 ? 1 : bytes), "cudaMemset");
-    return p;
-  }
-  void release(void* ptr) override { cudaFree(ptr); }
-  void upload(void* dst, const void* src, size_t bytes) override {
-    VAPR_CUDA_CHECK(cudaMemcpyAsync(dst, src, bytes, cudaMemcpyHostToDevice, stream_), "upload");
-    VAPR_CUDA_CHECK(cudaStreamSynchronize(stream_), "upload");
-  }
-  void download(void* dst, const void* src, size_t bytes) override {
-    VAPR_CUDA_CHECK(cudaMemcpyAsync(dst, src, bytes, cudaMemcpyDeviceToHost, stream_), "download");
-    VAPR_CUDA_CHECK(cudaStreamSynchronize(stream_), "download");
-  }
-  void fill_zero(void* dst, size_t bytes) override {
-    VAPR_CUDA_CHECK(cudaMemsetAsync(dst, 0, bytes, stream_), "fill_zero");
-  }
-  void copy(void* dst, const void* src, size_t bytes) override {
-    VAPR_CUDA_CHECK(cudaMemcpyAsync(dst, src, bytes, cudaMemcpyDeviceToDevice, stream_), "copy");
-  }
-  void synchronize() override { VAPR_CUDA_CHECK(cudaStreamSynchronize(stream_), "synchronize"); }
 
   void forward_kinematics(const KernelContext& ctx, const float* q, Transform* poses) override {
     cuda::forward_kinematics(ctx, q, poses, stream_);
@@ -77,7 +51,6 @@ class CudaBackend final : public KernelBackend {
 
  private:
   int device_;
-  cudaStream_t stream_ = nullptr;
   std::string name_;
 };
 

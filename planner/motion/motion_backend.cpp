@@ -3,11 +3,9 @@
 #include "planner/motion/motion_backend.h"
 
 #include <chrono>
-#include <cstdlib>
-#include <cstring>
-#include <new>
 
 #include "planner/cpu/cpu_kernels.h"
+#include "planner/cpu/host_memory.h"
 #include "vapr/core/error.h"
 
 namespace vapr::planner::motion {
@@ -75,25 +73,10 @@ class SteadyClock final : public Clock {
   std::vector<std::chrono::steady_clock::time_point> marks_;
 };
 
-class CpuMotionBackend final : public MotionBackend {
+class CpuMotionBackend final : public planner::cpu::HostMemory<MotionBackend> {
  public:
   CpuMotionBackend() : profiler_(clock_) {}
   std::string name() const override { return "cpu"; }
-  bool is_device() const override { return false; }
-
-  void* allocate(size_t bytes) override {
-    const size_t size = (bytes + 255) / 256 * 256 + 256;
-    void* p = std::aligned_alloc(256, size);
-    if (p == nullptr) throw std::bad_alloc();
-    std::memset(p, 0, size);
-    return p;
-  }
-  void release(void* ptr) override { std::free(ptr); }
-  void upload(void* dst, const void* src, size_t bytes) override { std::memcpy(dst, src, bytes); }
-  void download(void* dst, const void* src, size_t bytes) override { std::memcpy(dst, src, bytes); }
-  void fill_zero(void* dst, size_t bytes) override { std::memset(dst, 0, bytes); }
-  void copy(void* dst, const void* src, size_t bytes) override { std::memcpy(dst, src, bytes); }
-  void synchronize() override {}
 
   void forward_kinematics(const KernelContext& ctx, const float* q, Transform* poses) override {
     KernelScope t(profiler_, "forward_kinematics");

@@ -4,6 +4,7 @@
 
 #include "planner/cuda/cuda_check.h"
 #include "planner/cuda/cuda_kernels.h"
+#include "planner/cuda/stream_memory.h"
 #include "planner/motion/motion_backend.h"
 
 namespace vapr::planner::motion {
@@ -40,47 +41,15 @@ class EventClock final : public Clock {
   size_t used_ = 0;
 };
 
-cudaStream_t make_stream(int device) {
-  VAPR_CUDA_CHECK(cudaSetDevice(device), "cudaSetDevice");
-  cudaStream_t s = nullptr;
-  VAPR_CUDA_CHECK(cudaStreamCreateWithFlags(&s, cudaStreamNonBlocking), "cudaStreamCreate");
-  return s;
-}
-
-class CudaMotionBackend final : public MotionBackend {
+class CudaMotionBackend final : public planner::cuda::StreamMemory<MotionBackend> {
  public:
-  explicit CudaMotionBackend(int device) : stream_(make_stream(device)), clock_(stream_), profiler_(clock_) {
+  explicit CudaMotionBackend(int device) : StreamMemory(device), clock_(stream_), profiler_(clock_) {
     cudaDeviceProp prop{};
     VAPR_CUDA_CHECK(cudaGetDeviceProperties(&prop, device), "cudaGetDeviceProperties");
     name_ = std::string("cuda:") + prop.name;
   }
-  ~CudaMotionBackend() override { cudaStreamDestroy(stream_); }
 
   std::string name() const override { return name_; }
-  bool is_device() const override { return true; }
-
-  void* allocate(size_t bytes) override {
-    void* p = nullptr;
-    VAPR_CUDA_CHECK(cudaMalloc(&p, bytes == 0 ? 1 : bytes), "cudaMalloc");
-    VAPR_CUDA_CHECK(cudaMemset(p, 0, bytes == 0 ? 1 : bytes), "cudaMemset");
-    return p;
-  }
-  void release(void* ptr) override { cudaFree(ptr); }
-  void upload(void* dst, const void* src, size_t bytes) override {
-    VAPR_CUDA_CHECK(cudaMemcpyAsync(dst, src, bytes, cudaMemcpyHostToDevice, stream_), "upload");
-    VAPR_CUDA_CHECK(cudaStreamSynchronize(stream_), "upload");
-  }
-  void download(void* dst, const void* src, size_t bytes) override {
-    VAPR_CUDA_CHECK(cudaMemcpyAsync(dst, src, bytes, cudaMemcpyDeviceToHost, stream_), "download");
-    VAPR_CUDA_CHECK(cudaStreamSynchronize(stream_), "download");
-  }
-  void fill_zero(void* dst, size_t bytes) override {
-    VAPR_CUDA_CHECK(cudaMemsetAsync(dst, 0, bytes, stream_), "fill_zero");
-  }
-  void copy(void* dst, const void* src, size_t bytes) override {
-    VAPR_CUDA_CHECK(cudaMemcpyAsync(dst, src, bytes, cudaMemcpyDeviceToDevice, stream_), "copy");
-  }
-  void synchronize() override { VAPR_CUDA_CHECK(cudaStreamSynchronize(stream_), "synchronize"); }
 
   void forward_kinematics(const KernelContext& ctx, const float* q, Transform* poses) override {
     KernelScope t(profiler_, "forward_kinematics");
@@ -142,7 +111,6 @@ class CudaMotionBackend final : public MotionBackend {
   Profiler& profiler() override { return profiler_; }
 
  private:
-  cudaStream_t stream_;
   EventClock clock_;
   Profiler profiler_;
   std::string name_;
