@@ -145,16 +145,16 @@ std::optional<MultiModel::Select> MultiModel::select_for(const core::FpFormat& f
   return std::nullopt;
 }
 
-void MultiModel::encode(const Select& select, const uint32_t* in, const uint32_t* random,
-                        uint32_t* out, size_t n) {
-  Vvapr_verif_multi_top& top = impl_->top;
+// Drives the configurable unit over n operands, kLanes per eval; `op` 0 encodes, 1 decodes.
+static void run_multi(Vvapr_verif_multi_top& top, const MultiModel::Select& select, uint8_t op,
+                      const uint32_t* in, const uint32_t* random, uint32_t* out, size_t n) {
   top.fmt_sel_i = static_cast<uint8_t>(select.fmt_sel);
   top.rnd_mode_i = static_cast<uint8_t>(select.rounding);
   top.ftz_i = select.ftz;
-  top.op_i = 0;
-  for (size_t i = 0; i < n; i += kLanes) {
-    const size_t lanes = std::min<size_t>(kLanes, n - i);
-    for (size_t l = 0; l < kLanes; ++l) {
+  top.op_i = op;
+  for (size_t i = 0; i < n; i += MultiModel::kLanes) {
+    const size_t lanes = std::min<size_t>(MultiModel::kLanes, n - i);
+    for (size_t l = 0; l < MultiModel::kLanes; ++l) {
       top.operand_i[l] = l < lanes ? in[i + l] : 0u;
       top.rand_i[l] = (random && l < lanes) ? random[i + l] : 0u;
     }
@@ -163,21 +163,13 @@ void MultiModel::encode(const Select& select, const uint32_t* in, const uint32_t
   }
 }
 
+void MultiModel::encode(const Select& select, const uint32_t* in, const uint32_t* random,
+                        uint32_t* out, size_t n) {
+  run_multi(impl_->top, select, 0, in, random, out, n);
+}
+
 void MultiModel::decode(const Select& select, const uint32_t* in, uint32_t* out, size_t n) {
-  Vvapr_verif_multi_top& top = impl_->top;
-  top.fmt_sel_i = static_cast<uint8_t>(select.fmt_sel);
-  top.rnd_mode_i = static_cast<uint8_t>(select.rounding);
-  top.ftz_i = select.ftz;
-  top.op_i = 1;
-  for (size_t i = 0; i < n; i += kLanes) {
-    const size_t lanes = std::min<size_t>(kLanes, n - i);
-    for (size_t l = 0; l < kLanes; ++l) {
-      top.operand_i[l] = l < lanes ? in[i + l] : 0u;
-      top.rand_i[l] = 0u;
-    }
-    top.eval();
-    for (size_t l = 0; l < lanes; ++l) out[i + l] = top.result_o[l];
-  }
+  run_multi(impl_->top, select, 1, in, nullptr, out, n);
 }
 
 // ---------------------------------------------------------------- PipeModel
