@@ -218,7 +218,9 @@ std::string bench_markdown(const BenchReport& report, const BenchOptions& o) {
   for (const auto& [run, prof] : report.profiles)
     for (const auto& [phase, st] : prof) {
       md << fmt::format("| {} | {} | (phase) | {} | {:.1f} |\n", run, phase, st.count, st.ms);
-      for (const auto& [k, ks] : st.kernels) md << fmt::format("| {} | {} | {} | {} | {:.1f} |\n", run, phase, k, ks.calls, ks.ms);
+      for (const auto& [k, ks] : st.kernels)
+        md << fmt::format("| {} | {} | {} | {} | {} |\n", run, phase, k, ks.calls,
+                          o.planner.kernel_timing ? fmt::format("{:.1f}", ks.ms) : std::string("not timed"));
     }
   return md.str();
 }
@@ -233,6 +235,7 @@ void write_bench_outputs(const BenchReport& report, const BenchOptions& o) {
   j["device"] = report.device;
   j["not_run_time_limit"] = report.not_run;
   j["dataset"] = o.dataset.string();
+  j["kernel_timing"] = o.planner.kernel_timing;  // false: kernel "ms" are not measured (phases only)
   j["policies"] = {{"sphere_buffer_validator", o.sphere_buffer},
                    {"sphere_buffer_optimiser", o.planner.opt_buffer},
                    {"base_link_spheres_in_world_collision", false},

@@ -1,18 +1,19 @@
 #!/usr/bin/env bash
-# The planner's GPU checks with the least device time: build the CUDA test and benchmark
-# binaries on this (CPU) machine for sm_90, bundle them with their non-libc shared libraries,
-# and print the command to run on the GPU machine (carry .gpu_bundle and shared/ with it).
+# The planner's GPU work with the least device time: build the CUDA binaries on this (CPU)
+# machine for sm_90, bundle them with their non-libc shared libraries into .gpu_bundle/, copy
+# the robot and MotionBenchMaker data into shared/, and print how to run them on the GPU
+# machine (carry .gpu_bundle and shared with the call).
 #   scripts/gpu/bundle_planner_checks.sh [BUILD_DIR]
-# This is how reports/planner_gpu/ was produced; run_planner_checks.sh does the same on the
-# GPU machine itself (building there, plus the CPU suite and every benchmark size).
+# Bundles: planner_cuda_test, planner_motion_cuda_test, planner_kernels_bench and the `vapr`
+# CLI (for run_plan_bench.sh and trace capture; VAPR_BIN=.gpu_bundle/bin/vapr).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 build="${1:-build-gpu}"
 cmake -S . -B "$build" -G Ninja -DVAPR_ENABLE_HW=OFF -DCMAKE_CUDA_ARCHITECTURES=90 -DCMAKE_BUILD_TYPE=Release >/dev/null
-ninja -C "$build" planner_cuda_test planner_motion_cuda_test planner_kernels_bench
+ninja -C "$build" planner_cuda_test planner_motion_cuda_test planner_kernels_bench vapr
 rm -rf .gpu_bundle && mkdir -p .gpu_bundle/bin .gpu_bundle/lib
 cp "$build/tests/planner/planner_cuda_test" "$build/tests/planner/motion/planner_motion_cuda_test" \
-   "$build/bench/planner_kernels_bench" .gpu_bundle/bin/
+   "$build/bench/planner_kernels_bench" "$build/cli/vapr" .gpu_bundle/bin/
 ldd .gpu_bundle/bin/* | awk '/=>/ {print $3}' | sort -u |
   grep -vE '/(libc|libm|libdl|libpthread|librt|libgcc_s|libstdc\+\+)\.so' | xargs -r -I{} cp -L {} .gpu_bundle/lib/
 mkdir -p shared && cp -r ../shared/robots ../shared/mbm shared/ && rm -f shared/mbm/*.tar.bz2
@@ -23,4 +24,5 @@ VAPR_FAKEQUANT_INPUTS=$((1<<28)) .gpu_bundle/bin/planner_cuda_test --gtest_outpu
 .gpu_bundle/bin/planner_motion_cuda_test --gtest_output=json:$OUT/planner_motion_cuda_tests.json
 .gpu_bundle/bin/planner_kernels_bench --benchmark_min_time=0.05 \
   --benchmark_filter='copy_bandwidth|/B(100|2000)/|/B(2|100)xH32/' > $OUT/planner_kernels_bench.txt
+VAPR_BIN=.gpu_bundle/bin/vapr scripts/gpu/run_plan_bench.sh
 CMD

@@ -1,15 +1,22 @@
 #!/usr/bin/env bash
-# The motion planner's benchmark on the GPU machine (issue 5): builds the CUDA parts, checks the
-# CUDA motion kernels against the CPU ones, then runs `vapr plan-bench --backend cuda` on the
-# MotionBenchMaker set at FP32 and FP16 storage, default seeds first, then the large setting
-# while time allows (the whole script stays under 9 minutes). Results go to $OUT (8 files):
-#   default.json default.csv default.md default_times.dat default_times.gp   (fp32 + fp16, default seeds)
-#   large.json large.csv                                                      (fp32 + fp16, 2000 / 100 seeds)
-#   summary.txt   (CUDA test result, device, the tables; also printed last)
+# The motion planner's benchmark on the GPU machine (issue 5): `vapr plan-bench --backend cuda`
+# on the MotionBenchMaker set at FP32 and FP16 storage, default seeds and the large setting
+# (2000 / 100), inside one device call (PLAN_BENCH_BUDGET seconds, default 540).
+#
+# Every run covers all eight environments: a short probe per seed setting measures the wall
+# time of one problem, and each run then plans the first N problems of every environment
+# with N (<= 100, all) fitted to its share of the budget. Benchmark runs time phases only
+# (--no-kernel-timing: no events around kernels, so the timings are uninstrumented); the
+# per-kernel times come from the trace capture (traces/).
+#
+# Binary: VAPR_BIN (a bundle from bundle_planner_checks.sh), else it builds build-gpu here.
+# Results go to $OUT: default.{json,csv,md,_times.dat,_times.gp}, large.{json,csv,md},
+# probe_*.csv, summary.txt (device, N per run, the tables; also printed last).
 # Usage (from the repository root): scripts/gpu/run_plan_bench.sh [DATASET]
 #   DATASET defaults to shared/mbm/mb_set.json or ../shared/mbm/mb_set.json, whichever exists.
 set -uo pipefail
 t0=$(date +%s)
+budget_total=${PLAN_BENCH_BUDGET:-540}
 OUT=${OUT:-$PWD/plan_bench_out}
 mkdir -p "$OUT"
 dataset=${1:-}
@@ -29,35 +36,54 @@ summary="$OUT/summary.txt"
   nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv,noheader 2>/dev/null || echo "nvidia-smi: none"
 } > "$summary"
 
-cmake -S . -B build-gpu -G Ninja -DVAPR_ENABLE_HW=OFF -DCMAKE_CUDA_ARCHITECTURES=90 -DCMAKE_BUILD_TYPE=Release \
-  > "$OUT/.configure.log" 2>&1 || { tail -30 "$OUT/.configure.log"; exit 1; }
-ninja -C build-gpu vapr planner_motion_cuda_test > "$OUT/.build.log" 2>&1 || { tail -40 "$OUT/.build.log"; exit 1; }
-rm -f "$OUT/.configure.log" "$OUT/.build.log"
-echo "build done after $(( $(date +%s) - t0 )) s" >> "$summary"
+vapr=${VAPR_BIN:-}
+if [[ -z "$vapr" ]]; then
+  cmake -S . -B build-gpu -G Ninja -DVAPR_ENABLE_HW=OFF -DCMAKE_CUDA_ARCHITECTURES=90 -DCMAKE_BUILD_TYPE=Release \
+    > "$OUT/.configure.log" 2>&1 || { tail -30 "$OUT/.configure.log"; exit 1; }
+  ninja -C build-gpu vapr > "$OUT/.build.log" 2>&1 || { tail -40 "$OUT/.build.log"; exit 1; }
+  rm -f "$OUT/.configure.log" "$OUT/.build.log"
+  vapr=./build-gpu/cli/vapr
+  echo "build done after $(( $(date +%s) - t0 )) s" >> "$summary"
+fi
 
-echo "## CUDA motion kernels vs CPU" >> "$summary"
-./build-gpu/tests/planner/motion/planner_motion_cuda_test 2>&1 | grep -E "^\[ *(OK|FAILED|SKIPPED|PASSED) " >> "$summary"
-
-vapr=./build-gpu/cli/vapr
-left() { echo $(( 510 - ($(date +%s) - t0) )); }   # seconds until 8.5 minutes
-run_bench() {  # name seeds formats
-  local budget; budget=$(left)
-  if (( budget < 30 )); then echo "$1: skipped, no time left" >> "$summary"; return; fi
-  echo "$1: time limit $((budget - 20)) s" >> "$summary"
-  timeout $((budget + 15)) "$vapr" plan-bench --dataset "$dataset" --backend cuda --precision fp32 fp16 \
-    --seeds "$2" --formats "$3" --out "$OUT/$1" --time-limit $((budget - 20)) --quiet > "$OUT/.$1.md" 2> "$OUT/.$1.err"
+elapsed() { echo $(( $(date +%s) - t0 )); }
+bench() {  # name seeds problems time_limit formats precisions...
+  local name=$1 seeds=$2 problems=$3 limit=$4 formats=$5; shift 5
+  local s; s=$(date +%s%N)
+  timeout $((limit + 30)) "$vapr" plan-bench --dataset "$dataset" --backend cuda --precision "$@" \
+    --seeds "$seeds" --problems "$problems" --formats "$formats" --out "$OUT/$name" --time-limit "$limit" \
+    --no-kernel-timing --quiet > "$OUT/.$name.md" 2> "$OUT/.$name.err"
   local rc=$?
-  echo "$1: exit $rc after $(( $(date +%s) - t0 )) s" >> "$summary"
-  (( rc == 0 )) || tail -5 "$OUT/.$1.err" >> "$summary"
+  local wall; wall=$(awk -v a="$s" -v b="$(date +%s%N)" 'BEGIN { printf "%.1f", (b - a) / 1e9 }')
+  echo "$name: seeds $seeds, $problems problems/env, precision $*, exit $rc, wall ${wall} s (at $(elapsed) s)" >> "$summary"
+  (( rc == 0 )) || tail -5 "$OUT/.$name.err" >> "$summary"
+  echo "$wall"
 }
-run_bench default default json,csv,md,plot
-run_bench large large json,csv
+fit() {  # wall_of_probe probe_problems share_seconds runs -> problems per env (1..100)
+  # Each environment's run also pays one warm-up plan, counted as one more problem.
+  awk -v w="$1" -v p="$2" -v s="$3" -v r="$4" 'BEGIN { per = w / (8 * (p + 1)); n = int(s / (8 * per * r)) - 1;
+    if (n > 100) n = 100; if (n < 1) n = 1; print n }'
+}
+
+# Probes: 1 problem per environment, FP32, each seed setting (includes warm-up and start-up,
+# so N errs low).
+wd=$(bench probe_default default 1 60 csv fp32)
+wl=$(bench probe_large large 1 90 csv fp32)
+left=$(( budget_total - $(elapsed) - 20 ))
+share_default=$(( left * 45 / 100 ))
+share_large=$(( left - share_default ))
+n_default=$(fit "$wd" 1 "$share_default" 2)
+n_large=$(fit "$wl" 1 "$share_large" 2)
+echo "fitted: default $n_default problems/env in ${share_default} s, large $n_large in ${share_large} s" >> "$summary"
+bench default default "$n_default" "$share_default" json,csv,md,plot fp32 fp16 > /dev/null
+left=$(( budget_total - $(elapsed) - 15 ))
+bench large large "$n_large" "$left" json,csv,md fp32 fp16 > /dev/null
 for name in default large; do
   if [[ -f "$OUT/.$name.md" ]]; then
     echo >> "$summary"
     sed -n '1,/^## Phase/p' "$OUT/.$name.md" | grep -v '^## Phase' >> "$summary"
   fi
-  rm -f "$OUT/.$name.md" "$OUT/.$name.err"
 done
-echo "total $(( $(date +%s) - t0 )) s" >> "$summary"
+rm -f "$OUT"/.*.md "$OUT"/.*.err
+echo "total $(elapsed) s" >> "$summary"
 cat "$summary"
