@@ -4,8 +4,13 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <string>
 
 namespace vapr::cli {
+
+/// The command line vapr was started with ("vapr plan-bench --dataset ..."), for the
+/// provenance of what a command writes. Set once by main().
+const std::string& command_line();
 
 void add_formats_command(CLI::App& app);
 void add_convert_command(CLI::App& app);

@@ -4,11 +4,21 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
+#include <string>
 
 #include "cli/commands.h"
 #include "vapr/core/error.h"
 
+namespace vapr::cli {
+namespace {
+std::string g_command_line;
+}
+const std::string& command_line() { return g_command_line; }
+}  // namespace vapr::cli
+
 int main(int argc, char** argv) {
+  vapr::cli::g_command_line = "vapr";
+  for (int i = 1; i < argc; ++i) vapr::cli::g_command_line += std::string(" ") + argv[i];
   CLI::App app{
       "vapr: what would hardware FP32<->FPn converters (FP4..FP10) buy a GPU motion planner, "
       "and what would they cost?"};

@@ -80,10 +80,20 @@ void add_plan_bench_command(CLI::App& app) {
   cmd->add_flag("--no-geometric", [opts](int64_t) { opts->planner.geometric = false; }, "no graph seeding");
   cmd->add_flag("--no-kernel-timing", [opts](int64_t) { opts->planner.kernel_timing = false; },
                 "time phases only (no events around every kernel)");
+  cmd->add_option("--trace-dir", opts->trace_dir,
+                  "capture traces: time and record every kernel call, write DIR/<env>_<seeds>_<storage>.trace.json "
+                  "per run and environment (planning times become instrumented)");
+  cmd->add_option("--dump-tensors", opts->dump_dir,
+                  "with --trace-dir: tensor samples of each FP32 run's first problem per environment and the "
+                  "backend's fake-quant outputs for every catalog format, in DIR/<env>_<seeds>_fp32/ "
+                  "(for vapr rtl-verify --replay)");
+  cmd->add_option("--dump-values", opts->dump_values, "values per (phase, tensor) sample of --dump-tensors")
+      ->check(CLI::Range(1, 1 << 24));
   cmd->add_flag("--quiet", [opts](int64_t) { opts->progress = false; }, "no per-problem lines on stderr");
   cmd->callback([opts, precisions, seeds, out, dataset] {
     opts->dataset = *dataset;
     opts->out_prefix = *out;
+    opts->command = command_line();
     const std::vector<std::string> ps = precisions->empty() ? std::vector<std::string>{"fp32"} : *precisions;
     const std::vector<std::string> ss = seeds->empty() ? std::vector<std::string>{"default"} : *seeds;
     for (const std::string& s : ss) {

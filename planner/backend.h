@@ -9,6 +9,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <string>
 
@@ -30,6 +31,14 @@ class KernelBackend {
   /// Copy within the backend's memory (device to device), asynchronous.
   virtual void copy(void* dst, const void* src, size_t bytes) = 0;
   virtual void synchronize() = 0;
+  /// Values among `values` stored values of `bytes_per_value` (4, 2 or 1) bytes at `data` that
+  /// are not zero (+0 or -0, the sign bit being each value's top bit); synchronising. Trace
+  /// capture uses it for the tensors' fraction of non-zero entries.
+  virtual uint64_t count_nonzero(const void* data, uint64_t values, int bytes_per_value) = 0;
+  /// out[i] = FP32 bits of the fake-quant store of FP32 bits in[i] through `format` (what a
+  /// fake-quant tensor holds), for `count` values in the backend's memory; synchronising.
+  /// The tensor dumps that are replayed through the RTL (traces/README.md) come from here.
+  virtual void fake_quantize(const uint32_t* in, uint32_t* out, size_t count, const core::FpFormat& format) = 0;
 
   /// q [B,H,dof] -> poses [B,H,dof+1] and out_spheres.
   virtual void forward_kinematics(const KernelContext& ctx, const float* q, Transform* poses) = 0;

@@ -186,15 +186,18 @@ bool same_kernel_work(const KernelInvocation& a, const KernelInvocation& b) {
   for (size_t i = 0; i < a.tensors.size(); ++i) {
     const TensorAccess& x = a.tensors[i];
     const TensorAccess& y = b.tensors[i];
-    if (x.tensor != y.tensor || x.access != y.access || x.elements != y.elements || x.bytes != y.bytes ||
-        x.nonzero != y.nonzero)
-      return false;
+    // nonzero may differ: the model does not read it, and folding keeps its mean.
+    if (x.tensor != y.tensor || x.access != y.access || x.elements != y.elements || x.bytes != y.bytes) return false;
   }
   return true;
 }
 
-// Folds `k` (standing for k.repeat invocations) into `into`: times become the mean.
+// Folds `k` (standing for k.repeat invocations) into `into`: times and the tensors' non-zero
+// fractions become the mean.
 void merge_timing(KernelInvocation& into, const KernelInvocation& k, uint64_t into_weight, uint64_t k_weight) {
+  const double wi = static_cast<double>(into_weight), wk = static_cast<double>(k_weight);
+  for (size_t i = 0; i < into.tensors.size() && i < k.tensors.size(); ++i)
+    into.tensors[i].nonzero = (into.tensors[i].nonzero * wi + k.tensors[i].nonzero * wk) / (wi + wk);
   const double total = into.time_us * static_cast<double>(into_weight) + k.time_us * static_cast<double>(k_weight);
   into.time_us_min = std::min(into.time_us_min.value_or(into.time_us), k.time_us_min.value_or(k.time_us));
   into.time_us_max = std::max(into.time_us_max.value_or(into.time_us), k.time_us_max.value_or(k.time_us));

@@ -225,57 +225,65 @@ unsigned grid_for(int64_t threads, int block) { return static_cast<unsigned>((th
 
 }  // namespace
 
-void forward_kinematics(const KernelContext& ctx, const float* q, Transform* poses, Stream stream) {
-  if (ctx.items() == 0) return;
+LaunchShape forward_kinematics(const KernelContext& ctx, const float* q, Transform* poses, Stream stream) {
+  if (ctx.items() == 0) return {};
   fk_kernel<<<item_blocks(ctx), kItemThreads, 0, stream>>>(ctx, q, poses);
   VAPR_CUDA_CHECK(cudaGetLastError(), "fk_kernel");
+  return {static_cast<unsigned>(item_blocks(ctx)), static_cast<unsigned>(kItemThreads)};
 }
 
-void world_collision(const KernelContext& ctx, WorldView world, const CollisionParams& p, Stream stream) {
+LaunchShape world_collision(const KernelContext& ctx, WorldView world, const CollisionParams& p, Stream stream) {
   const int64_t rows = static_cast<int64_t>(ctx.items()) * ctx.model.spheres;
-  if (rows == 0) return;
+  if (rows == 0) return {};
   world_kernel<<<grid_for(rows, kRowThreads), kRowThreads, 0, stream>>>(ctx, world, p);
   VAPR_CUDA_CHECK(cudaGetLastError(), "world_kernel");
+  return {grid_for(rows, kRowThreads), static_cast<unsigned>(kRowThreads)};
 }
 
-void swept_collision(const KernelContext& ctx, WorldView world, const CollisionParams& p, Stream stream) {
+LaunchShape swept_collision(const KernelContext& ctx, WorldView world, const CollisionParams& p, Stream stream) {
   const int64_t rows = static_cast<int64_t>(ctx.items()) * ctx.model.spheres;
-  if (rows == 0) return;
+  if (rows == 0) return {};
   swept_kernel<<<grid_for(rows, kRowThreads), kRowThreads, 0, stream>>>(ctx, world, p);
   VAPR_CUDA_CHECK(cudaGetLastError(), "swept_kernel");
+  return {grid_for(rows, kRowThreads), static_cast<unsigned>(kRowThreads)};
 }
 
-void self_collision(const KernelContext& ctx, const SelfCollisionParams& p, Stream stream) {
-  if (ctx.items() == 0) return;
+LaunchShape self_collision(const KernelContext& ctx, const SelfCollisionParams& p, Stream stream) {
+  if (ctx.items() == 0) return {};
   self_kernel<<<item_blocks(ctx), kItemThreads, 0, stream>>>(ctx, p);
   VAPR_CUDA_CHECK(cudaGetLastError(), "self_kernel");
+  return {static_cast<unsigned>(item_blocks(ctx)), static_cast<unsigned>(kItemThreads)};
 }
 
-void gradient_sum(const KernelContext& ctx, Tensor world, float* sphere_cost, Stream stream) {
-  if (ctx.items() == 0) return;
+LaunchShape gradient_sum(const KernelContext& ctx, Tensor world, float* sphere_cost, Stream stream) {
+  if (ctx.items() == 0) return {};
   gradient_sum_kernel<<<item_blocks(ctx), kItemThreads, 0, stream>>>(ctx, world, sphere_cost);
   VAPR_CUDA_CHECK(cudaGetLastError(), "gradient_sum_kernel");
+  return {static_cast<unsigned>(item_blocks(ctx)), static_cast<unsigned>(kItemThreads)};
 }
 
-void pose_cost(const KernelContext& ctx, const Transform* poses, const PoseParams& p, float* cost, float* grad,
+LaunchShape pose_cost(const KernelContext& ctx, const Transform* poses, const PoseParams& p, float* cost, float* grad,
                Stream stream) {
-  if (ctx.items() == 0) return;
+  if (ctx.items() == 0) return {};
   pose_kernel<<<grid_for(ctx.items(), 128), 128, 0, stream>>>(ctx, poses, p, cost, grad);
   VAPR_CUDA_CHECK(cudaGetLastError(), "pose_kernel");
+  return {grid_for(ctx.items(), 128), 128u};
 }
 
-void limit_cost(const KernelContext& ctx, const float* q, const LimitParams& p, float* cost, float* grad_q,
+LaunchShape limit_cost(const KernelContext& ctx, const float* q, const LimitParams& p, float* cost, float* grad_q,
                 Stream stream) {
-  if (ctx.items() == 0) return;
+  if (ctx.items() == 0) return {};
   limit_kernel<<<grid_for(ctx.items(), 128), 128, 0, stream>>>(ctx, q, p, cost, grad_q);
   VAPR_CUDA_CHECK(cudaGetLastError(), "limit_kernel");
+  return {grid_for(ctx.items(), 128), 128u};
 }
 
-void backward_kinematics(const KernelContext& ctx, const Transform* poses, const float* pose_grad, float* grad_q,
+LaunchShape backward_kinematics(const KernelContext& ctx, const Transform* poses, const float* pose_grad, float* grad_q,
                          bool accumulate, Stream stream) {
-  if (ctx.items() == 0) return;
+  if (ctx.items() == 0) return {};
   backward_kernel<<<item_blocks(ctx), kItemThreads, 0, stream>>>(ctx, poses, pose_grad, grad_q, accumulate);
   VAPR_CUDA_CHECK(cudaGetLastError(), "backward_kernel");
+  return {static_cast<unsigned>(item_blocks(ctx)), static_cast<unsigned>(kItemThreads)};
 }
 
 void fake_quantize_bits(const uint32_t* in, uint32_t* out, size_t count, core::FpFormat format, Stream stream) {
@@ -305,6 +313,39 @@ void storage_round_trip(const float* in, float* out, int rows, Storage storage, 
   storage_kernel<<<grid_for(rows, 256), 256, 0, stream>>>(in, out, rows, plan, scratch);
   VAPR_CUDA_CHECK(cudaGetLastError(), "storage_kernel");
   VAPR_CUDA_CHECK(cudaFreeAsync(scratch, stream), "storage_kernel (free)");
+}
+
+namespace {
+
+__global__ void count_nonzero_kernel(const unsigned char* data, uint64_t values, int bytes_per_value,
+                                     unsigned long long* count) {
+  unsigned long long local = 0;
+  for (uint64_t i = blockIdx.x * static_cast<uint64_t>(blockDim.x) + threadIdx.x; i < values;
+       i += static_cast<uint64_t>(gridDim.x) * blockDim.x) {
+    const unsigned char* v = data + i * bytes_per_value;
+    unsigned any = v[bytes_per_value - 1] & 0x7fu;
+    for (int b = 0; b + 1 < bytes_per_value; ++b) any |= v[b];
+    local += any != 0;
+  }
+  atomicAdd(count, local);
+}
+
+}  // namespace
+
+uint64_t count_nonzero_values(const void* data, uint64_t values, int bytes_per_value, Stream stream) {
+  if (values == 0) return 0;
+  unsigned long long* count = nullptr;
+  VAPR_CUDA_CHECK(cudaMallocAsync(&count, sizeof(*count), stream), "count_nonzero (alloc)");
+  VAPR_CUDA_CHECK(cudaMemsetAsync(count, 0, sizeof(*count), stream), "count_nonzero (memset)");
+  const unsigned blocks = grid_for(static_cast<int64_t>(values < (1u << 20) ? values : (1u << 20)), 256);
+  count_nonzero_kernel<<<blocks, 256, 0, stream>>>(static_cast<const unsigned char*>(data), values, bytes_per_value,
+                                                   count);
+  VAPR_CUDA_CHECK(cudaGetLastError(), "count_nonzero_kernel");
+  unsigned long long host = 0;
+  VAPR_CUDA_CHECK(cudaMemcpyAsync(&host, count, sizeof(host), cudaMemcpyDeviceToHost, stream), "count_nonzero (copy)");
+  VAPR_CUDA_CHECK(cudaFreeAsync(count, stream), "count_nonzero (free)");
+  VAPR_CUDA_CHECK(cudaStreamSynchronize(stream), "count_nonzero (sync)");
+  return host;
 }
 
 }  // namespace vapr::planner::cuda

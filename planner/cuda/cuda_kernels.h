@@ -21,16 +21,16 @@ inline constexpr int kRowThreads = 256;
 
 using Stream = CUstream_st*;
 
-void forward_kinematics(const KernelContext& ctx, const float* q, Transform* poses, Stream stream);
-void world_collision(const KernelContext& ctx, WorldView world, const CollisionParams& p, Stream stream);
-void swept_collision(const KernelContext& ctx, WorldView world, const CollisionParams& p, Stream stream);
-void self_collision(const KernelContext& ctx, const SelfCollisionParams& p, Stream stream);
-void gradient_sum(const KernelContext& ctx, core::Tensor world, float* sphere_cost, Stream stream);
-void pose_cost(const KernelContext& ctx, const Transform* poses, const PoseParams& p, float* cost, float* grad,
+LaunchShape forward_kinematics(const KernelContext& ctx, const float* q, Transform* poses, Stream stream);
+LaunchShape world_collision(const KernelContext& ctx, WorldView world, const CollisionParams& p, Stream stream);
+LaunchShape swept_collision(const KernelContext& ctx, WorldView world, const CollisionParams& p, Stream stream);
+LaunchShape self_collision(const KernelContext& ctx, const SelfCollisionParams& p, Stream stream);
+LaunchShape gradient_sum(const KernelContext& ctx, core::Tensor world, float* sphere_cost, Stream stream);
+LaunchShape pose_cost(const KernelContext& ctx, const Transform* poses, const PoseParams& p, float* cost, float* grad,
                Stream stream);
-void limit_cost(const KernelContext& ctx, const float* q, const LimitParams& p, float* cost, float* grad_q,
+LaunchShape limit_cost(const KernelContext& ctx, const float* q, const LimitParams& p, float* cost, float* grad_q,
                 Stream stream);
-void backward_kinematics(const KernelContext& ctx, const Transform* poses, const float* pose_grad, float* grad_q,
+LaunchShape backward_kinematics(const KernelContext& ctx, const Transform* poses, const float* pose_grad, float* grad_q,
                          bool accumulate, Stream stream);
 
 /// Fake quantisation of `count` FP32 bit patterns through `format` (the store path of every
@@ -42,6 +42,10 @@ void fake_quantize_bits(const uint32_t* in, uint32_t* out, size_t count, core::F
 /// its inputs of mix(i, round_trip bits). `sums` holds count / chunk words.
 void fake_quantize_checksums(uint64_t count, int shift, uint64_t chunk, core::FpFormat format, uint64_t* sums,
                              Stream stream);
+
+/// Non-zero values (sign bit ignored) among `values` values of `bytes_per_value` (4, 2, 1)
+/// bytes at `data`; waits for the stream.
+uint64_t count_nonzero_values(const void* data, uint64_t values, int bytes_per_value, Stream stream);
 
 /// Storage round trip of `rows` rows through `storage` (store_row then load_row).
 void storage_round_trip(const float* in, float* out, int rows, Storage storage, Stream stream);

@@ -6,8 +6,10 @@
 #include <cuda_runtime_api.h>
 
 #include <cstddef>
+#include <cstdint>
 
 #include "planner/cuda/cuda_check.h"
+#include "planner/cuda/cuda_kernels.h"
 
 namespace vapr::planner::cuda {
 
@@ -43,6 +45,13 @@ class StreamMemory : public Backend {
     VAPR_CUDA_CHECK(cudaMemcpyAsync(dst, src, bytes, cudaMemcpyDeviceToDevice, stream_), "copy");
   }
   void synchronize() override { VAPR_CUDA_CHECK(cudaStreamSynchronize(stream_), "synchronize"); }
+  uint64_t count_nonzero(const void* data, uint64_t values, int bytes_per_value) override {
+    return count_nonzero_values(data, values, bytes_per_value, stream_);
+  }
+  void fake_quantize(const uint32_t* in, uint32_t* out, size_t count, const core::FpFormat& format) override {
+    fake_quantize_bits(in, out, count, format, stream_);
+    synchronize();
+  }
 
  protected:
   cudaStream_t stream_;

@@ -22,6 +22,13 @@ struct ModelRef {
   int spheres = 0;
 };
 
+/// The 1-D launch shape a CUDA launcher used (0 where nothing was launched, and on the CPU),
+/// returned so that trace capture can record it.
+struct LaunchShape {
+  unsigned grid = 0;
+  unsigned block = 0;
+};
+
 struct TensorBuffers {
   void* data[kTensors] = {};
   VAPR_HD void* operator[](core::Tensor t) const { return data[static_cast<int>(t)]; }

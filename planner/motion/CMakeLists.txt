@@ -7,6 +7,7 @@ add_library(vapr_planner_motion STATIC
   motion_planner.cpp
   validator.cpp
   plan_bench.cpp
+  tensor_dump.cpp
   cpu/motion_kernels_cpu.cpp)
 add_library(vapr::planner_motion ALIAS vapr_planner_motion)
 target_link_libraries(vapr_planner_motion

@@ -67,6 +67,7 @@ void LbfgsSolver::reset(int seeds, const std::vector<float>& x0, const std::vect
 
 void LbfgsSolver::step(BatchObjective& objective, bool first) {
   const LineSearch& ls = options_.line_search;
+  backend_.profiler().next_iteration();
   if (!first) backend_.lbfgs_direction(view_, ls);
   float* q = objective.candidates();
   backend_.lbfgs_candidates(view_, ls, q);

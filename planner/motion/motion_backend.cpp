@@ -2,7 +2,9 @@
 // motion launchers on host memory, timed with steady_clock.
 #include "planner/motion/motion_backend.h"
 
+#include <algorithm>
 #include <chrono>
+#include <string_view>
 
 #include "planner/cpu/cpu_kernels.h"
 #include "planner/cpu/host_memory.h"
@@ -14,6 +16,7 @@ void Profiler::begin_phase(const std::string& name) {
   if (phase_begin_ >= 0) end_phase();
   phase_ = name;
   phase_begin_ = clock_.record();
+  iteration_ = 0;
 }
 
 void Profiler::end_phase() {
@@ -25,12 +28,121 @@ void Profiler::end_phase() {
 
 int Profiler::kernel_begin() { return kernel_timing_ ? clock_.record() : -1; }
 
-void Profiler::kernel_end(const char* kernel, int begin_marker) {
+void Profiler::kernel_end(const char* kernel, int begin_marker, const KernelCall& call) {
   if (begin_marker < 0) {
     ++totals_[phase_].kernels[kernel].calls;
     return;
   }
   pending_.push_back({phase_, kernel, begin_marker, clock_.record()});
+  if (capture_ != nullptr) {
+    pending_.back().record = static_cast<long>(records_.size());
+    records_.push_back(describe(kernel, call));
+  }
+}
+
+void Profiler::set_capture(KernelBackend* backend) {
+  capture_ = backend;
+  if (backend != nullptr) kernel_timing_ = true;
+}
+
+std::vector<core::KernelInvocation> Profiler::take_trace() {
+  std::vector<core::KernelInvocation> out;
+  out.swap(records_);
+  return out;
+}
+
+namespace {
+
+struct TensorUse {
+  core::Tensor tensor;
+  core::Access access;
+};
+
+// The five tensors each cost kernel reads and writes (the kernel order of planner/backend.h).
+std::vector<TensorUse> tensor_uses(std::string_view kernel, core::Tensor world) {
+  using core::Access;
+  using T = core::Tensor;
+  if (kernel == "forward_kinematics") return {{T::kOutSpheres, Access::kWrite}};
+  if (kernel == "world_collision") return {{T::kOutSpheres, Access::kRead}, {T::kClosestPt, Access::kWrite}};
+  if (kernel == "swept_collision") return {{T::kOutSpheres, Access::kRead}, {T::kClosestPtSwept, Access::kWrite}};
+  if (kernel == "self_collision") return {{T::kOutSpheres, Access::kRead}, {T::kOutVec, Access::kWrite}};
+  if (kernel == "gradient_sum")
+    return {{world, Access::kRead}, {T::kOutVec, Access::kRead}, {T::kGradOutSpheres, Access::kWrite}};
+  if (kernel == "backward_kinematics") return {{T::kGradOutSpheres, Access::kRead}};
+  return {};
+}
+
+}  // namespace
+
+// One record of a kernel call: its tensors' elements and stored bytes from the precision
+// plan (per batch slice), the non-zero fraction of what it writes (counted on the backend,
+// after the call's end marker so the count is not timed), and the other buffers' bytes from
+// their shapes (joint angles, frames, costs; the world's few boxes are left out).
+core::KernelInvocation Profiler::describe(const char* kernel, const KernelCall& call) {
+  core::KernelInvocation k;
+  k.kernel = kernel;
+  k.phase = phase_ == "ik" ? core::Phase::kIk
+            : phase_ == "geometric" ? core::Phase::kGeometric
+            : phase_ == "trajopt" ? core::Phase::kTrajopt
+                                  : core::Phase::kOther;
+  k.attempt = static_cast<uint32_t>(attempt_);
+  k.iteration = static_cast<uint32_t>(iteration_);
+  if (call.shape.grid != 0) {
+    k.grid = {call.shape.grid, 1, 1};
+    k.block = {call.shape.block, 1, 1};
+  }
+  if (call.ctx == nullptr) return k;
+  const KernelContext& ctx = *call.ctx;
+  const PrecisionPlan& plan = ctx.plan;
+  const uint64_t items = static_cast<uint64_t>(ctx.items());
+  const uint64_t dof = static_cast<uint64_t>(ctx.model.dof);
+  const uint64_t frames = items * (dof + 1) * sizeof(Transform);
+  const std::string_view name(kernel);
+  if (name == "forward_kinematics") {
+    k.other_read_bytes = items * dof * 4;
+    k.other_write_bytes = frames;
+  } else if (name == "gradient_sum") {
+    k.other_write_bytes = items * 4;
+  } else if (name == "pose_cost") {
+    k.other_read_bytes = items * sizeof(Transform);
+    k.other_write_bytes = items * (1 + 6) * 4;
+  } else if (name == "limit_cost") {
+    k.other_read_bytes = items * dof * 4;
+    k.other_write_bytes = items * (1 + dof) * 4;
+  } else if (name == "backward_kinematics") {
+    k.other_read_bytes = frames + (call.pose_grad ? items * 6 * 4 : 0) + (call.accumulate ? items * dof * 4 : 0);
+    k.other_write_bytes = items * dof * 4;
+  }
+  for (const TensorUse& use : tensor_uses(name, call.world)) {
+    const int t = static_cast<int>(use.tensor);
+    const uint64_t rows_per_b =
+        plan.rows_per_batch[t] > 0 ? static_cast<uint64_t>(plan.rows_per_batch[t])
+                                   : static_cast<uint64_t>(ctx.horizon) * static_cast<uint64_t>(ctx.model.spheres);
+    core::TensorAccess a;
+    a.tensor = use.tensor;
+    a.access = use.access;
+    uint64_t nonzero = 0;
+    const bool count = use.access == core::Access::kWrite && ctx.tensors.data[t] != nullptr;
+    for (int slice = 0; slice < plan.slice_count; ++slice) {
+      const int first = slice * plan.batch_per_slice;
+      const int last = slice + 1 == plan.slice_count ? ctx.batch : std::min(ctx.batch, first + plan.batch_per_slice);
+      if (last <= first) continue;
+      const uint64_t rows = static_cast<uint64_t>(last - first) * rows_per_b;
+      const int row_bytes = planner::row_bytes(plan.codec[slice][t].storage);
+      a.elements += rows * 4;
+      a.bytes += rows * static_cast<uint64_t>(row_bytes);
+      if (count) {
+        if (slice == 0) capture_->synchronize();
+        const auto* base = static_cast<const unsigned char*>(ctx.tensors.data[t]) + plan.offset[slice][t];
+        nonzero += capture_->count_nonzero(base, rows * 4, row_bytes / 4);
+      }
+    }
+    if (count && a.elements > 0) nonzero_[t] = static_cast<double>(nonzero) / static_cast<double>(a.elements);
+    if (count && sampler_) sampler_(k, ctx, use.tensor);
+    a.nonzero = nonzero_[t];
+    k.tensors.push_back(a);
+  }
+  return k;
 }
 
 Profile Profiler::take() {
@@ -46,6 +158,7 @@ Profile Profiler::take() {
       KernelStat& k = ph.kernels[p.kernel];
       ++k.calls;
       k.ms += ms;
+      if (p.record >= 0) records_[static_cast<size_t>(p.record)].time_us = ms * 1000.0;
     }
   }
   pending_.clear();
@@ -79,38 +192,38 @@ class CpuMotionBackend final : public planner::cpu::HostMemory<MotionBackend> {
   std::string name() const override { return "cpu"; }
 
   void forward_kinematics(const KernelContext& ctx, const float* q, Transform* poses) override {
-    KernelScope t(profiler_, "forward_kinematics");
+    KernelScope t(profiler_, "forward_kinematics", KernelCall::cost(ctx));
     planner::cpu::forward_kinematics(ctx, q, poses);
   }
   void world_collision(const KernelContext& ctx, WorldView world, const CollisionParams& p) override {
-    KernelScope t(profiler_, "world_collision");
+    KernelScope t(profiler_, "world_collision", KernelCall::cost(ctx));
     planner::cpu::world_collision(ctx, world, p);
   }
   void swept_collision(const KernelContext& ctx, WorldView world, const CollisionParams& p) override {
-    KernelScope t(profiler_, "swept_collision");
+    KernelScope t(profiler_, "swept_collision", KernelCall::cost(ctx));
     planner::cpu::swept_collision(ctx, world, p);
   }
   void self_collision(const KernelContext& ctx, const SelfCollisionParams& p) override {
-    KernelScope t(profiler_, "self_collision");
+    KernelScope t(profiler_, "self_collision", KernelCall::cost(ctx));
     planner::cpu::self_collision(ctx, p);
   }
   void gradient_sum(const KernelContext& ctx, core::Tensor world, float* sphere_cost) override {
-    KernelScope t(profiler_, "gradient_sum");
+    KernelScope t(profiler_, "gradient_sum", KernelCall::cost(ctx, world));
     planner::cpu::gradient_sum(ctx, world, sphere_cost);
   }
   void pose_cost(const KernelContext& ctx, const Transform* poses, const PoseParams& p, float* cost,
                  float* grad) override {
-    KernelScope t(profiler_, "pose_cost");
+    KernelScope t(profiler_, "pose_cost", KernelCall::cost(ctx));
     planner::cpu::pose_cost(ctx, poses, p, cost, grad);
   }
   void limit_cost(const KernelContext& ctx, const float* q, const LimitParams& p, float* cost,
                   float* grad_q) override {
-    KernelScope t(profiler_, "limit_cost");
+    KernelScope t(profiler_, "limit_cost", KernelCall::cost(ctx));
     planner::cpu::limit_cost(ctx, q, p, cost, grad_q);
   }
   void backward_kinematics(const KernelContext& ctx, const Transform* poses, const float* pose_grad, float* grad_q,
                            bool accumulate) override {
-    KernelScope t(profiler_, "backward_kinematics");
+    KernelScope t(profiler_, "backward_kinematics", KernelCall::cost(ctx, core::Tensor::kClosestPt, pose_grad != nullptr, accumulate));
     planner::cpu::backward_kinematics(ctx, poses, pose_grad, grad_q, accumulate);
   }
 

@@ -8,6 +8,7 @@
 // the GPU, steady_clock on the CPU; events are resolved only when the profile is taken.
 #pragma once
 
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -15,6 +16,7 @@
 
 #include "planner/backend.h"
 #include "planner/motion/motion_launchers.h"
+#include "vapr/core/trace.h"
 
 namespace vapr::planner::motion {
 
@@ -31,6 +33,27 @@ struct PhaseStat {
 
 /// Per-phase times and per-kernel times and call counts, accumulated until taken.
 using Profile = std::map<std::string, PhaseStat>;
+
+/// What a kernel call touches, for trace capture. A null ctx marks a motion kernel (L-BFGS,
+/// line search, smoothness), which touches none of the five tensors.
+struct KernelCall {
+  const KernelContext* ctx = nullptr;
+  core::Tensor world = core::Tensor::kClosestPt;  ///< gradient_sum: the collision tensor it reads
+  bool pose_grad = false;                          ///< backward_kinematics: reads a pose gradient
+  bool accumulate = false;                         ///< backward_kinematics: adds into grad_q
+  LaunchShape shape;                               ///< the CUDA backend sets it after the launch
+
+  /// A cost kernel's call on `ctx`.
+  static KernelCall cost(const KernelContext& ctx, core::Tensor world = core::Tensor::kClosestPt,
+                         bool pose_grad = false, bool accumulate = false) {
+    KernelCall c;
+    c.ctx = &ctx;
+    c.world = world;
+    c.pose_grad = pose_grad;
+    c.accumulate = accumulate;
+    return c;
+  }
+};
 
 /// Markers in the backend's time line (events on the GPU, clock readings on the CPU).
 class Clock {
@@ -54,21 +77,45 @@ class Profiler {
   const std::string& phase() const { return phase_; }
   /// Brackets one kernel call; a no-op for the timing when kernel timing is off (counted still).
   int kernel_begin();
-  void kernel_end(const char* kernel, int begin_marker);
+  void kernel_end(const char* kernel, int begin_marker, const KernelCall& call = {});
   /// Waits for the markers, folds them into totals and returns and clears them.
   Profile take();
+
+  /// Trace capture: with a backend (which counts the tensors' non-zero values, synchronising
+  /// after each kernel), every kernel call becomes a trace record; nullptr turns it off.
+  /// Capture times each call, so it turns kernel timing on.
+  void set_capture(KernelBackend* backend);
+  bool capturing() const { return capture_ != nullptr; }
+  /// The planner's attempt and L-BFGS iteration, recorded with each call (the iteration counts
+  /// from 0 at every begin_phase).
+  void set_attempt(int attempt) { attempt_ = attempt; }
+  void next_iteration() { ++iteration_; }
+  /// The records captured so far, times resolved by the last take(); clears them.
+  std::vector<core::KernelInvocation> take_trace();
+  /// Called, while capturing, for each tensor a cost kernel writes, after the call finished
+  /// (so the tensor may be read back): the record so far, the call's context, the tensor.
+  using TensorSampler = std::function<void(const core::KernelInvocation&, const KernelContext&, core::Tensor)>;
+  void set_tensor_sampler(TensorSampler sampler) { sampler_ = std::move(sampler); }
 
  private:
   struct Pending {
     std::string phase, kernel;
     int from, to;
+    long record = -1;  ///< index into records_ when captured
   };
+  core::KernelInvocation describe(const char* kernel, const KernelCall& call);
   Clock& clock_;
   bool kernel_timing_ = true;
   std::string phase_ = "other";
   int phase_begin_ = -1;
   std::vector<Pending> pending_;
   Profile totals_;
+  KernelBackend* capture_ = nullptr;
+  int attempt_ = 0, iteration_ = 0;
+  std::vector<core::KernelInvocation> records_;
+  TensorSampler sampler_;
+  /// Last measured non-zero fraction of each tensor, for the calls that read it.
+  double nonzero_[core::kTensorCount] = {1, 1, 1, 1, 1};
 };
 
 class MotionBackend : public KernelBackend {
@@ -91,14 +138,18 @@ std::unique_ptr<MotionBackend> make_motion_backend(const std::string& name);
 /// RAII bracket of one timed kernel call.
 class KernelScope {
  public:
-  KernelScope(Profiler& p, const char* kernel) : p_(p), kernel_(kernel), marker_(p.kernel_begin()) {}
-  ~KernelScope() { p_.kernel_end(kernel_, marker_); }
+  KernelScope(Profiler& p, const char* kernel, KernelCall call = {})
+      : p_(p), kernel_(kernel), call_(call), marker_(p.kernel_begin()) {}
+  ~KernelScope() { p_.kernel_end(kernel_, marker_, call_); }
   KernelScope(const KernelScope&) = delete;
   KernelScope& operator=(const KernelScope&) = delete;
+  /// The launch shape the CUDA launcher used (recorded in captured traces).
+  void launched(LaunchShape shape) { call_.shape = shape; }
 
  private:
   Profiler& p_;
   const char* kernel_;
+  KernelCall call_;
   int marker_;
 };
 

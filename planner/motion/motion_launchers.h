@@ -5,6 +5,7 @@
 // on `stream` and check the launch naming the kernel.
 #pragma once
 
+#include "planner/kernels/args.h"
 #include "planner/motion/kernels/lbfgs.h"
 #include "planner/motion/kernels/smoothness.h"
 
@@ -32,12 +33,12 @@ namespace cuda {
 using Stream = CUstream_st*;
 inline constexpr int kLanes = 32;          ///< workers per seed: one warp
 inline constexpr int kWarpsPerBlock = 4;
-void lbfgs_direction(const LbfgsView& v, const LineSearch& ls, Stream stream);
-void lbfgs_candidates(const LbfgsView& v, const LineSearch& ls, float* q, Stream stream);
-void smoothness(const SmoothnessParams& sp, int candidates, const float* q, float* grad, float* cost, Stream stream);
-void candidate_reduce(const LbfgsView& v, const LineSearch& ls, const CandidateView& cv, const ReduceInputs& in,
+LaunchShape lbfgs_direction(const LbfgsView& v, const LineSearch& ls, Stream stream);
+LaunchShape lbfgs_candidates(const LbfgsView& v, const LineSearch& ls, float* q, Stream stream);
+LaunchShape smoothness(const SmoothnessParams& sp, int candidates, const float* q, float* grad, float* cost, Stream stream);
+LaunchShape candidate_reduce(const LbfgsView& v, const LineSearch& ls, const CandidateView& cv, const ReduceInputs& in,
                       Stream stream);
-void line_search_select(const LbfgsView& v, const LineSearch& ls, const CandidateView& cv, bool first,
+LaunchShape line_search_select(const LbfgsView& v, const LineSearch& ls, const CandidateView& cv, bool first,
                         Stream stream);
 }  // namespace cuda
 

@@ -443,6 +443,7 @@ PlanResult MotionPlanner::plan(const MbmProblem& problem) {
   const int dof = robot_.dof(), H = options_.horizon, T = impl_->to_seeds;
   Profiler& prof = backend_.profiler();
   prof.take();  // drop anything recorded before this plan
+  prof.take_trace();
   impl_->key = options_.seed ^ problem_key(problem);
   const std::vector<Obb> boxes = world_boxes(problem, options_.grasp_rule, options_.grasp);
   impl_->ik_ws.set_world(boxes);
@@ -496,6 +497,7 @@ PlanResult MotionPlanner::plan(const MbmProblem& problem) {
 
   for (int attempt = 0; attempt < options_.max_attempts && !result.success; ++attempt) {
     result.attempts = attempt + 1;
+    prof.set_attempt(attempt);
     prof.begin_phase("ik");
     const std::vector<std::vector<float>> goals = solve_ik(goal, start, attempt);
     prof.end_phase();

@@ -1,9 +1,12 @@
 // MotionBenchMaker benchmark runner (plan_bench.h).
 #include "planner/motion/plan_bench.h"
 
+#include "planner/motion/tensor_dump.h"
+
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <iostream>
@@ -13,6 +16,9 @@
 #include <sstream>
 
 #include "vapr/core/atomic_file.h"
+#include "vapr/core/precision_config.h"
+#include "vapr/core/provenance.h"
+#include "vapr/core/trace.h"
 #include "vapr/core/error.h"
 
 namespace vapr::planner::motion {
@@ -82,10 +88,54 @@ void add_profile(Profile* into, const Profile& p) {
   }
 }
 
+// One environment's captured kernel calls as a folded trace file (traces/README.md).
+void write_env_trace(const BenchOptions& o, const BenchRun& run, const std::string& env, const PlannerOptions& po,
+                     const std::string& device, int problems, std::vector<core::KernelInvocation> calls) {
+  core::Trace trace;
+  const std::string storage = storage_token(run);
+  const std::string gpu = device.rfind("cuda:", 0) == 0 ? device.substr(5) : device;
+  const nlohmann::json source = {{"gpu", gpu},
+                                 {"backend", o.backend},
+                                 {"env", env},
+                                 {"seeds", run.seeds},
+                                 {"ik_seeds", std::to_string(po.ik_seeds)},
+                                 {"to_seeds", std::to_string(po.to_seeds)},
+                                 {"storage", storage},
+                                 {"problems", std::to_string(problems)},
+                                 {"dataset", o.dataset.filename().string()},
+                                 {"command", o.command},
+                                 {"git_revision", git_revision()},
+                                 {"date", utc_timestamp()}};
+  trace.source_json = source.dump();
+  if (storage != "fp32") trace.precision_json = core::precision_config_to_json(run.precision);
+  trace.invocations = std::move(calls);
+  const core::Trace folded = core::fold_iterations(trace);
+  write_file_atomically(o.trace_dir / fmt::format("{}_{}_{}.trace.json", env, run.seeds, storage),
+                        core::trace_to_json(folded));
+}
+
 }  // namespace
+
+std::string storage_token(const BenchRun& run) {
+  bool all_fp32 = true;
+  for (const core::FpFormat& f : run.precision.formats) all_fp32 = all_fp32 && f.is_fp32();
+  if (all_fp32) return "fp32";
+  if (run.storage == StorageMode::kNative) {
+    const core::FpFormat& f = run.precision.formats[0];
+    if (f == core::kFp16) return "fp16";
+    if (f == core::kE4M3Fn) return "fp8";
+    if (f == core::kE5M2) return "fp8-e5m2";
+  }
+  std::string name = run.precision_name;
+  for (char& c : name)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-') c = '-';
+  return "fake-" + name;
+}
 
 BenchReport run_plan_bench(const BenchOptions& o) {
   if (o.runs.empty()) throw ConfigError("plan-bench: no runs");
+  if (!o.dump_dir.empty() && o.trace_dir.empty())
+    throw ConfigError("plan-bench: --dump-tensors needs --trace-dir (tensors are sampled during trace capture)");
   const std::vector<MbmProblem> all = load_mbm(o.dataset);
   std::vector<std::string> sets;
   for (const MbmProblem& p : all)
@@ -116,7 +166,13 @@ BenchReport run_plan_bench(const BenchOptions& o) {
       po.precision = run.precision;
       po.storage = run.storage;
       po.check_buffer = static_cast<float>(o.sphere_buffer);
+      if (!o.trace_dir.empty()) po.kernel_timing = true;
       MotionPlanner planner(*backend, robot, po);
+      backend->profiler().set_capture(o.trace_dir.empty() ? nullptr : backend.get());
+      std::vector<core::KernelInvocation> captured;
+      int captured_problems = 0;
+      std::unique_ptr<TensorDump> dump;
+      if (!o.dump_dir.empty() && storage_token(run) == "fp32") dump = std::make_unique<TensorDump>(*backend, o.dump_values);
       std::vector<const MbmProblem*> problems;
       for (const MbmProblem& p : all)
         if (p.set == env && (o.problems <= 0 || static_cast<int>(problems.size()) < o.problems)) problems.push_back(&p);
@@ -142,7 +198,11 @@ BenchReport run_plan_bench(const BenchOptions& o) {
           report.records.push_back(r);
           continue;
         }
+        if (dump && captured_problems == 0)
+          backend->profiler().set_tensor_sampler(
+              [&dump](const core::KernelInvocation& k, const KernelContext& ctx, core::Tensor t) { dump->sample(k, ctx, t); });
         const PlanResult res = planner.plan(*p);
+        backend->profiler().set_tensor_sampler(nullptr);
         r.planned = res.success;
         r.attempts = res.attempts;
         r.planning_ms = res.planning_ms;
@@ -151,6 +211,11 @@ BenchReport run_plan_bench(const BenchOptions& o) {
         r.trajopt_ms = phase_ms(res.profile, "trajopt");
         r.seed_kind = res.seed_kind;
         add_profile(&run_profile, res.profile);
+        if (backend->profiler().capturing()) {
+          std::vector<core::KernelInvocation> calls = backend->profiler().take_trace();
+          captured.insert(captured.end(), std::make_move_iterator(calls.begin()), std::make_move_iterator(calls.end()));
+          ++captured_problems;
+        }
         if (res.success) {
           ValidatorOptions vo;
           vo.sphere_buffer = o.sphere_buffer;
@@ -178,6 +243,12 @@ BenchReport run_plan_bench(const BenchOptions& o) {
                                    r.success ? "ok" : "FAIL", r.success ? "valid" : r.reason, r.planning_ms,
                                    r.attempts, r.seed_kind.empty() ? "-" : r.seed_kind);
         report.records.push_back(r);
+      }
+      if (backend->profiler().capturing()) {
+        backend->profiler().set_capture(nullptr);
+        if (captured_problems > 0)
+          write_env_trace(o, run, env, po, report.device, captured_problems, std::move(captured));
+        if (dump && dump->segments() > 0) dump->write(o.dump_dir / fmt::format("{}_{}_fp32", env, run.seeds), report.device);
       }
     }
     report.profiles.push_back({label, run_profile});

@@ -36,6 +36,16 @@ struct BenchOptions {
   int ik_seeds_override = 0, to_seeds_override = 0;  ///< > 0: replace the seed setting's counts
   double time_limit_s = 0;               ///< > 0: plan no new problem after this much wall time
   std::vector<std::string> formats = {"json", "csv", "md", "plot"};  ///< files to write
+  /// Non-empty: trace capture (traces/README.md). Every kernel call is timed and recorded, and
+  /// each run writes one vapr.trace/1 file per environment, folded over repeated iterations:
+  /// DIR/<env>_<seeds>_<storage>.trace.json. Planning times of such a run are instrumented.
+  std::filesystem::path trace_dir;
+  /// Non-empty (with trace_dir): tensor samples of the first problem of each FP32 run and
+  /// environment with the backend's fake-quant outputs (tensor_dump.h), in
+  /// DIR/<env>_<seeds>_fp32/, dump_values values per (phase, tensor).
+  std::filesystem::path dump_dir;
+  int dump_values = 4096;
+  std::string command;                   ///< the command line, recorded in traces
 };
 
 struct ProblemRecord {
@@ -73,6 +83,9 @@ BenchReport run_plan_bench(const BenchOptions& options);
 /// Markdown tables of a report (what the command prints).
 std::string bench_markdown(const BenchReport& report, const BenchOptions& options);
 void write_bench_outputs(const BenchReport& report, const BenchOptions& options);
+/// The storage token of a run in trace file names and the traces' source.storage: fp32, fp16,
+/// fp8 (native E4M3), fp8-e5m2, or fake-<name> for fake quantisation.
+std::string storage_token(const BenchRun& run);
 /// Nearest-rank percentile (0..100) of values; 0 for none.
 double percentile(std::vector<double> values, double pct);
 

@@ -49,6 +49,21 @@ TEST(Trace, FoldingKeepsTotalsAndShapes) {
   EXPECT_EQ(parse_trace(trace_to_json(folded), "f").invocations[0].repeat, 2u);
 }
 
+TEST(Trace, FoldingAveragesTheNonzeroFraction) {
+  Trace t;
+  for (double nonzero : {0.2, 0.4, 0.9}) {
+    KernelInvocation k;
+    k.kernel = "fk";
+    k.time_us = 1;
+    k.tensors.push_back({Tensor::kOutSpheres, Access::kWrite, 400, 1600, nonzero});
+    t.invocations.push_back(k);
+  }
+  const Trace folded = fold_repeats(t);
+  ASSERT_EQ(folded.invocations.size(), 1u);
+  EXPECT_EQ(folded.invocations[0].repeat, 3u);
+  EXPECT_NEAR(folded.invocations[0].tensors[0].nonzero, 0.5, 1e-12);
+}
+
 // Three identical planner iterations of two kernels, then a different one.
 Trace iterations_trace() {
   Trace t;

@@ -52,61 +52,61 @@ class CudaMotionBackend final : public planner::cuda::StreamMemory<MotionBackend
   std::string name() const override { return name_; }
 
   void forward_kinematics(const KernelContext& ctx, const float* q, Transform* poses) override {
-    KernelScope t(profiler_, "forward_kinematics");
-    planner::cuda::forward_kinematics(ctx, q, poses, stream_);
+    KernelScope t(profiler_, "forward_kinematics", KernelCall::cost(ctx));
+    t.launched(planner::cuda::forward_kinematics(ctx, q, poses, stream_));
   }
   void world_collision(const KernelContext& ctx, WorldView world, const CollisionParams& p) override {
-    KernelScope t(profiler_, "world_collision");
-    planner::cuda::world_collision(ctx, world, p, stream_);
+    KernelScope t(profiler_, "world_collision", KernelCall::cost(ctx));
+    t.launched(planner::cuda::world_collision(ctx, world, p, stream_));
   }
   void swept_collision(const KernelContext& ctx, WorldView world, const CollisionParams& p) override {
-    KernelScope t(profiler_, "swept_collision");
-    planner::cuda::swept_collision(ctx, world, p, stream_);
+    KernelScope t(profiler_, "swept_collision", KernelCall::cost(ctx));
+    t.launched(planner::cuda::swept_collision(ctx, world, p, stream_));
   }
   void self_collision(const KernelContext& ctx, const SelfCollisionParams& p) override {
-    KernelScope t(profiler_, "self_collision");
-    planner::cuda::self_collision(ctx, p, stream_);
+    KernelScope t(profiler_, "self_collision", KernelCall::cost(ctx));
+    t.launched(planner::cuda::self_collision(ctx, p, stream_));
   }
   void gradient_sum(const KernelContext& ctx, core::Tensor world, float* sphere_cost) override {
-    KernelScope t(profiler_, "gradient_sum");
-    planner::cuda::gradient_sum(ctx, world, sphere_cost, stream_);
+    KernelScope t(profiler_, "gradient_sum", KernelCall::cost(ctx, world));
+    t.launched(planner::cuda::gradient_sum(ctx, world, sphere_cost, stream_));
   }
   void pose_cost(const KernelContext& ctx, const Transform* poses, const PoseParams& p, float* cost,
                  float* grad) override {
-    KernelScope t(profiler_, "pose_cost");
-    planner::cuda::pose_cost(ctx, poses, p, cost, grad, stream_);
+    KernelScope t(profiler_, "pose_cost", KernelCall::cost(ctx));
+    t.launched(planner::cuda::pose_cost(ctx, poses, p, cost, grad, stream_));
   }
   void limit_cost(const KernelContext& ctx, const float* q, const LimitParams& p, float* cost,
                   float* grad_q) override {
-    KernelScope t(profiler_, "limit_cost");
-    planner::cuda::limit_cost(ctx, q, p, cost, grad_q, stream_);
+    KernelScope t(profiler_, "limit_cost", KernelCall::cost(ctx));
+    t.launched(planner::cuda::limit_cost(ctx, q, p, cost, grad_q, stream_));
   }
   void backward_kinematics(const KernelContext& ctx, const Transform* poses, const float* pose_grad, float* grad_q,
                            bool accumulate) override {
-    KernelScope t(profiler_, "backward_kinematics");
-    planner::cuda::backward_kinematics(ctx, poses, pose_grad, grad_q, accumulate, stream_);
+    KernelScope t(profiler_, "backward_kinematics", KernelCall::cost(ctx, core::Tensor::kClosestPt, pose_grad != nullptr, accumulate));
+    t.launched(planner::cuda::backward_kinematics(ctx, poses, pose_grad, grad_q, accumulate, stream_));
   }
 
   void lbfgs_direction(const LbfgsView& v, const LineSearch& ls) override {
     KernelScope t(profiler_, "lbfgs_direction");
-    cuda::lbfgs_direction(v, ls, stream_);
+    t.launched(cuda::lbfgs_direction(v, ls, stream_));
   }
   void lbfgs_candidates(const LbfgsView& v, const LineSearch& ls, float* q) override {
     KernelScope t(profiler_, "lbfgs_candidates");
-    cuda::lbfgs_candidates(v, ls, q, stream_);
+    t.launched(cuda::lbfgs_candidates(v, ls, q, stream_));
   }
   void smoothness(const SmoothnessParams& sp, int candidates, const float* q, float* grad, float* cost) override {
     KernelScope t(profiler_, "smoothness");
-    cuda::smoothness(sp, candidates, q, grad, cost, stream_);
+    t.launched(cuda::smoothness(sp, candidates, q, grad, cost, stream_));
   }
   void candidate_reduce(const LbfgsView& v, const LineSearch& ls, const CandidateView& cv,
                         const ReduceInputs& in) override {
     KernelScope t(profiler_, "candidate_reduce");
-    cuda::candidate_reduce(v, ls, cv, in, stream_);
+    t.launched(cuda::candidate_reduce(v, ls, cv, in, stream_));
   }
   void line_search_select(const LbfgsView& v, const LineSearch& ls, const CandidateView& cv, bool first) override {
     KernelScope t(profiler_, "line_search_select");
-    cuda::line_search_select(v, ls, cv, first, stream_);
+    t.launched(cuda::line_search_select(v, ls, cv, first, stream_));
   }
   Profiler& profiler() override { return profiler_; }
 

@@ -61,38 +61,43 @@ __global__ void __launch_bounds__(kBlock) select_kernel(LbfgsView v, LineSearch 
 
 }  // namespace
 
-void lbfgs_direction(const LbfgsView& v, const LineSearch& ls, Stream stream) {
-  if (v.seeds == 0) return;
+LaunchShape lbfgs_direction(const LbfgsView& v, const LineSearch& ls, Stream stream) {
+  if (v.seeds == 0) return {};
   direction_kernel<<<warp_blocks(v.seeds), kBlock, 0, stream>>>(v, ls);
   VAPR_CUDA_CHECK(cudaGetLastError(), "lbfgs_direction");
+  return {static_cast<unsigned>(warp_blocks(v.seeds)), static_cast<unsigned>(kBlock)};
 }
 
-void lbfgs_candidates(const LbfgsView& v, const LineSearch& ls, float* q, Stream stream) {
+LaunchShape lbfgs_candidates(const LbfgsView& v, const LineSearch& ls, float* q, Stream stream) {
   const size_t total = static_cast<size_t>(v.seeds) * ls.count * v.n;
-  if (total == 0) return;
+  if (total == 0) return {};
   const int blocks = static_cast<int>((total + 255) / 256 < 4096 ? (total + 255) / 256 : 4096);
   candidates_kernel<<<blocks, 256, 0, stream>>>(v, ls, q);
   VAPR_CUDA_CHECK(cudaGetLastError(), "lbfgs_candidates");
+  return {static_cast<unsigned>(blocks), static_cast<unsigned>(256)};
 }
 
-void smoothness(const SmoothnessParams& sp, int candidates, const float* q, float* grad, float* cost, Stream stream) {
-  if (candidates == 0) return;
+LaunchShape smoothness(const SmoothnessParams& sp, int candidates, const float* q, float* grad, float* cost, Stream stream) {
+  if (candidates == 0) return {};
   smoothness_kernel<<<warp_blocks(candidates), kBlock, 0, stream>>>(sp, candidates, q, grad, cost);
   VAPR_CUDA_CHECK(cudaGetLastError(), "smoothness");
+  return {static_cast<unsigned>(warp_blocks(candidates)), static_cast<unsigned>(kBlock)};
 }
 
-void candidate_reduce(const LbfgsView& v, const LineSearch& ls, const CandidateView& cv, const ReduceInputs& in,
+LaunchShape candidate_reduce(const LbfgsView& v, const LineSearch& ls, const CandidateView& cv, const ReduceInputs& in,
                       Stream stream) {
-  if (v.seeds == 0) return;
+  if (v.seeds == 0) return {};
   reduce_kernel<<<warp_blocks(v.seeds * ls.count), kBlock, 0, stream>>>(v, ls, cv, in);
   VAPR_CUDA_CHECK(cudaGetLastError(), "candidate_reduce");
+  return {static_cast<unsigned>(warp_blocks(v.seeds * ls.count)), static_cast<unsigned>(kBlock)};
 }
 
-void line_search_select(const LbfgsView& v, const LineSearch& ls, const CandidateView& cv, bool first,
+LaunchShape line_search_select(const LbfgsView& v, const LineSearch& ls, const CandidateView& cv, bool first,
                         Stream stream) {
-  if (v.seeds == 0) return;
+  if (v.seeds == 0) return {};
   select_kernel<<<warp_blocks(v.seeds), kBlock, 0, stream>>>(v, ls, cv, first);
   VAPR_CUDA_CHECK(cudaGetLastError(), "line_search_select");
+  return {static_cast<unsigned>(warp_blocks(v.seeds)), static_cast<unsigned>(kBlock)};
 }
 
 }  // namespace vapr::planner::motion::cuda

@@ -30,7 +30,8 @@
 // }
 //
 // Folding is lossless for what the model reads: the kernel order, shapes, tensors and bytes of
-// every folded invocation are identical, and time_us is their mean. A record stands for
+// every folded invocation are identical, and time_us (and each tensor's nonzero, which the
+// model does not read) is their mean. A record stands for
 // repeat * loop count invocations; in a loop, `iteration` is that of the loop's first pass.
 // read_trace() rejects malformed, truncated or inconsistent traces with vapr::TraceError naming
 // the file and the JSON position (byte offset for syntax, JSON pointer for content).
