@@ -8,3 +8,11 @@ if(TARGET vapr::planner)
   target_link_libraries(planner_kernels_bench PRIVATE vapr::planner benchmark::benchmark)
   vapr_warnings(planner_kernels_bench)
 endif()
+
+# The model's validation proxy (issue 8): kernels that move only a narrow format's bytes.
+if(VAPR_CUDA)
+  find_package(CUDAToolkit REQUIRED)
+  add_executable(traffic_proxy traffic_proxy.cu)
+  target_link_libraries(traffic_proxy PRIVATE vapr::core nlohmann_json::nlohmann_json CUDA::cudart)
+  target_compile_options(traffic_proxy PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr>)
+endif()

@@ -4,16 +4,16 @@
 # the robot and MotionBenchMaker data into shared/, and print how to run them on the GPU
 # machine (carry .gpu_bundle and shared with the call).
 #   scripts/gpu/bundle_planner_checks.sh [BUILD_DIR]
-# Bundles: planner_cuda_test, planner_motion_cuda_test, planner_kernels_bench and the `vapr`
-# CLI (for run_plan_bench.sh and trace capture; VAPR_BIN=.gpu_bundle/bin/vapr).
+# Bundles: planner_cuda_test, planner_motion_cuda_test, planner_kernels_bench, traffic_proxy
+# and the `vapr` CLI (for run_plan_bench.sh and run_trace_capture.sh; VAPR_BIN=.gpu_bundle/bin/vapr).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 build="${1:-build-gpu}"
 cmake -S . -B "$build" -G Ninja -DVAPR_ENABLE_HW=OFF -DCMAKE_CUDA_ARCHITECTURES=90 -DCMAKE_BUILD_TYPE=Release >/dev/null
-ninja -C "$build" planner_cuda_test planner_motion_cuda_test planner_kernels_bench vapr
+ninja -C "$build" planner_cuda_test planner_motion_cuda_test planner_kernels_bench traffic_proxy vapr
 rm -rf .gpu_bundle && mkdir -p .gpu_bundle/bin .gpu_bundle/lib
 cp "$build/tests/planner/planner_cuda_test" "$build/tests/planner/motion/planner_motion_cuda_test" \
-   "$build/bench/planner_kernels_bench" "$build/cli/vapr" .gpu_bundle/bin/
+   "$build/bench/planner_kernels_bench" "$build/bench/traffic_proxy" "$build/cli/vapr" .gpu_bundle/bin/
 ldd .gpu_bundle/bin/* | awk '/=>/ {print $3}' | sort -u |
   grep -vE '/(libc|libm|libdl|libpthread|librt|libgcc_s|libstdc\+\+)\.so' | xargs -r -I{} cp -L {} .gpu_bundle/lib/
 mkdir -p shared && cp -r ../shared/robots ../shared/mbm shared/ && rm -f shared/mbm/*.tar.bz2

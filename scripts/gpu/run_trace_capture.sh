@@ -5,11 +5,12 @@
 #   2. traces: the large setting (2000 / 100) for box_panda and table_pick_panda, 3 problems;
 #   3. a batch-size sweep on box_panda (IK/TO seeds 400/20, 1000/50, 4000/200): traces and
 #      uninstrumented benchmark runs (phase times) at FP32 / FP16 / FP8;
-#   4. ncu: DRAM bytes and L2 hit rate of the first IK and TO kernels of one box_panda
+#   4. traffic_proxy (bench/traffic_proxy.cu): kernels moving only a narrow format's bytes;
+#   5. ncu: DRAM bytes and L2 hit rate of the first IK and TO kernels of one box_panda
 #      problem (FP32 and FP16), L2 not flushed between kernels (--cache-control none).
 # Binary: VAPR_BIN (a bundle from bundle_planner_checks.sh). Data: shared/ (carried).
-# $OUT gets traces.tar.gz (traces/h100/, traces/h100_sweep/), dumps.tar.gz, bench.tar.gz,
-# ncu.tar.gz and summary.txt.
+# $OUT gets traces.tar.gz (traces/h100/, traces/h100_sweep/, traces/h100_proxy/), dumps.tar.gz,
+# bench.tar.gz, ncu.tar.gz and summary.txt.
 set -uo pipefail
 t0=$(date +%s)
 OUT=${OUT:-$PWD/trace_out}
@@ -18,7 +19,7 @@ dataset=${DATASET:-shared/mbm/mb_set.json}
 problems=${TRACE_PROBLEMS:-6}
 work=$(mktemp -d)
 summary="$OUT/summary.txt"
-mkdir -p "$OUT" "$work/traces/h100" "$work/traces/h100_sweep" "$work/dumps" "$work/bench" "$work/ncu"
+mkdir -p "$OUT" "$work/traces/h100" "$work/traces/h100_sweep" "$work/traces/h100_proxy" "$work/dumps" "$work/bench" "$work/ncu"
 elapsed() { echo $(( $(date +%s) - t0 )); }
 {
   echo "# run_trace_capture.sh $(date -u +%Y-%m-%dT%H:%M:%SZ)"
@@ -48,6 +49,9 @@ for size in 400:20 1000:50 4000:200; do
 done
 step bench_default "$vapr" plan-bench "${common[@]}" --precision fp32 fp16 e4m3 --envs box_panda --problems 10 \
   --no-kernel-timing --formats json,csv --out "$work/bench/bench_ik100_to2"
+proxy=${PROXY_BIN:-$(dirname "$vapr")/traffic_proxy}
+step proxy "$proxy" --out "$work/traces/h100_proxy" --repeats 50 --alu 4
+cp "$work/proxy.log" "$work/traces/h100_proxy/proxy_table.txt"
 if command -v ncu > /dev/null; then
   metrics=dram__bytes_read.sum,dram__bytes_write.sum,lts__t_sector_hit_rate.pct,gpu__time_duration.sum
   for p in fp32 fp16; do
