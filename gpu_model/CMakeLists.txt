@@ -1,9 +1,13 @@
-# gpu_model/: the GPU memory-traffic model (issue 8). For now: device profiles (devices/*.yaml,
-# schema vapr.device/1) and their loader, shared with sim/.
-add_library(vapr_gpu_model STATIC src/device_profile.cpp src/traffic_model.cpp)
+# gpu_model/: the GPU memory-traffic model (issue 8): device profiles (devices/*.yaml, schema
+# vapr.device/1) and their loader, shared with sim/; the traffic model; and the converter
+# timing that sim/ measured (vapr.converter-timing/1).
+add_library(vapr_gpu_model STATIC
+  src/device_profile.cpp
+  src/traffic_model.cpp
+  src/converter_timing.cpp)
 add_library(vapr::gpu_model ALIAS vapr_gpu_model)
 target_include_directories(vapr_gpu_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(vapr_gpu_model PUBLIC vapr::core PRIVATE fmt::fmt ${VAPR_YAML_TARGET})
+target_link_libraries(vapr_gpu_model PUBLIC vapr::core PRIVATE fmt::fmt nlohmann_json::nlohmann_json ${VAPR_YAML_TARGET})
 target_compile_definitions(vapr_gpu_model PRIVATE
   VAPR_DEVICES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/devices")
 vapr_warnings(vapr_gpu_model)

@@ -1,0 +1,60 @@
+// Converter timing measured by sim/ (schema `vapr.converter-timing/1`, sim/README.md), turned
+// into the traffic model's ConverterCost.
+//
+// The SystemC model measures, per format, one converter unit on its own (pack and unpack
+// latency in SM cycles, sustained values per cycle), the units per SM, and the SM instructions
+// per value it assumed for the SM placement. Only those numbers enter the model: the stream
+// speedups in the same file belong to sim/'s one-SM memory path, not to whole kernels.
+//
+// The model takes one ConverterCost per prediction, while a configuration may mix formats.
+// cost_for() takes the worst case over the configuration's narrowed formats (longest latency,
+// lowest throughput, most SM instructions per value): a kernel's converters must handle every
+// format it touches, and being pessimistic about the converter never inflates a speedup. In the
+// committed H100 table every format has the same latency and throughput within 8 %, so the
+// choice moves predictions little.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "vapr/core/fp_format.h"
+#include "vapr/core/precision_config.h"
+#include "vapr/gpu_model/traffic_model.h"
+
+namespace vapr::gpu_model {
+
+inline constexpr std::string_view kConverterTimingSchema = "vapr.converter-timing/1";
+
+/// One record of the table: what sim/ measured for one format.
+struct ConverterTimingEntry {
+  std::string format_name;  ///< as written in the file ("e4m3fn", "E3M2", "E5M10", ...)
+  core::FpFormat format;
+  int width_bits = 32;
+  int units_per_sm = 1;
+  double pack_latency_cycles = 0, unpack_latency_cycles = 0;      ///< SM cycles
+  double pack_values_per_cycle = 0, unpack_values_per_cycle = 0;  ///< per unit
+  double sm_ops_per_value = 0;  ///< SM placement: instructions per value (max of load, store)
+};
+
+struct ConverterTiming {
+  std::string file;
+  std::string device;  ///< the profile sim/ ran with
+  std::vector<ConverterTimingEntry> entries;
+
+  /// The entry for `format`: same exponent and mantissa bits (a converter's timing depends on
+  /// its datapath, not on the overflow or specials choice), else the same storage width.
+  /// Throws vapr::ConfigError naming the file and the format when neither exists.
+  const ConverterTimingEntry& entry_for(const core::FpFormat& format) const;
+
+  /// Worst case over the configuration's non-FP32 formats (see the file comment); the model's
+  /// defaults when every tensor is FP32 (no converter runs then).
+  ConverterCost cost_for(const core::PrecisionConfig& config) const;
+};
+
+/// Reads and validates a table; throws vapr::ConfigError naming the file and the JSON pointer
+/// of the first missing or bad field.
+ConverterTiming load_converter_timing(const std::filesystem::path& file);
+
+}  // namespace vapr::gpu_model

@@ -1,0 +1,142 @@
+// Reader of sim/'s converter timing table (vapr.converter-timing/1) and the worst-case
+// ConverterCost of a precision configuration; see converter_timing.h.
+#include "vapr/gpu_model/converter_timing.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "vapr/core/error.h"
+#include "vapr/core/format_name.h"
+
+namespace vapr::gpu_model {
+namespace {
+
+using Json = nlohmann::json;
+
+// Field access that names the file and JSON pointer of whatever is missing or wrong.
+class Reader {
+ public:
+  explicit Reader(std::string file) : file_(std::move(file)) {}
+
+  [[noreturn]] void fail(const std::string& pointer, const std::string& what) const {
+    throw ConfigError(fmt::format("{}: {}: {}", file_, pointer.empty() ? "/" : pointer, what));
+  }
+  const Json& member(const Json& j, const std::string& pointer, const std::string& key) const {
+    if (!j.is_object()) fail(pointer, "expected an object");
+    const auto it = j.find(key);
+    if (it == j.end()) fail(pointer + "/" + key, "missing");
+    return *it;
+  }
+  std::string string(const Json& j, const std::string& pointer, const std::string& key) const {
+    const Json& v = member(j, pointer, key);
+    if (!v.is_string()) fail(pointer + "/" + key, "expected a string");
+    return v.get<std::string>();
+  }
+  /// A finite number >= `min`.
+  double number(const Json& j, const std::string& pointer, const std::string& key, double min) const {
+    const Json& v = member(j, pointer, key);
+    if (!v.is_number()) fail(pointer + "/" + key, fmt::format("expected a number, found {}", v.dump()));
+    const double x = v.get<double>();
+    if (!std::isfinite(x) || x < min)
+      fail(pointer + "/" + key, fmt::format("{} is not a finite number >= {}", v.dump(), min));
+    return x;
+  }
+
+ private:
+  std::string file_;
+};
+
+}  // namespace
+
+ConverterTiming load_converter_timing(const std::filesystem::path& path) {
+  const std::string file = path.string();
+  std::ifstream in(path, std::ios::binary);
+  if (!in)
+    throw ConfigError(fmt::format("{}: cannot read converter timing (write one with `vapr sim --sweep catalog "
+                                  "--out reports/sim`, or pass --converter FILE)",
+                                  file));
+  std::stringstream text;
+  text << in.rdbuf();
+  Json root;
+  try {
+    root = Json::parse(text.str());
+  } catch (const Json::parse_error& e) {
+    throw ConfigError(fmt::format("{}: byte {}: malformed JSON: {}", file, e.byte, e.what()));
+  }
+  const Reader r(file);
+  const std::string schema = r.string(root, "", "schema");
+  if (schema != kConverterTimingSchema)
+    r.fail("/schema", fmt::format("'{}' (expected '{}')", schema, kConverterTimingSchema));
+
+  ConverterTiming timing;
+  timing.file = file;
+  timing.device = r.string(root, "", "device");
+  const Json& records = r.member(root, "", "records");
+  if (!records.is_array() || records.empty()) r.fail("/records", "expected a non-empty array");
+  for (size_t i = 0; i < records.size(); ++i) {
+    const Json& rec = records[i];
+    const std::string at = fmt::format("/records/{}", i);
+    ConverterTimingEntry e;
+    e.format_name = r.string(rec, at, "format");
+    try {
+      e.format = core::parse_format(e.format_name);
+    } catch (const ConfigError& err) {
+      r.fail(at + "/format", err.what());
+    }
+    e.width_bits = static_cast<int>(r.number(rec, at, "width_bits", 1));
+    e.units_per_sm = static_cast<int>(r.number(rec, at, "units_per_sm", 1));
+    const Json& unit = r.member(rec, at, "unit");
+    const Json& pack = r.member(unit, at + "/unit", "pack");
+    const Json& unpack = r.member(unit, at + "/unit", "unpack");
+    e.pack_latency_cycles = r.number(pack, at + "/unit/pack", "latency_cycles", 0);
+    e.unpack_latency_cycles = r.number(unpack, at + "/unit/unpack", "latency_cycles", 0);
+    e.pack_values_per_cycle = r.number(pack, at + "/unit/pack", "values_per_cycle", 1e-9);
+    e.unpack_values_per_cycle = r.number(unpack, at + "/unit/unpack", "values_per_cycle", 1e-9);
+    const Json& sm = r.member(rec, at, "sm");
+    for (const char* direction : {"load", "store"}) {
+      const Json& phase = r.member(sm, at + "/sm", direction);
+      e.sm_ops_per_value = std::max(
+          e.sm_ops_per_value, r.number(phase, fmt::format("{}/sm/{}", at, direction), "sm_ops_per_value", 0));
+    }
+    timing.entries.push_back(std::move(e));
+  }
+  return timing;
+}
+
+const ConverterTimingEntry& ConverterTiming::entry_for(const core::FpFormat& format) const {
+  for (const ConverterTimingEntry& e : entries)
+    if (e.format.exp_bits == format.exp_bits && e.format.man_bits == format.man_bits) return e;
+  for (const ConverterTimingEntry& e : entries)
+    if (e.format.values_per_word() == format.values_per_word()) return e;
+  throw ConfigError(fmt::format("{}: no converter timing for format {} (E{}M{}) or any format of its storage width",
+                                file, core::format_name(format), format.exp_bits, format.man_bits));
+}
+
+ConverterCost ConverterTiming::cost_for(const core::PrecisionConfig& config) const {
+  ConverterCost cost;
+  bool any = false;
+  for (const core::FpFormat& f : config.formats) {
+    if (f.is_fp32()) continue;
+    const ConverterTimingEntry& e = entry_for(f);
+    const double latency = std::max(e.pack_latency_cycles, e.unpack_latency_cycles);
+    const double throughput = std::min(e.pack_values_per_cycle, e.unpack_values_per_cycle) * e.units_per_sm;
+    if (!any) {
+      cost.latency_cycles = latency;
+      cost.values_per_cycle_per_sm = throughput;
+      cost.sm_issue_slots_per_value = e.sm_ops_per_value;
+      any = true;
+      continue;
+    }
+    cost.latency_cycles = std::max(cost.latency_cycles, latency);
+    cost.values_per_cycle_per_sm = std::min(cost.values_per_cycle_per_sm, throughput);
+    cost.sm_issue_slots_per_value = std::max(cost.sm_issue_slots_per_value, e.sm_ops_per_value);
+  }
+  return cost;
+}
+
+}  // namespace vapr::gpu_model
