@@ -5,9 +5,13 @@ add_executable(vapr
   convert_command.cpp
   verify_formats_command.cpp
   encode_file_command.cpp
-  trace_command.cpp)
+  trace_command.cpp
+  simulate_command.cpp)
 target_include_directories(vapr PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(vapr PRIVATE vapr::core vapr::verify CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(vapr PRIVATE vapr::core vapr::verify vapr::gpu_model CLI11::CLI11 nlohmann_json::nlohmann_json)
+# `vapr simulate` finds the repository's traces, configurations and reports here when the
+# current directory is not a checkout.
+target_compile_definitions(vapr PRIVATE VAPR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 vapr_warnings(vapr)
 if(VAPR_HAVE_YOSYS)
   target_sources(vapr PRIVATE synth_command.cpp)

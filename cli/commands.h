@@ -13,6 +13,7 @@ void add_verify_formats_command(CLI::App& app);
 void add_rtl_verify_command(CLI::App& app);
 void add_encode_file_command(CLI::App& app);
 void add_trace_command(CLI::App& app);
+void add_simulate_command(CLI::App& app);
 #if VAPR_WITH_PLANNER
 void add_plan_bench_command(CLI::App& app);
 #endif

@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
 #endif
   vapr::cli::add_encode_file_command(app);
   vapr::cli::add_trace_command(app);
+  vapr::cli::add_simulate_command(app);
 #if VAPR_WITH_PLANNER
   vapr::cli::add_plan_bench_command(app);
 #endif

@@ -2,3 +2,9 @@ vapr_add_test(cli_test cli_test.cc)
 target_compile_definitions(cli_test PRIVATE VAPR_BINARY="$<TARGET_FILE:vapr>")
 add_dependencies(cli_test vapr)
 target_link_libraries(cli_test PRIVATE vapr::core_headers nlohmann_json::nlohmann_json)
+
+vapr_add_test(simulate_cli_test simulate_command_test.cc)
+target_compile_definitions(simulate_cli_test PRIVATE VAPR_BINARY="$<TARGET_FILE:vapr>"
+  VAPR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(simulate_cli_test vapr)
+target_link_libraries(simulate_cli_test PRIVATE vapr::core nlohmann_json::nlohmann_json)

@@ -1,0 +1,199 @@
+// `vapr simulate`: FP32 kernel traces x precision configurations x device profiles through the
+// memory-traffic model (gpu_model/simulation.h); prints the speedup table, writes the report
+// files (gpu_model/simulation_report.h).
+//
+// Defaults are the repository's own data, found under the repository root: the current
+// directory when it is a vapr checkout (it has traces/ or configs/precision/), else the source
+// tree this binary was built from (as gpu_model finds its device profiles):
+//   traces      traces/h100/*fp32*.trace.json (the planner's captures: <env>_<seeds>_fp32)
+//   precision   configs/precision/vapr_default.yaml
+//   devices     every profile in gpu_model/devices/
+//   converter   reports/sim/converter_timing_catalog_h100_sxm5_80gb.json (`vapr sim --sweep`)
+//   out         reports/simulate/
+#include <fmt/format.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "cli/commands.h"
+#include "vapr/core/error.h"
+#include "vapr/core/precision_config.h"
+#include "vapr/gpu_model/converter_timing.h"
+#include "vapr/gpu_model/device_profile.h"
+#include "vapr/gpu_model/simulation.h"
+#include "vapr/gpu_model/simulation_report.h"
+
+namespace vapr::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using gpu_model::Placement;
+
+struct SimulateArgs {
+  std::vector<std::string> traces, precisions, devices;
+  std::string trace_device, converter, placement = "lsu", out;
+  double l2_fraction = gpu_model::ModelOptions{}.l2_usable_fraction;
+  double overlap = gpu_model::ModelOptions{}.overlap;
+  double launch_us = gpu_model::ModelOptions{}.launch_us;
+  bool peak_bandwidth = false;
+  bool quiet = false;
+};
+
+fs::path repo_root() {
+  const fs::path cwd = fs::current_path();
+  if (fs::is_directory(cwd / "traces") || fs::is_directory(cwd / "configs" / "precision")) return cwd;
+  return VAPR_SOURCE_DIR;
+}
+
+constexpr std::string_view kTraceLayout =
+    "traces/h100/<env>_<seeds>_fp32.trace.json (schema vapr.trace/1, source fields gpu, env, seeds, ik_seeds, "
+    "to_seeds, storage), captured from the planner on the GPU";
+
+bool is_fp32_trace_name(const fs::path& p) {
+  const std::string name = p.filename().string();
+  return name.ends_with(".trace.json") && name.find("fp32") != std::string::npos;
+}
+
+// --trace arguments: files as they are, folders expanded to their *fp32*.trace.json files.
+std::vector<fs::path> trace_files(const std::vector<std::string>& args, const fs::path& root) {
+  const bool defaulted = args.empty();
+  const std::vector<std::string> given = defaulted ? std::vector<std::string>{(root / "traces" / "h100").string()} : args;
+  std::vector<fs::path> files;
+  for (const std::string& a : given) {
+    if (fs::is_directory(a)) {
+      std::vector<fs::path> found;
+      for (const auto& entry : fs::directory_iterator(a))
+        if (entry.is_regular_file() && is_fp32_trace_name(entry.path())) found.push_back(entry.path());
+      std::sort(found.begin(), found.end());
+      if (found.empty())
+        throw ConfigError(fmt::format("{}: no FP32 traces (*fp32*.trace.json) in this folder; expected {}. Point "
+                                      "--trace at trace files or a folder of them",
+                                      a, kTraceLayout));
+      files.insert(files.end(), found.begin(), found.end());
+    } else if (fs::exists(a)) {
+      files.emplace_back(a);
+    } else if (defaulted) {
+      throw ConfigError(fmt::format("no traces: {} does not exist. Expected {}; until they are committed, pass "
+                                    "--trace FILE|DIR (a trace of `vapr trace` schema vapr.trace/1)",
+                                    a, kTraceLayout));
+    } else {
+      throw ConfigError(fmt::format("--trace {}: no such file or folder", a));
+    }
+  }
+  return files;
+}
+
+// --precision: a vapr.precision/1 file, or the name of a shipped one in configs/precision/.
+fs::path precision_file(const std::string& arg, const fs::path& root) {
+  if (fs::exists(arg)) return arg;
+  const fs::path shipped = root / "configs" / "precision" / (arg + ".yaml");
+  if (fs::exists(shipped)) return shipped;
+  std::string names;
+  if (fs::is_directory(root / "configs" / "precision"))
+    for (const auto& entry : fs::directory_iterator(root / "configs" / "precision"))
+      if (entry.path().extension() == ".yaml") names += (names.empty() ? "" : ", ") + entry.path().stem().string();
+  throw ConfigError(fmt::format("--precision {}: no such file, nor a shipped configuration (shipped: {})", arg,
+                                names.empty() ? "none" : names));
+}
+
+double checked(const char* option, double value, double lo, double hi) {
+  if (!std::isfinite(value) || value < lo || value > hi)
+    throw ConfigError(fmt::format("{} {}: expected a finite number in [{}, {}]", option, value, lo, hi));
+  return value;
+}
+
+std::string command_line(const CLI::App& cmd) {
+  std::string line = "vapr simulate";
+  for (const CLI::Option* opt : cmd.get_options()) {
+    if (opt->count() == 0 || opt->get_name() == "--help") continue;
+    line += " " + opt->get_name();
+    if (opt->get_items_expected_max() != 0)  // flags take no value
+      for (const std::string& r : opt->results()) line += " " + r;
+  }
+  return line;
+}
+
+void run_simulate(const SimulateArgs& a, const std::string& command) {
+  const fs::path root = repo_root();
+  auto progress = [&a](const std::string& line) {
+    if (!a.quiet) fmt::print(stderr, "{}\n", line), std::fflush(stderr);
+  };
+
+  gpu_model::SimulationInputs in;
+  in.options.placement = a.placement == "sm" ? Placement::kSmInstructions : Placement::kLoadStoreUnit;
+  in.options.l2_usable_fraction = checked("--l2-fraction", a.l2_fraction, 0.0, 1.0);
+  in.options.overlap = checked("--overlap", a.overlap, 0.0, 1.0);
+  in.options.launch_us = checked("--launch-us", a.launch_us, 0.0, 1e6);
+  in.options.measured_bandwidth = !a.peak_bandwidth;
+
+  // Where the traces are first (no traces yet is the likeliest problem), then the cheap inputs,
+  // so a typo fails before the traces are read.
+  const std::vector<fs::path> trace_paths = trace_files(a.traces, root);
+  const std::vector<std::string> device_names = a.devices.empty() ? gpu_model::shipped_device_names() : a.devices;
+  for (const std::string& d : device_names) in.devices.push_back(gpu_model::find_device_profile(d));
+  in.converter_file =
+      a.converter.empty() ? (root / "reports" / "sim" / "converter_timing_catalog_h100_sxm5_80gb.json").string()
+                          : a.converter;
+  const gpu_model::ConverterTiming timing = gpu_model::load_converter_timing(in.converter_file);
+  std::set<std::string> names;
+  for (const std::string& p : a.precisions.empty() ? std::vector<std::string>{"vapr_default"} : a.precisions) {
+    gpu_model::SimulationConfig c;
+    const fs::path file = precision_file(p, root);
+    c.file = file.string();
+    c.config = core::load_precision_config(file);
+    if (names.count(c.config.name)) c.config.name = file.stem().string();  // two files, one name: tell them apart
+    for (int i = 2; names.count(c.config.name); ++i) c.config.name = fmt::format("{}_{}", file.stem().string(), i);
+    names.insert(c.config.name);
+    c.converter = timing.cost_for(c.config);
+    in.configs.push_back(std::move(c));
+  }
+  for (const fs::path& f : trace_paths)
+    in.traces.push_back(gpu_model::load_simulation_trace(f, a.trace_device));
+  progress(fmt::format("simulate: {} traces, {} configurations, {} devices, {} placement, converter timing {}",
+                       in.traces.size(), in.configs.size(), in.devices.size(), a.placement, in.converter_file));
+
+  const gpu_model::SimulationResult result = gpu_model::simulate(std::move(in), progress);
+  gpu_model::SimulationReportOptions ro;
+  ro.out_dir = a.out.empty() ? root / "reports" / "simulate" : fs::path(a.out);
+  ro.gnuplot = gpu_model::find_gnuplot();
+  ro.command = command;
+  const gpu_model::SimulationReportFiles files = gpu_model::write_simulation_report(result, ro);
+  for (const std::string& note : files.notes) progress("simulate: note: " + note);
+  progress(fmt::format("simulate: wrote {} files to {}", files.written.size(), ro.out_dir.string()));
+  std::fputs(gpu_model::simulation_summary(result).c_str(), stdout);
+}
+
+}  // namespace
+
+void add_simulate_command(CLI::App& app) {
+  auto args = std::make_shared<SimulateArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "simulate", "Predict kernel times and speedups of precision configurations from FP32 traces on every device");
+  cmd->add_option("--trace", args->traces,
+                  "FP32 trace files or folders of *fp32*.trace.json (default: traces/h100/ of the repository)");
+  cmd->add_option("--precision", args->precisions,
+                  "vapr.precision/1 files or shipped names from configs/precision/ (default: vapr_default)");
+  cmd->add_option("--device", args->devices, "device profiles: shipped names or YAML files (default: all shipped)");
+  cmd->add_option("--trace-device", args->trace_device,
+                  "profile of the GPU the traces were measured on (default: from the traces' source.gpu)");
+  cmd->add_option("--converter", args->converter,
+                  "converter timing, vapr.converter-timing/1 (default: reports/sim/converter_timing_catalog_h100_sxm5_80gb.json)");
+  cmd->add_option("--placement", args->placement, "where conversion happens: lsu (proposed unit) or sm (instructions)")
+      ->check(CLI::IsMember({"lsu", "sm"}));
+  cmd->add_option("--out", args->out, "output folder (default: reports/simulate/ of the repository)");
+  cmd->add_option("--l2-fraction", args->l2_fraction, "share of L2 that keeps the five tensors, 0..1");
+  cmd->add_option("--overlap", args->overlap, "overlap of compute and DRAM time, 0..1");
+  cmd->add_option("--launch-us", args->launch_us, "fixed time of one kernel launch, us");
+  cmd->add_flag("--peak-bandwidth", args->peak_bandwidth, "use peak DRAM bandwidth, not the measured copy bandwidth");
+  cmd->add_flag("--quiet", args->quiet, "no progress lines on stderr");
+  cmd->callback([args, cmd] { run_simulate(*args, command_line(*cmd)); });
+}
+
+}  // namespace vapr::cli
