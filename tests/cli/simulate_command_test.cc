@@ -3,6 +3,7 @@
 // skips the PNGs, and bad inputs give one clear line and a non-zero exit.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
@@ -43,7 +44,8 @@ std::string read(const fs::path& p) {
   return s.str();
 }
 
-const fs::path kTmp = fs::path(::testing::TempDir()) / "simulate_cli";
+// One folder per process: CTest runs each test as its own process, several at a time.
+const fs::path kTmp = fs::path(::testing::TempDir()) / ("simulate_cli_" + std::to_string(::getpid()));
 const std::string kRepo = VAPR_SOURCE_DIR;
 
 // The source fields of the planner's captures (seed counts as strings, as JSON allows either).
@@ -89,11 +91,11 @@ std::string write_trace(const std::string& env, const std::string& seeds, int ik
 class SimulateCli : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    fs::remove_all(kTmp);
     write_trace("box_panda", "default", 100, 200);
     write_trace("box_panda", "large", 2000, 1000);
     write_trace("cage_panda", "large", 2000, 1000);
   }
+  static void TearDownTestSuite() { fs::remove_all(kTmp); }
   // Explicit inputs, never the repository's traces (they change as the lead commits them).
   static std::string args(const std::string& out, const std::string& extra = "") {
     return "simulate --quiet --trace " + (kTmp / "traces").string() + " --out " + (kTmp / out).string() + " " + extra;
@@ -177,10 +179,16 @@ TEST_F(SimulateCli, WithoutTracesSaysWhereTheyGoAndHowToPointAtOne) {
   EXPECT_NE(r.out.find("pass --trace FILE|DIR"), std::string::npos) << r.out;
 }
 
+// {traces} and {bad} stand for this process's folders (test names must not change per run).
 struct BadSimulate {
   std::string args;
   std::string message_part;
 };
+std::string expand(std::string text) {
+  for (const auto& [token, path] : {std::pair<std::string, fs::path>{"{traces}", kTmp / "traces"}, {"{bad}", kTmp / "bad"}})
+    for (size_t at; (at = text.find(token)) != std::string::npos;) text.replace(at, token.size(), path.string());
+  return text;
+}
 void PrintTo(const BadSimulate& b, std::ostream* os) { *os << b.args; }
 class SimulateCliBadInput : public SimulateCli, public ::testing::WithParamInterface<BadSimulate> {};
 
@@ -189,15 +197,15 @@ TEST_P(SimulateCliBadInput, FailsWithAClearLine) {
   std::ofstream(kTmp / "bad" / "cut_fp32.trace.json") << read(kTmp / "traces" / "box_panda_large_fp32.trace.json").substr(0, 200);
   std::ofstream(kTmp / "bad" / "bad_precision.yaml") << "schema: vapr.precision/1\ntensors:\n  out_vecs: e5m2\n";
   fs::create_directories(kTmp / "bad" / "empty");
-  const CommandResult r = run("simulate --quiet --out " + (kTmp / "bad_out").string() + " " + GetParam().args);
+  const CommandResult r = run("simulate --quiet --out " + (kTmp / "bad_out").string() + " " + expand(GetParam().args));
   EXPECT_EQ(r.exit_code, 2) << r.out;
-  EXPECT_NE(r.out.find(GetParam().message_part), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(expand(GetParam().message_part)), std::string::npos) << r.out;
   EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
   EXPECT_FALSE(fs::exists(kTmp / "bad_out" / "simulate.json"));
 }
 
-const std::string kTraces = "--trace " + (kTmp / "traces").string() + " ";
-const std::string kBad = (kTmp / "bad").string();
+const std::string kTraces = "--trace {traces} ";
+const std::string kBad = "{bad}";
 
 INSTANTIATE_TEST_SUITE_P(
     Table, SimulateCliBadInput,

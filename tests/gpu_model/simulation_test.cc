@@ -4,6 +4,7 @@
 #include "vapr/gpu_model/simulation.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -58,8 +59,22 @@ core::Trace synthetic_trace(const std::string& source, int ik_seeds = 500, int t
 const char* kSource =
     R"({"gpu": "NVIDIA H100 80GB HBM3", "env": "box_panda", "seeds": "large", "ik_seeds": 500, "to_seeds": "1000", "storage": "fp32"})";
 
+// One folder per process: CTest runs each test as its own process, several at a time.
+fs::path temp_dir() {
+  const fs::path dir = fs::path(::testing::TempDir()) / ("simulation_test_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  return dir;
+}
+
+// ... removed when the process's tests are done.
+class RemoveTempDir : public ::testing::Environment {
+ public:
+  void TearDown() override { fs::remove_all(temp_dir()); }
+};
+[[maybe_unused]] ::testing::Environment* const kRemoveTempDir = ::testing::AddGlobalTestEnvironment(new RemoveTempDir);
+
 std::string write_trace(const std::string& name, const core::Trace& t) {
-  const std::string path = ::testing::TempDir() + "/" + name;
+  const std::string path = (temp_dir() / name).string();
   std::ofstream(path) << core::trace_to_json(t);
   return path;
 }
@@ -134,8 +149,8 @@ TEST(Simulation, BadTracesNameTheFileAndField) {
   const std::string seeds = write_trace("s_fp32.trace.json", synthetic_trace(R"({"gpu": "H100", "ik_seeds": "many"})"));
   EXPECT_NE(message(seeds).find("/source/ik_seeds: 'many' is not a positive seed count"), std::string::npos) << message(seeds);
   std::string text = core::trace_to_json(synthetic_trace(kSource));
-  std::ofstream(::testing::TempDir() + "/cut_fp32.trace.json") << text.substr(0, text.size() / 2);
-  EXPECT_NE(message(::testing::TempDir() + "/cut_fp32.trace.json").find("malformed or truncated JSON"), std::string::npos);
+  std::ofstream(temp_dir() / "cut_fp32.trace.json") << text.substr(0, text.size() / 2);
+  EXPECT_NE(message((temp_dir() / "cut_fp32.trace.json").string()).find("malformed or truncated JSON"), std::string::npos);
   // Tensor bytes that are not FP32 (a trace captured with FP16 storage but labelled fp32).
   core::Trace half = synthetic_trace(kSource);
   half.invocations[0].tensors[0].bytes /= 2;
@@ -217,7 +232,7 @@ TEST(Simulation, TensorSizesScaleWithSeeds) {
 TEST(Simulation, ReportFilesExistAndParse) {
   const SimulationResult r = simulate(inputs({all("fp16_all", "fp16"), all("e4m3_all", "e4m3fn")}));
   SimulationReportOptions o;
-  o.out_dir = fs::path(::testing::TempDir()) / "simulate_report_no_gnuplot";
+  o.out_dir = temp_dir() / "simulate_report_no_gnuplot";
   fs::remove_all(o.out_dir);
   o.command = "test";
   const SimulationReportFiles files = write_simulation_report(r, o);
@@ -257,7 +272,7 @@ TEST(Simulation, ReportFilesExistAndParse) {
 TEST(Simulation, FailingGnuplotIsANoteNotAnError) {
   const SimulationResult r = simulate(inputs({all("fp16_all", "fp16")}));
   SimulationReportOptions o;
-  o.out_dir = fs::path(::testing::TempDir()) / "simulate_report_bad_gnuplot";
+  o.out_dir = temp_dir() / "simulate_report_bad_gnuplot";
   o.gnuplot = "/bin/false";
   const SimulationReportFiles files = write_simulation_report(r, o);
   ASSERT_EQ(files.notes.size(), 3u);  // one per plot
@@ -271,7 +286,7 @@ TEST(Simulation, FailingGnuplotIsANoteNotAnError) {
 TEST(Simulation, PlotsFollowWhetherGnuplotIsInstalled) {
   const SimulationResult r = simulate(inputs({all("fp16_all", "fp16")}));
   SimulationReportOptions o;
-  o.out_dir = fs::path(::testing::TempDir()) / "simulate_report_gnuplot";
+  o.out_dir = temp_dir() / "simulate_report_gnuplot";
   o.gnuplot = find_gnuplot();
   const SimulationReportFiles files = write_simulation_report(r, o);
   for (const char* png : {"speedups.png", "kernels.png", "tensor_sizes.png"}) {
