@@ -350,8 +350,11 @@ void write_tensor_sizes(const SimulationResult& r, const SimulationReportOptions
   for (const auto& [l2, devices] : l2_lines) {
     gp += fmt::format("set arrow {} from graph 0, first {} to graph 1, first {} nohead dt 2 lw 1.5 lc rgb '#aa0000'\n",
                       arrow, l2, l2);
-    gp += fmt::format("set label {} {} at graph 0.99, first {} right offset 0,0.6 font ',8' tc rgb '#aa0000'\n", arrow,
-                      gp_string(fmt::format("L2 {:g} MiB: {}", l2, devices)), l2);
+    // Labels alternate right below their line and left above it, so close sizes (H100 50,
+    // H200 60 MiB) do not collide.
+    gp += fmt::format("set label {} {} at graph {}, first {} {} offset 0,{} font ',8' tc rgb '#aa0000' front\n", arrow,
+                      gp_string(fmt::format("L2 {:g} MiB: {}", l2, devices)), arrow % 2 ? "0.99" : "0.01", l2,
+                      arrow % 2 ? "right" : "left", arrow % 2 ? "-0.9" : "0.9");
     ++arrow;
   }
   if (blocks.empty()) {
