@@ -233,8 +233,9 @@ Prediction TrafficModel::predict(const core::Trace& trace, const core::Precision
         m_path = std::max(m_cfg, convert_time);
         latency = n * cc.latency_cycles / target_.sm_clock_mhz.value;
       } else {
+        // Each warp scheduler issues one warp instruction, i.e. 32 thread instructions, a cycle.
         c_cfg += converted * cc.sm_issue_slots_per_value /
-                 (target_.warp_schedulers_per_sm.value * sm_cycles_per_us(target_));
+                 (32.0 * target_.warp_schedulers_per_sm.value * sm_cycles_per_us(target_));
       }
     }
     kp.fp32_us = combine(launch, c_target, m_fp32, o);

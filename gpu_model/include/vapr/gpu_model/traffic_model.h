@@ -17,8 +17,8 @@
 //   - Placement::kLoadStoreUnit (the proposed unit): a stage of the memory path converting
 //     values_per_cycle_per_sm values per SM cycle; the DRAM part becomes max(m, conversion
 //     time), plus the pipeline latency once per kernel;
-//   - Placement::kSmInstructions (today's FP16/FP8 paths): issue slots per converted value
-//     are added to the compute part.
+//   - Placement::kSmInstructions (today's FP16/FP8 paths): thread instructions per converted
+//     value are added to the compute part, at 32 per warp scheduler and cycle.
 // Moving to another device scales c by SMs x clock, m by bandwidth and the L2 model by its
 // capacity. Every parameter is stated in ModelOptions; none is fitted to the prediction.
 #pragma once
@@ -38,7 +38,9 @@ enum class Placement { kLoadStoreUnit, kSmInstructions };
 struct ConverterCost {
   double latency_cycles = 2;             ///< LSU placement: pipeline latency, SM cycles
   double values_per_cycle_per_sm = 32;   ///< LSU placement: sustained conversions per SM cycle
-  double sm_issue_slots_per_value = 1;   ///< SM placement: instruction issue slots per value
+  /// SM placement: thread instructions per converted value (sim/'s sm_ops_per_value); a warp
+  /// scheduler issues 32 of them (one warp instruction) a cycle.
+  double sm_issue_slots_per_value = 1;
 };
 
 struct ModelOptions {

@@ -1,0 +1,90 @@
+// The model's validation against real GPU runs (issue 8, `vapr validate-model`).
+//
+// Native storage paths: the model, calibrated on an FP32 trace, predicts every kernel under
+// FP16 (or FP8) storage of all five tensors with the conversion in SM instructions (today's
+// paths); the FP16/FP8 trace of the same problems and seeds measures it. Planner behaviour may
+// differ between the runs (attempts, graph seeding), so kernels are compared per call shape:
+// records are grouped by (phase, kernel, launch grid, tensor elements), each group's mean time
+// per call is compared, and phase and whole-run times weight the groups by the FP32 trace's
+// call counts. Shapes the narrow trace lacks are counted and left out.
+//
+// Traffic proxy (bench/traffic_proxy.cu): kernels that move only a narrow format's bytes, with
+// a stated number of integer instructions per value standing in for the conversion; the model
+// predicts each width from the FP32 proxy trace.
+#pragma once
+
+#include <array>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "vapr/core/precision_config.h"
+#include "vapr/core/trace.h"
+#include "vapr/gpu_model/device_profile.h"
+#include "vapr/gpu_model/traffic_model.h"
+
+namespace vapr::gpu_model {
+
+/// One call shape's measured and predicted times (all per call, microseconds).
+struct ShapeComparison {
+  std::string kernel;
+  core::Phase phase = core::Phase::kOther;
+  uint32_t grid = 0;
+  uint64_t elements = 0;          ///< values of the first tensor it touches (0: none)
+  uint64_t fp32_calls = 0;        ///< calls in the FP32 trace (the weight)
+  double fp32_us = 0;             ///< measured FP32
+  double measured_us = 0;         ///< measured under the narrow storage
+  double predicted_us = 0;        ///< model
+  double measured_speedup() const { return measured_us > 0 ? fp32_us / measured_us : 0; }
+  double predicted_speedup() const { return predicted_us > 0 ? fp32_us / predicted_us : 0; }
+  /// predicted / measured - 1.
+  double time_error() const { return measured_us > 0 ? predicted_us / measured_us - 1 : 0; }
+};
+
+/// Totals of a set of shapes, weighted by FP32 call counts.
+struct TimeTotals {
+  double fp32_us = 0, measured_us = 0, predicted_us = 0;
+  double measured_speedup() const { return measured_us > 0 ? fp32_us / measured_us : 0; }
+  double predicted_speedup() const { return predicted_us > 0 ? fp32_us / predicted_us : 0; }
+  /// (predicted - measured speedup) in percentage points.
+  double speedup_error_pp() const { return 100.0 * (predicted_speedup() - measured_speedup()); }
+  double time_error() const { return measured_us > 0 ? predicted_us / measured_us - 1 : 0; }
+};
+
+struct PathComparison {
+  std::string label;               ///< e.g. "box_panda/default fp16"
+  std::string storage;             ///< the narrow trace's source.storage
+  std::vector<ShapeComparison> shapes;
+  std::array<TimeTotals, core::kPhaseNames.size()> phases{};
+  TimeTotals total;
+  size_t unmatched_shapes = 0;     ///< FP32 shapes the narrow trace does not have
+  size_t kernels_within_10pct = 0; ///< shapes whose time error is under 10 %
+};
+
+/// Compares one narrow trace with the model's prediction from the FP32 trace of the same run.
+PathComparison compare_native_path(const core::Trace& fp32, const core::Trace& narrow,
+                                   const core::PrecisionConfig& config, const TrafficModel& model,
+                                   const std::string& label);
+
+/// One proxy run: values, width, measured and predicted producer + consumer time.
+struct ProxyComparison {
+  uint64_t values = 0;
+  int width = 32;
+  double fp32_us = 0, measured_us = 0, predicted_us = 0;  ///< producer + consumer, per pair
+  double predicted_dram_bytes = 0;                        ///< model, per pair
+  double measured_speedup() const { return measured_us > 0 ? fp32_us / measured_us : 0; }
+  double predicted_speedup() const { return predicted_us > 0 ? fp32_us / predicted_us : 0; }
+  double speedup_error_pp() const { return 100.0 * (predicted_speedup() - measured_speedup()); }
+};
+
+/// Reads DIR/proxy_measured.json and DIR/proxy_<N>_fp32.trace.json and predicts every width
+/// (SM placement, the proxy's thread instructions per value) on `device`. Throws vapr::Error
+/// naming the file on bad input.
+std::vector<ProxyComparison> compare_proxy(const std::filesystem::path& dir, const DeviceProfile& device,
+                                           const ModelOptions& options);
+
+/// Thread instructions per value of bench/traffic_proxy.cu's stand-in conversion with `alu`
+/// loop steps: 3 per step (shift, xor, add) and 3 for the lane's shift, mask and merge.
+inline double proxy_instructions_per_value(int alu) { return 3.0 * alu + 3.0; }
+
+}  // namespace vapr::gpu_model
