@@ -84,16 +84,76 @@ void add_profile(Profile* into, const Profile& p) {
 
 }  // namespace
 
-BenchReport run_plan_bench(const BenchOptions& o) {
-  if (o.runs.empty()) throw ConfigError("plan-bench: no runs");
-  const std::vector<MbmProblem> all = load_mbm(o.dataset);
+std::vector<std::string> select_environments(const std::vector<MbmProblem>& all, const std::filesystem::path& dataset,
+                                             const std::vector<std::string>& envs) {
   std::vector<std::string> sets;
   for (const MbmProblem& p : all)
     if (std::find(sets.begin(), sets.end(), p.set) == sets.end()) sets.push_back(p.set);
-  std::vector<std::string> chosen = o.envs.empty() ? sets : o.envs;
+  std::vector<std::string> chosen = envs.empty() ? sets : envs;
   for (const std::string& e : chosen)
     if (std::find(sets.begin(), sets.end(), e) == sets.end())
-      throw ConfigError(fmt::format("{}: no environment \"{}\" (sets: {})", o.dataset.string(), e, fmt::join(sets, ", ")));
+      throw ConfigError(fmt::format("{}: no environment \"{}\" (sets: {})", dataset.string(), e, fmt::join(sets, ", ")));
+  return chosen;
+}
+
+std::vector<const MbmProblem*> environment_problems(const std::vector<MbmProblem>& all, const std::string& env,
+                                                    int count) {
+  std::vector<const MbmProblem*> problems;
+  for (const MbmProblem& p : all)
+    if (p.set == env && (count <= 0 || static_cast<int>(problems.size()) < count)) problems.push_back(&p);
+  return problems;
+}
+
+ProblemRecord plan_and_validate(MotionPlanner& planner, const Validator& validator, const MbmProblem& p,
+                                double sphere_buffer, PlanResult* result) {
+  const PlannerOptions& po = planner.options();
+  ProblemRecord r;
+  r.set = p.set;
+  r.index = p.index;
+  r.ik_seeds = po.ik_seeds;
+  r.to_seeds = po.to_seeds;
+  if (p.skipped()) {
+    r.skipped = true;
+    return r;
+  }
+  PlanResult res = planner.plan(p);
+  r.planned = res.success;
+  r.attempts = res.attempts;
+  r.planning_ms = res.planning_ms;
+  r.ik_ms = phase_ms(res.profile, "ik");
+  r.geometric_ms = phase_ms(res.profile, "geometric");
+  r.trajopt_ms = phase_ms(res.profile, "trajopt");
+  r.seed_kind = res.seed_kind;
+  if (res.success) {
+    ValidatorOptions vo;
+    vo.sphere_buffer = sphere_buffer;
+    vo.position_tolerance = po.position_tolerance;
+    vo.rotation_tolerance = po.rotation_tolerance;
+    vo.step = po.interpolation_step;
+    vo.exclude_grasp_target = true;
+    vo.grasp = po.grasp;
+    const Verdict with_rule = validator.check(p, res.trajectory, res.dt, vo);
+    vo.exclude_grasp_target = false;
+    const Verdict no_rule = validator.check(p, res.trajectory, res.dt, vo);
+    r.success = with_rule.success;
+    r.success_no_rule = no_rule.success;
+    r.reason = with_rule.reason;
+    r.reason_no_rule = no_rule.reason;
+    r.position_error = with_rule.position_error;
+    r.rotation_error = with_rule.rotation_error;
+    r.path_length = res.path_length;
+    r.motion_time = res.motion_time;
+  } else {
+    r.reason = r.reason_no_rule = res.ik_solutions == 0 ? "no IK solution" : "no feasible trajectory";
+  }
+  if (result) *result = std::move(res);
+  return r;
+}
+
+BenchReport run_plan_bench(const BenchOptions& o) {
+  if (o.runs.empty()) throw ConfigError("plan-bench: no runs");
+  const std::vector<MbmProblem> all = load_mbm(o.dataset);
+  const std::vector<std::string> chosen = select_environments(all, o.dataset, o.envs);
   const Robot robot = load_default_robot();
   const Validator validator(robot, shared_data_dir() / "robots" / "franka" / "spheres.yaml");
   std::unique_ptr<MotionBackend> backend = make_motion_backend(o.backend);
@@ -117,9 +177,7 @@ BenchReport run_plan_bench(const BenchOptions& o) {
       po.storage = run.storage;
       po.check_buffer = static_cast<float>(o.sphere_buffer);
       MotionPlanner planner(*backend, robot, po);
-      std::vector<const MbmProblem*> problems;
-      for (const MbmProblem& p : all)
-        if (p.set == env && (o.problems <= 0 || static_cast<int>(problems.size()) < o.problems)) problems.push_back(&p);
+      const std::vector<const MbmProblem*> problems = environment_problems(all, env, o.problems);
       // One-time warm-up (first launches, plan caches, allocator): timed and reported apart.
       for (const MbmProblem* p : problems)
         if (!p->skipped() && !out_of_time()) {
@@ -131,48 +189,14 @@ BenchReport run_plan_bench(const BenchOptions& o) {
           ++report.not_run;
           continue;
         }
-        ProblemRecord r;
+        PlanResult res;
+        ProblemRecord r = plan_and_validate(planner, validator, *p, o.sphere_buffer, &res);
         r.run = label;
-        r.set = env;
-        r.index = p->index;
-        r.ik_seeds = po.ik_seeds;
-        r.to_seeds = po.to_seeds;
-        if (p->skipped()) {
-          r.skipped = true;
+        if (r.skipped) {
           report.records.push_back(r);
           continue;
         }
-        const PlanResult res = planner.plan(*p);
-        r.planned = res.success;
-        r.attempts = res.attempts;
-        r.planning_ms = res.planning_ms;
-        r.ik_ms = phase_ms(res.profile, "ik");
-        r.geometric_ms = phase_ms(res.profile, "geometric");
-        r.trajopt_ms = phase_ms(res.profile, "trajopt");
-        r.seed_kind = res.seed_kind;
         add_profile(&run_profile, res.profile);
-        if (res.success) {
-          ValidatorOptions vo;
-          vo.sphere_buffer = o.sphere_buffer;
-          vo.position_tolerance = po.position_tolerance;
-          vo.rotation_tolerance = po.rotation_tolerance;
-          vo.step = po.interpolation_step;
-          vo.exclude_grasp_target = true;
-          vo.grasp = po.grasp;
-          const Verdict with_rule = validator.check(*p, res.trajectory, res.dt, vo);
-          vo.exclude_grasp_target = false;
-          const Verdict no_rule = validator.check(*p, res.trajectory, res.dt, vo);
-          r.success = with_rule.success;
-          r.success_no_rule = no_rule.success;
-          r.reason = with_rule.reason;
-          r.reason_no_rule = no_rule.reason;
-          r.position_error = with_rule.position_error;
-          r.rotation_error = with_rule.rotation_error;
-          r.path_length = res.path_length;
-          r.motion_time = res.motion_time;
-        } else {
-          r.reason = r.reason_no_rule = res.ik_solutions == 0 ? "no IK solution" : "no feasible trajectory";
-        }
         if (o.progress)
           std::cerr << fmt::format("[{}] {}[{}]: {} ({}) {:.1f} ms, {} attempt(s), seed {}\n", label, env, p->index,
                                    r.success ? "ok" : "FAIL", r.success ? "valid" : r.reason, r.planning_ms,

@@ -70,6 +70,24 @@ struct BenchReport {
 };
 
 BenchReport run_plan_bench(const BenchOptions& options);
+
+// The pieces of run_plan_bench that other drivers (the format search) share with it, so that
+// they plan, select and judge exactly as the benchmark does.
+
+/// The environments to run: `envs` (every set of `problems`, in file order, when empty);
+/// throws ConfigError naming `dataset` and the unknown environment.
+std::vector<std::string> select_environments(const std::vector<MbmProblem>& problems,
+                                             const std::filesystem::path& dataset,
+                                             const std::vector<std::string>& envs);
+/// The first `count` problems of environment `env` (all when count <= 0), skipped ones included.
+std::vector<const MbmProblem*> environment_problems(const std::vector<MbmProblem>& problems, const std::string& env,
+                                                    int count);
+/// Plans one problem and judges a planned trajectory with the validator, with and without the
+/// grasp-target rule (validator sphere buffer `sphere_buffer`, the planner's tolerances and
+/// grasp rule): the record plan-bench keeps for it, `run` left empty. A skipped problem is
+/// not planned (record marked skipped). `result`, when given, receives the plan.
+ProblemRecord plan_and_validate(MotionPlanner& planner, const Validator& validator, const MbmProblem& problem,
+                                double sphere_buffer, PlanResult* result = nullptr);
 /// Markdown tables of a report (what the command prints).
 std::string bench_markdown(const BenchReport& report, const BenchOptions& options);
 void write_bench_outputs(const BenchReport& report, const BenchOptions& options);
