@@ -1,0 +1,131 @@
+// Evaluating configurations: the interface the search logic calls (so that it can be tested
+// with a synthetic success function), the state file that caches every finished evaluation,
+// and the cached front end the phases use.
+//
+// State file (`vapr.search-state/1`, JSON), rewritten atomically after every evaluation, so a
+// crash or an interruption loses no finished evaluation:
+//
+//   {"schema": "vapr.search-state/1",
+//    "settings": {...},                     # what an evaluation's result depends on
+//    "environments": {"box_panda": {"evaluations": [
+//        {"config": "E4M3,E8M23,E8M23,E8M23,E8M23", "successes": 17, "problems": 20, "seconds": 41.2}]}}}
+//
+// A state file whose settings differ from the run's is refused (ConfigError naming the file
+// and the field), because its results would not be those of this run's planner.
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "planner/search/search_space.h"
+
+namespace vapr::planner::search {
+
+struct Evaluation {
+  int successes = 0;   ///< problems solved (validator, grasp-target rule)
+  int problems = 0;    ///< problems counted
+  double seconds = 0;  ///< time spent on it (summed over the problems; 0 for synthetic ones)
+};
+
+/// Called once per finished evaluation with its index in the batch; calls are serialised.
+using EvaluationDone = std::function<void(size_t index, const Evaluation& evaluation)>;
+/// Polled before starting work; once true, no new evaluation is started.
+using StopRequested = std::function<bool()>;
+
+class ConfigEvaluator {
+ public:
+  virtual ~ConfigEvaluator() = default;
+  /// Evaluates every configuration of `batch` (in any order, possibly concurrently) and
+  /// reports each through `done` as it finishes. Configurations not finished when `stop`
+  /// turns true are not reported.
+  virtual void evaluate(const std::vector<Genome>& batch, const EvaluationDone& done, const StopRequested& stop) = 0;
+  /// Problems each evaluation counts.
+  virtual int problems() const = 0;
+};
+
+/// A synthetic evaluator: successes = f(genome) out of `problems`, one at a time (tests).
+class FunctionEvaluator final : public ConfigEvaluator {
+ public:
+  FunctionEvaluator(int problems, std::function<int(const Genome&)> successes)
+      : problems_(problems), successes_(std::move(successes)) {}
+  void evaluate(const std::vector<Genome>& batch, const EvaluationDone& done, const StopRequested& stop) override;
+  int problems() const override { return problems_; }
+  int calls() const { return calls_; }
+
+ private:
+  int problems_;
+  std::function<int(const Genome&)> successes_;
+  int calls_ = 0;
+};
+
+/// The evaluations of every environment, backed by the state file (none: memory only).
+class EvaluationCache {
+ public:
+  /// Loads `path` when it exists (checking schema, fields and that its settings equal
+  /// `settings`); throws ConfigError naming the file and the field.
+  EvaluationCache(std::filesystem::path path, nlohmann::json settings);
+
+  const Evaluation* find(const std::string& env, const Genome& genome) const;
+  /// Records an evaluation and rewrites the state file atomically. Thread-safe.
+  void store(const std::string& env, const Genome& genome, const Evaluation& evaluation);
+  size_t size(const std::string& env) const;
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  void save() const;
+  std::filesystem::path path_;
+  nlohmann::json settings_;
+  std::map<std::string, std::map<std::string, Evaluation>> envs_;  ///< env -> genome key -> result
+  mutable std::mutex mutex_;
+};
+
+/// Thrown when the stop request (time limit) left configurations of a batch unevaluated;
+/// every finished evaluation is in the state file by then.
+class SearchStopped : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// The phases' view of one environment: serves repeated configurations from the cache, sends
+/// the rest to the evaluator in one batch, stores each result as it finishes.
+class CachedEvaluator {
+ public:
+  /// `progress` (may be empty) gets one line per evaluation served or finished.
+  CachedEvaluator(ConfigEvaluator& inner, EvaluationCache& cache, std::string env, StopRequested stop = {},
+                  std::function<void(const std::string&)> progress = {});
+
+  /// Results in batch order; throws SearchStopped when the stop request left some out.
+  std::vector<Evaluation> evaluate(const std::vector<Genome>& batch);
+  Evaluation evaluate(const Genome& genome) { return evaluate(std::vector<Genome>{genome}).front(); }
+
+  int problems() const { return inner_.problems(); }
+  const std::string& env() const { return env_; }
+  /// A progress line of the phases ("[env] " prefixed).
+  void note(const std::string& line) const {
+    if (progress_) progress_("[" + env_ + "] " + line);
+  }
+  int new_evaluations() const { return new_; }
+  int cached_evaluations() const { return cached_; }
+  /// Wall time spent waiting for the evaluator (s).
+  double evaluation_seconds() const { return seconds_; }
+  /// Every configuration this run asked for, with its result.
+  const std::map<Genome, Evaluation>& seen() const { return seen_; }
+
+ private:
+  ConfigEvaluator& inner_;
+  EvaluationCache& cache_;
+  std::string env_;
+  StopRequested stop_;
+  std::function<void(const std::string&)> progress_;
+  int new_ = 0, cached_ = 0;
+  double seconds_ = 0;
+  std::map<Genome, Evaluation> seen_;
+};
+
+}  // namespace vapr::planner::search

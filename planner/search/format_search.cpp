@@ -1,0 +1,406 @@
+// The per-environment format search and its reports (format_search.h).
+#include "planner/search/format_search.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <iostream>
+#include <sstream>
+
+#include "planner/motion/plan_bench.h"
+#include "vapr/core/atomic_file.h"
+#include "vapr/core/error.h"
+#include "vapr/core/format_name.h"
+#include "vapr/core/provenance.h"
+
+namespace vapr::planner::search {
+
+namespace {
+
+using nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+double rate(const Evaluation& e) { return e.problems ? static_cast<double>(e.successes) / e.problems : 0.0; }
+
+std::string tensor_label(size_t t) { return std::string(core::kTensorNames[t]); }
+
+/// Fewest bits, then least traffic, then most successes, then catalog order.
+bool better_answer(const std::pair<Genome, Evaluation>& a, const std::pair<Genome, Evaluation>& b,
+                   const TensorTraffic& traffic) {
+  if (total_bits(a.first) != total_bits(b.first)) return total_bits(a.first) < total_bits(b.first);
+  const double ta = traffic_bytes(a.first, traffic), tb = traffic_bytes(b.first, traffic);
+  if (ta != tb) return ta < tb;
+  if (a.second.successes != b.second.successes) return a.second.successes > b.second.successes;
+  return a.first < b.first;
+}
+
+std::string genome_formats(const Genome& g) {
+  std::vector<std::string> parts;
+  for (size_t t = 0; t < g.size(); ++t) parts.push_back(tensor_label(t) + " " + format_label(g[t]));
+  return fmt::format("{}", fmt::join(parts, ", "));
+}
+
+json evaluation_json(const Genome& g, const Evaluation& e, const Evaluation& baseline, const TensorTraffic& traffic) {
+  json j;
+  j["config"] = genome_key(g);
+  for (size_t t = 0; t < g.size(); ++t) j["formats"][tensor_label(t)] = format_label(g[t]);
+  j["bits"] = total_bits(g);
+  j["successes"] = e.successes;
+  j["problems"] = e.problems;
+  j["success_rate"] = rate(e);
+  j["drop"] = success_drop(e, baseline);
+  j["traffic_reduction"] = traffic_reduction(g, traffic);
+  j["seconds"] = e.seconds;
+  return j;
+}
+
+}  // namespace
+
+bool SearchReport::complete() const {
+  for (const EnvSearch& e : envs)
+    if (!e.complete) return false;
+  return true;
+}
+
+int success_drop(const Evaluation& e, const Evaluation& baseline) { return std::max(0, baseline.successes - e.successes); }
+
+void check_search_options(const SearchOptions& o) {
+  if (o.problems < 1) throw ConfigError(fmt::format("--problems {}: at least 1 is needed", o.problems));
+  if (o.evaluator.workers < 1) throw ConfigError(fmt::format("--workers {}: at least 1 is needed", o.evaluator.workers));
+  if (!std::isfinite(o.time_limit_s) || o.time_limit_s < 0)
+    throw ConfigError(fmt::format("--time-limit {}: expected a number of seconds >= 0", o.time_limit_s));
+  if (!std::isfinite(o.evaluator.sphere_buffer))
+    throw ConfigError(fmt::format("--sphere-buffer {}: expected a finite number of metres", o.evaluator.sphere_buffer));
+  if (o.nsga.evaluations < 1) throw ConfigError(fmt::format("--evals {}: at least 1 is needed", o.nsga.evaluations));
+  check_nsga_options(o.nsga);
+  if (o.seeds != "default" && o.seeds != "large")
+    throw ConfigError("--seeds " + o.seeds + ": expected default or large");
+}
+
+json search_settings(const SearchOptions& o) {
+  const motion::PlannerOptions& p = o.evaluator.planner;
+  return {{"dataset", o.dataset.filename().string()},
+          {"problems", o.problems},
+          {"backend", o.evaluator.backend},
+          {"sphere_buffer", o.evaluator.sphere_buffer},
+          {"seeds", o.seeds},
+          {"ik_seeds_override", o.ik_seeds_override},
+          {"to_seeds_override", o.to_seeds_override},
+          {"planner_seed", p.seed},
+          {"ik_iterations", p.ik_iterations},
+          {"to_iterations", p.to_iterations},
+          {"max_attempts", p.max_attempts},
+          {"horizon", p.horizon},
+          {"geometric", p.geometric},
+          {"graph_samples", p.graph_samples},
+          {"grasp_rule", p.grasp_rule}};
+}
+
+EnvSearch search_environment(CachedEvaluator& ev, const NsgaOptions& nsga, bool scan_widths,
+                             const TensorTraffic& traffic) {
+  const auto t0 = Clock::now();
+  EnvSearch out;
+  out.env = ev.env();
+  out.traffic = traffic;
+  auto finish = [&] {
+    out.new_evaluations = ev.new_evaluations();
+    out.cached_evaluations = ev.cached_evaluations();
+    out.evaluation_s = ev.evaluation_seconds();
+    out.wall_s = seconds_since(t0);
+    out.evaluations.assign(ev.seen().begin(), ev.seen().end());
+  };
+  try {
+    ev.note("baseline: FP32");
+    out.baseline = ev.evaluate(fp32_genome());
+    ev.note(fmt::format("phase 1: {} over widths per tensor, baseline {}/{}", scan_widths ? "scan" : "binary search",
+                        out.baseline.successes, out.baseline.problems));
+    out.phase1 = search_widths(ev, out.baseline.successes, scan_widths);
+    std::vector<std::string> widths;
+    for (const TensorWidth& tw : out.phase1.tensors)
+      widths.push_back(fmt::format("{} {}", core::tensor_name(tw.tensor), format_label(tw.format)));
+    ev.note(fmt::format("phase 1 done: {}", fmt::join(widths, ", ")));
+    out.sanity = ev.evaluate(single_tensor_genome(core::Tensor::kOutSpheres, find_format("E2M1")));
+    ev.note(fmt::format("sanity: E2M1 out_spheres {}/{} (drop {})", out.sanity.successes, out.sanity.problems,
+                        success_drop(out.sanity, out.baseline)));
+    std::array<int, core::kTensorCount> min_width{};
+    Genome combined{};
+    for (size_t t = 0; t < core::kTensorCount; ++t) {
+      min_width[t] = out.phase1.tensors[t].width;
+      combined[t] = out.phase1.tensors[t].format;
+    }
+    ev.note(fmt::format("phase 2: NSGA-II, population {}, {} fitness evaluations, seed {}", nsga.population,
+                        nsga.evaluations, nsga.seed));
+    out.phase2 = run_nsga(ev, out.baseline.successes, min_width, nsga, {combined});
+  } catch (const SearchStopped& stopped) {
+    out.stopped = stopped.what();
+    finish();
+    return out;
+  }
+  finish();
+  out.complete = true;
+
+  // The answer: fewest bits with no drop, over everything evaluated (FP32 qualifies).
+  std::pair<Genome, Evaluation> best{fp32_genome(), out.baseline};
+  for (const auto& entry : out.evaluations)
+    if (success_drop(entry.second, out.baseline) == 0 && better_answer(entry, best, traffic)) best = entry;
+  out.best = best.first;
+  out.best_evaluation = best.second;
+
+  // Pareto front of (bits, drop): fewest bits first, each with a smaller drop than every narrower one.
+  std::vector<std::pair<Genome, Evaluation>> sorted = out.evaluations;
+  std::sort(sorted.begin(), sorted.end(), [&](const auto& a, const auto& b) {
+    const int da = success_drop(a.second, out.baseline), db = success_drop(b.second, out.baseline);
+    if (total_bits(a.first) != total_bits(b.first)) return total_bits(a.first) < total_bits(b.first);
+    if (da != db) return da < db;
+    return better_answer(a, b, traffic);
+  });
+  int best_drop = std::numeric_limits<int>::max();
+  for (const auto& entry : sorted) {
+    const int d = success_drop(entry.second, out.baseline);
+    if (d < best_drop) {
+      out.pareto.push_back(entry);
+      best_drop = d;
+    }
+  }
+  return out;
+}
+
+SearchReport run_search(const SearchOptions& o) {
+  check_search_options(o);
+  const auto t0 = Clock::now();
+  const std::vector<MbmProblem> all = load_mbm(o.dataset);
+  const std::vector<std::string> envs = motion::select_environments(all, o.dataset, o.envs);
+  const Robot robot = load_default_robot();
+  const motion::Validator validator(robot, shared_data_dir() / "robots" / "franka" / "spheres.yaml");
+  EvaluationCache cache(o.state, search_settings(o));
+  auto stop = [&] { return o.time_limit_s > 0 && seconds_since(t0) > o.time_limit_s; };
+  auto progress = [&](const std::string& line) {
+    if (o.progress) std::cerr << line << "\n";
+  };
+
+  SearchReport report;
+  report.backend = o.evaluator.backend;
+  report.workers = o.evaluator.workers;
+  // Every environment is attempted even after the time limit: each runs on from the state file
+  // and stops at its first evaluation that is not there.
+  for (const std::string& env : envs) {
+    PlannerEvaluatorOptions eo = o.evaluator;
+    motion::apply_seed_setting(o.seeds, env, &eo.planner);
+    if (o.ik_seeds_override > 0) eo.planner.ik_seeds = o.ik_seeds_override;
+    if (o.to_seeds_override > 0) eo.planner.to_seeds = o.to_seeds_override;
+    PlannerEvaluator planner_evaluator(robot, validator, motion::environment_problems(all, env, o.problems), eo);
+    report.device = planner_evaluator.device();
+    progress(fmt::format("[{}] {} problems, {} IK / {} TO seeds, {} on {} with {} worker(s); {} evaluations cached",
+                         env, planner_evaluator.problems(), eo.planner.ik_seeds, eo.planner.to_seeds, o.evaluator.backend,
+                         report.device, eo.workers, cache.size(env)));
+    CachedEvaluator ev(planner_evaluator, cache, env, stop, progress);
+    EnvSearch result = search_environment(ev, o.nsga, o.scan_widths, tensor_traffic(eo.planner, robot.spheres()));
+    progress(result.complete
+                 ? fmt::format("[{}] done: best {} ({} bits, {}/{}), {} new + {} cached evaluations, {:.1f} s, "
+                               "{:.3f} evaluations/s",
+                               env, genome_key(result.best), total_bits(result.best), result.best_evaluation.successes,
+                               result.best_evaluation.problems, result.new_evaluations, result.cached_evaluations,
+                               result.wall_s,
+                               result.evaluation_s > 0 ? result.new_evaluations / result.evaluation_s : 0.0)
+                 : fmt::format("[{}] stopped by the time limit ({}); {} evaluations stored in {}; rerun the same "
+                               "command to continue",
+                               env, result.stopped, cache.size(env), o.state.empty() ? "memory only (no --state)" : o.state.string()));
+    report.envs.push_back(std::move(result));
+  }
+  report.wall_s = seconds_since(t0);
+  return report;
+}
+
+std::string precision_yaml(const Genome& genome, const std::string& name, const std::string& comment) {
+  std::ostringstream y;
+  y << "# " << comment << "\n";
+  y << "schema: " << core::kPrecisionSchema << "\n";
+  y << "name: " << name << "\n";
+  y << "tensors:\n";
+  for (size_t t = 0; t < genome.size(); ++t)
+    y << "  " << tensor_label(t) << ": "
+      << core::format_name(core::kCatalog[static_cast<size_t>(genome[t])].format) << "   # " << format_label(genome[t])
+      << "\n";
+  return y.str();
+}
+
+std::string environment_markdown(const EnvSearch& e, const SearchReport& report, const SearchOptions& o) {
+  std::ostringstream md;
+  md << fmt::format("## {}\n\n", e.env);
+  if (!e.complete) {
+    md << fmt::format("**Incomplete** ({}): {} evaluations stored; rerun the same command to continue.\n\n", e.stopped,
+                      e.new_evaluations + e.cached_evaluations);
+    return md.str();
+  }
+  const int n = e.baseline.problems;
+  md << fmt::format("Baseline (FP32): {}/{} ({:.1f}%), validator with the grasp-target rule.\n\n", e.baseline.successes,
+                    n, 100 * rate(e.baseline));
+  const int sanity_drop = success_drop(e.sanity, e.baseline);
+  md << fmt::format("Sanity check, E2M1 for out_spheres (the rest FP32): {}/{}, drop {} — {}\n\n", e.sanity.successes, n,
+                    sanity_drop,
+                    sanity_drop > 0 ? "a drop, as a destructive format must show."
+                                    : "**NO DROP: this format should be destructive; check the evaluation.**");
+  md << "### Phase 1: narrowest format per tensor (the other four FP32)\n\n";
+  md << fmt::format("{} over the widths 4 5 6 8 10 16 32; a width passes when one of its splits keeps {}/{}.\n\n",
+                    o.scan_widths ? "Every width probed" : "Binary search", e.baseline.successes, n);
+  md << "| tensor | narrowest width | split that passed | successes | probes (width: best split successes) | "
+        "non-monotonic widths |\n|---|---|---|---|---|---|\n";
+  for (const TensorWidth& tw : e.phase1.tensors) {
+    std::vector<std::string> probes;
+    int passed_successes = e.baseline.successes;
+    for (const WidthProbe& p : tw.probes) {
+      probes.push_back(fmt::format("{}: {} {}{}", p.width, format_label(p.best_split), p.best_successes,
+                                   p.passed ? " pass" : ""));
+      if (p.width == tw.width) passed_successes = p.best_successes;
+    }
+    md << fmt::format("| {} | {} | {} | {}/{} | {} | {} |\n", core::tensor_name(tw.tensor), tw.width,
+                      format_label(tw.format), passed_successes, n, fmt::join(probes, "; "),
+                      tw.non_monotonic.empty() ? std::string("-") : fmt::format("{}", fmt::join(tw.non_monotonic, " ")));
+  }
+  md << "\n### Phase 2: NSGA-II over the cut catalog\n\n";
+  std::vector<std::string> sizes;
+  for (size_t t = 0; t < e.phase2.allowed.size(); ++t) sizes.push_back(std::to_string(e.phase2.allowed[t].size()));
+  md << fmt::format("Space: {:.0f} configurations (21^5), cut to {:.0f} ({}) by the phase-1 widths. Population {}, "
+                    "{} generations, {} fitness evaluations, seed {}.\n\n",
+                    e.phase2.space_before, e.phase2.space_after, fmt::join(sizes, " x "), o.nsga.population,
+                    e.phase2.generations, e.phase2.fitness_evaluations, o.nsga.seed);
+  md << fmt::format("**Best (fewest bits, no drop):** {} — {} bits (FP32: 160), {}/{}, traffic reduction {:.1f}% "
+                    "(packed, weighted by tensor sizes).\n\n",
+                    genome_formats(e.best), total_bits(e.best), e.best_evaluation.successes, n,
+                    100 * traffic_reduction(e.best, e.traffic));
+  md << "Pareto front (bits, drop) over every configuration evaluated:\n\n| bits | successes | drop | traffic reduction | "
+        "configuration |\n|---|---|---|---|---|\n";
+  for (const auto& [g, ev] : e.pareto)
+    md << fmt::format("| {} | {}/{} | {} | {:.1f}% | {} |\n", total_bits(g), ev.successes, ev.problems,
+                      success_drop(ev, e.baseline), 100 * traffic_reduction(g, e.traffic), genome_key(g));
+  md << fmt::format("\nEvaluations: {} configurations, {} new, {} from the state file; wall {:.1f} s; {:.3f} "
+                    "evaluations/s ({} on {}, {} worker(s)).\n\n",
+                    e.evaluations.size(), e.new_evaluations, e.cached_evaluations, e.wall_s,
+                    e.evaluation_s > 0 ? e.new_evaluations / e.evaluation_s : 0.0, report.backend, report.device,
+                    report.workers);
+  return md.str();
+}
+
+std::string search_markdown(const SearchReport& report, const SearchOptions& o) {
+  std::ostringstream md;
+  md << fmt::format("# vapr search: {} ({}, {} worker(s)), {} problems per environment, dataset {}\n\n", report.device,
+                    report.backend, report.workers, o.problems, o.dataset.filename().string());
+  md << "| env | baseline | best (out_spheres, grad_out_spheres, out_vec, closest_pt, closest_pt_swept) | bits | "
+        "successes | traffic reduction | evaluations (new) | wall (s) | evaluations/s |\n|---|---|---|---|---|---|---|---|---|\n";
+  for (const EnvSearch& e : report.envs) {
+    if (!e.complete) {
+      md << fmt::format("| {} | incomplete | | | | | {} ({}) | {:.1f} | |\n", e.env,
+                        e.new_evaluations + e.cached_evaluations, e.new_evaluations, e.wall_s);
+      continue;
+    }
+    md << fmt::format("| {} | {}/{} | {} | {} | {}/{} | {:.1f}% | {} ({}) | {:.1f} | {:.3f} |\n", e.env,
+                      e.baseline.successes, e.baseline.problems, genome_key(e.best), total_bits(e.best),
+                      e.best_evaluation.successes, e.best_evaluation.problems,
+                      100 * traffic_reduction(e.best, e.traffic), e.evaluations.size(), e.new_evaluations, e.wall_s,
+                      e.evaluation_s > 0 ? e.new_evaluations / e.evaluation_s : 0.0);
+  }
+  md << "\n";
+  if (!report.complete())
+    md << "**Stopped by the time limit: rerun the same command (same --state) to continue.**\n\n";
+  for (const EnvSearch& e : report.envs) md << environment_markdown(e, report, o);
+  return md.str();
+}
+
+void write_search_outputs(const SearchReport& report, const SearchOptions& o) {
+  if (o.out_dir.empty()) return;
+  const std::filesystem::path config_dir = o.config_dir.empty() ? o.out_dir : o.config_dir;
+  for (const EnvSearch& e : report.envs) {
+    if (!e.complete) continue;
+    const std::string base = (o.out_dir / e.env).string();
+    json j;
+    j["schema"] = "vapr.search/1";
+    j["env"] = e.env;
+    j["backend"] = report.backend;
+    j["device"] = report.device;
+    j["workers"] = report.workers;
+    j["settings"] = search_settings(o);
+    j["nsga"] = {{"population", o.nsga.population}, {"evaluations", o.nsga.evaluations}, {"seed", o.nsga.seed},
+                 {"generations", e.phase2.generations}, {"fitness_evaluations", e.phase2.fitness_evaluations}};
+    j["provenance"] = {{"git", git_revision()}, {"cpu", cpu_description()}, {"time", utc_timestamp()}};
+    j["baseline"] = evaluation_json(fp32_genome(), e.baseline, e.baseline, e.traffic);
+    j["sanity_e2m1_out_spheres"] = evaluation_json(single_tensor_genome(core::Tensor::kOutSpheres, find_format("E2M1")),
+                                                   e.sanity, e.baseline, e.traffic);
+    j["sanity_shows_drop"] = success_drop(e.sanity, e.baseline) > 0;
+    for (const TensorWidth& tw : e.phase1.tensors) {
+      json t{{"tensor", core::tensor_name(tw.tensor)},
+             {"width", tw.width},
+             {"format", format_label(tw.format)},
+             {"non_monotonic_widths", tw.non_monotonic},
+             {"probes", json::array()}};
+      for (const WidthProbe& p : tw.probes) {
+        json pj{{"width", p.width}, {"passed", p.passed}, {"best_split", format_label(p.best_split)},
+                {"best_successes", p.best_successes}, {"splits", json::object()}};
+        for (const auto& [f, ev] : p.splits) pj["splits"][format_label(f)] = ev.successes;
+        t["probes"].push_back(pj);
+      }
+      j["phase1"].push_back(t);
+    }
+    j["phase2"]["space_before"] = e.phase2.space_before;
+    j["phase2"]["space_after"] = e.phase2.space_after;
+    for (size_t t = 0; t < e.phase2.allowed.size(); ++t)
+      for (int f : e.phase2.allowed[t]) j["phase2"]["allowed"][tensor_label(t)].push_back(format_label(f));
+    j["best"] = evaluation_json(e.best, e.best_evaluation, e.baseline, e.traffic);
+    j["traffic_model"] = "packed bytes of the five tensors (floor(32/width) codes per word) per IK and per "
+                         "trajectory-optimisation iteration at the planner's batch shapes, times the iteration counts";
+    for (const auto& [g, ev] : e.pareto) j["pareto"].push_back(evaluation_json(g, ev, e.baseline, e.traffic));
+    j["evaluations"] = {{"configurations", e.evaluations.size()}, {"new", e.new_evaluations},
+                        {"cached", e.cached_evaluations}, {"wall_s", e.wall_s}, {"evaluation_s", e.evaluation_s},
+                        {"evaluations_per_s", e.evaluation_s > 0 ? e.new_evaluations / e.evaluation_s : 0.0}};
+    write_file_atomically(base + ".json", j.dump(1) + "\n");
+
+    std::ostringstream csv;
+    csv << "config";
+    for (size_t t = 0; t < core::kTensorCount; ++t) csv << "," << tensor_label(t);
+    csv << ",bits,successes,problems,drop,traffic_reduction,seconds,pareto\n";
+    for (const auto& [g, ev] : e.evaluations) {
+      const bool on_front = std::any_of(e.pareto.begin(), e.pareto.end(), [&](const auto& p) { return p.first == g; });
+      csv << "\"" << genome_key(g) << "\"";
+      for (int f : g) csv << "," << format_label(f);
+      csv << fmt::format(",{},{},{},{},{:.4f},{:.3f},{}\n", total_bits(g), ev.successes, ev.problems,
+                         success_drop(ev, e.baseline), traffic_reduction(g, e.traffic), ev.seconds, int(on_front));
+    }
+    write_file_atomically(base + ".csv", csv.str());
+    write_file_atomically(base + ".md", environment_markdown(e, report, o));
+
+    // Pareto plot: every configuration (index 0) and the front (index 1), bits against drop in %.
+    std::ostringstream dat, gp;
+    dat << "# bits drop_percent config\n";
+    for (const auto& [g, ev] : e.evaluations)
+      dat << fmt::format("{} {:.3f} {}\n", total_bits(g), 100.0 * success_drop(ev, e.baseline) / ev.problems, genome_key(g));
+    dat << "\n\n# Pareto front\n";
+    for (const auto& [g, ev] : e.pareto)
+      dat << fmt::format("{} {:.3f} {}\n", total_bits(g), 100.0 * success_drop(ev, e.baseline) / ev.problems, genome_key(g));
+    write_file_atomically(base + "_pareto.dat", dat.str());
+    gp << "# gnuplot " << e.env << "_pareto.gp  ->  " << e.env << "_pareto.png\n"
+       << "set terminal pngcairo size 900,600\nset output '" << e.env << "_pareto.png'\n"
+       << "set xlabel 'total bits of the five tensors'\nset ylabel 'success drop below FP32 (% of problems)'\n"
+       << "set key top right\nset grid\nset title 'vapr search: " << e.env << " (" << report.device << ")' noenhanced\n"
+       << "plot '" << e.env << "_pareto.dat' index 0 using 1:2 with points pt 7 ps 0.6 title 'evaluated', '" << e.env
+       << "_pareto.dat' index 1 using 1:2 with linespoints lw 2 pt 5 title 'Pareto front'\n";
+    write_file_atomically(base + "_pareto.gp", gp.str());
+    if (std::system("command -v gnuplot >/dev/null 2>&1") == 0) {
+      const std::string cmd = fmt::format("cd '{}' && gnuplot '{}_pareto.gp' 2>/dev/null", o.out_dir.string(), e.env);
+      if (std::system(cmd.c_str()) != 0 && o.progress) std::cerr << "[" << e.env << "] gnuplot failed; .gp and .dat kept\n";
+    }
+    write_file_atomically(config_dir / (e.env + ".yaml"),
+                          precision_yaml(e.best, "search-" + e.env,
+                                         fmt::format("vapr search: {}, fewest bits with no success drop ({}/{} as FP32, "
+                                                     "{} problems, {} on {}), {} bits, traffic reduction {:.1f}%",
+                                                     e.env, e.best_evaluation.successes, e.baseline.successes,
+                                                     e.baseline.problems, report.backend, report.device,
+                                                     total_bits(e.best), 100 * traffic_reduction(e.best, e.traffic))));
+  }
+  write_file_atomically(o.out_dir / "search.md", search_markdown(report, o));
+}
+
+}  // namespace vapr::planner::search

@@ -1,0 +1,84 @@
+// `vapr search`: per environment, the FP32 baseline, phase 1 (narrowest width per tensor,
+// width_search.h), the E2M1-out_spheres sanity check, phase 2 (NSGA-II over the cut catalog,
+// nsga_search.h), the answer (fewest bits with no success drop), the Pareto front and the
+// traffic reduction; reports as markdown, JSON, CSV, gnuplot and vapr.precision/1 YAML.
+//
+// Every evaluation goes through one state file (evaluator.h), so a rerun of the same command
+// serves every finished evaluation from it and replays the search deterministically; a time
+// limit stops cleanly between evaluations, the state saved.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "planner/search/evaluator.h"
+#include "planner/search/nsga_search.h"
+#include "planner/search/planner_evaluator.h"
+#include "planner/search/width_search.h"
+
+namespace vapr::planner::search {
+
+struct SearchOptions {
+  std::filesystem::path dataset;
+  std::vector<std::string> envs;           ///< empty: every set of the dataset
+  int problems = 20;                       ///< first N problems per environment (skipped ones left out)
+  std::string seeds = "default";           ///< plan-bench's seed setting per environment
+  int ik_seeds_override = 0, to_seeds_override = 0;
+  PlannerEvaluatorOptions evaluator;       ///< backend, workers, planner options, sphere buffer
+  NsgaOptions nsga;
+  bool scan_widths = false;                ///< phase 1 probes every width instead of bisecting
+  std::filesystem::path state;             ///< empty: no state file (nothing resumable)
+  std::filesystem::path out_dir;           ///< empty: no files
+  std::filesystem::path config_dir;        ///< best configurations' YAML; empty: out_dir
+  double time_limit_s = 0;                 ///< > 0: start no evaluation after this many seconds
+  bool progress = true;                    ///< lines on stderr
+};
+
+struct EnvSearch {
+  std::string env;
+  bool complete = false;
+  std::string stopped;                     ///< why it stopped early ("" when complete)
+  TensorTraffic traffic;
+  Evaluation baseline, sanity;             ///< FP32; E2M1 for out_spheres, the rest FP32
+  WidthSearchResult phase1;
+  NsgaResult phase2;
+  Genome best{};
+  Evaluation best_evaluation;
+  std::vector<std::pair<Genome, Evaluation>> pareto;  ///< non-dominated (bits, drop), fewest bits first
+  std::vector<std::pair<Genome, Evaluation>> evaluations;  ///< every configuration this run asked for
+  int new_evaluations = 0, cached_evaluations = 0;
+  double wall_s = 0, evaluation_s = 0;
+};
+
+struct SearchReport {
+  std::string backend, device;
+  int workers = 1;
+  std::vector<EnvSearch> envs;             ///< every selected environment (incomplete ones stopped by the time limit)
+  double wall_s = 0;
+  bool complete() const;
+};
+
+/// Validates options (problems, evaluations, population, workers, time limit); throws ConfigError.
+void check_search_options(const SearchOptions& options);
+/// What an evaluation depends on (the state file's settings).
+nlohmann::json search_settings(const SearchOptions& options);
+/// The search of one environment with any evaluator; throws SearchStopped (state saved) when
+/// the evaluator's stop request cut it short.
+EnvSearch search_environment(CachedEvaluator& evaluator, const NsgaOptions& nsga, bool scan_widths,
+                             const TensorTraffic& traffic);
+/// Everything: the planner-backed search of every selected environment.
+SearchReport run_search(const SearchOptions& options);
+
+/// Drop (problems) of an evaluation below the baseline's successes, 0 when none.
+int success_drop(const Evaluation& evaluation, const Evaluation& baseline);
+/// The vapr.precision/1 YAML of a configuration with a comment line.
+std::string precision_yaml(const Genome& genome, const std::string& name, const std::string& comment);
+/// Markdown of one environment's search and of the whole report (what the command prints).
+std::string environment_markdown(const EnvSearch& env, const SearchReport& report, const SearchOptions& options);
+std::string search_markdown(const SearchReport& report, const SearchOptions& options);
+/// Per complete environment in out_dir: ENV.md .json .csv, ENV_pareto.dat .gp (.png when gnuplot
+/// runs), config_dir/ENV.yaml; and search.md for the whole run.
+void write_search_outputs(const SearchReport& report, const SearchOptions& options);
+
+}  // namespace vapr::planner::search

@@ -1,0 +1,89 @@
+// Phase 1: binary search (or scan) over the catalog's widths per tensor (width_search.h).
+#include "planner/search/width_search.h"
+
+#include <algorithm>
+
+namespace vapr::planner::search {
+
+namespace {
+
+/// The binary search of one tensor over indices [lo, hi) of catalog_widths(); hi is known to pass.
+struct Bisection {
+  int lo = 0, hi = 0;
+  bool done() const { return lo >= hi; }
+  int probe() const { return (lo + hi) / 2; }
+};
+
+}  // namespace
+
+WidthSearchResult search_widths(CachedEvaluator& evaluator, int baseline, bool scan) {
+  const std::vector<int>& widths = catalog_widths();
+  const int fp32_width = static_cast<int>(widths.size()) - 1;  // 32: FP32, passes by definition
+  WidthSearchResult result;
+  std::array<Bisection, core::kTensorCount> search;
+  std::array<std::vector<int>, core::kTensorCount> scan_left;  // width indices still to probe (scan)
+  for (size_t t = 0; t < core::kTensorCount; ++t) {
+    result.tensors[t].tensor = static_cast<core::Tensor>(t);
+    search[t] = {0, fp32_width};
+    for (int w = 0; w < fp32_width; ++w) scan_left[t].push_back(w);
+  }
+  auto active = [&](size_t t) { return scan ? !scan_left[t].empty() : !search[t].done(); };
+
+  for (;;) {
+    // One round: every unfinished tensor's next width, each split of it, in one batch.
+    std::vector<Genome> batch;
+    std::array<int, core::kTensorCount> probe_index{};
+    for (size_t t = 0; t < core::kTensorCount; ++t) {
+      if (!active(t)) continue;
+      probe_index[t] = scan ? scan_left[t].front() : search[t].probe();
+      for (int f : formats_of_width(widths[probe_index[t]]))
+        batch.push_back(single_tensor_genome(static_cast<core::Tensor>(t), f));
+    }
+    if (batch.empty()) break;
+    const std::vector<Evaluation> results = evaluator.evaluate(batch);
+    size_t next = 0;
+    for (size_t t = 0; t < core::kTensorCount; ++t) {
+      if (!active(t)) continue;
+      WidthProbe probe;
+      probe.width = widths[probe_index[t]];
+      for (int f : formats_of_width(probe.width)) {
+        const Evaluation& e = results[next++];
+        probe.splits.push_back({f, e});
+        if (probe.best_split < 0 || e.successes > probe.best_successes) {
+          probe.best_successes = e.successes;
+          probe.best_split = f;
+        }
+      }
+      probe.passed = probe.best_successes >= baseline;
+      if (scan) {
+        scan_left[t].erase(scan_left[t].begin());
+      } else if (probe.passed) {
+        search[t].hi = probe_index[t];
+      } else {
+        search[t].lo = probe_index[t] + 1;
+      }
+      result.tensors[t].probes.push_back(probe);
+    }
+  }
+
+  for (TensorWidth& tw : result.tensors) {
+    std::sort(tw.probes.begin(), tw.probes.end(),
+              [](const WidthProbe& a, const WidthProbe& b) { return a.width < b.width; });
+    tw.width = widths[fp32_width];
+    tw.format = fp32_index();
+    for (const WidthProbe& p : tw.probes)
+      if (p.passed) {
+        tw.width = p.width;
+        tw.format = p.best_split;
+        break;
+      }
+    int best_narrower = -1;
+    for (const WidthProbe& p : tw.probes) {
+      if (p.best_successes < best_narrower) tw.non_monotonic.push_back(p.width);
+      best_narrower = std::max(best_narrower, p.best_successes);
+    }
+  }
+  return result;
+}
+
+}  // namespace vapr::planner::search

@@ -1,0 +1,48 @@
+// Phase 1 of the format search: per tensor, the narrowest catalog width that keeps the
+// environment's FP32 success, the other four tensors in FP32.
+//
+// A width passes when any of its catalog splits (E2M5 ... E6M1 at width 8) reaches the
+// baseline's successes. The binary search over the widths 4 5 6 8 10 16 32 assumes that
+// passing is monotonic in the width (32 is FP32 and passes by definition); it evaluates every
+// split of each width it probes, and runs the five tensors' searches in lockstep so that one
+// batch holds every probe of a round (up to 5 x 7 configurations in flight). `scan` probes
+// every width instead (more evaluations, and the true narrowest width when success is not
+// monotonic).
+//
+// Non-monotonic widths: among the probed widths of a tensor, a width w is reported when a
+// narrower probed width did better (more successes at its best split) — so passing at a
+// width does not imply passing at every wider one, and the binary search's answer may be
+// too wide.
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include "planner/search/evaluator.h"
+
+namespace vapr::planner::search {
+
+struct WidthProbe {
+  int width = 0;
+  std::vector<std::pair<int, Evaluation>> splits;  ///< catalog index and result, catalog order
+  int best_successes = 0;                          ///< most successes over the splits
+  int best_split = -1;                             ///< catalog index of the first split with best_successes
+  bool passed = false;                             ///< best_successes >= the baseline's
+};
+
+struct TensorWidth {
+  core::Tensor tensor = core::Tensor::kOutSpheres;
+  int width = 32;                    ///< narrowest passing width found
+  int format = -1;                   ///< the split that passed at `width` (best successes, first in catalog order)
+  std::vector<WidthProbe> probes;    ///< probed widths, narrowest first
+  std::vector<int> non_monotonic;    ///< probed widths that did worse than a narrower probed width
+};
+
+struct WidthSearchResult {
+  std::array<TensorWidth, core::kTensorCount> tensors;
+};
+
+/// `baseline` successes must be kept; evaluations go through `evaluator` (cache, batches).
+WidthSearchResult search_widths(CachedEvaluator& evaluator, int baseline, bool scan = false);
+
+}  // namespace vapr::planner::search

@@ -1,0 +1,304 @@
+// The format search's logic with synthetic success functions (no planner): phase 1's binary
+// search over widths, its non-monotonic report, the scan, NSGA-II finding the fewest-bits
+// configuration with no drop, the state file (resume with zero new evaluations, a stop that
+// loses nothing, bad files named with their field), the YAML answer and the traffic model.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include "planner/search/format_search.h"
+#include "vapr/core/error.h"
+#include "vapr/core/precision_config.h"
+
+namespace vapr::planner::search {
+namespace {
+
+using core::Tensor;
+
+int width_of(const Genome& g, Tensor t) { return format_width(g[static_cast<int>(t)]); }
+
+/// 10/10 when every tensor is at least its needed width, 5/10 otherwise.
+std::function<int(const Genome&)> needs_widths(std::array<int, 5> need) {
+  return [need](const Genome& g) {
+    for (size_t t = 0; t < 5; ++t)
+      if (format_width(g[t]) < need[t]) return 5;
+    return 10;
+  };
+}
+
+std::filesystem::path temp_file(const std::string& name) {
+  const auto p = std::filesystem::temp_directory_path() / ("vapr_search_test_" + name);
+  std::filesystem::remove(p);
+  return p;
+}
+
+TEST(SearchSpace, CatalogWidthsAndKeys) {
+  EXPECT_EQ(catalog_widths(), (std::vector<int>{4, 5, 6, 8, 10, 16, 32}));
+  EXPECT_EQ(formats_of_width(8).size(), 5u);
+  EXPECT_EQ(formats_of_width(10).size(), 7u);
+  EXPECT_EQ(formats_of_width(7).size(), 0u);
+  EXPECT_EQ(total_bits(fp32_genome()), 160);
+  const Genome g = single_tensor_genome(Tensor::kOutVec, find_format("e4m3"));
+  EXPECT_EQ(genome_key(g), "E8M23,E8M23,E4M3,E8M23,E8M23");
+  EXPECT_EQ(parse_genome_key(genome_key(g), "test"), g);
+  EXPECT_THROW(parse_genome_key("E8M23,E8M23", "test"), ConfigError);
+  EXPECT_THROW(parse_genome_key("E8M23,E8M23,E9M1,E8M23,E8M23", "test"), ConfigError);
+}
+
+TEST(SearchSpace, TrafficFollowsPacking) {
+  motion::PlannerOptions po;
+  const TensorTraffic tt = tensor_traffic(po, 59);
+  Genome all;
+  all.fill(find_format("E2M1"));
+  EXPECT_NEAR(traffic_reduction(all, tt), 1.0 - 1.0 / 8, 1e-6);  // 8 codes per word
+  all.fill(find_format("E5M10"));
+  EXPECT_NEAR(traffic_reduction(all, tt), 0.5, 1e-6);
+  all.fill(find_format("E2M7"));
+  EXPECT_NEAR(traffic_reduction(all, tt), 1.0 - 1.0 / 3, 1e-4);  // 3 FP10 codes per word
+  EXPECT_DOUBLE_EQ(traffic_reduction(fp32_genome(), tt), 0.0);
+  // closest_pt lives in IK (100 seeds, one step), closest_pt_swept in trajectory optimisation
+  // (2 seeds x 32 steps), both 100 iterations: their weights are 100 : 64.
+  const double ik_only = traffic_reduction(single_tensor_genome(Tensor::kClosestPt, find_format("E2M1")), tt);
+  const double swept = traffic_reduction(single_tensor_genome(Tensor::kClosestPtSwept, find_format("E2M1")), tt);
+  EXPECT_GT(swept, 0);
+  EXPECT_NEAR(ik_only / swept, 100.0 / 64.0, 1e-9);
+  // out_spheres is in both phases: 164 of the 3 x 164 + 100 + 64 parts.
+  EXPECT_NEAR(traffic_reduction(single_tensor_genome(Tensor::kOutSpheres, find_format("E2M1")), tt),
+              0.875 * 164.0 / (3 * 164 + 100 + 64), 1e-9);
+}
+
+TEST(WidthSearch, BinarySearchFindsEachTensorsNarrowestWidth) {
+  FunctionEvaluator f(10, needs_widths({8, 4, 5, 16, 32}));
+  EvaluationCache cache({}, {});
+  CachedEvaluator ev(f, cache, "synthetic");
+  const WidthSearchResult r = search_widths(ev, 10);
+  const std::array<int, 5> expected = {8, 4, 5, 16, 32};
+  for (size_t t = 0; t < 5; ++t) {
+    EXPECT_EQ(r.tensors[t].width, expected[t]) << core::kTensorNames[t];
+    EXPECT_TRUE(r.tensors[t].non_monotonic.empty());
+    EXPECT_EQ(format_width(r.tensors[t].format), expected[t]);
+  }
+  // Bisection over 7 widths probes at most 3 per tensor; a scan probes all 6 below FP32.
+  for (const TensorWidth& tw : r.tensors) EXPECT_LE(tw.probes.size(), 3u);
+  FunctionEvaluator g(10, needs_widths({8, 4, 5, 16, 32}));
+  EvaluationCache cache2({}, {});
+  CachedEvaluator ev2(g, cache2, "synthetic");
+  const WidthSearchResult scanned = search_widths(ev2, 10, true);
+  for (size_t t = 0; t < 5; ++t) EXPECT_EQ(scanned.tensors[t].width, expected[t]);
+  EXPECT_GT(g.calls(), f.calls());
+}
+
+TEST(WidthSearch, AWidthPassesWhenAnyOfItsSplitsKeepsTheRate) {
+  // At width 8 only E4M3 keeps the rate for out_spheres; narrower widths never do.
+  FunctionEvaluator f(10, [](const Genome& g) {
+    const int i = g[0];
+    if (format_width(i) < 8) return 3;
+    if (format_width(i) == 8) return format_label(i) == "E4M3" ? 10 : 7;
+    return 10;
+  });
+  EvaluationCache cache({}, {});
+  CachedEvaluator ev(f, cache, "synthetic");
+  const WidthSearchResult r = search_widths(ev, 10);
+  EXPECT_EQ(r.tensors[0].width, 8);
+  EXPECT_EQ(format_label(r.tensors[0].format), "E4M3");
+  const WidthProbe& probe8 = *std::find_if(r.tensors[0].probes.begin(), r.tensors[0].probes.end(),
+                                           [](const WidthProbe& p) { return p.width == 8; });
+  EXPECT_TRUE(probe8.passed);
+  EXPECT_EQ(probe8.splits.size(), 5u);  // every split of the width is evaluated
+}
+
+TEST(WidthSearch, ReportsNonMonotonicSuccess) {
+  // out_spheres' best successes by width: 4:5 5:6 6:10 8:9 10:8 16:10 32:10. Baseline 10.
+  const std::map<int, int> by_width = {{4, 5}, {5, 6}, {6, 10}, {8, 9}, {10, 8}, {16, 10}, {32, 10}};
+  auto success = [&](const Genome& g) { return by_width.at(format_width(g[0])); };
+  {
+    // Bisection probes 8 (9: fail), 16 (pass), 10 (8: fail): it answers 16, and 10 did worse than 8.
+    FunctionEvaluator f(10, success);
+    EvaluationCache cache({}, {});
+    CachedEvaluator ev(f, cache, "synthetic");
+    const TensorWidth tw = search_widths(ev, 10).tensors[0];
+    EXPECT_EQ(tw.width, 16);
+    EXPECT_EQ(tw.non_monotonic, std::vector<int>{10});
+  }
+  {
+    // The scan finds the narrower pass at 6 and reports 8 and 10 as worse than it.
+    FunctionEvaluator f(10, success);
+    EvaluationCache cache({}, {});
+    CachedEvaluator ev(f, cache, "synthetic");
+    const TensorWidth tw = search_widths(ev, 10, true).tensors[0];
+    EXPECT_EQ(tw.width, 6);
+    EXPECT_EQ(tw.non_monotonic, (std::vector<int>{8, 10}));
+  }
+}
+
+/// Phase 1 sees each tensor alone (out_spheres >= 8, grad 4, out_vec 4, closest_pt 5,
+/// closest_pt_swept 6); together out_spheres + out_vec need 14 bits, so the all-narrowest
+/// 27-bit configuration drops and the fewest-bits configuration with no drop has 29 bits.
+int interacting(const Genome& g) {
+  const std::array<int, 5> need = {8, 4, 4, 5, 6};
+  int deficit = 0;
+  for (size_t t = 0; t < 5; ++t) deficit += std::max(0, need[t] - format_width(g[t]));
+  if (width_of(g, Tensor::kOutSpheres) + width_of(g, Tensor::kOutVec) < 14) deficit += 2;
+  return std::max(0, 20 - 3 * deficit);
+}
+
+class NsgaSeeds : public ::testing::TestWithParam<unsigned> {};
+
+TEST_P(NsgaSeeds, FindsTheFewestBitsConfigurationWithNoDrop) {
+  FunctionEvaluator f(20, interacting);
+  EvaluationCache cache({}, {});
+  CachedEvaluator ev(f, cache, "synthetic");
+  NsgaOptions nsga;
+  nsga.evaluations = 400;
+  nsga.population = 20;
+  nsga.seed = GetParam();
+  const EnvSearch r = search_environment(ev, nsga, false, tensor_traffic(motion::PlannerOptions{}, 59));
+  ASSERT_TRUE(r.complete);
+  EXPECT_EQ(r.baseline.successes, 20);
+  const std::array<int, 5> phase1 = {8, 4, 4, 5, 6};
+  for (size_t t = 0; t < 5; ++t) EXPECT_EQ(r.phase1.tensors[t].width, phase1[t]);
+  EXPECT_DOUBLE_EQ(r.phase2.space_before, 4084101.0);
+  EXPECT_DOUBLE_EQ(r.phase2.space_after, 15.0 * 21 * 21 * 20 * 18);  // >= 8, >= 4, >= 4, >= 5, >= 6 bits
+  EXPECT_EQ(r.phase2.generations, 19);
+  EXPECT_EQ(total_bits(r.best), 29) << genome_key(r.best);
+  EXPECT_EQ(interacting(r.best), 20);
+  EXPECT_GE(width_of(r.best, Tensor::kOutSpheres) + width_of(r.best, Tensor::kOutVec), 14);
+  // The sanity configuration (E2M1 out_spheres) drops; the front runs from narrow
+  // configurations with a drop to the answer, which has none.
+  EXPECT_GT(success_drop(r.sanity, r.baseline), 0);
+  ASSERT_FALSE(r.pareto.empty());
+  EXPECT_EQ(success_drop(r.pareto.back().second, r.baseline), 0);
+  EXPECT_EQ(total_bits(r.pareto.back().first), 29);
+  for (size_t i = 1; i < r.pareto.size(); ++i) {
+    EXPECT_GT(total_bits(r.pareto[i].first), total_bits(r.pareto[i - 1].first));
+    EXPECT_LT(success_drop(r.pareto[i].second, r.baseline), success_drop(r.pareto[i - 1].second, r.baseline));
+  }
+  EXPECT_EQ(r.new_evaluations, f.calls());
+}
+
+INSTANTIATE_TEST_SUITE_P(Seeds, NsgaSeeds, ::testing::Values(1u, 2u, 3u, 4u, 5u));
+
+TEST(FormatSearch, ResumesFromTheStateFileWithZeroNewEvaluations) {
+  const auto state = temp_file("resume.json");
+  const nlohmann::json settings = {{"problems", 20}};
+  NsgaOptions nsga;
+  nsga.evaluations = 120;
+  nsga.population = 20;
+  const TensorTraffic tt = tensor_traffic(motion::PlannerOptions{}, 59);
+  EnvSearch first;
+  {
+    FunctionEvaluator f(20, interacting);
+    EvaluationCache cache(state, settings);
+    CachedEvaluator ev(f, cache, "synthetic");
+    first = search_environment(ev, nsga, false, tt);
+    ASSERT_TRUE(first.complete);
+    EXPECT_GT(f.calls(), 20);
+  }
+  FunctionEvaluator f(20, interacting);
+  EvaluationCache cache(state, settings);
+  CachedEvaluator ev(f, cache, "synthetic");
+  const EnvSearch again = search_environment(ev, nsga, false, tt);
+  EXPECT_EQ(f.calls(), 0);
+  EXPECT_EQ(again.new_evaluations, 0);
+  EXPECT_EQ(again.cached_evaluations, first.new_evaluations);
+  EXPECT_EQ(again.best, first.best);
+  EXPECT_EQ(again.evaluations.size(), first.evaluations.size());
+  std::filesystem::remove(state);
+}
+
+TEST(FormatSearch, AStopLosesNoFinishedEvaluation) {
+  const auto state = temp_file("stop.json");
+  NsgaOptions nsga;
+  nsga.evaluations = 60;
+  nsga.population = 20;
+  const TensorTraffic tt = tensor_traffic(motion::PlannerOptions{}, 59);
+  int total = 0;
+  {
+    FunctionEvaluator f(20, interacting);
+    EvaluationCache cache({}, {});
+    CachedEvaluator ev(f, cache, "synthetic");
+    ASSERT_TRUE(search_environment(ev, nsga, false, tt).complete);
+    total = f.calls();
+  }
+  int before_stop = 0;
+  {
+    FunctionEvaluator f(20, interacting);
+    EvaluationCache cache(state, {});
+    CachedEvaluator ev(f, cache, "synthetic", [&] { return f.calls() >= 17; });
+    const EnvSearch r = search_environment(ev, nsga, false, tt);
+    EXPECT_FALSE(r.complete);
+    EXPECT_NE(r.stopped.find("not evaluated"), std::string::npos) << r.stopped;
+    before_stop = f.calls();
+    EXPECT_EQ(before_stop, 17);
+  }
+  FunctionEvaluator f(20, interacting);
+  EvaluationCache cache(state, {});
+  EXPECT_EQ(cache.size("synthetic"), 17u);
+  CachedEvaluator ev(f, cache, "synthetic");
+  EXPECT_TRUE(search_environment(ev, nsga, false, tt).complete);
+  EXPECT_EQ(f.calls(), total - before_stop);
+  std::filesystem::remove(state);
+}
+
+void expect_state_error(const std::string& text, const std::string& expected, const nlohmann::json& settings = {}) {
+  const auto path = temp_file("bad.json");
+  std::ofstream(path) << text;
+  try {
+    EvaluationCache cache(path, settings);
+    ADD_FAILURE() << "no error for " << text;
+  } catch (const ConfigError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find(path.string()), std::string::npos) << msg;
+    EXPECT_NE(msg.find(expected), std::string::npos) << msg;
+  }
+  std::filesystem::remove(path);
+}
+
+TEST(FormatSearch, BadStateFilesNameTheFileAndField) {
+  expect_state_error("{not json", "not JSON");
+  expect_state_error(R"({"schema":"other","settings":{},"environments":{}})", "field schema");
+  expect_state_error(R"({"schema":"vapr.search-state/1","settings":{"problems":5},"environments":{}})",
+                     "field settings.problems", {{"problems", 20}});
+  expect_state_error(R"({"schema":"vapr.search-state/1","settings":{},"environments":{"e":{"evaluations":[)"
+                     R"({"config":"E8M23,E8M23,E8M23,E8M23,E8M23","successes":-1,"problems":20,"seconds":1}]}}})",
+                     "field environments.e.evaluations[0].successes");
+  expect_state_error(R"({"schema":"vapr.search-state/1","settings":{},"environments":{"e":{"evaluations":[)"
+                     R"({"config":"E8M23,E9M9,E8M23,E8M23,E8M23","successes":1,"problems":20,"seconds":1}]}}})",
+                     "evaluations[0].config");
+  expect_state_error(R"({"schema":"vapr.search-state/1","settings":{},"environments":{"e":{"evaluations":[)"
+                     R"({"config":"E8M23,E8M23,E8M23,E8M23,E8M23","successes":1,"problems":20}]}}})",
+                     "evaluations[0].seconds missing");
+}
+
+TEST(FormatSearch, BadOptionsAreConfigErrors) {
+  SearchOptions o;
+  EXPECT_NO_THROW(check_search_options(o));
+  o.problems = 0;
+  EXPECT_THROW(check_search_options(o), ConfigError);
+  o = SearchOptions{};
+  o.nsga.evaluations = 0;
+  EXPECT_THROW(check_search_options(o), ConfigError);
+  o = SearchOptions{};
+  o.nsga.population = 10;  // not a multiple of 4
+  EXPECT_THROW(check_search_options(o), ConfigError);
+  o = SearchOptions{};
+  o.time_limit_s = std::nan("");
+  EXPECT_THROW(check_search_options(o), ConfigError);
+}
+
+TEST(FormatSearch, BestConfigurationYamlIsAPrecisionConfig) {
+  Genome g = fp32_genome();
+  g[0] = find_format("E4M3");
+  g[1] = find_format("E2M1");
+  g[2] = find_format("E5M10");
+  g[3] = find_format("E3M2");
+  const std::string yaml = precision_yaml(g, "search-test", "a test");
+  const core::PrecisionConfig c = core::parse_precision_config(yaml, core::ConfigSyntax::kYaml, "test");
+  EXPECT_EQ(c.name, "search-test");
+  for (size_t t = 0; t < 5; ++t) EXPECT_EQ(c.formats[t], core::kCatalog[g[t]].format) << t;
+}
+
+}  // namespace
+}  // namespace vapr::planner::search
