@@ -16,6 +16,9 @@ void add_trace_command(CLI::App& app);
 #if VAPR_WITH_PLANNER
 void add_plan_bench_command(CLI::App& app);
 #endif
+#if VAPR_WITH_SEARCH
+void add_search_command(CLI::App& app);
+#endif
 #if VAPR_WITH_SYNTH
 void add_synth_command(CLI::App& app);
 #endif

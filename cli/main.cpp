@@ -25,6 +25,9 @@ int main(int argc, char** argv) {
 #if VAPR_WITH_PLANNER
   vapr::cli::add_plan_bench_command(app);
 #endif
+#if VAPR_WITH_SEARCH
+  vapr::cli::add_search_command(app);
+#endif
 #if VAPR_WITH_SYNTH
   vapr::cli::add_synth_command(app);
 #endif

@@ -7,3 +7,11 @@ target_include_directories(planner_search_test PRIVATE ${PROJECT_SOURCE_DIR})
 vapr_warnings(planner_search_test)
 gtest_discover_tests(planner_search_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 
+# The command's bad-input table runs the built binary (cli/ defines the target later; the
+# generator expression and the dependency resolve at generation time).
+add_executable(search_command_test search_command_test.cc)
+target_link_libraries(search_command_test PRIVATE GTest::gtest_main)
+target_compile_definitions(search_command_test PRIVATE VAPR_BINARY="$<TARGET_FILE:vapr>")
+add_dependencies(search_command_test vapr)
+vapr_warnings(search_command_test)
+gtest_discover_tests(search_command_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

@@ -1,0 +1,125 @@
+// `vapr search`: the narrowest storage format per tensor that keeps the planner's success rate
+// (planner/search/format_search.h): FP32 baseline, binary search over widths per tensor, then
+// NSGA-II across tensors; prints the tables, writes md/json/csv/gnuplot reports and the best
+// configuration per environment as vapr.precision/1 YAML, resumable through a state file.
+#include <fmt/format.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "cli/commands.h"
+#include "planner/robot.h"
+#include "planner/search/format_search.h"
+#include "vapr/core/error.h"
+
+namespace vapr::cli {
+namespace {
+
+using planner::search::SearchOptions;
+
+/// Numeric options are read as text so that a bad value (NaN, "abc", 1.5 for a count) is a
+/// ConfigError naming the option, like every other bad input.
+long long parse_integer(const std::string& option, const std::string& text, long long min) {
+  errno = 0;
+  char* end = nullptr;
+  const long long v = std::strtoll(text.c_str(), &end, 10);
+  if (text.empty() || end == nullptr || *end != '\0' || errno == ERANGE)
+    throw ConfigError(fmt::format("{} {}: expected an integer", option, text));
+  if (v < min) throw ConfigError(fmt::format("{} {}: expected an integer >= {}", option, text, min));
+  return v;
+}
+
+double parse_number(const std::string& option, const std::string& text, double min) {
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || end == nullptr || *end != '\0' || !std::isfinite(v))
+    throw ConfigError(fmt::format("{} {}: expected a finite number", option, text));
+  if (v < min) throw ConfigError(fmt::format("{} {}: expected a number >= {}", option, text, min));
+  return v;
+}
+
+struct SearchArgs {
+  std::string dataset, state, out, config_out, backend = "cpu", seeds = "default";
+  std::vector<std::string> envs;
+  std::string problems = "20", evals = "200", population = "20", seed = "1", workers, time_limit = "0";
+  std::string ik_seeds = "0", to_seeds = "0", ik_iterations, to_iterations, attempts, planner_seed = "1",
+              sphere_buffer = "0";
+  bool scan = false, quiet = false, no_geometric = false;
+};
+
+}  // namespace
+
+void add_search_command(CLI::App& app) {
+  auto a = std::make_shared<SearchArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "search", "Narrowest format per tensor that keeps the planner's success rate (binary search, then NSGA-II)");
+  cmd->add_option("--env", a->envs, "environments (MotionBenchMaker sets) to search; default all");
+  cmd->add_option("--dataset", a->dataset, "MotionBenchMaker problem file (default: the shared mb_set.json)");
+  cmd->add_option("--problems", a->problems, "first N problems per environment (default 20)");
+  cmd->add_option("--evals", a->evals, "NSGA-II fitness evaluations per environment (default 200)");
+  cmd->add_option("--population", a->population, "NSGA-II population, a multiple of 4 >= 8 (default 20)");
+  cmd->add_option("--seed", a->seed, "NSGA-II seed (default 1)");
+  cmd->add_option("--backend", a->backend, "cpu | cuda")->check(CLI::IsMember({"cpu", "cuda"}));
+  cmd->add_option("--workers", a->workers, "concurrent evaluation workers, each with its own backend (default 1 on "
+                                           "cpu, 8 on cuda)");
+  cmd->add_option("--state", a->state, "state file of every finished evaluation (default OUT/search_state.json)");
+  cmd->add_option("--out", a->out, "folder of the reports (ENV.md .json .csv _pareto.*, search.md)");
+  cmd->add_option("--config-out", a->config_out, "folder of the best configurations ENV.yaml (default --out)");
+  cmd->add_option("--time-limit", a->time_limit, "seconds; start no evaluation after this, state saved (0: none)");
+  cmd->add_option("--seeds", a->seeds, "plan-bench seed setting: default | large");
+  cmd->add_option("--ik-seeds", a->ik_seeds, "override the seed setting's IK seeds");
+  cmd->add_option("--to-seeds", a->to_seeds, "override the seed setting's TO seeds");
+  cmd->add_option("--ik-iterations", a->ik_iterations, "L-BFGS iterations of IK");
+  cmd->add_option("--to-iterations", a->to_iterations, "L-BFGS iterations of trajectory optimisation");
+  cmd->add_option("--attempts", a->attempts, "planner attempts with fresh seeds");
+  cmd->add_option("--planner-seed", a->planner_seed, "random key of the planner's seeds (default 1)");
+  cmd->add_option("--sphere-buffer", a->sphere_buffer, "sphere buffer of the validator and the checks (m)");
+  cmd->add_flag("--scan-widths", a->scan, "phase 1 probes every width instead of a binary search");
+  cmd->add_flag("--no-geometric", a->no_geometric, "no graph seeding");
+  cmd->add_flag("--quiet", a->quiet, "no progress lines on stderr");
+  cmd->callback([a] {
+    SearchOptions o;
+    o.dataset = a->dataset.empty() ? planner::shared_data_dir() / "mbm" / "mb_set.json" : std::filesystem::path(a->dataset);
+    o.envs = a->envs;
+    o.problems = static_cast<int>(parse_integer("--problems", a->problems, 1));
+    o.nsga.evaluations = static_cast<int>(parse_integer("--evals", a->evals, 1));
+    o.nsga.population = static_cast<int>(parse_integer("--population", a->population, 1));
+    o.nsga.seed = static_cast<unsigned>(parse_integer("--seed", a->seed, 0));
+    o.evaluator.backend = a->backend;
+    o.evaluator.workers =
+        a->workers.empty() ? (a->backend == "cuda" ? 8 : 1) : static_cast<int>(parse_integer("--workers", a->workers, 1));
+    o.time_limit_s = parse_number("--time-limit", a->time_limit, 0);
+    o.seeds = a->seeds;
+    o.ik_seeds_override = static_cast<int>(parse_integer("--ik-seeds", a->ik_seeds, 0));
+    o.to_seeds_override = static_cast<int>(parse_integer("--to-seeds", a->to_seeds, 0));
+    if (!a->ik_iterations.empty())
+      o.evaluator.planner.ik_iterations = static_cast<int>(parse_integer("--ik-iterations", a->ik_iterations, 1));
+    if (!a->to_iterations.empty())
+      o.evaluator.planner.to_iterations = static_cast<int>(parse_integer("--to-iterations", a->to_iterations, 1));
+    if (!a->attempts.empty()) o.evaluator.planner.max_attempts = static_cast<int>(parse_integer("--attempts", a->attempts, 1));
+    o.evaluator.planner.seed = static_cast<uint64_t>(parse_integer("--planner-seed", a->planner_seed, 0));
+    o.evaluator.sphere_buffer = parse_number("--sphere-buffer", a->sphere_buffer, -1.0);
+    o.evaluator.planner.geometric = !a->no_geometric;
+    o.scan_widths = a->scan;
+    o.progress = !a->quiet;
+    o.out_dir = a->out;
+    o.config_dir = a->config_out;
+    o.state = !a->state.empty() ? std::filesystem::path(a->state)
+                                : (a->out.empty() ? std::filesystem::path() : std::filesystem::path(a->out) / "search_state.json");
+    const planner::search::SearchReport report = planner::search::run_search(o);
+    planner::search::write_search_outputs(report, o);
+    std::fputs(planner::search::search_markdown(report, o).c_str(), stdout);
+    if (!report.complete())
+      std::cerr << fmt::format("vapr search: stopped by --time-limit; {} holds every finished evaluation, rerun the "
+                               "same command to continue\n",
+                               o.state.empty() ? std::string("nothing (no --state)") : o.state.string());
+  });
+}
+
+}  // namespace vapr::cli
