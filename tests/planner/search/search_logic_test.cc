@@ -208,6 +208,26 @@ TEST(FormatSearch, ResumesFromTheStateFileWithZeroNewEvaluations) {
   std::filesystem::remove(state);
 }
 
+TEST(FormatSearch, ALargerBudgetReplaysTheSmallerOneAndContinues) {
+  EvaluationCache cache({}, {});
+  const TensorTraffic tt = tensor_traffic(motion::PlannerOptions{}, 59);
+  NsgaOptions nsga;
+  nsga.population = 20;
+  nsga.evaluations = 100;
+  FunctionEvaluator f(20, interacting);
+  CachedEvaluator small(f, cache, "synthetic");
+  const EnvSearch first = search_environment(small, nsga, false, tt);
+  nsga.evaluations = 200;
+  FunctionEvaluator g(20, interacting);
+  CachedEvaluator large(g, cache, "synthetic");
+  const EnvSearch second = search_environment(large, nsga, false, tt);
+  // Every configuration of the smaller run is asked for again (the same generations), then more.
+  EXPECT_EQ(second.cached_evaluations, first.new_evaluations);
+  EXPECT_GT(second.new_evaluations, 0);
+  for (const auto& [genome, e] : first.evaluations)
+    EXPECT_TRUE(large.seen().count(genome)) << genome_key(genome);
+}
+
 TEST(FormatSearch, AStopLosesNoFinishedEvaluation) {
   const auto state = temp_file("stop.json");
   NsgaOptions nsga;
