@@ -10,7 +10,8 @@
 #      problem (FP32 and FP16), L2 not flushed between kernels (--cache-control none).
 # Binary: VAPR_BIN (a bundle from bundle_planner_checks.sh). Data: shared/ (carried).
 # $OUT gets traces.tar.gz (traces/h100/, traces/h100_sweep/, traces/h100_proxy/), dumps.tar.gz,
-# bench.tar.gz, ncu.tar.gz and summary.txt.
+# bench.tar.gz, ncu.tar.gz, search.tar.gz (6: `vapr search` in the time left, CALL_BUDGET s
+# in all, resumed from reports/search/h100/search_state.json) and summary.txt.
 set -uo pipefail
 t0=$(date +%s)
 OUT=${OUT:-$PWD/trace_out}
@@ -66,6 +67,18 @@ if command -v ncu > /dev/null; then
 else
   echo "ncu: not found" >> "$summary"
 fi
+# 6. The VaPr search (issue 9) in the time left, resumed from the committed state.
+search_budget=$(( ${CALL_BUDGET:-560} - $(elapsed) - 25 ))
+mkdir -p "$work/search"
+[[ -f reports/search/h100/search_state.json ]] && cp reports/search/h100/search_state.json "$work/search/"
+if (( search_budget > 30 )); then
+  step search "$vapr" search --backend cuda --workers 8 --problems "${SEARCH_PROBLEMS:-20}" --evals "${SEARCH_EVALS:-200}" \
+    --seed 1 --dataset "$dataset" --out "$work/search" --config-out "$work/search/configs" --time-limit "$search_budget"
+  cp "$work/search.log" "$work/search/search_log.txt"
+else
+  echo "search: skipped, ${search_budget} s left" >> "$summary"
+fi
+tar -C "$work" -czf "$OUT/search.tar.gz" search
 cp "$work"/*.log "$work/bench/" 2>/dev/null
 tar -C "$work" -czf "$OUT/traces.tar.gz" traces
 tar -C "$work" -czf "$OUT/dumps.tar.gz" dumps
