@@ -10,6 +10,7 @@
 
 #include "vapr/core/catalog.h"
 #include "vapr/core/error.h"
+#include "vapr/gpu_model/simulation.h"
 
 namespace vapr::gpu_model {
 namespace {
@@ -80,8 +81,7 @@ PathComparison compare_native_path(const core::Trace& fp32, const core::Trace& n
   return out;
 }
 
-std::vector<ProxyComparison> compare_proxy(const std::filesystem::path& dir, const DeviceProfile& device,
-                                           const ModelOptions& options) {
+ProxyValidation compare_proxy(const std::filesystem::path& dir, const ModelOptions& options) {
   const std::filesystem::path file = dir / "proxy_measured.json";
   std::ifstream in(file);
   if (!in) throw Error(fmt::format("{}: cannot open (written by bench/traffic_proxy)", file.string()));
@@ -92,14 +92,19 @@ std::vector<ProxyComparison> compare_proxy(const std::filesystem::path& dir, con
   } catch (const nlohmann::json::exception& e) {
     throw Error(fmt::format("{}: {}", file.string(), e.what()));
   }
+  ProxyValidation out;
+  const std::string profile = infer_trace_device(j.value("gpu", ""), file);
+  if (profile.empty()) throw Error(fmt::format("{}: no device profile for GPU \"{}\"", file.string(), j.value("gpu", "")));
+  const DeviceProfile device = find_device_profile(profile);
+  out.device = device.name;
   ModelOptions o = options;
   o.placement = Placement::kSmInstructions;
-  o.converter.sm_issue_slots_per_value = proxy_instructions_per_value(j.at("alu_ops_per_value").get<int>());
+  out.instructions_per_value = proxy_instructions_per_value(j.at("alu_ops_per_value").get<int>());
+  o.converter.sm_issue_slots_per_value = out.instructions_per_value;
   const TrafficModel model(device, device, o);
   std::map<uint64_t, double> fp32_time;
   for (const auto& r : j.at("runs"))
     if (r.at("width") == 32) fp32_time[r.at("values").get<uint64_t>()] = r.at("produce_us").get<double>() + r.at("consume_us").get<double>();
-  std::vector<ProxyComparison> out;
   for (const auto& r : j.at("runs")) {
     ProxyComparison c;
     c.values = r.at("values").get<uint64_t>();
@@ -128,7 +133,7 @@ std::vector<ProxyComparison> compare_proxy(const std::filesystem::path& dir, con
     const double pairs = calls / 2;  // producer + consumer records
     c.predicted_us /= pairs;
     c.predicted_dram_bytes /= pairs;
-    out.push_back(c);
+    out.runs.push_back(c);
   }
   return out;
 }

@@ -77,11 +77,16 @@ struct ProxyComparison {
   double speedup_error_pp() const { return 100.0 * (predicted_speedup() - measured_speedup()); }
 };
 
+struct ProxyValidation {
+  std::string device;  ///< the profile of the GPU the proxy ran on
+  double instructions_per_value = 0;
+  std::vector<ProxyComparison> runs;
+};
+
 /// Reads DIR/proxy_measured.json and DIR/proxy_<N>_fp32.trace.json and predicts every width
-/// (SM placement, the proxy's thread instructions per value) on `device`. Throws vapr::Error
-/// naming the file on bad input.
-std::vector<ProxyComparison> compare_proxy(const std::filesystem::path& dir, const DeviceProfile& device,
-                                           const ModelOptions& options);
+/// (SM placement, the proxy's thread instructions per value) on the profile of the GPU named
+/// in the file. Throws vapr::Error naming the file on bad input.
+ProxyValidation compare_proxy(const std::filesystem::path& dir, const ModelOptions& options);
 
 /// Thread instructions per value of bench/traffic_proxy.cu's stand-in conversion with `alu`
 /// loop steps: 3 per step (shift, xor, add) and 3 for the lane's shift, mask and merge.

@@ -1,0 +1,220 @@
+// `vapr validate-model`: the memory-traffic model against real GPU runs (issue 8's validation;
+// gpu_model/validation.h).
+//
+//   native paths  every <env>_<seeds>_fp32.trace.json under --traces (default traces/h100 and the
+//                 folders of traces/h100_sweep) with its _fp16 / _fp8 siblings: predicted
+//                 (FP32 trace + FP16 or E4M3 storage of all five tensors, SM placement, the
+//                 converter table's SM instructions) against measured, per call shape, phase
+//                 and run;
+//   proxy         traces/h100_proxy (bench/traffic_proxy.cu): predicted against measured per
+//                 tensor size and width.
+// Writes PREFIX.md, PREFIX.json and PREFIX_shapes.csv (default reports/validation/model) and
+// prints the summary. Aims (issue 8): speedup errors within 2 points, kernel time errors < 10 %.
+#include <fmt/format.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "cli/commands.h"
+#include "vapr/core/atomic_file.h"
+#include "vapr/core/error.h"
+#include "vapr/core/format_name.h"
+#include "vapr/core/provenance.h"
+#include "vapr/gpu_model/converter_timing.h"
+#include "vapr/gpu_model/device_profile.h"
+#include "vapr/gpu_model/simulation.h"
+#include "vapr/gpu_model/validation.h"
+
+namespace vapr::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Args {
+  std::vector<std::string> traces;
+  std::string proxy, converter, out;
+};
+
+fs::path repo_root() {
+  const fs::path cwd = fs::current_path();
+  if (fs::is_directory(cwd / "traces") || fs::is_directory(cwd / "configs" / "precision")) return cwd;
+  return VAPR_SOURCE_DIR;
+}
+
+// FP32 traces with at least one narrow sibling, in the given folders (and their subfolders).
+std::vector<fs::path> fp32_traces(const std::vector<fs::path>& dirs) {
+  std::vector<fs::path> out;
+  for (const fs::path& d : dirs) {
+    if (!fs::is_directory(d)) throw ConfigError(fmt::format("{}: no such trace folder", d.string()));
+    for (const auto& e : fs::recursive_directory_iterator(d)) {
+      const std::string name = e.path().filename().string();
+      if (e.is_regular_file() && name.ends_with("_fp32.trace.json")) out.push_back(e.path());
+    }
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+core::PrecisionConfig all_tensors(const core::FpFormat& f, const std::string& name) {
+  core::PrecisionConfig c;
+  c.name = name;
+  c.formats.fill(f);
+  return c;
+}
+
+std::string pct(double x) { return fmt::format("{:+.1f}%", 100 * x); }
+
+}  // namespace
+
+void add_validate_model_command(CLI::App& app) {
+  auto a = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand(
+      "validate-model",
+      "Compare the memory-traffic model's predictions with measured GPU runs: native FP16/FP8 storage traces "
+      "and the traffic proxy; writes reports/validation/");
+  cmd->add_option("--traces", a->traces, "folders of captured traces (default traces/h100 traces/h100_sweep)");
+  cmd->add_option("--proxy", a->proxy, "traffic proxy results (default traces/h100_proxy; 'none' to skip)");
+  cmd->add_option("--converter", a->converter,
+                  "converter timing table (default reports/sim/converter_timing_catalog_h100_sxm5_80gb.json)");
+  cmd->add_option("--out", a->out, "output prefix (default reports/validation/model)");
+  cmd->callback([a] {
+    const fs::path root = repo_root();
+    std::vector<fs::path> dirs;
+    for (const std::string& t : a->traces) dirs.emplace_back(t);
+    if (dirs.empty())
+      for (const char* d : {"traces/h100", "traces/h100_sweep"})
+        if (fs::is_directory(root / d)) dirs.push_back(root / d);
+    if (dirs.empty()) throw ConfigError(fmt::format("no trace folders: {}/traces/h100 does not exist; pass --traces", root.string()));
+    const gpu_model::ConverterTiming timing = gpu_model::load_converter_timing(
+        a->converter.empty() ? root / "reports" / "sim" / "converter_timing_catalog_h100_sxm5_80gb.json" : fs::path(a->converter));
+    const fs::path out = a->out.empty() ? root / "reports" / "validation" / "model" : fs::path(a->out);
+
+    struct Path {
+      std::string suffix, label;
+      core::PrecisionConfig config;
+    };
+    const std::vector<Path> paths = {{"fp16", "fp16", all_tensors(core::kFp16, "fp16 storage")},
+                                     {"fp8", "fp8 (e4m3)", all_tensors(core::kE4M3Fn, "e4m3 storage")}};
+    std::vector<gpu_model::PathComparison> results;
+    std::string device_name;
+    for (const fs::path& file : fp32_traces(dirs)) {
+      const gpu_model::SimulationTrace fp32 = gpu_model::load_simulation_trace(file);
+      device_name = fp32.measured_on.name;
+      for (const Path& p : paths) {
+        std::string narrow_name = file.filename().string();
+        narrow_name.replace(narrow_name.size() - std::string("fp32.trace.json").size(), 4, p.suffix);
+        const fs::path narrow_file = file.parent_path() / narrow_name;
+        if (!fs::exists(narrow_file)) continue;
+        gpu_model::ModelOptions o;
+        o.placement = gpu_model::Placement::kSmInstructions;
+        o.converter = timing.cost_for(p.config);
+        const gpu_model::TrafficModel model(fp32.measured_on, fp32.measured_on, o);
+        const std::string where = file.parent_path().filename().string();
+        const std::string label =
+            fmt::format("{} {} ik{}/to{} {}", where, fp32.env, fp32.ik_seeds, fp32.to_seeds, p.label);
+        std::fprintf(stderr, "validate-model: %s\n", label.c_str());
+        results.push_back(gpu_model::compare_native_path(fp32.trace, core::read_trace(narrow_file), p.config, model, label));
+      }
+    }
+    if (results.empty()) throw ConfigError("no FP32 trace with an _fp16 or _fp8 sibling in the trace folders");
+
+    std::string md = fmt::format(
+        "# The memory-traffic model against measured GPU runs\n\n<!-- {} | {} | git {} -->\n\n"
+        "Traces measured on {}; the model calibrates on each FP32 trace and predicts the same run with all five "
+        "tensors in FP16 or FP8 (E4M3) storage, converted in SM instructions (converter table {}). Measured: the "
+        "FP16 / FP8 trace of the same problems and seeds. Kernels are compared per call shape; phase and run times "
+        "weight each shape by its FP32 call count. Aims: speedup error within 2 points, kernel time error under 10%.\n\n"
+        "## Native storage paths\n\n"
+        "| run | shapes (unmatched) | kernels within 10% | IK measured / predicted | TO measured / predicted | "
+        "run measured / predicted | speedup error | run time error |\n|---|---|---|---|---|---|---|---|\n",
+        command_line(), utc_timestamp(), git_revision(), device_name, timing.file);
+    nlohmann::ordered_json j;
+    j["schema"] = "vapr.model-validation/1";
+    j["command"] = command_line();
+    j["git_revision"] = git_revision();
+    j["date"] = utc_timestamp();
+    j["device"] = device_name;
+    std::string csv =
+        "run,phase,kernel,grid,elements,fp32_calls,fp32_us,measured_us,predicted_us,measured_speedup,"
+        "predicted_speedup,time_error\n";
+    double sum_abs_pp = 0, max_abs_pp = 0;
+    size_t shapes = 0, within = 0;
+    for (const gpu_model::PathComparison& r : results) {
+      const auto& ik = r.phases[static_cast<int>(core::Phase::kIk)];
+      const auto& to = r.phases[static_cast<int>(core::Phase::kTrajopt)];
+      md += fmt::format("| {} | {} ({}) | {} | {:.3f} / {:.3f} | {:.3f} / {:.3f} | {:.3f} / {:.3f} | {:+.1f} pp | {} |\n",
+                        r.label, r.shapes.size(), r.unmatched_shapes, r.kernels_within_10pct, ik.measured_speedup(),
+                        ik.predicted_speedup(), to.measured_speedup(), to.predicted_speedup(),
+                        r.total.measured_speedup(), r.total.predicted_speedup(), r.total.speedup_error_pp(),
+                        pct(r.total.time_error()));
+      sum_abs_pp += std::abs(r.total.speedup_error_pp());
+      max_abs_pp = std::max(max_abs_pp, std::abs(r.total.speedup_error_pp()));
+      shapes += r.shapes.size();
+      within += r.kernels_within_10pct;
+      nlohmann::ordered_json jr = {{"run", r.label},
+                                   {"storage", r.storage},
+                                   {"unmatched_shapes", r.unmatched_shapes},
+                                   {"kernels_within_10pct", r.kernels_within_10pct},
+                                   {"measured_speedup", r.total.measured_speedup()},
+                                   {"predicted_speedup", r.total.predicted_speedup()},
+                                   {"speedup_error_pp", r.total.speedup_error_pp()},
+                                   {"time_error", r.total.time_error()}};
+      for (size_t p = 0; p < core::kPhaseNames.size(); ++p)
+        if (r.phases[p].fp32_us > 0)
+          jr["phases"][std::string(core::kPhaseNames[p])] = {{"measured_speedup", r.phases[p].measured_speedup()},
+                                                             {"predicted_speedup", r.phases[p].predicted_speedup()},
+                                                             {"speedup_error_pp", r.phases[p].speedup_error_pp()}};
+      for (const gpu_model::ShapeComparison& s : r.shapes)
+        csv += fmt::format("\"{}\",{},{},{},{},{},{:.3f},{:.3f},{:.3f},{:.4f},{:.4f},{:.4f}\n", r.label,
+                           core::kPhaseNames[static_cast<int>(s.phase)], s.kernel, s.grid, s.elements, s.fp32_calls,
+                           s.fp32_us, s.measured_us, s.predicted_us, s.measured_speedup(), s.predicted_speedup(),
+                           s.time_error());
+      j["native_paths"].push_back(jr);
+    }
+    const double mean_pp = sum_abs_pp / static_cast<double>(results.size());
+    md += fmt::format("\nOver {} runs: mean |speedup error| {:.1f} pp, largest {:.1f} pp; {} of {} call shapes "
+                      "({:.0f}%) have a kernel time error under 10%. Per-shape figures: `{}`.\n",
+                      results.size(), mean_pp, max_abs_pp, within, shapes,
+                      shapes ? 100.0 * static_cast<double>(within) / static_cast<double>(shapes) : 0.0,
+                      out.filename().string() + "_shapes.csv");
+    j["summary"] = {{"runs", results.size()}, {"mean_abs_speedup_error_pp", mean_pp},
+                    {"max_abs_speedup_error_pp", max_abs_pp}, {"shapes", shapes}, {"shapes_within_10pct", within}};
+
+    const fs::path proxy_dir = a->proxy.empty() ? root / "traces" / "h100_proxy" : fs::path(a->proxy);
+    if (a->proxy != "none" && fs::exists(proxy_dir / "proxy_measured.json")) {
+      const gpu_model::ProxyValidation pv = gpu_model::compare_proxy(proxy_dir, gpu_model::ModelOptions{});
+      const std::vector<gpu_model::ProxyComparison>& proxy = pv.runs;
+      md += fmt::format("\n## Traffic proxy ({}; SM placement, {:.0f} thread instructions a value)\n\n"
+                        "| values | width | FP32 us | measured us | predicted us | measured speedup | predicted speedup | "
+                        "error |\n|---|---|---|---|---|---|---|---|\n",
+                        pv.device, pv.instructions_per_value);
+      double psum = 0;
+      for (const gpu_model::ProxyComparison& c : proxy) {
+        md += fmt::format("| {} | {} | {:.2f} | {:.2f} | {:.2f} | {:.3f} | {:.3f} | {:+.1f} pp |\n", c.values, c.width,
+                          c.fp32_us, c.measured_us, c.predicted_us, c.measured_speedup(), c.predicted_speedup(),
+                          c.speedup_error_pp());
+        psum += std::abs(c.speedup_error_pp());
+        j["proxy"].push_back({{"values", c.values}, {"width", c.width}, {"fp32_us", c.fp32_us},
+                              {"measured_us", c.measured_us}, {"predicted_us", c.predicted_us},
+                              {"measured_speedup", c.measured_speedup()}, {"predicted_speedup", c.predicted_speedup()},
+                              {"speedup_error_pp", c.speedup_error_pp()}});
+      }
+      if (!proxy.empty())
+        md += fmt::format("\nMean |speedup error| over {} proxy runs: {:.1f} pp.\n", proxy.size(),
+                          psum / static_cast<double>(proxy.size()));
+    }
+    write_file_atomically(out.string() + ".md", md);
+    write_file_atomically(out.string() + ".json", j.dump(1) + "\n");
+    write_file_atomically(out.string() + "_shapes.csv", csv);
+    std::fputs(md.c_str(), stdout);
+  });
+}
+
+}  // namespace vapr::cli
