@@ -19,8 +19,11 @@ vapr=${VAPR_BIN:-.gpu_bundle/bin/vapr}
 dataset=${DATASET:-shared/mbm/mb_set.json}
 problems=${TRACE_PROBLEMS:-6}
 work=$(mktemp -d)
+# Folder tag of the GPU: traces/h100, traces/h200 (the model calibrates on the card named there).
+gpu_name=$(nvidia-smi --query-gpu=name --format=csv,noheader 2>/dev/null | head -1)
+case "$gpu_name" in *H200*) tag=h200 ;; *) tag=h100 ;; esac
 summary="$OUT/summary.txt"
-mkdir -p "$OUT" "$work/traces/h100" "$work/traces/h100_sweep" "$work/traces/h100_proxy" "$work/dumps" "$work/bench" "$work/ncu"
+mkdir -p "$OUT" "$work/traces/$tag" "$work/traces/${tag}_sweep" "$work/traces/${tag}_proxy" "$work/dumps" "$work/bench" "$work/ncu"
 elapsed() { echo $(( $(date +%s) - t0 )); }
 {
   echo "# run_trace_capture.sh $(date -u +%Y-%m-%dT%H:%M:%SZ)"
@@ -36,14 +39,14 @@ step() {  # label command...
 }
 common=(--dataset "$dataset" --backend cuda --quiet)
 step default "$vapr" plan-bench "${common[@]}" --precision fp32 fp16 e4m3 --seeds default --problems "$problems" \
-  --trace-dir "$work/traces/h100" --dump-tensors "$work/dumps" --dump-values 2048 --formats json --out "$work/bench/capture_default"
+  --trace-dir "$work/traces/$tag" --dump-tensors "$work/dumps" --dump-values 2048 --formats json --out "$work/bench/capture_default"
 step large "$vapr" plan-bench "${common[@]}" --precision fp32 fp16 e4m3 --seeds large --problems 3 \
-  --envs box_panda table_pick_panda --trace-dir "$work/traces/h100" --formats json --out "$work/bench/capture_large"
+  --envs box_panda table_pick_panda --trace-dir "$work/traces/$tag" --formats json --out "$work/bench/capture_large"
 for size in 400:20 1000:50 4000:200; do
   ik=${size%:*}; to=${size#*:}
-  mkdir -p "$work/traces/h100_sweep/ik${ik}_to${to}"
+  mkdir -p "$work/traces/${tag}_sweep/ik${ik}_to${to}"
   step "sweep_trace_$ik" "$vapr" plan-bench "${common[@]}" --precision fp32 fp16 e4m3 --envs box_panda --problems 3 \
-    --ik-seeds "$ik" --to-seeds "$to" --trace-dir "$work/traces/h100_sweep/ik${ik}_to${to}" --formats json \
+    --ik-seeds "$ik" --to-seeds "$to" --trace-dir "$work/traces/${tag}_sweep/ik${ik}_to${to}" --formats json \
     --out "$work/bench/capture_ik${ik}_to${to}"
   step "sweep_bench_$ik" "$vapr" plan-bench "${common[@]}" --precision fp32 fp16 e4m3 --envs box_panda --problems 10 \
     --ik-seeds "$ik" --to-seeds "$to" --no-kernel-timing --formats json,csv --out "$work/bench/bench_ik${ik}_to${to}"
@@ -51,8 +54,8 @@ done
 step bench_default "$vapr" plan-bench "${common[@]}" --precision fp32 fp16 e4m3 --envs box_panda --problems 10 \
   --no-kernel-timing --formats json,csv --out "$work/bench/bench_ik100_to2"
 proxy=${PROXY_BIN:-$(dirname "$vapr")/traffic_proxy}
-step proxy "$proxy" --out "$work/traces/h100_proxy" --repeats 50 --alu 4
-cp "$work/proxy.log" "$work/traces/h100_proxy/proxy_table.txt"
+step proxy "$proxy" --out "$work/traces/${tag}_proxy" --repeats 50 --alu 4
+cp "$work/proxy.log" "$work/traces/${tag}_proxy/proxy_table.txt"
 if command -v ncu > /dev/null; then
   metrics=dram__bytes_read.sum,dram__bytes_write.sum,lts__t_sector_hit_rate.pct,gpu__time_duration.sum
   for p in fp32 fp16; do
@@ -70,7 +73,7 @@ fi
 # 6. The VaPr search (issue 9) in the time left, resumed from the committed state.
 search_budget=$(( ${CALL_BUDGET:-560} - $(elapsed) - 25 ))
 mkdir -p "$work/search"
-[[ -f reports/search/h100/search_state.json ]] && cp reports/search/h100/search_state.json "$work/search/"
+[[ -f reports/search/$tag/search_state.json ]] && cp reports/search/$tag/search_state.json "$work/search/"
 if (( search_budget > 30 )); then
   step search "$vapr" search --backend cuda --workers 8 --problems "${SEARCH_PROBLEMS:-20}" --evals "${SEARCH_EVALS:-200}" \
     --seed 1 --dataset "$dataset" --out "$work/search" --config-out "$work/search/configs" --time-limit "$search_budget"
