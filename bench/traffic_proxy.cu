@@ -67,9 +67,18 @@ __global__ void produce_packed(uint32_t* out, uint64_t words, int width, int per
   }
 }
 
+// One atomic per block (warp shuffles, then the block's warps through shared memory), so the
+// reduction's atomics stay negligible next to the tensor traffic at every size.
 __device__ __forceinline__ void block_sum(float v, float* result) {
+  __shared__ float warp_sums[32];
   for (int offset = 16; offset > 0; offset /= 2) v += __shfl_down_sync(0xffffffffu, v, offset);
-  if ((threadIdx.x & 31) == 0) atomicAdd(result, v);
+  if ((threadIdx.x & 31) == 0) warp_sums[threadIdx.x / 32] = v;
+  __syncthreads();
+  if (threadIdx.x < 32) {
+    v = threadIdx.x < blockDim.x / 32 ? warp_sums[threadIdx.x] : 0.f;
+    for (int offset = 16; offset > 0; offset /= 2) v += __shfl_down_sync(0xffffffffu, v, offset);
+    if (threadIdx.x == 0) atomicAdd(result, v);
+  }
 }
 
 __global__ void consume_fp32(const float* in, uint64_t n, float* result) {

@@ -133,7 +133,8 @@ void add_validate_model_command(CLI::App& app) {
         "weight each shape by its FP32 call count. Aims: speedup error within 2 points, kernel time error under 10%.\n\n"
         "## Native storage paths\n\n"
         "| run | shapes (unmatched) | kernels within 10% | IK measured / predicted | TO measured / predicted | "
-        "run measured / predicted | speedup error | run time error |\n|---|---|---|---|---|---|---|---|\n",
+        "run measured / predicted | speedup error | run time error | tensor kernels measured / predicted | "
+        "tensor kernels speedup error |\n|---|---|---|---|---|---|---|---|---|---|\n",
         command_line(), utc_timestamp(), git_revision(), device_name, timing.file);
     nlohmann::ordered_json j;
     j["schema"] = "vapr.model-validation/1";
@@ -144,18 +145,23 @@ void add_validate_model_command(CLI::App& app) {
     std::string csv =
         "run,phase,kernel,grid,elements,fp32_calls,fp32_us,measured_us,predicted_us,measured_speedup,"
         "predicted_speedup,time_error\n";
-    double sum_abs_pp = 0, max_abs_pp = 0;
+    double sum_abs_pp = 0, max_abs_pp = 0, sum_abs_tensor_pp = 0, max_abs_tensor_pp = 0;
     size_t shapes = 0, within = 0;
     for (const gpu_model::PathComparison& r : results) {
       const auto& ik = r.phases[static_cast<int>(core::Phase::kIk)];
       const auto& to = r.phases[static_cast<int>(core::Phase::kTrajopt)];
-      md += fmt::format("| {} | {} ({}) | {} | {:.3f} / {:.3f} | {:.3f} / {:.3f} | {:.3f} / {:.3f} | {:+.1f} pp | {} |\n",
-                        r.label, r.shapes.size(), r.unmatched_shapes, r.kernels_within_10pct, ik.measured_speedup(),
-                        ik.predicted_speedup(), to.measured_speedup(), to.predicted_speedup(),
-                        r.total.measured_speedup(), r.total.predicted_speedup(), r.total.speedup_error_pp(),
-                        pct(r.total.time_error()));
+      const gpu_model::TimeTotals& tk = r.tensor_kernels;
+      md += fmt::format(
+          "| {} | {} ({}) | {} | {:.3f} / {:.3f} | {:.3f} / {:.3f} | {:.3f} / {:.3f} | {:+.1f} pp | {} | {:.3f} / {:.3f} | "
+          "{:+.1f} pp |\n",
+          r.label, r.shapes.size(), r.unmatched_shapes, r.kernels_within_10pct, ik.measured_speedup(),
+          ik.predicted_speedup(), to.measured_speedup(), to.predicted_speedup(), r.total.measured_speedup(),
+          r.total.predicted_speedup(), r.total.speedup_error_pp(), pct(r.total.time_error()), tk.measured_speedup(),
+          tk.predicted_speedup(), tk.speedup_error_pp());
       sum_abs_pp += std::abs(r.total.speedup_error_pp());
       max_abs_pp = std::max(max_abs_pp, std::abs(r.total.speedup_error_pp()));
+      sum_abs_tensor_pp += std::abs(tk.speedup_error_pp());
+      max_abs_tensor_pp = std::max(max_abs_tensor_pp, std::abs(tk.speedup_error_pp()));
       shapes += r.shapes.size();
       within += r.kernels_within_10pct;
       nlohmann::ordered_json jr = {{"run", r.label},
@@ -165,7 +171,10 @@ void add_validate_model_command(CLI::App& app) {
                                    {"measured_speedup", r.total.measured_speedup()},
                                    {"predicted_speedup", r.total.predicted_speedup()},
                                    {"speedup_error_pp", r.total.speedup_error_pp()},
-                                   {"time_error", r.total.time_error()}};
+                                   {"time_error", r.total.time_error()},
+                                   {"tensor_kernels", {{"measured_speedup", tk.measured_speedup()},
+                                                       {"predicted_speedup", tk.predicted_speedup()},
+                                                       {"speedup_error_pp", tk.speedup_error_pp()}}}};
       for (size_t p = 0; p < core::kPhaseNames.size(); ++p)
         if (r.phases[p].fp32_us > 0)
           jr["phases"][std::string(core::kPhaseNames[p])] = {{"measured_speedup", r.phases[p].measured_speedup()},
@@ -179,12 +188,16 @@ void add_validate_model_command(CLI::App& app) {
       j["native_paths"].push_back(jr);
     }
     const double mean_pp = sum_abs_pp / static_cast<double>(results.size());
-    md += fmt::format("\nOver {} runs: mean |speedup error| {:.1f} pp, largest {:.1f} pp; {} of {} call shapes "
-                      "({:.0f}%) have a kernel time error under 10%. Per-shape figures: `{}`.\n",
-                      results.size(), mean_pp, max_abs_pp, within, shapes,
+    const double mean_tensor_pp = sum_abs_tensor_pp / static_cast<double>(results.size());
+    md += fmt::format("\nOver {} runs: mean |speedup error| {:.1f} pp, largest {:.1f} pp (tensor kernels only: mean {:.1f} "
+                      "pp, largest {:.1f} pp); {} of {} call shapes ({:.0f}%) have a kernel time error under 10%. "
+                      "Per-shape figures: `{}`.\n",
+                      results.size(), mean_pp, max_abs_pp, mean_tensor_pp, max_abs_tensor_pp, within, shapes,
                       shapes ? 100.0 * static_cast<double>(within) / static_cast<double>(shapes) : 0.0,
                       out.filename().string() + "_shapes.csv");
     j["summary"] = {{"runs", results.size()}, {"mean_abs_speedup_error_pp", mean_pp},
+                    {"mean_abs_tensor_kernel_speedup_error_pp", mean_tensor_pp},
+                    {"max_abs_tensor_kernel_speedup_error_pp", max_abs_tensor_pp},
                     {"max_abs_speedup_error_pp", max_abs_pp}, {"shapes", shapes}, {"shapes_within_10pct", within}};
 
     const fs::path proxy_dir = a->proxy.empty() ? root / "traces" / "h100_proxy" : fs::path(a->proxy);

@@ -71,11 +71,14 @@ PathComparison compare_native_path(const core::Trace& fp32, const core::Trace& n
     c.predicted_us = p.us / static_cast<double>(p.calls);
     if (std::abs(c.time_error()) < 0.10) ++out.kernels_within_10pct;
     const double w = static_cast<double>(c.fp32_calls);
-    for (TimeTotals* t : {&out.phases[static_cast<int>(c.phase)], &out.total}) {
+    auto add = [&](TimeTotals* t) {
       t->fp32_us += w * c.fp32_us;
       t->measured_us += w * c.measured_us;
       t->predicted_us += w * c.predicted_us;
-    }
+    };
+    add(&out.phases[static_cast<int>(c.phase)]);
+    add(&out.total);
+    if (c.elements > 0) add(&out.tensor_kernels);
     out.shapes.push_back(c);
   }
   return out;

@@ -57,6 +57,11 @@ struct PathComparison {
   std::vector<ShapeComparison> shapes;
   std::array<TimeTotals, core::kPhaseNames.size()> phases{};
   TimeTotals total;
+  /// Only the kernels that move one of the five tensors. The others (L-BFGS, line search,
+  /// smoothness, costs) move the same bytes under any storage, so the model keeps their time;
+  /// where their measured time changes, the optimiser behaved differently (e.g. L-BFGS kept
+  /// fewer curvature pairs), which no traffic model predicts.
+  TimeTotals tensor_kernels;
   size_t unmatched_shapes = 0;     ///< FP32 shapes the narrow trace does not have
   size_t kernels_within_10pct = 0; ///< shapes whose time error is under 10 %
 };
