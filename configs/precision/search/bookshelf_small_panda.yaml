@@ -1,0 +1,9 @@
+# vapr search: bookshelf_small_panda, fewest bits with no success drop (20/20 as FP32, 20 problems, cuda on cuda:NVIDIA H100 80GB HBM3), 28 bits, traffic reduction 80.8%
+schema: vapr.precision/1
+name: search-bookshelf_small_panda
+tensors:
+  out_spheres: E3M6   # E3M6
+  grad_out_spheres: E2M2   # E2M2
+  out_vec: e2m1fn   # E2M1
+  closest_pt: e2m1fn   # E2M1
+  closest_pt_swept: E3M1   # E3M1
