@@ -39,7 +39,7 @@ namespace fs = std::filesystem;
 
 struct Args {
   std::vector<std::string> traces;
-  std::string proxy, converter, out;
+  std::string proxy, ncu, converter, out;
 };
 
 fs::path repo_root() {
@@ -81,6 +81,8 @@ void add_validate_model_command(CLI::App& app) {
       "and the traffic proxy; writes reports/validation/");
   cmd->add_option("--traces", a->traces, "folders of captured traces (default traces/h100 traces/h100_sweep)");
   cmd->add_option("--proxy", a->proxy, "traffic proxy results (default traces/h100_proxy; 'none' to skip)");
+  cmd->add_option("--ncu", a->ncu,
+                  "ncu CSVs ncu_<fp32|fp16>_*.csv of box_panda at default seeds (default traces/h100_ncu; 'none' to skip)");
   cmd->add_option("--converter", a->converter,
                   "converter timing table (default reports/sim/converter_timing_catalog_h100_sxm5_80gb.json)");
   cmd->add_option("--out", a->out, "output prefix (default reports/validation/model)");
@@ -222,6 +224,44 @@ void add_validate_model_command(CLI::App& app) {
       if (!proxy.empty())
         md += fmt::format("\nMean |speedup error| over {} proxy runs: {:.1f} pp.\n", proxy.size(),
                           psum / static_cast<double>(proxy.size()));
+    }
+    const fs::path ncu_dir = a->ncu.empty() ? root / "traces" / "h100_ncu" : fs::path(a->ncu);
+    if (a->ncu != "none" && fs::is_directory(ncu_dir)) {
+      md += "\n## DRAM bytes: model against Nsight Compute\n\n"
+            "ncu sampled the first 400 kernel launches from launch 0 and from launch 1150 of one box_panda problem\n"
+            "(default seeds), with L2 not flushed between kernels (`--cache-control none`). The model's DRAM bytes\n"
+            "per launch come from the same shapes in `box_panda_default_fp32`'s trace (FP32 or FP16 storage).\n"
+            "The L2 hit rate is `lts__t_sector_hit_rate.pct` as ncu reports it. At these batch sizes every tensor\n"
+            "stays in L2 (the model agrees: 0 tensor bytes from DRAM); the model's assumption that the other\n"
+            "buffers (joint angles, frames, costs) always go to DRAM over-estimates their DRAM bytes.\n\n"
+            "| file | kernel | grid | launches | ncu DRAM bytes | ncu L2 hit | model DRAM bytes | model / ncu |\n"
+            "|---|---|---|---|---|---|---|---|\n";
+      std::vector<fs::path> files;
+      for (const auto& e : fs::directory_iterator(ncu_dir))
+        if (e.path().extension() == ".csv") files.push_back(e.path());
+      std::sort(files.begin(), files.end());
+      const fs::path fp32_file = root / "traces" / "h100" / "box_panda_default_fp32.trace.json";
+      if (!files.empty() && !fs::exists(fp32_file)) throw ConfigError(fmt::format("{}: needed for the ncu comparison", fp32_file.string()));
+      for (const fs::path& f : files) {
+        const std::string name = f.filename().string();
+        const bool fp16 = name.find("fp16") != std::string::npos;
+        const gpu_model::SimulationTrace fp32 = gpu_model::load_simulation_trace(fp32_file);
+        gpu_model::ModelOptions o;
+        o.placement = gpu_model::Placement::kSmInstructions;
+        const core::PrecisionConfig config = fp16 ? all_tensors(core::kFp16, "fp16 storage") : core::PrecisionConfig{};
+        o.converter = timing.cost_for(config);
+        const gpu_model::TrafficModel model(fp32.measured_on, fp32.measured_on, o);
+        for (const gpu_model::DramComparison& c :
+             gpu_model::compare_dram_bytes(fp32.trace, model, config, gpu_model::read_ncu_csv(f))) {
+          md += fmt::format("| {} | {} | {} | {} | {:.0f} | {:.1f}% | {:.0f} | {:.2f} |\n", name, c.measured.kernel,
+                            c.measured.grid, c.measured.launches, c.measured.dram_bytes, c.measured.l2_hit_pct,
+                            c.predicted_bytes, c.ratio());
+          j["ncu"].push_back({{"file", name}, {"kernel", c.measured.kernel}, {"grid", c.measured.grid},
+                              {"launches", c.measured.launches}, {"ncu_dram_bytes", c.measured.dram_bytes},
+                              {"ncu_l2_hit_pct", c.measured.l2_hit_pct}, {"ncu_time_us", c.measured.time_us},
+                              {"model_dram_bytes", c.predicted_bytes}});
+        }
+      }
     }
     write_file_atomically(out.string() + ".md", md);
     write_file_atomically(out.string() + ".json", j.dump(1) + "\n");

@@ -4,6 +4,8 @@
 #include <fmt/format.h>
 
 #include <fstream>
+#include <sstream>
+#include <algorithm>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <tuple>
@@ -137,6 +139,131 @@ ProxyValidation compare_proxy(const std::filesystem::path& dir, const ModelOptio
     c.predicted_us /= pairs;
     c.predicted_dram_bytes /= pairs;
     out.runs.push_back(c);
+  }
+  return out;
+}
+
+
+namespace {
+
+// Splits one CSV line of quoted fields ("a","b,c",...).
+std::vector<std::string> csv_fields(const std::string& line) {
+  std::vector<std::string> out;
+  std::string cur;
+  bool quoted = false;
+  for (char ch : line) {
+    if (ch == '"') quoted = !quoted;
+    else if (ch == ',' && !quoted) {
+      out.push_back(cur);
+      cur.clear();
+    } else {
+      cur += ch;
+    }
+  }
+  out.push_back(cur);
+  return out;
+}
+
+// "motion::<unnamed>::candidates_kernel(motion::LbfgsView, ...)" -> "lbfgs_candidates".
+std::string trace_kernel_name(const std::string& ncu_name) {
+  std::string id = ncu_name.substr(0, ncu_name.find('('));
+  if (const size_t colon = id.rfind("::"); colon != std::string::npos) id = id.substr(colon + 2);
+  static const std::map<std::string, std::string> names = {
+      {"fk_kernel", "forward_kinematics"},   {"world_kernel", "world_collision"},
+      {"swept_kernel", "swept_collision"},   {"self_kernel", "self_collision"},
+      {"gradient_sum_kernel", "gradient_sum"}, {"pose_kernel", "pose_cost"},
+      {"limit_kernel", "limit_cost"},        {"backward_kernel", "backward_kinematics"},
+      {"direction_kernel", "lbfgs_direction"}, {"candidates_kernel", "lbfgs_candidates"},
+      {"smoothness_kernel", "smoothness"},   {"reduce_kernel", "candidate_reduce"},
+      {"select_kernel", "line_search_select"}};
+  const auto it = names.find(id);
+  return it == names.end() ? id : it->second;
+}
+
+}  // namespace
+
+std::vector<NcuShape> read_ncu_csv(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw Error(fmt::format("{}: cannot open", file.string()));
+  struct Launch {
+    std::string kernel;
+    uint32_t grid = 0;
+    double read = 0, write = 0, hit = 0, ns = 0;
+  };
+  std::map<std::string, Launch> launches;  // by ncu's launch ID
+  std::vector<std::string> order;
+  std::string line;
+  int line_no = 0;
+  bool header = false;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.rfind("==", 0) == 0 || line.empty()) continue;
+    const std::vector<std::string> f = csv_fields(line);
+    if (!header) {
+      if (f.size() < 15 || f[0] != "ID" || f[4] != "Kernel Name" || f[12] != "Metric Name")
+        throw Error(fmt::format("{}:{}: not an ncu --csv metrics table (header {})", file.string(), line_no, line));
+      header = true;
+      continue;
+    }
+    if (f.size() < 15) throw Error(fmt::format("{}:{}: {} fields, expected 15", file.string(), line_no, f.size()));
+    std::string number = f[14];
+    number.erase(std::remove(number.begin(), number.end(), ','), number.end());
+    double value = 0;
+    try {
+      value = std::stod(number);
+    } catch (const std::exception&) {
+      throw Error(fmt::format("{}:{}: metric value '{}' is not a number", file.string(), line_no, f[14]));
+    }
+    const std::string& unit = f[13];
+    const double scale = unit == "byte" ? 1 : unit == "Kbyte" ? 1e3 : unit == "Mbyte" ? 1e6 : unit == "Gbyte" ? 1e9
+                         : unit == "ns" ? 1 : unit == "us" ? 1e3 : unit == "ms" ? 1e6 : 1;
+    if (!launches.count(f[0])) order.push_back(f[0]);
+    Launch& l = launches[f[0]];
+    l.kernel = trace_kernel_name(f[4]);
+    l.grid = static_cast<uint32_t>(std::strtoul(f[8].c_str() + (f[8].empty() ? 0 : 1), nullptr, 10));  // "(125, 1, 1)"
+    if (f[12] == "dram__bytes_read.sum") l.read = value * scale;
+    else if (f[12] == "dram__bytes_write.sum") l.write = value * scale;
+    else if (f[12] == "lts__t_sector_hit_rate.pct") l.hit = value;
+    else if (f[12] == "gpu__time_duration.sum") l.ns = value * scale;
+  }
+  if (!header) throw Error(fmt::format("{}: no ncu CSV table", file.string()));
+  std::map<std::pair<std::string, uint32_t>, NcuShape> shapes;
+  for (const std::string& id : order) {
+    const Launch& l = launches[id];
+    NcuShape& s = shapes[{l.kernel, l.grid}];
+    s.kernel = l.kernel;
+    s.grid = l.grid;
+    ++s.launches;
+    s.dram_bytes += l.read + l.write;
+    s.l2_hit_pct += l.hit;
+    s.time_us += l.ns / 1000.0;
+  }
+  std::vector<NcuShape> out;
+  for (auto& [key, s] : shapes) {
+    const double n = static_cast<double>(s.launches);
+    s.dram_bytes /= n;
+    s.l2_hit_pct /= n;
+    s.time_us /= n;
+    out.push_back(s);
+  }
+  return out;
+}
+
+std::vector<DramComparison> compare_dram_bytes(const core::Trace& fp32, const TrafficModel& model,
+                                               const core::PrecisionConfig& config,
+                                               const std::vector<NcuShape>& measured) {
+  const Prediction p = model.predict(fp32, config);
+  std::map<std::pair<std::string, uint32_t>, std::pair<double, double>> predicted;  // bytes, invocations
+  for (size_t i = 0; i < fp32.invocations.size(); ++i) {
+    auto& acc = predicted[{fp32.invocations[i].kernel, fp32.invocations[i].grid[0]}];
+    acc.first += p.kernels[i].dram_bytes;
+    acc.second += static_cast<double>(p.kernels[i].invocations);
+  }
+  std::vector<DramComparison> out;
+  for (const NcuShape& m : measured) {
+    const auto it = predicted.find({m.kernel, m.grid});
+    if (it == predicted.end() || it->second.second == 0) continue;
+    out.push_back({m, it->second.first / it->second.second});
   }
   return out;
 }

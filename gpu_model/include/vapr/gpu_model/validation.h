@@ -93,6 +93,31 @@ struct ProxyValidation {
 /// in the file. Throws vapr::Error naming the file on bad input.
 ProxyValidation compare_proxy(const std::filesystem::path& dir, const ModelOptions& options);
 
+/// One kernel shape as Nsight Compute measured it (means over its profiled launches).
+struct NcuShape {
+  std::string kernel;  ///< the trace's name for it (fk_kernel -> forward_kinematics, ...)
+  uint32_t grid = 0;
+  uint64_t launches = 0;
+  double dram_bytes = 0;    ///< read + write
+  double l2_hit_pct = 0;
+  double time_us = 0;
+};
+
+/// Reads `ncu --csv --metrics dram__bytes_read.sum,dram__bytes_write.sum,lts__t_sector_hit_rate.pct,
+/// gpu__time_duration.sum` output (its ==PROF== lines skipped). Throws vapr::Error naming the
+/// file and line for a row it cannot read.
+std::vector<NcuShape> read_ncu_csv(const std::filesystem::path& file);
+
+/// Model against ncu: DRAM bytes per launch of each shape the trace has too.
+struct DramComparison {
+  NcuShape measured;
+  double predicted_bytes = 0;  ///< model, per invocation under the configuration (mean over the trace's records)
+  double ratio() const { return measured.dram_bytes > 0 ? predicted_bytes / measured.dram_bytes : 0; }
+};
+std::vector<DramComparison> compare_dram_bytes(const core::Trace& fp32, const TrafficModel& model,
+                                               const core::PrecisionConfig& config,
+                                               const std::vector<NcuShape>& measured);
+
 /// Thread instructions per value of bench/traffic_proxy.cu's stand-in conversion with `alu`
 /// loop steps: 3 per step (shift, xor, add) and 3 for the lane's shift, mask and merge.
 inline double proxy_instructions_per_value(int alu) { return 3.0 * alu + 3.0; }
