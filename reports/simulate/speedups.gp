@@ -1,0 +1,18 @@
+# gnuplot speedups.gp -> speedups.png (written by vapr simulate; `gnuplot -e "outfile='x.png'" speedups.gp` names another output)
+if (!exists("outfile")) outfile = 'speedups.png'
+set terminal pngcairo size 1100,420 noenhanced font ',10'
+set output outfile
+set multiplot layout 1,1
+set style data histograms
+set style histogram clustered gap 1
+set style fill solid 0.8 border -1
+set ylabel 'predicted speedup over FP32'
+set yrange [0:*]
+set grid ytics
+set key outside right top
+set xtics rotate by -25 scale 0
+set bmargin 6
+set arrow 1 from graph 0, first 1 to graph 1, first 1 nohead dt 2 lc rgb '#555555'
+set title 'vapr simulate: vapr_default (lsu placement), speedup per device'
+plot 'speedups.dat' index 0 using 2:xtic(1) title 'whole run', '' index 0 using 3 title 'ik', '' index 0 using 4 title 'geometric', '' index 0 using 5 title 'trajopt'
+unset multiplot
