@@ -4,6 +4,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <filesystem>
 #include <string>
 
 namespace vapr::cli {
@@ -11,6 +12,11 @@ namespace vapr::cli {
 /// The command line vapr was started with ("vapr plan-bench --dataset ..."), for the
 /// provenance of what a command writes. Set once by main().
 const std::string& command_line();
+
+/// Where the repository's data (traces/, configs/, reports/) is read from by default: the
+/// current directory when it is a vapr checkout (it has traces/ or configs/precision/), else the
+/// source tree this binary was built from.
+std::filesystem::path repo_root();
 
 void add_formats_command(CLI::App& app);
 void add_convert_command(CLI::App& app);

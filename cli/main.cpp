@@ -14,6 +14,13 @@ namespace {
 std::string g_command_line;
 }
 const std::string& command_line() { return g_command_line; }
+
+std::filesystem::path repo_root() {
+  const std::filesystem::path cwd = std::filesystem::current_path();
+  if (std::filesystem::is_directory(cwd / "traces") || std::filesystem::is_directory(cwd / "configs" / "precision"))
+    return cwd;
+  return VAPR_SOURCE_DIR;
+}
 }  // namespace vapr::cli
 
 int main(int argc, char** argv) {

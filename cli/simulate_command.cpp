@@ -46,12 +46,6 @@ struct SimulateArgs {
   bool quiet = false;
 };
 
-fs::path repo_root() {
-  const fs::path cwd = fs::current_path();
-  if (fs::is_directory(cwd / "traces") || fs::is_directory(cwd / "configs" / "precision")) return cwd;
-  return VAPR_SOURCE_DIR;
-}
-
 constexpr std::string_view kTraceLayout =
     "traces/h100/<env>_<seeds>_fp32.trace.json (schema vapr.trace/1, source fields gpu, env, seeds, ik_seeds, "
     "to_seeds, storage), captured from the planner on the GPU";

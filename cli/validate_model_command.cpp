@@ -42,12 +42,6 @@ struct Args {
   std::string proxy, ncu, converter, out;
 };
 
-fs::path repo_root() {
-  const fs::path cwd = fs::current_path();
-  if (fs::is_directory(cwd / "traces") || fs::is_directory(cwd / "configs" / "precision")) return cwd;
-  return VAPR_SOURCE_DIR;
-}
-
 // FP32 traces with at least one narrow sibling, in the given folders (and their subfolders).
 std::vector<fs::path> fp32_traces(const std::vector<fs::path>& dirs) {
   std::vector<fs::path> out;

@@ -14,22 +14,13 @@
 #include "vapr/core/convert.h"
 #include "vapr/core/pack.h"
 
+#include "tests/support/run_command.h"
+
 namespace {
 
-struct CommandResult {
-  int exit_code;
-  std::string out;  // stdout and stderr together
-};
+using vapr::test::CommandResult;
 
-CommandResult run(const std::string& args) {
-  const std::string command = std::string(VAPR_BINARY) + " " + args + " 2>&1";
-  std::FILE* pipe = ::popen(command.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buffer;
-  while (std::fgets(buffer.data(), buffer.size(), pipe)) out += buffer.data();
-  const int status = ::pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), out};
-}
+CommandResult run(const std::string& args) { return vapr::test::run_command(std::string(VAPR_BINARY) + " " + args + " 2>&1"); }
 
 TEST(Cli, FormatsListsPresetsAndCatalog) {
   const CommandResult r = run("formats");

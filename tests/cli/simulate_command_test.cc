@@ -15,6 +15,8 @@
 
 #include "vapr/core/trace.h"
 
+#include "tests/support/run_command.h"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -22,20 +24,9 @@ using vapr::core::Access;
 using vapr::core::Phase;
 using vapr::core::Tensor;
 
-struct CommandResult {
-  int exit_code;
-  std::string out;  // stdout and stderr together
-};
+using vapr::test::CommandResult;
 
-CommandResult run(const std::string& args, const std::string& env = "") {
-  const std::string command = env + " " + std::string(VAPR_BINARY) + " " + args + " 2>&1";
-  std::FILE* pipe = ::popen(command.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buffer;
-  while (std::fgets(buffer.data(), buffer.size(), pipe)) out += buffer.data();
-  const int status = ::pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), out};
-}
+CommandResult run(const std::string& args, const std::string& env = "") { return vapr::test::run_command(env + " " + std::string(VAPR_BINARY) + " " + args + " 2>&1"); }
 
 std::string read(const fs::path& p) {
   std::ifstream in(p);

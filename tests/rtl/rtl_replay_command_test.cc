@@ -18,26 +18,16 @@
 #include "vapr/core/convert.h"
 #include "vapr/core/format_name.h"
 
+#include "tests/support/run_command.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int status = -1;
-  std::string output;
-};
+using Result = vapr::test::CommandResult;
 
 Result run_vapr(const std::string& args) {
-  const std::string command = std::string(VAPR_CLI_PATH) + " " + args + " 2>&1";
-  Result r;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return r;
-  std::array<char, 4096> buffer;
-  size_t n;
-  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) r.output.append(buffer.data(), n);
-  const int raw = pclose(pipe);
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  return r;
+  return vapr::test::run_command(std::string(VAPR_CLI_PATH) + " " + args + " 2>&1");
 }
 
 void write_words(const fs::path& path, const std::vector<uint32_t>& words) {
@@ -75,8 +65,8 @@ fs::path make_dump(const std::string& name) {
 TEST(RtlReplayCommand, LibraryOutputsReplayCleanAndAFlippedBitIsFound) {
   const fs::path dir = make_dump("clean");
   Result r = run_vapr("rtl-replay " + dir.string() + " --report " + (dir / "report").string());
-  EXPECT_EQ(r.status, 0) << r.output;
-  EXPECT_NE(r.output.find("0 mismatches"), std::string::npos) << r.output;
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find("0 mismatches"), std::string::npos) << r.out;
   const nlohmann::json report = nlohmann::json::parse(std::ifstream(dir / "report.json"));
   EXPECT_EQ(report["mismatches"], 0);
   EXPECT_EQ(report["comparisons"].get<uint64_t>(), 300u * 2 * vapr::core::kCatalog.size());
@@ -87,8 +77,8 @@ TEST(RtlReplayCommand, LibraryOutputsReplayCleanAndAFlippedBitIsFound) {
   words[5] ^= 1u << 20;
   write_words(dir / "E4M3.f32", words);
   r = run_vapr("rtl-replay " + dir.string() + " --report " + (dir / "report").string());
-  EXPECT_EQ(r.status, 2) << r.output;
-  EXPECT_NE(r.output.find("2 of"), std::string::npos) << r.output;
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_NE(r.out.find("2 of"), std::string::npos) << r.out;
   const nlohmann::json bad = nlohmann::json::parse(std::ifstream(dir / "report.json"));
   EXPECT_EQ(bad["mismatches"], 2);
   fs::remove_all(dir.parent_path());
@@ -98,15 +88,15 @@ TEST(RtlReplayCommand, TruncatedFilesAndBadManifestsAreClearErrors) {
   const fs::path dir = make_dump("bad");
   fs::resize_file(dir / "E2M1.f32", 100);
   Result r = run_vapr("rtl-replay " + dir.string());
-  EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.output.find("E2M1.f32: expected 1200 bytes"), std::string::npos) << r.output;
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.out.find("E2M1.f32: expected 1200 bytes"), std::string::npos) << r.out;
   std::ofstream(dir / "manifest.json") << R"({"schema": "vapr.tensor-dump/9"})";
   r = run_vapr("rtl-replay " + dir.string());
-  EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.output.find("is not vapr.tensor-dump/1"), std::string::npos) << r.output;
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.out.find("is not vapr.tensor-dump/1"), std::string::npos) << r.out;
   r = run_vapr("rtl-replay " + (dir / "nowhere").string());
-  EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.output.find("not a dump folder"), std::string::npos) << r.output;
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.out.find("not a dump folder"), std::string::npos) << r.out;
   fs::remove_all(dir.parent_path());
 }
 

@@ -13,24 +13,14 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "tests/support/run_command.h"
+
 namespace {
 
-struct Result {
-  int status = -1;
-  std::string output;  // stdout and stderr
-};
+using Result = vapr::test::CommandResult;
 
 Result run_vapr(const std::string& args) {
-  const std::string command = std::string(VAPR_CLI_PATH) + " " + args + " 2>&1";
-  Result r;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return r;
-  std::array<char, 4096> buffer;
-  size_t n;
-  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) r.output.append(buffer.data(), n);
-  const int raw = pclose(pipe);
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  return r;
+  return vapr::test::run_command(std::string(VAPR_CLI_PATH) + " " + args + " 2>&1");
 }
 
 std::filesystem::path temp_path(const std::string& name) {
@@ -40,17 +30,17 @@ std::filesystem::path temp_path(const std::string& name) {
 
 TEST(RtlVerifyCommand, RejectsBadOptionsWithAClearMessage) {
   Result r = run_vapr("rtl-verify --shard 5/2");
-  EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.output.find("--shard '5/2': expected i/n"), std::string::npos) << r.output;
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.out.find("--shard '5/2': expected i/n"), std::string::npos) << r.out;
   r = run_vapr("rtl-verify --unit gpu");
-  EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.output.find("--unit 'gpu': expected fixed, multi or both"), std::string::npos) << r.output;
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.out.find("--unit 'gpu': expected fixed, multi or both"), std::string::npos) << r.out;
   r = run_vapr("rtl-verify --format e4m3fn:sr");
-  EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.output.find("stochastic rounding"), std::string::npos) << r.output;
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.out.find("stochastic rounding"), std::string::npos) << r.out;
   r = run_vapr("rtl-verify --format e3m4:rtz --unit fixed");
-  EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.output.find("vapr_verif_fixed_top has no unit for it"), std::string::npos) << r.output;
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.out.find("vapr_verif_fixed_top has no unit for it"), std::string::npos) << r.out;
 }
 
 TEST(RtlVerifyCommand, ExhaustiveShardRunsAndResumes) {
@@ -60,7 +50,7 @@ TEST(RtlVerifyCommand, ExhaustiveShardRunsAndResumes) {
   const std::string args = "rtl-verify --exhaustive --format e5m2 --shard 4095/4096 --state " +
                            state.string() + " --report " + report.string();
   Result r = run_vapr(args);
-  ASSERT_EQ(r.status, 0) << r.output;
+  ASSERT_EQ(r.exit_code, 0) << r.out;
   std::ifstream in(report.string() + ".json");
   const nlohmann::json j = nlohmann::json::parse(in);
   ASSERT_EQ(j.at("results").size(), 2u);  // fixed and multi
@@ -70,12 +60,12 @@ TEST(RtlVerifyCommand, ExhaustiveShardRunsAndResumes) {
     EXPECT_EQ(row.at("chunks_done").get<uint64_t>(), 1u);
   }
   r = run_vapr(args);  // resume: nothing left
-  ASSERT_EQ(r.status, 0) << r.output;
-  EXPECT_NE(r.output.find("0 (chunk, target) pairs"), std::string::npos) << r.output;
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find("0 (chunk, target) pairs"), std::string::npos) << r.out;
   // A state file from another shard is refused.
   r = run_vapr("rtl-verify --exhaustive --format e5m2 --shard 1/4096 --state " + state.string());
-  EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.output.find("field 'shard' is '4095/4096'"), std::string::npos) << r.output;
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.out.find("field 'shard' is '4095/4096'"), std::string::npos) << r.out;
   std::filesystem::remove(state);
   std::filesystem::remove(report.string() + ".json");
   std::filesystem::remove(report.string() + ".md");

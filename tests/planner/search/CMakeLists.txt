@@ -11,6 +11,7 @@ gtest_discover_tests(planner_search_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT
 # generator expression and the dependency resolve at generation time).
 add_executable(search_command_test search_command_test.cc)
 target_link_libraries(search_command_test PRIVATE GTest::gtest_main)
+target_include_directories(search_command_test PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(search_command_test PRIVATE VAPR_BINARY="$<TARGET_FILE:vapr>")
 add_dependencies(search_command_test vapr)
 vapr_warnings(search_command_test)
