@@ -16,24 +16,9 @@
 
 #include "planner/robot.h"
 #include "planner/world.h"
+#include "tests/planner/planner_data.h"
 
 namespace vapr::planner::test {
-
-inline const Robot& panda() {
-  static const Robot robot = load_default_robot();
-  return robot;
-}
-
-inline const std::vector<MbmProblem>& mbm() {
-  static const std::vector<MbmProblem> problems = load_mbm(shared_data_dir() / "mbm" / "mb_set.json");
-  return problems;
-}
-
-inline const MbmProblem& problem(const std::string& set, int index) {
-  for (const MbmProblem& p : mbm())
-    if (p.set == set && p.index == index) return p;
-  throw std::runtime_error("no problem " + set);
-}
 
 /// Uniform joint values inside the limits (shrunk by `margin`), batch x dof.
 inline std::vector<float> random_q(int count, uint32_t seed, double margin = 0.0) {

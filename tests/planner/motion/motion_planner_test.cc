@@ -9,26 +9,15 @@
 #include "planner/motion/motion_planner.h"
 #include "planner/motion/plan_bench.h"
 #include "planner/motion/validator.h"
+#include "tests/planner/planner_data.h"
 #include "vapr/core/error.h"
 
 namespace vapr::planner::motion {
 namespace {
 
-const Robot& panda() {
-  static const Robot robot = load_default_robot();
-  return robot;
-}
-
-const std::vector<MbmProblem>& problems() {
-  static const std::vector<MbmProblem> all = load_mbm(shared_data_dir() / "mbm" / "mb_set.json");
-  return all;
-}
-
-const MbmProblem& problem(const std::string& set, int index) {
-  for (const MbmProblem& p : problems())
-    if (p.set == set && p.index == index) return p;
-  throw std::runtime_error("no problem " + set);
-}
+using test::panda;
+using test::problem;
+const std::vector<MbmProblem>& problems() { return test::mbm(); }
 
 const Validator& validator() {
   static const Validator v(panda(), shared_data_dir() / "robots" / "franka" / "spheres.yaml");

@@ -12,20 +12,17 @@
 
 #include "planner/motion/motion_planner.h"
 #include "planner/motion/plan_bench.h"
+#include "tests/planner/planner_data.h"
 #include "vapr/core/catalog.h"
 #include "vapr/core/trace.h"
 
 namespace vapr::planner::motion {
 namespace {
 
-const Robot& panda() {
-  static const Robot robot = load_default_robot();
-  return robot;
-}
+using test::panda;
 
 const MbmProblem& first_problem(const std::string& set) {
-  static const std::vector<MbmProblem> all = load_mbm(shared_data_dir() / "mbm" / "mb_set.json");
-  for (const MbmProblem& p : all)
+  for (const MbmProblem& p : test::mbm())
     if (p.set == set && !p.skipped()) return p;
   throw std::runtime_error("no problem in " + set);
 }

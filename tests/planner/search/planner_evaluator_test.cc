@@ -11,20 +11,14 @@
 #include "planner/motion/plan_bench.h"
 #include "planner/search/format_search.h"
 #include "planner/search/planner_evaluator.h"
+#include "tests/planner/planner_data.h"
 #include "vapr/core/precision_config.h"
 
 namespace vapr::planner::search {
 namespace {
 
-const Robot& panda() {
-  static const Robot robot = load_default_robot();
-  return robot;
-}
-
-const std::vector<MbmProblem>& problems() {
-  static const std::vector<MbmProblem> all = load_mbm(shared_data_dir() / "mbm" / "mb_set.json");
-  return all;
-}
+using planner::test::panda;
+const std::vector<MbmProblem>& problems() { return planner::test::mbm(); }
 
 const motion::Validator& validator() {
   static const motion::Validator v(panda(), shared_data_dir() / "robots" / "franka" / "spheres.yaml");
