@@ -45,7 +45,7 @@ TEST(Validation, NativePathMatchesShapesAndWeightsByFp32Calls) {
                                      call("coll", core::Phase::kIk, big, 100, 7, core::Access::kRead)},
                                     "fp16");
   core::PrecisionConfig config;
-  config.formats.fill(core::kFp16);
+  for (core::FpFormat& f : config.formats) f = core::kFp16;
   const DeviceProfile h100 = find_device_profile("h100_sxm5_80gb");
   ModelOptions o;
   o.placement = Placement::kSmInstructions;
