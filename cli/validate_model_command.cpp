@@ -59,7 +59,7 @@ std::vector<fs::path> fp32_traces(const std::vector<fs::path>& dirs) {
 core::PrecisionConfig all_tensors(const core::FpFormat& f, const std::string& name) {
   core::PrecisionConfig c;
   c.name = name;
-  for (core::FpFormat& x : c.formats) x = f;  // not array::fill: GCC 12 warns falsely (-Wstringop-overflow)
+  c.formats = {f, f, f, f, f};
   return c;
 }
 

@@ -22,7 +22,7 @@ core::KernelInvocation call(const std::string& kernel, core::Phase phase, uint64
   k.phase = phase;
   k.time_us = us;
   k.repeat = repeat;
-  k.grid = {elements / 256, 1, 1};
+  k.grid = {static_cast<uint32_t>(elements / 256), 1, 1};
   k.tensors.push_back({core::Tensor::kOutSpheres, access, elements, elements * 4, 1.0});
   return k;
 }
