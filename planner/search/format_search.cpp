@@ -363,7 +363,9 @@ void write_search_outputs(const SearchReport& report, const SearchOptions& o) {
     for (size_t t = 0; t < core::kTensorCount; ++t) csv << "," << tensor_label(t);
     csv << ",bits,successes,problems,drop,traffic_reduction,seconds,pareto\n";
     for (const auto& [g, ev] : e.evaluations) {
-      const bool on_front = std::any_of(e.pareto.begin(), e.pareto.end(), [&](const auto& p) { return p.first == g; });
+      const auto& genome = g;  // clang 14 cannot capture a structured binding in a lambda
+      const bool on_front =
+          std::any_of(e.pareto.begin(), e.pareto.end(), [&](const auto& p) { return p.first == genome; });
       csv << "\"" << genome_key(g) << "\"";
       for (int f : g) csv << "," << format_label(f);
       csv << fmt::format(",{},{},{},{},{:.4f},{:.3f},{}\n", total_bits(g), ev.successes, ev.problems,
