@@ -223,67 +223,81 @@ __global__ void storage_kernel(const float* __restrict__ in, float* __restrict__
 
 unsigned grid_for(int64_t threads, int block) { return static_cast<unsigned>((threads + block - 1) / block); }
 
+// Launch shapes, computed once per launch and returned to the caller (trace capture).
+LaunchShape item_shape(const KernelContext& ctx) {
+  return {static_cast<unsigned>(item_blocks(ctx)), static_cast<unsigned>(kItemThreads)};
+}
+LaunchShape threads_shape(int64_t threads, int block) { return {grid_for(threads, block), static_cast<unsigned>(block)}; }
+
 }  // namespace
 
 LaunchShape forward_kinematics(const KernelContext& ctx, const float* q, Transform* poses, Stream stream) {
   if (ctx.items() == 0) return {};
-  fk_kernel<<<item_blocks(ctx), kItemThreads, 0, stream>>>(ctx, q, poses);
+  const LaunchShape shape = item_shape(ctx);
+  fk_kernel<<<shape.grid, shape.block, 0, stream>>>(ctx, q, poses);
   VAPR_CUDA_CHECK(cudaGetLastError(), "fk_kernel");
-  return {static_cast<unsigned>(item_blocks(ctx)), static_cast<unsigned>(kItemThreads)};
+  return shape;
 }
 
 LaunchShape world_collision(const KernelContext& ctx, WorldView world, const CollisionParams& p, Stream stream) {
   const int64_t rows = static_cast<int64_t>(ctx.items()) * ctx.model.spheres;
   if (rows == 0) return {};
-  world_kernel<<<grid_for(rows, kRowThreads), kRowThreads, 0, stream>>>(ctx, world, p);
+  const LaunchShape shape = threads_shape(rows, kRowThreads);
+  world_kernel<<<shape.grid, shape.block, 0, stream>>>(ctx, world, p);
   VAPR_CUDA_CHECK(cudaGetLastError(), "world_kernel");
-  return {grid_for(rows, kRowThreads), static_cast<unsigned>(kRowThreads)};
+  return shape;
 }
 
 LaunchShape swept_collision(const KernelContext& ctx, WorldView world, const CollisionParams& p, Stream stream) {
   const int64_t rows = static_cast<int64_t>(ctx.items()) * ctx.model.spheres;
   if (rows == 0) return {};
-  swept_kernel<<<grid_for(rows, kRowThreads), kRowThreads, 0, stream>>>(ctx, world, p);
+  const LaunchShape shape = threads_shape(rows, kRowThreads);
+  swept_kernel<<<shape.grid, shape.block, 0, stream>>>(ctx, world, p);
   VAPR_CUDA_CHECK(cudaGetLastError(), "swept_kernel");
-  return {grid_for(rows, kRowThreads), static_cast<unsigned>(kRowThreads)};
+  return shape;
 }
 
 LaunchShape self_collision(const KernelContext& ctx, const SelfCollisionParams& p, Stream stream) {
   if (ctx.items() == 0) return {};
-  self_kernel<<<item_blocks(ctx), kItemThreads, 0, stream>>>(ctx, p);
+  const LaunchShape shape = item_shape(ctx);
+  self_kernel<<<shape.grid, shape.block, 0, stream>>>(ctx, p);
   VAPR_CUDA_CHECK(cudaGetLastError(), "self_kernel");
-  return {static_cast<unsigned>(item_blocks(ctx)), static_cast<unsigned>(kItemThreads)};
+  return shape;
 }
 
 LaunchShape gradient_sum(const KernelContext& ctx, Tensor world, float* sphere_cost, Stream stream) {
   if (ctx.items() == 0) return {};
-  gradient_sum_kernel<<<item_blocks(ctx), kItemThreads, 0, stream>>>(ctx, world, sphere_cost);
+  const LaunchShape shape = item_shape(ctx);
+  gradient_sum_kernel<<<shape.grid, shape.block, 0, stream>>>(ctx, world, sphere_cost);
   VAPR_CUDA_CHECK(cudaGetLastError(), "gradient_sum_kernel");
-  return {static_cast<unsigned>(item_blocks(ctx)), static_cast<unsigned>(kItemThreads)};
+  return shape;
 }
 
 LaunchShape pose_cost(const KernelContext& ctx, const Transform* poses, const PoseParams& p, float* cost, float* grad,
                Stream stream) {
   if (ctx.items() == 0) return {};
-  pose_kernel<<<grid_for(ctx.items(), 128), 128, 0, stream>>>(ctx, poses, p, cost, grad);
+  const LaunchShape shape = threads_shape(ctx.items(), 128);
+  pose_kernel<<<shape.grid, shape.block, 0, stream>>>(ctx, poses, p, cost, grad);
   VAPR_CUDA_CHECK(cudaGetLastError(), "pose_kernel");
-  return {grid_for(ctx.items(), 128), 128u};
+  return shape;
 }
 
 LaunchShape limit_cost(const KernelContext& ctx, const float* q, const LimitParams& p, float* cost, float* grad_q,
                 Stream stream) {
   if (ctx.items() == 0) return {};
-  limit_kernel<<<grid_for(ctx.items(), 128), 128, 0, stream>>>(ctx, q, p, cost, grad_q);
+  const LaunchShape shape = threads_shape(ctx.items(), 128);
+  limit_kernel<<<shape.grid, shape.block, 0, stream>>>(ctx, q, p, cost, grad_q);
   VAPR_CUDA_CHECK(cudaGetLastError(), "limit_kernel");
-  return {grid_for(ctx.items(), 128), 128u};
+  return shape;
 }
 
 LaunchShape backward_kinematics(const KernelContext& ctx, const Transform* poses, const float* pose_grad, float* grad_q,
                          bool accumulate, Stream stream) {
   if (ctx.items() == 0) return {};
-  backward_kernel<<<item_blocks(ctx), kItemThreads, 0, stream>>>(ctx, poses, pose_grad, grad_q, accumulate);
+  const LaunchShape shape = item_shape(ctx);
+  backward_kernel<<<shape.grid, shape.block, 0, stream>>>(ctx, poses, pose_grad, grad_q, accumulate);
   VAPR_CUDA_CHECK(cudaGetLastError(), "backward_kernel");
-  return {static_cast<unsigned>(item_blocks(ctx)), static_cast<unsigned>(kItemThreads)};
+  return shape;
 }
 
 void fake_quantize_bits(const uint32_t* in, uint32_t* out, size_t count, core::FpFormat format, Stream stream) {

@@ -20,6 +20,8 @@ struct WarpReduce {
 };
 
 int warp_blocks(int units) { return (units + kWarpsPerBlock - 1) / kWarpsPerBlock; }
+// One warp per unit (a seed, or a seed's line-search candidate).
+LaunchShape warp_shape(int units) { return {static_cast<unsigned>(warp_blocks(units)), static_cast<unsigned>(kBlock)}; }
 
 __global__ void __launch_bounds__(kBlock) direction_kernel(LbfgsView v, LineSearch ls) {
   const int b = blockIdx.x * kWarpsPerBlock + threadIdx.x / kLanes;
@@ -63,41 +65,45 @@ __global__ void __launch_bounds__(kBlock) select_kernel(LbfgsView v, LineSearch 
 
 LaunchShape lbfgs_direction(const LbfgsView& v, const LineSearch& ls, Stream stream) {
   if (v.seeds == 0) return {};
-  direction_kernel<<<warp_blocks(v.seeds), kBlock, 0, stream>>>(v, ls);
+  const LaunchShape shape = warp_shape(v.seeds);
+  direction_kernel<<<shape.grid, shape.block, 0, stream>>>(v, ls);
   VAPR_CUDA_CHECK(cudaGetLastError(), "lbfgs_direction");
-  return {static_cast<unsigned>(warp_blocks(v.seeds)), static_cast<unsigned>(kBlock)};
+  return shape;
 }
 
 LaunchShape lbfgs_candidates(const LbfgsView& v, const LineSearch& ls, float* q, Stream stream) {
   const size_t total = static_cast<size_t>(v.seeds) * ls.count * v.n;
   if (total == 0) return {};
-  const int blocks = static_cast<int>((total + 255) / 256 < 4096 ? (total + 255) / 256 : 4096);
-  candidates_kernel<<<blocks, 256, 0, stream>>>(v, ls, q);
+  const LaunchShape shape{static_cast<unsigned>((total + 255) / 256 < 4096 ? (total + 255) / 256 : 4096), 256u};
+  candidates_kernel<<<shape.grid, shape.block, 0, stream>>>(v, ls, q);
   VAPR_CUDA_CHECK(cudaGetLastError(), "lbfgs_candidates");
-  return {static_cast<unsigned>(blocks), static_cast<unsigned>(256)};
+  return shape;
 }
 
 LaunchShape smoothness(const SmoothnessParams& sp, int candidates, const float* q, float* grad, float* cost, Stream stream) {
   if (candidates == 0) return {};
-  smoothness_kernel<<<warp_blocks(candidates), kBlock, 0, stream>>>(sp, candidates, q, grad, cost);
+  const LaunchShape shape = warp_shape(candidates);
+  smoothness_kernel<<<shape.grid, shape.block, 0, stream>>>(sp, candidates, q, grad, cost);
   VAPR_CUDA_CHECK(cudaGetLastError(), "smoothness");
-  return {static_cast<unsigned>(warp_blocks(candidates)), static_cast<unsigned>(kBlock)};
+  return shape;
 }
 
 LaunchShape candidate_reduce(const LbfgsView& v, const LineSearch& ls, const CandidateView& cv, const ReduceInputs& in,
                       Stream stream) {
   if (v.seeds == 0) return {};
-  reduce_kernel<<<warp_blocks(v.seeds * ls.count), kBlock, 0, stream>>>(v, ls, cv, in);
+  const LaunchShape shape = warp_shape(v.seeds * ls.count);
+  reduce_kernel<<<shape.grid, shape.block, 0, stream>>>(v, ls, cv, in);
   VAPR_CUDA_CHECK(cudaGetLastError(), "candidate_reduce");
-  return {static_cast<unsigned>(warp_blocks(v.seeds * ls.count)), static_cast<unsigned>(kBlock)};
+  return shape;
 }
 
 LaunchShape line_search_select(const LbfgsView& v, const LineSearch& ls, const CandidateView& cv, bool first,
                         Stream stream) {
   if (v.seeds == 0) return {};
-  select_kernel<<<warp_blocks(v.seeds), kBlock, 0, stream>>>(v, ls, cv, first);
+  const LaunchShape shape = warp_shape(v.seeds);
+  select_kernel<<<shape.grid, shape.block, 0, stream>>>(v, ls, cv, first);
   VAPR_CUDA_CHECK(cudaGetLastError(), "line_search_select");
-  return {static_cast<unsigned>(warp_blocks(v.seeds)), static_cast<unsigned>(kBlock)};
+  return shape;
 }
 
 }  // namespace vapr::planner::motion::cuda
