@@ -236,10 +236,11 @@ void add_validate_model_command(CLI::App& app) {
       std::sort(files.begin(), files.end());
       const fs::path fp32_file = root / "traces" / "h100" / "box_panda_default_fp32.trace.json";
       if (!files.empty() && !fs::exists(fp32_file)) throw ConfigError(fmt::format("{}: needed for the ncu comparison", fp32_file.string()));
+      const gpu_model::SimulationTrace fp32 =
+          files.empty() ? gpu_model::SimulationTrace{} : gpu_model::load_simulation_trace(fp32_file);
       for (const fs::path& f : files) {
         const std::string name = f.filename().string();
         const bool fp16 = name.find("fp16") != std::string::npos;
-        const gpu_model::SimulationTrace fp32 = gpu_model::load_simulation_trace(fp32_file);
         gpu_model::ModelOptions o;
         o.placement = gpu_model::Placement::kSmInstructions;
         const core::PrecisionConfig config = fp16 ? all_tensors(core::kFp16, "fp16 storage") : core::PrecisionConfig{};

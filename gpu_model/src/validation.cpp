@@ -108,6 +108,7 @@ ProxyValidation compare_proxy(const std::filesystem::path& dir, const ModelOptio
   o.converter.sm_issue_slots_per_value = out.instructions_per_value;
   const TrafficModel model(device, device, o);
   std::map<uint64_t, double> fp32_time;
+  std::map<uint64_t, core::Trace> traces;
   for (const auto& r : j.at("runs"))
     if (r.at("width") == 32) fp32_time[r.at("values").get<uint64_t>()] = r.at("produce_us").get<double>() + r.at("consume_us").get<double>();
   for (const auto& r : j.at("runs")) {
@@ -117,7 +118,10 @@ ProxyValidation compare_proxy(const std::filesystem::path& dir, const ModelOptio
     if (c.width == 32) continue;
     c.fp32_us = fp32_time.at(c.values);
     c.measured_us = r.at("produce_us").get<double>() + r.at("consume_us").get<double>();
-    const core::Trace trace = core::read_trace(dir / fmt::format("proxy_{}_fp32.trace.json", c.values));
+    auto trace_it = traces.find(c.values);  // every width of a size predicts from the same FP32 trace
+    if (trace_it == traces.end())
+      trace_it = traces.emplace(c.values, core::read_trace(dir / fmt::format("proxy_{}_fp32.trace.json", c.values))).first;
+    const core::Trace& trace = trace_it->second;
     core::PrecisionConfig config;
     config.name = fmt::format("{}-bit", c.width);
     bool found = false;
