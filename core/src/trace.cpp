@@ -106,10 +106,9 @@ KernelInvocation read_invocation(const Json& j, const std::string& where, const 
   KernelInvocation k;
   k.kernel = r.string(r.required(j, where, "kernel"), where + "/kernel");
   const std::string phase = r.string(r.required(j, where, "phase"), where + "/phase");
-  const auto it = std::find(kPhaseNames.begin(), kPhaseNames.end(), phase);
-  if (it == kPhaseNames.end())
-    r.fail(where + "/phase", fmt::format("unknown phase '{}' (expected ik, geometric, trajopt or other)", phase));
-  k.phase = static_cast<Phase>(it - kPhaseNames.begin());
+  const std::optional<Phase> known = phase_from_name(phase);
+  if (!known) r.fail(where + "/phase", fmt::format("unknown phase '{}' (expected ik, geometric, trajopt or other)", phase));
+  k.phase = *known;
   k.attempt = r.unsigned_32(r.required(j, where, "attempt"), where + "/attempt");
   k.iteration = r.unsigned_32(r.required(j, where, "iteration"), where + "/iteration");
   if (j.contains("repeat")) {

@@ -81,10 +81,7 @@ std::vector<TensorUse> tensor_uses(std::string_view kernel, core::Tensor world) 
 core::KernelInvocation Profiler::describe(const char* kernel, const KernelCall& call) {
   core::KernelInvocation k;
   k.kernel = kernel;
-  k.phase = phase_ == "ik" ? core::Phase::kIk
-            : phase_ == "geometric" ? core::Phase::kGeometric
-            : phase_ == "trajopt" ? core::Phase::kTrajopt
-                                  : core::Phase::kOther;
+  k.phase = core::phase_from_name(phase_).value_or(core::Phase::kOther);
   k.attempt = static_cast<uint32_t>(attempt_);
   k.iteration = static_cast<uint32_t>(iteration_);
   if (call.shape.grid != 0) {

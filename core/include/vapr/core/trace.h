@@ -54,6 +54,13 @@ inline constexpr std::string_view kTraceSchema = "vapr.trace/1";
 enum class Phase { kIk, kGeometric, kTrajopt, kOther };
 inline constexpr std::array<std::string_view, 4> kPhaseNames = {"ik", "geometric", "trajopt", "other"};
 
+/// The phase a name in kPhaseNames stands for, or nullopt for any other name.
+constexpr std::optional<Phase> phase_from_name(std::string_view name) {
+  for (size_t i = 0; i < kPhaseNames.size(); ++i)
+    if (kPhaseNames[i] == name) return static_cast<Phase>(i);
+  return std::nullopt;
+}
+
 enum class Access { kRead, kWrite };
 
 struct TensorAccess {
