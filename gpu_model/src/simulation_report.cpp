@@ -125,6 +125,20 @@ void run_gnuplot(const SimulationReportOptions& o, const std::string& name, Simu
   files.written.push_back(png);
 }
 
+// Writes out_dir/name atomically and lists it among the written files.
+void write_output(const SimulationReportOptions& o, SimulationReportFiles& files, const std::string& name,
+                  const std::string& content) {
+  write_file_atomically(o.out_dir / name, content);
+  files.written.push_back(o.out_dir / name);
+}
+
+// Writes name.gp and draws name.png from it where gnuplot exists.
+void write_plot(const SimulationReportOptions& o, SimulationReportFiles& files, const std::string& name,
+                const std::string& gp) {
+  write_output(o, files, name + ".gp", gp);
+  run_gnuplot(o, name, files);
+}
+
 std::string gp_header(const std::string& name, int width, int height) {
   return fmt::format(
       "# gnuplot {0}.gp -> {0}.png (written by vapr simulate; `gnuplot -e \"outfile='x.png'\" {0}.gp` "
@@ -149,8 +163,7 @@ void write_speedups(const SimulationResult& r, const SimulationReportOptions& o,
                          s.phase_us[p] > 0 ? csv_number(s.phase_speedup(static_cast<core::Phase>(p))) : "");
     csv += "\n";
   }
-  write_file_atomically(o.out_dir / "speedups.csv", csv);
-  files.written.push_back(o.out_dir / "speedups.csv");
+  write_output(o, files, "speedups.csv", csv);
 
   // One data block per configuration; rows are device (x seed setting when there are several).
   const std::vector<std::string> groups = groups_of(r);
@@ -169,8 +182,7 @@ void write_speedups(const SimulationResult& r, const SimulationReportOptions& o,
     }
     dat += "\n\n";
   }
-  write_file_atomically(o.out_dir / "speedups.dat", dat);
-  files.written.push_back(o.out_dir / "speedups.dat");
+  write_output(o, files, "speedups.dat", dat);
 
   const size_t n = r.inputs.configs.size();
   std::string gp = gp_header("speedups", 1100, static_cast<int>(420 * n));
@@ -189,9 +201,7 @@ void write_speedups(const SimulationResult& r, const SimulationReportOptions& o,
     gp += "\n";
   }
   gp += "unset multiplot\n";
-  write_file_atomically(o.out_dir / "speedups.gp", gp);
-  files.written.push_back(o.out_dir / "speedups.gp");
-  run_gnuplot(o, "speedups", files);
+  write_plot(o, files, "speedups", gp);
 }
 
 // ---- kernels and phases ----------------------------------------------------------------------
@@ -217,10 +227,8 @@ void write_kernels(const SimulationResult& r, const SimulationReportOptions& o, 
                           csv_number(u > 0 ? f / u : 0.0));
     }
   }
-  write_file_atomically(o.out_dir / "kernels.csv", kcsv);
-  write_file_atomically(o.out_dir / "phases.csv", pcsv);
-  files.written.push_back(o.out_dir / "kernels.csv");
-  files.written.push_back(o.out_dir / "phases.csv");
+  write_output(o, files, "kernels.csv", kcsv);
+  write_output(o, files, "phases.csv", pcsv);
 
   // Plot: one panel per device x seed setting, kernels summed over that setting's traces;
   // bars FP32 and each configuration, in ms.
@@ -245,8 +253,7 @@ void write_kernels(const SimulationResult& r, const SimulationReportOptions& o, 
       dat += "\n\n";
       titles.push_back(fmt::format("{}, seeds {}", r.inputs.devices[d].name, g));
     }
-  write_file_atomically(o.out_dir / "kernels.dat", dat);
-  files.written.push_back(o.out_dir / "kernels.dat");
+  write_output(o, files, "kernels.dat", dat);
 
   std::string gp = gp_header("kernels", static_cast<int>(700 * groups.size()),
                              static_cast<int>(380 * r.inputs.devices.size()));
@@ -261,9 +268,7 @@ void write_kernels(const SimulationResult& r, const SimulationReportOptions& o, 
     gp += "\n";
   }
   gp += "unset multiplot\n";
-  write_file_atomically(o.out_dir / "kernels.gp", gp);
-  files.written.push_back(o.out_dir / "kernels.gp");
-  run_gnuplot(o, "kernels", files);
+  write_plot(o, files, "kernels", gp);
 }
 
 // ---- tensor sizes ----------------------------------------------------------------------------
@@ -279,7 +284,7 @@ void write_tensor_sizes(const SimulationResult& r, const SimulationReportOptions
       csv += fmt::format(",{}", bytes_in(static_cast<double>(f.elements), c.config.format(f.tensor)));
     csv += "\n";
   }
-  write_file_atomically(o.out_dir / "tensor_sizes.csv", csv);
+  write_output(o, files, "tensor_sizes.csv", csv);
   std::string sweep = head + "\n";
   for (const SweepPoint& s : r.sweep) {
     sweep += fmt::format("{},{},{},{},{}", phase_name(s.phase), core::tensor_name(s.tensor), s.seeds, s.elements,
@@ -287,9 +292,7 @@ void write_tensor_sizes(const SimulationResult& r, const SimulationReportOptions
     for (const SimulationConfig& c : r.inputs.configs) sweep += fmt::format(",{}", bytes_in(s.elements, c.config.format(s.tensor)));
     sweep += "\n";
   }
-  write_file_atomically(o.out_dir / "tensor_sizes_sweep.csv", sweep);
-  files.written.push_back(o.out_dir / "tensor_sizes.csv");
-  files.written.push_back(o.out_dir / "tensor_sizes_sweep.csv");
+  write_output(o, files, "tensor_sizes_sweep.csv", sweep);
 
   // Data blocks: per (phase, tensor) FP32 curve; per phase the five tensors' total at FP32 and
   // under each configuration; then the traces' phase totals at FP32 as points.
@@ -334,8 +337,7 @@ void write_tensor_sizes(const SimulationResult& r, const SimulationReportOptions
     dat += "\n\n";
     blocks.push_back({"traces (FP32, per phase)", "with points pt 7 ps 1.2 lc rgb 'black'"});
   }
-  write_file_atomically(o.out_dir / "tensor_sizes.dat", dat);
-  files.written.push_back(o.out_dir / "tensor_sizes.dat");
+  write_output(o, files, "tensor_sizes.dat", dat);
 
   std::string gp = gp_header("tensor_sizes", 1200, 800);
   gp += "set logscale xy\nset xlabel 'seeds of the phase (IK: ik_seeds, trajopt: to_seeds)'\n"
@@ -367,9 +369,7 @@ void write_tensor_sizes(const SimulationResult& r, const SimulationReportOptions
                         blocks[i].second, gp_string(blocks[i].first));
     gp += "\n";
   }
-  write_file_atomically(o.out_dir / "tensor_sizes.gp", gp);
-  files.written.push_back(o.out_dir / "tensor_sizes.gp");
-  run_gnuplot(o, "tensor_sizes", files);
+  write_plot(o, files, "tensor_sizes", gp);
 }
 
 // ---- markdown --------------------------------------------------------------------------------
