@@ -169,6 +169,8 @@ vapr::core::Trace fp32_trace(uint64_t n, const Timing& t, int repeats, const std
 
 }  // namespace
 
+constexpr const char* kUsage = "usage: traffic_proxy --out DIR [--repeats R (1..10000)] [--alu K (0..64)]\n";
+
 int main(int argc, char** argv) {
   std::filesystem::path out;
   int repeats = 50, alu = 4;
@@ -178,12 +180,12 @@ int main(int argc, char** argv) {
     else if (a == "--repeats" && i + 1 < argc) repeats = std::atoi(argv[++i]);
     else if (a == "--alu" && i + 1 < argc) alu = std::atoi(argv[++i]);
     else {
-      std::fprintf(stderr, "usage: traffic_proxy --out DIR [--repeats R (1..10000)] [--alu K (0..64)]\n");
+      std::fputs(kUsage, stderr);
       return 2;
     }
   }
   if (out.empty() || repeats < 1 || repeats > 10000 || alu < 0 || alu > 64) {
-    std::fprintf(stderr, "usage: traffic_proxy --out DIR [--repeats R (1..10000)] [--alu K (0..64)]\n");
+    std::fputs(kUsage, stderr);
     return 2;
   }
   cudaDeviceProp prop{};
