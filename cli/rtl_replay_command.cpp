@@ -99,6 +99,11 @@ DumpResult replay(const fs::path& dir, rtl::FixedModel& fixed, rtl::MultiModel& 
                                           field(s, "count", "a segment").dump()));
   const std::vector<uint32_t> inputs = read_words(dir / field(m, "inputs", "the manifest").get<std::string>(), result.values);
   const size_t n = inputs.size();
+  // One fixed-model encode converts every input into every slot at once; each format then
+  // decodes its own slot's codes (decode takes one code array for all slots).
+  const size_t slots = fixed.slots().size();
+  std::vector<uint32_t> all_codes(slots * n), all_back(slots * n);
+  fixed.encode(inputs.data(), nullptr, n, all_codes.data(), n);
   for (const auto& f : field(m, "formats", "the manifest")) {
     FormatResult fr;
     fr.name = field(f, "name", "a format").get<std::string>();
@@ -113,9 +118,6 @@ DumpResult replay(const fs::path& dir, rtl::FixedModel& fixed, rtl::MultiModel& 
     std::vector<uint32_t> codes(n), back(n);
     if (const int slot = fixed.slot_of(format); slot >= 0) {
       fr.has_fixed = true;
-      const size_t slots = fixed.slots().size();
-      std::vector<uint32_t> all_codes(slots * n), all_back(slots * n);
-      fixed.encode(inputs.data(), nullptr, n, all_codes.data(), n);
       std::copy_n(all_codes.begin() + static_cast<long>(slot * n), n, codes.begin());
       fixed.decode(codes.data(), n, all_back.data(), n);
       std::copy_n(all_back.begin() + static_cast<long>(slot * n), n, back.begin());
