@@ -25,19 +25,15 @@ using planner::motion::BenchRun;
 BenchRun parse_precision(const std::string& text) {
   BenchRun run;
   run.precision_name = text;
-  auto all = [&](const core::FpFormat& f) {
-    for (auto& x : run.precision.formats) x = f;
-  };
   if (text == "fp32") return run;
   if (text == "fp16" || text == "e4m3" || text == "e5m2") {
-    all(core::parse_format(text == "fp16" ? "fp16" : (text == "e4m3" ? "e4m3fn" : "e5m2")));
-    run.precision.name = text;
+    run.precision =
+        core::uniform_precision(core::parse_format(text == "fp16" ? "fp16" : (text == "e4m3" ? "e4m3fn" : "e5m2")), text);
     run.storage = planner::StorageMode::kNative;
     return run;
   }
   if (text.rfind("fake:", 0) == 0) {
-    all(core::parse_format(text.substr(5)));
-    run.precision.name = text;
+    run.precision = core::uniform_precision(core::parse_format(text.substr(5)), text);
     return run;
   }
   if (std::filesystem::exists(text)) {

@@ -56,13 +56,6 @@ std::vector<fs::path> fp32_traces(const std::vector<fs::path>& dirs) {
   return out;
 }
 
-core::PrecisionConfig all_tensors(const core::FpFormat& f, const std::string& name) {
-  core::PrecisionConfig c;
-  c.name = name;
-  c.formats = {f, f, f, f, f};
-  return c;
-}
-
 std::string pct(double x) { return fmt::format("{:+.1f}%", 100 * x); }
 
 }  // namespace
@@ -96,8 +89,8 @@ void add_validate_model_command(CLI::App& app) {
       std::string suffix, label;
       core::PrecisionConfig config;
     };
-    const std::vector<Path> paths = {{"fp16", "fp16", all_tensors(core::kFp16, "fp16 storage")},
-                                     {"fp8", "fp8 (e4m3)", all_tensors(core::kE4M3Fn, "e4m3 storage")}};
+    const std::vector<Path> paths = {{"fp16", "fp16", core::uniform_precision(core::kFp16, "fp16 storage")},
+                                     {"fp8", "fp8 (e4m3)", core::uniform_precision(core::kE4M3Fn, "e4m3 storage")}};
     std::vector<gpu_model::PathComparison> results;
     std::string device_name;
     for (const fs::path& file : fp32_traces(dirs)) {
@@ -243,7 +236,7 @@ void add_validate_model_command(CLI::App& app) {
         const bool fp16 = name.find("fp16") != std::string::npos;
         gpu_model::ModelOptions o;
         o.placement = gpu_model::Placement::kSmInstructions;
-        const core::PrecisionConfig config = fp16 ? all_tensors(core::kFp16, "fp16 storage") : core::PrecisionConfig{};
+        const core::PrecisionConfig config = fp16 ? core::uniform_precision(core::kFp16, "fp16 storage") : core::PrecisionConfig{};
         o.converter = timing.cost_for(config);
         const gpu_model::TrafficModel model(fp32.measured_on, fp32.measured_on, o);
         for (const gpu_model::DramComparison& c :

@@ -44,8 +44,7 @@ TEST(Validation, NativePathMatchesShapesAndWeightsByFp32Calls) {
   const core::Trace fp16 = trace_of({call("fk", core::Phase::kIk, big, 50, 3, core::Access::kWrite),
                                      call("coll", core::Phase::kIk, big, 100, 7, core::Access::kRead)},
                                     "fp16");
-  core::PrecisionConfig config;
-  for (core::FpFormat& f : config.formats) f = core::kFp16;
+  const core::PrecisionConfig config = core::uniform_precision(core::kFp16, "fp16");
   const DeviceProfile h100 = find_device_profile("h100_sxm5_80gb");
   ModelOptions o;
   o.placement = Placement::kSmInstructions;

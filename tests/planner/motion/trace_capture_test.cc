@@ -113,7 +113,7 @@ TEST(TraceCapture, RecordsEveryCallWithItsTensorsAndDoesNotChangeThePlan) {
 
 TEST(TraceCapture, NativeFp16StorageHalvesTheTensorBytes) {
   PlannerOptions o = tiny_options();
-  for (core::FpFormat& f : o.precision.formats) f = core::kFp16;
+  o.precision = core::uniform_precision(core::kFp16, "fp16");
   o.storage = StorageMode::kNative;
   auto backend = make_cpu_motion_backend();
   MotionPlanner planner(*backend, panda(), o);

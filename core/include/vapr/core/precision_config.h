@@ -17,6 +17,7 @@
 #include <filesystem>
 #include <string>
 #include <string_view>
+#include <utility>
 
 #include "vapr/core/catalog.h"
 #include "vapr/core/fp_format.h"
@@ -33,6 +34,15 @@ struct PrecisionConfig {
   const FpFormat& format(Tensor t) const { return formats[static_cast<int>(t)]; }
   FpFormat& format(Tensor t) { return formats[static_cast<int>(t)]; }
 };
+
+/// Every tensor in `format` (the FP16 / FP8 storage paths, fake:<format>).
+inline PrecisionConfig uniform_precision(const FpFormat& format, std::string name) {
+  static_assert(kTensorCount == 5, "one format per tensor below");
+  PrecisionConfig c;
+  c.name = std::move(name);
+  c.formats = {format, format, format, format, format};  // not array::fill: GCC 12 warns falsely
+  return c;
+}
 
 enum class ConfigSyntax { kYaml, kJson };
 
