@@ -24,6 +24,16 @@ void FunctionEvaluator::evaluate(const std::vector<Genome>& batch, const Evaluat
   }
 }
 
+double evaluations_per_second(const std::vector<RunRecord>& runs) {
+  int evaluations = 0;
+  double seconds = 0;
+  for (const RunRecord& r : runs) {
+    evaluations += r.new_evaluations;
+    seconds += r.evaluation_s;
+  }
+  return seconds > 0 ? evaluations / seconds : 0.0;
+}
+
 namespace {
 
 using nlohmann::json;
@@ -96,6 +106,23 @@ EvaluationCache::EvaluationCache(std::filesystem::path path, json settings)
       ev.seconds = seconds.get<double>();
       envs_[env][genome_key(g)] = ev;
     }
+    if (!entry.contains("runs")) continue;
+    const json& runs = entry.at("runs");
+    if (!runs.is_array()) throw ConfigError(fmt::format("state {}: field environments.{}.runs: expected an array", file, env));
+    for (size_t i = 0; i < runs.size(); ++i) {
+      const std::string where = fmt::format("environments.{}.runs[{}]", env, i);
+      RunRecord run;
+      run.new_evaluations = integer_field(runs[i], "new", where, file, 0);
+      run.workers = integer_field(runs[i], "workers", where, file, 1);
+      const json& seconds = field(runs[i], "evaluation_s", where, file);
+      if (!seconds.is_number() || !(seconds.get<double>() >= 0))
+        throw ConfigError(fmt::format("state {}: field {}.evaluation_s: expected a number >= 0", file, where));
+      run.evaluation_s = seconds.get<double>();
+      const json& device = field(runs[i], "device", where, file);
+      if (!device.is_string()) throw ConfigError(fmt::format("state {}: field {}.device: expected a string", file, where));
+      run.device = device.get<std::string>();
+      runs_[env].push_back(run);
+    }
   }
 }
 
@@ -119,6 +146,18 @@ void EvaluationCache::store(const std::string& env, const Genome& genome, const 
   save();
 }
 
+void EvaluationCache::add_run(const std::string& env, const RunRecord& run) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  runs_[env].push_back(run);
+  save();
+}
+
+std::vector<RunRecord> EvaluationCache::runs(const std::string& env) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto it = runs_.find(env);
+  return it == runs_.end() ? std::vector<RunRecord>{} : it->second;
+}
+
 void EvaluationCache::save() const {
   if (path_.empty()) return;
   json j;
@@ -130,6 +169,15 @@ void EvaluationCache::save() const {
     for (const auto& [key, e] : evaluations)
       list.push_back({{"config", key}, {"successes", e.successes}, {"problems", e.problems}, {"seconds", e.seconds}});
     j["environments"][env]["evaluations"] = list;
+  }
+  for (const auto& [env, runs] : runs_) {
+    json list = json::array();
+    for (const RunRecord& r : runs)
+      list.push_back({{"new", r.new_evaluations}, {"evaluation_s", r.evaluation_s}, {"device", r.device},
+                      {"workers", r.workers}});
+    json& entry = j["environments"][env];
+    if (!entry.contains("evaluations")) entry["evaluations"] = json::array();
+    entry["runs"] = list;
   }
   write_file_atomically(path_, j.dump(1) + "\n");
 }

@@ -8,7 +8,11 @@
 //   {"schema": "vapr.search-state/1",
 //    "settings": {...},                     # what an evaluation's result depends on
 //    "environments": {"box_panda": {"evaluations": [
-//        {"config": "E4M3,E8M23,E8M23,E8M23,E8M23", "successes": 17, "problems": 20, "seconds": 41.2}]}}}
+//        {"config": "E4M3,E8M23,E8M23,E8M23,E8M23", "successes": 17, "problems": 20, "seconds": 41.2}],
+//      "runs": [{"new": 208, "evaluation_s": 27.8, "device": "cuda:NVIDIA H100 80GB HBM3", "workers": 8}]}}}
+//
+// `runs` (optional) keeps the throughput of every run that evaluated something, so a report
+// written by a later run that served everything from the cache still states evaluations/s.
 //
 // A state file whose settings differ from the run's is refused (ConfigError naming the file
 // and the field), because its results would not be those of this run's planner.
@@ -32,6 +36,17 @@ struct Evaluation {
   int problems = 0;    ///< problems counted
   double seconds = 0;  ///< time spent on it (summed over the problems; 0 for synthetic ones)
 };
+
+/// One run's share of an environment's evaluations: how many it evaluated, and in how long.
+struct RunRecord {
+  int new_evaluations = 0;
+  double evaluation_s = 0;  ///< wall time spent waiting for the evaluator
+  std::string device;
+  int workers = 1;
+};
+
+/// Evaluations per second over runs (0 when none took any time).
+double evaluations_per_second(const std::vector<RunRecord>& runs);
 
 /// Called once per finished evaluation with its index in the batch; calls are serialised.
 using EvaluationDone = std::function<void(size_t index, const Evaluation& evaluation)>;
@@ -75,6 +90,9 @@ class EvaluationCache {
   /// Records an evaluation and rewrites the state file atomically. Thread-safe.
   void store(const std::string& env, const Genome& genome, const Evaluation& evaluation);
   size_t size(const std::string& env) const;
+  /// Appends a run's record to an environment and rewrites the state file. Thread-safe.
+  void add_run(const std::string& env, const RunRecord& run);
+  std::vector<RunRecord> runs(const std::string& env) const;
   const std::filesystem::path& path() const { return path_; }
 
  private:
@@ -82,6 +100,7 @@ class EvaluationCache {
   std::filesystem::path path_;
   nlohmann::json settings_;
   std::map<std::string, std::map<std::string, Evaluation>> envs_;  ///< env -> genome key -> result
+  std::map<std::string, std::vector<RunRecord>> runs_;
   mutable std::mutex mutex_;
 };
 

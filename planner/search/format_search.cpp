@@ -200,6 +200,9 @@ SearchReport run_search(const SearchOptions& o) {
                          report.device, eo.workers, cache.size(env)));
     CachedEvaluator ev(planner_evaluator, cache, env, stop, progress);
     EnvSearch result = search_environment(ev, o.nsga, o.scan_widths, tensor_traffic(eo.planner, robot.spheres()));
+    if (result.new_evaluations > 0)
+      cache.add_run(env, RunRecord{result.new_evaluations, result.evaluation_s, report.device, eo.workers});
+    result.runs = cache.runs(env);
     progress(result.complete
                  ? fmt::format("[{}] done: best {} ({} bits, {}/{}), {} new + {} cached evaluations, {:.1f} s, "
                                "{:.3f} evaluations/s",
@@ -278,11 +281,20 @@ std::string environment_markdown(const EnvSearch& e, const SearchReport& report,
   for (const auto& [g, ev] : e.pareto)
     md << fmt::format("| {} | {}/{} | {} | {:.1f}% | {} |\n", total_bits(g), ev.successes, ev.problems,
                       success_drop(ev, e.baseline), 100 * traffic_reduction(g, e.traffic), genome_key(g));
-  md << fmt::format("\nEvaluations: {} configurations, {} new, {} from the state file; wall {:.1f} s; {:.3f} "
-                    "evaluations/s ({} on {}, {} worker(s)).\n\n",
-                    e.evaluations.size(), e.new_evaluations, e.cached_evaluations, e.wall_s,
-                    e.evaluation_s > 0 ? e.new_evaluations / e.evaluation_s : 0.0, report.backend, report.device,
-                    report.workers);
+  md << fmt::format("\nEvaluations: {} configurations, {} new, {} from the state file; this run's wall {:.1f} s ({} on "
+                    "{}, {} worker(s)).\n\n",
+                    e.evaluations.size(), e.new_evaluations, e.cached_evaluations, e.wall_s, report.backend,
+                    report.device, report.workers);
+  if (!e.runs.empty()) {
+    md << "Throughput of every run that evaluated (from the state file):\n\n| run | new evaluations | evaluation time (s) "
+          "| evaluations/s | device | workers |\n|---|---|---|---|---|---|\n";
+    for (size_t i = 0; i < e.runs.size(); ++i) {
+      const RunRecord& r = e.runs[i];
+      md << fmt::format("| {} | {} | {:.1f} | {:.3f} | {} | {} |\n", i + 1, r.new_evaluations, r.evaluation_s,
+                        evaluations_per_second({r}), r.device, r.workers);
+    }
+    md << fmt::format("\nOver all runs: {:.3f} evaluations/s.\n\n", evaluations_per_second(e.runs));
+  }
   return md.str();
 }
 
@@ -291,7 +303,7 @@ std::string search_markdown(const SearchReport& report, const SearchOptions& o) 
   md << fmt::format("# vapr search: {} ({}, {} worker(s)), {} problems per environment, dataset {}\n\n", report.device,
                     report.backend, report.workers, o.problems, o.dataset.filename().string());
   md << "| env | baseline | best (out_spheres, grad_out_spheres, out_vec, closest_pt, closest_pt_swept) | bits | "
-        "successes | traffic reduction | evaluations (new) | wall (s) | evaluations/s |\n|---|---|---|---|---|---|---|---|---|\n";
+        "successes | traffic reduction | evaluations (new) | wall (s) | evaluations/s (all runs) |\n|---|---|---|---|---|---|---|---|---|\n";
   for (const EnvSearch& e : report.envs) {
     if (!e.complete) {
       md << fmt::format("| {} | incomplete | | | | | {} ({}) | {:.1f} | |\n", e.env,
@@ -302,7 +314,7 @@ std::string search_markdown(const SearchReport& report, const SearchOptions& o) 
                       e.baseline.successes, e.baseline.problems, genome_key(e.best), total_bits(e.best),
                       e.best_evaluation.successes, e.best_evaluation.problems,
                       100 * traffic_reduction(e.best, e.traffic), e.evaluations.size(), e.new_evaluations, e.wall_s,
-                      e.evaluation_s > 0 ? e.new_evaluations / e.evaluation_s : 0.0);
+                      evaluations_per_second(e.runs));
   }
   md << "\n";
   if (!report.complete())
@@ -355,7 +367,12 @@ void write_search_outputs(const SearchReport& report, const SearchOptions& o) {
     for (const auto& [g, ev] : e.pareto) j["pareto"].push_back(evaluation_json(g, ev, e.baseline, e.traffic));
     j["evaluations"] = {{"configurations", e.evaluations.size()}, {"new", e.new_evaluations},
                         {"cached", e.cached_evaluations}, {"wall_s", e.wall_s}, {"evaluation_s", e.evaluation_s},
-                        {"evaluations_per_s", e.evaluation_s > 0 ? e.new_evaluations / e.evaluation_s : 0.0}};
+                        {"evaluations_per_s", e.evaluation_s > 0 ? e.new_evaluations / e.evaluation_s : 0.0},
+                        {"evaluations_per_s_all_runs", evaluations_per_second(e.runs)}};
+    j["runs"] = json::array();
+    for (const RunRecord& r : e.runs)
+      j["runs"].push_back({{"new", r.new_evaluations}, {"evaluation_s", r.evaluation_s}, {"device", r.device},
+                           {"workers", r.workers}, {"evaluations_per_s", evaluations_per_second({r})}});
     write_file_atomically(base + ".json", j.dump(1) + "\n");
 
     std::ostringstream csv;

@@ -47,8 +47,9 @@ struct EnvSearch {
   Evaluation best_evaluation;
   std::vector<std::pair<Genome, Evaluation>> pareto;  ///< non-dominated (bits, drop), fewest bits first
   std::vector<std::pair<Genome, Evaluation>> evaluations;  ///< every configuration this run asked for
-  int new_evaluations = 0, cached_evaluations = 0;
-  double wall_s = 0, evaluation_s = 0;
+  int new_evaluations = 0, cached_evaluations = 0;   ///< this run's
+  double wall_s = 0, evaluation_s = 0;               ///< this run's
+  std::vector<RunRecord> runs;                       ///< every run that evaluated (state file), this one included
 };
 
 struct SearchReport {

@@ -156,6 +156,11 @@ TEST(Search, TinyCpuSearchEndToEndAndResume) {
   EXPECT_EQ(second.envs[0].new_evaluations, 0);
   EXPECT_EQ(second.envs[0].cached_evaluations, e.new_evaluations);
   EXPECT_EQ(second.envs[0].best, e.best);
+  // Its throughput is still reported: the first run's record comes from the state file, and a
+  // run that evaluated nothing adds none.
+  ASSERT_EQ(second.envs[0].runs.size(), 1u);
+  EXPECT_EQ(second.envs[0].runs[0].new_evaluations, e.new_evaluations);
+  EXPECT_GT(evaluations_per_second(second.envs[0].runs), 0.0);
 
   // A fresh state with that time limit stops before the first evaluation, cleanly.
   SearchOptions stopped = o;

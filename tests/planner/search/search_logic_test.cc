@@ -290,6 +290,32 @@ TEST(FormatSearch, BadStateFilesNameTheFileAndField) {
   expect_state_error(R"({"schema":"vapr.search-state/1","settings":{},"environments":{"e":{"evaluations":[)"
                      R"({"config":"E8M23,E8M23,E8M23,E8M23,E8M23","successes":1,"problems":20}]}}})",
                      "evaluations[0].seconds missing");
+  expect_state_error(R"({"schema":"vapr.search-state/1","settings":{},"environments":{"e":{"evaluations":[],)"
+                     R"("runs":[{"new":3,"evaluation_s":-1,"device":"cpu","workers":1}]}}})",
+                     "field environments.e.runs[0].evaluation_s");
+  expect_state_error(R"({"schema":"vapr.search-state/1","settings":{},"environments":{"e":{"evaluations":[],)"
+                     R"("runs":[{"new":3,"evaluation_s":1,"workers":1}]}}})",
+                     "field environments.e.runs[0].device missing");
+}
+
+TEST(FormatSearch, RunRecordsSurviveTheStateFile) {
+  const auto state = temp_file("runs.json");
+  {
+    EvaluationCache cache(state, {});
+    cache.store("e", fp32_genome(), Evaluation{20, 20, 1.5});
+    cache.add_run("e", RunRecord{10, 2.0, "cuda:test", 8});
+    cache.add_run("e", RunRecord{30, 4.0, "cuda:test", 8});
+  }
+  const EvaluationCache loaded(state, {});
+  const std::vector<RunRecord> runs = loaded.runs("e");
+  ASSERT_EQ(runs.size(), 2u);
+  EXPECT_EQ(runs[1].new_evaluations, 30);
+  EXPECT_EQ(runs[1].device, "cuda:test");
+  EXPECT_EQ(runs[1].workers, 8);
+  EXPECT_DOUBLE_EQ(evaluations_per_second(runs), 40 / 6.0);
+  EXPECT_DOUBLE_EQ(evaluations_per_second({}), 0.0);
+  EXPECT_TRUE(loaded.runs("other").empty());
+  std::filesystem::remove(state);
 }
 
 TEST(FormatSearch, BadOptionsAreConfigErrors) {
