@@ -16,14 +16,26 @@ src=$tmp/search
 [[ -f $src/search_state.json ]] || { echo "unpack_search: $tarball holds no search/search_state.json" >&2; exit 1; }
 dest=reports/search/$tag
 mkdir -p "$dest" configs/precision/search
-if [[ -d $src/configs ]]; then cp "$src"/configs/*.yaml configs/precision/search/ 2>/dev/null || true; fi
-mv "$src/search_log.txt" "$dest/search_log_run$run.txt"
-mv "$src/stdout.md" "$dest/search_run$run.md"
-rm -rf "$src/configs"
-cp "$src"/* "$dest/"
-if command -v gnuplot >/dev/null; then
-  (cd "$dest" && for gp in *_pareto.gp; do gnuplot "$gp"; done)
-else
-  echo "unpack_search: gnuplot not found; the Pareto PNGs were not redrawn" >&2
-fi
+# One folder per NSGA-II budget: search/ (200 evaluations, the shipped configurations) and
+# search/evals<N>/ (configurations kept beside that report).
+merge() {  # merge FROM TO CONFIG_DIR
+  local from=$1 to=$2 configs=$3
+  mkdir -p "$to" "$configs"
+  if [[ -d $from/configs ]]; then cp "$from"/configs/*.yaml "$configs/" 2>/dev/null || true; rm -rf "$from/configs"; fi
+  [[ -f $from/search_log.txt ]] && mv "$from/search_log.txt" "$to/search_log_run$run.txt"
+  [[ -f $from/stdout.md ]] && mv "$from/stdout.md" "$to/search_run$run.md"
+  find "$from" -maxdepth 1 -type f -exec cp {} "$to/" \;
+  if command -v gnuplot >/dev/null; then
+    (cd "$to" && for gp in *_pareto.gp; do [[ -f $gp ]] && gnuplot "$gp"; done)
+  else
+    echo "unpack_search: gnuplot not found; the Pareto PNGs were not redrawn" >&2
+  fi
+}
+for sub in "$src"/evals*/; do
+  [[ -d $sub ]] || continue
+  name=$(basename "$sub")
+  merge "$sub" "$dest/$name" "$dest/$name/configs"
+  rm -rf "$sub"
+done
+merge "$src" "$dest" configs/precision/search
 echo "unpack_search: merged into $dest (run $run); review git status, then commit"
