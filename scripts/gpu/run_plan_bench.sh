@@ -12,6 +12,8 @@
 # Binary: VAPR_BIN (a bundle from bundle_planner_checks.sh), else it builds build-gpu here.
 # Results go to $OUT: default.{json,csv,md,_times.dat,_times.gp}, large.{json,csv,md},
 # probe_*.csv, summary.txt (device, N per run, the tables; also printed last).
+# PLAN_BENCH_PROBLEMS=N skips the probes and plans N problems per environment;
+# PLAN_BENCH_RUNS picks the runs ("default large", the default; or one of them).
 # Usage (from the repository root): scripts/gpu/run_plan_bench.sh [DATASET]
 #   DATASET defaults to shared/mbm/mb_set.json or ../shared/mbm/mb_set.json, whichever exists.
 set -uo pipefail
@@ -65,19 +67,29 @@ fit() {  # wall_of_probe probe_problems share_seconds runs -> problems per env (
     if (n > 100) n = 100; if (n < 1) n = 1; print n }'
 }
 
-# Probes: 1 problem per environment, FP32, each seed setting (includes warm-up and start-up,
-# so N errs low).
-wd=$(bench probe_default default 1 60 csv fp32)
-wl=$(bench probe_large large 1 90 csv fp32)
-left=$(( budget_total - $(elapsed) - 20 ))
-share_default=$(( left * 45 / 100 ))
-share_large=$(( left - share_default ))
-n_default=$(fit "$wd" 1 "$share_default" 2)
-n_large=$(fit "$wl" 1 "$share_large" 2)
-echo "fitted: default $n_default problems/env in ${share_default} s, large $n_large in ${share_large} s" >> "$summary"
-bench default default "$n_default" "$share_default" json,csv,md,plot fp32 fp16 > /dev/null
+runs=${PLAN_BENCH_RUNS:-default large}
+if [[ -n ${PLAN_BENCH_PROBLEMS:-} ]]; then
+  # A stated problem count per environment (e.g. 100: all) for the runs named in
+  # PLAN_BENCH_RUNS, each given the rest of the budget; no probes.
+  n_default=$PLAN_BENCH_PROBLEMS n_large=$PLAN_BENCH_PROBLEMS
+  share_default=$(( budget_total - $(elapsed) - 15 ))
+  [[ $runs == *large* ]] && share_default=$(( share_default * 45 / 100 ))
+  echo "stated: $PLAN_BENCH_PROBLEMS problems/env for: $runs" >> "$summary"
+else
+  # Probes: 1 problem per environment, FP32, each seed setting (includes warm-up and start-up,
+  # so N errs low).
+  wd=$(bench probe_default default 1 60 csv fp32)
+  wl=$(bench probe_large large 1 90 csv fp32)
+  left=$(( budget_total - $(elapsed) - 20 ))
+  share_default=$(( left * 45 / 100 ))
+  share_large=$(( left - share_default ))
+  n_default=$(fit "$wd" 1 "$share_default" 2)
+  n_large=$(fit "$wl" 1 "$share_large" 2)
+  echo "fitted: default $n_default problems/env in ${share_default} s, large $n_large in ${share_large} s" >> "$summary"
+fi
+[[ $runs == *default* ]] && bench default default "$n_default" "$share_default" json,csv,md,plot fp32 fp16 > /dev/null
 left=$(( budget_total - $(elapsed) - 15 ))
-bench large large "$n_large" "$left" json,csv,md fp32 fp16 > /dev/null
+[[ $runs == *large* ]] && bench large large "$n_large" "$left" json,csv,md fp32 fp16 > /dev/null
 for name in default large; do
   if [[ -f "$OUT/.$name.md" ]]; then
     echo >> "$summary"
