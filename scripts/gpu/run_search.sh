@@ -5,6 +5,7 @@
 # SEARCH_EVALS is one NSGA-II budget or several run in turn ("200 500"): all share the state
 # file, so the larger budget replays the smaller one from it and continues. The 200-evaluation
 # reports go to search/, another budget N's to search/evals<N>/.
+# Budgets stop early to leave HOLDOUT_BUDGET seconds (default 0) for the held-out check.
 # Unpack it with scripts/gpu/unpack_search.sh and commit; repeat until no environment is
 # "incomplete".
 #   LD_LIBRARY_PATH=$PWD/.gpu_bundle/lib VAPR_SHARED_DIR=$PWD/shared scripts/gpu/run_search.sh
@@ -19,7 +20,7 @@ mkdir -p "$work"
 [[ -f reports/search/$tag/search_state.json ]] && cp "reports/search/$tag/search_state.json" "$work/"
 start=$SECONDS
 for evals in ${SEARCH_EVALS:-200}; do
-  left=$((budget - (SECONDS - start)))
+  left=$((budget - ${HOLDOUT_BUDGET:-0} - (SECONDS - start)))
   if ((left < 20)); then echo "search: no time left for --evals $evals"; break; fi
   out=$work
   [[ $evals != 200 ]] && out=$work/evals$evals
@@ -30,4 +31,12 @@ for evals in ${SEARCH_EVALS:-200}; do
   echo "search --evals $evals: exit $? on $gpu_name after $((SECONDS - start)) s"
   head -14 "$out/stdout.md"
 done
+# HOLDOUT_BUDGET > 0: then the held-out check of the answers (scripts/gpu/run_search_holdout.sh)
+# in search/holdout/, within SEARCH_BUDGET.
+left=$((budget - (SECONDS - start)))
+holdout=${HOLDOUT_BUDGET:-0}
+((holdout > left)) && holdout=$left
+if ((holdout > 30)) && compgen -G "$work/configs/*.yaml" > /dev/null; then
+  VAPR_BIN=$vapr scripts/gpu/run_search_holdout.sh "$work/configs" "$work/holdout" "$holdout"
+fi
 tar -C "$(dirname "$work")" -czf "$OUT/search.tar.gz" search

@@ -37,5 +37,11 @@ for sub in "$src"/evals*/; do
   merge "$sub" "$dest/$name" "$dest/$name/configs"
   rm -rf "$sub"
 done
+if [[ -d $src/holdout ]]; then
+  mkdir -p "$dest/holdout"
+  cp "$src"/holdout/* "$dest/holdout/"
+  rm -rf "$src/holdout"
+  python3 scripts/gpu/summarize_holdout.py "$dest/holdout" --gpu "${GPU_NAME:-NVIDIA H100 80GB HBM3}" > /dev/null
+fi
 merge "$src" "$dest" configs/precision/search
 echo "unpack_search: merged into $dest (run $run); review git status, then commit"
