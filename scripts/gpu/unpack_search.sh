@@ -22,11 +22,11 @@ merge() {  # merge FROM TO CONFIG_DIR
   local from=$1 to=$2 configs=$3
   mkdir -p "$to" "$configs"
   if [[ -d $from/configs ]]; then cp "$from"/configs/*.yaml "$configs/" 2>/dev/null || true; rm -rf "$from/configs"; fi
-  [[ -f $from/search_log.txt ]] && mv "$from/search_log.txt" "$to/search_log_run$run.txt"
-  [[ -f $from/stdout.md ]] && mv "$from/stdout.md" "$to/search_run$run.md"
+  if [[ -f $from/search_log.txt ]]; then mv "$from/search_log.txt" "$to/search_log_run$run.txt"; fi
+  if [[ -f $from/stdout.md ]]; then mv "$from/stdout.md" "$to/search_run$run.md"; fi
   find "$from" -maxdepth 1 -type f -exec cp {} "$to/" \;
   if command -v gnuplot >/dev/null; then
-    (cd "$to" && for gp in *_pareto.gp; do [[ -f $gp ]] && gnuplot "$gp"; done)
+    (cd "$to" && for gp in *_pareto.gp; do if [[ -f $gp ]]; then gnuplot "$gp"; fi; done)
   else
     echo "unpack_search: gnuplot not found; the Pareto PNGs were not redrawn" >&2
   fi
