@@ -52,9 +52,10 @@ def main():
     for env in envs:
         runs = read_runs(os.path.join(a.dir, env + ".csv"))
         fp32 = next((r for n, r in runs.items() if n.startswith("fp32/")), None)
-        config = next((r for n, r in runs.items() if n.startswith(env + "/")), None)
-        if fp32 is None or config is None:
-            sys.exit(f"summarize_holdout: {a.dir}/{env}.csv: needs an fp32 run and a run named {env}/...")
+        others = [r for n, r in runs.items() if not n.startswith("fp32/")]
+        if fp32 is None or len(others) != 1:
+            sys.exit(f"summarize_holdout: {a.dir}/{env}.csv: needs an fp32 run and one configuration's run")
+        config = others[0]
         both = sorted(i for i in fp32 if i in config and fp32[i][0] and config[i][0])
         def count(run, part):
             return sum(1 for i in part if run[i][1])
