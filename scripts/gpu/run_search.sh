@@ -15,10 +15,21 @@ vapr=${VAPR_BIN:-.gpu_bundle/bin/vapr}
 budget=${SEARCH_BUDGET:-540}
 gpu_name=$(nvidia-smi --query-gpu=name --format=csv,noheader 2>/dev/null | head -1)
 case "$gpu_name" in *H200*) tag=h200 ;; *) tag=h100 ;; esac
+# STATE_TAG continues another GPU's state (the state records each run's device).
+tag=${STATE_TAG:-$tag}
 work=$(mktemp -d)/search
 mkdir -p "$work"
 [[ -f reports/search/$tag/search_state.json ]] && cp "reports/search/$tag/search_state.json" "$work/"
 start=$SECONDS
+# RECHECK_ENV=E: first search E again from an empty state (200 evaluations, same seed), so
+# scripts/gpu/compare_search_states.py can show that the results repeat on this GPU.
+if [[ -n ${RECHECK_ENV:-} ]]; then
+  mkdir -p "$work/recheck"
+  "$vapr" search --backend cuda --workers 8 --problems "${SEARCH_PROBLEMS:-20}" --evals 200 --seed 1 \
+    --env "$RECHECK_ENV" --dataset "${DATASET:-shared/mbm/mb_set.json}" --out "$work/recheck" \
+    --config-out "$work/recheck/configs" --time-limit 120 > "$work/recheck/stdout.md" 2> "$work/recheck/search_log.txt"
+  echo "recheck $RECHECK_ENV: exit $? after $((SECONDS - start)) s"
+fi
 for evals in ${SEARCH_EVALS:-200}; do
   left=$((budget - ${HOLDOUT_BUDGET:-0} - (SECONDS - start)))
   if ((left < 20)); then echo "search: no time left for --evals $evals"; break; fi

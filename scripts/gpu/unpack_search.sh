@@ -37,6 +37,15 @@ for sub in "$src"/evals*/; do
   merge "$sub" "$dest/$name" "$dest/$name/configs"
   rm -rf "$sub"
 done
+if [[ -d $src/recheck ]]; then
+  # The environment searched again from an empty state, compared with the committed state.
+  rm -rf "$src/recheck/configs"
+  mkdir -p "$dest/recheck_run$run"
+  cp "$src"/recheck/* "$dest/recheck_run$run/"
+  rm -rf "$src/recheck"
+  python3 scripts/gpu/compare_search_states.py "$dest/search_state.json" "$dest/recheck_run$run/search_state.json" \
+    --out "$dest/recheck_run$run/compare.md" || echo "unpack_search: the recheck differs from the state (see compare.md)" >&2
+fi
 if [[ -d $src/holdout ]]; then
   mkdir -p "$dest/holdout"
   cp "$src"/holdout/* "$dest/holdout/"
