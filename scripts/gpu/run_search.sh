@@ -5,7 +5,8 @@
 # SEARCH_EVALS is one NSGA-II budget or several run in turn ("200 500"): all share the state
 # file, so the larger budget replays the smaller one from it and continues. The 200-evaluation
 # reports go to search/, another budget N's to search/evals<N>/.
-# Budgets stop early to leave HOLDOUT_BUDGET seconds (default 0) for the held-out check.
+# Budgets stop early to leave HOLDOUT_BUDGET seconds (default 0) for the held-out check;
+# HOLDOUT=1 runs it in whatever time the search stages leave.
 # Unpack it with scripts/gpu/unpack_search.sh and commit; repeat until no environment is
 # "incomplete".
 #   LD_LIBRARY_PATH=$PWD/.gpu_bundle/lib VAPR_SHARED_DIR=$PWD/shared scripts/gpu/run_search.sh
@@ -46,6 +47,8 @@ done
 # in search/holdout/, within SEARCH_BUDGET.
 left=$((budget - (SECONDS - start)))
 holdout=${HOLDOUT_BUDGET:-0}
+# HOLDOUT=1: the held-out check gets whatever the search stages left.
+[[ ${HOLDOUT:-0} == 1 ]] && holdout=$left
 ((holdout > left)) && holdout=$left
 if ((holdout > 30)) && compgen -G "$work/configs/*.yaml" > /dev/null; then
   VAPR_BIN=$vapr scripts/gpu/run_search_holdout.sh "$work/configs" "$work/holdout" "$holdout"
