@@ -24,16 +24,17 @@ def write_atomically(path, text):
 
 
 def read_runs(path):
-    """{run name: {problem index: (planned, success)}} from one plan-bench CSV."""
+    """{run name: {problem index: (counted, success)}} from one plan-bench CSV (skipped problems
+    are not counted; a problem the planner found no trajectory for counts as a failure)."""
     runs = {}
     with open(path, newline="") as f:
         reader = csv.DictReader(f)
-        for field in ("run", "index", "planned", "success"):
+        for field in ("run", "index", "skipped", "success"):
             if field not in (reader.fieldnames or []):
                 sys.exit(f"summarize_holdout: {path}: column '{field}' missing")
         for line, row in enumerate(reader, start=2):
             try:
-                runs.setdefault(row["run"], {})[int(row["index"])] = (row["planned"] == "1", row["success"] == "1")
+                runs.setdefault(row["run"], {})[int(row["index"])] = (row["skipped"] != "1", row["success"] == "1")
             except ValueError:
                 sys.exit(f"summarize_holdout: {path}:{line}: index '{row['index']}' is not an integer")
     return runs
@@ -80,8 +81,11 @@ def main():
                   f"| {r['config_heldout']}/{r['heldout_problems']} "
                   f"| {', '.join(map(str, r['config_only_failed'])) or '-'} | {', '.join(map(str, r['fp32_only_failed'])) or '-'} |")
     tot = {k: sum(r[k] for r in rows) for k in ("fp32_heldout", "config_heldout", "heldout_problems")}
-    md += ["", f"Held-out total: FP32 {tot['fp32_heldout']}/{tot['heldout_problems']}, the searched configurations "
-               f"{tot['config_heldout']}/{tot['heldout_problems']}.", ""]
+    n = max(tot["heldout_problems"], 1)
+    md += ["", f"Held-out total: FP32 {tot['fp32_heldout']}/{tot['heldout_problems']} "
+               f"({100 * tot['fp32_heldout'] / n:.1f}%), the searched configurations "
+               f"{tot['config_heldout']}/{tot['heldout_problems']} ({100 * tot['config_heldout'] / n:.1f}%). "
+               "Skipped problems are not counted; a problem without a trajectory counts as a failure.", ""]
     write_atomically(os.path.join(a.dir, "holdout.md"), "\n".join(md))
     write_atomically(os.path.join(a.dir, "holdout.json"),
                      json.dumps({"schema": "vapr.search-holdout/1", "gpu": a.gpu, "search_problems": a.search_problems,
