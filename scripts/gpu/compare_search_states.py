@@ -3,7 +3,8 @@
 
 A configuration evaluated in both must have the same successes: the planner's result depends
 only on the configuration, the problem and the seed, so a difference means a run (another GPU,
-another binary) did not repeat. Prints the comparison as markdown; exit 1 on a difference.
+another binary) did not repeat. Prints the comparison as markdown; exit 1 on a difference,
+2 on input that cannot be compared.
 
     scripts/gpu/compare_search_states.py REFERENCE.json OTHER.json [--out FILE.md]
 """
@@ -14,14 +15,19 @@ import sys
 import tempfile
 
 
+def fail(message):
+    print(f"compare_search_states: {message}", file=sys.stderr)
+    sys.exit(2)
+
+
 def load(path):
     try:
         with open(path) as f:
             state = json.load(f)
     except (OSError, json.JSONDecodeError) as e:
-        sys.exit(f"compare_search_states: {path}: {e}")
+        fail(f"{path}: {e}")
     if state.get("schema") != "vapr.search-state/1":
-        sys.exit(f"compare_search_states: {path}: field schema: expected vapr.search-state/1")
+        fail(f"{path}: field schema: expected vapr.search-state/1")
     out = {}
     for env, entry in state.get("environments", {}).items():
         runs = entry.get("runs", [])
@@ -39,7 +45,7 @@ def main():
     ref, ref_settings = load(a.reference)
     other, other_settings = load(a.other)
     if ref_settings != other_settings:
-        sys.exit("compare_search_states: the two states were made with different settings")
+        fail("the two states were made with different settings")
     lines = ["| env | configurations in both | same successes | different | reference devices | other devices |",
              "|---|---|---|---|---|---|"]
     differ = 0

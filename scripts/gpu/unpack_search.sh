@@ -44,7 +44,7 @@ if [[ -d $src/recheck ]]; then
   cp "$src"/recheck/* "$dest/recheck_run$run/"
   rm -rf "$src/recheck"
   python3 scripts/gpu/compare_search_states.py "$dest/search_state.json" "$dest/recheck_run$run/search_state.json" \
-    --out "$dest/recheck_run$run/compare.md" || echo "unpack_search: the recheck differs from the state (see compare.md)" >&2
+    --out "$dest/recheck_run$run/compare.md" || echo "unpack_search: the recheck differs from the state, or could not be compared (see above)" >&2
 fi
 if [[ -d $src/holdout ]]; then
   mkdir -p "$dest/holdout"
