@@ -7,6 +7,7 @@ search's problems (index < SEARCH_PROBLEMS) and on the held-out rest, FP32 again
 configuration, and the problems where exactly one of them failed.
 
     scripts/gpu/summarize_holdout.py DIR [--search-problems 20] [--gpu NAME]
+(the GPU defaults to the device plan-bench wrote in DIR/<env>.json)
 """
 import argparse
 import csv
@@ -44,11 +45,20 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("dir")
     ap.add_argument("--search-problems", type=int, default=20)
-    ap.add_argument("--gpu", default="")
+    ap.add_argument("--gpu", default="", help="default: the device named in DIR/<env>.json")
     a = ap.parse_args()
     envs = sorted(f[:-4] for f in os.listdir(a.dir) if f.endswith(".csv"))
     if not envs:
         sys.exit(f"summarize_holdout: {a.dir}: no <env>.csv files")
+    if not a.gpu:  # the device plan-bench names in its JSON
+        devices = set()
+        for env in envs:
+            try:
+                with open(os.path.join(a.dir, env + ".json")) as f:
+                    devices.add(json.load(f).get("device", "").removeprefix("cuda:"))
+            except (OSError, json.JSONDecodeError):
+                pass
+        a.gpu = ", ".join(sorted(d for d in devices if d))
     rows = []
     for env in envs:
         runs = read_runs(os.path.join(a.dir, env + ".csv"))

@@ -50,7 +50,7 @@ if [[ -d $src/holdout ]]; then
   mkdir -p "$dest/holdout"
   cp "$src"/holdout/* "$dest/holdout/"
   rm -rf "$src/holdout"
-  python3 scripts/gpu/summarize_holdout.py "$dest/holdout" --gpu "${GPU_NAME:-NVIDIA H100 80GB HBM3}" > /dev/null
+  python3 scripts/gpu/summarize_holdout.py "$dest/holdout" > /dev/null
 fi
 merge "$src" "$dest" configs/precision/search
 echo "unpack_search: merged into $dest (run $run); review git status, then commit"
