@@ -3,6 +3,7 @@
 #include "vapr/gpu_model/device_profile.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -43,8 +44,9 @@ TEST(DeviceProfile, PublishedFacts) {
 class BadProfile : public ::testing::Test {
  protected:
   std::string write(const std::string& text) {
+    // CTest runs every test in its own process, several at once: the pid keeps their files apart.
     const auto path = std::filesystem::temp_directory_path() /
-                      ("vapr_device_" + std::to_string(counter_++) + ".yaml");
+                      ("vapr_device_" + std::to_string(::getpid()) + "_" + std::to_string(counter_++) + ".yaml");
     std::ofstream(path) << text;
     paths_.push_back(path);
     return path.string();
