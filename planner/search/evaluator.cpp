@@ -34,6 +34,10 @@ double evaluations_per_second(const std::vector<RunRecord>& runs) {
   return seconds > 0 ? evaluations / seconds : 0.0;
 }
 
+nlohmann::json run_json(const RunRecord& r) {
+  return {{"new", r.new_evaluations}, {"evaluation_s", r.evaluation_s}, {"device", r.device}, {"workers", r.workers}};
+}
+
 namespace {
 
 using nlohmann::json;
@@ -50,6 +54,19 @@ int integer_field(const json& object, const char* key, const std::string& where,
     throw ConfigError(fmt::format("state {}: field {}.{}: expected an integer >= {}, found {}", file, where, key, min,
                                   v.dump()));
   return v.get<int>();
+}
+
+double seconds_field(const json& object, const char* key, const std::string& where, const std::string& file) {
+  const json& v = field(object, key, where, file);
+  if (!v.is_number() || !(v.get<double>() >= 0))
+    throw ConfigError(fmt::format("state {}: field {}.{}: expected a number >= 0", file, where, key));
+  return v.get<double>();
+}
+
+std::string string_field(const json& object, const char* key, const std::string& where, const std::string& file) {
+  const json& v = field(object, key, where, file);
+  if (!v.is_string()) throw ConfigError(fmt::format("state {}: field {}.{}: expected a string", file, where, key));
+  return v.get<std::string>();
 }
 
 }  // namespace
@@ -90,20 +107,15 @@ EvaluationCache::EvaluationCache(std::filesystem::path path, json settings)
     for (size_t i = 0; i < list.size(); ++i) {
       const std::string where = fmt::format("environments.{}.evaluations[{}]", env, i);
       const json& e = list[i];
-      const json& config = field(e, "config", where, file);
-      if (!config.is_string())
-        throw ConfigError(fmt::format("state {}: field {}.config: expected a string", file, where));
-      const Genome g = parse_genome_key(config.get<std::string>(), fmt::format("state {}: field {}.config", file, where));
+      const Genome g =
+          parse_genome_key(string_field(e, "config", where, file), fmt::format("state {}: field {}.config", file, where));
       Evaluation ev;
       ev.problems = integer_field(e, "problems", where, file, 1);
       ev.successes = integer_field(e, "successes", where, file, 0);
       if (ev.successes > ev.problems)
         throw ConfigError(fmt::format("state {}: field {}.successes: {} is more than problems ({})", file, where,
                                       ev.successes, ev.problems));
-      const json& seconds = field(e, "seconds", where, file);
-      if (!seconds.is_number() || !(seconds.get<double>() >= 0))
-        throw ConfigError(fmt::format("state {}: field {}.seconds: expected a number >= 0", file, where));
-      ev.seconds = seconds.get<double>();
+      ev.seconds = seconds_field(e, "seconds", where, file);
       envs_[env][genome_key(g)] = ev;
     }
     if (!entry.contains("runs")) continue;
@@ -114,13 +126,8 @@ EvaluationCache::EvaluationCache(std::filesystem::path path, json settings)
       RunRecord run;
       run.new_evaluations = integer_field(runs[i], "new", where, file, 0);
       run.workers = integer_field(runs[i], "workers", where, file, 1);
-      const json& seconds = field(runs[i], "evaluation_s", where, file);
-      if (!seconds.is_number() || !(seconds.get<double>() >= 0))
-        throw ConfigError(fmt::format("state {}: field {}.evaluation_s: expected a number >= 0", file, where));
-      run.evaluation_s = seconds.get<double>();
-      const json& device = field(runs[i], "device", where, file);
-      if (!device.is_string()) throw ConfigError(fmt::format("state {}: field {}.device: expected a string", file, where));
-      run.device = device.get<std::string>();
+      run.evaluation_s = seconds_field(runs[i], "evaluation_s", where, file);
+      run.device = string_field(runs[i], "device", where, file);
       runs_[env].push_back(run);
     }
   }
@@ -172,9 +179,7 @@ void EvaluationCache::save() const {
   }
   for (const auto& [env, runs] : runs_) {
     json list = json::array();
-    for (const RunRecord& r : runs)
-      list.push_back({{"new", r.new_evaluations}, {"evaluation_s", r.evaluation_s}, {"device", r.device},
-                      {"workers", r.workers}});
+    for (const RunRecord& r : runs) list.push_back(run_json(r));
     json& entry = j["environments"][env];
     if (!entry.contains("evaluations")) entry["evaluations"] = json::array();
     entry["runs"] = list;

@@ -47,6 +47,8 @@ struct RunRecord {
 
 /// Evaluations per second over runs (0 when none took any time).
 double evaluations_per_second(const std::vector<RunRecord>& runs);
+/// A run record as the state file (and the search's JSON report) hold it.
+nlohmann::json run_json(const RunRecord& run);
 
 /// Called once per finished evaluation with its index in the batch; calls are serialised.
 using EvaluationDone = std::function<void(size_t index, const Evaluation& evaluation)>;

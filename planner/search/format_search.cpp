@@ -370,9 +370,11 @@ void write_search_outputs(const SearchReport& report, const SearchOptions& o) {
                         {"evaluations_per_s", e.evaluation_s > 0 ? e.new_evaluations / e.evaluation_s : 0.0},
                         {"evaluations_per_s_all_runs", evaluations_per_second(e.runs)}};
     j["runs"] = json::array();
-    for (const RunRecord& r : e.runs)
-      j["runs"].push_back({{"new", r.new_evaluations}, {"evaluation_s", r.evaluation_s}, {"device", r.device},
-                           {"workers", r.workers}, {"evaluations_per_s", evaluations_per_second({r})}});
+    for (const RunRecord& r : e.runs) {
+      json rj = run_json(r);
+      rj["evaluations_per_s"] = evaluations_per_second({r});
+      j["runs"].push_back(rj);
+    }
     write_file_atomically(base + ".json", j.dump(1) + "\n");
 
     std::ostringstream csv;
