@@ -10,9 +10,9 @@ another binary) did not repeat. Prints the comparison as markdown; exit 1 on a d
 """
 import argparse
 import json
-import os
 import sys
-import tempfile
+
+from atomic_write import write_atomically
 
 
 def fail(message):
@@ -60,10 +60,7 @@ def main():
     text = "\n".join(lines) + "\n"
     print(text, end="")
     if a.out:
-        fd, tmp = tempfile.mkstemp(dir=os.path.dirname(a.out) or ".", prefix=".tmp.")
-        with os.fdopen(fd, "w") as f:
-            f.write(text)
-        os.replace(tmp, a.out)
+        write_atomically(a.out, text)
     return 1 if differ else 0
 
 

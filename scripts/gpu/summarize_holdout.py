@@ -14,14 +14,8 @@ import csv
 import json
 import os
 import sys
-import tempfile
 
-
-def write_atomically(path, text):
-    fd, tmp = tempfile.mkstemp(dir=os.path.dirname(path) or ".", prefix=".tmp.")
-    with os.fdopen(fd, "w") as f:
-        f.write(text)
-    os.replace(tmp, path)
+from atomic_write import write_atomically
 
 
 def read_runs(path):
