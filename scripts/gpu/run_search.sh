@@ -22,13 +22,17 @@ work=$(mktemp -d)/search
 mkdir -p "$work"
 [[ -f reports/search/$tag/search_state.json ]] && cp "reports/search/$tag/search_state.json" "$work/"
 start=$SECONDS
+search() {  # search OUT_DIR TIME_LIMIT EXTRA_ARGS...: the committed settings, reports in OUT_DIR
+  local out=$1 limit=$2; shift 2
+  "$vapr" search --backend cuda --workers 8 --problems "${SEARCH_PROBLEMS:-20}" --seed 1 \
+    --dataset "${DATASET:-shared/mbm/mb_set.json}" --out "$out" --config-out "$out/configs" \
+    --time-limit "$limit" "$@" > "$out/stdout.md" 2> "$out/search_log.txt"
+}
 # RECHECK_ENV=E: first search E again from an empty state (200 evaluations, same seed), so
 # scripts/gpu/compare_search_states.py can show that the results repeat on this GPU.
 if [[ -n ${RECHECK_ENV:-} ]]; then
   mkdir -p "$work/recheck"
-  "$vapr" search --backend cuda --workers 8 --problems "${SEARCH_PROBLEMS:-20}" --evals 200 --seed 1 \
-    --env "$RECHECK_ENV" --dataset "${DATASET:-shared/mbm/mb_set.json}" --out "$work/recheck" \
-    --config-out "$work/recheck/configs" --time-limit 120 > "$work/recheck/stdout.md" 2> "$work/recheck/search_log.txt"
+  search "$work/recheck" 120 --evals 200 --env "$RECHECK_ENV"
   echo "recheck $RECHECK_ENV: exit $? after $((SECONDS - start)) s"
 fi
 for evals in ${SEARCH_EVALS:-200}; do
@@ -37,9 +41,7 @@ for evals in ${SEARCH_EVALS:-200}; do
   out=$work
   [[ $evals != 200 ]] && out=$work/evals$evals
   mkdir -p "$out"
-  "$vapr" search --backend cuda --workers 8 --problems "${SEARCH_PROBLEMS:-20}" --evals "$evals" --seed 1 \
-    --dataset "${DATASET:-shared/mbm/mb_set.json}" --state "$work/search_state.json" --out "$out" \
-    --config-out "$out/configs" --time-limit "$left" > "$out/stdout.md" 2> "$out/search_log.txt"
+  search "$out" "$left" --evals "$evals" --state "$work/search_state.json"
   echo "search --evals $evals: exit $? on $gpu_name after $((SECONDS - start)) s"
   head -14 "$out/stdout.md"
 done
