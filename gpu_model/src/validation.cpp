@@ -3,9 +3,8 @@
 
 #include <fmt/format.h>
 
-#include <fstream>
-#include <sstream>
 #include <algorithm>
+#include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <tuple>
