@@ -17,6 +17,7 @@
 #include "planner/robot.h"
 #include "planner/workspace.h"
 #include "planner/world.h"
+#include "vapr/core/data_dir.h"
 
 namespace vapr::planner {
 namespace {
@@ -52,7 +53,7 @@ const Precision kPrecisions[] = {{"fp32", core::kFp32, StorageMode::kFakeQuant},
 struct Shared {
   Robot robot = load_default_robot();
   MbmProblem problem = [] {
-    for (const MbmProblem& p : load_mbm(shared_data_dir() / "mbm" / "mb_set.json"))
+    for (const MbmProblem& p : load_mbm(vapr::data_dir() / "mbm" / "mb_set.json"))
       if (p.set == "bookshelf_small_panda" && p.index == 1) return p;
     throw std::runtime_error("problem not found");
   }();

@@ -17,7 +17,6 @@ add_library(vapr::planner ALIAS vapr_planner)
 target_link_libraries(vapr_planner
   PUBLIC vapr::planner_kernels vapr::core
   PRIVATE ${VAPR_YAML_TARGET} nlohmann_json::nlohmann_json fmt::fmt)
-target_compile_definitions(vapr_planner PRIVATE VAPR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 vapr_warnings(vapr_planner)
 
 if(VAPR_CUDA)

@@ -2,6 +2,8 @@
 // then the fold into a KinematicModel of actuated joints (in double, stored as float).
 #include "planner/robot.h"
 
+#include "vapr/core/data_dir.h"
+
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
@@ -16,9 +18,6 @@
 #include "planner/xml_reader.h"
 #include "vapr/core/error.h"
 
-#ifndef VAPR_SOURCE_DIR
-#define VAPR_SOURCE_DIR "."
-#endif
 
 namespace vapr::planner {
 namespace {
@@ -193,18 +192,13 @@ int Robot::self_pair_count() const {
 
 void require_data_file(const std::filesystem::path& path, std::string_view what) {
   if (!std::filesystem::exists(path))
-    throw ConfigError(fmt::format("{} not found: {} (vapr reads ../shared beside the source tree, "
-                                  "or the folder $VAPR_SHARED_DIR names)",
+    throw ConfigError(fmt::format("{} not found: {} (vapr reads the repository's data/, "
+                                  "or the folder $VAPR_DATA_DIR names)",
                                   what, path.string()));
 }
 
-std::filesystem::path shared_data_dir() {
-  if (const char* env = std::getenv("VAPR_SHARED_DIR"); env != nullptr && *env != '\0') return env;
-  return std::filesystem::path(VAPR_SOURCE_DIR) / ".." / "shared";
-}
-
 Robot load_default_robot(const RobotOptions& options) {
-  const auto dir = shared_data_dir() / "robots" / "franka";
+  const auto dir = vapr::data_dir() / "robots" / "franka";
   return load_robot(dir / "franka_panda.urdf", dir / "spheres.yaml", options);
 }
 

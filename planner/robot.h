@@ -54,9 +54,7 @@ struct Robot {
 Robot load_robot(const std::filesystem::path& urdf, const std::filesystem::path& spheres,
                  const RobotOptions& options = {});
 
-/// ../shared beside the source tree (or $VAPR_SHARED_DIR). Does not check that it exists.
-std::filesystem::path shared_data_dir();
-/// The Panda of ../shared/robots/franka; throws ConfigError naming any missing file.
+/// The Panda of data/robots/franka (vapr::data_dir()); throws ConfigError naming any missing file.
 Robot load_default_robot(const RobotOptions& options = {});
 /// Throws ConfigError("<what> not found: <path> ...") when `path` does not exist.
 void require_data_file(const std::filesystem::path& path, std::string_view what);

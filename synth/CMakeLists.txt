@@ -6,9 +6,6 @@ endif()
 
 set(VAPR_OSU018_LIB /usr/share/qflow/tech/osu018/osu018_stdcells.lib CACHE FILEPATH
   "OSU 0.18 um Liberty file (Debian qflow-tech-osu018)")
-get_filename_component(_vapr_default_liberty ${PROJECT_SOURCE_DIR}/../shared/liberty ABSOLUTE)
-set(VAPR_LIBERTY_DIR ${_vapr_default_liberty} CACHE PATH
-  "Folder with the ASAP7 and Nangate45 .lib.gz files")
 if(NOT VAPR_STA)
   set(VAPR_STA sta)
 endif()
@@ -30,6 +27,5 @@ target_compile_definitions(vapr_synth PRIVATE
   VAPR_SYNTH_WORK_DIR="${CMAKE_BINARY_DIR}/synth-work"
   VAPR_RTL_DIR="${PROJECT_SOURCE_DIR}/rtl"
   VAPR_REPORT_DIR="${PROJECT_SOURCE_DIR}/reports"
-  VAPR_OSU018_LIB="${VAPR_OSU018_LIB}"
-  VAPR_LIBERTY_DIR="${VAPR_LIBERTY_DIR}")
+  VAPR_OSU018_LIB="${VAPR_OSU018_LIB}")
 vapr_warnings(vapr_synth)

@@ -16,10 +16,11 @@
 #include <sstream>
 
 #include "vapr/core/atomic_file.h"
+#include "vapr/core/data_dir.h"
+#include "vapr/core/error.h"
 #include "vapr/core/precision_config.h"
 #include "vapr/core/provenance.h"
 #include "vapr/core/trace.h"
-#include "vapr/core/error.h"
 
 namespace vapr::planner::motion {
 
@@ -205,7 +206,7 @@ BenchReport run_plan_bench(const BenchOptions& o) {
   const std::vector<MbmProblem> all = load_mbm(o.dataset);
   const std::vector<std::string> chosen = select_environments(all, o.dataset, o.envs);
   const Robot robot = load_default_robot();
-  const Validator validator(robot, shared_data_dir() / "robots" / "franka" / "spheres.yaml");
+  const Validator validator(robot, vapr::data_dir() / "robots" / "franka" / "spheres.yaml");
   std::unique_ptr<MotionBackend> backend = make_motion_backend(o.backend);
   const auto t_start = std::chrono::steady_clock::now();
   auto out_of_time = [&] {

@@ -15,22 +15,17 @@
 # PLAN_BENCH_PROBLEMS=N skips the probes and plans N problems per environment;
 # PLAN_BENCH_RUNS picks the runs ("default large", the default; or one of them).
 # Usage (from the repository root): scripts/gpu/run_plan_bench.sh [DATASET]
-#   DATASET defaults to shared/mbm/mb_set.json or ../shared/mbm/mb_set.json, whichever exists.
+#   DATASET defaults to data/mbm/mb_set.json (the robot is read from data/, or $VAPR_DATA_DIR).
 set -uo pipefail
 t0=$(date +%s)
 budget_total=${PLAN_BENCH_BUDGET:-540}
 OUT=${OUT:-$PWD/plan_bench_out}
 mkdir -p "$OUT"
-dataset=${1:-}
-if [[ -z "$dataset" ]]; then
-  for c in shared/mbm/mb_set.json ../shared/mbm/mb_set.json; do
-    [[ -f "$c" ]] && { dataset=$c; break; }
-  done
-fi
-[[ -f "$dataset" ]] || { echo "run_plan_bench: no dataset (tried shared/ and ../shared/mbm/mb_set.json)" >&2; exit 2; }
+dataset=${1:-data/mbm/mb_set.json}
+[[ -f "$dataset" ]] || { echo "run_plan_bench: no dataset $dataset" >&2; exit 2; }
 dataset=$(cd "$(dirname "$dataset")" && pwd)/$(basename "$dataset")
-# The robot files sit beside the data set: <shared>/robots/franka.
-export VAPR_SHARED_DIR=${VAPR_SHARED_DIR:-$(dirname "$(dirname "$dataset")")}
+# A bundle built on another machine looks for data/ where it was built: point it here.
+export VAPR_DATA_DIR=${VAPR_DATA_DIR:-$PWD/data}
 summary="$OUT/summary.txt"
 {
   echo "# run_plan_bench.sh $(date -u +%Y-%m-%dT%H:%M:%SZ)"

@@ -10,7 +10,7 @@
 #   planner_cuda_tests.json     GoogleTest JSON of planner_cuda_test (properties hold the figures)
 #   planner_kernels_bench.json  Google Benchmark JSON (time, bytes, bandwidth per kernel)
 #   planner_gpu_summary.md      the tables, also printed last
-# Needs ../shared beside the checkout (or VAPR_SHARED_DIR). Target: under 8 minutes on an H100.
+# Reads the repository's data/ (or VAPR_DATA_DIR). Target: under 8 minutes on an H100.
 set -uo pipefail
 OUT="${OUT:-$PWD/gpu-results}"
 mkdir -p "$OUT"

@@ -9,8 +9,10 @@
 # HOLDOUT=1 runs it in whatever time the search stages leave.
 # Unpack it with scripts/gpu/unpack_search.sh and commit; repeat until no environment is
 # "incomplete".
-#   LD_LIBRARY_PATH=$PWD/.gpu_bundle/lib VAPR_SHARED_DIR=$PWD/shared scripts/gpu/run_search.sh
+#   LD_LIBRARY_PATH=$PWD/.gpu_bundle/lib VAPR_DATA_DIR=$PWD/data scripts/gpu/run_search.sh
 set -uo pipefail
+# A bundle built on another machine looks for data/ where it was built: point it here.
+export VAPR_DATA_DIR=${VAPR_DATA_DIR:-$PWD/data}
 OUT=${OUT:-$PWD/search_out}
 vapr=${VAPR_BIN:-.gpu_bundle/bin/vapr}
 budget=${SEARCH_BUDGET:-540}
@@ -25,7 +27,7 @@ start=$SECONDS
 search() {  # search OUT_DIR TIME_LIMIT EXTRA_ARGS...: the committed settings, reports in OUT_DIR
   local out=$1 limit=$2; shift 2
   "$vapr" search --backend cuda --workers 8 --problems "${SEARCH_PROBLEMS:-20}" --seed 1 \
-    --dataset "${DATASET:-shared/mbm/mb_set.json}" --out "$out" --config-out "$out/configs" \
+    --dataset "${DATASET:-data/mbm/mb_set.json}" --out "$out" --config-out "$out/configs" \
     --time-limit "$limit" "$@" > "$out/stdout.md" 2> "$out/search_log.txt"
 }
 # RECHECK_ENV=E: first search E again from an empty state (200 evaluations, same seed), so

@@ -6,6 +6,8 @@
 # Writes OUT_DIR/<env>.{json,csv,md}; scripts/gpu/summarize_holdout.py tabulates them.
 #   scripts/gpu/run_search_holdout.sh CONFIG_DIR OUT_DIR [SECONDS]
 set -uo pipefail
+# A bundle built on another machine looks for data/ where it was built: point it here.
+export VAPR_DATA_DIR=${VAPR_DATA_DIR:-$PWD/data}
 configs=${1:?usage: run_search_holdout.sh CONFIG_DIR OUT_DIR [SECONDS]}
 out=${2:?usage: run_search_holdout.sh CONFIG_DIR OUT_DIR [SECONDS]}
 budget=${3:-300}
@@ -16,7 +18,7 @@ for yaml in "$configs"/*.yaml; do
   env=$(basename "$yaml" .yaml)
   left=$((budget - (SECONDS - start)))
   if ((left < 15)); then echo "holdout: no time left for $env"; continue; fi
-  "$vapr" plan-bench --dataset "${DATASET:-shared/mbm/mb_set.json}" --backend cuda --envs "$env" --problems 100 \
+  "$vapr" plan-bench --dataset "${DATASET:-data/mbm/mb_set.json}" --backend cuda --envs "$env" --problems 100 \
     --precision fp32 "$yaml" --seeds default --seed 1 --out "$out/$env" --formats json,csv,md \
     --no-kernel-timing --quiet --time-limit "$left" > /dev/null 2> "$out/$env.log"
   echo "holdout $env: exit $? after $((SECONDS - start)) s"

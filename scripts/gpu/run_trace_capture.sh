@@ -8,15 +8,17 @@
 #   4. traffic_proxy (bench/traffic_proxy.cu): kernels moving only a narrow format's bytes;
 #   5. ncu: DRAM bytes and L2 hit rate of the first IK and TO kernels of one box_panda
 #      problem (FP32 and FP16), L2 not flushed between kernels (--cache-control none).
-# Binary: VAPR_BIN (a bundle from bundle_planner_checks.sh). Data: shared/ (carried).
+# Binary: VAPR_BIN (a bundle from bundle_planner_checks.sh). Data: data/ (VAPR_DATA_DIR).
 # $OUT gets traces.tar.gz (traces/h100/, traces/h100_sweep/, traces/h100_proxy/), dumps.tar.gz,
 # bench.tar.gz, ncu.tar.gz, search.tar.gz (6: `vapr search` in the time left, CALL_BUDGET s
 # in all, resumed from reports/search/h100/search_state.json) and summary.txt.
 set -uo pipefail
+# A bundle built on another machine looks for data/ where it was built: point it here.
+export VAPR_DATA_DIR=${VAPR_DATA_DIR:-$PWD/data}
 t0=$(date +%s)
 OUT=${OUT:-$PWD/trace_out}
 vapr=${VAPR_BIN:-.gpu_bundle/bin/vapr}
-dataset=${DATASET:-shared/mbm/mb_set.json}
+dataset=${DATASET:-data/mbm/mb_set.json}
 problems=${TRACE_PROBLEMS:-6}
 work=$(mktemp -d)
 # Folder tag of the GPU: traces/h100, traces/h200 (the model calibrates on the card named there).

@@ -6,20 +6,18 @@
 #include <cstdlib>
 #include <system_error>
 
+#include "vapr/core/data_dir.h"
 #include "vapr/core/error.h"
 
 #ifndef VAPR_OSU018_LIB
 #define VAPR_OSU018_LIB "/usr/share/qflow/tech/osu018/osu018_stdcells.lib"
-#endif
-#ifndef VAPR_LIBERTY_DIR
-#define VAPR_LIBERTY_DIR ""
 #endif
 
 namespace vapr::synth {
 namespace fs = std::filesystem;
 
 LibrarySettings default_library_settings() {
-  return LibrarySettings{VAPR_OSU018_LIB, VAPR_LIBERTY_DIR};
+  return LibrarySettings{VAPR_OSU018_LIB, vapr::data_dir() / "liberty"};
 }
 
 namespace {

@@ -8,6 +8,7 @@
 
 #include "planner/robot.h"
 #include "planner/world.h"
+#include "vapr/core/data_dir.h"
 
 namespace vapr::planner::test {
 
@@ -17,7 +18,7 @@ inline const Robot& panda() {
 }
 
 inline const std::vector<MbmProblem>& mbm() {
-  static const std::vector<MbmProblem> problems = load_mbm(shared_data_dir() / "mbm" / "mb_set.json");
+  static const std::vector<MbmProblem> problems = load_mbm(vapr::data_dir() / "mbm" / "mb_set.json");
   return problems;
 }
 

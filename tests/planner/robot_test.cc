@@ -8,6 +8,7 @@
 #include "planner/kernels/kinematics.h"
 #include "planner/xml_reader.h"
 #include "tests/planner/test_support.h"
+#include "vapr/core/data_dir.h"
 #include "vapr/core/error.h"
 
 namespace vapr::planner {
@@ -96,7 +97,7 @@ class RobotFiles : public ::testing::Test {
     }
     return "no error";
   }
-  const std::filesystem::path franka_ = shared_data_dir() / "robots" / "franka";
+  const std::filesystem::path franka_ = vapr::data_dir() / "robots" / "franka";
 };
 
 TEST_F(RobotFiles, MissingFileIsNamed) {

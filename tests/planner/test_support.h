@@ -17,6 +17,7 @@
 #include "planner/robot.h"
 #include "planner/world.h"
 #include "tests/planner/planner_data.h"
+#include "vapr/core/data_dir.h"
 
 namespace vapr::planner::test {
 
@@ -37,7 +38,7 @@ class Reference {
   Reference() {
     const Robot& r = panda();
     for (const UrdfJoint& j : r.urdf_joints) parent_joint_[j.child] = &j;
-    const YAML::Node doc = YAML::LoadFile((shared_data_dir() / "robots/franka/spheres.yaml").string());
+    const YAML::Node doc = YAML::LoadFile((vapr::data_dir() / "robots/franka/spheres.yaml").string());
     for (const auto& kv : doc["collision_spheres"])
       for (const YAML::Node& s : kv.second)
         spheres_.push_back({kv.first.as<std::string>(),

@@ -10,6 +10,7 @@
 #include "planner/motion/plan_bench.h"
 #include "planner/motion/validator.h"
 #include "tests/planner/planner_data.h"
+#include "vapr/core/data_dir.h"
 #include "vapr/core/error.h"
 
 namespace vapr::planner::motion {
@@ -20,7 +21,7 @@ using test::problem;
 const std::vector<MbmProblem>& problems() { return test::mbm(); }
 
 const Validator& validator() {
-  static const Validator v(panda(), shared_data_dir() / "robots" / "franka" / "spheres.yaml");
+  static const Validator v(panda(), vapr::data_dir() / "robots" / "franka" / "spheres.yaml");
   return v;
 }
 

@@ -14,6 +14,7 @@
 #include "planner/motion/plan_bench.h"
 #include "tests/planner/planner_data.h"
 #include "vapr/core/catalog.h"
+#include "vapr/core/data_dir.h"
 #include "vapr/core/trace.h"
 
 namespace vapr::planner::motion {
@@ -136,7 +137,7 @@ TEST(TraceCapture, PlanBenchWritesOneValidFoldedTracePerEnvironment) {
   const std::filesystem::path dir = std::filesystem::path(testing::TempDir()) / "vapr_trace_capture";
   std::filesystem::remove_all(dir);
   BenchOptions o;
-  o.dataset = shared_data_dir() / "mbm" / "mb_set.json";
+  o.dataset = vapr::data_dir() / "mbm" / "mb_set.json";
   o.envs = {"box_panda"};
   o.problems = 1;
   o.planner = tiny_options();

@@ -12,6 +12,7 @@
 #include "planner/search/format_search.h"
 #include "planner/search/planner_evaluator.h"
 #include "tests/planner/planner_data.h"
+#include "vapr/core/data_dir.h"
 #include "vapr/core/precision_config.h"
 
 namespace vapr::planner::search {
@@ -21,7 +22,7 @@ using planner::test::panda;
 const std::vector<MbmProblem>& problems() { return planner::test::mbm(); }
 
 const motion::Validator& validator() {
-  static const motion::Validator v(panda(), shared_data_dir() / "robots" / "franka" / "spheres.yaml");
+  static const motion::Validator v(panda(), vapr::data_dir() / "robots" / "franka" / "spheres.yaml");
   return v;
 }
 
@@ -93,7 +94,7 @@ TEST(PlannerEvaluator, StopsBeforeStartingWork) {
 
 SearchOptions tiny_search(const std::filesystem::path& dir) {
   SearchOptions o;
-  o.dataset = shared_data_dir() / "mbm" / "mb_set.json";
+  o.dataset = vapr::data_dir() / "mbm" / "mb_set.json";
   o.envs = {"bookshelf_small_panda"};
   o.problems = 1;
   o.ik_seeds_override = 16;

@@ -31,7 +31,7 @@ struct LibrarySettings {
   std::filesystem::path liberty_dir;  ///< folder with the ASAP7 and Nangate45 .lib.gz files
 };
 
-/// The build's default settings (CMake cache variables VAPR_OSU018_LIB, VAPR_LIBERTY_DIR).
+/// The defaults: the CMake cache variable VAPR_OSU018_LIB and data/liberty (vapr::data_dir()).
 LibrarySettings default_library_settings();
 
 /// Every library whose files exist under `settings`, OSU first.
