@@ -5,4 +5,21 @@ if(Python3_Interpreter_FOUND)
   add_test(NAME search_report_scripts
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/search_report_scripts_test.py
                    ${PROJECT_SOURCE_DIR}/scripts/gpu ${CMAKE_CURRENT_BINARY_DIR}/search_report_scripts_work)
+  # The data scripts need numpy and PyYAML: scripts/setup's venv has them (every preset uses it
+  # when it exists). They are always added, so a missing module fails them rather than hiding them.
+  set(vapr_data_python ${Python3_EXECUTABLE})
+  if(EXISTS ${PROJECT_SOURCE_DIR}/build/pyenv/bin/python3)
+    set(vapr_data_python ${PROJECT_SOURCE_DIR}/build/pyenv/bin/python3)
+  endif()
+  # data/mbm/convert_raw_mbm.py rebuilds the committed mb_set.json from the raw MBM tarball.
+  add_test(NAME mbm_converter
+           COMMAND ${vapr_data_python} ${CMAKE_CURRENT_SOURCE_DIR}/mbm_converter_test.py
+                   ${PROJECT_SOURCE_DIR}/data/mbm ${PROJECT_SOURCE_DIR}/data/robots/franka/franka_panda.urdf
+                   ${CMAKE_CURRENT_BINARY_DIR}/mbm_converter_work)
+  # scripts/perturb/perturb_mbm.py (perturbed MBM copies with independently proven goals) on a
+  # few problems.
+  add_test(NAME perturb_mbm
+           COMMAND ${vapr_data_python} ${CMAKE_CURRENT_SOURCE_DIR}/perturb_mbm_test.py
+                   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/perturb_mbm_work)
+  set_tests_properties(perturb_mbm PROPERTIES TIMEOUT 120)
 endif()
