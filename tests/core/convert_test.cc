@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <string>
 
 #include "vapr/core/catalog.h"
 #include "vapr/core/format_name.h"
@@ -106,6 +107,25 @@ TEST(Encode, TowardZeroTruncates) {
   EXPECT_EQ(enc(1.99f, "e2m1fn:rtz"), enc(1.5f, "e2m1fn"));
   EXPECT_EQ(enc(-1.99f, "e2m1fn:rtz"), enc(-1.5f, "e2m1fn"));
   EXPECT_EQ(enc(0.49f, "e2m1fn:rtz"), 0u);
+}
+
+// With M = 0 the kept bit is the hidden bit, so "even" is the exponent field's parity. Every
+// tie between two adjacent finite codes goes to the even one (issue 15: E2M0 rounded 3 to 4).
+TEST(Encode, NoMantissaFormatsBreakTiesToTheEvenCode) {
+  EXPECT_EQ(enc(3.0f, "E2M0"), 0x2u);  // 3 lies between 2 (code 2) and 4 (code 3)
+  EXPECT_EQ(enc(6.0f, "E3M0"), 0x6u);  // between 4 (code 5) and 8 (code 6)
+  EXPECT_EQ(enc(0.5f, "E2M0"), 0x0u);  // between 0 (code 0) and 1 (code 1)
+  for (int e = 2; e <= 7; ++e) {
+    const FpFormat f = parse_format("E" + std::to_string(e) + "M0");
+    for (uint32_t lo = 0; lo < f.max_finite_magnitude(); ++lo) {
+      const double a = decode(lo, f), b = decode(lo + 1, f);
+      const float mid = static_cast<float>((a + b) / 2);
+      ASSERT_EQ(static_cast<double>(mid), (a + b) / 2) << "midpoint not exact in FP32";
+      const uint32_t even = (lo & 1u) == 0 ? lo : lo + 1;
+      EXPECT_EQ(encode(mid, f), even) << "E" << e << "M0 tie between codes " << lo << " and " << lo + 1;
+      EXPECT_EQ(encode(-mid, f), even | f.sign_mask()) << "E" << e << "M0 negative tie at code " << lo;
+    }
+  }
 }
 
 TEST(Stochastic, ExactBitsFollowTheDocumentedRule) {

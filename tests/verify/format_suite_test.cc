@@ -87,7 +87,7 @@ TEST(FormatSuiteCoverage, BoundarySetCoversSpecialInputs) {
 
 // The same converter with ties rounded away from zero: must not pass.
 struct TiesAway {
-  static constexpr bool round_up_on_tie(uint32_t) { return true; }
+  static constexpr bool round_up_on_tie(bool) { return true; }
 };
 class TiesAwayEncoder final : public BatchEncoder {
  public:

@@ -42,10 +42,12 @@ struct RawFloat {
   uint32_t nan_payload = 0;  ///< FP32 mantissa bits of a NaN input
 };
 
-/// Tie-breaking rule of round-to-nearest. Parameterised only so that the test suite can show
-/// it catches a wrong rule (ties away from zero); production code uses TiesToEven.
+/// Tie-breaking rule of round-to-nearest, given whether the code of the candidate below the
+/// tie is odd. Parameterised only so that the test suite can show it catches a wrong rule
+/// (ties away from zero); production code uses TiesToEven (IEEE 754-2019 4.3.1: the result
+/// is the one with an even least significant digit, i.e. an even code).
 struct TiesToEven {
-  VAPR_HD static constexpr bool round_up_on_tie(uint32_t kept) { return (kept & 1u) != 0; }
+  VAPR_HD static constexpr bool round_up_on_tie(bool lower_code_odd) { return lower_code_odd; }
 };
 
 VAPR_HD constexpr RawFloat raw_from_fp32(uint32_t bits) {
@@ -106,11 +108,17 @@ VAPR_HD constexpr RoundedFloat round_raw(const RawFloat& raw, const FpFormat& fo
     window = 0;
     sticky = true;  // sig != 0
   }
+  // The candidate below is kept * 2^quantum. With a mantissa, its code ends in kept's LSB.
+  // With M = 0 every kept bit is the hidden bit (kept is 0 or 1), so the code's LSB is the
+  // exponent field's, quantum + bias; kept == 0 is the code 0.
+  const bool lower_code_odd = format.man_bits > 0
+                                  ? (kept & 1u) != 0
+                                  : kept != 0 && ((quantum + format.bias()) & 1) != 0;
   bool up = false;
   switch (format.rounding) {
     case Rounding::kNearestEven:
       up = window > 0x80000000u ||
-           (window == 0x80000000u && (sticky || TieRule::round_up_on_tie(kept)));
+           (window == 0x80000000u && (sticky || TieRule::round_up_on_tie(lower_code_odd)));
       break;
     case Rounding::kTowardZero:
       break;
