@@ -9,12 +9,17 @@ add_library(vapr_core STATIC
   src/format_name.cpp
   src/precision_config.cpp
   src/atomic_file.cpp
+  src/data_dir.cpp
+  src/document.cpp
+  src/number.cpp
   src/provenance.cpp
   src/trace.cpp)
 add_library(vapr::core ALIAS vapr_core)
-target_link_libraries(vapr_core PUBLIC vapr_core_headers fmt::fmt
-  PRIVATE nlohmann_json::nlohmann_json ${VAPR_YAML_TARGET})
+target_link_libraries(vapr_core PUBLIC vapr_core_headers fmt::fmt nlohmann_json::nlohmann_json ${VAPR_YAML_TARGET})
 vapr_warnings(vapr_core)
+# The repository's data/ is the default; $VAPR_DATA_DIR overrides it (core/data_dir.h).
+set_source_files_properties(src/data_dir.cpp PROPERTIES
+  COMPILE_DEFINITIONS VAPR_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 
 # Coverage feedback for the libFuzzer targets in tests/fuzz (clang builds only).
 if(VAPR_BUILD_FUZZERS)

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "planner/robot.h"
+#include "vapr/core/document.h"
 #include "vapr/core/error.h"
 
 namespace vapr::planner {
@@ -113,12 +114,7 @@ MbmProblem parse_problem(const json& p, const std::string& set, int index, std::
 }  // namespace
 
 std::vector<MbmProblem> parse_mbm(std::string_view text, std::string_view source) {
-  json doc;
-  try {
-    doc = json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw ConfigError(fmt::format("{}: not valid JSON: {}", source, e.what()));
-  }
+  const json doc = vapr::parse_json(text, source);
   if (!doc.is_object()) throw ConfigError(fmt::format("{}: expected an object of problem sets", source));
   std::vector<MbmProblem> out;
   for (const auto& [set, problems] : doc.items()) {

@@ -2,11 +2,16 @@
 #include "vapr/core/atomic_file.h"
 
 #include <fmt/format.h>
+#include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <string>
 
 #include "vapr/core/error.h"
 
@@ -30,6 +35,47 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
     std::remove(temp.c_str());
     throw Error(fmt::format("{}: cannot rename into place: {}", path.string(), ec.message()));
   }
+}
+
+int remove_stale_temporaries(const std::filesystem::path& path) {
+  const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
+  const std::string prefix = path.filename().string() + ".tmp.";
+  std::error_code ec;
+  int removed = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind(prefix, 0) != 0) continue;
+    const std::string pid_text = name.substr(prefix.size());
+    if (pid_text.empty() || pid_text.find_first_not_of("0123456789") != std::string::npos) continue;
+    const long pid = std::strtol(pid_text.c_str(), nullptr, 10);
+    if (pid > 0 && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) {
+      std::error_code remove_ec;
+      if (std::filesystem::remove(entry.path(), remove_ec)) ++removed;
+    }
+  }
+  return removed;
+}
+
+FileLock::FileLock(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path(), ec);
+  const std::string lock_path = path.string() + ".lock";
+  fd_ = ::open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw ConfigError(fmt::format("{}: cannot open the lock file: {}", lock_path, std::strerror(errno)));
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    const int err = errno;
+    ::close(fd_);
+    fd_ = -1;
+    if (err == EWOULDBLOCK)
+      throw ConfigError(fmt::format("{}: another vapr run is using this state file (lock {} is held); wait for it "
+                                    "or give this run its own file", path.string(), lock_path));
+    throw ConfigError(fmt::format("{}: cannot lock: {}", lock_path, std::strerror(err)));
+  }
+  remove_stale_temporaries(path);
+}
+
+FileLock::~FileLock() {
+  if (fd_ >= 0) ::close(fd_);  // closing releases the flock
 }
 
 }  // namespace vapr

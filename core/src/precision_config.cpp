@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "vapr/core/document.h"
 #include "vapr/core/error.h"
 #include "vapr/core/format_name.h"
 
@@ -74,13 +75,7 @@ std::string yaml_scalar(const YAML::Node& node, std::string_view key, ConfigBuil
 
 PrecisionConfig parse_yaml(std::string_view text, std::string_view source) {
   ConfigBuilder builder(source);
-  YAML::Node root;
-  try {
-    root = YAML::Load(std::string(text));
-  } catch (const YAML::Exception& e) {
-    builder.fail(fmt::format("line {}, column {}", e.mark.line + 1, e.mark.column + 1),
-                 fmt::format("malformed YAML: {}", e.msg));
-  }
+  const YAML::Node root = vapr::parse_yaml(text, source);
   if (!root.IsMap()) builder.fail("top level", "expected a mapping with keys schema, name, tensors");
   bool has_tensors = false;
   for (const auto& item : root) {
@@ -108,14 +103,7 @@ PrecisionConfig parse_yaml(std::string_view text, std::string_view source) {
 
 PrecisionConfig parse_json(std::string_view text, std::string_view source) {
   ConfigBuilder builder(source);
-  nlohmann::json root;
-  try {
-    root = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    builder.fail(fmt::format("byte {}", e.byte), fmt::format("malformed JSON: {}", e.what()));
-  } catch (const nlohmann::json::exception& e) {  // e.g. out_of_range for 1e99999
-    builder.fail("top level", fmt::format("malformed JSON: {}", e.what()));
-  }
+  const nlohmann::json root = vapr::parse_json(text, source);
   if (!root.is_object()) builder.fail("top level", "expected an object with keys schema, name, tensors");
   auto string_of = [&](const nlohmann::json& value, const std::string& key) {
     if (!value.is_string()) builder.fail(fmt::format("key '{}'", key), "expected a string");

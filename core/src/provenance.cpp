@@ -5,9 +5,12 @@
 
 #include <array>
 #include <cstdio>
+#include <cstdint>
 #include <ctime>
 #include <fstream>
 #include <thread>
+
+#include "vapr/core/error.h"
 
 namespace vapr {
 namespace {
@@ -53,6 +56,22 @@ std::string utc_timestamp() {
   char buffer[32];
   std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%SZ", &tm);
   return buffer;
+}
+
+std::string content_hash(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in || std::filesystem::is_directory(path))
+    throw ConfigError(fmt::format("{}: cannot read (to hash its content)", path.string()));
+  uint64_t h = 0xcbf29ce484222325ull;  // FNV-1a, 64 bits
+  std::array<char, 1 << 16> buffer;
+  while (in) {
+    in.read(buffer.data(), buffer.size());
+    for (std::streamsize i = 0; i < in.gcount(); ++i) {
+      h ^= static_cast<unsigned char>(buffer[static_cast<size_t>(i)]);
+      h *= 0x100000001b3ull;
+    }
+  }
+  return fmt::format("fnv1a64:{:016x}", h);
 }
 
 }  // namespace vapr

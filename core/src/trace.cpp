@@ -11,6 +11,7 @@
 #include <set>
 #include <sstream>
 
+#include "vapr/core/document.h"
 #include "vapr/core/error.h"
 
 namespace vapr::core {
@@ -69,6 +70,7 @@ class Reader {
 };
 
 constexpr double kHuge = 1e300;
+constexpr uint64_t kMaxElements = uint64_t{1} << 40;
 
 TensorAccess read_tensor(const Json& j, const std::string& where, const Reader& r) {
   if (!j.is_object()) r.fail(where, "expected an object");
@@ -83,7 +85,9 @@ TensorAccess read_tensor(const Json& j, const std::string& where, const Reader& 
   const std::string access = r.string(r.required(j, where, "access"), where + "/access");
   if (access != "read" && access != "write") r.fail(where + "/access", fmt::format("'{}' is not read or write", access));
   t.access = access == "read" ? Access::kRead : Access::kWrite;
+  // 2^40 values (4 TiB at FP32) is past any GPU's memory; the bound keeps elements x 4 exact.
   t.elements = r.unsigned_int(r.required(j, where, "elements"), where + "/elements");
+  if (t.elements > kMaxElements) r.fail(where + "/elements", fmt::format("{} is more than 2^40 values", t.elements));
   t.bytes = r.unsigned_int(r.required(j, where, "bytes"), where + "/bytes");
   if (j.contains("nonzero")) t.nonzero = r.number(j["nonzero"], where + "/nonzero", 0.0, 1.0);
   // A stored tensor needs between 4 bits (E2M1) and 32 bits per value.
@@ -221,11 +225,9 @@ Trace parse_trace(std::string_view text, std::string_view source) {
   const Reader r(source);
   Json root;
   try {
-    root = Json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    r.fail(fmt::format("byte {}", e.byte), fmt::format("malformed or truncated JSON: {}", e.what()));
-  } catch (const nlohmann::json::exception& e) {
-    r.fail("", fmt::format("malformed JSON: {}", e.what()));
+    root = vapr::parse_json(text, source);
+  } catch (const ConfigError& e) {
+    throw TraceError(e.what());
   }
   if (!root.is_object()) r.fail("", "expected an object with keys schema, source, precision, invocations");
   r.only_keys(root, "", {"schema", "source", "precision", "invocations"});
@@ -288,7 +290,9 @@ Trace fold_repeats(const Trace& trace) {
   for (const KernelInvocation& k : trace.invocations) {
     if (!out.invocations.empty()) {
       KernelInvocation& last = out.invocations.back();
-      if (last.loop_id == k.loop_id && same_kernel_work(last, k)) {
+      // A folded count must fit `repeat` (32 bits): past that, a new record starts (lossless).
+      if (last.loop_id == k.loop_id && same_kernel_work(last, k) &&
+          uint64_t{last.repeat} + k.repeat <= 0xFFFFFFFFull) {
         merge_timing(last, k, last.repeat, k.repeat);
         last.repeat += k.repeat;
         continue;

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "vapr/core/document.h"
 #include "vapr/core/error.h"
 #include "vapr/core/format_name.h"
 
@@ -55,19 +56,11 @@ class Reader {
 
 ConverterTiming load_converter_timing(const std::filesystem::path& path) {
   const std::string file = path.string();
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
+  if (!std::filesystem::exists(path))
     throw ConfigError(fmt::format("{}: cannot read converter timing (write one with `vapr sim --sweep catalog "
                                   "--out reports/sim`, or pass --converter FILE)",
                                   file));
-  std::stringstream text;
-  text << in.rdbuf();
-  Json root;
-  try {
-    root = Json::parse(text.str());
-  } catch (const Json::parse_error& e) {
-    throw ConfigError(fmt::format("{}: byte {}: malformed JSON: {}", file, e.byte, e.what()));
-  }
+  const Json root = vapr::read_json_file(path);
   const Reader r(file);
   const std::string schema = r.string(root, "", "schema");
   if (schema != kConverterTimingSchema)

@@ -9,29 +9,36 @@
 #include <cmath>
 #include <set>
 
+#include "vapr/core/document.h"
 #include "vapr/core/error.h"
 
 namespace vapr::gpu_model {
 namespace {
 
+// Each fact with the range a real GPU can have (wide: from a 1-SM embedded part to well past
+// today's largest), so that a typo (sms: 0.5, a clock of 1e-300) is an error naming the key,
+// never an "inf ms" prediction or a simulation that does not end.
 struct FactField {
   std::string_view key;
   DeviceFact DeviceProfile::*member;
+  double lo, hi;
+  bool whole;  ///< a count: must be a whole number
 };
 
 constexpr FactField kRequired[] = {
-    {"sms", &DeviceProfile::sms},
-    {"sm_clock_mhz", &DeviceProfile::sm_clock_mhz},
-    {"memory_clock_mhz", &DeviceProfile::memory_clock_mhz},
-    {"l2_size_mib", &DeviceProfile::l2_size_mib},
-    {"dram_bandwidth_gbps", &DeviceProfile::dram_bandwidth_gbps},
-    {"lsu_lanes_per_sm", &DeviceProfile::lsu_lanes_per_sm},
-    {"warp_schedulers_per_sm", &DeviceProfile::warp_schedulers_per_sm},
-    {"max_warps_per_sm", &DeviceProfile::max_warps_per_sm},
-    {"l2_bytes_per_cycle_per_sm", &DeviceProfile::l2_bytes_per_cycle_per_sm},
-    {"l2_hit_latency_cycles", &DeviceProfile::l2_hit_latency_cycles},
-    {"dram_latency_ns", &DeviceProfile::dram_latency_ns},
+    {"sms", &DeviceProfile::sms, 1, 1024, true},
+    {"sm_clock_mhz", &DeviceProfile::sm_clock_mhz, 50, 10000, false},
+    {"memory_clock_mhz", &DeviceProfile::memory_clock_mhz, 50, 100000, false},
+    {"l2_size_mib", &DeviceProfile::l2_size_mib, 0.0625, 4096, false},
+    {"dram_bandwidth_gbps", &DeviceProfile::dram_bandwidth_gbps, 1, 100000, false},
+    {"lsu_lanes_per_sm", &DeviceProfile::lsu_lanes_per_sm, 1, 1024, true},
+    {"warp_schedulers_per_sm", &DeviceProfile::warp_schedulers_per_sm, 1, 64, true},
+    {"max_warps_per_sm", &DeviceProfile::max_warps_per_sm, 1, 256, true},
+    {"l2_bytes_per_cycle_per_sm", &DeviceProfile::l2_bytes_per_cycle_per_sm, 1, 4096, false},
+    {"l2_hit_latency_cycles", &DeviceProfile::l2_hit_latency_cycles, 1, 100000, false},
+    {"dram_latency_ns", &DeviceProfile::dram_latency_ns, 1, 100000, false},
 };
+constexpr double kBandwidthLo = 1, kBandwidthHi = 100000;  // measured_copy_bandwidth_gbps, as dram_bandwidth_gbps
 constexpr std::string_view kOptional = "measured_copy_bandwidth_gbps";
 
 [[noreturn]] void fail(const std::string& file, const YAML::Node& node, std::string_view key,
@@ -47,7 +54,8 @@ std::string read_string(const std::string& file, const YAML::Node& root, std::st
   return node.as<std::string>();
 }
 
-DeviceFact read_fact(const std::string& file, const YAML::Node& node, std::string_view key) {
+DeviceFact read_fact(const std::string& file, const YAML::Node& node, std::string_view key, double lo, double hi,
+                     bool whole) {
   if (!node.IsMap())
     fail(file, node, key, "expected a mapping {value: <positive number>, source: <text>}");
   for (const auto& item : node) {
@@ -66,9 +74,9 @@ DeviceFact read_fact(const std::string& file, const YAML::Node& node, std::strin
     fail(file, value, fmt::format("{}.value", key),
          fmt::format("'{}' is not a number", value.IsScalar() ? value.Scalar() : "<non-scalar>"));
   }
-  if (!std::isfinite(fact.value) || fact.value <= 0.0)
+  if (!std::isfinite(fact.value) || fact.value < lo || fact.value > hi || (whole && fact.value != std::floor(fact.value)))
     fail(file, value, fmt::format("{}.value", key),
-         fmt::format("{} is not a finite positive number", value.Scalar()));
+         fmt::format("{} is not a finite {} in [{}, {}]", value.Scalar(), whole ? "whole number" : "number", lo, hi));
   if (!source.IsScalar() || source.Scalar().empty())
     fail(file, source, fmt::format("{}.source", key), "expected a non-empty string");
   fact.source = source.Scalar();
@@ -86,14 +94,7 @@ double DeviceProfile::dram_bytes_per_sm_cycle(bool measured) const {
 
 DeviceProfile load_device_profile(const std::filesystem::path& path) {
   const std::string file = path.string();
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(file);
-  } catch (const YAML::BadFile&) {
-    throw ConfigError(fmt::format("{}: cannot read device profile", file));
-  } catch (const YAML::ParserException& e) {
-    throw ConfigError(fmt::format("{}:{}: malformed YAML: {}", file, e.mark.line + 1, e.msg));
-  }
+  const YAML::Node root = vapr::read_yaml_file(path);
   if (!root.IsMap()) throw ConfigError(fmt::format("{}:1: expected a mapping of device facts", file));
 
   std::set<std::string, std::less<>> known = {"schema", "name", "description",
@@ -114,10 +115,10 @@ DeviceProfile load_device_profile(const std::filesystem::path& path) {
   for (const FactField& f : kRequired) {
     const YAML::Node node = root[std::string(f.key)];
     if (!node) fail(file, root, f.key, "missing");
-    profile.*f.member = read_fact(file, node, f.key);
+    profile.*f.member = read_fact(file, node, f.key, f.lo, f.hi, f.whole);
   }
   if (const YAML::Node node = root[std::string(kOptional)])
-    profile.measured_copy_bandwidth_gbps = read_fact(file, node, kOptional);
+    profile.measured_copy_bandwidth_gbps = read_fact(file, node, kOptional, kBandwidthLo, kBandwidthHi, false);
   return profile;
 }
 

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "vapr/core/atomic_file.h"
+#include "vapr/core/document.h"
 #include "vapr/core/error.h"
 
 namespace vapr::planner::search {
@@ -73,17 +74,13 @@ std::string string_field(const json& object, const char* key, const std::string&
 
 EvaluationCache::EvaluationCache(std::filesystem::path path, json settings)
     : path_(std::move(path)), settings_(settings.is_null() ? json::object() : std::move(settings)) {
-  if (path_.empty() || !std::filesystem::exists(path_)) return;
+  if (path_.empty()) return;
+  if (std::filesystem::exists(path_) && !std::filesystem::is_regular_file(path_))
+    throw ConfigError(fmt::format("state {}: not a regular file", path_.string()));
+  lock_ = std::make_unique<FileLock>(path_);
+  if (!std::filesystem::exists(path_)) return;
   const std::string file = path_.string();
-  std::ifstream in(path_);
-  std::stringstream text;
-  text << in.rdbuf();
-  json j;
-  try {
-    j = json::parse(text.str());
-  } catch (const json::parse_error& e) {
-    throw ConfigError(fmt::format("state {}: not JSON ({})", file, e.what()));
-  }
+  const json j = vapr::read_json_file(path_);
   if (!j.is_object()) throw ConfigError(fmt::format("state {}: expected a JSON object", file));
   const json& schema = field(j, "schema", "", file);
   if (schema != kStateSchema)

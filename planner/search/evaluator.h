@@ -21,6 +21,7 @@
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
@@ -28,6 +29,7 @@
 #include <vector>
 
 #include "planner/search/search_space.h"
+#include "vapr/core/atomic_file.h"
 
 namespace vapr::planner::search {
 
@@ -100,6 +102,7 @@ class EvaluationCache {
  private:
   void save() const;
   std::filesystem::path path_;
+  std::unique_ptr<FileLock> lock_;  ///< held while the cache lives: one run per state file
   nlohmann::json settings_;
   std::map<std::string, std::map<std::string, Evaluation>> envs_;  ///< env -> genome key -> result
   std::map<std::string, std::vector<RunRecord>> runs_;

@@ -12,6 +12,7 @@
 
 #include "planner/motion/plan_bench.h"
 #include "vapr/core/atomic_file.h"
+#include "vapr/core/data_dir.h"
 #include "vapr/core/error.h"
 #include "vapr/core/format_name.h"
 #include "vapr/core/provenance.h"
@@ -85,6 +86,7 @@ void check_search_options(const SearchOptions& o) {
 json search_settings(const SearchOptions& o) {
   const motion::PlannerOptions& p = o.evaluator.planner;
   return {{"dataset", o.dataset.filename().string()},
+          {"dataset_hash", content_hash(o.dataset)},
           {"problems", o.problems},
           {"backend", o.evaluator.backend},
           {"sphere_buffer", o.evaluator.sphere_buffer},
@@ -176,7 +178,7 @@ SearchReport run_search(const SearchOptions& o) {
   const std::vector<MbmProblem> all = load_mbm(o.dataset);
   const std::vector<std::string> envs = motion::select_environments(all, o.dataset, o.envs);
   const Robot robot = load_default_robot();
-  const motion::Validator validator(robot, shared_data_dir() / "robots" / "franka" / "spheres.yaml");
+  const motion::Validator validator(robot, vapr::data_dir() / "robots" / "franka" / "spheres.yaml");
   EvaluationCache cache(o.state, search_settings(o));
   auto stop = [&] { return o.time_limit_s > 0 && seconds_since(t0) > o.time_limit_s; };
   auto progress = [&](const std::string& line) {

@@ -64,6 +64,23 @@ TEST(Trace, FoldingAveragesTheNonzeroFraction) {
   EXPECT_NEAR(folded.invocations[0].tensors[0].nonzero, 0.5, 1e-12);
 }
 
+// Two records of 2^32 - 1 calls each cannot fold into one 32-bit repeat: they stay apart
+// (issue 15: they folded to 4294967294).
+TEST(Trace, FoldingNeverOverflowsTheRepeatCount) {
+  Trace t;
+  for (int i = 0; i < 2; ++i) {
+    KernelInvocation k;
+    k.kernel = "fk";
+    k.time_us = 1;
+    k.repeat = 0xFFFFFFFFu;
+    t.invocations.push_back(k);
+  }
+  const Trace folded = fold_repeats(t);
+  ASSERT_EQ(folded.invocations.size(), 2u);
+  EXPECT_EQ(folded.invocations[0].repeat, 0xFFFFFFFFu);
+  EXPECT_EQ(folded.invocations[1].repeat, 0xFFFFFFFFu);
+}
+
 // Three identical planner iterations of two kernels, then a different one.
 Trace iterations_trace() {
   Trace t;
@@ -147,8 +164,11 @@ TEST_P(MalformedTrace, IsRejectedWithThePosition) {
 INSTANTIATE_TEST_SUITE_P(
     Table, MalformedTrace,
     ::testing::Values(
-        BadTrace{R"({"schema": "vapr.trace/1", "invocations": [{"kernel": "fk", "phase": "ik")", "malformed or truncated JSON"},
-        BadTrace{"", "malformed or truncated JSON"},
+        BadTrace{R"({"schema": "vapr.trace/1", "invocations": [{"kernel": "fk", "phase": "ik")", "malformed JSON at byte"},
+        BadTrace{"", "malformed JSON at byte"},
+        BadTrace{R"({"schema": "vapr.trace/1", "schema": "vapr.trace/1", "invocations": []})", "key 'schema' appears twice"},
+        BadTrace{INV(R"({"kernel": "fk", "phase": "ik", "attempt": 0, "iteration": 0, "time_us": 1e99999})"), "malformed JSON"},
+        BadTrace{INV(R"({"kernel": "fk", "phase": "ik", "attempt": 0, "iteration": 0, "time_us": 1, "tensors": [{"name": "out_vec", "access": "read", "elements": 4611686018427387904, "bytes": 16}]})"), "/invocations/0/tensors/0/elements: 4611686018427387904 is more than 2^40 values"},
         BadTrace{R"({"schema": "vapr.trace/2", "invocations": []})", "/schema: \"vapr.trace/2\" is not supported"},
         BadTrace{R"({"invocations": []})", "missing required key 'schema'"},
         BadTrace{R"({"schema": "vapr.trace/1"})", "missing required key 'invocations'"},

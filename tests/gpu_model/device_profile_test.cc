@@ -97,11 +97,32 @@ TEST_F(BadProfile, MissingSource) {
                "key 'sms.source': missing");
 }
 TEST_F(BadProfile, NonPositiveAndNonFinite) {
-  expect_error(replace(good(), "{value: 68,", "{value: 0,"), ":5: key 'sms.value': 0 is not a finite positive");
+  expect_error(replace(good(), "{value: 68,", "{value: 0,"), ":5: key 'sms.value': 0 is not a finite whole number in [1, 1024]");
   expect_error(replace(good(), "{value: 68,", "{value: -3,"), "key 'sms.value': -3 is not");
   expect_error(replace(good(), "{value: 68,", "{value: .inf,"), "key 'sms.value': .inf is not");
   expect_error(replace(good(), "{value: 68,", "{value: .nan,"), "key 'sms.value': .nan is not");
   expect_error(replace(good(), "{value: 68,", "{value: many,"), "key 'sms.value': 'many' is not a number");
+}
+// Issue 15: values that loaded and gave "inf ms" or a simulation that never ended.
+TEST_F(BadProfile, ImplausibleValues) {
+  expect_error(replace(good(), "{value: 68,", "{value: 0.5,"), "key 'sms.value': 0.5 is not a finite whole number in [1, 1024]");
+  const std::string text = good();
+  const size_t clock = text.find("sm_clock_mhz: {value: ");
+  ASSERT_NE(clock, std::string::npos);
+  const size_t start = clock + std::string("sm_clock_mhz: {value: ").size();
+  expect_error(text.substr(0, start) + "1e-300" + text.substr(text.find(',', start)),
+               "key 'sm_clock_mhz.value': 1e-300 is not a finite number in [50, 10000]");
+}
+TEST_F(BadProfile, DuplicateKey) {
+  expect_error(good() + "sms: {value: 68, source: \"again\"}\n", "key 'sms' appears twice in one mapping");
+}
+TEST_F(BadProfile, Folder) {
+  try {
+    load_device_profile(std::filesystem::temp_directory_path());
+    ADD_FAILURE() << "a folder was accepted as a device profile";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("is a folder, expected a file"), std::string::npos) << e.what();
+  }
 }
 TEST_F(BadProfile, WrongSchema) {
   expect_error(replace(good(), "vapr.device/1", "vapr.device/2"), ":2: key 'schema': 'vapr.device/2'");

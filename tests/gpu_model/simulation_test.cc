@@ -150,7 +150,7 @@ TEST(Simulation, BadTracesNameTheFileAndField) {
   EXPECT_NE(message(seeds).find("/source/ik_seeds: 'many' is not a positive seed count"), std::string::npos) << message(seeds);
   std::string text = core::trace_to_json(synthetic_trace(kSource));
   std::ofstream(temp_dir() / "cut_fp32.trace.json") << text.substr(0, text.size() / 2);
-  EXPECT_NE(message((temp_dir() / "cut_fp32.trace.json").string()).find("malformed or truncated JSON"), std::string::npos);
+  EXPECT_NE(message((temp_dir() / "cut_fp32.trace.json").string()).find("malformed JSON at byte"), std::string::npos);
   // Tensor bytes that are not FP32 (a trace captured with FP16 storage but labelled fp32).
   core::Trace half = synthetic_trace(kSource);
   half.invocations[0].tensors[0].bytes /= 2;

@@ -82,7 +82,7 @@ TEST(Mbm, MalformedProblemsNameProblemAndField) {
   EXPECT_NE(msg.find("field start: \"x\" is not a number"), std::string::npos) << msg;
   msg = mbm_error(R"({"s": [{"start": [0,0,0,0,0,0,0], )" + ok_goal + R"(, "obstacles": {"sphere": {}}}]})");
   EXPECT_NE(msg.find("obstacles.sphere: unknown obstacle kind"), std::string::npos) << msg;
-  EXPECT_NE(mbm_error("[1").find("t.json: not valid JSON"), std::string::npos);
+  EXPECT_NE(mbm_error("[1").find("t.json: malformed JSON at byte"), std::string::npos);
 }
 
 // Brute force: the nearest of a dense grid of points on the box's six faces; sign by an

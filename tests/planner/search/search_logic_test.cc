@@ -277,7 +277,8 @@ void expect_state_error(const std::string& text, const std::string& expected, co
 }
 
 TEST(FormatSearch, BadStateFilesNameTheFileAndField) {
-  expect_state_error("{not json", "not JSON");
+  expect_state_error("{not json", "malformed JSON at byte");
+  expect_state_error(R"({"schema": 1, "schema": 2})", "key 'schema' appears twice");
   expect_state_error(R"({"schema":"other","settings":{},"environments":{}})", "field schema");
   expect_state_error(R"({"schema":"vapr.search-state/1","settings":{"problems":5},"environments":{}})",
                      "field settings.problems", {{"problems", 20}});

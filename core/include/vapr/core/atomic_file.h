@@ -10,4 +10,22 @@ namespace vapr {
 /// Writes `content` to `path` atomically (creating parent folders); throws vapr::Error.
 void write_file_atomically(const std::filesystem::path& path, std::string_view content);
 
+/// Deletes the temporaries `path.tmp.<pid>` that a killed run left beside `path` (those whose
+/// process no longer exists); returns how many. A live run's temporary is left alone.
+int remove_stale_temporaries(const std::filesystem::path& path);
+
+/// An exclusive advisory lock (flock) on `path.lock`, held for the object's lifetime, so that
+/// two runs never share one state file: the second gets a ConfigError naming the file instead
+/// of silently overwriting the first one's results. Also removes stale temporaries of `path`.
+class FileLock {
+ public:
+  explicit FileLock(const std::filesystem::path& path);
+  ~FileLock();
+  FileLock(const FileLock&) = delete;
+  FileLock& operator=(const FileLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
 }  // namespace vapr

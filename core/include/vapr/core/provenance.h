@@ -2,6 +2,7 @@
 // Every report vapr writes carries these, so a number never loses its context.
 #pragma once
 
+#include <filesystem>
 #include <string>
 
 namespace vapr {
@@ -13,5 +14,9 @@ std::string cpu_description();
 std::string git_revision();
 /// Current UTC time, ISO 8601.
 std::string utc_timestamp();
+/// "fnv1a64:<16 hex digits>" of a file's bytes: what a state file is keyed by, so that another
+/// file with the same name (or the same file edited) never resumes from stale results.
+/// Throws vapr::ConfigError when the file cannot be read.
+std::string content_hash(const std::filesystem::path& path);
 
 }  // namespace vapr
