@@ -48,7 +48,9 @@ uint32_t parse_value(const std::string& text) {
 uint32_t parse_random(const std::string& text) {
   char* end = nullptr;
   errno = 0;
-  const unsigned long long word = std::strtoull(text.c_str(), &end, 0);
+  // Base 10, or 16 after "0x": a leading zero is not octal (01000000000 is one billion).
+  const bool hex = text.rfind("0x", 0) == 0 || text.rfind("0X", 0) == 0;
+  const unsigned long long word = std::strtoull(text.c_str(), &end, hex ? 16 : 10);
   if (text.empty() || *end != '\0' || errno != 0 || word > 0xFFFFFFFFull || text[0] == '-')
     throw ConfigError(fmt::format("--random '{}': expected a 32-bit word (decimal or 0x hex)", text));
   return static_cast<uint32_t>(word);

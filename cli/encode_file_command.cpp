@@ -50,7 +50,14 @@ void run(const EncodeFileOptions& o) {
   if (o.decode) {
     if (o.packed) throw ConfigError("--decode reads one code per uint32; --packed applies to encoding");
     out.resize(in.size());
-    for (size_t i = 0; i < in.size(); ++i) out[i] = core::fpn_to_fp32(in[i], format);
+    // A code with bits above the format's width is not a code of it: an error, not a mask.
+    const uint32_t width_mask = format.width() == 32 ? 0xFFFFFFFFu : (1u << format.width()) - 1u;
+    for (size_t i = 0; i < in.size(); ++i) {
+      if ((in[i] & ~width_mask) != 0)
+        throw ConfigError(fmt::format("{}: word {} is 0x{:x}, not a {}-bit code of {}", o.input, i, in[i],
+                                      format.width(), o.format));
+      out[i] = core::fpn_to_fp32(in[i], format);
+    }
   } else {
     std::vector<uint32_t> random;
     if (!o.random_file.empty()) {

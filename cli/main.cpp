@@ -7,6 +7,7 @@
 #include <string>
 
 #include "cli/commands.h"
+#include "cli/options.h"
 #include "vapr/core/error.h"
 
 namespace vapr::cli {
@@ -21,6 +22,7 @@ std::filesystem::path repo_root() {
     return cwd;
   return VAPR_SOURCE_DIR;
 }
+std::filesystem::path default_output_dir(const std::string& name) { return repo_root() / "build" / "reports" / name; }
 }  // namespace vapr::cli
 
 int main(int argc, char** argv) {

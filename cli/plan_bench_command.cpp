@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "cli/commands.h"
+#include "cli/options.h"
 #include "planner/motion/plan_bench.h"
 #include "vapr/core/error.h"
 #include "vapr/core/format_name.h"
@@ -56,20 +57,22 @@ void add_plan_bench_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("plan-bench", "Plan MotionBenchMaker problems and report success and time");
   cmd->add_option("--dataset", *dataset, "MotionBenchMaker problem file (mb_set.json schema)")->required();
   cmd->add_option("--envs", opts->envs, "environments (problem sets) to run; default all");
-  cmd->add_option("--problems", opts->problems, "problems per environment (0: all)");
+  add_whole_option(cmd, "--problems", &opts->problems, 0, 1000000, "problems per environment (0: all)");
   cmd->add_option("--precision", *precisions,
                   "fp32 | fp16 | e4m3 | e5m2 (native storage) | fake:<format> | precision file; several: one run each");
   cmd->add_option("--seeds", *seeds, "default | large; several: one run each");
   cmd->add_option("--backend", opts->backend, "cpu | cuda")->check(CLI::IsMember({"cpu", "cuda"}));
   cmd->add_option("--out", *out, "output prefix: PREFIX.json .csv .md _times.dat _times.gp");
-  cmd->add_option("--ik-seeds", opts->ik_seeds_override, "override the seed setting's IK seeds");
-  cmd->add_option("--to-seeds", opts->to_seeds_override, "override the seed setting's TO seeds");
-  cmd->add_option("--attempts", opts->planner.max_attempts, "attempts with fresh seeds");
-  cmd->add_option("--ik-iterations", opts->planner.ik_iterations, "L-BFGS iterations of IK");
-  cmd->add_option("--to-iterations", opts->planner.to_iterations, "L-BFGS iterations of trajectory optimisation");
-  cmd->add_option("--sphere-buffer", opts->sphere_buffer, "sphere buffer of the validator and the checks (m)");
-  cmd->add_option("--seed", opts->planner.seed, "random key of the seeds");
-  cmd->add_option("--time-limit", opts->time_limit_s, "seconds; plan no new problem after this (0: none)");
+  add_whole_option(cmd, "--ik-seeds", &opts->ik_seeds_override, 0, 200000, "override the seed setting's IK seeds");
+  add_whole_option(cmd, "--to-seeds", &opts->to_seeds_override, 0, 10000, "override the seed setting's TO seeds");
+  add_whole_option(cmd, "--attempts", &opts->planner.max_attempts, 1, 1000, "attempts with fresh seeds");
+  add_whole_option(cmd, "--ik-iterations", &opts->planner.ik_iterations, 1, 100000, "L-BFGS iterations of IK");
+  add_whole_option(cmd, "--to-iterations", &opts->planner.to_iterations, 1, 100000,
+                   "L-BFGS iterations of trajectory optimisation");
+  add_finite_option(cmd, "--sphere-buffer", &opts->sphere_buffer, -0.1, 0.1,
+                    "sphere buffer of the validator and the checks (m, in [-0.1, 0.1])");
+  add_whole_option(cmd, "--seed", &opts->planner.seed, 0, INT64_MAX, "random key of the seeds");
+  add_finite_option(cmd, "--time-limit", &opts->time_limit_s, 0, 1e9, "seconds; plan no new problem after this (0: none)");
   cmd->add_option("--formats", opts->formats, "files to write: json csv md plot (default all)")
       ->delimiter(',')
       ->check(CLI::IsMember({"json", "csv", "md", "plot"}));
@@ -83,8 +86,7 @@ void add_plan_bench_command(CLI::App& app) {
                   "with --trace-dir: tensor samples of each FP32 run's first problem per environment and the "
                   "backend's fake-quant outputs for every catalog format, in DIR/<env>_<seeds>_fp32/ "
                   "(for vapr rtl-verify --replay)");
-  cmd->add_option("--dump-values", opts->dump_values, "values per (phase, tensor) sample of --dump-tensors")
-      ->check(CLI::Range(1, 1 << 24));
+  add_whole_option(cmd, "--dump-values", &opts->dump_values, 1, 1 << 24, "values per (phase, tensor) sample of --dump-tensors");
   cmd->add_flag("--quiet", [opts](int64_t) { opts->progress = false; }, "no per-problem lines on stderr");
   cmd->callback([opts, precisions, seeds, out, dataset] {
     opts->dataset = *dataset;

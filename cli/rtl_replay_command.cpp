@@ -21,6 +21,7 @@
 
 #include "cli/commands.h"
 #include "vapr/core/atomic_file.h"
+#include "vapr/core/document.h"
 #include "vapr/core/error.h"
 #include "vapr/core/format_name.h"
 #include "vapr/core/provenance.h"
@@ -72,14 +73,9 @@ void compare(UnitResult& r, const std::vector<uint32_t>& in, const std::vector<u
 
 DumpResult replay(const fs::path& dir, rtl::FixedModel& fixed, rtl::MultiModel& multi) {
   const fs::path manifest_path = dir / "manifest.json";
-  std::ifstream mf(manifest_path);
-  if (!mf) throw Error(fmt::format("{}: cannot open (a dump from vapr plan-bench --dump-tensors)", manifest_path.string()));
-  nlohmann::json m;
-  try {
-    m = nlohmann::json::parse(mf);
-  } catch (const nlohmann::json::exception& e) {
-    throw Error(fmt::format("{}: malformed JSON: {}", manifest_path.string(), e.what()));
-  }
+  if (!fs::exists(manifest_path))
+    throw Error(fmt::format("{}: cannot open (a dump from vapr plan-bench --dump-tensors)", manifest_path.string()));
+  const nlohmann::json m = vapr::read_json_file(manifest_path);
   auto field = [&](const nlohmann::json& j, const char* key, const std::string& where) -> const nlohmann::json& {
     if (!j.is_object() || !j.contains(key)) throw Error(fmt::format("{}: {} has no \"{}\"", manifest_path.string(), where, key));
     return j[key];
@@ -104,7 +100,10 @@ DumpResult replay(const fs::path& dir, rtl::FixedModel& fixed, rtl::MultiModel& 
   const size_t slots = fixed.slots().size();
   std::vector<uint32_t> all_codes(slots * n), all_back(slots * n);
   fixed.encode(inputs.data(), nullptr, n, all_codes.data(), n);
-  for (const auto& f : field(m, "formats", "the manifest")) {
+  const nlohmann::json& formats = field(m, "formats", "the manifest");
+  if (!formats.is_array() || formats.empty())
+    throw Error(fmt::format("{}: \"formats\" must be a non-empty list (nothing would be compared)", manifest_path.string()));
+  for (const auto& f : formats) {
     FormatResult fr;
     fr.name = field(f, "name", "a format").get<std::string>();
     fr.format = field(f, "format", "format " + fr.name).get<std::string>();

@@ -28,10 +28,13 @@
 #include <vector>
 
 #include "cli/commands.h"
+#include "cli/options.h"
 #include "vapr/core/atomic_file.h"
 #include "vapr/core/convert.h"
+#include "vapr/core/document.h"
 #include "vapr/core/error.h"
 #include "vapr/core/format_name.h"
+#include "vapr/core/number.h"
 #include "vapr/core/provenance.h"
 #include "vapr/rtl/models.h"
 #include "vapr/verify/checks.h"
@@ -109,7 +112,9 @@ nlohmann::json ranges_of(const std::vector<uint8_t>& done) {
   return out;
 }
 
-nlohmann::json state_json(const std::vector<Target>& targets, const std::string& shard) {
+// `others` holds the entries of the state file that this run does not check (other formats or
+// units): they are written back unchanged, so a run on one format never loses another's progress.
+nlohmann::json state_json(const std::vector<Target>& targets, const nlohmann::json& others, const std::string& shard) {
   nlohmann::json j;
   j["schema"] = "vapr.rtl-verify-state/1";
   j["chunk_bits"] = kChunkBits;
@@ -126,41 +131,59 @@ nlohmann::json state_json(const std::vector<Target>& targets, const std::string&
     for (const verify::Mismatch& m : t.examples) e["examples"].push_back({m.input, m.got, m.expected});
     j["entries"].push_back(e);
   }
+  for (const nlohmann::json& e : others) j["entries"].push_back(e);
   return j;
 }
 
-void load_state(const std::string& path, std::vector<Target>& targets, const std::string& shard) {
-  std::ifstream in(path);
-  if (!in) return;  // a fresh run
-  nlohmann::json j;
+// Reads the state file into `targets`; returns the entries no target matches. Every field is
+// checked (types, ranges, inputs == finished chunks x chunk size), naming the file and entry.
+nlohmann::json load_state(const std::string& path, std::vector<Target>& targets, const std::string& shard) {
+  nlohmann::json others = nlohmann::json::array();
+  if (!std::filesystem::exists(path)) return others;  // a fresh run
+  if (!std::filesystem::is_regular_file(path)) throw ConfigError(fmt::format("--state {}: not a regular file", path));
+  std::string key = "(none)";
   try {
-    in >> j;
-  } catch (const nlohmann::json::exception& e) {
-    throw ConfigError(fmt::format("{}: not a valid state file: {}", path, e.what()));
-  }
-  if (j.value("schema", "") != "vapr.rtl-verify-state/1" || j.value("chunk_bits", 0u) != kChunkBits)
-    throw ConfigError(fmt::format("{}: field 'schema'/'chunk_bits': not a vapr.rtl-verify-state/1 file "
-                                  "with {}-bit chunks", path, kChunkBits));
-  if (j.value("shard", "") != shard)
-    throw ConfigError(fmt::format("{}: field 'shard' is '{}' but this run is --shard {}", path,
-                                  j.value("shard", ""), shard));
-  for (const nlohmann::json& e : j.at("entries")) {
-    const std::string key = e.at("key").get<std::string>();
-    for (Target& t : targets) {
-      if (key_of(t) != key) continue;
+    const nlohmann::json j = vapr::read_json_file(path);
+    if (j.value("schema", "") != "vapr.rtl-verify-state/1" || j.value("chunk_bits", 0u) != kChunkBits)
+      throw ConfigError(fmt::format("{}: field 'schema'/'chunk_bits': not a vapr.rtl-verify-state/1 file "
+                                    "with {}-bit chunks", path, kChunkBits));
+    if (j.value("shard", "") != shard)
+      throw ConfigError(fmt::format("{}: field 'shard' is '{}' but this run is --shard {}", path,
+                                    j.value("shard", ""), shard));
+    for (const nlohmann::json& e : j.at("entries")) {
+      key = e.at("key").get<std::string>();
+      Target* target = nullptr;
+      for (Target& t : targets)
+        if (key_of(t) == key) target = &t;
+      if (target == nullptr) {
+        others.push_back(e);
+        continue;
+      }
+      Target& t = *target;
+      uint64_t done_chunks = 0;
       for (const nlohmann::json& r : e.at("done_chunks")) {
         const uint32_t a = r.at(0).get<uint32_t>(), b = r.at(1).get<uint32_t>();
         if (a > b || b > kChunks)
           throw ConfigError(fmt::format("{}: entry '{}': chunk range [{}, {}) outside 0..{}", path, key, a, b, kChunks));
-        for (uint32_t c = a; c < b; ++c) t.done[c] = 1;
+        for (uint32_t c = a; c < b; ++c) done_chunks += t.done[c] ? 0 : 1, t.done[c] = 1;
       }
-      t.inputs = e.at("inputs").get<uint64_t>();
-      t.mismatches = e.at("mismatches").get<uint64_t>();
-      t.seconds = e.at("seconds").get<double>();
+      const double inputs = e.at("inputs").get<double>();
+      if (inputs != static_cast<double>(done_chunks * kChunk))
+        throw ConfigError(fmt::format("{}: entry '{}': field 'inputs' is {} but its done_chunks hold {} inputs", path,
+                                      key, inputs, done_chunks * kChunk));
+      t.inputs = done_chunks * kChunk;
+      t.mismatches = static_cast<uint64_t>(check_whole(fmt::format("{}: entry '{}': field 'mismatches'", path, key),
+                                                       e.at("mismatches").get<double>(), 0,
+                                                       static_cast<int64_t>(t.inputs)));
+      t.seconds = check_finite(fmt::format("{}: entry '{}': field 'seconds'", path, key), e.at("seconds").get<double>(),
+                               0, 1e12);
       for (const nlohmann::json& m : e.at("examples"))
         t.examples.push_back({m.at(0).get<uint32_t>(), m.at(1).get<uint32_t>(), m.at(2).get<uint32_t>()});
     }
+  } catch (const nlohmann::json::exception& e) {
+    throw ConfigError(fmt::format("{}: not a valid state file (entry '{}'): {}", path, key, e.what()));
   }
+  return others;
 }
 
 double now_seconds() {
@@ -384,7 +407,8 @@ void run(const Options& o) {
   }
   bool need_fixed = false, need_multi = false;
   for (const Target& t : targets) (t.unit == "fixed" ? need_fixed : need_multi) = true;
-  if (!o.state.empty() && o.exhaustive) load_state(o.state, targets, o.shard);
+  nlohmann::json other_entries = nlohmann::json::array();
+  if (!o.state.empty() && o.exhaustive) other_entries = load_state(o.state, targets, o.shard);
 
   const double start = now_seconds();
   std::mutex mutex;
@@ -467,7 +491,7 @@ void run(const Options& o) {
                  todo ? 100.0 * static_cast<double>(pairs_done.load()) / static_cast<double>(todo) : 100.0,
                  elapsed > 0 ? static_cast<double>(run_conversions) / elapsed : 0.0, elapsed);
       if (!o.state.empty() && (finished || now_seconds() - last_save > 10)) {
-        write_file_atomically(o.state, state_json(targets, o.shard).dump() + "\n");
+        write_file_atomically(o.state, state_json(targets, other_entries, o.shard).dump() + "\n");
         last_save = now_seconds();
       }
       if (finished) break;
@@ -509,11 +533,11 @@ void add_rtl_verify_command(CLI::App& app) {
   cmd->add_flag("--exhaustive", o->exhaustive, "All 2^32 FP32 inputs per format (resumable with --state)");
   cmd->add_option("--unit", o->unit, "fixed, multi or both")->capture_default_str();
   cmd->add_option("-f,--format", o->formats, "Only these formats (repeatable); default: presets, catalog, variants");
-  cmd->add_option("-j,--threads", o->threads, "Worker threads")->capture_default_str();
+  add_threads_option(cmd, &o->threads, "Worker threads");
   cmd->add_option("--shard", o->shard, "i/n: only the i-th of n chunk ranges")->capture_default_str();
   cmd->add_option("--state", o->state, "Resume file: finished chunks per (unit, format), rewritten atomically");
-  cmd->add_option("--time-limit", o->time_limit,
-                  "Stop taking new chunks after this many seconds (state and report are kept)");
+  add_finite_option(cmd, "--time-limit", &o->time_limit, 0, 1e9,
+                    "Stop taking new chunks after this many seconds (state and report are kept; 0: none)");
   cmd->add_option("--report", o->report, "Write PREFIX.md and PREFIX.json (atomically)");
   cmd->callback([o] {
     Options copy = *o;

@@ -16,33 +16,18 @@
 #include "cli/commands.h"
 #include "planner/robot.h"
 #include "planner/search/format_search.h"
+#include "vapr/core/data_dir.h"
 #include "vapr/core/error.h"
+#include "vapr/core/number.h"
 
 namespace vapr::cli {
 namespace {
 
 using planner::search::SearchOptions;
 
-/// Numeric options are read as text so that a bad value (NaN, "abc", 1.5 for a count) is a
-/// ConfigError naming the option, like every other bad input.
-long long parse_integer(const std::string& option, const std::string& text, long long min) {
-  errno = 0;
-  char* end = nullptr;
-  const long long v = std::strtoll(text.c_str(), &end, 10);
-  if (text.empty() || end == nullptr || *end != '\0' || errno == ERANGE)
-    throw ConfigError(fmt::format("{} {}: expected an integer", option, text));
-  if (v < min) throw ConfigError(fmt::format("{} {}: expected an integer >= {}", option, text, min));
-  return v;
-}
-
-double parse_number(const std::string& option, const std::string& text, double min) {
-  char* end = nullptr;
-  const double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || end == nullptr || *end != '\0' || !std::isfinite(v))
-    throw ConfigError(fmt::format("{} {}: expected a finite number", option, text));
-  if (v < min) throw ConfigError(fmt::format("{} {}: expected a number >= {}", option, text, min));
-  return v;
-}
+// Numeric options are read as text so that a bad value (NaN, "abc", 1.5 for a count, a count
+// past 32 bits) is a ConfigError naming the option (vapr/core/number.h).
+constexpr int64_t kMaxCount = 10'000'000;
 
 struct SearchArgs {
   std::string dataset, state, out, config_out, backend = "cpu", seeds = "default";
@@ -60,7 +45,7 @@ void add_search_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "search", "Narrowest format per tensor that keeps the planner's success rate (binary search, then NSGA-II)");
   cmd->add_option("--env", a->envs, "environments (MotionBenchMaker sets) to search; default all")->type_name("ENV");
-  cmd->add_option("--dataset", a->dataset, "MotionBenchMaker problem file (default: the shared mb_set.json)")->type_name("FILE");
+  cmd->add_option("--dataset", a->dataset, "MotionBenchMaker problem file (default: data/mbm/mb_set.json)")->type_name("FILE");
   cmd->add_option("--problems", a->problems, "first N problems per environment (default 20)")->type_name("N");
   cmd->add_option("--evals", a->evals, "NSGA-II fitness evaluations per environment (default 200)")->type_name("N");
   cmd->add_option("--population", a->population, "NSGA-II population, a multiple of 4 >= 8 (default 20)")->type_name("N");
@@ -85,26 +70,26 @@ void add_search_command(CLI::App& app) {
   cmd->add_flag("--quiet", a->quiet, "no progress lines on stderr");
   cmd->callback([a] {
     SearchOptions o;
-    o.dataset = a->dataset.empty() ? planner::shared_data_dir() / "mbm" / "mb_set.json" : std::filesystem::path(a->dataset);
+    o.dataset = a->dataset.empty() ? vapr::data_dir() / "mbm" / "mb_set.json" : std::filesystem::path(a->dataset);
     o.envs = a->envs;
-    o.problems = static_cast<int>(parse_integer("--problems", a->problems, 1));
-    o.nsga.evaluations = static_cast<int>(parse_integer("--evals", a->evals, 1));
-    o.nsga.population = static_cast<int>(parse_integer("--population", a->population, 1));
-    o.nsga.seed = static_cast<unsigned>(parse_integer("--seed", a->seed, 0));
+    o.problems = parse_int("--problems", a->problems, 1, kMaxCount);
+    o.nsga.evaluations = parse_int("--evals", a->evals, 1, kMaxCount);
+    o.nsga.population = parse_int("--population", a->population, 1, 100000);
+    o.nsga.seed = static_cast<unsigned>(parse_whole("--seed", a->seed, 0, UINT32_MAX));
     o.evaluator.backend = a->backend;
     o.evaluator.workers =
-        a->workers.empty() ? (a->backend == "cuda" ? 8 : 1) : static_cast<int>(parse_integer("--workers", a->workers, 1));
-    o.time_limit_s = parse_number("--time-limit", a->time_limit, 0);
+        a->workers.empty() ? (a->backend == "cuda" ? 8 : 1) : parse_int("--workers", a->workers, 1, 256);
+    o.time_limit_s = parse_finite("--time-limit", a->time_limit, 0, 1e9);
     o.seeds = a->seeds;
-    o.ik_seeds_override = static_cast<int>(parse_integer("--ik-seeds", a->ik_seeds, 0));
-    o.to_seeds_override = static_cast<int>(parse_integer("--to-seeds", a->to_seeds, 0));
+    o.ik_seeds_override = parse_int("--ik-seeds", a->ik_seeds, 0, 200000);
+    o.to_seeds_override = parse_int("--to-seeds", a->to_seeds, 0, 10000);
     if (!a->ik_iterations.empty())
-      o.evaluator.planner.ik_iterations = static_cast<int>(parse_integer("--ik-iterations", a->ik_iterations, 1));
+      o.evaluator.planner.ik_iterations = parse_int("--ik-iterations", a->ik_iterations, 1, 100000);
     if (!a->to_iterations.empty())
-      o.evaluator.planner.to_iterations = static_cast<int>(parse_integer("--to-iterations", a->to_iterations, 1));
-    if (!a->attempts.empty()) o.evaluator.planner.max_attempts = static_cast<int>(parse_integer("--attempts", a->attempts, 1));
-    o.evaluator.planner.seed = static_cast<uint64_t>(parse_integer("--planner-seed", a->planner_seed, 0));
-    o.evaluator.sphere_buffer = parse_number("--sphere-buffer", a->sphere_buffer, -1.0);
+      o.evaluator.planner.to_iterations = parse_int("--to-iterations", a->to_iterations, 1, 100000);
+    if (!a->attempts.empty()) o.evaluator.planner.max_attempts = parse_int("--attempts", a->attempts, 1, 1000);
+    o.evaluator.planner.seed = static_cast<uint64_t>(parse_whole("--planner-seed", a->planner_seed, 0, INT64_MAX));
+    o.evaluator.sphere_buffer = parse_finite("--sphere-buffer", a->sphere_buffer, -0.1, 0.1);
     o.evaluator.planner.geometric = !a->no_geometric;
     o.scan_widths = a->scan;
     o.progress = !a->quiet;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "cli/commands.h"
+#include "cli/options.h"
 #include "vapr/core/atomic_file.h"
 #include "vapr/core/catalog.h"
 #include "vapr/core/error.h"
@@ -109,15 +110,14 @@ void add_sim_command(CLI::App& app) {
   cmd->add_option("--direction", opts->direction, "load, store or store-load (data check)")
       ->capture_default_str();
   cmd->add_option("--format", opts->format, "storage format (vapr format name)")->capture_default_str();
-  cmd->add_option("--lanes", opts->lanes, "FP32 values per cycle per converter unit")->capture_default_str();
-  cmd->add_option("--pipe-regs", opts->pipe_regs, "pipeline registers per slice")->capture_default_str();
-  cmd->add_option("--units", opts->units, "converter units per SM")->capture_default_str();
-  cmd->add_option("--elements", opts->elements, "tensor elements")->capture_default_str();
-  cmd->add_option("--warps", opts->warps, "resident warps (0: device maximum)")->capture_default_str();
-  cmd->add_option("--loads-in-flight", opts->loads_in_flight, "independent loads per warp")
-      ->capture_default_str();
-  cmd->add_option("--sm-ops-per-value", opts->sm_ops_per_value,
-                  "placement sm: thread instructions per converted value (default: 1 native, 8 emulated)");
+  add_whole_option(cmd, "--lanes", &opts->lanes, 1, 1024, "FP32 values per cycle per converter unit (default 32)");
+  add_whole_option(cmd, "--pipe-regs", &opts->pipe_regs, 0, 16, "pipeline registers per slice (default 1)");
+  add_whole_option(cmd, "--units", &opts->units, 1, 64, "converter units per SM (default 1)");
+  add_whole_option(cmd, "--elements", &opts->elements, 1, int64_t{1} << 32, "tensor elements (default 2^18)");
+  add_whole_option(cmd, "--warps", &opts->warps, 0, 64, "resident warps (0: device maximum)");
+  add_whole_option(cmd, "--loads-in-flight", &opts->loads_in_flight, 1, 64, "independent loads per warp (default 4)");
+  add_finite_option(cmd, "--sm-ops-per-value", &opts->sm_ops_per_value, 0, 1000,
+                    "placement sm: thread instructions per converted value, in [0, 1000] (default: 1 native, 8 emulated)");
   cmd->add_flag("--measured-bandwidth", opts->measured_bandwidth,
                 "use the profile's measured copy bandwidth instead of the published peak");
   cmd->add_flag("--l2-resident", opts->l2_resident, "the tensor is already in L2");

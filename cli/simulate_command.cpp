@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "cli/commands.h"
+#include "cli/options.h"
 #include "vapr/core/error.h"
 #include "vapr/core/precision_config.h"
 #include "vapr/gpu_model/converter_timing.h"
@@ -155,7 +156,7 @@ void run_simulate(const SimulateArgs& a, const std::string& command) {
 
   const gpu_model::SimulationResult result = gpu_model::simulate(std::move(in), progress);
   gpu_model::SimulationReportOptions ro;
-  ro.out_dir = a.out.empty() ? root / "reports" / "simulate" : fs::path(a.out);
+  ro.out_dir = a.out.empty() ? default_output_dir("simulate") : fs::path(a.out);
   ro.gnuplot = gpu_model::find_gnuplot();
   ro.command = command;
   const gpu_model::SimulationReportFiles files = gpu_model::write_simulation_report(result, ro);
@@ -181,7 +182,7 @@ void add_simulate_command(CLI::App& app) {
                   "converter timing, vapr.converter-timing/1 (default: reports/sim/converter_timing_catalog_h100_sxm5_80gb.json)");
   cmd->add_option("--placement", args->placement, "where conversion happens: lsu (proposed unit) or sm (instructions)")
       ->check(CLI::IsMember({"lsu", "sm"}));
-  cmd->add_option("--out", args->out, "output folder (default: reports/simulate/ of the repository)");
+  add_path_option(cmd, "--out", &args->out, "output folder (default: build/reports/simulate/ of the repository)");
   cmd->add_option("--l2-fraction", args->l2_fraction, "share of L2 that keeps the five tensors, 0..1");
   cmd->add_option("--overlap", args->overlap, "overlap of compute and DRAM time, 0..1");
   cmd->add_option("--launch-us", args->launch_us, "fixed time of one kernel launch, us");

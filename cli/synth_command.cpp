@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "cli/commands.h"
+#include "cli/options.h"
 #include "vapr/core/error.h"
 #include "vapr/core/format_name.h"
 #include "vapr/synth/report.h"
@@ -46,7 +47,7 @@ void run(const SynthArgs& a) {
     opt.max_pipe_regs = a.max_pipe_regs;
     const synth::SweepResult sweep = synth::run_sweep(opt);
     synth::ReportOptions ro;
-    ro.report_dir = a.report_dir.empty() ? synth::default_report_dir() : std::filesystem::path(a.report_dir);
+    ro.report_dir = a.report_dir.empty() ? default_output_dir("synth") : std::filesystem::path(a.report_dir);
     ro.plot_dir = ro.report_dir / "synth";
     ro.converters_per_sm = a.per_sm;
     synth::write_reports(sweep, ro);
@@ -84,7 +85,7 @@ void add_synth_command(CLI::App& app) {
   auto args = std::make_shared<SynthArgs>();
   CLI::App* cmd = app.add_subcommand(
       "synth", "Synthesise converter units with Yosys+ABC and time them with OpenSTA (area/latency reports)");
-  cmd->add_flag("--all", args->all, "Run the full sweep and write reports/area_latency.{md,csv,json} and plots");
+  cmd->add_flag("--all", args->all, "Run the full sweep and write area_latency.{md,csv,json} and plots to --report-dir");
   cmd->add_option("--unit", args->unit, "encode, decode, pack, unpack, pipe or multi (multi ignores --format)")->capture_default_str();
   cmd->add_option("--format", args->format, "Format name, e.g. e4m3fn, E5M10, bf16:rtz")->capture_default_str();
   cmd->add_option("--library", args->library, "osu018, nangate45 or asap7")->capture_default_str();
@@ -99,7 +100,7 @@ void add_synth_command(CLI::App& app) {
   cmd->add_option("--rtl-dir", args->rtl_dir, "Folder with the vapr_*.sv units");
   cmd->add_option("--liberty-dir", args->liberty_dir, "Folder with the ASAP7 and Nangate45 .lib.gz files");
   cmd->add_option("--osu-lib", args->osu_lib, "osu018_stdcells.lib");
-  cmd->add_option("--report-dir", args->report_dir, "--all: where area_latency.* go (default: reports/)");
+  add_path_option(cmd, "--report-dir", &args->report_dir, "--all: where area_latency.* go (default: build/reports/synth/)");
   cmd->add_flag("--quiet", args->quiet, "No progress lines");
   cmd->callback([args] { run(*args); });
 }

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "cli/commands.h"
+#include "cli/options.h"
 #include "vapr/core/atomic_file.h"
 #include "vapr/core/error.h"
 #include "vapr/core/format_name.h"
@@ -65,14 +66,14 @@ void add_validate_model_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "validate-model",
       "Compare the memory-traffic model's predictions with measured GPU runs: native FP16/FP8 storage traces "
-      "and the traffic proxy; writes reports/validation/");
+      "and the traffic proxy; writes build/reports/validation/ (or --out)");
   cmd->add_option("--traces", a->traces, "folders of captured traces (default traces/h100 traces/h100_sweep)");
   cmd->add_option("--proxy", a->proxy, "traffic proxy results (default traces/h100_proxy; 'none' to skip)");
   cmd->add_option("--ncu", a->ncu,
                   "ncu CSVs ncu_<fp32|fp16>_*.csv of box_panda at default seeds (default traces/h100_ncu; 'none' to skip)");
   cmd->add_option("--converter", a->converter,
                   "converter timing table (default reports/sim/converter_timing_catalog_h100_sxm5_80gb.json)");
-  cmd->add_option("--out", a->out, "output prefix (default reports/validation/model)");
+  add_path_option(cmd, "--out", &a->out, "output prefix (default build/reports/validation/model)");
   cmd->callback([a] {
     const fs::path root = repo_root();
     std::vector<fs::path> dirs;
@@ -83,7 +84,7 @@ void add_validate_model_command(CLI::App& app) {
     if (dirs.empty()) throw ConfigError(fmt::format("no trace folders: {}/traces/h100 does not exist; pass --traces", root.string()));
     const gpu_model::ConverterTiming timing = gpu_model::load_converter_timing(
         a->converter.empty() ? root / "reports" / "sim" / "converter_timing_catalog_h100_sxm5_80gb.json" : fs::path(a->converter));
-    const fs::path out = a->out.empty() ? root / "reports" / "validation" / "model" : fs::path(a->out);
+    const fs::path out = a->out.empty() ? default_output_dir("validation") / "model" : fs::path(a->out);
 
     struct Path {
       std::string suffix, label;
@@ -189,7 +190,13 @@ void add_validate_model_command(CLI::App& app) {
                     {"max_abs_tensor_kernel_speedup_error_pp", max_abs_tensor_pp},
                     {"max_abs_speedup_error_pp", max_abs_pp}, {"shapes", shapes}, {"shapes_within_10pct", within}};
 
+    // A folder the user named must be there; the defaults may be missing (a checkout without
+    // those measurements), and the report says that the section was skipped.
     const fs::path proxy_dir = a->proxy.empty() ? root / "traces" / "h100_proxy" : fs::path(a->proxy);
+    if (!a->proxy.empty() && a->proxy != "none" && !fs::exists(proxy_dir / "proxy_measured.json"))
+      throw ConfigError(fmt::format("--proxy {}: no proxy_measured.json there", a->proxy));
+    if (a->proxy.empty() && !fs::exists(proxy_dir / "proxy_measured.json"))
+      md += fmt::format("\n## Traffic proxy\n\nSkipped: {} does not exist.\n", (proxy_dir / "proxy_measured.json").string());
     if (a->proxy != "none" && fs::exists(proxy_dir / "proxy_measured.json")) {
       const gpu_model::ProxyValidation pv = gpu_model::compare_proxy(proxy_dir, gpu_model::ModelOptions{});
       const std::vector<gpu_model::ProxyComparison>& proxy = pv.runs;
@@ -213,6 +220,10 @@ void add_validate_model_command(CLI::App& app) {
                           psum / static_cast<double>(proxy.size()));
     }
     const fs::path ncu_dir = a->ncu.empty() ? root / "traces" / "h100_ncu" : fs::path(a->ncu);
+    if (!a->ncu.empty() && a->ncu != "none" && !fs::is_directory(ncu_dir))
+      throw ConfigError(fmt::format("--ncu {}: not a folder", a->ncu));
+    if (a->ncu.empty() && !fs::is_directory(ncu_dir))
+      md += fmt::format("\n## DRAM bytes: model against Nsight Compute\n\nSkipped: {} does not exist.\n", ncu_dir.string());
     if (a->ncu != "none" && fs::is_directory(ncu_dir)) {
       md += "\n## DRAM bytes: model against Nsight Compute\n\n"
             "ncu sampled the first 400 kernel launches from launch 0 and from launch 1150 of one box_panda problem\n"

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "cli/commands.h"
+#include "cli/options.h"
 #include "vapr/core/atomic_file.h"
 #include "vapr/core/error.h"
 #include "vapr/core/format_name.h"
@@ -158,7 +159,7 @@ void add_verify_formats_command(CLI::App& app) {
       "CUDA/GCC references; exits non-zero on any mismatch");
   cmd->add_flag("--exhaustive", o->exhaustive, "Encode all 2^32 FP32 inputs (minutes per format)");
   cmd->add_option("-f,--format", o->formats, "Only these formats (repeatable); default: all");
-  cmd->add_option("-j,--threads", o->threads, "Worker threads for --exhaustive")->capture_default_str();
+  add_threads_option(cmd, &o->threads, "Worker threads for --exhaustive");
   cmd->add_option("--report", o->report, "Write PREFIX.md and PREFIX.json (atomically)");
   cmd->add_flag("--json", o->json, "Print the JSON report on stdout instead of the table");
   cmd->callback([o, cmd] {

@@ -94,7 +94,71 @@ INSTANTIATE_TEST_SUITE_P(
                       BadCall{"convert --format e4m3fn --rounding up 1.0", "rounding"},
                       BadCall{"convert --format e4m3fn", "values is required"},
                       BadCall{"verify-formats --format e4m3fn:sr", "stochastic rounding is verified"},
-                      BadCall{"verify-formats --threads 0 --format e2m1fn", "--threads must be at least 1"},
+                      BadCall{"verify-formats --threads 0 --format e2m1fn", "--threads 0: expected a whole number in [1, 1024]"},
+                      // Issue 15: each of these crashed, hung or ran on a silently wrong setting.
+                      BadCall{"verify-formats --exhaustive --threads 1000000000 --format e2m1fn",
+                              "--threads 1000000000: expected a whole number in [1, 1024]"},
+                      BadCall{"verify-formats --threads 1.5 --format e2m1fn", "--threads 1.5: expected a whole number"},
+                      BadCall{"simulate --out ''", "--out: expected a path, got an empty string"},
+                      BadCall{"validate-model --proxy /nonexistent", "--proxy /nonexistent: no proxy_measured.json there"},
+                      BadCall{"validate-model --ncu /nonexistent", "--ncu /nonexistent: not a folder"},
                       BadCall{"frobnicate", "subcommand"}));
+
+#if VAPR_WITH_SIM
+INSTANTIATE_TEST_SUITE_P(
+    Sim, CliBadInput,
+    ::testing::Values(BadCall{"sim --placement sm --sm-ops-per-value nan --elements 16",
+                              "--sm-ops-per-value nan: expected a finite number in [0, 1000]"},
+                      BadCall{"sim --placement sm --sm-ops-per-value 1e300 --elements 16",
+                              "--sm-ops-per-value 1e300: expected a finite number in [0, 1000]"},
+                      BadCall{"sim --placement sm --sm-ops-per-value -5 --elements 16",
+                              "--sm-ops-per-value -5: expected a finite number in [0, 1000]"},
+                      BadCall{"sim --elements 0", "--elements 0: expected a whole number in [1, 4294967296]"}));
+#endif
+
+#if VAPR_WITH_PLANNER
+INSTANTIATE_TEST_SUITE_P(
+    PlanBench, CliBadInput,
+    ::testing::Values(BadCall{"plan-bench --dataset x.json --sphere-buffer nan", "--sphere-buffer nan: expected a finite number"},
+                      BadCall{"plan-bench --dataset x.json --to-iterations -5",
+                              "--to-iterations -5: expected a whole number in [1, 100000]"},
+                      BadCall{"plan-bench --dataset x.json --ik-seeds 1e9", "--ik-seeds 1e9: expected a whole number"},
+                      BadCall{"plan-bench --dataset x.json --problems 4294967297",
+                              "--problems 4294967297: expected a whole number in [0, 1000000]"}));
+#endif
+
+#if VAPR_WITH_SEARCH
+INSTANTIATE_TEST_SUITE_P(
+    Search, CliBadInput,
+    ::testing::Values(BadCall{"search --problems 4294967297", "--problems 4294967297: expected a whole number in [1, 10000000]"},
+                      BadCall{"search --workers 1000000000", "--workers 1000000000: expected a whole number in [1, 256]"},
+                      BadCall{"search --seed 4294967296", "--seed 4294967296: expected a whole number in [0, 4294967295]"},
+                      BadCall{"search --evals 1e3", "--evals 1e3: expected a whole number"}));
+#endif
+
+// Issue 15: with M = 0 the kept bit is the hidden bit; 3 is a tie between 2 (code 2) and 4.
+TEST(Cli, ConvertRoundsNoMantissaTiesToTheEvenCode) {
+  const CommandResult r = run("convert --format E2M0 --json 3");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find("\"code\":\"0x2\""), std::string::npos) << r.out;
+}
+
+// A leading zero is not octal: --random 01000000000 is one billion (0x3b9aca00).
+TEST(Cli, ConvertReadsRandomWordsAsDecimalOrHex) {
+  const CommandResult dec = run("convert --format fp16 --rounding sr --random 01000000000 --json 1.0006103515625");
+  const CommandResult hex = run("convert --format fp16 --rounding sr --random 0x3b9aca00 --json 1.0006103515625");
+  ASSERT_EQ(dec.exit_code, 0) << dec.out;
+  EXPECT_EQ(dec.out, hex.out);
+}
+
+TEST(Cli, DecodeRejectsCodesWiderThanTheFormat) {
+  const std::string dir = ::testing::TempDir();
+  const std::vector<uint32_t> codes = {0x1u, 0x100u};
+  std::ofstream(dir + "/codes.u32", std::ios::binary)
+      .write(reinterpret_cast<const char*>(codes.data()), static_cast<std::streamsize>(codes.size() * 4));
+  const CommandResult r = run("encode-file --format E3M2 --decode " + dir + "/codes.u32 " + dir + "/out.f32");
+  EXPECT_NE(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find("word 1 is 0x100, not a 6-bit code of E3M2"), std::string::npos) << r.out;
+}
 
 }  // namespace

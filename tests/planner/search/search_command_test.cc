@@ -34,14 +34,14 @@ TEST_P(SearchBadInput, FailsWithAConfigError) {
 INSTANTIATE_TEST_SUITE_P(
     Table, SearchBadInput,
     ::testing::Values(BadCall{"--env nowhere_panda", "no environment \"nowhere_panda\""},
-                      BadCall{"--env box_panda --problems 0", "--problems 0: expected an integer >= 1"},
-                      BadCall{"--env box_panda --problems=-3", "--problems -3: expected an integer >= 1"},
-                      BadCall{"--env box_panda --problems nan", "--problems nan: expected an integer"},
-                      BadCall{"--env box_panda --evals 0", "--evals 0: expected an integer >= 1"},
-                      BadCall{"--env box_panda --evals 1.5", "--evals 1.5: expected an integer"},
+                      BadCall{"--env box_panda --problems 0", "--problems 0: expected a whole number in [1, 10000000]"},
+                      BadCall{"--env box_panda --problems=-3", "--problems -3: expected a whole number in [1, 10000000]"},
+                      BadCall{"--env box_panda --problems nan", "--problems nan: expected a whole number"},
+                      BadCall{"--env box_panda --evals 0", "--evals 0: expected a whole number in [1, 10000000]"},
+                      BadCall{"--env box_panda --evals 1.5", "--evals 1.5: expected a whole number"},
                       BadCall{"--env box_panda --time-limit nan", "--time-limit nan: expected a finite number"},
                       BadCall{"--env box_panda --sphere-buffer inf", "--sphere-buffer inf: expected a finite number"},
-                      BadCall{"--env box_panda --workers 0", "--workers 0: expected an integer >= 1"},
+                      BadCall{"--env box_panda --workers 0", "--workers 0: expected a whole number in [1, 256]"},
                       BadCall{"--env box_panda --population 10", "--population 10: NSGA-II needs a multiple of 4"},
                       BadCall{"--env box_panda --evals 8", "--evals 8: at least the population (20)"}));
 
