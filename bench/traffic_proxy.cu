@@ -1,22 +1,30 @@
-// traffic_proxy: the model's validation without converter hardware (issue 8).
+// traffic_proxy: the model's validation without converter hardware.
 //
 // A producer kernel writes a tensor of N values and a consumer kernel reads it back and
 // reduces it, as forward kinematics writes out_spheres and the collision kernels read it.
-// At FP32 each value is a float. The narrow proxies move only the bytes a `width`-bit format
-// would: floor(32 / width) codes a 32-bit word (core/pack.h's packing, so a 10-bit format
-// moves one word for every three FP32 values). Each value also pays `alu` dependent integer
-// operations on both sides, standing in for the conversion done in SM instructions.
+// Three paths store the tensor:
+//   packed  FP32, or the bytes a `width`-bit format would move: floor(32 / width) codes a
+//           32-bit word (core/pack.h's packing), each value paying `alu` dependent integer
+//           operations on both sides, standing in for a conversion done in SM instructions;
+//   fp16    native half2 stores and loads (hardware F2FP / HADD2.F32 conversions);
+//   fp8     native E4M3 x4 stores and loads (hardware cvt.satfinite.e4m3x2 / e4m3x2->f16x2).
+// The native paths are what a GPU with converters for a format does today; the packed path
+// is what vapr's model predicts for formats no GPU converts.
 //
-// For every tensor size, the FP32 pair is written as a vapr.trace/1 trace (what the model
-// calibrates on), and every run's measured kernel times go to a JSON file. `vapr
-// validate-model` then compares the model's prediction for each width (Placement::kSm
-// instructions, `alu` issue slots a value) with these measurements.
+// Every (size, path, width) point is measured `trials` times; a trial is the mean of
+// `repeats` producer/consumer pairs after two untimed ones. For every size the FP32 pair is
+// written as a vapr.trace/1 trace (what the model calibrates on), and all trials go to
+// DIR/proxy_measured.json (schema vapr.traffic-proxy/2).
 //
-//   traffic_proxy --out DIR [--repeats R] [--alu K]
-// writes DIR/proxy_measured.json and DIR/proxy_<N>_fp32.trace.json, and prints a table.
+//   traffic_proxy --out DIR [--repeats R] [--alu K] [--trials T] [--log2-sizes LO:HI]
+#include <cuda_fp16.h>
+#include <cuda_fp8.h>
 #include <cuda_runtime.h>
 
+#include <algorithm>
+#include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -38,6 +46,17 @@ namespace {
     }                                                                                           \
   } while (0)
 
+enum class Path { kPacked, kNativeFp16, kNativeFp8 };
+
+const char* path_name(Path p) {
+  switch (p) {
+    case Path::kPacked: return "packed";
+    case Path::kNativeFp16: return "fp16";
+    case Path::kNativeFp8: return "fp8";
+  }
+  return "?";
+}
+
 __device__ __forceinline__ float value_at(uint64_t i, float seed) {
   return static_cast<float>(i & 1023u) * 0.001f + seed;
 }
@@ -48,22 +67,36 @@ __device__ __forceinline__ uint32_t convert_work(uint32_t code, int alu) {
   return code;
 }
 
+__device__ __forceinline__ uint64_t grid_start() { return blockIdx.x * static_cast<uint64_t>(blockDim.x) + threadIdx.x; }
+__device__ __forceinline__ uint64_t grid_stride() { return static_cast<uint64_t>(gridDim.x) * blockDim.x; }
+
 __global__ void produce_fp32(float* out, uint64_t n, float seed) {
-  for (uint64_t i = blockIdx.x * static_cast<uint64_t>(blockDim.x) + threadIdx.x; i < n;
-       i += static_cast<uint64_t>(gridDim.x) * blockDim.x)
-    out[i] = value_at(i, seed);
+  for (uint64_t i = grid_start(); i < n; i += grid_stride()) out[i] = value_at(i, seed);
 }
 
 __global__ void produce_packed(uint32_t* out, uint64_t words, int width, int per_word, int alu, float seed) {
   const uint32_t mask = (1u << width) - 1u;
-  for (uint64_t w = blockIdx.x * static_cast<uint64_t>(blockDim.x) + threadIdx.x; w < words;
-       w += static_cast<uint64_t>(gridDim.x) * blockDim.x) {
+  for (uint64_t w = grid_start(); w < words; w += grid_stride()) {
     uint32_t word = 0;
     for (int lane = 0; lane < per_word; ++lane) {
       const uint32_t bits = __float_as_uint(value_at(w * per_word + lane, seed));
       word |= (convert_work(bits >> (32 - width), alu) & mask) << (lane * width);
     }
     out[w] = word;
+  }
+}
+
+__global__ void produce_fp16(__half2* out, uint64_t words, float seed) {
+  for (uint64_t w = grid_start(); w < words; w += grid_stride())
+    out[w] = __floats2half2_rn(value_at(2 * w, seed), value_at(2 * w + 1, seed));
+}
+
+__global__ void produce_fp8(uint32_t* out, uint64_t words, float seed) {
+  for (uint64_t w = grid_start(); w < words; w += grid_stride()) {
+    const float2 lo = {value_at(4 * w, seed), value_at(4 * w + 1, seed)};
+    const float2 hi = {value_at(4 * w + 2, seed), value_at(4 * w + 3, seed)};
+    out[w] = static_cast<uint32_t>(__nv_cvt_float2_to_fp8x2(lo, __NV_SATFINITE, __NV_E4M3)) |
+             static_cast<uint32_t>(__nv_cvt_float2_to_fp8x2(hi, __NV_SATFINITE, __NV_E4M3)) << 16;
   }
 }
 
@@ -83,17 +116,14 @@ __device__ __forceinline__ void block_sum(float v, float* result) {
 
 __global__ void consume_fp32(const float* in, uint64_t n, float* result) {
   float sum = 0.f;
-  for (uint64_t i = blockIdx.x * static_cast<uint64_t>(blockDim.x) + threadIdx.x; i < n;
-       i += static_cast<uint64_t>(gridDim.x) * blockDim.x)
-    sum += in[i];
+  for (uint64_t i = grid_start(); i < n; i += grid_stride()) sum += in[i];
   block_sum(sum, result);
 }
 
 __global__ void consume_packed(const uint32_t* in, uint64_t words, int width, int per_word, int alu, float* result) {
   const uint32_t mask = (1u << width) - 1u;
   float sum = 0.f;
-  for (uint64_t w = blockIdx.x * static_cast<uint64_t>(blockDim.x) + threadIdx.x; w < words;
-       w += static_cast<uint64_t>(gridDim.x) * blockDim.x) {
+  for (uint64_t w = grid_start(); w < words; w += grid_stride()) {
     const uint32_t word = in[w];
     for (int lane = 0; lane < per_word; ++lane)
       sum += __uint_as_float(convert_work((word >> (lane * width)) & mask, alu) << (32 - width));
@@ -101,32 +131,86 @@ __global__ void consume_packed(const uint32_t* in, uint64_t words, int width, in
   block_sum(sum, result);
 }
 
-struct Timing {
-  double produce_us = 0, consume_us = 0;
+__global__ void consume_fp16(const __half2* in, uint64_t words, float* result) {
+  float sum = 0.f;
+  for (uint64_t w = grid_start(); w < words; w += grid_stride()) {
+    const float2 f = __half22float2(in[w]);
+    sum += f.x + f.y;
+  }
+  block_sum(sum, result);
+}
+
+__global__ void consume_fp8(const uint32_t* in, uint64_t words, float* result) {
+  float sum = 0.f;
+  for (uint64_t w = grid_start(); w < words; w += grid_stride()) {
+    const uint32_t word = in[w];
+    for (int half = 0; half < 2; ++half) {
+      const __half2_raw raw = __nv_cvt_fp8x2_to_halfraw2(static_cast<__nv_fp8x2_storage_t>(word >> (16 * half)), __NV_E4M3);
+      const float2 f = __half22float2(__half2(raw));
+      sum += f.x + f.y;
+    }
+  }
+  block_sum(sum, result);
+}
+
+struct Point {
+  Path path = Path::kPacked;
+  int width = 32;
 };
 
+struct Trial {
+  double produce_us = 0, consume_us = 0;
+  double total() const { return produce_us + consume_us; }
+};
+
+struct Launch {
+  unsigned grid = 0, block = 256;
+};
+
+int values_per_word(const Point& p) { return p.width == 32 ? 1 : 32 / p.width; }
+
+Launch launch_shape(uint64_t words, int sms) {
+  Launch l;
+  const uint64_t wanted = (words + l.block - 1) / l.block;
+  l.grid = static_cast<unsigned>(std::min<uint64_t>(wanted, static_cast<uint64_t>(sms) * 32));
+  return l;
+}
+
+void launch_produce(const Point& p, uint64_t n, int alu, const Launch& l, void* buffer, float seed) {
+  const uint64_t words = (n + values_per_word(p) - 1) / values_per_word(p);
+  switch (p.path) {
+    case Path::kNativeFp16: produce_fp16<<<l.grid, l.block>>>(static_cast<__half2*>(buffer), words, seed); break;
+    case Path::kNativeFp8: produce_fp8<<<l.grid, l.block>>>(static_cast<uint32_t*>(buffer), words, seed); break;
+    case Path::kPacked:
+      if (p.width == 32) produce_fp32<<<l.grid, l.block>>>(static_cast<float*>(buffer), n, seed);
+      else produce_packed<<<l.grid, l.block>>>(static_cast<uint32_t*>(buffer), words, p.width, values_per_word(p), alu, seed);
+      break;
+  }
+}
+
+void launch_consume(const Point& p, uint64_t n, int alu, const Launch& l, const void* buffer, float* result) {
+  const uint64_t words = (n + values_per_word(p) - 1) / values_per_word(p);
+  switch (p.path) {
+    case Path::kNativeFp16: consume_fp16<<<l.grid, l.block>>>(static_cast<const __half2*>(buffer), words, result); break;
+    case Path::kNativeFp8: consume_fp8<<<l.grid, l.block>>>(static_cast<const uint32_t*>(buffer), words, result); break;
+    case Path::kPacked:
+      if (p.width == 32) consume_fp32<<<l.grid, l.block>>>(static_cast<const float*>(buffer), n, result);
+      else consume_packed<<<l.grid, l.block>>>(static_cast<const uint32_t*>(buffer), words, p.width, values_per_word(p), alu, result);
+      break;
+  }
+}
+
 // Mean kernel times over `repeats` producer/consumer pairs (after two untimed pairs).
-Timing run_pair(uint64_t n, int width, int alu, int repeats, void* buffer, float* result, int sms) {
-  const int per_word = width == 32 ? 1 : 32 / width;
-  const uint64_t words = (n + per_word - 1) / per_word;
-  const unsigned block = 256;
-  const uint64_t wanted = (words + block - 1) / block;
-  const unsigned grid = static_cast<unsigned>(wanted < static_cast<uint64_t>(sms) * 32 ? wanted : sms * 32ull);
+Trial run_trial(const Point& p, uint64_t n, int alu, int repeats, const Launch& l, void* buffer, float* result) {
   cudaEvent_t e[3];
   for (cudaEvent_t& x : e) PROXY_CHECK(cudaEventCreate(&x));
-  Timing t;
+  Trial t;
   for (int r = -2; r < repeats; ++r) {
     const float seed = 0.5f + static_cast<float>(r) * 1e-3f;
     PROXY_CHECK(cudaEventRecord(e[0]));
-    if (width == 32)
-      produce_fp32<<<grid, block>>>(static_cast<float*>(buffer), n, seed);
-    else
-      produce_packed<<<grid, block>>>(static_cast<uint32_t*>(buffer), words, width, per_word, alu, seed);
+    launch_produce(p, n, alu, l, buffer, seed);
     PROXY_CHECK(cudaEventRecord(e[1]));
-    if (width == 32)
-      consume_fp32<<<grid, block>>>(static_cast<const float*>(buffer), n, result);
-    else
-      consume_packed<<<grid, block>>>(static_cast<const uint32_t*>(buffer), words, width, per_word, alu, result);
+    launch_consume(p, n, alu, l, buffer, result);
     PROXY_CHECK(cudaEventRecord(e[2]));
     PROXY_CHECK(cudaEventSynchronize(e[2]));
     PROXY_CHECK(cudaGetLastError());
@@ -142,8 +226,14 @@ Timing run_pair(uint64_t n, int width, int alu, int repeats, void* buffer, float
   return t;
 }
 
+// The median trial by total time (the point's reported time; min and max show its spread).
+Trial median_trial(std::vector<Trial> trials) {
+  std::sort(trials.begin(), trials.end(), [](const Trial& a, const Trial& b) { return a.total() < b.total(); });
+  return trials[trials.size() / 2];
+}
+
 // The FP32 pair as trace records: the producer writes out_spheres, the consumer reads it.
-vapr::core::Trace fp32_trace(uint64_t n, const Timing& t, int repeats, const std::string& gpu) {
+vapr::core::Trace fp32_trace(uint64_t n, const Trial& t, int repeats, const std::string& gpu) {
   vapr::core::Trace trace;
   trace.source_json = nlohmann::json{{"gpu", gpu},
                                      {"storage", "fp32"},
@@ -167,58 +257,116 @@ vapr::core::Trace fp32_trace(uint64_t n, const Timing& t, int repeats, const std
   return trace;
 }
 
-}  // namespace
+constexpr const char* kUsage =
+    "usage: traffic_proxy --out DIR [--repeats R (1..10000, default 50)] [--alu K (0..64, default 4)]\n"
+    "                     [--trials T (1..50, default 3)] [--log2-sizes LO:HI (10..28, default 14:26)]\n"
+    "Writes DIR/proxy_measured.json and DIR/proxy_<N>_fp32.trace.json; prints a table.\n"
+    "Under CUDA MPS, CUDA_MPS_ACTIVE_THREAD_PERCENTAGE is recorded in the JSON.\n";
 
-constexpr const char* kUsage = "usage: traffic_proxy --out DIR [--repeats R (1..10000)] [--alu K (0..64)]\n";
+// A whole decimal in [lo, hi], or exit 2 naming the option.
+long parse_int(const char* option, const char* text, long lo, long hi) {
+  errno = 0;
+  char* end = nullptr;
+  const long v = std::strtol(text, &end, 10);
+  if (errno != 0 || end == text || *end != '\0' || v < lo || v > hi) {
+    std::fprintf(stderr, "traffic_proxy: %s: \"%s\" is not a whole number in [%ld, %ld]\n", option, text, lo, hi);
+    std::exit(2);
+  }
+  return v;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   std::filesystem::path out;
-  int repeats = 50, alu = 4;
+  int repeats = 50, alu = 4, trials = 3, log2_lo = 14, log2_hi = 26;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--out" && i + 1 < argc) out = argv[++i];
-    else if (a == "--repeats" && i + 1 < argc) repeats = std::atoi(argv[++i]);
-    else if (a == "--alu" && i + 1 < argc) alu = std::atoi(argv[++i]);
-    else {
+    const bool has_value = i + 1 < argc;
+    if (a == "--out" && has_value) out = argv[++i];
+    else if (a == "--repeats" && has_value) repeats = static_cast<int>(parse_int("--repeats", argv[++i], 1, 10000));
+    else if (a == "--alu" && has_value) alu = static_cast<int>(parse_int("--alu", argv[++i], 0, 64));
+    else if (a == "--trials" && has_value) trials = static_cast<int>(parse_int("--trials", argv[++i], 1, 50));
+    else if (a == "--log2-sizes" && has_value) {
+      const std::string v = argv[++i];
+      const size_t colon = v.find(':');
+      if (colon == std::string::npos) {
+        std::fprintf(stderr, "traffic_proxy: --log2-sizes: \"%s\" is not LO:HI\n", v.c_str());
+        return 2;
+      }
+      log2_lo = static_cast<int>(parse_int("--log2-sizes LO", v.substr(0, colon).c_str(), 10, 28));
+      log2_hi = static_cast<int>(parse_int("--log2-sizes HI", v.substr(colon + 1).c_str(), log2_lo, 28));
+    } else {
       std::fputs(kUsage, stderr);
       return 2;
     }
   }
-  if (out.empty() || repeats < 1 || repeats > 10000 || alu < 0 || alu > 64) {
+  if (out.empty()) {
     std::fputs(kUsage, stderr);
     return 2;
   }
   cudaDeviceProp prop{};
   PROXY_CHECK(cudaGetDeviceProperties(&prop, 0));
   const std::string gpu = prop.name;
-  const std::vector<uint64_t> sizes = {1ull << 18, 1ull << 20, 1ull << 22, 1ull << 24, 1ull << 26};
-  const std::vector<int> widths = {32, 16, 10, 8, 6, 5, 4};
+  const char* mps = std::getenv("CUDA_MPS_ACTIVE_THREAD_PERCENTAGE");
+  std::vector<uint64_t> sizes;
+  for (int k = log2_lo; k <= log2_hi; ++k) sizes.push_back(1ull << k);
+  std::vector<Point> points;
+  for (int width : {32, 16, 10, 8, 6, 5, 4}) points.push_back({Path::kPacked, width});
+  points.push_back({Path::kNativeFp16, 16});
+  points.push_back({Path::kNativeFp8, 8});
   void* buffer = nullptr;
   float* result = nullptr;
   PROXY_CHECK(cudaMalloc(&buffer, sizes.back() * 4));
   PROXY_CHECK(cudaMalloc(&result, sizeof(float)));
+  std::string command = "traffic_proxy";
+  for (int i = 1; i < argc; ++i) command += std::string(" ") + argv[i];
   nlohmann::ordered_json j;
-  j["schema"] = "vapr.traffic-proxy/1";
+  j["schema"] = "vapr.traffic-proxy/2";
   j["gpu"] = gpu;
+  j["sms"] = prop.multiProcessorCount;
+  j["l2_bytes"] = prop.l2CacheSize;
+  j["mps_active_thread_percentage"] = mps ? nlohmann::ordered_json(mps) : nlohmann::ordered_json(nullptr);
   j["repeats"] = repeats;
+  j["trials"] = trials;
   j["alu_ops_per_value"] = alu;
-  j["command"] = "traffic_proxy --out " + out.string() + " --repeats " + std::to_string(repeats) +
-                 " --alu " + std::to_string(alu);
+  j["command"] = command;
   j["git_revision"] = vapr::git_revision();
   j["date"] = vapr::utc_timestamp();
-  std::printf("%12s %6s %12s %12s %10s\n", "values", "width", "produce us", "consume us", "vs fp32");
+  j["runs"] = nlohmann::ordered_json::array();
+  std::printf("# %s, %d SMs, MPS active threads %s%%\n", gpu.c_str(), prop.multiProcessorCount, mps ? mps : "100");
+  std::printf("%10s %7s %6s %11s %11s %11s %9s\n", "values", "path", "width", "produce us", "consume us",
+              "spread %", "vs fp32");
   for (uint64_t n : sizes) {
-    Timing fp32;
-    for (int width : widths) {
-      const Timing t = run_pair(n, width, alu, repeats, buffer, result, prop.multiProcessorCount);
-      if (width == 32) {
-        fp32 = t;
-        const std::string name = "proxy_" + std::to_string(n) + "_fp32.trace.json";
-        vapr::write_file_atomically(out / name, vapr::core::trace_to_json(fp32_trace(n, t, repeats, gpu)));
+    Trial fp32;
+    for (const Point& p : points) {
+      const uint64_t words = (n + values_per_word(p) - 1) / values_per_word(p);
+      const Launch l = launch_shape(words, prop.multiProcessorCount);
+      std::vector<Trial> runs;
+      for (int t = 0; t < trials; ++t) runs.push_back(run_trial(p, n, alu, repeats, l, buffer, result));
+      const Trial mid = median_trial(runs);
+      double lo = mid.total(), hi = mid.total();
+      nlohmann::ordered_json per_trial = nlohmann::ordered_json::array();
+      for (const Trial& t : runs) {
+        lo = std::min(lo, t.total());
+        hi = std::max(hi, t.total());
+        per_trial.push_back({{"produce_us", t.produce_us}, {"consume_us", t.consume_us}});
       }
-      j["runs"].push_back({{"values", n}, {"width", width}, {"produce_us", t.produce_us}, {"consume_us", t.consume_us}});
-      std::printf("%12llu %6d %12.2f %12.2f %9.3fx\n", static_cast<unsigned long long>(n), width, t.produce_us,
-                  t.consume_us, (fp32.produce_us + fp32.consume_us) / (t.produce_us + t.consume_us));
+      if (p.path == Path::kPacked && p.width == 32) {
+        fp32 = mid;
+        const std::string name = "proxy_" + std::to_string(n) + "_fp32.trace.json";
+        vapr::write_file_atomically(out / name, vapr::core::trace_to_json(fp32_trace(n, mid, repeats, gpu)));
+      }
+      j["runs"].push_back({{"values", n},
+                           {"path", path_name(p.path)},
+                           {"width", p.width},
+                           {"grid", l.grid},
+                           {"block", l.block},
+                           {"produce_us", mid.produce_us},
+                           {"consume_us", mid.consume_us},
+                           {"trials", per_trial}});
+      std::printf("%10llu %7s %6d %11.2f %11.2f %11.1f %8.3fx\n", static_cast<unsigned long long>(n), path_name(p.path),
+                  p.width, mid.produce_us, mid.consume_us, 100.0 * (hi - lo) / mid.total(), fp32.total() / mid.total());
     }
   }
   vapr::write_file_atomically(out / "proxy_measured.json", j.dump(1) + "\n");

@@ -10,6 +10,7 @@
 #include <tuple>
 
 #include "vapr/core/catalog.h"
+#include "vapr/core/document.h"
 #include "vapr/core/error.h"
 #include "vapr/gpu_model/simulation.h"
 
@@ -87,12 +88,13 @@ PathComparison compare_native_path(const core::Trace& fp32, const core::Trace& n
 
 ProxyValidation compare_proxy(const std::filesystem::path& dir, const ModelOptions& options) {
   const std::filesystem::path file = dir / "proxy_measured.json";
-  std::ifstream in(file);
-  if (!in) throw Error(fmt::format("{}: cannot open (written by bench/traffic_proxy)", file.string()));
+  if (!std::filesystem::exists(file)) throw Error(fmt::format("{}: cannot open (written by bench/traffic_proxy)", file.string()));
   nlohmann::json j;
   try {
-    j = nlohmann::json::parse(in);
-    if (j.at("schema") != "vapr.traffic-proxy/1") throw Error(fmt::format("{}: schema is not vapr.traffic-proxy/1", file.string()));
+    j = vapr::read_json_file(file);
+    const auto schema = j.at("schema");
+    if (schema != "vapr.traffic-proxy/1" && schema != "vapr.traffic-proxy/2")
+      throw Error(fmt::format("{}: schema is not vapr.traffic-proxy/1 or /2", file.string()));
   } catch (const nlohmann::json::exception& e) {
     throw Error(fmt::format("{}: {}", file.string(), e.what()));
   }
@@ -108,9 +110,12 @@ ProxyValidation compare_proxy(const std::filesystem::path& dir, const ModelOptio
   const TrafficModel model(device, device, o);
   std::map<uint64_t, double> fp32_time;
   std::map<uint64_t, core::Trace> traces;
+  // Schema /2 adds native FP16/FP8 rows; the SM-instruction model prices the packed rows only.
+  const auto packed = [](const nlohmann::json& r) { return r.value("path", "packed") == "packed"; };
   for (const auto& r : j.at("runs"))
-    if (r.at("width") == 32) fp32_time[r.at("values").get<uint64_t>()] = r.at("produce_us").get<double>() + r.at("consume_us").get<double>();
+    if (packed(r) && r.at("width") == 32) fp32_time[r.at("values").get<uint64_t>()] = r.at("produce_us").get<double>() + r.at("consume_us").get<double>();
   for (const auto& r : j.at("runs")) {
+    if (!packed(r)) continue;
     ProxyComparison c;
     c.values = r.at("values").get<uint64_t>();
     c.width = r.at("width").get<int>();
