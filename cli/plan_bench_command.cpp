@@ -72,6 +72,10 @@ void add_plan_bench_command(CLI::App& app) {
   add_finite_option(cmd, "--sphere-buffer", &opts->sphere_buffer, -0.1, 0.1,
                     "sphere buffer of the validator and the checks (m, in [-0.1, 0.1])");
   add_whole_option(cmd, "--seed", &opts->planner.seed, 0, INT64_MAX, "random key of the seeds");
+  add_finite_option(cmd, "--ik-buffer", &opts->planner.ik_buffer, -0.05, 0.05,
+                    "IK's sphere buffer in its collision cost (m, default 0.002)");
+  add_finite_option(cmd, "--limit-margin", &opts->planner.limit_margin, 0, 0.2,
+                    "margin inside the joint limits that the limit cost keeps (rad, default 0.01)");
   add_finite_option(cmd, "--time-limit", &opts->time_limit_s, 0, 1e9, "seconds; plan no new problem after this (0: none)");
   cmd->add_option("--formats", opts->formats, "files to write: json csv md plot (default all)")
       ->delimiter(',')

@@ -186,7 +186,7 @@ std::vector<uint8_t> MotionPlanner::check_configs(const std::vector<float>& conf
 }
 
 std::vector<std::vector<float>> MotionPlanner::solve_ik(const Transform& goal, const std::vector<float>& start,
-                                                        int attempt) {
+                                                        int attempt, IkDiagnosis* diagnosis) {
   const int dof = robot_.dof(), B = impl_->ik_seeds, L = options_.ik_lbfgs.line_search.count;
   std::vector<float> x0(static_cast<size_t>(B) * dof);
   for (int b = 0; b < B; ++b)
@@ -234,14 +234,24 @@ std::vector<std::vector<float>> MotionPlanner::solve_ik(const Transform& goal, c
     const std::vector<Transform> poses = ws.download_poses();
     for (int i = 0; i < n; ++i) {
       const int b = first + i;
-      if (!free[b]) continue;
       const Transform& ee = poses[static_cast<size_t>(i) * (dof + 1) + dof];
       double e2 = 0, tr = 0;
       for (int k = 0; k < 3; ++k) e2 += std::pow(double(ee.t[k]) - goal.t[k], 2);
       for (int r = 0; r < 3; ++r)
         for (int c = 0; c < 3; ++c) tr += rg[3 * r + c] * ee.r[3 * r + c];
       const double angle = std::acos(std::clamp((tr - 1) / 2, -1.0, 1.0));
-      if (std::sqrt(e2) > 0.8 * options_.position_tolerance || angle > 0.8 * options_.rotation_tolerance) continue;
+      const bool pose_ok = std::sqrt(e2) <= 0.8 * options_.position_tolerance && angle <= 0.8 * options_.rotation_tolerance;
+      IkDiagnosis& d = *diagnosis;
+      ++d.candidates;
+      d.free += free[b] ? 1 : 0;
+      d.pose_ok += pose_ok ? 1 : 0;
+      d.accepted += free[b] && pose_ok ? 1 : 0;
+      if (std::sqrt(e2) < d.best_position_error) {
+        d.best_position_error = std::sqrt(e2);
+        d.best_rotation_error = angle;
+      }
+      if (free[b]) d.best_free_position_error = std::min(d.best_free_position_error, std::sqrt(e2));
+      if (!free[b] || !pose_ok) continue;
       double dist = 0;
       for (int j = 0; j < dof; ++j) dist += std::pow(double(x[b * dof + j]) - start[j], 2);
       accepted.push_back({dist, b});
@@ -499,7 +509,7 @@ PlanResult MotionPlanner::plan(const MbmProblem& problem) {
     result.attempts = attempt + 1;
     prof.set_attempt(attempt);
     prof.begin_phase("ik");
-    const std::vector<std::vector<float>> goals = solve_ik(goal, start, attempt);
+    const std::vector<std::vector<float>> goals = solve_ik(goal, start, attempt, &result.ik);
     prof.end_phase();
     result.ik_solutions = static_cast<int>(goals.size());
     if (goals.empty()) continue;

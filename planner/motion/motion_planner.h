@@ -19,6 +19,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -71,6 +72,19 @@ struct PlannerOptions {
   PlannerOptions();
 };
 
+/// What IK's candidates did, summed over a plan's attempts: tells a seed or convergence
+/// problem (no candidate reaches the pose) from an acceptance problem (candidates reach it but
+/// collide or leave the limits).
+struct IkDiagnosis {
+  int candidates = 0;          ///< seeds optimised
+  int free = 0;                ///< passed the FP32 collision and limit check
+  int pose_ok = 0;             ///< within 0.8 x the pose tolerances (collision not considered)
+  int accepted = 0;            ///< both
+  double best_position_error = std::numeric_limits<double>::infinity();       ///< m, any candidate
+  double best_rotation_error = std::numeric_limits<double>::infinity();       ///< rad, same candidate
+  double best_free_position_error = std::numeric_limits<double>::infinity();  ///< m, free candidates only
+};
+
 struct PlanResult {
   bool success = false;              ///< the planner's own checks passed
   int attempts = 0;
@@ -81,6 +95,7 @@ struct PlanResult {
   double path_length = 0;            ///< sum over steps of |q_{h+1} - q_h| (rad)
   double planning_ms = 0;            ///< wall time of plan(), host clock, synchronised
   int ik_solutions = 0;              ///< IK seeds accepted in the last attempt
+  IkDiagnosis ik;                    ///< over all attempts
   Profile profile;                   ///< per phase: time, kernel times and call counts
 };
 
@@ -100,7 +115,8 @@ class MotionPlanner {
 
   // Building blocks (public for tests).
   /// IK: accepted solutions (each dof values) sorted by joint distance from `start`.
-  std::vector<std::vector<float>> solve_ik(const Transform& goal, const std::vector<float>& start, int attempt);
+  std::vector<std::vector<float>> solve_ik(const Transform& goal, const std::vector<float>& start, int attempt,
+                                           IkDiagnosis* diagnosis);
   /// Per configuration ([count, dof]): 1 when collision-free and within limits (checks' buffer).
   std::vector<uint8_t> check_configs(const std::vector<float>& configs);
   /// Linear interpolation of a trajectory at options().interpolation_step.

@@ -195,6 +195,7 @@ ProblemRecord plan_and_validate(MotionPlanner& planner, const Validator& validat
   } else {
     r.reason = r.reason_no_rule = res.ik_solutions == 0 ? "no IK solution" : "no feasible trajectory";
   }
+  r.ik = res.ik;
   if (result) *result = std::move(res);
   return r;
 }
@@ -335,6 +336,7 @@ void write_bench_outputs(const BenchReport& report, const BenchOptions& o) {
   j["policies"] = {{"sphere_buffer_validator", o.sphere_buffer},
                    {"sphere_buffer_optimiser", o.planner.opt_buffer},
                    {"base_link_spheres_in_world_collision", false},
+                   {"joint_limit_tolerance_rad", ValidatorOptions{}.limit_tolerance},
                    {"grasp_rule", "obstacle with every extent <= 10 cm within 6 cm of the goal moved 10 cm along "
                                   "the hand z axis is left out (planning world; 'success'); 'success_no_rule' keeps it"},
                    {"position_tolerance_m", o.planner.position_tolerance},
@@ -344,7 +346,9 @@ void write_bench_outputs(const BenchReport& report, const BenchOptions& o) {
   j["planner"] = {{"horizon", o.planner.horizon}, {"ik_iterations", o.planner.ik_iterations},
                   {"to_iterations", o.planner.to_iterations}, {"max_attempts", o.planner.max_attempts},
                   {"ik_history", o.planner.ik_lbfgs.history}, {"to_history", o.planner.to_lbfgs.history},
-                  {"line_search_points", o.planner.ik_lbfgs.line_search.count}, {"geometric", o.planner.geometric}};
+                  {"line_search_points", o.planner.ik_lbfgs.line_search.count}, {"geometric", o.planner.geometric},
+                  {"ik_buffer_m", o.planner.ik_buffer}, {"limit_margin_rad", o.planner.limit_margin},
+                  {"ik_activation_m", o.planner.ik_activation}};
   for (const BenchSummary& s : report.summaries)
     j["summaries"].push_back({{"run", s.run}, {"env", s.set}, {"problems", s.problems}, {"skipped", s.skipped},
                               {"success", s.success}, {"success_no_rule", s.success_no_rule},
@@ -367,13 +371,16 @@ void write_bench_outputs(const BenchReport& report, const BenchOptions& o) {
   std::ostringstream csv;
   csv << "run,env,index,skipped,planned,success,success_no_rule,attempts,ik_seeds,to_seeds,planning_ms,ik_ms,"
          "geometric_ms,trajopt_ms,path_length_rad,motion_time_s,position_error_m,rotation_error_rad,seed,reason,"
-         "reason_no_rule\n";
+         "reason_no_rule,ik_candidates,ik_free,ik_pose_ok,ik_accepted,ik_best_position_error_m,"
+         "ik_best_rotation_error_rad,ik_best_free_position_error_m\n";
   for (const ProblemRecord& r : report.records)
-    csv << fmt::format("{},{},{},{},{},{},{},{},{},{},{:.3f},{:.3f},{:.3f},{:.3f},{:.4f},{:.4f},{:.6f},{:.6f},{},\"{}\",\"{}\"\n",
+    csv << fmt::format("{},{},{},{},{},{},{},{},{},{},{:.3f},{:.3f},{:.3f},{:.3f},{:.4f},{:.4f},{:.6f},{:.6f},{},\"{}\",\"{}\","
+                       "{},{},{},{},{:.6g},{:.6g},{:.6g}\n",
                        r.run, r.set, r.index, int(r.skipped), int(r.planned), int(r.success), int(r.success_no_rule),
                        r.attempts, r.ik_seeds, r.to_seeds, r.planning_ms, r.ik_ms, r.geometric_ms, r.trajopt_ms,
                        r.path_length, r.motion_time, r.position_error, r.rotation_error, r.seed_kind, r.reason,
-                       r.reason_no_rule);
+                       r.reason_no_rule, r.ik.candidates, r.ik.free, r.ik.pose_ok, r.ik.accepted, r.ik.best_position_error,
+                       r.ik.best_rotation_error, r.ik.best_free_position_error);
   if (wanted("csv")) write_file_atomically(pre + ".csv", csv.str());
   if (wanted("md")) write_file_atomically(pre + ".md", bench_markdown(report, o));
   if (!wanted("plot")) return;

@@ -60,6 +60,7 @@ struct ProblemRecord {
   double planning_ms = 0, ik_ms = 0, geometric_ms = 0, trajopt_ms = 0;
   double path_length = 0, motion_time = 0, position_error = 0, rotation_error = 0;
   std::string seed_kind;
+  IkDiagnosis ik;                        ///< IK's candidates over all attempts (motion_planner.h)
 };
 
 struct BenchSummary {

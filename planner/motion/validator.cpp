@@ -130,7 +130,7 @@ Verdict Validator::check(const MbmProblem& problem, const std::vector<std::vecto
     if (std::fabs(traj[0][j] - problem.start.at(j)) > 1e-5) return fail(fmt::format("does not start at the start (joint {})", j));
   for (size_t h = 0; h < traj.size(); ++h)
     for (size_t j = 0; j < dof; ++j)
-      if (traj[h][j] < robot_.lower[j] || traj[h][j] > robot_.upper[j])
+      if (traj[h][j] < robot_.lower[j] - o.limit_tolerance || traj[h][j] > robot_.upper[j] + o.limit_tolerance)
         return fail(fmt::format("waypoint {} joint {} = {:.5f} outside [{:.4f}, {:.4f}]", h, j, traj[h][j],
                                 robot_.lower[j], robot_.upper[j]));
   // Rest-to-rest derivatives with the time step.

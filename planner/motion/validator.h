@@ -4,7 +4,9 @@
 // brute-force sphere-box distances against the problem's obstacles, and its own limits and
 // goal error. A trajectory succeeds when
 //   - it starts at the problem's start (1e-5 rad),
-//   - every waypoint is within the joint position limits, and with the time step dt the
+//   - every waypoint is within the joint position limits (within limit_tolerance: a start or goal
+//     exactly on a limit, stored in float, lands up to half a float ulp, 2.4e-7 rad, past it; the
+//     robot is there), and with the time step dt the
 //     rest-to-rest velocities, accelerations and jerks (the padded differences of
 //     smoothness.h, recomputed here) are within the robot's limits,
 //   - the last waypoint's hand is within position_tolerance (m) and rotation_tolerance
@@ -33,6 +35,7 @@ struct ValidatorOptions {
   double position_tolerance = 0.005;
   double rotation_tolerance = 0.05;
   double step = 0.01;
+  double limit_tolerance = 1e-6;      ///< rad a waypoint may lie past a joint limit (float rounding)
   bool exclude_grasp_target = false;  ///< the grasp-target rule: the grasped object is not an obstacle
   GraspRule grasp;
 };

@@ -80,6 +80,24 @@ TEST(Validator, RejectsBadTrajectoriesWithReasons) {
   EXPECT_NE(validator().check(p, {}, 1.0, vo).reason.find("empty"), std::string::npos);
 }
 
+// box_panda_flipped[48] starts with joint 1 exactly on its lower limit; stored in float it lands
+// 5e-9 rad past it. Within the stated tolerance the robot is there; a millimetre past is not.
+TEST(Validator, AcceptsALimitWithinTheFloatTolerance) {
+  const MbmProblem& p = problem("bookshelf_small_panda", 0);
+  std::vector<double> q = p.start;
+  const double lower = panda().lower[0];
+  q[0] = static_cast<float>(lower);
+  ASSERT_LT(q[0], lower);  // float(-2.8973) is below the limit
+  MbmProblem at_limit = p;
+  at_limit.start = q;
+  const ValidatorOptions vo = validator_options(true);
+  EXPECT_EQ(validator().check(at_limit, {q}, 1.0, vo).reason.find("outside"), std::string::npos)
+      << validator().check(at_limit, {q}, 1.0, vo).reason;
+  q[0] = lower - 1e-3;
+  at_limit.start = q;
+  EXPECT_NE(validator().check(at_limit, {q}, 1.0, vo).reason.find("outside"), std::string::npos);
+}
+
 TEST(MotionPlanner, PlansEasyProblemsThatTheValidatorAccepts) {
   auto backend = make_cpu_motion_backend();
   MotionPlanner planner(*backend, panda(), small_options());
