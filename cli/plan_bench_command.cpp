@@ -72,6 +72,11 @@ void add_plan_bench_command(CLI::App& app) {
   add_finite_option(cmd, "--sphere-buffer", &opts->sphere_buffer, -0.1, 0.1,
                     "sphere buffer of the validator and the checks (m, in [-0.1, 0.1])");
   add_whole_option(cmd, "--seed", &opts->planner.seed, 0, INT64_MAX, "random key of the seeds");
+  cmd->add_option_function<std::string>(
+         "--checks", [opts](const std::string& v) { opts->planner.check_precision = v == "quantized"; },
+         "feasibility checks: quantized (default: the precision applies to every read of the five tensors) or fp32 "
+         "(the precision applies to the optimisers only)")
+      ->check(CLI::IsMember({"quantized", "fp32"}));
   add_finite_option(cmd, "--ik-buffer", &opts->planner.ik_buffer, -0.05, 0.05,
                     "IK's sphere buffer in its collision cost (m, default 0.002)");
   add_finite_option(cmd, "--limit-margin", &opts->planner.limit_margin, 0, 0.2,

@@ -35,6 +35,7 @@ struct SearchArgs {
   std::string problems = "20", evals = "200", population = "20", seed = "1", workers, time_limit = "0";
   std::string ik_seeds = "0", to_seeds = "0", ik_iterations, to_iterations, attempts, planner_seed = "1",
               sphere_buffer = "0";
+  std::string checks = "quantized";
   bool scan = false, quiet = false, no_geometric = false;
 };
 
@@ -65,6 +66,9 @@ void add_search_command(CLI::App& app) {
   cmd->add_option("--attempts", a->attempts, "planner attempts with fresh seeds")->type_name("N");
   cmd->add_option("--planner-seed", a->planner_seed, "random key of the planner's seeds (default 1)")->type_name("S");
   cmd->add_option("--sphere-buffer", a->sphere_buffer, "sphere buffer of the validator and the checks (m)")->type_name("M");
+  cmd->add_option("--checks", a->checks,
+                  "planner feasibility checks: quantized (default: the configuration applies to every read) or fp32")
+      ->check(CLI::IsMember({"quantized", "fp32"}));
   cmd->add_flag("--scan-widths", a->scan, "phase 1 probes every width instead of a binary search");
   cmd->add_flag("--no-geometric", a->no_geometric, "no graph seeding");
   cmd->add_flag("--quiet", a->quiet, "no progress lines on stderr");
@@ -91,6 +95,7 @@ void add_search_command(CLI::App& app) {
     o.evaluator.planner.seed = static_cast<uint64_t>(parse_whole("--planner-seed", a->planner_seed, 0, INT64_MAX));
     o.evaluator.sphere_buffer = parse_finite("--sphere-buffer", a->sphere_buffer, -0.1, 0.1);
     o.evaluator.planner.geometric = !a->no_geometric;
+    o.evaluator.planner.check_precision = a->checks == "quantized";
     o.scan_widths = a->scan;
     o.progress = !a->quiet;
     o.out_dir = a->out;

@@ -5,11 +5,12 @@
 //
 // Every optimisation runs on the MotionBackend with buffers allocated once (per planner) and
 // no host synchronisation inside the L-BFGS iterations; the host syncs once per phase to read
-// the results. The precision configuration applies to the five tensors of every optimisation
-// kernel call; feasibility checks (IK acceptance, the fine trajectory check, graph edges) run
-// in FP32 (`check_precision` false) so that a narrow format lowers the optimiser's quality
-// but does not hide collisions from the planner's own checks. The independent validator
-// (validator.h) judges success in the end.
+// the results. The precision configuration applies to every read of the five tensors, the
+// planner's own feasibility checks (IK acceptance, the fine trajectory check, graph edges)
+// included, as a GPU that stored them narrow would (DESIGN.md "Policies"). The old behaviour,
+// checks in FP32 (`check_precision` false, `--checks fp32`), stays as a named option: it lets a
+// narrow format lower only the optimiser's quality. The independent validator (validator.h)
+// stays FP32 with the full geometry and judges success in the end.
 //
 // Trajectory timing: the optimiser works in units of one step; the time step is then the
 // smallest dt at which the rest-to-rest trajectory (padded as smoothness.h) meets the
@@ -64,7 +65,7 @@ struct PlannerOptions {
   // Precision.
   core::PrecisionConfig precision;
   StorageMode storage = StorageMode::kFakeQuant;
-  bool check_precision = false;      ///< apply the precision to the feasibility checks too
+  bool check_precision = true;       ///< apply the precision to the feasibility checks too (false: FP32 checks)
   bool kernel_timing = true;         ///< events around every kernel call (off: phases only)
   bool grasp_rule = true;            ///< leave the grasp target out of the planning world
   GraspRule grasp;

@@ -102,6 +102,7 @@ void write_env_trace(const BenchOptions& o, const BenchRun& run, const std::stri
                                  {"ik_seeds", std::to_string(po.ik_seeds)},
                                  {"to_seeds", std::to_string(po.to_seeds)},
                                  {"storage", storage},
+                                 {"checks", po.check_precision ? "quantized" : "fp32"},
                                  {"problems", std::to_string(problems)},
                                  {"dataset", o.dataset.filename().string()},
                                  {"command", o.command},
@@ -300,6 +301,9 @@ std::string bench_markdown(const BenchReport& report, const BenchOptions& o) {
     md << fmt::format("**Time limit reached: {} problems not run (not counted below).**\n\n", report.not_run);
   md << "Success: validator with the grasp-target rule (rule) and without it (all obstacles). Planning time "
         "(ms) over all planned problems, warm-up excluded.\n\n";
+  md << fmt::format("Feasibility checks (IK acceptance, trajectory check, graph edges): {}.\n\n",
+                    o.planner.check_precision ? "quantized, each run's precision on every read of the five tensors"
+                                              : "FP32 (--checks fp32): the precision applies to the optimisers only");
   md << "| run | env | n | skip | success (rule) | success (no rule) | t50 | t75 | t98 | attempts 50/75/mean | "
         "path (rad) | motion (s) |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const BenchSummary& s : report.summaries)
@@ -337,6 +341,7 @@ void write_bench_outputs(const BenchReport& report, const BenchOptions& o) {
                    {"sphere_buffer_optimiser", o.planner.opt_buffer},
                    {"base_link_spheres_in_world_collision", false},
                    {"joint_limit_tolerance_rad", ValidatorOptions{}.limit_tolerance},
+                   {"feasibility_checks", o.planner.check_precision ? "quantized (the run's precision)" : "fp32"},
                    {"grasp_rule", "obstacle with every extent <= 10 cm within 6 cm of the goal moved 10 cm along "
                                   "the hand z axis is left out (planning world; 'success'); 'success_no_rule' keeps it"},
                    {"position_tolerance_m", o.planner.position_tolerance},

@@ -100,7 +100,8 @@ json search_settings(const SearchOptions& o) {
           {"horizon", p.horizon},
           {"geometric", p.geometric},
           {"graph_samples", p.graph_samples},
-          {"grasp_rule", p.grasp_rule}};
+          {"grasp_rule", p.grasp_rule},
+          {"checks", p.check_precision ? "quantized" : "fp32"}};
 }
 
 EnvSearch search_environment(CachedEvaluator& ev, const NsgaOptions& nsga, bool scan_widths,

@@ -123,6 +123,7 @@ INSTANTIATE_TEST_SUITE_P(
                       BadCall{"plan-bench --dataset x.json --to-iterations -5",
                               "--to-iterations -5: expected a whole number in [1, 100000]"},
                       BadCall{"plan-bench --dataset x.json --ik-seeds 1e9", "--ik-seeds 1e9: expected a whole number"},
+                      BadCall{"plan-bench --dataset x.json --checks none", "--checks: none not in {quantized,fp32}"},
                       BadCall{"plan-bench --dataset x.json --problems 4294967297",
                               "--problems 4294967297: expected a whole number in [0, 1000000]"}));
 #endif

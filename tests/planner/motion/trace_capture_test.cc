@@ -112,16 +112,17 @@ TEST(TraceCapture, RecordsEveryCallWithItsTensorsAndDoesNotChangeThePlan) {
   EXPECT_LT(folded.invocations.size(), calls.size() / 4);
 }
 
-TEST(TraceCapture, NativeFp16StorageHalvesTheTensorBytes) {
+// Counts the tensor accesses of one planned problem at native FP16 storage by bytes per value.
+std::pair<int, int> half_and_full_accesses(bool quantized_checks) {
   PlannerOptions o = tiny_options();
   o.precision = core::uniform_precision(core::kFp16, "fp16");
   o.storage = StorageMode::kNative;
+  o.check_precision = quantized_checks;
   auto backend = make_cpu_motion_backend();
   MotionPlanner planner(*backend, panda(), o);
   backend->profiler().set_capture(backend.get());
   planner.plan(first_problem("box_panda"));
   const std::vector<core::KernelInvocation> calls = backend->profiler().take_trace();
-  // The optimiser's calls store half precision; the feasibility checks run in FP32.
   int half = 0, full = 0;
   for (const core::KernelInvocation& k : calls)
     for (const core::TensorAccess& a : k.tensors) {
@@ -129,6 +130,19 @@ TEST(TraceCapture, NativeFp16StorageHalvesTheTensorBytes) {
       else if (a.bytes == a.elements * 4) ++full;
       else ADD_FAILURE() << k.kernel << ": " << a.bytes << " bytes for " << a.elements << " values";
     }
+  return {half, full};
+}
+
+// The default: the precision applies to every read, the planner's own checks included.
+TEST(TraceCapture, NativeFp16StorageHalvesEveryTensorAccess) {
+  const auto [half, full] = half_and_full_accesses(true);
+  EXPECT_GT(half, 0);
+  EXPECT_EQ(full, 0);
+}
+
+// --checks fp32: the optimiser's calls store half precision, the feasibility checks FP32.
+TEST(TraceCapture, Fp32ChecksKeepTheChecksAtFullWidth) {
+  const auto [half, full] = half_and_full_accesses(false);
   EXPECT_GT(half, 10 * full);
   EXPECT_GT(full, 0);
 }
