@@ -5,5 +5,7 @@ vapr_add_test(core_test
   pack_test.cc
   precision_config_test.cc
   atomic_file_test.cc
+  number_test.cc
+  document_test.cc
   trace_test.cc)
 target_link_libraries(core_test PRIVATE vapr::core)

@@ -6,6 +6,9 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string>
+
+#include <unistd.h>
 
 #include "vapr/core/error.h"
 
@@ -39,6 +42,44 @@ TEST(AtomicFile, FailureKeepsTheEarlierResult) {
   std::filesystem::create_directories(dir / "blocked" / "inner");
   EXPECT_THROW(write_file_atomically(dir / "blocked", "lost"), Error);
   EXPECT_EQ(read(dir / "out.txt"), "kept");
+}
+
+// Two runs on one state file: the second lock is refused with the file named (issue 15: two
+// searches sharing one --state lost 49 of 50 evaluations). flock conflicts between two open
+// file descriptions even in one process, so one process can show it.
+TEST(FileLock, SecondLockOnTheSameFileIsRefused) {
+  const auto dir = std::filesystem::temp_directory_path() / ("vapr_lock_test_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  const auto state = dir / "state.json";
+  {
+    const FileLock first(state);
+    try {
+      const FileLock second(state);
+      ADD_FAILURE() << "a second lock on " << state << " was granted";
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("another vapr run is using this state file"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(state.string()), std::string::npos) << e.what();
+    }
+  }
+  const FileLock again(state);  // released with the first
+  std::filesystem::remove_all(dir);
+}
+
+// A killed run leaves STATE.tmp.<pid>: the next lock removes it, but never a live process's.
+TEST(FileLock, RemovesTheTemporariesOfDeadRunsOnly) {
+  const auto dir = std::filesystem::temp_directory_path() / ("vapr_stale_test_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const auto state = dir / "state.json";
+  const auto dead = dir / "state.json.tmp.999999999";  // above any pid_max
+  const auto live = dir / ("state.json.tmp." + std::to_string(::getpid()));
+  const auto other = dir / "other.json.tmp.999999999";
+  for (const auto& p : {dead, live, other}) std::ofstream(p) << "partial";
+  { const FileLock lock(state); }
+  EXPECT_FALSE(std::filesystem::exists(dead));
+  EXPECT_TRUE(std::filesystem::exists(live));
+  EXPECT_TRUE(std::filesystem::exists(other));
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
