@@ -5,7 +5,9 @@ import tempfile
 
 
 def write_atomically(path, text):
-    fd, tmp = tempfile.mkstemp(dir=os.path.dirname(path) or ".", prefix=".tmp.")
+    folder = os.path.dirname(path) or "."
+    os.makedirs(folder, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=folder, prefix=".tmp.")
     try:
         with os.fdopen(fd, "w") as f:
             f.write(text)

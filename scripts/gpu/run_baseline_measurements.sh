@@ -13,34 +13,16 @@
 # $OUT gets proxy.tar.gz (traces/<gpu>_proxy_sweep/), ncu.tar.gz (traces/<gpu>_roofline/),
 # logs.tar.gz and summary.txt.
 set -uo pipefail
-# A bundle built on another machine looks for data/ where it was built: point it here.
-export VAPR_DATA_DIR=${VAPR_DATA_DIR:-$PWD/data}
-t0=$(date +%s)
 OUT=${OUT:-$PWD/baseline_out}
 vapr=${VAPR_BIN:-.gpu_bundle/bin/vapr}
 proxy=${PROXY_BIN:-$(dirname "$vapr")/traffic_proxy}
 dataset=${DATASET:-data/mbm/mb_set.json}
+source "$(dirname "$0")/common.sh"
 work=$(mktemp -d)
-gpu_name=$(nvidia-smi --query-gpu=name --format=csv,noheader 2>/dev/null | head -1)
-case "$gpu_name" in *H200*) tag=h200 ;; *) tag=h100 ;; esac
 sweep="$work/traces/${tag}_proxy_sweep"
 roof="$work/traces/${tag}_roofline"
-summary="$OUT/summary.txt"
-mkdir -p "$OUT" "$sweep" "$roof"
-elapsed() { echo $(( $(date +%s) - t0 )); }
-{
-  echo "# run_baseline_measurements.sh $(date -u +%Y-%m-%dT%H:%M:%SZ)"
-  nvidia-smi --query-gpu=name,driver_version,memory.total,clocks.max.sm,clocks.sm --format=csv,noheader 2>/dev/null
-} > "$summary"
-step() {  # label command...
-  local label=$1; shift
-  local s; s=$(date +%s)
-  "$@" > "$work/$label.log" 2>&1
-  local rc=$?
-  echo "$label: exit $rc, $(( $(date +%s) - s )) s (at $(elapsed) s)" >> "$summary"
-  (( rc == 0 )) || tail -5 "$work/$label.log" >> "$summary"
-  return $rc
-}
+mkdir -p "$sweep" "$roof"
+start_summary run_baseline_measurements.sh
 
 # 1. The whole GPU.
 mkdir -p "$sweep/sm100"

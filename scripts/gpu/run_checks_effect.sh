@@ -10,30 +10,16 @@
 # Binary: VAPR_BIN (a bundle). Stops starting runs after BUDGET seconds (default 500).
 # $OUT gets checks_effect.tar.gz (traces/<gpu>_checks_effect/: one JSON + CSV per run) and summary.txt.
 set -uo pipefail
-# A bundle built on another machine looks for data/ where it was built: point it here.
-export VAPR_DATA_DIR=${VAPR_DATA_DIR:-$PWD/data}
-t0=$(date +%s)
 OUT=${OUT:-$PWD/checks_out}
 vapr=${VAPR_BIN:-.gpu_bundle/bin/vapr}
 budget=${BUDGET:-500}
-gpu_name=$(nvidia-smi --query-gpu=name --format=csv,noheader 2>/dev/null | head -1)
-case "$gpu_name" in *H200*) tag=h200 ;; *) tag=h100 ;; esac
+source "$(dirname "$0")/common.sh"
 work=$(mktemp -d)/${tag}_checks_effect
-mkdir -p "$OUT" "$work"
-summary="$OUT/summary.txt"
-{
-  echo "# run_checks_effect.sh $(date -u +%Y-%m-%dT%H:%M:%SZ)"
-  nvidia-smi --query-gpu=name,driver_version,memory.total,clocks.max.sm --format=csv,noheader 2>/dev/null
-} > "$summary"
+mkdir -p "$work"
+start_summary run_checks_effect.sh
 run() {  # label plan-bench-args...
   local label=$1; shift
-  if (( $(date +%s) - t0 > budget )); then echo "$label: not run (budget)" >> "$summary"; return; fi
-  local s; s=$(date +%s)
-  "$vapr" plan-bench --backend cuda --quiet --seeds default --seed 1 --problems 100 --no-kernel-timing \
-    --formats json,csv --out "$work/$label" "$@" > "$work/$label.log" 2>&1
-  local rc=$?
-  echo "$label: exit $rc, $(( $(date +%s) - s )) s" >> "$summary"
-  (( rc == 0 )) || tail -3 "$work/$label.log" >> "$summary"
+  plan_bench_step "$label" --seeds default --seed 1 --problems 100 "$@"
 }
 mbm=data/mbm/mb_set.json
 s1=data/mbm/perturbed/mb_set_perturbed_s1.json
@@ -49,5 +35,5 @@ done
 run shipped_quantized --dataset $mbm --precision configs/precision/vapr_default.yaml fp16 e4m3 --checks quantized
 run shipped_fp32checks --dataset $mbm --precision configs/precision/vapr_default.yaml --checks fp32
 tar -C "$(dirname "$work")" -czf "$OUT/checks_effect.tar.gz" "$(basename "$work")"
-echo "total $(( $(date +%s) - t0 )) s" >> "$summary"
+echo "total $(elapsed) s" >> "$summary"
 cat "$summary"

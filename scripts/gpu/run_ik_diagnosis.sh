@@ -11,30 +11,16 @@
 # Binary: VAPR_BIN (a bundle). Stops starting runs after BUDGET seconds (default 540).
 # $OUT gets ik_diagnosis.tar.gz (traces/<gpu>_ik_diagnosis/: one JSON + CSV per run) and summary.txt.
 set -uo pipefail
-# A bundle built on another machine looks for data/ where it was built: point it here.
-export VAPR_DATA_DIR=${VAPR_DATA_DIR:-$PWD/data}
-t0=$(date +%s)
 OUT=${OUT:-$PWD/ik_out}
 vapr=${VAPR_BIN:-.gpu_bundle/bin/vapr}
 budget=${BUDGET:-540}
-gpu_name=$(nvidia-smi --query-gpu=name --format=csv,noheader 2>/dev/null | head -1)
-case "$gpu_name" in *H200*) tag=h200 ;; *) tag=h100 ;; esac
+source "$(dirname "$0")/common.sh"
 work=$(mktemp -d)/${tag}_ik_diagnosis
-mkdir -p "$OUT" "$work"
-summary="$OUT/summary.txt"
-{
-  echo "# run_ik_diagnosis.sh $(date -u +%Y-%m-%dT%H:%M:%SZ)"
-  nvidia-smi --query-gpu=name,driver_version,memory.total,clocks.max.sm --format=csv,noheader 2>/dev/null
-} > "$summary"
+mkdir -p "$work"
+start_summary run_ik_diagnosis.sh
 run() {  # label dataset extra-args...
   local label=$1 dataset=$2; shift 2
-  if (( $(date +%s) - t0 > budget )); then echo "$label: not run (budget)" >> "$summary"; return; fi
-  local s; s=$(date +%s)
-  "$vapr" plan-bench --dataset "$dataset" --backend cuda --quiet --precision fp32 --seeds default \
-    --no-kernel-timing --formats json,csv --out "$work/$label" "$@" > "$work/$label.log" 2>&1
-  local rc=$?
-  echo "$label: exit $rc, $(( $(date +%s) - s )) s: $* $(grep -E '^\| *all' "$work/$label.log" | head -1)" >> "$summary"
-  (( rc == 0 )) || tail -3 "$work/$label.log" >> "$summary"
+  plan_bench_step "$label" --dataset "$dataset" --precision fp32 --seeds default "$@"
 }
 p=data/mbm/perturbed
 run mbm data/mbm/mb_set.json
@@ -47,5 +33,5 @@ run s1_ik_seeds1000 $p/mb_set_perturbed_s1.json --ik-seeds 1000
 run s2 $p/mb_set_perturbed_s2.json
 run s3 $p/mb_set_perturbed_s3.json
 tar -C "$(dirname "$work")" -czf "$OUT/ik_diagnosis.tar.gz" "$(basename "$work")"
-echo "total $(( $(date +%s) - t0 )) s" >> "$summary"
+echo "total $(elapsed) s" >> "$summary"
 cat "$summary"

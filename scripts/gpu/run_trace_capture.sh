@@ -13,32 +13,15 @@
 # bench.tar.gz, ncu.tar.gz, search.tar.gz (6: `vapr search` in the time left, CALL_BUDGET s
 # in all, resumed from reports/search/h100/search_state.json) and summary.txt.
 set -uo pipefail
-# A bundle built on another machine looks for data/ where it was built: point it here.
-export VAPR_DATA_DIR=${VAPR_DATA_DIR:-$PWD/data}
-t0=$(date +%s)
 OUT=${OUT:-$PWD/trace_out}
 vapr=${VAPR_BIN:-.gpu_bundle/bin/vapr}
 dataset=${DATASET:-data/mbm/mb_set.json}
 problems=${TRACE_PROBLEMS:-6}
+# tag: the GPU's folder, traces/h100 or traces/h200 (the model calibrates on the card named there).
+source "$(dirname "$0")/common.sh"
 work=$(mktemp -d)
-# Folder tag of the GPU: traces/h100, traces/h200 (the model calibrates on the card named there).
-gpu_name=$(nvidia-smi --query-gpu=name --format=csv,noheader 2>/dev/null | head -1)
-case "$gpu_name" in *H200*) tag=h200 ;; *) tag=h100 ;; esac
-summary="$OUT/summary.txt"
-mkdir -p "$OUT" "$work/traces/$tag" "$work/traces/${tag}_sweep" "$work/traces/${tag}_proxy" "$work/dumps" "$work/bench" "$work/ncu"
-elapsed() { echo $(( $(date +%s) - t0 )); }
-{
-  echo "# run_trace_capture.sh $(date -u +%Y-%m-%dT%H:%M:%SZ)"
-  nvidia-smi --query-gpu=name,driver_version,memory.total,clocks.max.sm --format=csv,noheader 2>/dev/null
-} > "$summary"
-step() {  # label command...
-  local label=$1; shift
-  local s; s=$(date +%s)
-  "$@" > "$work/$label.log" 2>&1
-  local rc=$?
-  echo "$label: exit $rc, $(( $(date +%s) - s )) s (at $(elapsed) s)" >> "$summary"
-  (( rc == 0 )) || tail -5 "$work/$label.log" >> "$summary"
-}
+mkdir -p "$work/traces/$tag" "$work/traces/${tag}_sweep" "$work/traces/${tag}_proxy" "$work/dumps" "$work/bench" "$work/ncu"
+start_summary run_trace_capture.sh
 common=(--dataset "$dataset" --backend cuda --quiet)
 step default "$vapr" plan-bench "${common[@]}" --precision fp32 fp16 e4m3 --seeds default --problems "$problems" \
   --trace-dir "$work/traces/$tag" --dump-tensors "$work/dumps" --dump-values 2048 --formats json --out "$work/bench/capture_default"

@@ -11,42 +11,20 @@ by reason. Writes OUT/README.md and OUT/checks_effect.json (schema vapr.checks-e
 """
 import argparse
 import collections
-import csv
 import json
 import os
 import sys
-import tempfile
+
+from atomic_write import write_atomically
+from plan_bench_runs import device_call, labels_in, read_run
 
 SCHEMA = "vapr.checks-effect/1"
-
-
-def fail(message):
-    print(f"summarize_checks_effect: {message}", file=sys.stderr)
-    sys.exit(2)
-
-
-def write_atomically(path, text):
-    folder = os.path.dirname(os.path.abspath(path))
-    os.makedirs(folder, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=folder, prefix=os.path.basename(path) + ".tmp.")
-    with os.fdopen(fd, "w", encoding="utf-8") as f:
-        f.write(text)
-    os.replace(tmp, path)
+PROGRAM = "summarize_checks_effect"
 
 
 def rows_of(folder, label):
-    path = os.path.join(folder, label + ".csv")
-    meta_path = os.path.join(folder, label + ".json")
-    try:
-        with open(path, newline="", encoding="utf-8") as f:
-            records = list(csv.DictReader(f))
-        with open(meta_path, encoding="utf-8") as f:
-            meta = json.load(f)
-    except (OSError, json.JSONDecodeError) as e:
-        fail(f"{label}: {e}")
-    for key in ("run", "env", "skipped", "success", "attempts", "planning_ms", "reason"):
-        if records and key not in records[0]:
-            fail(f"{path}: column '{key}' missing")
+    records, meta = read_run(PROGRAM, folder, label,
+                             ("run", "env", "skipped", "success", "attempts", "planning_ms", "reason"))
     checks = meta.get("policies", {}).get("feasibility_checks", "?")
     groups = collections.defaultdict(list)
     for r in records:
@@ -68,19 +46,14 @@ def main():
     ap.add_argument("--runs", required=True, help="folder of <label>.csv/.json from run_checks_effect.sh")
     ap.add_argument("--out", required=True, help="output folder")
     args = ap.parse_args()
-    if not os.path.isdir(args.runs):
-        fail(f"--runs {args.runs}: not a folder")
-    labels = sorted(f[:-4] for f in os.listdir(args.runs) if f.endswith(".csv"))
-    if not labels:
-        fail(f"{args.runs}: no <label>.csv files")
+    labels = labels_in(PROGRAM, args.runs)
     rows = [row for label in labels for row in rows_of(args.runs, label)]
     fp32 = {(r["dataset"], r["env"]): r for r in rows if r["precision"] == "fp32"}
     for r in rows:
         base = fp32.get((r["dataset"], r["env"]))
         r["fp32_success"] = base["success"] if base and r["precision"] != "fp32" else None
         r["fp32_attempts"] = base["attempts"] if base and r["precision"] != "fp32" else None
-    call = os.path.join(args.runs, "device_call_summary.txt")
-    measured = open(call).read().splitlines()[:2] if os.path.exists(call) else ["unknown", "unknown"]
+    measured = device_call(args.runs)
     command = "scripts/gpu/summarize_checks_effect.py " + " ".join(sys.argv[1:])
     lines = ["# Quantized feasibility checks: the shipped configurations planned under them", "",
              f"- made by: `{command}` from `{os.path.relpath(args.runs)}` (`scripts/gpu/run_checks_effect.sh`)",

@@ -13,19 +13,16 @@ Writes OUT/README.md and OUT/ik_diagnosis.json (schema vapr.ik-diagnosis/1); pri
 """
 import argparse
 import collections
-import csv
 import json
 import os
 import sys
-import tempfile
+
+from atomic_write import write_atomically
+from plan_bench_runs import device_call, labels_in, read_run
 
 SCHEMA = "vapr.ik-diagnosis/1"
+PROGRAM = "summarize_ik_diagnosis"
 ORDER = ["mbm", "s1", "s2", "s3", "s1_limit_margin0", "s1_ik_buffer0", "s1_both0", "s1_attempts12", "s1_ik_seeds1000"]
-
-
-def fail(message):
-    print(f"summarize_ik_diagnosis: {message}", file=sys.stderr)
-    sys.exit(2)
 
 
 def percentile(sorted_values, q):
@@ -37,18 +34,9 @@ def percentile(sorted_values, q):
 
 
 def summarize_run(folder, label):
-    csv_path = os.path.join(folder, label + ".csv")
-    json_path = os.path.join(folder, label + ".json")
-    try:
-        with open(csv_path, newline="", encoding="utf-8") as f:
-            rows = list(csv.DictReader(f))
-        with open(json_path, encoding="utf-8") as f:
-            meta = json.load(f)
-    except (OSError, json.JSONDecodeError) as e:
-        fail(f"{label}: {e}")
-    for key in ("skipped", "success", "planning_ms", "reason", "ik_pose_ok", "ik_accepted", "ik_seeds", "attempts"):
-        if rows and key not in rows[0]:
-            fail(f"{csv_path}: column '{key}' missing (a plan-bench CSV with IK columns is needed)")
+    rows, meta = read_run(PROGRAM, folder, label,
+                          ("skipped", "success", "planning_ms", "reason", "ik_pose_ok", "ik_accepted", "ik_seeds",
+                           "attempts"))
     planned = [r for r in rows if r["skipped"] == "0"]
     times = sorted(float(r["planning_ms"]) for r in planned)
     failures = [r for r in planned if r["success"] != "1"]
@@ -72,29 +60,14 @@ def summarize_run(folder, label):
     }
 
 
-def write_atomically(path, text):
-    folder = os.path.dirname(os.path.abspath(path))
-    os.makedirs(folder, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=folder, prefix=os.path.basename(path) + ".tmp.")
-    with os.fdopen(fd, "w", encoding="utf-8") as f:
-        f.write(text)
-    os.replace(tmp, path)
-
-
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--runs", required=True, help="folder of <label>.csv/.json from run_ik_diagnosis.sh")
     ap.add_argument("--out", required=True, help="output folder")
     args = ap.parse_args()
-    if not os.path.isdir(args.runs):
-        fail(f"--runs {args.runs}: not a folder")
-    labels = sorted({f[:-4] for f in os.listdir(args.runs) if f.endswith(".csv")},
-                    key=lambda l: (ORDER.index(l) if l in ORDER else len(ORDER), l))
-    if not labels:
-        fail(f"{args.runs}: no <label>.csv files")
+    labels = sorted(labels_in(PROGRAM, args.runs), key=lambda l: (ORDER.index(l) if l in ORDER else len(ORDER), l))
     runs = [summarize_run(args.runs, l) for l in labels]
-    call = os.path.join(args.runs, "device_call_summary.txt")
-    measured = open(call).read().splitlines()[:2] if os.path.exists(call) else ["unknown", "unknown"]
+    measured = device_call(args.runs)
     command = "scripts/gpu/summarize_ik_diagnosis.py " + " ".join(sys.argv[1:])
     lines = ["# Planner robustness: the benchmark, three perturbed copies, and the IK levers", "",
              f"- made by: `{command}` from `{os.path.relpath(args.runs)}` (`scripts/gpu/run_ik_diagnosis.sh`)",

@@ -28,7 +28,8 @@ import shutil
 import statistics
 import subprocess
 import sys
-import tempfile
+
+from atomic_write import write_atomically
 
 SCHEMA = "vapr.roofline/1"
 MEMORY_BOUND_PCT = 60.0
@@ -138,15 +139,6 @@ def summarize(files):
         row["regime"] = regime(row["dram_pct"], row["l2_pct"], row["issue_pct"])
         rows.append(row)
     return rows
-
-
-def write_atomically(path, text):
-    folder = os.path.dirname(os.path.abspath(path))
-    os.makedirs(folder, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=folder, prefix=os.path.basename(path) + ".tmp.")
-    with os.fdopen(fd, "w", encoding="utf-8") as f:
-        f.write(text)
-    os.replace(tmp, path)
 
 
 def markdown(rows, meta):

@@ -8,44 +8,38 @@
 #include <fstream>
 #include <string>
 
+#include "tests/support/config_error.h"
 #include "vapr/core/error.h"
 
 namespace vapr {
 namespace {
 
-std::string error_of(auto&& call) {
-  try {
-    call();
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+using test::config_error_of;
 
 TEST(Document, JsonErrorsNameTheSourceAndPlace) {
   EXPECT_EQ(parse_json(R"({"a": [1, 2], "b": {"c": 3}})", "t.json")["b"]["c"], 3);
-  EXPECT_NE(error_of([] { parse_json(R"({"a": [1, 2)", "t.json"); }).find("t.json: malformed JSON at byte"),
+  EXPECT_NE(config_error_of([] { parse_json(R"({"a": [1, 2)", "t.json"); }).find("t.json: malformed JSON at byte"),
             std::string::npos);
-  EXPECT_EQ(error_of([] { parse_json(R"({"a": 1, "b": {"c": 1, "c": 2}})", "t.json"); }),
+  EXPECT_EQ(config_error_of([] { parse_json(R"({"a": 1, "b": {"c": 1, "c": 2}})", "t.json"); }),
             "t.json: key 'c' appears twice in one object");
   // The same key in two different objects is fine.
   EXPECT_EQ(parse_json(R"({"x": {"k": 1}, "y": {"k": 2}})", "t.json")["y"]["k"], 2);
-  EXPECT_NE(error_of([] { parse_json(R"({"a": 1e99999})", "t.json"); }).find("t.json: malformed JSON"),
+  EXPECT_NE(config_error_of([] { parse_json(R"({"a": 1e99999})", "t.json"); }).find("t.json: malformed JSON"),
             std::string::npos);
 }
 
 TEST(Document, YamlDuplicatesAreRejectedAtEveryDepth) {
   EXPECT_EQ(parse_yaml("a: 1\nb:\n  c: 2\n", "t.yaml")["b"]["c"].as<int>(), 2);
-  EXPECT_EQ(error_of([] { parse_yaml("a: 1\na: 2\n", "t.yaml"); }), "t.yaml: line 2: key 'a' appears twice in one mapping");
-  EXPECT_EQ(error_of([] { parse_yaml("t:\n  - {x: 1, x: 2}\n", "t.yaml"); }),
+  EXPECT_EQ(config_error_of([] { parse_yaml("a: 1\na: 2\n", "t.yaml"); }), "t.yaml: line 2: key 'a' appears twice in one mapping");
+  EXPECT_EQ(config_error_of([] { parse_yaml("t:\n  - {x: 1, x: 2}\n", "t.yaml"); }),
             "t.yaml: line 2: key 'x' appears twice in one mapping");
-  EXPECT_NE(error_of([] { parse_yaml("a: [1,\n", "t.yaml"); }).find("t.yaml: malformed YAML at line"), std::string::npos);
+  EXPECT_NE(config_error_of([] { parse_yaml("a: [1,\n", "t.yaml"); }).find("t.yaml: malformed YAML at line"), std::string::npos);
 }
 
 TEST(Document, FilesThatCannotBeReadAreNamed) {
   const auto dir = std::filesystem::temp_directory_path();
-  EXPECT_EQ(error_of([&] { read_json_file(dir); }), dir.string() + ": is a folder, expected a file");
-  EXPECT_EQ(error_of([&] { read_yaml_file(dir / "vapr_no_such_file.yaml"); }),
+  EXPECT_EQ(config_error_of([&] { read_json_file(dir); }), dir.string() + ": is a folder, expected a file");
+  EXPECT_EQ(config_error_of([&] { read_yaml_file(dir / "vapr_no_such_file.yaml"); }),
             (dir / "vapr_no_such_file.yaml").string() + ": cannot open");
 }
 
