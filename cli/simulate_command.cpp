@@ -24,6 +24,7 @@
 
 #include "cli/commands.h"
 #include "cli/options.h"
+#include "vapr/core/atomic_file.h"
 #include "vapr/core/error.h"
 #include "vapr/core/precision_config.h"
 #include "vapr/gpu_model/converter_timing.h"
@@ -156,12 +157,17 @@ void run_simulate(const SimulateArgs& a, const std::string& command) {
 
   const gpu_model::SimulationResult result = gpu_model::simulate(std::move(in), progress);
   gpu_model::SimulationReportOptions ro;
-  ro.out_dir = a.out.empty() ? default_output_dir("simulate") : fs::path(a.out);
+  const fs::path out_dir = a.out.empty() ? default_output_dir("simulate") : fs::path(a.out);
   ro.gnuplot = gpu_model::find_gnuplot();
   ro.command = command;
-  const gpu_model::SimulationReportFiles files = gpu_model::write_simulation_report(result, ro);
+  // The folder is written whole or not at all: a killed run leaves the earlier report intact.
+  gpu_model::SimulationReportFiles files;
+  write_directory_atomically(out_dir, [&](const fs::path& temporary) {
+    ro.out_dir = temporary;
+    files = gpu_model::write_simulation_report(result, ro);
+  });
   for (const std::string& note : files.notes) progress("simulate: note: " + note);
-  progress(fmt::format("simulate: wrote {} files to {}", files.written.size(), ro.out_dir.string()));
+  progress(fmt::format("simulate: wrote {} files to {}", files.written.size(), out_dir.string()));
   std::fputs(gpu_model::simulation_summary(result).c_str(), stdout);
 }
 

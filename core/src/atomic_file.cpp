@@ -50,10 +50,45 @@ int remove_stale_temporaries(const std::filesystem::path& path) {
     const long pid = std::strtol(pid_text.c_str(), nullptr, 10);
     if (pid > 0 && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) {
       std::error_code remove_ec;
-      if (std::filesystem::remove(entry.path(), remove_ec)) ++removed;
+      if (std::filesystem::remove_all(entry.path(), remove_ec) > 0) ++removed;
     }
   }
   return removed;
+}
+
+void write_directory_atomically(const std::filesystem::path& dir,
+                                const std::function<void(const std::filesystem::path& temporary)>& write) {
+  namespace fs = std::filesystem;
+  const fs::path target = dir.has_filename() ? dir : dir.parent_path();  // "out/" names "out"
+  std::error_code ec;
+  if (target.has_parent_path()) fs::create_directories(target.parent_path(), ec);
+  remove_stale_temporaries(target);
+  const fs::path temp = target.string() + fmt::format(".tmp.{}", ::getpid());
+  fs::remove_all(temp, ec);
+  fs::create_directories(temp, ec);
+  if (ec) throw Error(fmt::format("{}: cannot create: {}", temp.string(), ec.message()));
+  try {
+    write(temp);
+  } catch (...) {
+    fs::remove_all(temp, ec);
+    throw;
+  }
+  if (fs::exists(target) && !fs::is_directory(target)) {
+    fs::remove_all(temp, ec);
+    throw Error(fmt::format("{}: exists and is not a folder", target.string()));
+  }
+  if (!fs::exists(target)) {
+    fs::rename(temp, target, ec);
+    if (ec) throw Error(fmt::format("{}: cannot rename into place: {}", target.string(), ec.message()));
+    return;
+  }
+  // Swap the two folders in one step, then remove the earlier one (now at the temporary name).
+  if (::renameat2(AT_FDCWD, temp.c_str(), AT_FDCWD, target.c_str(), RENAME_EXCHANGE) != 0) {
+    const std::string why = std::strerror(errno);
+    fs::remove_all(temp, ec);
+    throw Error(fmt::format("{}: cannot replace with the new report: {}", target.string(), why));
+  }
+  fs::remove_all(temp, ec);
 }
 
 FileLock::FileLock(const std::filesystem::path& path) {

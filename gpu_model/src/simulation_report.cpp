@@ -112,7 +112,7 @@ void run_gnuplot(const SimulationReportOptions& o, const std::string& name, Simu
                                       o.gnuplot, tmp.filename().string(), name, log.filename().string());
   std::error_code ec;
   if (std::system(cmd.c_str()) != 0 || !fs::exists(tmp)) {
-    files.notes.push_back(fmt::format("gnuplot failed on {}.gp; see {}", name, log.string()));
+    files.notes.push_back(fmt::format("gnuplot failed on {}.gp; see {} in the report folder", name, log.filename().string()));
     fs::remove(tmp, ec);
     return;
   }

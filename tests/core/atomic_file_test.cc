@@ -82,5 +82,35 @@ TEST(FileLock, RemovesTheTemporariesOfDeadRunsOnly) {
   std::filesystem::remove_all(dir);
 }
 
+// A report folder is replaced whole: a failing writer leaves the earlier folder as it was, and
+// a killed run's temporary folder is removed by the next run (issue 15: simulate --out mixed
+// new and old files after a kill -9).
+TEST(AtomicDirectory, ReplacesWholeOrNotAtAll) {
+  const auto base = std::filesystem::temp_directory_path() / ("vapr_dir_test_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(base);
+  const auto out = base / "report";
+  write_directory_atomically(out, [](const std::filesystem::path& d) {
+    std::ofstream(d / "a.txt") << "first";
+    std::ofstream(d / "old_only.txt") << "x";
+  });
+  EXPECT_EQ(read(out / "a.txt"), "first");
+  EXPECT_THROW(write_directory_atomically(out,
+                                          [](const std::filesystem::path& d) {
+                                            std::ofstream(d / "a.txt") << "half";
+                                            throw Error("killed");
+                                          }),
+               Error);
+  EXPECT_EQ(read(out / "a.txt"), "first");
+  const auto stale = base / "report.tmp.999999999";
+  std::filesystem::create_directories(stale);
+  std::ofstream(stale / "a.txt") << "stale";
+  write_directory_atomically(out, [](const std::filesystem::path& d) { std::ofstream(d / "a.txt") << "second"; });
+  EXPECT_EQ(read(out / "a.txt"), "second");
+  EXPECT_FALSE(std::filesystem::exists(out / "old_only.txt"));  // the whole folder was replaced
+  EXPECT_FALSE(std::filesystem::exists(stale));
+  for (const auto& e : std::filesystem::directory_iterator(base)) EXPECT_EQ(e.path().filename(), "report");
+  std::filesystem::remove_all(base);
+}
+
 }  // namespace
 }  // namespace vapr

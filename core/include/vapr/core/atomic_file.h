@@ -3,6 +3,7 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <string_view>
 
 namespace vapr {
@@ -10,9 +11,16 @@ namespace vapr {
 /// Writes `content` to `path` atomically (creating parent folders); throws vapr::Error.
 void write_file_atomically(const std::filesystem::path& path, std::string_view content);
 
-/// Deletes the temporaries `path.tmp.<pid>` that a killed run left beside `path` (those whose
-/// process no longer exists); returns how many. A live run's temporary is left alone.
+/// Deletes the temporaries `path.tmp.<pid>` (files or folders) that a killed run left beside
+/// `path` (those whose process no longer exists); returns how many. A live run's are left alone.
 int remove_stale_temporaries(const std::filesystem::path& path);
+
+/// Writes a report folder whole or not at all: `write` fills a sibling temporary folder
+/// (`dir.tmp.<pid>`), which then takes `dir`'s place in one atomic exchange (renameat2), and the
+/// earlier folder is removed. A run that fails or is killed leaves the earlier `dir` as it was;
+/// its temporary is removed by the next run. Throws vapr::Error.
+void write_directory_atomically(const std::filesystem::path& dir,
+                                const std::function<void(const std::filesystem::path& temporary)>& write);
 
 /// An exclusive advisory lock (flock) on `path.lock`, held for the object's lifetime, so that
 /// two runs never share one state file: the second gets a ConfigError naming the file instead
