@@ -160,6 +160,7 @@ void run_simulate(const SimulateArgs& a, const std::string& command) {
   const fs::path out_dir = a.out.empty() ? default_output_dir("simulate") : fs::path(a.out);
   ro.gnuplot = gpu_model::find_gnuplot();
   ro.command = command;
+  ro.path_base = root;
   // The folder is written whole or not at all: a killed run leaves the earlier report intact.
   gpu_model::SimulationReportFiles files;
   write_directory_atomically(out_dir, [&](const fs::path& temporary) {

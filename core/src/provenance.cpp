@@ -58,6 +58,17 @@ std::string utc_timestamp() {
   return buffer;
 }
 
+std::string path_for_report(const std::filesystem::path& path, const std::filesystem::path& base) {
+  if (base.empty() || path.empty()) return path.string();
+  std::error_code ec;
+  const std::filesystem::path full = std::filesystem::weakly_canonical(path, ec);
+  const std::filesystem::path root = std::filesystem::weakly_canonical(base, ec);
+  if (ec) return path.string();
+  const std::filesystem::path rel = full.lexically_relative(root);
+  if (rel.empty() || *rel.begin() == "..") return path.string();
+  return rel.string();
+}
+
 std::string content_hash(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in || std::filesystem::is_directory(path))

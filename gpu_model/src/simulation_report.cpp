@@ -395,7 +395,7 @@ std::string markdown(const SimulationResult& r, const SimulationReportOptions& o
       "Converter timing from `{}` (worst case over each configuration's formats; "
       "`gpu_model/include/vapr/gpu_model/converter_timing.h`).\n\n",
       placement_name(mo.placement), mo.l2_usable_fraction, mo.overlap, mo.launch_us,
-      mo.measured_bandwidth ? "measured copy (where a profile has one)" : "peak", in.converter_file);
+      mo.measured_bandwidth ? "measured copy (where a profile has one)" : "peak", path_for_report(in.converter_file, o.path_base));
 
   out("## Inputs\n\n| configuration | file |");
   for (std::string_view t : core::kTensorNames) out(" {} |", t);
@@ -403,7 +403,7 @@ std::string markdown(const SimulationResult& r, const SimulationReportOptions& o
   for (size_t i = 0; i < core::kTensorCount + 3; ++i) out("---|");
   out("\n");
   for (const SimulationConfig& c : in.configs) {
-    out("| {} | {} |", c.config.name, c.file.empty() ? "-" : c.file);
+    out("| {} | {} |", c.config.name, c.file.empty() ? "-" : path_for_report(c.file, o.path_base));
     for (const core::FpFormat& f : c.config.formats) out(" {} |", core::format_name(f));
     out(" {:g} | {:g} | {:g} |\n", c.converter.latency_cycles, c.converter.values_per_cycle_per_sm,
         c.converter.sm_issue_slots_per_value);
@@ -413,13 +413,13 @@ std::string markdown(const SimulationResult& r, const SimulationReportOptions& o
     out("| {} | {:g} | {:g} | {:g} | {:g}{} | {} |\n", d.name, d.sms.value, d.sm_clock_mhz.value, d.l2_size_mib.value,
         d.dram_bandwidth_gbps.value,
         d.measured_copy_bandwidth_gbps ? fmt::format(" ({:g} measured)", d.measured_copy_bandwidth_gbps->value) : "",
-        d.file);
+        path_for_report(d.file, o.path_base));
   out("\n| trace | file | gpu | calibrated on | ik_seeds | to_seeds | records | measured FP32 (ms) |\n"
       "|---|---|---|---|---|---|---|---|\n");
   for (const SimulationTrace& t : in.traces) {
     double measured = 0;
     for (const core::KernelInvocation& k : t.trace.invocations) measured += k.time_us * static_cast<double>(k.count());
-    out("| {} | {} | {} | {} | {} | {} | {} | {:.3f} |\n", t.label, t.file, t.gpu.empty() ? "-" : t.gpu,
+    out("| {} | {} | {} | {} | {} | {} | {} | {:.3f} |\n", t.label, path_for_report(t.file, o.path_base), t.gpu.empty() ? "-" : t.gpu,
         t.measured_on.name, t.ik_seeds ? std::to_string(t.ik_seeds) : "-",
         t.to_seeds ? std::to_string(t.to_seeds) : "-", t.trace.invocations.size(), measured / 1e3);
   }
@@ -546,11 +546,11 @@ Json result_json(const SimulationResult& r, const SimulationReportOptions& o, co
                 {"overlap", in.options.overlap},
                 {"launch_us", in.options.launch_us},
                 {"measured_bandwidth", in.options.measured_bandwidth},
-                {"converter_timing", in.converter_file}};
+                {"converter_timing", path_for_report(in.converter_file, o.path_base)}};
   for (const SimulationConfig& c : in.configs) {
     Json cj;
     cj["name"] = c.config.name;
-    cj["file"] = c.file;
+    cj["file"] = path_for_report(c.file, o.path_base);
     for (size_t t = 0; t < core::kTensorCount; ++t) cj["tensors"][std::string(core::kTensorNames[t])] = core::format_name(c.config.formats[t]);
     cj["converter"] = {{"latency_cycles", c.converter.latency_cycles},
                        {"values_per_cycle_per_sm", c.converter.values_per_cycle_per_sm},
@@ -558,10 +558,10 @@ Json result_json(const SimulationResult& r, const SimulationReportOptions& o, co
     j["configs"].push_back(cj);
   }
   for (const DeviceProfile& d : in.devices)
-    j["devices"].push_back({{"name", d.name}, {"file", d.file}, {"l2_mib", d.l2_size_mib.value}, {"sms", d.sms.value},
+    j["devices"].push_back({{"name", d.name}, {"file", path_for_report(d.file, o.path_base)}, {"l2_mib", d.l2_size_mib.value}, {"sms", d.sms.value},
                             {"sm_clock_mhz", d.sm_clock_mhz.value}, {"dram_gbps", d.dram_bandwidth_gbps.value}});
   for (const SimulationTrace& t : in.traces)
-    j["traces"].push_back({{"label", t.label}, {"file", t.file}, {"env", t.env}, {"seeds", t.seeds}, {"gpu", t.gpu},
+    j["traces"].push_back({{"label", t.label}, {"file", path_for_report(t.file, o.path_base)}, {"env", t.env}, {"seeds", t.seeds}, {"gpu", t.gpu},
                            {"ik_seeds", t.ik_seeds}, {"to_seeds", t.to_seeds}, {"calibrated_on", t.measured_on.name},
                            {"records", t.trace.invocations.size()}});
   j["speedups"] = Json::array();

@@ -14,6 +14,9 @@ std::string cpu_description();
 std::string git_revision();
 /// Current UTC time, ISO 8601.
 std::string utc_timestamp();
+/// `path` relative to `base` when it lies inside it (reports name repository files the same way
+/// on every machine), else `path` unchanged. An empty base leaves every path as it is.
+std::string path_for_report(const std::filesystem::path& path, const std::filesystem::path& base);
 /// "fnv1a64:<16 hex digits>" of a file's bytes: what a state file is keyed by, so that another
 /// file with the same name (or the same file edited) never resumes from stale results.
 /// Throws vapr::ConfigError when the file cannot be read.

@@ -29,6 +29,7 @@ struct SimulationReportOptions {
   std::filesystem::path out_dir;
   std::string gnuplot;  ///< gnuplot executable; "" skips the PNGs
   std::string command;  ///< the command line, for the report's provenance
+  std::filesystem::path path_base;  ///< files inside it are named relative to it (the repository root)
 };
 
 struct SimulationReportFiles {
