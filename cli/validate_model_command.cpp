@@ -125,7 +125,7 @@ void add_validate_model_command(CLI::App& app) {
         "| run | shapes (unmatched) | kernels within 10% | IK measured / predicted | TO measured / predicted | "
         "run measured / predicted | speedup error | run time error | tensor kernels measured / predicted | "
         "tensor kernels speedup error |\n|---|---|---|---|---|---|---|---|---|---|\n",
-        command_line(), utc_timestamp(), git_revision(), device_name, timing.file);
+        command_line(), utc_timestamp(), git_revision(), device_name, path_for_report(timing.file, root));
     nlohmann::ordered_json j;
     j["schema"] = "vapr.model-validation/1";
     j["command"] = command_line();
@@ -137,6 +137,10 @@ void add_validate_model_command(CLI::App& app) {
         "predicted_speedup,time_error\n";
     double sum_abs_pp = 0, max_abs_pp = 0, sum_abs_tensor_pp = 0, max_abs_tensor_pp = 0;
     size_t shapes = 0, within = 0;
+    // The trivial predictor beside the model: "no change" (every speedup 1.00, every narrow
+    // kernel as fast as its FP32 call). A model that does not beat it shows nothing.
+    double none_sum_pp = 0, none_max_pp = 0, none_sum_tensor_pp = 0, none_max_tensor_pp = 0;
+    size_t none_within = 0;
     for (const gpu_model::PathComparison& r : results) {
       const auto& ik = r.phases[static_cast<int>(core::Phase::kIk)];
       const auto& to = r.phases[static_cast<int>(core::Phase::kTrajopt)];
@@ -154,6 +158,14 @@ void add_validate_model_command(CLI::App& app) {
       max_abs_tensor_pp = std::max(max_abs_tensor_pp, std::abs(tk.speedup_error_pp()));
       shapes += r.shapes.size();
       within += r.kernels_within_10pct;
+      const double none_pp = 100.0 * (1.0 - r.total.measured_speedup());
+      const double none_tensor_pp = 100.0 * (1.0 - tk.measured_speedup());
+      none_sum_pp += std::abs(none_pp);
+      none_max_pp = std::max(none_max_pp, std::abs(none_pp));
+      none_sum_tensor_pp += std::abs(none_tensor_pp);
+      none_max_tensor_pp = std::max(none_max_tensor_pp, std::abs(none_tensor_pp));
+      for (const gpu_model::ShapeComparison& s : r.shapes)
+        if (s.measured_us > 0 && std::abs(s.fp32_us / s.measured_us - 1.0) < 0.10) ++none_within;
       nlohmann::ordered_json jr = {{"run", r.label},
                                    {"storage", r.storage},
                                    {"unmatched_shapes", r.unmatched_shapes},
@@ -185,10 +197,20 @@ void add_validate_model_command(CLI::App& app) {
                       results.size(), mean_pp, max_abs_pp, mean_tensor_pp, max_abs_tensor_pp, within, shapes,
                       shapes ? 100.0 * static_cast<double>(within) / static_cast<double>(shapes) : 0.0,
                       out.filename().string() + "_shapes.csv");
+    const double n_runs = static_cast<double>(results.size());
+    md += fmt::format("The no-change predictor on the same runs: mean {:.1f} pp, largest {:.1f} pp (tensor kernels: mean "
+                      "{:.1f} pp, largest {:.1f} pp); {} of {} call shapes within 10%.\n",
+                      none_sum_pp / n_runs, none_max_pp, none_sum_tensor_pp / n_runs, none_max_tensor_pp, none_within,
+                      shapes);
     j["summary"] = {{"runs", results.size()}, {"mean_abs_speedup_error_pp", mean_pp},
                     {"mean_abs_tensor_kernel_speedup_error_pp", mean_tensor_pp},
                     {"max_abs_tensor_kernel_speedup_error_pp", max_abs_tensor_pp},
-                    {"max_abs_speedup_error_pp", max_abs_pp}, {"shapes", shapes}, {"shapes_within_10pct", within}};
+                    {"max_abs_speedup_error_pp", max_abs_pp}, {"shapes", shapes}, {"shapes_within_10pct", within},
+                    {"no_change", {{"mean_abs_speedup_error_pp", none_sum_pp / n_runs},
+                                   {"max_abs_speedup_error_pp", none_max_pp},
+                                   {"mean_abs_tensor_kernel_speedup_error_pp", none_sum_tensor_pp / n_runs},
+                                   {"max_abs_tensor_kernel_speedup_error_pp", none_max_tensor_pp},
+                                   {"shapes_within_10pct", none_within}}}};
 
     // A folder the user named must be there; the defaults may be missing (a checkout without
     // those measurements), and the report says that the section was skipped.
@@ -200,24 +222,56 @@ void add_validate_model_command(CLI::App& app) {
     if (a->proxy != "none" && fs::exists(proxy_dir / "proxy_measured.json")) {
       const gpu_model::ProxyValidation pv = gpu_model::compare_proxy(proxy_dir, gpu_model::ModelOptions{});
       const std::vector<gpu_model::ProxyComparison>& proxy = pv.runs;
-      md += fmt::format("\n## Traffic proxy ({}; SM placement, {:.0f} thread instructions a value)\n\n"
+      md += fmt::format("\n## Traffic proxy ({}, {} SMs{}; SM placement, {:.0f} thread instructions a value)\n\n"
+                        "Beside the model stand two baselines: no change (speedup 1.00) and the byte ratio (FP32 "
+                        "bytes over packed bytes).\n\n"
                         "| values | width | FP32 us | measured us | predicted us | measured speedup | predicted speedup | "
-                        "error |\n|---|---|---|---|---|---|---|---|\n",
-                        pv.device, pv.instructions_per_value);
-      double psum = 0;
+                        "error | no-change error | byte-ratio error |\n|---|---|---|---|---|---|---|---|---|---|\n",
+                        pv.device, pv.sms,
+                        pv.mps_active_thread_percentage.empty() ? ""
+                                                                : ", MPS active threads " + pv.mps_active_thread_percentage + "%",
+                        pv.instructions_per_value);
+      // Mean and worst |error| of each predictor, over all points and over the points where
+      // the measured speedup moved by 5% or more (where a predictor has something to get right).
+      struct Score {
+        double sum = 0, worst = 0;
+        int n = 0;
+        void add(double e) { sum += std::abs(e), worst = std::max(worst, std::abs(e)), ++n; }
+        std::string text() const { return n ? fmt::format("{:.1f} / {:.1f} pp", sum / n, worst) : "-"; }
+      };
+      Score model_all, none_all, bytes_all, model_moved, none_moved, bytes_moved;
       for (const gpu_model::ProxyComparison& c : proxy) {
-        md += fmt::format("| {} | {} | {:.2f} | {:.2f} | {:.2f} | {:.3f} | {:.3f} | {:+.1f} pp |\n", c.values, c.width,
-                          c.fp32_us, c.measured_us, c.predicted_us, c.measured_speedup(), c.predicted_speedup(),
-                          c.speedup_error_pp());
-        psum += std::abs(c.speedup_error_pp());
+        md += fmt::format("| {} | {} | {:.2f} | {:.2f} | {:.2f} | {:.3f} | {:.3f} | {:+.1f} pp | {:+.1f} pp | {:+.1f} pp |\n",
+                          c.values, c.width, c.fp32_us, c.measured_us, c.predicted_us, c.measured_speedup(),
+                          c.predicted_speedup(), c.speedup_error_pp(), c.no_change_error_pp(), c.byte_ratio_error_pp());
+        model_all.add(c.speedup_error_pp());
+        none_all.add(c.no_change_error_pp());
+        bytes_all.add(c.byte_ratio_error_pp());
+        if (std::abs(c.measured_speedup() - 1.0) >= 0.05) {
+          model_moved.add(c.speedup_error_pp());
+          none_moved.add(c.no_change_error_pp());
+          bytes_moved.add(c.byte_ratio_error_pp());
+        }
         j["proxy"].push_back({{"values", c.values}, {"width", c.width}, {"fp32_us", c.fp32_us},
                               {"measured_us", c.measured_us}, {"predicted_us", c.predicted_us},
                               {"measured_speedup", c.measured_speedup()}, {"predicted_speedup", c.predicted_speedup()},
-                              {"speedup_error_pp", c.speedup_error_pp()}});
+                              {"speedup_error_pp", c.speedup_error_pp()}, {"no_change_error_pp", c.no_change_error_pp()},
+                              {"byte_ratio_error_pp", c.byte_ratio_error_pp()}});
       }
-      if (!proxy.empty())
-        md += fmt::format("\nMean |speedup error| over {} proxy runs: {:.1f} pp.\n", proxy.size(),
-                          psum / static_cast<double>(proxy.size()));
+      if (!proxy.empty()) {
+        md += fmt::format("\nMean / worst |speedup error| over {} proxy points: model {}, no change {}, byte ratio {}.\n",
+                          proxy.size(), model_all.text(), none_all.text(), bytes_all.text());
+        md += fmt::format("Over the {} points whose measured speedup moved by 5% or more: model {}, no change {}, "
+                          "byte ratio {}.\n",
+                          model_moved.n, model_moved.text(), none_moved.text(), bytes_moved.text());
+        j["proxy_summary"] = {{"device", pv.device}, {"sms", pv.sms}, {"points", proxy.size()},
+                              {"moved_points", model_moved.n},
+                              {"mean_abs_error_pp", {{"model", model_all.sum / model_all.n},
+                                                     {"no_change", none_all.sum / none_all.n},
+                                                     {"byte_ratio", bytes_all.sum / bytes_all.n}}},
+                              {"worst_abs_error_pp", {{"model", model_all.worst}, {"no_change", none_all.worst},
+                                                      {"byte_ratio", bytes_all.worst}}}};
+      }
     }
     const fs::path ncu_dir = a->ncu.empty() ? root / "traces" / "h100_ncu" : fs::path(a->ncu);
     if (!a->ncu.empty() && a->ncu != "none" && !fs::is_directory(ncu_dir))

@@ -11,6 +11,7 @@
 
 #include "vapr/core/catalog.h"
 #include "vapr/core/document.h"
+#include "vapr/core/number.h"
 #include "vapr/core/error.h"
 #include "vapr/gpu_model/simulation.h"
 
@@ -101,8 +102,18 @@ ProxyValidation compare_proxy(const std::filesystem::path& dir, const ModelOptio
   ProxyValidation out;
   const std::string profile = infer_trace_device(j.value("gpu", ""), file);
   if (profile.empty()) throw Error(fmt::format("{}: no device profile for GPU \"{}\"", file.string(), j.value("gpu", "")));
-  const DeviceProfile device = find_device_profile(profile);
+  DeviceProfile device = find_device_profile(profile);
   out.device = device.name;
+  out.sms = static_cast<int>(device.sms.value);
+  if (j.contains("sms")) {
+    out.sms = static_cast<int>(check_whole(file.string() + ": field 'sms'", j.at("sms").get<double>(), 1, 1024));
+    if (out.sms != static_cast<int>(device.sms.value)) {
+      device.sms.value = out.sms;
+      device.sms.source = "the SM count the proxy's runtime reported (an MPS slice of the profile's GPU)";
+    }
+  }
+  if (j.contains("mps_active_thread_percentage") && j.at("mps_active_thread_percentage").is_string())
+    out.mps_active_thread_percentage = j.at("mps_active_thread_percentage").get<std::string>();
   ModelOptions o = options;
   o.placement = Placement::kSmInstructions;
   out.instructions_per_value = proxy_instructions_per_value(j.at("alu_ops_per_value").get<int>());

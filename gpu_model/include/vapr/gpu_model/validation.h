@@ -80,17 +80,26 @@ struct ProxyComparison {
   double measured_speedup() const { return measured_us > 0 ? fp32_us / measured_us : 0; }
   double predicted_speedup() const { return predicted_us > 0 ? fp32_us / predicted_us : 0; }
   double speedup_error_pp() const { return 100.0 * (predicted_speedup() - measured_speedup()); }
+  /// The two baselines every prediction stands beside: "no change" (1.00) and the byte ratio
+  /// (FP32 bytes over packed bytes: floor(32 / width) values a word).
+  double byte_ratio_speedup() const { return width >= 32 ? 1.0 : static_cast<double>(32 / width); }
+  double no_change_error_pp() const { return 100.0 * (1.0 - measured_speedup()); }
+  double byte_ratio_error_pp() const { return 100.0 * (byte_ratio_speedup() - measured_speedup()); }
 };
 
 struct ProxyValidation {
   std::string device;  ///< the profile of the GPU the proxy ran on
+  int sms = 0;         ///< SMs the runtime reported (an MPS slice has fewer than the profile)
+  std::string mps_active_thread_percentage;  ///< "" when the run was not under MPS
   double instructions_per_value = 0;
   std::vector<ProxyComparison> runs;
 };
 
 /// Reads DIR/proxy_measured.json and DIR/proxy_<N>_fp32.trace.json and predicts every width
 /// (SM placement, the proxy's thread instructions per value) on the profile of the GPU named
-/// in the file. Throws vapr::Error naming the file on bad input.
+/// in the file; a file recording fewer SMs than the profile (an MPS slice) gets the profile with
+/// that SM count. The packed rows only (schema /2's native FP16/FP8 rows are not SM-instruction
+/// conversions). Throws vapr::Error naming the file on bad input.
 ProxyValidation compare_proxy(const std::filesystem::path& dir, const ModelOptions& options);
 
 /// One kernel shape as Nsight Compute measured it (means over its profiled launches).
