@@ -15,7 +15,7 @@ include(cmake/VaprOptions.cmake)
 # Folders in dependency order (a folder may use only those before it).
 add_subdirectory(core)
 add_subdirectory(verify)
-foreach(part rtl synth sim gpu_model planner traces)
+foreach(part rtl synth gpu_model sim planner traces)  # each after what it links
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})
   endif()

@@ -60,7 +60,12 @@ ConverterTiming load_converter_timing(const std::filesystem::path& path) {
     throw ConfigError(fmt::format("{}: cannot read converter timing (write one with `vapr sim --sweep catalog "
                                   "--out reports/sim`, or pass --converter FILE)",
                                   file));
-  const Json root = vapr::read_json_file(path);
+  return parse_converter_timing(vapr::read_text_file(path), file);
+}
+
+ConverterTiming parse_converter_timing(std::string_view text, std::string_view source) {
+  const std::string file(source);
+  const Json root = vapr::parse_json(text, source);
   const Reader r(file);
   const std::string schema = r.string(root, "", "schema");
   if (schema != kConverterTimingSchema)

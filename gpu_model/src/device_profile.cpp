@@ -93,8 +93,12 @@ double DeviceProfile::dram_bytes_per_sm_cycle(bool measured) const {
 }
 
 DeviceProfile load_device_profile(const std::filesystem::path& path) {
-  const std::string file = path.string();
-  const YAML::Node root = vapr::read_yaml_file(path);
+  return parse_device_profile(vapr::read_text_file(path), path.string());
+}
+
+DeviceProfile parse_device_profile(std::string_view text, std::string_view source) {
+  const std::string file(source);
+  const YAML::Node root = vapr::parse_yaml(text, source);
   if (!root.IsMap()) throw ConfigError(fmt::format("{}:1: expected a mapping of device facts", file));
 
   std::set<std::string, std::less<>> known = {"schema", "name", "description",

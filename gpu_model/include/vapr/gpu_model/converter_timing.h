@@ -56,5 +56,7 @@ struct ConverterTiming {
 /// Reads and validates a table; throws vapr::ConfigError naming the file and the JSON pointer
 /// of the first missing or bad field.
 ConverterTiming load_converter_timing(const std::filesystem::path& file);
+/// The same from text; `source` names it in errors.
+ConverterTiming parse_converter_timing(std::string_view text, std::string_view source);
 
 }  // namespace vapr::gpu_model

@@ -53,6 +53,8 @@ inline constexpr std::string_view kDeviceSchema = "vapr.device/1";
 /// Reads and validates a profile; throws vapr::ConfigError naming the file, line and key
 /// (unknown or missing keys, wrong schema, values that are not finite positive numbers).
 DeviceProfile load_device_profile(const std::filesystem::path& file);
+/// The same from text; `source` names it in errors (the file for load_device_profile).
+DeviceProfile parse_device_profile(std::string_view text, std::string_view source);
 
 /// The folder of the shipped profiles (gpu_model/devices/ of the source tree).
 std::filesystem::path shipped_devices_dir();
