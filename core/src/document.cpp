@@ -13,17 +13,20 @@
 namespace vapr {
 namespace {
 
-// Rejects a YAML mapping that holds one key twice (yaml-cpp keeps both and finds the first).
+// Rejects a YAML mapping that holds one key twice (yaml-cpp keeps both and finds the first),
+// or a key that is not a plain string (YAML's "? [a, b]" complex keys: no vapr schema has them,
+// and reading one as a string throws inside yaml-cpp; found by fuzz_device_profile).
 void check_unique_yaml_keys(const YAML::Node& node, std::string_view source) {
   if (node.IsMap()) {
     std::set<std::string> seen;
     for (const auto& item : node) {
-      if (item.first.IsScalar()) {
-        const std::string key = item.first.Scalar();
-        if (!seen.insert(key).second)
-          throw ConfigError(fmt::format("{}: line {}: key '{}' appears twice in one mapping", source,
-                                        item.first.Mark().line + 1, key));
-      }
+      if (!item.first.IsScalar())
+        throw ConfigError(fmt::format("{}: line {}: a mapping key must be a plain string", source,
+                                      item.first.Mark().line + 1));
+      const std::string key = item.first.Scalar();
+      if (!seen.insert(key).second)
+        throw ConfigError(fmt::format("{}: line {}: key '{}' appears twice in one mapping", source,
+                                      item.first.Mark().line + 1, key));
       check_unique_yaml_keys(item.second, source);
     }
   } else if (node.IsSequence()) {

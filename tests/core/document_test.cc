@@ -34,6 +34,9 @@ TEST(Document, YamlDuplicatesAreRejectedAtEveryDepth) {
   EXPECT_EQ(config_error_of([] { parse_yaml("t:\n  - {x: 1, x: 2}\n", "t.yaml"); }),
             "t.yaml: line 2: key 'x' appears twice in one mapping");
   EXPECT_NE(config_error_of([] { parse_yaml("a: [1,\n", "t.yaml"); }).find("t.yaml: malformed YAML at line"), std::string::npos);
+  // A complex key ("? -", a sequence as key): found by fuzz_device_profile, where reading it
+  // as a string threw inside yaml-cpp.
+  EXPECT_EQ(config_error_of([] { parse_yaml("?\n-\n#-", "t.yaml"); }), "t.yaml: line 2: a mapping key must be a plain string");
 }
 
 TEST(Document, FilesThatCannotBeReadAreNamed) {
