@@ -10,6 +10,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
+include(GNUInstallDirs)
 include(cmake/VaprOptions.cmake)
 
 # Folders in dependency order (a folder may use only those before it).
@@ -32,6 +33,17 @@ endif()
 if(VAPR_BUILD_FUZZERS)
   add_subdirectory(tests/fuzz)
 endif()
+
+# find_package(vapr) and pkg-config for the installed format library (core/), and the vapr command.
+include(CMakePackageConfigHelpers)
+install(EXPORT vaprTargets NAMESPACE vapr:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vapr)
+configure_package_config_file(cmake/vaprConfig.cmake.in ${PROJECT_BINARY_DIR}/vaprConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vapr)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/vaprConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/vaprConfig.cmake ${PROJECT_BINARY_DIR}/vaprConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vapr)
+configure_file(cmake/vapr.pc.in ${PROJECT_BINARY_DIR}/vapr.pc @ONLY)
+install(FILES ${PROJECT_BINARY_DIR}/vapr.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 
 message(STATUS "vapr: CUDA=${VAPR_CUDA} hardware tools=${VAPR_HW} "
                "(verilator=${VAPR_HAVE_VERILATOR} systemc=${VAPR_HAVE_SYSTEMC} yosys=${VAPR_HAVE_YOSYS}) "

@@ -39,3 +39,5 @@ if(VAPR_HAVE_SYSTEMC AND VAPR_HAVE_VERILATOR)
   target_link_libraries(vapr PRIVATE vapr::sim)
   target_compile_definitions(vapr PRIVATE VAPR_WITH_SIM=1)
 endif()
+
+install(TARGETS vapr RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -2,7 +2,9 @@
 # vapr::core: plus name parsing and precision configurations (host only).
 add_library(vapr_core_headers INTERFACE)
 add_library(vapr::core_headers ALIAS vapr_core_headers)
-target_include_directories(vapr_core_headers INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(vapr_core_headers INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                                     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+set_target_properties(vapr_core_headers PROPERTIES EXPORT_NAME core_headers)
 target_compile_features(vapr_core_headers INTERFACE cxx_std_20)
 
 add_library(vapr_core STATIC
@@ -15,6 +17,7 @@ add_library(vapr_core STATIC
   src/provenance.cpp
   src/trace.cpp)
 add_library(vapr::core ALIAS vapr_core)
+set_target_properties(vapr_core PROPERTIES EXPORT_NAME core)
 target_link_libraries(vapr_core PUBLIC vapr_core_headers fmt::fmt nlohmann_json::nlohmann_json ${VAPR_YAML_TARGET})
 vapr_warnings(vapr_core)
 # The repository's data/ is the default; $VAPR_DATA_DIR overrides it (core/data_dir.h).
@@ -25,3 +28,8 @@ set_source_files_properties(src/data_dir.cpp PROPERTIES
 if(VAPR_BUILD_FUZZERS)
   target_compile_options(vapr_core PRIVATE -fsanitize=fuzzer-no-link)
 endif()
+
+# Installed as vapr::core_headers and vapr::core (find_package(vapr), cmake/vaprConfig.cmake.in).
+install(TARGETS vapr_core_headers vapr_core EXPORT vaprTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY include/vapr DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
