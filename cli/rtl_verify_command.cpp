@@ -18,6 +18,7 @@
 #include <condition_variable>
 #include <csignal>
 #include <filesystem>
+#include <memory>
 #include <fstream>
 #include <mutex>
 #include <nlohmann/json.hpp>
@@ -408,7 +409,11 @@ void run(const Options& o) {
   bool need_fixed = false, need_multi = false;
   for (const Target& t : targets) (t.unit == "fixed" ? need_fixed : need_multi) = true;
   nlohmann::json other_entries = nlohmann::json::array();
-  if (!o.state.empty() && o.exhaustive) other_entries = load_state(o.state, targets, o.shard);
+  std::unique_ptr<FileLock> state_lock;  // one run per state file, held until the run ends
+  if (!o.state.empty() && o.exhaustive) {
+    state_lock = std::make_unique<FileLock>(o.state);
+    other_entries = load_state(o.state, targets, o.shard);
+  }
 
   const double start = now_seconds();
   std::mutex mutex;

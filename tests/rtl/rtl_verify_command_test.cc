@@ -71,4 +71,40 @@ TEST(RtlVerifyCommand, ExhaustiveShardRunsAndResumes) {
   std::filesystem::remove(report.string() + ".md");
 }
 
+// Issue 15: a run on another format kept only its own entries and deleted the first format's
+// progress; a hostile state file was read as 1.8e19 inputs, or crashed on wrong JSON types.
+TEST(RtlVerifyCommand, StateOfOtherFormatsIsKeptAndBadFieldsAreRefused) {
+  const std::filesystem::path state = temp_path("merge_state.json");
+  std::filesystem::remove(state);
+  const std::string shard = " --exhaustive --shard 4095/4096 --unit fixed --state " + state.string();
+  Result r = run_vapr("rtl-verify --format e2m1fn" + shard);
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  r = run_vapr("rtl-verify --format e3m2fn" + shard);
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  nlohmann::json j;
+  std::ifstream(state) >> j;
+  ASSERT_EQ(j.at("entries").size(), 2u) << j.dump();  // both formats' progress is there
+  for (const nlohmann::json& e : j.at("entries")) EXPECT_EQ(e.at("inputs").get<uint64_t>(), uint64_t{1} << 20);
+
+  nlohmann::json bad = j;
+  bad["entries"][0]["inputs"] = -5;
+  std::ofstream(state) << bad.dump();
+  r = run_vapr("rtl-verify --format e2m1fn --format e3m2fn" + shard);
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_NE(r.out.find("field 'inputs' is -5 but its done_chunks hold 1048576 inputs"), std::string::npos) << r.out;
+
+  bad = j;
+  bad["entries"][0]["done_chunks"] = "all";
+  std::ofstream(state) << bad.dump();
+  r = run_vapr("rtl-verify --format e2m1fn --format e3m2fn" + shard);
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_NE(r.out.find("not a valid state file (entry '"), std::string::npos) << r.out;
+
+  r = run_vapr("rtl-verify --format e2m1fn --time-limit nan" + shard);
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_NE(r.out.find("--time-limit nan: expected a finite number"), std::string::npos) << r.out;
+  std::filesystem::remove(state);
+  std::filesystem::remove(state.string() + ".lock");
+}
+
 }  // namespace
