@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "planner/motion/plan_bench.h"
 #include "planner/search/format_search.h"
@@ -116,9 +118,16 @@ TEST(Search, TinyCpuSearchEndToEndAndResume) {
   const auto dir = std::filesystem::temp_directory_path() / "vapr_search_tiny";
   std::filesystem::remove_all(dir);
   const SearchOptions o = tiny_search(dir);
+  ASSERT_TRUE(o.evaluator.planner.check_precision);  // the search runs with quantized checks by default
   const SearchReport first = run_search(o);
   ASSERT_TRUE(first.complete());
   ASSERT_EQ(first.envs.size(), 1u);
+  {
+    nlohmann::json state;
+    std::ifstream(o.state) >> state;
+    EXPECT_EQ(state.at("settings").at("checks"), "quantized");  // and the state file says so
+    EXPECT_EQ(state.at("settings").at("dataset_hash").get<std::string>().rfind("fnv1a64:", 0), 0u);
+  }
   const EnvSearch& e = first.envs[0];
   EXPECT_EQ(e.baseline.problems, 1);
   EXPECT_EQ(e.baseline.successes, 1);
