@@ -12,9 +12,15 @@ import sys
 import xml.etree.ElementTree as ET
 
 
+def normal(name):
+    """The name without GoogleTest's value printout ("  # GetParam() = 40-byte object <...>"),
+    which holds raw bytes (pointers among them) that change from run to run."""
+    return name.split("  # ")[0].strip()
+
+
 def names(path):
     with open(path, encoding="utf-8") as f:
-        return {line.strip() for line in f if line.strip() and not line.startswith("#")}
+        return {normal(line) for line in f if line.strip() and not line.startswith("#")}
 
 
 def main():
@@ -30,7 +36,7 @@ def main():
         return 2
     ran, skipped = set(), set()
     for case in root.iter("testcase"):
-        name = case.get("name", "")
+        name = normal(case.get("name", ""))
         ran.add(name)
         if case.find("skipped") is not None or case.get("status") in ("notrun", "disabled"):
             skipped.add(name)
