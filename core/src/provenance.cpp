@@ -10,7 +10,7 @@
 #include <fstream>
 #include <thread>
 
-#include "vapr/core/error.h"
+#include "vapr/core/document.h"
 
 namespace vapr {
 namespace {
@@ -69,20 +69,17 @@ std::string path_for_report(const std::filesystem::path& path, const std::filesy
   return rel.string();
 }
 
-std::string content_hash(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in || std::filesystem::is_directory(path))
-    throw ConfigError(fmt::format("{}: cannot read (to hash its content)", path.string()));
-  uint64_t h = 0xcbf29ce484222325ull;  // FNV-1a, 64 bits
-  std::array<char, 1 << 16> buffer;
-  while (in) {
-    in.read(buffer.data(), buffer.size());
-    for (std::streamsize i = 0; i < in.gcount(); ++i) {
-      h ^= static_cast<unsigned char>(buffer[static_cast<size_t>(i)]);
-      h *= 0x100000001b3ull;
-    }
+uint64_t fnv1a64(std::string_view data, uint64_t seed) {
+  uint64_t h = seed;
+  for (unsigned char c : data) {
+    h ^= c;
+    h *= 0x100000001b3ull;
   }
-  return fmt::format("fnv1a64:{:016x}", h);
+  return h;
+}
+
+std::string content_hash(const std::filesystem::path& path) {
+  return fmt::format("fnv1a64:{:016x}", fnv1a64(read_text_file(path)));
 }
 
 }  // namespace vapr

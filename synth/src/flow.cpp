@@ -47,15 +47,6 @@ FlowSettings default_flow_settings() {
   return s;
 }
 
-uint64_t fnv1a64(std::string_view data, uint64_t seed) {
-  uint64_t h = seed;
-  for (unsigned char c : data) {
-    h ^= c;
-    h *= 0x100000001b3ull;
-  }
-  return h;
-}
-
 namespace {
 
 std::string read_text(const fs::path& path) {

@@ -15,6 +15,7 @@
 #include <utility>
 #include <vector>
 
+#include "vapr/core/provenance.h"
 #include "vapr/synth/cell_library.h"
 
 namespace vapr::synth {
@@ -94,7 +95,7 @@ std::vector<std::string> sequential_cells(const std::filesystem::path& liberty);
 /// Throws vapr::Error naming `source` when the two sides' widths differ.
 std::string split_concat_assigns(std::string_view netlist, std::string_view source);
 
-/// 64-bit FNV-1a, the cache's hash.
-uint64_t fnv1a64(std::string_view data, uint64_t seed = 0xcbf29ce484222325ull);
+/// 64-bit FNV-1a, the cache's hash (one definition, in core/provenance.h).
+using vapr::fnv1a64;
 
 }  // namespace vapr::synth
