@@ -1,5 +1,5 @@
 // The robot the planner moves: kinematics from a URDF, collision spheres and the rest from a
-// sphere file (schema of ../shared/robots/franka/spheres.yaml), turned into the KinematicModel
+// sphere file (schema of data/robots/franka/spheres.yaml), turned into the KinematicModel
 // the kernels read.
 //
 // Sphere file keys: collision_spheres {link: [{center [3], radius}]} (required),

@@ -1,4 +1,4 @@
-// MotionBenchMaker problems (schema of ../shared/mbm/mb_set.json, see its README) and the world
+// MotionBenchMaker problems (schema of data/mbm/mb_set.json, see data/mbm/README.md) and the world
 // the kernels see: cuboids as oriented boxes, cylinders as their bounding boxes (2r x 2r x h in
 // the cylinder's frame, axis z).
 //

@@ -26,6 +26,5 @@ target_compile_definitions(vapr_synth PRIVATE
   VAPR_SYNTH_FIXTURE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fixtures"
   VAPR_SYNTH_WORK_DIR="${CMAKE_BINARY_DIR}/synth-work"
   VAPR_RTL_DIR="${PROJECT_SOURCE_DIR}/rtl"
-  VAPR_REPORT_DIR="${PROJECT_SOURCE_DIR}/reports"
   VAPR_OSU018_LIB="${VAPR_OSU018_LIB}")
 vapr_warnings(vapr_synth)

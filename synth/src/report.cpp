@@ -14,15 +14,9 @@
 #include "vapr/core/error.h"
 #include "vapr/core/format_name.h"
 
-#ifndef VAPR_REPORT_DIR
-#define VAPR_REPORT_DIR "reports"
-#endif
-
 namespace vapr::synth {
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-fs::path default_report_dir() { return VAPR_REPORT_DIR; }
 
 namespace {
 

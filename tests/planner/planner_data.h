@@ -1,4 +1,4 @@
-// The Panda and the MotionBenchMaker set from ../shared (or $VAPR_SHARED_DIR), each loaded
+// The Panda and the MotionBenchMaker set from data/ (or $VAPR_DATA_DIR), each loaded
 // once, for every planner test.
 #pragma once
 

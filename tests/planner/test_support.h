@@ -1,4 +1,4 @@
-// Shared helpers of the planner tests: the Panda and the MotionBenchMaker set from ../shared
+// Shared helpers of the planner tests: the Panda and the MotionBenchMaker set from data/
 // (loaded once), random joint batches, and an independent double-precision reference of the
 // robot and the costs, written from the URDF and the sphere file with Eigen 4x4 matrices and
 // sharing no code with the kernels.

@@ -41,7 +41,7 @@ ValidatorOptions validator_options(bool rule) {
 }
 
 TEST(Validator, ForwardKinematicsReachesTheDataSetsGoalPoses) {
-  // goal_pose is FK of the MBM goal configuration (../shared/mbm/README.md): 0.01-9 mm apart.
+  // goal_pose is FK of the MBM goal configuration (data/mbm/README.md): 0.01-9 mm apart.
   int checked = 0;
   for (const MbmProblem& p : problems()) {
     if (p.goal_ik.empty() || p.index % 10 != 0) continue;

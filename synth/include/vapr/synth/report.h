@@ -17,9 +17,6 @@ struct ReportOptions {
   std::string gnuplot = "gnuplot";
 };
 
-/// The source tree's reports/ folder (from the build configuration).
-std::filesystem::path default_report_dir();
-
 /// Writes every output atomically; throws vapr::Error. Returns the markdown text.
 std::string write_reports(const SweepResult& sweep, const ReportOptions& options);
 
