@@ -240,17 +240,18 @@ std::vector<std::vector<float>> MotionPlanner::solve_ik(const Transform& goal, c
       for (int r = 0; r < 3; ++r)
         for (int c = 0; c < 3; ++c) tr += rg[3 * r + c] * ee.r[3 * r + c];
       const double angle = std::acos(std::clamp((tr - 1) / 2, -1.0, 1.0));
-      const bool pose_ok = std::sqrt(e2) <= 0.8 * options_.position_tolerance && angle <= 0.8 * options_.rotation_tolerance;
+      const double position_error = std::sqrt(e2);
+      const bool pose_ok = position_error <= 0.8 * options_.position_tolerance && angle <= 0.8 * options_.rotation_tolerance;
       IkDiagnosis& d = *diagnosis;
       ++d.candidates;
       d.free += free[b] ? 1 : 0;
       d.pose_ok += pose_ok ? 1 : 0;
       d.accepted += free[b] && pose_ok ? 1 : 0;
-      if (std::sqrt(e2) < d.best_position_error) {
-        d.best_position_error = std::sqrt(e2);
+      if (position_error < d.best_position_error) {
+        d.best_position_error = position_error;
         d.best_rotation_error = angle;
       }
-      if (free[b]) d.best_free_position_error = std::min(d.best_free_position_error, std::sqrt(e2));
+      if (free[b]) d.best_free_position_error = std::min(d.best_free_position_error, position_error);
       if (!free[b] || !pose_ok) continue;
       double dist = 0;
       for (int j = 0; j < dof; ++j) dist += std::pow(double(x[b * dof + j]) - start[j], 2);
