@@ -64,6 +64,13 @@ inline CLI::Option* add_path_option(CLI::App* cmd, const std::string& name, std:
 /// root, never a committed folder (regenerating a committed report is asked for with --out).
 std::filesystem::path default_output_dir(const std::string& name);
 
+/// Bounds of the planner settings that plan-bench and search both take: one place, so the two
+/// commands accept the same values.
+namespace planner_limits {
+inline constexpr int64_t kIkSeeds = 200000, kToSeeds = 10000, kIterations = 100000, kAttempts = 1000;
+inline constexpr double kSphereBufferM = 0.1;  ///< the validator's and checks' buffer, in [-0.1, 0.1] m
+}  // namespace planner_limits
+
 /// -j,--threads N: worker threads in [1, kMaxThreads].
 inline CLI::Option* add_threads_option(CLI::App* cmd, int* target, const std::string& description) {
   return add_whole_option(cmd, "-j,--threads", target, 1, kMaxThreads,

@@ -63,13 +63,14 @@ void add_plan_bench_command(CLI::App& app) {
   cmd->add_option("--seeds", *seeds, "default | large; several: one run each");
   cmd->add_option("--backend", opts->backend, "cpu | cuda")->check(CLI::IsMember({"cpu", "cuda"}));
   cmd->add_option("--out", *out, "output prefix: PREFIX.json .csv .md _times.dat _times.gp");
-  add_whole_option(cmd, "--ik-seeds", &opts->ik_seeds_override, 0, 200000, "override the seed setting's IK seeds");
-  add_whole_option(cmd, "--to-seeds", &opts->to_seeds_override, 0, 10000, "override the seed setting's TO seeds");
-  add_whole_option(cmd, "--attempts", &opts->planner.max_attempts, 1, 1000, "attempts with fresh seeds");
-  add_whole_option(cmd, "--ik-iterations", &opts->planner.ik_iterations, 1, 100000, "L-BFGS iterations of IK");
-  add_whole_option(cmd, "--to-iterations", &opts->planner.to_iterations, 1, 100000,
+  using namespace planner_limits;
+  add_whole_option(cmd, "--ik-seeds", &opts->ik_seeds_override, 0, kIkSeeds, "override the seed setting's IK seeds");
+  add_whole_option(cmd, "--to-seeds", &opts->to_seeds_override, 0, kToSeeds, "override the seed setting's TO seeds");
+  add_whole_option(cmd, "--attempts", &opts->planner.max_attempts, 1, kAttempts, "attempts with fresh seeds");
+  add_whole_option(cmd, "--ik-iterations", &opts->planner.ik_iterations, 1, kIterations, "L-BFGS iterations of IK");
+  add_whole_option(cmd, "--to-iterations", &opts->planner.to_iterations, 1, kIterations,
                    "L-BFGS iterations of trajectory optimisation");
-  add_finite_option(cmd, "--sphere-buffer", &opts->sphere_buffer, -0.1, 0.1,
+  add_finite_option(cmd, "--sphere-buffer", &opts->sphere_buffer, -kSphereBufferM, kSphereBufferM,
                     "sphere buffer of the validator and the checks (m, in [-0.1, 0.1])");
   add_whole_option(cmd, "--seed", &opts->planner.seed, 0, INT64_MAX, "random key of the seeds");
   cmd->add_option_function<std::string>(

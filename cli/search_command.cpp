@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "cli/commands.h"
+#include "cli/options.h"
 #include "planner/robot.h"
 #include "planner/search/format_search.h"
 #include "vapr/core/data_dir.h"
@@ -85,15 +86,16 @@ void add_search_command(CLI::App& app) {
         a->workers.empty() ? (a->backend == "cuda" ? 8 : 1) : parse_int("--workers", a->workers, 1, 256);
     o.time_limit_s = parse_finite("--time-limit", a->time_limit, 0, 1e9);
     o.seeds = a->seeds;
-    o.ik_seeds_override = parse_int("--ik-seeds", a->ik_seeds, 0, 200000);
-    o.to_seeds_override = parse_int("--to-seeds", a->to_seeds, 0, 10000);
+    using namespace planner_limits;
+    o.ik_seeds_override = parse_int("--ik-seeds", a->ik_seeds, 0, kIkSeeds);
+    o.to_seeds_override = parse_int("--to-seeds", a->to_seeds, 0, kToSeeds);
     if (!a->ik_iterations.empty())
-      o.evaluator.planner.ik_iterations = parse_int("--ik-iterations", a->ik_iterations, 1, 100000);
+      o.evaluator.planner.ik_iterations = parse_int("--ik-iterations", a->ik_iterations, 1, kIterations);
     if (!a->to_iterations.empty())
-      o.evaluator.planner.to_iterations = parse_int("--to-iterations", a->to_iterations, 1, 100000);
-    if (!a->attempts.empty()) o.evaluator.planner.max_attempts = parse_int("--attempts", a->attempts, 1, 1000);
+      o.evaluator.planner.to_iterations = parse_int("--to-iterations", a->to_iterations, 1, kIterations);
+    if (!a->attempts.empty()) o.evaluator.planner.max_attempts = parse_int("--attempts", a->attempts, 1, kAttempts);
     o.evaluator.planner.seed = static_cast<uint64_t>(parse_whole("--planner-seed", a->planner_seed, 0, INT64_MAX));
-    o.evaluator.sphere_buffer = parse_finite("--sphere-buffer", a->sphere_buffer, -0.1, 0.1);
+    o.evaluator.sphere_buffer = parse_finite("--sphere-buffer", a->sphere_buffer, -kSphereBufferM, kSphereBufferM);
     o.evaluator.planner.geometric = !a->no_geometric;
     o.evaluator.planner.check_precision = a->checks == "quantized";
     o.scan_widths = a->scan;

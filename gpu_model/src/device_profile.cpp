@@ -25,12 +25,15 @@ struct FactField {
   bool whole;  ///< a count: must be a whole number
 };
 
+// GB/s, for the published DRAM bandwidth and the optional measured copy bandwidth alike.
+constexpr double kBandwidthLo = 1, kBandwidthHi = 100000;
+
 constexpr FactField kRequired[] = {
     {"sms", &DeviceProfile::sms, 1, 1024, true},
     {"sm_clock_mhz", &DeviceProfile::sm_clock_mhz, 50, 10000, false},
     {"memory_clock_mhz", &DeviceProfile::memory_clock_mhz, 50, 100000, false},
     {"l2_size_mib", &DeviceProfile::l2_size_mib, 0.0625, 4096, false},
-    {"dram_bandwidth_gbps", &DeviceProfile::dram_bandwidth_gbps, 1, 100000, false},
+    {"dram_bandwidth_gbps", &DeviceProfile::dram_bandwidth_gbps, kBandwidthLo, kBandwidthHi, false},
     {"lsu_lanes_per_sm", &DeviceProfile::lsu_lanes_per_sm, 1, 1024, true},
     {"warp_schedulers_per_sm", &DeviceProfile::warp_schedulers_per_sm, 1, 64, true},
     {"max_warps_per_sm", &DeviceProfile::max_warps_per_sm, 1, 256, true},
@@ -38,7 +41,6 @@ constexpr FactField kRequired[] = {
     {"l2_hit_latency_cycles", &DeviceProfile::l2_hit_latency_cycles, 1, 100000, false},
     {"dram_latency_ns", &DeviceProfile::dram_latency_ns, 1, 100000, false},
 };
-constexpr double kBandwidthLo = 1, kBandwidthHi = 100000;  // measured_copy_bandwidth_gbps, as dram_bandwidth_gbps
 constexpr std::string_view kOptional = "measured_copy_bandwidth_gbps";
 
 [[noreturn]] void fail(const std::string& file, const YAML::Node& node, std::string_view key,
