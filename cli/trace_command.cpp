@@ -43,7 +43,7 @@ void print_summary(const std::string& path, const core::Trace& trace) {
 }  // namespace
 
 void add_trace_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand("trace", "Validate, summarise, fold and export kernel traces (vapr.trace/1)");
+  auto* cmd = app.add_subcommand("trace", "Validate, summarise, fold, compare and export kernel traces (vapr.trace/1)");
   cmd->require_subcommand(1);
 
   auto files = std::make_shared<std::vector<std::string>>();
@@ -73,6 +73,24 @@ void add_trace_command(CLI::App& app) {
     const core::Trace folded = core::fold_iterations(t);
     write_file_atomically(fold_args->out, core::trace_to_json(folded));
     fmt::print("{} records -> {} records: {}\n", t.invocations.size(), folded.invocations.size(), fold_args->out);
+  });
+
+  auto compare_args = std::make_shared<InOut>();
+  auto* compare = cmd->add_subcommand(
+      "compare", "Check that two traces issue the same kernels on the same sizes in the same order (times, launch "
+                 "shapes and stored bytes aside), e.g. a CPU-backend run against a GPU run; exit 1 where they differ");
+  compare->add_option("a", compare_args->in, "Trace file")->required()->check(CLI::ExistingFile);
+  compare->add_option("b", compare_args->out, "Trace file")->required()->check(CLI::ExistingFile);
+  compare->callback([compare_args] {
+    const core::Trace a = core::read_trace(compare_args->in), b = core::read_trace(compare_args->out);
+    uint64_t calls = 0;
+    const std::vector<core::WorkStep> steps = core::work_sequence(a);
+    for (const core::WorkStep& s : steps) calls += s.calls;
+    if (const auto difference = core::first_work_difference(a, b)) {
+      fmt::print("different work: {}\n", *difference);
+      throw CLI::RuntimeError(1);
+    }
+    fmt::print("same work: {} steps, {} kernel calls\n", steps.size(), calls);
   });
 
   auto perfetto_args = std::make_shared<InOut>();

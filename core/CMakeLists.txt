@@ -18,7 +18,8 @@ add_library(vapr_core STATIC
   src/trace.cpp)
 add_library(vapr::core ALIAS vapr_core)
 set_target_properties(vapr_core PROPERTIES EXPORT_NAME core)
-target_link_libraries(vapr_core PUBLIC vapr_core_headers fmt::fmt nlohmann_json::nlohmann_json ${VAPR_YAML_TARGET})
+target_link_libraries(vapr_core PUBLIC vapr_core_headers fmt::fmt nlohmann_json::nlohmann_json ${VAPR_YAML_TARGET}
+                      PRIVATE ZLIB::ZLIB)  # read_text_file reads .gz (compressed traces)
 vapr_warnings(vapr_core)
 # The repository's data/ is the default; $VAPR_DATA_DIR overrides it (core/data_dir.h).
 set_source_files_properties(src/data_dir.cpp PROPERTIES

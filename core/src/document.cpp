@@ -3,6 +3,8 @@
 
 #include <fmt/format.h>
 
+#include <zlib.h>
+
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -34,11 +36,29 @@ void check_unique_yaml_keys(const YAML::Node& node, std::string_view source) {
   }
 }
 
+// A .gz file through zlib: large measured traces are committed compressed. A truncated or
+// corrupt stream is an error, never a short document.
+std::string read_gzip_file(const std::filesystem::path& path) {
+  gzFile in = gzopen(path.c_str(), "rb");
+  if (in == nullptr) throw ConfigError(fmt::format("{}: cannot open", path.string()));
+  std::string text;
+  char buffer[1 << 16];
+  int n = 0;
+  while ((n = gzread(in, buffer, sizeof buffer)) > 0) text.append(buffer, static_cast<size_t>(n));
+  int code = Z_OK;
+  const std::string why = gzerror(in, &code);  // Z_BUF_ERROR: the stream ends before its trailer
+  gzclose(in);
+  if (n < 0 || code != Z_OK)
+    throw ConfigError(fmt::format("{}: gzip read failed ({}): corrupt or truncated file", path.string(), why));
+  return text;
+}
+
 }  // namespace
 
 std::string read_text_file(const std::filesystem::path& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) throw ConfigError(fmt::format("{}: is a folder, expected a file", path.string()));
+  if (path.extension() == ".gz") return read_gzip_file(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ConfigError(fmt::format("{}: cannot open", path.string()));
   std::ostringstream text;

@@ -265,11 +265,13 @@ Trace parse_trace(std::string_view text, std::string_view source) {
 }
 
 Trace read_trace(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw TraceError(fmt::format("{}: cannot open trace file", path.string()));
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return parse_trace(buffer.str(), path.string());
+  std::string text;
+  try {
+    text = vapr::read_text_file(path);  // .gz too: measured traces are committed compressed
+  } catch (const ConfigError& e) {
+    throw TraceError(e.what());
+  }
+  return parse_trace(text, path.string());
 }
 
 std::string trace_to_json(const Trace& trace) {
@@ -343,6 +345,58 @@ Trace fold_iterations(const Trace& trace) {
     g = end;
   }
   return out;
+}
+
+std::vector<WorkStep> work_sequence(const Trace& trace) {
+  std::vector<WorkStep> steps;
+  auto add = [&steps](const KernelInvocation& k, uint64_t calls) {
+    WorkStep s{k.kernel, k.phase, k.attempt, {}, k.other_read_bytes, k.other_write_bytes, calls};
+    for (const TensorAccess& t : k.tensors) s.tensors.push_back({t.tensor, t.access, t.elements});
+    if (!steps.empty() && steps.back().same_work(s)) {
+      steps.back().calls += calls;
+      return;
+    }
+    steps.push_back(std::move(s));
+  };
+  const std::vector<KernelInvocation>& records = trace.invocations;
+  for (size_t i = 0; i < records.size();) {
+    size_t end = i + 1;
+    if (records[i].loop_id != 0)
+      while (end < records.size() && records[end].loop_id == records[i].loop_id) ++end;
+    const bool single = end == i + 1;  // a one-record loop is one run of calls
+    for (uint32_t pass = 0; pass < (single ? 1u : records[i].loop_count); ++pass)
+      for (size_t r = i; r < end; ++r) add(records[r], single ? records[r].count() : records[r].repeat);
+    i = end;
+  }
+  return steps;
+}
+
+bool WorkStep::same_work(const WorkStep& o) const {
+  if (kernel != o.kernel || phase != o.phase || attempt != o.attempt || other_read_bytes != o.other_read_bytes ||
+      other_write_bytes != o.other_write_bytes || tensors.size() != o.tensors.size())
+    return false;
+  for (size_t i = 0; i < tensors.size(); ++i)
+    if (tensors[i].tensor != o.tensors[i].tensor || tensors[i].access != o.tensors[i].access ||
+        tensors[i].elements != o.tensors[i].elements)
+      return false;
+  return true;
+}
+
+std::optional<std::string> first_work_difference(const Trace& a, const Trace& b) {
+  const std::vector<WorkStep> x = work_sequence(a), y = work_sequence(b);
+  auto describe = [](const WorkStep& s) {
+    uint64_t elements = 0;
+    for (const WorkStep::Tensor& t : s.tensors) elements += t.elements;
+    return fmt::format("{} {} attempt {} x{} ({} tensor values, {} other bytes)", kPhaseNames[static_cast<int>(s.phase)],
+                       s.kernel, s.attempt, s.calls, elements, s.other_read_bytes + s.other_write_bytes);
+  };
+  const size_t n = std::min(x.size(), y.size());
+  for (size_t i = 0; i < n; ++i)
+    if (!x[i].same_work(y[i]) || x[i].calls != y[i].calls)
+      return fmt::format("step {}: {} | {}", i, describe(x[i]), describe(y[i]));
+  if (x.size() != y.size())
+    return fmt::format("step {}: {} | {}", n, n < x.size() ? describe(x[n]) : "(end)", n < y.size() ? describe(y[n]) : "(end)");
+  return std::nullopt;
 }
 
 std::string trace_to_perfetto(const Trace& trace) {

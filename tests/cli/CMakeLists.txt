@@ -1,7 +1,7 @@
 vapr_add_test(cli_test cli_test.cc)
 # The same VAPR_WITH_* as the binary, so the table tests exactly the commands it has.
 target_compile_definitions(cli_test PRIVATE VAPR_BINARY="$<TARGET_FILE:vapr>"
-  $<TARGET_PROPERTY:vapr,COMPILE_DEFINITIONS>)
+  VAPR_SOURCE_DIR="${PROJECT_SOURCE_DIR}" $<TARGET_PROPERTY:vapr,COMPILE_DEFINITIONS>)
 add_dependencies(cli_test vapr)
 target_link_libraries(cli_test PRIVATE vapr::core_headers nlohmann_json::nlohmann_json)
 

@@ -6,6 +6,7 @@
 #include <array>
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <filesystem>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -160,6 +161,24 @@ TEST(Cli, DecodeRejectsCodesWiderThanTheFormat) {
   const CommandResult r = run("encode-file --format E3M2 --decode " + dir + "/codes.u32 " + dir + "/out.f32");
   EXPECT_NE(r.exit_code, 0) << r.out;
   EXPECT_NE(r.out.find("word 1 is 0x100, not a 6-bit code of E3M2"), std::string::npos) << r.out;
+}
+
+// `trace compare` tells the same plan traced twice (here through a gzip copy, as measured
+// traces are committed) from another plan, and a cut .gz is an error, not a short trace.
+TEST(Cli, TraceCompareTellsTheSameWorkFromOtherWork) {
+  const std::string traces = std::string(VAPR_SOURCE_DIR) + "/traces/h100/";
+  const std::string box = traces + "box_panda_default_fp32.trace.json", gz = ::testing::TempDir() + "/box.trace.json.gz";
+  ASSERT_EQ(std::system(("gzip -c " + box + " > " + gz).c_str()), 0);
+  const CommandResult same = run("trace compare " + box + " " + gz);
+  EXPECT_EQ(same.exit_code, 0) << same.out;
+  EXPECT_EQ(same.out.rfind("same work: ", 0), 0u) << same.out;
+  const CommandResult other = run("trace compare " + box + " " + traces + "cage_panda_default_fp32.trace.json");
+  EXPECT_EQ(other.exit_code, 1) << other.out;
+  EXPECT_EQ(other.out.rfind("different work: step ", 0), 0u) << other.out;
+  std::filesystem::resize_file(gz, std::filesystem::file_size(gz) / 2);
+  const CommandResult cut = run("trace validate " + gz);
+  EXPECT_EQ(cut.exit_code, 2) << cut.out;
+  EXPECT_NE(cut.out.find(gz + ": gzip read failed"), std::string::npos) << cut.out;
 }
 
 }  // namespace

@@ -8,4 +8,4 @@ vapr_add_test(core_test
   number_test.cc
   document_test.cc
   trace_test.cc)
-target_link_libraries(core_test PRIVATE vapr::core)
+target_link_libraries(core_test PRIVATE vapr::core ZLIB::ZLIB)  # zlib: the test writes .gz files

@@ -3,6 +3,7 @@
 #include "vapr/core/document.h"
 
 #include <gtest/gtest.h>
+#include <zlib.h>
 
 #include <filesystem>
 #include <fstream>
@@ -44,6 +45,23 @@ TEST(Document, FilesThatCannotBeReadAreNamed) {
   EXPECT_EQ(config_error_of([&] { read_json_file(dir); }), dir.string() + ": is a folder, expected a file");
   EXPECT_EQ(config_error_of([&] { read_yaml_file(dir / "vapr_no_such_file.yaml"); }),
             (dir / "vapr_no_such_file.yaml").string() + ": cannot open");
+}
+
+// Compressed traces: a .gz file reads as its contents; a cut stream is an error, not a short text.
+TEST(Document, GzipFilesAreReadWholeOrNotAtAll) {
+  const auto path = std::filesystem::temp_directory_path() / "vapr_document_test.json.gz";
+  const std::string text = R"({"values": [")" + std::string(200000, 'x') + "\"]}";
+  gzFile out = gzopen(path.c_str(), "wb");
+  ASSERT_NE(out, nullptr);
+  ASSERT_EQ(gzwrite(out, text.data(), static_cast<unsigned>(text.size())), static_cast<int>(text.size()));
+  gzclose(out);
+  EXPECT_EQ(read_text_file(path), text);
+  EXPECT_EQ(read_json_file(path)["values"].size(), 1u);
+  const auto size = std::filesystem::file_size(path);
+  std::filesystem::resize_file(path, size / 2);
+  const std::string error = config_error_of([&] { read_text_file(path); });
+  EXPECT_EQ(error.rfind(path.string() + ": gzip", 0), 0u) << error;
+  std::filesystem::remove(path);
 }
 
 }  // namespace

@@ -129,6 +129,31 @@ TEST(Trace, IterationFoldingMakesLoops) {
   EXPECT_EQ(complete, 8);
 }
 
+// The work sequence ignores how a trace is folded and what each call cost: the same plan traced
+// by the CPU backend (unfolded, no launch shapes) and a GPU (folded, timed) compares equal.
+TEST(Trace, WorkSequenceIgnoresFoldingTimesAndShapes) {
+  const Trace flat = iterations_trace();
+  Trace gpu = fold_iterations(flat);
+  for (KernelInvocation& k : gpu.invocations) {
+    k.time_us *= 3;
+    k.grid = {7, 1, 1};
+    for (TensorAccess& t : k.tensors) t.bytes /= 4;  // stored narrow
+  }
+  EXPECT_EQ(first_work_difference(flat, gpu), std::nullopt);
+  const std::vector<WorkStep> steps = work_sequence(gpu);
+  ASSERT_EQ(steps.size(), 8u);  // fk, coll alternate: nothing merges across kernels
+  EXPECT_EQ(steps[0].kernel, "fk");
+  EXPECT_EQ(steps[6].tensors[0].elements, 800u);
+  // One more call, or another size, is a difference that names the step.
+  Trace longer = flat;
+  longer.invocations.push_back(flat.invocations.back());
+  EXPECT_EQ(first_work_difference(flat, longer), "step 7: ik coll attempt 0 x1 (800 tensor values, 0 other bytes) | "
+                                                 "ik coll attempt 0 x2 (800 tensor values, 0 other bytes)");
+  Trace bigger = flat;
+  bigger.invocations[2].tensors[0].elements = 404;
+  EXPECT_EQ(first_work_difference(flat, bigger).value().rfind("step 2: ik fk attempt 0 x1 (400", 0), 0u);
+}
+
 TEST(Trace, PerfettoExportHasOneEventPerRecord) {
   const auto j = nlohmann::json::parse(trace_to_perfetto(parse_trace(kGood, "good")));
   int complete = 0;

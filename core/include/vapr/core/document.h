@@ -21,7 +21,8 @@
 
 namespace vapr {
 
-/// The bytes of a regular file; throws ConfigError("<path>: ...") when it cannot be read.
+/// The bytes of a regular file, decompressed when its name ends in ".gz"; throws
+/// ConfigError("<path>: ...") when it cannot be read or its gzip stream is corrupt or truncated.
 std::string read_text_file(const std::filesystem::path& path);
 
 /// Parses JSON text; `source` names it in errors (a file name, "--flag", ...).

@@ -119,6 +119,31 @@ Trace fold_repeats(const Trace& trace);
 /// kernel sequences do the same work into loops, after fold_repeats. Lossless for the model.
 Trace fold_iterations(const Trace& trace);
 
+/// One run of calls doing the same work, as a backend issues them: what two traces of the same
+/// plan must share whatever the device (no times, launch shapes, stored bytes or non-zeros).
+struct WorkStep {
+  struct Tensor {
+    core::Tensor tensor;
+    Access access;
+    uint64_t elements;
+  };
+  std::string kernel;
+  Phase phase = Phase::kOther;
+  uint32_t attempt = 0;
+  std::vector<Tensor> tensors;
+  uint64_t other_read_bytes = 0, other_write_bytes = 0;
+  uint64_t calls = 0;
+
+  bool same_work(const WorkStep& other) const;  ///< all but `calls`
+};
+
+/// The trace's calls in issue order (repeats and loops expanded), consecutive steps of the
+/// same work merged.
+std::vector<WorkStep> work_sequence(const Trace& trace);
+/// Where two traces' work sequences first differ ("step N: <a> | <b>"), or nullopt when they
+/// issue the same kernels on the same sizes in the same order (the CPU backend against a GPU).
+std::optional<std::string> first_work_difference(const Trace& a, const Trace& b);
+
 /// The trace as Chrome/Perfetto trace-event JSON (open in ui.perfetto.dev or chrome://tracing):
 /// one complete event per invocation record, one track per phase, laid end to end in record
 /// order where start_us is absent.
