@@ -29,6 +29,7 @@
 #include "vapr/core/precision_config.h"
 #include "vapr/gpu_model/converter_timing.h"
 #include "vapr/gpu_model/device_profile.h"
+#include "vapr/gpu_model/emulated_run.h"
 #include "vapr/gpu_model/simulation.h"
 #include "vapr/gpu_model/simulation_report.h"
 
@@ -40,7 +41,7 @@ using gpu_model::Placement;
 
 struct SimulateArgs {
   std::vector<std::string> traces, precisions, devices;
-  std::string trace_device, converter, placement = "lsu", out;
+  std::string trace_device, converter, placement = "lsu", out, emulated;
   double l2_fraction = gpu_model::ModelOptions{}.l2_usable_fraction;
   double overlap = gpu_model::ModelOptions{}.overlap;
   double launch_us = gpu_model::ModelOptions{}.launch_us;
@@ -152,6 +153,20 @@ void run_simulate(const SimulateArgs& a, const std::string& command) {
   }
   for (const fs::path& f : trace_paths)
     in.traces.push_back(gpu_model::load_simulation_trace(f, a.trace_device));
+  // --emulated: the configurations' own runs, priced with the FP32 traces' per-call times.
+  std::vector<gpu_model::EmulatedEstimate> emulated;
+  if (!a.emulated.empty()) {
+    gpu_model::EmulatedInputs ei;
+    ei.runs = gpu_model::load_emulated_runs(a.emulated);
+    for (const gpu_model::SimulationTrace& t : in.traces) ei.fp32_measurements.push_back(t.trace);
+    ei.measured_on = in.traces.front().measured_on;
+    ei.devices = in.devices;
+    ei.options = in.options;
+    ei.timing = &timing;
+    emulated = gpu_model::estimate_emulated(ei);
+    progress(fmt::format("simulate: {} emulated runs of {} priced on {} devices", emulated.size() / ei.devices.size(),
+                         a.emulated, ei.devices.size()));
+  }
   progress(fmt::format("simulate: {} traces, {} configurations, {} devices, {} placement, converter timing {}",
                        in.traces.size(), in.configs.size(), in.devices.size(), a.placement, in.converter_file));
 
@@ -166,10 +181,25 @@ void run_simulate(const SimulateArgs& a, const std::string& command) {
   write_directory_atomically(out_dir, [&](const fs::path& temporary) {
     ro.out_dir = temporary;
     files = gpu_model::write_simulation_report(result, ro);
+    if (!emulated.empty()) {
+      write_file_atomically(temporary / "emulated.csv", gpu_model::emulated_csv(emulated, root));
+      write_file_atomically(temporary / "emulated.json", gpu_model::emulated_json(emulated, command, root));
+      write_file_atomically(temporary / "emulated.md", gpu_model::emulated_markdown(emulated, command, root));
+      files.written.insert(files.written.end(), {"emulated.csv", "emulated.json", "emulated.md"});
+    }
   });
   for (const std::string& note : files.notes) progress("simulate: note: " + note);
   progress(fmt::format("simulate: wrote {} files to {}", files.written.size(), out_dir.string()));
   std::fputs(gpu_model::simulation_summary(result).c_str(), stdout);
+  if (!emulated.empty()) {
+    fmt::print("\nemulated runs (the configuration's own kernel sequence; work = its FP32 time / FP32's):\n");
+    fmt::print("{:<34} {:<22} {:<18} {:>7} {:>9} {:>10} {:>9}\n", "run", "config", "device", "work", "speedup",
+               "bytes-only", "measured");
+    for (const gpu_model::EmulatedEstimate& e : emulated)
+      fmt::print("{:<34} {:<22} {:<18} {:>7.3f} {:>8.3f}x {:>9.3f}x {:>9}\n", e.env + "/" + e.seeds + " " + e.sequence_backend,
+                 e.config, e.device, e.work_ratio, e.speedup, e.bytes_only_speedup,
+                 e.measured_speedup > 0 ? fmt::format("{:.3f}x", e.measured_speedup) : "-");
+  }
 }
 
 }  // namespace
@@ -190,6 +220,10 @@ void add_simulate_command(CLI::App& app) {
   cmd->add_option("--placement", args->placement, "where conversion happens: lsu (proposed unit) or sm (instructions)")
       ->check(CLI::IsMember({"lsu", "sm"}));
   add_path_option(cmd, "--out", &args->out, "output folder (default: build/reports/simulate/ of the repository)");
+  cmd->add_option("--emulated", args->emulated,
+                  "folder of traces of runs planned under configurations, beside the FP32 run of the same problems "
+                  "(plan-bench --trace-dir; any backend): price each configuration on its own kernel sequence "
+                  "(emulated.{md,json,csv})");
   cmd->add_option("--l2-fraction", args->l2_fraction, "share of L2 that keeps the five tensors, 0..1");
   cmd->add_option("--overlap", args->overlap, "overlap of compute and DRAM time, 0..1");
   cmd->add_option("--launch-us", args->launch_us, "fixed time of one kernel launch, us");
