@@ -4,7 +4,8 @@
 # each step skipped once BUDGET seconds (default 520) have passed:
 #   1. sequence: kernel traces of FP32, the shipped configuration (configs/precision/vapr_default.yaml)
 #      and the box_panda search answer (fake-quant, quantized checks) on 2 problems of box_panda
-#      and cage_panda, to compare the kernel sequence with the CPU backend's;
+#      and cage_panda, and of FP32 and the bookshelf_thin_panda answer on 10 of its problems, to
+#      compare the kernel sequence with the CPU backend's and price the extra work;
 #   2. large seeds: box_panda, cage_panda and table_pick_panda, 3 problems each, IK / TO seeds
 #      20000 / 400 and 2000 / 1000 beside the default, uninstrumented (planner issue: more seeds
 #      must not plan fewer problems);
@@ -34,12 +35,14 @@ capture() {  # label dir plan-bench-args... : one instrumented capture run into 
   if (( $(elapsed) > budget )); then echo "$label: not run (budget)" >> "$summary"; return 0; fi
   mkdir -p "$dir"
   step "$label" "$vapr" plan-bench --backend cuda --quiet --dataset "$dataset" --formats json \
-    --trace-dir "$dir" --out "$dir/bench" "$@"
+    --trace-dir "$dir" --out "$dir/bench_$label" "$@"
 }
 
 # 1. The kernel sequence under the shipped configuration, to compare with the CPU backend.
 capture sequence "$work/sequence" --precision fp32 configs/precision/vapr_default.yaml \
   configs/precision/search/box_panda.yaml --envs box_panda cage_panda --problems 2
+capture sequence_thin "$work/sequence" --precision fp32 configs/precision/search/bookshelf_thin_panda.yaml \
+  --envs bookshelf_thin_panda --problems 10
 
 # 2. More seeds must not plan fewer problems.
 mkdir -p "$work/large_seeds"
