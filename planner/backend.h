@@ -22,6 +22,8 @@ class KernelBackend {
   virtual ~KernelBackend() = default;
   virtual std::string name() const = 0;
   virtual bool is_device() const = 0;
+  /// SMs the process may use (under CUDA MPS, the slice's); 0 for the CPU.
+  virtual int multiprocessors() const { return 0; }
 
   virtual void* allocate(size_t bytes) = 0;  ///< zero-filled
   virtual void release(void* ptr) = 0;

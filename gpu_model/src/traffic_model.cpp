@@ -123,6 +123,20 @@ double bandwidth_bytes_per_us(const DeviceProfile& d, bool measured) {
 
 double sm_cycles_per_us(const DeviceProfile& d) { return d.sms.value * d.sm_clock_mhz.value; }
 
+// The compute part's factor from the trace device to the target (traffic_model.h).
+double compute_factor(const KernelInvocation& k, const DeviceProfile& from, const DeviceProfile& to,
+                      const ModelOptions& o) {
+  if (o.sm_scaling == SmScaling::kLinear) return sm_cycles_per_us(from) / sm_cycles_per_us(to);
+  const double clock = from.sm_clock_mhz.value / to.sm_clock_mhz.value;
+  const double blocks = static_cast<double>(k.grid[0]) * std::max(1u, k.grid[1]) * std::max(1u, k.grid[2]);
+  const auto it = o.issue_demand.find(k.kernel);
+  const double u = it != o.issue_demand.end() ? it->second : o.default_issue_demand;
+  // No launch shape (a trace from before shapes were recorded): every SM counts as occupied.
+  const double occupied_from = blocks > 0 ? std::min(blocks, from.sms.value) : from.sms.value;
+  const double occupied_to = blocks > 0 ? std::min(blocks, to.sms.value) : to.sms.value;
+  return clock * std::max(1.0, u * occupied_from / occupied_to);
+}
+
 void check_options(const ModelOptions& o) {
   auto in = [](double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; };
   if (!in(o.l2_usable_fraction, 0.0, 1.0)) throw ConfigError(fmt::format("model option l2_usable_fraction = {} is outside [0, 1]", o.l2_usable_fraction));
@@ -132,6 +146,9 @@ void check_options(const ModelOptions& o) {
   if (!in(c.latency_cycles, 0.0, 1e6)) throw ConfigError(fmt::format("converter latency_cycles = {} must be finite and >= 0", c.latency_cycles));
   if (!in(c.values_per_cycle_per_sm, 1e-9, 1e6)) throw ConfigError(fmt::format("converter values_per_cycle_per_sm = {} must be finite and > 0", c.values_per_cycle_per_sm));
   if (!in(c.sm_issue_slots_per_value, 0.0, 1e6)) throw ConfigError(fmt::format("converter sm_issue_slots_per_value = {} must be finite and >= 0", c.sm_issue_slots_per_value));
+  if (!in(o.default_issue_demand, 0.0, 1.0)) throw ConfigError(fmt::format("model option default_issue_demand = {} is outside [0, 1]", o.default_issue_demand));
+  for (const auto& [kernel, u] : o.issue_demand)
+    if (!in(u, 0.0, 1.0)) throw ConfigError(fmt::format("model option issue_demand of {} = {} is outside [0, 1]", kernel, u));
 }
 
 // t = launch + max(c, m) + (1 - o) * min(c, m)
@@ -186,7 +203,6 @@ Prediction TrafficModel::predict(const core::Trace& trace, const core::Precision
 
   const double trace_bw = bandwidth_bytes_per_us(trace_device_, options_.measured_bandwidth);
   const double target_bw = bandwidth_bytes_per_us(target_, options_.measured_bandwidth);
-  const double compute_scale = sm_cycles_per_us(trace_device_) / sm_cycles_per_us(target_);
   const double o = options_.overlap;
 
   Prediction p;
@@ -216,7 +232,7 @@ Prediction TrafficModel::predict(const core::Trace& trace, const core::Precision
       c = o < 1.0 ? (busy - m) / (1.0 - o) : 0.0;
     }
     // Predict on the target device.
-    const double c_target = c * compute_scale;
+    const double c_target = c * compute_factor(k, trace_device_, target_, options_);
     const double m_fp32 = memory_scale * target_fp32_bytes[i] / target_bw;
     const double m_cfg = memory_scale * target_bytes[i] / target_bw;
     double converted = 0;  // values that pass through a converter

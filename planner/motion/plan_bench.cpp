@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <cctype>
 #include <chrono>
 #include <cmath>
@@ -91,11 +92,11 @@ void add_profile(Profile* into, const Profile& p) {
 
 // One environment's captured kernel calls as a folded trace file (traces/README.md).
 void write_env_trace(const BenchOptions& o, const BenchRun& run, const std::string& env, const PlannerOptions& po,
-                     const std::string& device, int problems, std::vector<core::KernelInvocation> calls) {
+                     const std::string& device, int sms, int problems, std::vector<core::KernelInvocation> calls) {
   core::Trace trace;
   const std::string storage = storage_token(run);
   const std::string gpu = device.rfind("cuda:", 0) == 0 ? device.substr(5) : device;
-  const nlohmann::json source = {{"gpu", gpu},
+  nlohmann::json source = {{"gpu", gpu},
                                  {"backend", o.backend},
                                  {"env", env},
                                  {"seeds", run.seeds},
@@ -108,6 +109,10 @@ void write_env_trace(const BenchOptions& o, const BenchRun& run, const std::stri
                                  {"command", o.command},
                                  {"git_revision", git_revision()},
                                  {"date", utc_timestamp()}};
+  // The SMs the run had (a CUDA MPS slice reports its own count) and the MPS share, if any:
+  // the model's SM-restricted validation reads them.
+  if (sms > 0) source["sms"] = std::to_string(sms);
+  if (const char* mps = std::getenv("CUDA_MPS_ACTIVE_THREAD_PERCENTAGE")) source["mps_active_thread_percentage"] = mps;
   trace.source_json = source.dump();
   if (storage != "fp32") trace.precision_json = core::precision_config_to_json(run.precision);
   trace.invocations = std::move(calls);
@@ -274,7 +279,8 @@ BenchReport run_plan_bench(const BenchOptions& o) {
       if (backend->profiler().capturing()) {
         backend->profiler().set_capture(nullptr);
         if (captured_problems > 0)
-          write_env_trace(o, run, env, po, report.device, captured_problems, std::move(captured));
+          write_env_trace(o, run, env, po, report.device, backend->multiprocessors(), captured_problems,
+                          std::move(captured));
         if (dump && dump->segments() > 0) dump->write(o.dump_dir / fmt::format("{}_{}_fp32", env, run.seeds), report.device);
       }
     }

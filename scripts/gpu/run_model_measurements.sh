@@ -7,7 +7,7 @@
 #      and cage_panda, and of FP32 and the bookshelf_thin_panda answer on 10 of its problems, to
 #      compare the kernel sequence with the CPU backend's and price the extra work;
 #   2. large seeds: box_panda, cage_panda and table_pick_panda, 3 problems each, IK / TO seeds
-#      20000 / 400 and 2000 / 1000 beside the default, uninstrumented (planner issue: more seeds
+#      20000 / 400, 100000 / 2000 and 2000 / 1000 beside the default, uninstrumented (planner issue: more seeds
 #      must not plan fewer problems);
 #   3. SM slices: CUDA MPS at 100 / 50 / 25 / 12 / 6% active threads, traces of box_panda,
 #      cage_panda and bookshelf_small_panda (1 problem, default seeds) and of box_panda at the
@@ -46,7 +46,7 @@ capture sequence_thin "$work/sequence" --precision fp32 configs/precision/search
 
 # 2. More seeds must not plan fewer problems.
 mkdir -p "$work/large_seeds"
-for size in default 20000:400 2000:1000; do
+for size in default 20000:400 100000:2000 2000:1000; do
   args=(); name=default
   if [[ $size != default ]]; then args=(--ik-seeds "${size%:*}" --to-seeds "${size#*:}"); name="ik${size%:*}_to${size#*:}"; fi
   plan_bench_step "large_seeds_$name" --dataset "$dataset" --precision fp32 --problems 3 \

@@ -47,9 +47,11 @@ class CudaMotionBackend final : public planner::cuda::StreamMemory<MotionBackend
     cudaDeviceProp prop{};
     VAPR_CUDA_CHECK(cudaGetDeviceProperties(&prop, device), "cudaGetDeviceProperties");
     name_ = std::string("cuda:") + prop.name;
+    multiprocessors_ = prop.multiProcessorCount;
   }
 
   std::string name() const override { return name_; }
+  int multiprocessors() const override { return multiprocessors_; }
 
   void forward_kinematics(const KernelContext& ctx, const float* q, Transform* poses) override {
     KernelScope t(profiler_, "forward_kinematics", KernelCall::cost(ctx));
@@ -114,6 +116,7 @@ class CudaMotionBackend final : public planner::cuda::StreamMemory<MotionBackend
   EventClock clock_;
   Profiler profiler_;
   std::string name_;
+  int multiprocessors_ = 0;
 };
 
 }  // namespace

@@ -19,10 +19,20 @@
 //     time), plus the pipeline latency once per kernel;
 //   - Placement::kSmInstructions (today's FP16/FP8 paths): thread instructions per converted
 //     value are added to the compute part, at 32 per warp scheduler and cycle.
-// Moving to another device scales c by SMs x clock, m by bandwidth and the L2 model by its
-// capacity. Every parameter is stated in ModelOptions; none is fitted to the prediction.
+// Moving to another device scales m by bandwidth and the L2 model by its capacity, and c by
+// the clock and by how many SMs the kernel can occupy (SmScaling::kOccupancy): a launch of G
+// blocks occupies min(G, SMs) SMs, so a kernel that fills a fraction of one wave gains nothing
+// from more SMs and loses only where its issue demand saturates the fewer SMs it gets,
+//   c' = c x (clock ratio) x max(1, u x min(G, SMs_trace) / min(G, SMs_target)),
+// u being the kernel's issue demand (the share of the occupied SMs' issue capacity it needs at
+// the trace's SM count; 1: throughput-bound, the old linear scaling for a smaller device). u
+// comes per kernel from a fit on SM-restricted runs (gpu_model/sm_scaling.h), which the
+// report names; kernels without one, and records without a launch shape, get
+// default_issue_demand. SmScaling::kLinear is the old model: c x (SMs x clock) ratio.
+// Every parameter is stated in ModelOptions; none is fitted to the prediction it makes.
 #pragma once
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -43,6 +53,8 @@ struct ConverterCost {
   double sm_issue_slots_per_value = 1;
 };
 
+enum class SmScaling { kOccupancy, kLinear };
+
 struct ModelOptions {
   Placement placement = Placement::kLoadStoreUnit;
   ConverterCost converter;
@@ -50,6 +62,9 @@ struct ModelOptions {
   double overlap = 0.8;              ///< how far compute and DRAM time overlap, 0..1
   double launch_us = 2.0;            ///< fixed time of one kernel launch that neither scales
   bool measured_bandwidth = true;    ///< use measured copy bandwidth where a profile has one
+  SmScaling sm_scaling = SmScaling::kOccupancy;
+  std::map<std::string, double> issue_demand;  ///< kernel name -> u, 0..1 (fitted)
+  double default_issue_demand = 1.0;           ///< u of kernels not in issue_demand
 };
 
 /// One trace record's prediction (times are for all record.count() invocations).
