@@ -7,7 +7,8 @@ add_executable(vapr
   encode_file_command.cpp
   trace_command.cpp
   simulate_command.cpp
-  validate_model_command.cpp)
+  validate_model_command.cpp
+  validate_slices_command.cpp)
 target_include_directories(vapr PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(vapr PRIVATE vapr::core vapr::verify vapr::gpu_model CLI11::CLI11 nlohmann_json::nlohmann_json)
 # `vapr simulate` finds the repository's traces, configurations and reports here when the
