@@ -32,6 +32,7 @@
 #include "vapr/gpu_model/emulated_run.h"
 #include "vapr/gpu_model/simulation.h"
 #include "vapr/gpu_model/simulation_report.h"
+#include "vapr/gpu_model/sm_scaling.h"
 
 namespace vapr::cli {
 namespace {
@@ -41,7 +42,7 @@ using gpu_model::Placement;
 
 struct SimulateArgs {
   std::vector<std::string> traces, precisions, devices;
-  std::string trace_device, converter, placement = "lsu", out, emulated;
+  std::string trace_device, converter, placement = "lsu", out, emulated, issue_demand, sm_scaling = "occupancy";
   double l2_fraction = gpu_model::ModelOptions{}.l2_usable_fraction;
   double overlap = gpu_model::ModelOptions{}.overlap;
   double launch_us = gpu_model::ModelOptions{}.launch_us;
@@ -129,6 +130,13 @@ void run_simulate(const SimulateArgs& a, const std::string& command) {
   in.options.overlap = checked("--overlap", a.overlap, 0.0, 1.0);
   in.options.launch_us = checked("--launch-us", a.launch_us, 0.0, 1e6);
   in.options.measured_bandwidth = !a.peak_bandwidth;
+  in.options.sm_scaling = a.sm_scaling == "linear" ? gpu_model::SmScaling::kLinear : gpu_model::SmScaling::kOccupancy;
+  // The per-kernel issue demands fitted on MPS slices (`vapr validate-slices`), when committed.
+  const fs::path fitted = root / "reports" / "validation" / "slices" / "fit.json";
+  if (a.issue_demand != "none" && (!a.issue_demand.empty() || fs::exists(fitted))) {
+    in.issue_demand_file = a.issue_demand.empty() ? fitted.string() : a.issue_demand;
+    in.options.issue_demand = gpu_model::read_issue_demand(in.issue_demand_file);
+  }
 
   // Where the traces are first (no traces yet is the likeliest problem), then the cheap inputs,
   // so a typo fails before the traces are read.
@@ -227,6 +235,13 @@ void add_simulate_command(CLI::App& app) {
   cmd->add_option("--l2-fraction", args->l2_fraction, "share of L2 that keeps the five tensors, 0..1");
   cmd->add_option("--overlap", args->overlap, "overlap of compute and DRAM time, 0..1");
   cmd->add_option("--launch-us", args->launch_us, "fixed time of one kernel launch, us");
+  cmd->add_option("--sm-scaling", args->sm_scaling,
+                  "compute scaling across devices: occupancy (clock and occupied SMs, with issue demands) or linear "
+                  "(SMs x clock)")
+      ->check(CLI::IsMember({"occupancy", "linear"}));
+  cmd->add_option("--issue-demand", args->issue_demand,
+                  "per-kernel issue demands, vapr.sm-scaling/1 (default reports/validation/slices/fit.json when "
+                  "present; none: 1 for every kernel)");
   cmd->add_flag("--peak-bandwidth", args->peak_bandwidth, "use peak DRAM bandwidth, not the measured copy bandwidth");
   cmd->add_flag("--quiet", args->quiet, "no progress lines on stderr");
   cmd->callback([args, cmd] { run_simulate(*args, command_line(*cmd)); });

@@ -396,6 +396,15 @@ std::string markdown(const SimulationResult& r, const SimulationReportOptions& o
       "`gpu_model/include/vapr/gpu_model/converter_timing.h`).\n\n",
       placement_name(mo.placement), mo.l2_usable_fraction, mo.overlap, mo.launch_us,
       mo.measured_bandwidth ? "measured copy (where a profile has one)" : "peak", path_for_report(in.converter_file, o.path_base));
+  if (mo.sm_scaling == SmScaling::kLinear)
+    out("SM scaling: linear (the compute part scales with SMs x clock).\n\n");
+  else
+    out("SM scaling: by clock and occupied SMs, with each kernel's issue demand {} (`traffic_model.h`).\n\n",
+        in.issue_demand_file.empty()
+            ? fmt::format("{} for every kernel (no fit given)", mo.default_issue_demand)
+            : fmt::format("fitted on CUDA MPS slices in `{}` ({} kernels; others {})",
+                          path_for_report(in.issue_demand_file, o.path_base), mo.issue_demand.size(),
+                          mo.default_issue_demand));
 
   out("## Inputs\n\n| configuration | file |");
   for (std::string_view t : core::kTensorNames) out(" {} |", t);
@@ -546,6 +555,9 @@ Json result_json(const SimulationResult& r, const SimulationReportOptions& o, co
                 {"overlap", in.options.overlap},
                 {"launch_us", in.options.launch_us},
                 {"measured_bandwidth", in.options.measured_bandwidth},
+                {"sm_scaling", in.options.sm_scaling == SmScaling::kLinear ? "linear" : "occupancy"},
+                {"issue_demand", in.options.issue_demand},
+                {"issue_demand_file", in.issue_demand_file.empty() ? "" : path_for_report(in.issue_demand_file, o.path_base)},
                 {"converter_timing", path_for_report(in.converter_file, o.path_base)}};
   for (const SimulationConfig& c : in.configs) {
     Json cj;

@@ -60,6 +60,7 @@ struct SimulationInputs {
   std::vector<DeviceProfile> devices;
   ModelOptions options;        ///< placement and model parameters; the converter is per config
   std::string converter_file;  ///< where the converter costs came from
+  std::string issue_demand_file;  ///< where options.issue_demand came from ("" : none, u = default for all)
 };
 
 /// One prediction: traces[trace] on devices[device] under configs[config].
