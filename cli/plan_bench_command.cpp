@@ -86,6 +86,9 @@ void add_plan_bench_command(CLI::App& app) {
   cmd->add_option("--formats", opts->formats, "files to write: json csv md plot (default all)")
       ->delimiter(',')
       ->check(CLI::IsMember({"json", "csv", "md", "plot"}));
+  cmd->add_flag("--skip-marked", opts->skip_marked,
+                "skip problems marked by a negative collision_buffer_ik, as CuRobo's benchmark does (default: plan "
+                "them; the validator judges)");
   cmd->add_flag("--no-geometric", [opts](int64_t) { opts->planner.geometric = false; }, "no graph seeding");
   cmd->add_flag("--no-kernel-timing", [opts](int64_t) { opts->planner.kernel_timing = false; },
                 "time phases only (no events around every kernel)");

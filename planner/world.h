@@ -42,8 +42,11 @@ struct MbmProblem {
   std::vector<Obstacle> obstacles;
 
   std::string id() const { return set + "[" + std::to_string(index) + "]"; }
-  /// Problems with a negative collision_buffer_ik are skipped by convention.
-  bool skipped() const { return collision_buffer_ik < 0; }
+  /// A negative collision_buffer_ik is the published set's mark for a problem that CuRobo's
+  /// benchmark skips (table_under_pick_panda[74]). vapr's policy: plan it like every other
+  /// problem; the planner never reads the value (its own buffers apply) and the FP32 validator
+  /// judges the result. `plan-bench --skip-marked` restores the convention.
+  bool marked_skip() const { return collision_buffer_ik < 0; }
 };
 
 /// All problems of a file, sets in file order (sorted by name), each set in order.

@@ -160,14 +160,14 @@ std::vector<const MbmProblem*> environment_problems(const std::vector<MbmProblem
 }
 
 ProblemRecord plan_and_validate(MotionPlanner& planner, const Validator& validator, const MbmProblem& p,
-                                double sphere_buffer, PlanResult* result) {
+                                double sphere_buffer, PlanResult* result, bool skip_marked) {
   const PlannerOptions& po = planner.options();
   ProblemRecord r;
   r.set = p.set;
   r.index = p.index;
   r.ik_seeds = po.ik_seeds;
   r.to_seeds = po.to_seeds;
-  if (p.skipped()) {
+  if (skip_marked && p.marked_skip()) {
     r.skipped = true;
     return r;
   }
@@ -244,7 +244,7 @@ BenchReport run_plan_bench(const BenchOptions& o) {
       const std::vector<const MbmProblem*> problems = environment_problems(all, env, o.problems);
       // One-time warm-up (first launches, plan caches, allocator): timed and reported apart.
       for (const MbmProblem* p : problems)
-        if (!p->skipped() && !out_of_time()) {
+        if (!(o.skip_marked && p->marked_skip()) && !out_of_time()) {
           report.warm_up_ms.push_back({label + " " + env, planner.warm_up(*p)});
           break;
         }
@@ -257,7 +257,7 @@ BenchReport run_plan_bench(const BenchOptions& o) {
           backend->profiler().set_tensor_sampler(
               [&dump](const core::KernelInvocation& k, const KernelContext& ctx, core::Tensor t) { dump->sample(k, ctx, t); });
         PlanResult res;
-        ProblemRecord r = plan_and_validate(planner, validator, *p, o.sphere_buffer, &res);
+        ProblemRecord r = plan_and_validate(planner, validator, *p, o.sphere_buffer, &res, o.skip_marked);
         backend->profiler().set_tensor_sampler(nullptr);
         r.run = label;
         if (r.skipped) {

@@ -33,6 +33,7 @@ struct BenchOptions {
   PlannerOptions planner;                ///< seeds and precision are set per run
   double sphere_buffer = 0.0;            ///< the validator's (and the planner checks') sphere buffer
   bool progress = true;                  ///< one line per problem on stderr
+  bool skip_marked = false;              ///< skip problems with a negative collision_buffer_ik (world.h)
   int ik_seeds_override = 0, to_seeds_override = 0;  ///< > 0: replace the seed setting's counts
   double time_limit_s = 0;               ///< > 0: plan no new problem after this much wall time
   std::vector<std::string> formats = {"json", "csv", "md", "plot"};  ///< files to write
@@ -90,15 +91,16 @@ BenchReport run_plan_bench(const BenchOptions& options);
 std::vector<std::string> select_environments(const std::vector<MbmProblem>& problems,
                                              const std::filesystem::path& dataset,
                                              const std::vector<std::string>& envs);
-/// The first `count` problems of environment `env` (all when count <= 0), skipped ones included.
+/// The first `count` problems of environment `env` (all when count <= 0), marked ones included.
 std::vector<const MbmProblem*> environment_problems(const std::vector<MbmProblem>& problems, const std::string& env,
                                                     int count);
 /// Plans one problem and judges a planned trajectory with the validator, with and without the
 /// grasp-target rule (validator sphere buffer `sphere_buffer`, the planner's tolerances and
-/// grasp rule): the record plan-bench keeps for it, `run` left empty. A skipped problem is
-/// not planned (record marked skipped). `result`, when given, receives the plan.
+/// grasp rule): the record plan-bench keeps for it, `run` left empty. With `skip_marked`, a
+/// problem marked by a negative collision_buffer_ik is not planned (record marked skipped).
+/// `result`, when given, receives the plan.
 ProblemRecord plan_and_validate(MotionPlanner& planner, const Validator& validator, const MbmProblem& problem,
-                                double sphere_buffer, PlanResult* result = nullptr);
+                                double sphere_buffer, PlanResult* result = nullptr, bool skip_marked = false);
 /// Markdown tables of a report (what the command prints).
 std::string bench_markdown(const BenchReport& report, const BenchOptions& options);
 void write_bench_outputs(const BenchReport& report, const BenchOptions& options);

@@ -22,7 +22,7 @@ namespace vapr::planner::search {
 struct SearchOptions {
   std::filesystem::path dataset;
   std::vector<std::string> envs;           ///< empty: every set of the dataset
-  int problems = 20;                       ///< first N problems per environment (skipped ones left out)
+  int problems = 20;                       ///< first N problems per environment
   std::string seeds = "default";           ///< plan-bench's seed setting per environment
   int ik_seeds_override = 0, to_seeds_override = 0;
   PlannerEvaluatorOptions evaluator;       ///< backend, workers, planner options, sphere buffer

@@ -130,8 +130,8 @@ PlannerEvaluator::PlannerEvaluator(const Robot& robot, const motion::Validator& 
     : robot_(robot), validator_(validator), options_(options) {
   if (options.workers < 1) throw ConfigError(fmt::format("--workers {}: at least 1 is needed", options.workers));
   for (const MbmProblem* p : problems)
-    if (!p->skipped()) problems_.push_back(p);
-  if (problems_.empty()) throw ConfigError("search: no problem to evaluate (all skipped)");
+    problems_.push_back(p);  // marked problems too (world.h: every problem is planned)
+  if (problems_.empty()) throw ConfigError("search: no problem to evaluate");
   for (int k = 0; k < options.workers; ++k) workers_.push_back(std::make_unique<Worker>(options.backend));
 }
 

@@ -32,7 +32,7 @@ struct PlannerEvaluatorOptions {
 
 class PlannerEvaluator final : public ConfigEvaluator {
  public:
-  /// `problems`: the subset (skipped problems are left out); robot and validator outlive this.
+  /// `problems`: the subset; robot and validator outlive this.
   PlannerEvaluator(const Robot& robot, const motion::Validator& validator, std::vector<const MbmProblem*> problems,
                    const PlannerEvaluatorOptions& options);
   ~PlannerEvaluator() override;

@@ -99,7 +99,7 @@ STAND_POSE = (-0.05, 0.0, -0.4, 1.0, 0.0, 0.0, 0.0)  # data/mbm/README.md
 #   fingers held at finger_positions ............ planner/robot.cpp (prismatic joints held)
 #   joint limits: URDF lower/upper, inclusive ... planner/motion/validator.cpp check()
 #   goal frame panda_hand ....................... planner/robot.h RobotOptions::ee_link
-#   skipped problems: collision_buffer_ik < 0 ... planner/world.h MbmProblem::skipped()
+#   marked problems: collision_buffer_ik < 0 ... planner/world.h MbmProblem::marked_skip()
 SUCCESS_POSITION_TOL = 0.005
 SUCCESS_ROTATION_TOL = 0.05
 GRASP_MAX_EXTENT = 0.10

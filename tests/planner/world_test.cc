@@ -16,17 +16,17 @@ TEST(Mbm, LoadsAllProblems) {
   const auto& all = test::mbm();
   EXPECT_EQ(all.size(), 800u);
   std::map<std::string, int> per_set;
-  int skipped = 0;
+  int marked = 0;
   for (const MbmProblem& p : all) {
     ++per_set[p.set];
-    skipped += p.skipped();
+    marked += p.marked_skip();
     EXPECT_EQ(p.start.size(), 7u);
     EXPECT_FALSE(p.obstacles.empty());
   }
   EXPECT_EQ(per_set.size(), 8u);
   for (const auto& [set, n] : per_set) EXPECT_EQ(n, 100) << set;
-  EXPECT_EQ(skipped, 1);
-  EXPECT_TRUE(test::problem("table_under_pick_panda", 74).skipped());
+  EXPECT_EQ(marked, 1);
+  EXPECT_TRUE(test::problem("table_under_pick_panda", 74).marked_skip());
 }
 
 TEST(Mbm, CylindersBecomeBoundingBoxes) {

@@ -24,7 +24,7 @@ using test::panda;
 
 const MbmProblem& first_problem(const std::string& set) {
   for (const MbmProblem& p : test::mbm())
-    if (p.set == set && !p.skipped()) return p;
+    if (p.set == set && !p.marked_skip()) return p;
   throw std::runtime_error("no problem in " + set);
 }
 
@@ -199,6 +199,33 @@ TEST(TraceCapture, PlanBenchWritesOneValidFoldedTracePerEnvironment) {
   EXPECT_EQ(manifest["formats"].size(), core::kCatalog.size());
   for (const auto& f : manifest["formats"])
     EXPECT_EQ(std::filesystem::file_size(dump / f["file"].get<std::string>()), values * 4);
+  std::filesystem::remove_all(dir);
+}
+
+// A problem marked by a negative collision_buffer_ik (the published set's mark, which CuRobo's
+// benchmark skips) is planned and judged like any other; --skip-marked restores the convention.
+TEST(TraceCapture, MarkedProblemsArePlannedUnlessAskedToSkip) {
+  const std::filesystem::path dir = std::filesystem::path(testing::TempDir()) / "vapr_marked_problem";
+  std::filesystem::create_directories(dir);
+  std::ifstream in(vapr::data_dir() / "mbm" / "mb_set.json");
+  nlohmann::json marked = {{"box_panda", {nlohmann::json::parse(in)["box_panda"][0]}}};
+  marked["box_panda"][0]["collision_buffer_ik"] = -1.0;
+  std::ofstream(dir / "marked.json") << marked.dump();
+  BenchOptions o;
+  o.dataset = dir / "marked.json";
+  o.planner = tiny_options();
+  o.ik_seeds_override = 32;
+  o.to_seeds_override = 2;
+  o.progress = false;
+  o.runs = {BenchRun{}};
+  const BenchReport planned = run_plan_bench(o);
+  ASSERT_EQ(planned.records.size(), 1u);
+  EXPECT_FALSE(planned.records[0].skipped);
+  EXPECT_GE(planned.records[0].attempts, 1);
+  o.skip_marked = true;
+  const BenchReport skipped = run_plan_bench(o);
+  ASSERT_EQ(skipped.records.size(), 1u);
+  EXPECT_TRUE(skipped.records[0].skipped);
   std::filesystem::remove_all(dir);
 }
 
