@@ -43,14 +43,15 @@ struct Args {
   std::string proxy, ncu, converter, out;
 };
 
-// FP32 traces with at least one narrow sibling, in the given folders (and their subfolders).
+// FP32 traces (.trace.json or .trace.json.gz), in the given folders (and their subfolders).
 std::vector<fs::path> fp32_traces(const std::vector<fs::path>& dirs) {
   std::vector<fs::path> out;
   for (const fs::path& d : dirs) {
     if (!fs::is_directory(d)) throw ConfigError(fmt::format("{}: no such trace folder", d.string()));
     for (const auto& e : fs::recursive_directory_iterator(d)) {
       const std::string name = e.path().filename().string();
-      if (e.is_regular_file() && name.ends_with("_fp32.trace.json")) out.push_back(e.path());
+      if (e.is_regular_file() && (name.ends_with("_fp32.trace.json") || name.ends_with("_fp32.trace.json.gz")))
+        out.push_back(e.path());
     }
   }
   std::sort(out.begin(), out.end());
@@ -98,8 +99,8 @@ void add_validate_model_command(CLI::App& app) {
       const gpu_model::SimulationTrace fp32 = gpu_model::load_simulation_trace(file);
       device_name = fp32.measured_on.name;
       for (const Path& p : paths) {
-        std::string narrow_name = file.filename().string();
-        narrow_name.replace(narrow_name.size() - std::string("fp32.trace.json").size(), 4, p.suffix);
+        std::string narrow_name = file.filename().string();  // <...>_fp32.trace.json[.gz] -> <...>_fp16...
+        narrow_name.replace(narrow_name.rfind("_fp32.trace.json") + 1, 4, p.suffix);
         const fs::path narrow_file = file.parent_path() / narrow_name;
         if (!fs::exists(narrow_file)) continue;
         gpu_model::ModelOptions o;
