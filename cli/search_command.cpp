@@ -36,7 +36,7 @@ struct SearchArgs {
   std::string problems = "20", evals = "200", population = "20", seed = "1", workers, time_limit = "0";
   std::string ik_seeds = "0", to_seeds = "0", ik_iterations, to_iterations, attempts, planner_seed = "1",
               sphere_buffer = "0";
-  std::string checks = "quantized";
+  std::string checks = "quantized", max_extra_work = "0.02", work_weights;
   bool scan = false, quiet = false, no_geometric = false;
 };
 
@@ -70,6 +70,13 @@ void add_search_command(CLI::App& app) {
   cmd->add_option("--checks", a->checks,
                   "planner feasibility checks: quantized (default: the configuration applies to every read) or fp32")
       ->check(CLI::IsMember({"quantized", "fp32"}));
+  cmd->add_option("--max-extra-work", a->max_extra_work,
+                  "work constraint: at most this fraction more planner work than FP32 (kernel calls weighted by a "
+                  "GPU's FP32 time per call; default 0.02; -1: none)")
+      ->type_name("F");
+  cmd->add_option("--work-weights", a->work_weights,
+                  "folder of FP32 traces <env>_<seeds>_fp32.trace.json[.gz] that weigh the calls (default traces/h100)")
+      ->type_name("DIR");
   cmd->add_flag("--scan-widths", a->scan, "phase 1 probes every width instead of a binary search");
   cmd->add_flag("--no-geometric", a->no_geometric, "no graph seeding");
   cmd->add_flag("--quiet", a->quiet, "no progress lines on stderr");
@@ -98,6 +105,8 @@ void add_search_command(CLI::App& app) {
     o.evaluator.sphere_buffer = parse_finite("--sphere-buffer", a->sphere_buffer, -kSphereBufferM, kSphereBufferM);
     o.evaluator.planner.geometric = !a->no_geometric;
     o.evaluator.planner.check_precision = a->checks == "quantized";
+    o.max_extra_work = parse_finite("--max-extra-work", a->max_extra_work, -1, 100);
+    o.work_weights_dir = a->work_weights.empty() ? repo_root() / "traces" / "h100" : std::filesystem::path(a->work_weights);
     o.scan_widths = a->scan;
     o.progress = !a->quiet;
     o.out_dir = a->out;

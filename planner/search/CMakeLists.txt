@@ -12,6 +12,7 @@ add_library(vapr_planner_search STATIC
   width_search.cpp
   nsga_search.cpp
   planner_evaluator.cpp
+  work_weights.cpp
   format_search.cpp)
 add_library(vapr::planner_search ALIAS vapr_planner_search)
 target_link_libraries(vapr_planner_search

@@ -21,7 +21,7 @@ void FunctionEvaluator::evaluate(const std::vector<Genome>& batch, const Evaluat
   for (size_t i = 0; i < batch.size(); ++i) {
     if (stop && stop()) return;
     ++calls_;
-    done(i, Evaluation{successes_(batch[i]), problems_, 0.0});
+    done(i, Evaluation{successes_(batch[i]), problems_, 0.0, work_us_ ? work_us_(batch[i]) : 0.0});
   }
 }
 
@@ -113,6 +113,7 @@ EvaluationCache::EvaluationCache(std::filesystem::path path, json settings)
         throw ConfigError(fmt::format("state {}: field {}.successes: {} is more than problems ({})", file, where,
                                       ev.successes, ev.problems));
       ev.seconds = seconds_field(e, "seconds", where, file);
+      if (e.contains("work_us")) ev.work_us = seconds_field(e, "work_us", where, file);
       envs_[env][genome_key(g)] = ev;
     }
     if (!entry.contains("runs")) continue;
@@ -170,8 +171,10 @@ void EvaluationCache::save() const {
   j["environments"] = json::object();
   for (const auto& [env, evaluations] : envs_) {
     json list = json::array();
-    for (const auto& [key, e] : evaluations)
+    for (const auto& [key, e] : evaluations) {
       list.push_back({{"config", key}, {"successes", e.successes}, {"problems", e.problems}, {"seconds", e.seconds}});
+      if (e.work_us > 0) list.back()["work_us"] = e.work_us;
+    }
     j["environments"][env]["evaluations"] = list;
   }
   for (const auto& [env, runs] : runs_) {

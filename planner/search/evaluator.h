@@ -37,6 +37,21 @@ struct Evaluation {
   int successes = 0;   ///< problems solved (validator, grasp-target rule)
   int problems = 0;    ///< problems counted
   double seconds = 0;  ///< time spent on it (summed over the problems; 0 for synthetic ones)
+  /// The planner's work: its kernel calls weighted by the FP32 time per call a GPU measured
+  /// (work_weights.h), summed over the problems, us; 0 when not measured.
+  double work_us = 0;
+};
+
+/// What a configuration must keep of the FP32 baseline: its successes and, when the work is
+/// measured, at most `max_extra_work` (a fraction) more planner work.
+struct Requirement {
+  int successes = 0;
+  double work_us = 0;          ///< the baseline's; 0: no work constraint
+  double max_extra_work = 0.02;
+  bool work_ok(const Evaluation& e) const { return work_us <= 0 || e.work_us <= work_us * (1 + max_extra_work); }
+  /// Work over the baseline's (0 when not measured).
+  double work_ratio(const Evaluation& e) const { return work_us > 0 ? e.work_us / work_us : 0.0; }
+  bool kept(const Evaluation& e) const { return e.successes >= successes && work_ok(e); }
 };
 
 /// One run's share of an environment's evaluations: how many it evaluated, and in how long.
@@ -71,8 +86,9 @@ class ConfigEvaluator {
 /// A synthetic evaluator: successes = f(genome) out of `problems`, one at a time (tests).
 class FunctionEvaluator final : public ConfigEvaluator {
  public:
-  FunctionEvaluator(int problems, std::function<int(const Genome&)> successes)
-      : problems_(problems), successes_(std::move(successes)) {}
+  FunctionEvaluator(int problems, std::function<int(const Genome&)> successes,
+                    std::function<double(const Genome&)> work_us = {})
+      : problems_(problems), successes_(std::move(successes)), work_us_(std::move(work_us)) {}
   void evaluate(const std::vector<Genome>& batch, const EvaluationDone& done, const StopRequested& stop) override;
   int problems() const override { return problems_; }
   int calls() const { return calls_; }
@@ -80,6 +96,7 @@ class FunctionEvaluator final : public ConfigEvaluator {
  private:
   int problems_;
   std::function<int(const Genome&)> successes_;
+  std::function<double(const Genome&)> work_us_;
   int calls_ = 0;
 };
 

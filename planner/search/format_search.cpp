@@ -57,6 +57,8 @@ json evaluation_json(const Genome& g, const Evaluation& e, const Evaluation& bas
   j["drop"] = success_drop(e, baseline);
   j["traffic_reduction"] = traffic_reduction(g, traffic);
   j["seconds"] = e.seconds;
+  j["work_us"] = e.work_us;
+  j["work_ratio"] = baseline.work_us > 0 ? json(e.work_us / baseline.work_us) : json();
   return j;
 }
 
@@ -83,6 +85,30 @@ void check_search_options(const SearchOptions& o) {
     throw ConfigError("--seeds " + o.seeds + ": expected default or large");
 }
 
+namespace {
+// SearchOptions::work_weights_dir, or the repository's traces/h100 (beside data/).
+std::filesystem::path weights_dir(const SearchOptions& o) {
+  return o.work_weights_dir.empty() ? vapr::data_dir().parent_path() / "traces" / "h100" : o.work_weights_dir;
+}
+
+// What the work weights are: every FP32 trace of the seed setting in the folder, by content.
+std::string work_weights_hash(const SearchOptions& o) {
+  if (o.max_extra_work < 0) return "none";
+  const std::filesystem::path dir = weights_dir(o);
+  if (!std::filesystem::is_directory(dir))
+    throw ConfigError(fmt::format("--work-weights {}: not a folder of FP32 traces", dir.string()));
+  std::vector<std::filesystem::path> files;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    if (name.find("_" + o.seeds + "_fp32.trace.json") != std::string::npos) files.push_back(e.path());
+  }
+  std::sort(files.begin(), files.end());
+  std::string all;
+  for (const auto& f : files) all += f.filename().string() + "=" + content_hash(f) + ";";
+  return fmt::format("fnv1a64:{:016x}", fnv1a64(all));
+}
+}  // namespace
+
 json search_settings(const SearchOptions& o) {
   const motion::PlannerOptions& p = o.evaluator.planner;
   return {{"dataset", o.dataset.filename().string()},
@@ -101,11 +127,13 @@ json search_settings(const SearchOptions& o) {
           {"geometric", p.geometric},
           {"graph_samples", p.graph_samples},
           {"grasp_rule", p.grasp_rule},
-          {"checks", p.check_precision ? "quantized" : "fp32"}};
+          {"checks", p.check_precision ? "quantized" : "fp32"},
+          {"max_extra_work", o.max_extra_work},
+          {"work_weights", work_weights_hash(o)}};
 }
 
 EnvSearch search_environment(CachedEvaluator& ev, const NsgaOptions& nsga, bool scan_widths,
-                             const TensorTraffic& traffic) {
+                             const TensorTraffic& traffic, double max_extra_work) {
   const auto t0 = Clock::now();
   EnvSearch out;
   out.env = ev.env();
@@ -120,9 +148,11 @@ EnvSearch search_environment(CachedEvaluator& ev, const NsgaOptions& nsga, bool 
   try {
     ev.note("baseline: FP32");
     out.baseline = ev.evaluate(fp32_genome());
+    out.requirement = Requirement{out.baseline.successes, max_extra_work < 0 ? 0.0 : out.baseline.work_us,
+                                  std::max(0.0, max_extra_work)};
     ev.note(fmt::format("phase 1: {} over widths per tensor, baseline {}/{}", scan_widths ? "scan" : "binary search",
                         out.baseline.successes, out.baseline.problems));
-    out.phase1 = search_widths(ev, out.baseline.successes, scan_widths);
+    out.phase1 = search_widths(ev, out.requirement, scan_widths);
     std::vector<std::string> widths;
     for (const TensorWidth& tw : out.phase1.tensors)
       widths.push_back(fmt::format("{} {}", core::tensor_name(tw.tensor), format_label(tw.format)));
@@ -138,7 +168,7 @@ EnvSearch search_environment(CachedEvaluator& ev, const NsgaOptions& nsga, bool 
     }
     ev.note(fmt::format("phase 2: NSGA-II, population {}, {} fitness evaluations, seed {}", nsga.population,
                         nsga.evaluations, nsga.seed));
-    out.phase2 = run_nsga(ev, out.baseline.successes, min_width, nsga, {combined});
+    out.phase2 = run_nsga(ev, out.requirement, min_width, nsga, {combined});
   } catch (const SearchStopped& stopped) {
     out.stopped = stopped.what();
     finish();
@@ -147,15 +177,19 @@ EnvSearch search_environment(CachedEvaluator& ev, const NsgaOptions& nsga, bool 
   finish();
   out.complete = true;
 
-  // The answer: fewest bits with no drop, over everything evaluated (FP32 qualifies).
+  // The answer: fewest bits with no drop and within the work constraint, over everything
+  // evaluated (FP32 qualifies).
   std::pair<Genome, Evaluation> best{fp32_genome(), out.baseline};
   for (const auto& entry : out.evaluations)
-    if (success_drop(entry.second, out.baseline) == 0 && better_answer(entry, best, traffic)) best = entry;
+    if (out.requirement.kept(entry.second) && better_answer(entry, best, traffic)) best = entry;
   out.best = best.first;
   out.best_evaluation = best.second;
 
-  // Pareto front of (bits, drop): fewest bits first, each with a smaller drop than every narrower one.
-  std::vector<std::pair<Genome, Evaluation>> sorted = out.evaluations;
+  // Pareto front of (bits, drop) within the work constraint: fewest bits first, each with a
+  // smaller drop than every narrower one.
+  std::vector<std::pair<Genome, Evaluation>> sorted;
+  for (const auto& entry : out.evaluations)
+    if (out.requirement.work_ok(entry.second)) sorted.push_back(entry);
   std::sort(sorted.begin(), sorted.end(), [&](const auto& a, const auto& b) {
     const int da = success_drop(a.second, out.baseline), db = success_drop(b.second, out.baseline);
     if (total_bits(a.first) != total_bits(b.first)) return total_bits(a.first) < total_bits(b.first);
@@ -172,6 +206,20 @@ EnvSearch search_environment(CachedEvaluator& ev, const NsgaOptions& nsga, bool 
   }
   return out;
 }
+
+namespace {
+// The FP32 trace that weighs an environment's kernel calls (SearchOptions::work_weights_dir).
+std::filesystem::path work_weights_file(const SearchOptions& o, const std::string& env) {
+  const std::filesystem::path dir = weights_dir(o);
+  for (const char* suffix : {".trace.json", ".trace.json.gz"}) {
+    const std::filesystem::path f = dir / (env + "_" + o.seeds + "_fp32" + suffix);
+    if (std::filesystem::exists(f)) return f;
+  }
+  throw ConfigError(fmt::format("work constraint: no FP32 trace {}_{}_fp32.trace.json[.gz] in {} to weigh the "
+                                "planner's kernel calls; pass --work-weights DIR, or --max-extra-work -1 for none",
+                                env, o.seeds, dir.string()));
+}
+}  // namespace
 
 SearchReport run_search(const SearchOptions& o) {
   check_search_options(o);
@@ -196,13 +244,16 @@ SearchReport run_search(const SearchOptions& o) {
     motion::apply_seed_setting(o.seeds, env, &eo.planner);
     if (o.ik_seeds_override > 0) eo.planner.ik_seeds = o.ik_seeds_override;
     if (o.to_seeds_override > 0) eo.planner.to_seeds = o.to_seeds_override;
+    if (o.max_extra_work >= 0) eo.work_weights = std::make_shared<const WorkWeights>(
+                                   WorkWeights::from_trace_file(work_weights_file(o, env)));
     PlannerEvaluator planner_evaluator(robot, validator, motion::environment_problems(all, env, o.problems), eo);
     report.device = planner_evaluator.device();
     progress(fmt::format("[{}] {} problems, {} IK / {} TO seeds, {} on {} with {} worker(s); {} evaluations cached",
                          env, planner_evaluator.problems(), eo.planner.ik_seeds, eo.planner.to_seeds, o.evaluator.backend,
                          report.device, eo.workers, cache.size(env)));
     CachedEvaluator ev(planner_evaluator, cache, env, stop, progress);
-    EnvSearch result = search_environment(ev, o.nsga, o.scan_widths, tensor_traffic(eo.planner, robot.spheres()));
+    EnvSearch result =
+        search_environment(ev, o.nsga, o.scan_widths, tensor_traffic(eo.planner, robot.spheres()), o.max_extra_work);
     if (result.new_evaluations > 0)
       cache.add_run(env, RunRecord{result.new_evaluations, result.evaluation_s, report.device, eo.workers});
     result.runs = cache.runs(env);
@@ -275,15 +326,24 @@ std::string environment_markdown(const EnvSearch& e, const SearchReport& report,
                     "{} generations, {} fitness evaluations, seed {}.\n\n",
                     e.phase2.space_before, e.phase2.space_after, fmt::join(sizes, " x "), o.nsga.population,
                     e.phase2.generations, e.phase2.fitness_evaluations, o.nsga.seed);
-  md << fmt::format("**Best (fewest bits, no drop):** {} — {} bits (FP32: 160), {}/{}, traffic reduction {:.1f}% "
-                    "(packed, weighted by tensor sizes).\n\n",
+  md << fmt::format("**Best (fewest bits, no drop{}):** {} — {} bits (FP32: 160), {}/{}, traffic reduction {:.1f}% "
+                    "(packed, weighted by tensor sizes){}.\n\n",
+                    e.requirement.work_us > 0
+                        ? fmt::format(", planner work at most {:.0f}% above FP32's", 100 * e.requirement.max_extra_work)
+                        : "",
                     genome_formats(e.best), total_bits(e.best), e.best_evaluation.successes, n,
-                    100 * traffic_reduction(e.best, e.traffic));
-  md << "Pareto front (bits, drop) over every configuration evaluated:\n\n| bits | successes | drop | traffic reduction | "
-        "configuration |\n|---|---|---|---|---|\n";
+                    100 * traffic_reduction(e.best, e.traffic),
+                    e.requirement.work_us > 0
+                        ? fmt::format("; planner work {:.3f} x FP32's (kernel calls at a GPU's FP32 time per call)",
+                                      e.requirement.work_ratio(e.best_evaluation))
+                        : "");
+  md << "Pareto front (bits, drop) over every configuration evaluated within the work constraint:\n\n| bits | "
+        "successes | drop | traffic reduction | work (x FP32) | configuration |\n|---|---|---|---|---|---|\n";
   for (const auto& [g, ev] : e.pareto)
-    md << fmt::format("| {} | {}/{} | {} | {:.1f}% | {} |\n", total_bits(g), ev.successes, ev.problems,
-                      success_drop(ev, e.baseline), 100 * traffic_reduction(g, e.traffic), genome_key(g));
+    md << fmt::format("| {} | {}/{} | {} | {:.1f}% | {} | {} |\n", total_bits(g), ev.successes, ev.problems,
+                      success_drop(ev, e.baseline), 100 * traffic_reduction(g, e.traffic),
+                      e.requirement.work_us > 0 ? fmt::format("{:.3f}", e.requirement.work_ratio(ev)) : "-",
+                      genome_key(g));
   md << fmt::format("\nEvaluations: {} configurations, {} new, {} from the state file; this run's wall {:.1f} s ({} on "
                     "{}, {} worker(s)).\n\n",
                     e.evaluations.size(), e.new_evaluations, e.cached_evaluations, e.wall_s, report.backend,

@@ -33,6 +33,12 @@ struct SearchOptions {
   std::filesystem::path config_dir;        ///< best configurations' YAML; empty: out_dir
   double time_limit_s = 0;                 ///< > 0: start no evaluation after this many seconds
   bool progress = true;                    ///< lines on stderr
+  /// The work constraint: a configuration may cost the planner at most this fraction more work
+  /// than FP32 (kernel calls weighted by a GPU's FP32 time per call); < 0: no constraint.
+  double max_extra_work = 0.02;
+  /// FP32 traces of each environment (<env>_<seeds>_fp32.trace.json[.gz]) giving the weights;
+  /// empty: traces/h100 beside the data folder (the repository's).
+  std::filesystem::path work_weights_dir;
 };
 
 struct EnvSearch {
@@ -41,6 +47,7 @@ struct EnvSearch {
   std::string stopped;                     ///< why it stopped early ("" when complete)
   TensorTraffic traffic;
   Evaluation baseline, sanity;             ///< FP32; E2M1 for out_spheres, the rest FP32
+  Requirement requirement;                 ///< the baseline's successes and work (evaluator.h)
   WidthSearchResult phase1;
   NsgaResult phase2;
   Genome best{};
@@ -67,7 +74,7 @@ nlohmann::json search_settings(const SearchOptions& options);
 /// The search of one environment with any evaluator; throws SearchStopped (state saved) when
 /// the evaluator's stop request cut it short.
 EnvSearch search_environment(CachedEvaluator& evaluator, const NsgaOptions& nsga, bool scan_widths,
-                             const TensorTraffic& traffic);
+                             const TensorTraffic& traffic, double max_extra_work = 0.02);
 /// Everything: the planner-backed search of every selected environment.
 SearchReport run_search(const SearchOptions& options);
 

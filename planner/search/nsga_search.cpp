@@ -19,7 +19,7 @@ namespace {
 /// What the pagmo problem and its batch evaluator share (pagmo copies both, so they hold a pointer).
 struct Context {
   CachedEvaluator* evaluator = nullptr;
-  int baseline = 0;
+  Requirement baseline;
   std::array<std::vector<int>, core::kTensorCount> allowed;
 
   Genome genome(const pagmo::vector_double& x, size_t offset) const {
@@ -38,8 +38,11 @@ struct Context {
     pagmo::vector_double f;
     for (size_t i = 0; i < batch.size(); ++i) {
       f.push_back(total_bits(batch[i]));
-      const int drop = std::max(0, baseline - results[i].successes);
-      f.push_back(static_cast<double>(drop) / std::max(1, results[i].problems));
+      const int drop = std::max(0, baseline.successes - results[i].successes);
+      double objective = static_cast<double>(drop) / std::max(1, results[i].problems);
+      // Past the work constraint: worse than any drop within it, by how far past.
+      if (!baseline.work_ok(results[i])) objective += 1.0 + baseline.work_ratio(results[i]) - 1.0 - baseline.max_extra_work;
+      f.push_back(objective);
     }
     return f;
   }
@@ -83,7 +86,7 @@ void check_nsga_options(const NsgaOptions& o) {
     throw ConfigError(fmt::format("--evals {}: at least the population ({}) is needed", o.evaluations, o.population));
 }
 
-NsgaResult run_nsga(CachedEvaluator& evaluator, int baseline, const std::array<int, core::kTensorCount>& min_width,
+NsgaResult run_nsga(CachedEvaluator& evaluator, const Requirement& baseline, const std::array<int, core::kTensorCount>& min_width,
                     const NsgaOptions& o, const std::vector<Genome>& seeded) {
   check_nsga_options(o);
   Context context;

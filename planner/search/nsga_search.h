@@ -4,7 +4,9 @@
 // Decision vector: one integer gene per tensor, an index into that tensor's allowed formats
 // (narrowest first). pagmo's NSGA-II takes no constraints, so the "keep the success rate"
 // requirement is an objective: minimise (total bits of the five tensors, success drop below
-// the baseline as a fraction of the problems). Each generation's offspring are evaluated in
+// the baseline as a fraction of the problems); a configuration past the work constraint
+// (evaluator.h Requirement) gets 1 plus its excess added to the second, so it is worse than
+// any within it. Each generation's offspring are evaluated in
 // one batch (a pagmo batch fitness evaluator calling the CachedEvaluator), so they are in
 // flight together. The fitness-evaluation budget is `evaluations`: a population of
 // `population` and (evaluations - population) / population generations; with a fixed
@@ -37,12 +39,12 @@ struct NsgaResult {
 std::vector<int> formats_at_least(int min_width);
 /// Validates options; throws ConfigError.
 void check_nsga_options(const NsgaOptions& options);
-/// Runs NSGA-II; `min_width` per tensor from phase 1; `baseline` successes must be kept.
+/// Runs NSGA-II; `min_width` per tensor from phase 1; `baseline`: what must be kept.
 /// `seeded` configurations (inside the cut space, at most the population) replace the first
 /// random individuals of the initial population: the search passes phase 1's combination
 /// (each tensor at the split that passed), the corner of the space where the answer is
 /// most likely, which random initialisation over ~10^6 configurations would rarely hit.
-NsgaResult run_nsga(CachedEvaluator& evaluator, int baseline, const std::array<int, core::kTensorCount>& min_width,
+NsgaResult run_nsga(CachedEvaluator& evaluator, const Requirement& baseline, const std::array<int, core::kTensorCount>& min_width,
                     const NsgaOptions& options, const std::vector<Genome>& seeded = {});
 
 }  // namespace vapr::planner::search

@@ -146,7 +146,7 @@ void PlannerEvaluator::evaluate(const std::vector<Genome>& batch, const Evaluati
   std::atomic<size_t> next{0};
   std::atomic<bool> failed{false};
   std::vector<std::atomic<int>> remaining(batch.size()), successes(batch.size());
-  std::vector<double> seconds(batch.size(), 0.0);
+  std::vector<double> seconds(batch.size(), 0.0), work_us(batch.size(), 0.0);
   for (size_t i = 0; i < batch.size(); ++i) remaining[i] = static_cast<int>(per_config);
   std::mutex report_mutex;
   std::exception_ptr error;
@@ -166,12 +166,17 @@ void PlannerEvaluator::evaluate(const std::vector<Genome>& batch, const Evaluati
         po.kernel_timing = false;
         const auto t0 = std::chrono::steady_clock::now();
         motion::MotionPlanner planner(worker.backend(), robot_, po);
-        const motion::ProblemRecord r = motion::plan_and_validate(planner, validator_, problem, options_.sphere_buffer);
+        motion::PlanResult plan;
+        const motion::ProblemRecord r =
+            motion::plan_and_validate(planner, validator_, problem, options_.sphere_buffer, &plan);
         const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const double w = options_.work_weights ? options_.work_weights->work_us(plan.profile) : 0.0;
         successes[c] += r.success ? 1 : 0;
         std::lock_guard<std::mutex> lock(report_mutex);
         seconds[c] += s;
-        if (--remaining[c] == 0) done(c, Evaluation{successes[c].load(), static_cast<int>(per_config), seconds[c]});
+        work_us[c] += w;
+        if (--remaining[c] == 0)
+          done(c, Evaluation{successes[c].load(), static_cast<int>(per_config), seconds[c], work_us[c]});
       }
     } catch (...) {
       std::lock_guard<std::mutex> lock(report_mutex);

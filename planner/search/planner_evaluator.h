@@ -20,6 +20,7 @@
 #include "planner/motion/motion_planner.h"
 #include "planner/motion/validator.h"
 #include "planner/search/evaluator.h"
+#include "planner/search/work_weights.h"
 
 namespace vapr::planner::search {
 
@@ -28,6 +29,7 @@ struct PlannerEvaluatorOptions {
   int workers = 1;
   motion::PlannerOptions planner;  ///< precision and storage are set per configuration
   double sphere_buffer = 0.0;      ///< the validator's and the checks' sphere buffer (m)
+  std::shared_ptr<const WorkWeights> work_weights;  ///< null: work not measured (Evaluation::work_us 0)
 };
 
 class PlannerEvaluator final : public ConfigEvaluator {

@@ -16,7 +16,7 @@ struct Bisection {
 
 }  // namespace
 
-WidthSearchResult search_widths(CachedEvaluator& evaluator, int baseline, bool scan) {
+WidthSearchResult search_widths(CachedEvaluator& evaluator, const Requirement& baseline, bool scan) {
   const std::vector<int>& widths = catalog_widths();
   const int fp32_width = static_cast<int>(widths.size()) - 1;  // 32: FP32, passes by definition
   WidthSearchResult result;
@@ -46,15 +46,19 @@ WidthSearchResult search_widths(CachedEvaluator& evaluator, int baseline, bool s
       if (!active(t)) continue;
       WidthProbe probe;
       probe.width = widths[probe_index[t]];
+      // The best split: the most successes among those within the work constraint, else overall.
+      bool best_ok = false;
       for (int f : formats_of_width(probe.width)) {
         const Evaluation& e = results[next++];
         probe.splits.push_back({f, e});
-        if (probe.best_split < 0 || e.successes > probe.best_successes) {
+        const bool ok = baseline.work_ok(e);
+        if (probe.best_split < 0 || (ok && !best_ok) || (ok == best_ok && e.successes > probe.best_successes)) {
           probe.best_successes = e.successes;
           probe.best_split = f;
+          best_ok = ok;
         }
       }
-      probe.passed = probe.best_successes >= baseline;
+      probe.passed = best_ok && probe.best_successes >= baseline.successes;
       if (scan) {
         scan_left[t].erase(scan_left[t].begin());
       } else if (probe.passed) {

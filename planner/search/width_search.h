@@ -43,6 +43,6 @@ struct WidthSearchResult {
 };
 
 /// `baseline` successes must be kept; evaluations go through `evaluator` (cache, batches).
-WidthSearchResult search_widths(CachedEvaluator& evaluator, int baseline, bool scan = false);
+WidthSearchResult search_widths(CachedEvaluator& evaluator, const Requirement& baseline, bool scan = false);
 
 }  // namespace vapr::planner::search

@@ -73,7 +73,7 @@ TEST(WidthSearch, BinarySearchFindsEachTensorsNarrowestWidth) {
   FunctionEvaluator f(10, needs_widths({8, 4, 5, 16, 32}));
   EvaluationCache cache({}, {});
   CachedEvaluator ev(f, cache, "synthetic");
-  const WidthSearchResult r = search_widths(ev, 10);
+  const WidthSearchResult r = search_widths(ev, Requirement{10});
   const std::array<int, 5> expected = {8, 4, 5, 16, 32};
   for (size_t t = 0; t < 5; ++t) {
     EXPECT_EQ(r.tensors[t].width, expected[t]) << core::kTensorNames[t];
@@ -85,7 +85,7 @@ TEST(WidthSearch, BinarySearchFindsEachTensorsNarrowestWidth) {
   FunctionEvaluator g(10, needs_widths({8, 4, 5, 16, 32}));
   EvaluationCache cache2({}, {});
   CachedEvaluator ev2(g, cache2, "synthetic");
-  const WidthSearchResult scanned = search_widths(ev2, 10, true);
+  const WidthSearchResult scanned = search_widths(ev2, Requirement{10}, true);
   for (size_t t = 0; t < 5; ++t) EXPECT_EQ(scanned.tensors[t].width, expected[t]);
   EXPECT_GT(g.calls(), f.calls());
 }
@@ -100,7 +100,7 @@ TEST(WidthSearch, AWidthPassesWhenAnyOfItsSplitsKeepsTheRate) {
   });
   EvaluationCache cache({}, {});
   CachedEvaluator ev(f, cache, "synthetic");
-  const WidthSearchResult r = search_widths(ev, 10);
+  const WidthSearchResult r = search_widths(ev, Requirement{10});
   EXPECT_EQ(r.tensors[0].width, 8);
   EXPECT_EQ(format_label(r.tensors[0].format), "E4M3");
   const WidthProbe& probe8 = *std::find_if(r.tensors[0].probes.begin(), r.tensors[0].probes.end(),
@@ -118,7 +118,7 @@ TEST(WidthSearch, ReportsNonMonotonicSuccess) {
     FunctionEvaluator f(10, success);
     EvaluationCache cache({}, {});
     CachedEvaluator ev(f, cache, "synthetic");
-    const TensorWidth tw = search_widths(ev, 10).tensors[0];
+    const TensorWidth tw = search_widths(ev, Requirement{10}).tensors[0];
     EXPECT_EQ(tw.width, 16);
     EXPECT_EQ(tw.non_monotonic, std::vector<int>{10});
   }
@@ -127,7 +127,7 @@ TEST(WidthSearch, ReportsNonMonotonicSuccess) {
     FunctionEvaluator f(10, success);
     EvaluationCache cache({}, {});
     CachedEvaluator ev(f, cache, "synthetic");
-    const TensorWidth tw = search_widths(ev, 10, true).tensors[0];
+    const TensorWidth tw = search_widths(ev, Requirement{10}, true).tensors[0];
     EXPECT_EQ(tw.width, 6);
     EXPECT_EQ(tw.non_monotonic, (std::vector<int>{8, 10}));
   }
@@ -142,6 +142,31 @@ int interacting(const Genome& g) {
   for (size_t t = 0; t < 5; ++t) deficit += std::max(0, need[t] - format_width(g[t]));
   if (width_of(g, Tensor::kOutSpheres) + width_of(g, Tensor::kOutVec) < 14) deficit += 2;
   return std::max(0, 20 - 3 * deficit);
+}
+
+// The work constraint: a configuration that solves as many problems but costs the planner more
+// than 2% extra work (here: out_spheres narrower than 10 bits makes it work 10% more) is no
+// answer, and the search finds the fewest bits among those within it.
+TEST(SearchLogic, AnswersKeepThePlannersWorkWithinTheConstraint) {
+  auto work = [](const Genome& g) { return width_of(g, Tensor::kOutSpheres) < 10 ? 110.0 : 100.0; };
+  FunctionEvaluator f(20, interacting, work);
+  EvaluationCache cache({}, {});
+  CachedEvaluator ev(f, cache, "synthetic");
+  NsgaOptions nsga;
+  nsga.evaluations = 400;
+  nsga.population = 20;
+  const EnvSearch r = search_environment(ev, nsga, false, tensor_traffic(motion::PlannerOptions{}, 59), 0.02);
+  ASSERT_TRUE(r.complete);
+  EXPECT_EQ(r.requirement.work_us, 100.0);
+  EXPECT_GE(width_of(r.best, Tensor::kOutSpheres), 10) << genome_key(r.best);
+  EXPECT_EQ(interacting(r.best), 20);
+  EXPECT_EQ(r.phase1.tensors[0].width, 10);  // out_spheres: 8 bits keep the successes, not the work
+  for (const auto& [g, e] : r.pareto) EXPECT_TRUE(r.requirement.work_ok(e)) << genome_key(g);
+  // Without the constraint the same search answers with 8 bits for out_spheres.
+  EvaluationCache cache2({}, {});
+  CachedEvaluator ev2(f, cache2, "synthetic");
+  const EnvSearch free = search_environment(ev2, nsga, false, tensor_traffic(motion::PlannerOptions{}, 59), -1);
+  EXPECT_EQ(width_of(free.best, Tensor::kOutSpheres), 8) << genome_key(free.best);
 }
 
 class NsgaSeeds : public ::testing::TestWithParam<unsigned> {};
