@@ -21,6 +21,7 @@ foreach(part rtl synth gpu_model sim planner traces)  # each after what it links
     add_subdirectory(${part})
   endif()
 endforeach()
+add_subdirectory(python)  # core and verify in Python
 add_subdirectory(cli)
 
 if(VAPR_BUILD_TESTS)

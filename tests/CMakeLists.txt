@@ -15,3 +15,10 @@ foreach(part rtl synth gpu_model sim planner traces scripts install)
     add_subdirectory(${part})
   endif()
 endforeach()
+
+# The Python module (python/): bit-exact with the CLI on the boundary set, against ml_dtypes.
+if(TARGET vapr_python)
+  add_test(NAME python_module
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/vapr_module_test.py
+                   $<TARGET_FILE_DIR:vapr_python> $<TARGET_FILE:vapr>)
+endif()
