@@ -114,6 +114,42 @@ std::vector<uint32_t> encode_values(const Floats& x, const FpFormat& format, con
   return codes;
 }
 
+// Round to nearest even of a value inside the format's normal range, by integer arithmetic on
+// its FP32 bits (a mantissa that rounds up carries into the exponent, as it should); nullopt for
+// every other value (zero, subnormal, overflow, Inf, NaN, or a result past the largest finite
+// value), which takes the library's path. Same results, checked by the module test on the
+// boundary set; several times faster, since most values are normal.
+struct NormalRange {
+  uint32_t min_normal = 0, max_finite = 0;  ///< FP32 magnitude bits
+  int shift = 0;                            ///< mantissa bits dropped
+  bool saturates = false;                   ///< finite values past the range become +-max_finite
+  explicit NormalRange(const FpFormat& f)
+      : min_normal(vapr::core::fpn_to_fp32(1u << f.man_bits, f)),
+        max_finite(vapr::core::fpn_to_fp32(f.max_finite_magnitude(), f)),
+        shift(23 - f.man_bits),
+        saturates(f.overflow == vapr::core::Overflow::kSaturate) {}
+};
+
+inline float quantize_rne(float v, const FpFormat& f, const NormalRange& range) {
+  uint32_t bits;
+  std::memcpy(&bits, &v, 4);
+  const uint32_t magnitude = bits & 0x7FFFFFFFu;
+  uint32_t out = 0;
+  if (magnitude >= range.min_normal && magnitude <= range.max_finite) {
+    const uint32_t half = (1u << (range.shift - 1)) - 1u + ((magnitude >> range.shift) & 1u);
+    out = (magnitude + half) & ~((1u << range.shift) - 1u);
+    if (out > range.max_finite) return vapr::core::round_trip(v, f);
+  } else if (range.saturates && magnitude > range.max_finite && magnitude < 0x7F800000u) {
+    out = range.max_finite;  // saturation: every finite value past the largest rounds to it
+  } else {
+    return vapr::core::round_trip(v, f);
+  }
+  out |= bits & 0x80000000u;
+  float r;
+  std::memcpy(&r, &out, 4);
+  return r;
+}
+
 // Encode and decode in one pass (quantize).
 py::array_t<float> quantize_values(const Floats& x, const FpFormat& format, const std::optional<Words>& random) {
   const size_t n = static_cast<size_t>(x.size());
@@ -123,8 +159,15 @@ py::array_t<float> quantize_values(const Floats& x, const FpFormat& format, cons
   const uint32_t* r = random ? random->data() : nullptr;
   float* o = out.mutable_data();
   py::gil_scoped_release release;
+  const bool fast = format.rounding == vapr::core::Rounding::kNearestEven && format.man_bits < 23 && format.man_bits > 0 &&
+                    format.exp_bits >= 2;  // E1: its only exponent field is the subnormal one
   with_format(format, [&](auto get) {
-    for (size_t i = 0; i < n; ++i) o[i] = vapr::core::round_trip(v[i], get(), r ? r[i] : 0u);
+    if (fast) {
+      const NormalRange range(get());
+      for (size_t i = 0; i < n; ++i) o[i] = quantize_rne(v[i], get(), range);
+    } else {
+      for (size_t i = 0; i < n; ++i) o[i] = vapr::core::round_trip(v[i], get(), r ? r[i] : 0u);
+    }
   });
   return out;
 }

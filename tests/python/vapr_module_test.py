@@ -57,6 +57,15 @@ with tempfile.TemporaryDirectory() as tmp:
         check(np.array_equal(decoded, cli_decoded(all_codes, fmt, tmp)), f"{fmt}: decode differs from the CLI")
     print("bit-exact with vapr encode-file on", bits.size, "inputs x 10 formats")
 
+# quantize (a fused path with a fast case for normal values) equals decode(encode(x)) everywhere.
+for fmt in ["e4m3fn", "e5m2", "e3m2fn", "e2m3fn", "e2m1fn", "fp16", "bf16", "E3M4", "E5M4", "E8M1", "E8M7", "E2M0",
+            "E4M0", "E1M3", "e4m3fn:ftz", "fp16:sat", "e5m2:nosat", "E3M2:ieee", "E6M9:rtz"]:
+    q = vapr.quantize(values, fmt).view(np.uint32)
+    d = vapr.decode(vapr.encode(values, fmt), fmt).view(np.uint32)
+    same = (q == d) | (np.isnan(q.view(np.float32)) & np.isnan(d.view(np.float32)))
+    check(bool(same.all()), f"{fmt}: quantize differs from decode(encode) on {int((~same).sum())} of {values.size}")
+print("quantize == decode(encode) on the boundary set, 19 formats")
+
 finite = values[np.isfinite(values)]
 for fmt, dtype, nan_differs in [("e4m3fn", ml_dtypes.float8_e4m3fn, False), ("e5m2", ml_dtypes.float8_e5m2, False),
                                 ("e2m3fn", ml_dtypes.float6_e2m3fn, True), ("e3m2fn", ml_dtypes.float6_e3m2fn, True),
