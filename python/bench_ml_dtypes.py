@@ -53,7 +53,7 @@ print(text)
 if args.out:
     command = "python/bench_ml_dtypes.py " + " ".join(sys.argv[1:])
     for path, content in [(args.out + ".md", f"# vapr.quantize against ml_dtypes\n\nCommand: `{command}`\n\n{text}"),
-                          (args.out + ".json", json.dumps({"command": command, "machine": cpu, "rows": rows}, indent=1) + "\n")]:
+                          (args.out + ".json", json.dumps({"schema": "vapr.python-bench/1", "command": command, "machine": cpu, "rows": rows}, indent=1) + "\n")]:
         tmp = path + ".tmp"
         with open(tmp, "w") as f:
             f.write(content)

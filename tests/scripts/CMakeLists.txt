@@ -22,4 +22,12 @@ if(Python3_Interpreter_FOUND)
            COMMAND ${vapr_data_python} ${CMAKE_CURRENT_SOURCE_DIR}/perturb_mbm_test.py
                    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/perturb_mbm_work)
   set_tests_properties(perturb_mbm PROPERTIES TIMEOUT 120)
+  # Report JSON against docs/schemas/ (committed outputs and fresh ones of the commands); the
+  # venv has jsonschema.
+  if(TARGET vapr)
+    add_test(NAME json_schemas
+             COMMAND ${vapr_data_python} ${CMAKE_CURRENT_SOURCE_DIR}/json_schemas_test.py ${PROJECT_SOURCE_DIR}
+                     $<TARGET_FILE:vapr> ${CMAKE_CURRENT_BINARY_DIR}/json_schemas_work)
+    set_tests_properties(json_schemas PROPERTIES TIMEOUT 300)
+  endif()
 endif()
