@@ -17,7 +17,7 @@ add_library(vapr_planner_search STATIC
 add_library(vapr::planner_search ALIAS vapr_planner_search)
 target_link_libraries(vapr_planner_search
   PUBLIC vapr::planner_motion nlohmann_json::nlohmann_json
-  PRIVATE Pagmo::pagmo fmt::fmt Threads::Threads)
+  PRIVATE vapr::gpu_model Pagmo::pagmo fmt::fmt Threads::Threads)
 vapr_warnings(vapr_planner_search)
 
 # Its tests live in tests/planner/search (added from here, as planner/motion does).

@@ -16,6 +16,9 @@
 #include "vapr/core/error.h"
 #include "vapr/core/format_name.h"
 #include "vapr/core/provenance.h"
+#include "vapr/gpu_model/converter_timing.h"
+#include "vapr/gpu_model/simulation.h"
+#include "vapr/gpu_model/traffic_model.h"
 
 namespace vapr::planner::search {
 
@@ -221,6 +224,18 @@ std::filesystem::path work_weights_file(const SearchOptions& o, const std::strin
 }
 }  // namespace
 
+double predicted_speedup(const Genome& genome, const std::filesystem::path& fp32_trace, std::string* on) {
+  const gpu_model::SimulationTrace t = gpu_model::load_simulation_trace(fp32_trace);
+  const core::PrecisionConfig config = genome_config(genome, genome_key(genome));
+  gpu_model::ModelOptions options;
+  const std::filesystem::path table =
+      vapr::data_dir().parent_path() / "reports" / "sim" / "converter_timing_catalog_h100_sxm5_80gb.json";
+  if (std::filesystem::exists(table)) options.converter = gpu_model::load_converter_timing(table).cost_for(config);
+  const gpu_model::TrafficModel model(t.measured_on, t.measured_on, options);
+  if (on) *on = fmt::format("{} ({})", t.measured_on.name, fp32_trace.filename().string());
+  return model.predict(t.trace, config).speedup();
+}
+
 SearchReport run_search(const SearchOptions& o) {
   check_search_options(o);
   const auto t0 = Clock::now();
@@ -254,6 +269,8 @@ SearchReport run_search(const SearchOptions& o) {
     CachedEvaluator ev(planner_evaluator, cache, env, stop, progress);
     EnvSearch result =
         search_environment(ev, o.nsga, o.scan_widths, tensor_traffic(eo.planner, robot.spheres()), o.max_extra_work);
+    if (result.complete && o.max_extra_work >= 0)
+      result.predicted_speedup = predicted_speedup(result.best, work_weights_file(o, env), &result.predicted_on);
     if (result.new_evaluations > 0)
       cache.add_run(env, RunRecord{result.new_evaluations, result.evaluation_s, report.device, eo.workers});
     result.runs = cache.runs(env);
@@ -337,6 +354,10 @@ std::string environment_markdown(const EnvSearch& e, const SearchReport& report,
                         ? fmt::format("; planner work {:.3f} x FP32's (kernel calls at a GPU's FP32 time per call)",
                                       e.requirement.work_ratio(e.best_evaluation))
                         : "");
+  if (e.predicted_speedup > 0)
+    md << fmt::format("Predicted whole-run speedup of the answer: {:.3f}x on {} (the traffic model, FP32's kernel "
+                      "sequence at the answer's formats; `vapr simulate --emulated` prices its own sequence).\n\n",
+                      e.predicted_speedup, e.predicted_on);
   md << "Pareto front (bits, drop) over every configuration evaluated within the work constraint:\n\n| bits | "
         "successes | drop | traffic reduction | work (x FP32) | configuration |\n|---|---|---|---|---|---|\n";
   for (const auto& [g, ev] : e.pareto)
@@ -425,6 +446,7 @@ void write_search_outputs(const SearchReport& report, const SearchOptions& o) {
     for (size_t t = 0; t < e.phase2.allowed.size(); ++t)
       for (int f : e.phase2.allowed[t]) j["phase2"]["allowed"][tensor_label(t)].push_back(format_label(f));
     j["best"] = evaluation_json(e.best, e.best_evaluation, e.baseline, e.traffic);
+    if (e.predicted_speedup > 0) j["best"]["predicted_speedup"] = {{"speedup", e.predicted_speedup}, {"on", e.predicted_on}};
     j["traffic_model"] = "packed bytes of the five tensors (floor(32/width) codes per word) per IK and per "
                          "trajectory-optimisation iteration at the planner's batch shapes, times the iteration counts";
     for (const auto& [g, ev] : e.pareto) j["pareto"].push_back(evaluation_json(g, ev, e.baseline, e.traffic));

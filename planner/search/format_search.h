@@ -52,12 +52,20 @@ struct EnvSearch {
   NsgaResult phase2;
   Genome best{};
   Evaluation best_evaluation;
+  /// The traffic model's whole-run speedup of `best` on the weights' FP32 trace and the GPU it
+  /// was measured on (bytes only: FP32's kernel sequence; 0 when no trace was given).
+  double predicted_speedup = 0;
+  std::string predicted_on;                ///< that GPU's profile and the trace
   std::vector<std::pair<Genome, Evaluation>> pareto;  ///< non-dominated (bits, drop), fewest bits first
   std::vector<std::pair<Genome, Evaluation>> evaluations;  ///< every configuration this run asked for
   int new_evaluations = 0, cached_evaluations = 0;   ///< this run's
   double wall_s = 0, evaluation_s = 0;               ///< this run's
   std::vector<RunRecord> runs;                       ///< every run that evaluated (state file), this one included
 };
+
+/// The model's predicted whole-run speedup of `genome` on an FP32 trace (its GPU's profile,
+/// the converter table beside the data folder, LSU placement); sets `on` to what it used.
+double predicted_speedup(const Genome& genome, const std::filesystem::path& fp32_trace, std::string* on);
 
 struct SearchReport {
   std::string backend, device;
