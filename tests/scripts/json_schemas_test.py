@@ -18,7 +18,7 @@ repo, vapr, work = sys.argv[1:4]
 shutil.rmtree(work, ignore_errors=True)
 os.makedirs(work)
 schemas = {}
-for name in os.listdir(os.path.join(repo, "docs", "schemas")):
+for name in sorted(n for n in os.listdir(os.path.join(repo, "docs", "schemas")) if n.endswith(".schema.json")):
     s = json.load(open(os.path.join(repo, "docs", "schemas", name)))
     jsonschema.Draft202012Validator.check_schema(s)
     schemas[s["title"]] = jsonschema.Draft202012Validator(s)
