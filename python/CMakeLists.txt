@@ -18,3 +18,5 @@ set_target_properties(vapr_python PROPERTIES OUTPUT_NAME vapr)
 # The module is a shared object: the static libraries it links must be position-independent.
 set_target_properties(vapr_core vapr_verify PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(vapr_python PRIVATE vapr::core vapr::verify)
+# `cmake --install`: the module beside the library, for PYTHONPATH=<prefix>/lib/python3/site-packages.
+install(TARGETS vapr_python LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/python3/site-packages)

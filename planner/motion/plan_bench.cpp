@@ -223,6 +223,14 @@ BenchReport run_plan_bench(const BenchOptions& o) {
   BenchReport report;
   report.backend = o.backend;
   report.device = backend->name();
+  // Progress: k of N problems planned, elapsed time and a linear estimate of the rest.
+  size_t total = 0, done = 0;
+  for (const std::string& env : chosen) total += environment_problems(all, env, o.problems).size() * o.runs.size();
+  auto progress_prefix = [&] {
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+    const double eta = done > 0 ? s / static_cast<double>(done) * static_cast<double>(total - done) : 0.0;
+    return fmt::format("[{}/{} {:.0f} s, ~{:.0f} s left]", done, total, s, eta);
+  };
   for (const BenchRun& run : o.runs) {
     const std::string label = run.precision_name + "/" + run.seeds;
     Profile run_profile;
@@ -251,6 +259,7 @@ BenchReport run_plan_bench(const BenchOptions& o) {
       for (const MbmProblem* p : problems) {
         if (out_of_time()) {
           ++report.not_run;
+          ++done;
           continue;
         }
         if (dump && captured_problems == 0)
@@ -261,6 +270,7 @@ BenchReport run_plan_bench(const BenchOptions& o) {
         backend->profiler().set_tensor_sampler(nullptr);
         r.run = label;
         if (r.skipped) {
+          ++done;
           report.records.push_back(r);
           continue;
         }
@@ -270,10 +280,11 @@ BenchReport run_plan_bench(const BenchOptions& o) {
           captured.insert(captured.end(), std::make_move_iterator(calls.begin()), std::make_move_iterator(calls.end()));
           ++captured_problems;
         }
+        ++done;
         if (o.progress)
-          std::cerr << fmt::format("[{}] {}[{}]: {} ({}) {:.1f} ms, {} attempt(s), seed {}\n", label, env, p->index,
-                                   r.success ? "ok" : "FAIL", r.success ? "valid" : r.reason, r.planning_ms,
-                                   r.attempts, r.seed_kind.empty() ? "-" : r.seed_kind);
+          std::cerr << fmt::format("{} [{}] {}[{}]: {} ({}) {:.1f} ms, {} attempt(s), seed {}\n", progress_prefix(),
+                                   label, env, p->index, r.success ? "ok" : "FAIL", r.success ? "valid" : r.reason,
+                                   r.planning_ms, r.attempts, r.seed_kind.empty() ? "-" : r.seed_kind);
         report.records.push_back(r);
       }
       if (backend->profiler().capturing()) {

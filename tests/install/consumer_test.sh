@@ -14,4 +14,11 @@ PKG_CONFIG_PATH="$work/prefix/lib/pkgconfig" c++ "$src/tests/install/consumer/ma
   $(PKG_CONFIG_PATH="$work/prefix/lib/pkgconfig" pkg-config --cflags --libs vapr)
 "$work/consumer_pc"
 "$work/prefix/bin/vapr" convert --format e4m3fn 1.0 | grep -q "code 0x38"
+# The Python module, where it was built, imports from the installed tree.
+site="$work/prefix/lib/python3/site-packages"
+if compgen -G "$site/vapr*.so" > /dev/null && [[ -x $build/pyenv/bin/python3 ]]; then
+  PYTHONPATH="$site" "$build/pyenv/bin/python3" -c \
+    "import numpy, vapr; assert vapr.quantize(numpy.float32([0.1]), 'e4m3fn')[0] == 0.1015625"
+  echo "installed Python module imports and converts"
+fi
 echo "installed tree: find_package(vapr), pkg-config vapr and bin/vapr all work"
