@@ -106,7 +106,7 @@ void add_search_command(CLI::App& app) {
     o.evaluator.planner.geometric = !a->no_geometric;
     o.evaluator.planner.check_precision = a->checks == "quantized";
     o.max_extra_work = parse_finite("--max-extra-work", a->max_extra_work, -1, 100);
-    o.work_weights_dir = a->work_weights.empty() ? repo_root() / "traces" / "h100" : std::filesystem::path(a->work_weights);
+    o.work_weights_dir = a->work_weights;  // empty: the library's default, traces/h100 beside data/
     o.scan_widths = a->scan;
     o.progress = !a->quiet;
     o.out_dir = a->out;

@@ -221,6 +221,13 @@ std::string Trace::source_field(std::string_view key) const {
   return it != j.end() && it->is_string() ? it->get<std::string>() : std::string();
 }
 
+std::string Trace::source_text(std::string_view key) const {
+  const Json j = Json::parse(source_json);
+  const auto it = j.find(key);
+  if (it == j.end() || it->is_null()) return "";
+  return it->is_string() ? it->get<std::string>() : it->dump();
+}
+
 Trace parse_trace(std::string_view text, std::string_view source) {
   const Reader r(source);
   Json root;
@@ -272,6 +279,11 @@ Trace read_trace(const std::filesystem::path& path) {
     throw TraceError(e.what());
   }
   return parse_trace(text, path.string());
+}
+
+bool is_trace_file_name(const std::filesystem::path& path) {
+  const std::string name = path.filename().string();
+  return name.ends_with(".trace.json") || name.ends_with(".trace.json.gz");
 }
 
 std::string trace_to_json(const Trace& trace) {

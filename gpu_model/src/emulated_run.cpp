@@ -52,7 +52,6 @@ class SizeCurve {
     m.total_us += us * calls;
     m.calls += calls;
   }
-  bool empty() const { return points_.empty(); }
   double at(double size) const {
     auto hi = points_.lower_bound(size);
     if (hi == points_.begin()) return hi->second.per_call();  // below the range: the smallest measured
@@ -70,12 +69,6 @@ class SizeCurve {
 };
 
 }  // namespace
-
-uint64_t calls_in(const core::Trace& trace) {
-  uint64_t calls = 0;
-  for (const KernelInvocation& k : trace.invocations) calls += k.count();
-  return calls;
-}
 
 PricedSequence price_sequence(const core::Trace& fp32_measured, const core::Trace& sequence) {
   const std::string storage = fp32_measured.source_field("storage");
@@ -124,12 +117,6 @@ PricedSequence price_sequence(const core::Trace& fp32_measured, const core::Trac
 
 namespace {
 
-std::string source_string(const nlohmann::json& source, const char* key) {
-  const auto it = source.find(key);
-  if (it == source.end()) return "";
-  return it->is_string() ? it->get<std::string>() : it->dump();
-}
-
 double kernel_time(const core::Trace& t) {
   double us = 0;
   for (const KernelInvocation& k : t.invocations) us += k.time_us * static_cast<double>(k.count());
@@ -158,11 +145,8 @@ bool same_problems(const EmulatedRun& a, const EmulatedRun& b) {
 std::vector<EmulatedRun> load_emulated_runs(const std::filesystem::path& dir) {
   if (!std::filesystem::is_directory(dir)) throw ConfigError(fmt::format("{}: not a folder of traces", dir.string()));
   std::vector<std::filesystem::path> files;
-  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
-    const std::string name = entry.path().filename().string();
-    if (entry.is_regular_file() && (name.ends_with(".trace.json") || name.ends_with(".trace.json.gz")))
-      files.push_back(entry.path());
-  }
+  for (const auto& entry : std::filesystem::directory_iterator(dir))
+    if (entry.is_regular_file() && core::is_trace_file_name(entry.path())) files.push_back(entry.path());
   std::sort(files.begin(), files.end());
   if (files.empty()) throw ConfigError(fmt::format("{}: no *.trace.json or *.trace.json.gz files", dir.string()));
   std::vector<EmulatedRun> runs;
@@ -170,17 +154,16 @@ std::vector<EmulatedRun> load_emulated_runs(const std::filesystem::path& dir) {
     EmulatedRun r;
     r.file = file.string();
     r.trace = core::read_trace(file);
-    const nlohmann::json source = nlohmann::json::parse(r.trace.source_json);
     for (auto [field, key] : {std::pair{&r.env, "env"}, {&r.seeds, "seeds"}, {&r.storage, "storage"},
                               {&r.problems, "problems"}}) {
-      *field = source_string(source, key);
+      *field = r.trace.source_text(key);
       if (field->empty()) throw TraceError(fmt::format("{}: /source/{} is missing; it pairs a run with its FP32 run", r.file, key));
     }
-    r.backend = source_string(source, "backend");
-    r.gpu = source_string(source, "gpu");
-    r.checks = source_string(source, "checks");
-    r.ik_seeds = source_string(source, "ik_seeds");
-    r.to_seeds = source_string(source, "to_seeds");
+    r.backend = r.trace.source_text("backend");
+    r.gpu = r.trace.source_text("gpu");
+    r.checks = r.trace.source_text("checks");
+    r.ik_seeds = r.trace.source_text("ik_seeds");
+    r.to_seeds = r.trace.source_text("to_seeds");
     r.native = r.storage == "fp16" || r.storage.rfind("fp8", 0) == 0;
     if (r.storage == "fp32") {
       r.config = core::uniform_precision(core::kFp32, "fp32");

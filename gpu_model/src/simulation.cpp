@@ -7,7 +7,6 @@
 #include <cctype>
 #include <cmath>
 #include <map>
-#include <nlohmann/json.hpp>
 #include <set>
 
 #include "vapr/core/error.h"
@@ -15,23 +14,13 @@
 namespace vapr::gpu_model {
 namespace {
 
-using Json = nlohmann::json;
-
 std::string lower(std::string s) {
   for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return s;
 }
 
-// A source field as text: captures may write seed counts as numbers or strings.
-std::string source_text(const Json& source, const char* key) {
-  const auto it = source.find(key);
-  if (it == source.end() || it->is_null()) return "";
-  if (it->is_string()) return it->get<std::string>();
-  return it->dump();
-}
-
-int source_seeds(const Json& source, const char* key, const std::string& file) {
-  const std::string text = source_text(source, key);
+int source_seeds(const core::Trace& trace, const char* key, const std::string& file) {
+  const std::string text = trace.source_text(key);
   if (text.empty()) return 0;
   size_t used = 0;
   long value = -1;
@@ -66,17 +55,16 @@ SimulationTrace load_simulation_trace(const std::filesystem::path& path, const s
   t.file = path.string();
   t.trace = core::read_trace(path);
   if (t.trace.invocations.empty()) throw TraceError(fmt::format("{}: the trace has no invocations", t.file));
-  const Json source = Json::parse(t.trace.source_json);
-  const std::string storage = source_text(source, "storage");
+  const std::string storage = t.trace.source_text("storage");
   if (!storage.empty() && storage != "fp32")
     throw TraceError(fmt::format("{}: /source/storage: '{}': simulate calibrates on FP32 traces "
                                  "(traces/h100/<env>_<seeds>_fp32.trace.json)",
                                  t.file, storage));
-  t.env = source_text(source, "env");
-  t.seeds = source_text(source, "seeds");
-  t.gpu = source_text(source, "gpu");
-  t.ik_seeds = source_seeds(source, "ik_seeds", t.file);
-  t.to_seeds = source_seeds(source, "to_seeds", t.file);
+  t.env = t.trace.source_text("env");
+  t.seeds = t.trace.source_text("seeds");
+  t.gpu = t.trace.source_text("gpu");
+  t.ik_seeds = source_seeds(t.trace, "ik_seeds", t.file);
+  t.to_seeds = source_seeds(t.trace, "to_seeds", t.file);
   if (!t.env.empty()) {
     t.label = t.seeds.empty() ? t.env : t.env + "/" + t.seeds;
   } else {

@@ -12,7 +12,6 @@
 #include "vapr/core/catalog.h"
 #include "vapr/core/document.h"
 #include "vapr/core/error.h"
-#include "vapr/core/pack.h"
 #include "vapr/core/precision_config.h"
 
 namespace vapr::gpu_model {
@@ -20,12 +19,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using Json = nlohmann::json;
-
-std::string source_text(const Json& source, const char* key) {
-  const auto it = source.find(key);
-  if (it == source.end()) return "";
-  return it->is_string() ? it->get<std::string>() : it->dump();
-}
 
 // Calls, time and tensor bytes of one kernel class in one trace.
 struct ClassTotals {
@@ -93,8 +86,7 @@ std::vector<SliceRun> load_slice_runs(const fs::path& dir) {
   const std::regex trial_dir("trial([0-9]+)"), slice_dir("mps([0-9]+)");
   std::vector<fs::path> files;
   for (const auto& e : fs::recursive_directory_iterator(dir)) {
-    const std::string name = e.path().filename().string();
-    if (!e.is_regular_file() || !(name.ends_with(".trace.json") || name.ends_with(".trace.json.gz"))) continue;
+    if (!e.is_regular_file() || !core::is_trace_file_name(e.path())) continue;
     if (std::regex_match(e.path().parent_path().filename().string(), trial_dir) &&
         std::regex_match(e.path().parent_path().parent_path().filename().string(), slice_dir))
       files.push_back(e.path());
@@ -108,12 +100,11 @@ std::vector<SliceRun> load_slice_runs(const fs::path& dir) {
     SliceRun r;
     r.file = f.string();
     r.trace = core::read_trace(f);
-    const Json source = Json::parse(r.trace.source_json);
     for (auto [field, key] : {std::pair{&r.env, "env"}, {&r.seeds, "seeds"}, {&r.storage, "storage"}}) {
-      *field = source_text(source, key);
+      *field = r.trace.source_text(key);
       if (field->empty()) throw TraceError(fmt::format("{}: /source/{} is missing", r.file, key));
     }
-    const std::string sms = source_text(source, "sms");
+    const std::string sms = r.trace.source_text("sms");
     if (sms.empty() || sms.find_first_not_of("0123456789") != std::string::npos || sms.size() > 6 || std::stoi(sms) < 1)
       throw TraceError(fmt::format("{}: /source/sms '{}': the SMs the run had are needed (traces captured before "
                                    "they were recorded cannot be used)",

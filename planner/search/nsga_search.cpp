@@ -41,7 +41,10 @@ struct Context {
       const int drop = std::max(0, baseline.successes - results[i].successes);
       double objective = static_cast<double>(drop) / std::max(1, results[i].problems);
       // Past the work constraint: worse than any drop within it, by how far past.
-      if (!baseline.work_ok(results[i])) objective += 1.0 + baseline.work_ratio(results[i]) - 1.0 - baseline.max_extra_work;
+      if (!baseline.work_ok(results[i])) {
+        const double excess = baseline.work_ratio(results[i]) - (1.0 + baseline.max_extra_work);
+        objective += 1.0 + excess;
+      }
       f.push_back(objective);
     }
     return f;

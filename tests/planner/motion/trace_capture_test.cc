@@ -217,7 +217,8 @@ TEST(TraceCapture, MarkedProblemsArePlannedUnlessAskedToSkip) {
   o.ik_seeds_override = 32;
   o.to_seeds_override = 2;
   o.progress = false;
-  o.runs = {BenchRun{}};
+  BenchRun run;
+  o.runs = {run};
   const BenchReport planned = run_plan_bench(o);
   ASSERT_EQ(planned.records.size(), 1u);
   EXPECT_FALSE(planned.records[0].skipped);

@@ -102,12 +102,17 @@ struct Trace {
 
   /// A string field of "source" ("gpu", "storage", ...), or "" when absent.
   std::string source_field(std::string_view key) const;
+  /// The same, numbers as written too (captures write seed and SM counts either way); ""
+  /// when absent or null.
+  std::string source_text(std::string_view key) const;
 };
 
 /// Parses trace JSON text; `source` names it in errors. Throws TraceError.
 Trace parse_trace(std::string_view text, std::string_view source);
-/// Reads a trace file. Throws TraceError.
+/// Reads a trace file (.trace.json, or .trace.json.gz through zlib). Throws TraceError.
 Trace read_trace(const std::filesystem::path& path);
+/// Whether a file's name is a trace's: *.trace.json or *.trace.json.gz.
+bool is_trace_file_name(const std::filesystem::path& path);
 /// Serialises a trace (schema vapr.trace/1), one invocation per line for diff-friendly files.
 std::string trace_to_json(const Trace& trace);
 

@@ -37,9 +37,6 @@ struct PricedSequence {
 /// when `fp32_measured` is not an FP32 trace with times.
 PricedSequence price_sequence(const core::Trace& fp32_measured, const core::Trace& sequence);
 
-/// Invocations a trace stands for (each record's count()).
-uint64_t calls_in(const core::Trace& trace);
-
 /// One planner run as a trace of a folder of captures: what it planned and under what.
 struct EmulatedRun {
   std::string file;
