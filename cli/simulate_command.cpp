@@ -43,6 +43,7 @@ using gpu_model::Placement;
 struct SimulateArgs {
   std::vector<std::string> traces, precisions, devices;
   std::string trace_device, converter, placement = "lsu", out, emulated, issue_demand, sm_scaling = "occupancy";
+  std::string memory_terms = gpu_model::memory_terms_name({});
   double l2_fraction = gpu_model::ModelOptions{}.l2_usable_fraction;
   double overlap = gpu_model::ModelOptions{}.overlap;
   double launch_us = gpu_model::ModelOptions{}.launch_us;
@@ -130,6 +131,7 @@ void run_simulate(const SimulateArgs& a, const std::string& command) {
   in.options.overlap = checked("--overlap", a.overlap, 0.0, 1.0);
   in.options.launch_us = checked("--launch-us", a.launch_us, 0.0, 1e6);
   in.options.measured_bandwidth = !a.peak_bandwidth;
+  in.options.memory_terms = gpu_model::parse_memory_terms(a.memory_terms, "--memory-terms");
   in.options.sm_scaling = a.sm_scaling == "linear" ? gpu_model::SmScaling::kLinear : gpu_model::SmScaling::kOccupancy;
   // The per-kernel issue demands fitted on MPS slices (`vapr validate-slices`), when committed.
   const fs::path fitted = root / "reports" / "validation" / "slices" / "fit.json";
@@ -235,6 +237,9 @@ void add_simulate_command(CLI::App& app) {
   cmd->add_option("--l2-fraction", args->l2_fraction, "share of L2 that keeps the five tensors, 0..1");
   cmd->add_option("--overlap", args->overlap, "overlap of compute and DRAM time, 0..1");
   cmd->add_option("--launch-us", args->launch_us, "fixed time of one kernel launch, us");
+  cmd->add_option("--memory-terms", args->memory_terms,
+                  "what bounds a kernel's memory part: dram, dram+l2, dram+lsu or dram+l2+lsu (traffic_model.h)")
+      ->capture_default_str();
   cmd->add_option("--sm-scaling", args->sm_scaling,
                   "compute scaling across devices: occupancy (clock and occupied SMs, with issue demands) or linear "
                   "(SMs x clock)")

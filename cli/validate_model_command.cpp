@@ -41,6 +41,7 @@ namespace fs = std::filesystem;
 struct Args {
   std::vector<std::string> traces;
   std::string proxy, ncu, converter, out;
+  std::string memory_terms = gpu_model::memory_terms_name({});
 };
 
 // FP32 traces (.trace.json or .trace.json.gz), in the given folders (and their subfolders).
@@ -69,6 +70,9 @@ void add_validate_model_command(CLI::App& app) {
       "Compare the memory-traffic model's predictions with measured GPU runs: native FP16/FP8 storage traces "
       "and the traffic proxy; writes build/reports/validation/ (or --out)");
   cmd->add_option("--traces", a->traces, "folders of captured traces (default traces/h100 traces/h100_sweep)");
+  cmd->add_option("--memory-terms", a->memory_terms,
+                  "what bounds a kernel's memory part: dram, dram+l2, dram+lsu or dram+l2+lsu (traffic_model.h)")
+      ->capture_default_str();
   cmd->add_option("--proxy", a->proxy, "traffic proxy results (default traces/h100_proxy; 'none' to skip)");
   cmd->add_option("--ncu", a->ncu,
                   "ncu CSVs ncu_<fp32|fp16>_*.csv of box_panda at default seeds (default traces/h100_ncu; 'none' to skip)");
@@ -77,6 +81,8 @@ void add_validate_model_command(CLI::App& app) {
   add_path_option(cmd, "--out", &a->out, "output prefix (default build/reports/validation/model)");
   cmd->callback([a] {
     const fs::path root = repo_root();
+    gpu_model::ModelOptions base_options;
+    base_options.memory_terms = gpu_model::parse_memory_terms(a->memory_terms, "--memory-terms");
     std::vector<fs::path> dirs;
     for (const std::string& t : a->traces) dirs.emplace_back(t);
     if (dirs.empty())
@@ -103,7 +109,7 @@ void add_validate_model_command(CLI::App& app) {
         narrow_name.replace(narrow_name.rfind("_fp32.trace.json") + 1, 4, p.suffix);
         const fs::path narrow_file = file.parent_path() / narrow_name;
         if (!fs::exists(narrow_file)) continue;
-        gpu_model::ModelOptions o;
+        gpu_model::ModelOptions o = base_options;
         o.placement = gpu_model::Placement::kSmInstructions;
         o.converter = timing.cost_for(p.config);
         const gpu_model::TrafficModel model(fp32.measured_on, fp32.measured_on, o);
@@ -119,19 +125,21 @@ void add_validate_model_command(CLI::App& app) {
     std::string md = fmt::format(
         "# The memory-traffic model against measured GPU runs\n\n<!-- {} | {} | git {} -->\n\n"
         "Traces measured on {}; the model calibrates on each FP32 trace and predicts the same run with all five "
-        "tensors in FP16 or FP8 (E4M3) storage, converted in SM instructions (converter table {}). Measured: the "
+        "tensors in FP16 or FP8 (E4M3) storage, converted in SM instructions (converter table {}; memory part bounded by `{}`). Measured: the "
         "FP16 / FP8 trace of the same problems and seeds. Kernels are compared per call shape; phase and run times "
         "weight each shape by its FP32 call count. Aims: speedup error within 2 points, kernel time error under 10%.\n\n"
         "## Native storage paths\n\n"
         "| run | shapes (unmatched) | kernels within 10% | IK measured / predicted | TO measured / predicted | "
         "run measured / predicted | speedup error | run time error | tensor kernels measured / predicted | "
         "tensor kernels speedup error |\n|---|---|---|---|---|---|---|---|---|---|\n",
-        command_line(), utc_timestamp(), git_revision(), device_name, path_for_report(timing.file, root));
+        command_line(), utc_timestamp(), git_revision(), device_name, path_for_report(timing.file, root),
+        gpu_model::memory_terms_name(base_options.memory_terms));
     nlohmann::ordered_json j;
     j["schema"] = "vapr.model-validation/1";
     j["command"] = command_line();
     j["git_revision"] = git_revision();
     j["date"] = utc_timestamp();
+    j["memory_terms"] = gpu_model::memory_terms_name(base_options.memory_terms);
     j["device"] = device_name;
     std::string csv =
         "run,phase,kernel,grid,elements,fp32_calls,fp32_us,measured_us,predicted_us,measured_speedup,"
@@ -221,7 +229,7 @@ void add_validate_model_command(CLI::App& app) {
     if (a->proxy.empty() && !fs::exists(proxy_dir / "proxy_measured.json"))
       md += fmt::format("\n## Traffic proxy\n\nSkipped: {} does not exist.\n", (proxy_dir / "proxy_measured.json").string());
     if (a->proxy != "none" && fs::exists(proxy_dir / "proxy_measured.json")) {
-      const gpu_model::ProxyValidation pv = gpu_model::compare_proxy(proxy_dir, gpu_model::ModelOptions{});
+      const gpu_model::ProxyValidation pv = gpu_model::compare_proxy(proxy_dir, base_options);
       const std::vector<gpu_model::ProxyComparison>& proxy = pv.runs;
       md += fmt::format("\n## Traffic proxy ({}, {} SMs{}; SM placement, {:.0f} thread instructions a value)\n\n"
                         "Beside the model stand two baselines: no change (speedup 1.00) and the byte ratio (FP32 "
@@ -300,7 +308,7 @@ void add_validate_model_command(CLI::App& app) {
       for (const fs::path& f : files) {
         const std::string name = f.filename().string();
         const bool fp16 = name.find("fp16") != std::string::npos;
-        gpu_model::ModelOptions o;
+        gpu_model::ModelOptions o = base_options;
         o.placement = gpu_model::Placement::kSmInstructions;
         const core::PrecisionConfig config = fp16 ? core::uniform_precision(core::kFp16, "fp16 storage") : core::PrecisionConfig{};
         o.converter = timing.cost_for(config);

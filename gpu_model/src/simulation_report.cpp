@@ -391,11 +391,13 @@ std::string markdown(const SimulationResult& r, const SimulationReportOptions& o
       "it under each precision configuration on each device profile. Nothing here is measured except the traces' "
       "FP32 times.\n\n",
       o.command, time, revision, cpu_description());
-  out("Model: placement `{}`, L2 usable fraction {}, compute/DRAM overlap {}, launch {} us, {} bandwidth. "
+  out("Model: placement `{}`, L2 usable fraction {}, compute/memory overlap {}, launch {} us, {} bandwidth, "
+      "memory part bounded by `{}`. "
       "Converter timing from `{}` (worst case over each configuration's formats; "
       "`gpu_model/include/vapr/gpu_model/converter_timing.h`).\n\n",
       placement_name(mo.placement), mo.l2_usable_fraction, mo.overlap, mo.launch_us,
-      mo.measured_bandwidth ? "measured copy (where a profile has one)" : "peak", path_for_report(in.converter_file, o.path_base));
+      mo.measured_bandwidth ? "measured copy (where a profile has one)" : "peak", memory_terms_name(mo.memory_terms),
+      path_for_report(in.converter_file, o.path_base));
   if (mo.sm_scaling == SmScaling::kLinear)
     out("SM scaling: linear (the compute part scales with SMs x clock).\n\n");
   else
@@ -555,6 +557,7 @@ Json result_json(const SimulationResult& r, const SimulationReportOptions& o, co
                 {"overlap", in.options.overlap},
                 {"launch_us", in.options.launch_us},
                 {"measured_bandwidth", in.options.measured_bandwidth},
+                {"memory_terms", memory_terms_name(in.options.memory_terms)},
                 {"sm_scaling", in.options.sm_scaling == SmScaling::kLinear ? "linear" : "occupancy"},
                 {"issue_demand", in.options.issue_demand},
                 {"issue_demand_file", in.issue_demand_file.empty() ? "" : path_for_report(in.issue_demand_file, o.path_base)},

@@ -123,18 +123,66 @@ double bandwidth_bytes_per_us(const DeviceProfile& d, bool measured) {
 
 double sm_cycles_per_us(const DeviceProfile& d) { return d.sms.value * d.sm_clock_mhz.value; }
 
+// SMs a launch of G blocks occupies: min(G, SMs). A record without a launch shape (a trace from
+// before shapes were recorded) counts every SM as occupied.
+double occupied_sms(const KernelInvocation& k, const DeviceProfile& d) {
+  const double blocks = static_cast<double>(k.grid[0]) * std::max(1u, k.grid[1]) * std::max(1u, k.grid[2]);
+  return blocks > 0 ? std::min(blocks, d.sms.value) : d.sms.value;
+}
+
+// Waves of a launch on a device: blocks over the blocks all SMs hold at once, a block's warps
+// against max_warps_per_sm (registers and shared memory are not in the trace, so this is the
+// most that can be resident). 0 when the record has no launch shape.
+double waves(const KernelInvocation& k, const DeviceProfile& d) {
+  const double blocks = static_cast<double>(k.grid[0]) * std::max(1u, k.grid[1]) * std::max(1u, k.grid[2]);
+  const double threads = static_cast<double>(k.block[0]) * std::max(1u, k.block[1]) * std::max(1u, k.block[2]);
+  if (blocks <= 0 || threads <= 0) return 0;
+  const double resident_per_sm = std::max(1.0, std::floor(d.max_warps_per_sm.value / std::ceil(threads / 32.0)));
+  return std::ceil(blocks / (resident_per_sm * d.sms.value));
+}
+
 // The compute part's factor from the trace device to the target (traffic_model.h).
 double compute_factor(const KernelInvocation& k, const DeviceProfile& from, const DeviceProfile& to,
                       const ModelOptions& o) {
   if (o.sm_scaling == SmScaling::kLinear) return sm_cycles_per_us(from) / sm_cycles_per_us(to);
   const double clock = from.sm_clock_mhz.value / to.sm_clock_mhz.value;
-  const double blocks = static_cast<double>(k.grid[0]) * std::max(1u, k.grid[1]) * std::max(1u, k.grid[2]);
   const auto it = o.issue_demand.find(k.kernel);
   const double u = it != o.issue_demand.end() ? it->second : o.default_issue_demand;
-  // No launch shape (a trace from before shapes were recorded): every SM counts as occupied.
-  const double occupied_from = blocks > 0 ? std::min(blocks, from.sms.value) : from.sms.value;
-  const double occupied_to = blocks > 0 ? std::min(blocks, to.sms.value) : to.sms.value;
-  return clock * std::max(1.0, u * occupied_from / occupied_to);
+  const double issue = u * occupied_sms(k, from) / occupied_sms(k, to);
+  // A latency-bound kernel takes as long per wave on any device: its time follows the wave count.
+  const double waves_from = waves(k, from), waves_to = waves(k, to);
+  const double wave_ratio = waves_from > 0 ? waves_to / waves_from : 1.0;
+  return clock * std::max(wave_ratio, issue);
+}
+
+// What one invocation moves through L2 and the load/store units under `formats`.
+struct Accesses {
+  double l2_bytes = 0;   ///< every byte loaded or stored
+  double lsu_ops = 0;    ///< load/store thread instructions
+};
+Accesses accesses(const KernelInvocation& k, const std::array<core::FpFormat, core::kTensorCount>& formats,
+                  Placement placement) {
+  Accesses a;
+  const double other = static_cast<double>(k.other_read_bytes + k.other_write_bytes);
+  a.l2_bytes = other;
+  a.lsu_ops = other / 4.0;
+  for (const core::TensorAccess& t : k.tensors) {
+    const double packed = static_cast<double>(core::packed_bytes(t.elements, formats[static_cast<int>(t.tensor)]));
+    a.l2_bytes += packed;
+    // SM placement loads packed words; the LSU unit hands over one FP32 value per access.
+    a.lsu_ops += placement == Placement::kSmInstructions ? packed / 4.0 : static_cast<double>(t.elements);
+  }
+  return a;
+}
+
+// The memory part: the largest of the DRAM, L2 and LSU terms (traffic_model.h).
+double memory_time(double dram_bytes, const Accesses& a, double invocations, const KernelInvocation& k,
+                   const DeviceProfile& d, double dram_bytes_per_us, const MemoryTerms& terms) {
+  double t = dram_bytes / dram_bytes_per_us;
+  const double occupied_cycles_per_us = occupied_sms(k, d) * d.sm_clock_mhz.value;
+  if (terms.l2) t = std::max(t, invocations * a.l2_bytes / (d.l2_bytes_per_cycle_per_sm.value * occupied_cycles_per_us));
+  if (terms.lsu) t = std::max(t, invocations * a.lsu_ops / (d.lsu_lanes_per_sm.value * occupied_cycles_per_us));
+  return t;
 }
 
 void check_options(const ModelOptions& o) {
@@ -157,6 +205,17 @@ double combine(double launch, double c, double m, double overlap) {
 }
 
 }  // namespace
+
+std::string memory_terms_name(MemoryTerms terms) {
+  return std::string("dram") + (terms.l2 ? "+l2" : "") + (terms.lsu ? "+lsu" : "");
+}
+
+MemoryTerms parse_memory_terms(std::string_view text, std::string_view option) {
+  for (const bool l2 : {false, true})
+    for (const bool lsu : {false, true})
+      if (text == memory_terms_name({l2, lsu})) return {l2, lsu};
+  throw ConfigError(fmt::format("{} {}: expected dram, dram+l2, dram+lsu or dram+l2+lsu", option, text));
+}
 
 double Prediction::total_fp32_us() const {
   double t = 0;
@@ -219,10 +278,13 @@ Prediction TrafficModel::predict(const core::Trace& trace, const core::Precision
     // Calibrate on the trace device: solve for the compute part c (all invocations together).
     const double launch = options_.launch_us * n;
     const double busy = std::max(kp.measured_us - launch, 0.0);
-    double m = calib_bytes[i] / trace_bw;
+    const Accesses at_fp32 = accesses(k, fp32, options_.placement);
+    const Accesses at_cfg = accesses(k, config.formats, options_.placement);
+    const MemoryTerms& terms = options_.memory_terms;
+    double m = memory_time(calib_bytes[i], at_fp32, n, k, trace_device_, trace_bw, terms);
     double memory_scale = 1.0;
     double c;
-    if (busy < m) {  // faster than the L2 model's DRAM traffic allows: scale the DRAM part
+    if (busy < m) {  // faster than the memory terms allow (the L2 model overestimated): scale them
       memory_scale = m > 0 ? busy / m : 1.0;
       m = busy;
       c = 0.0;
@@ -233,8 +295,8 @@ Prediction TrafficModel::predict(const core::Trace& trace, const core::Precision
     }
     // Predict on the target device.
     const double c_target = c * compute_factor(k, trace_device_, target_, options_);
-    const double m_fp32 = memory_scale * target_fp32_bytes[i] / target_bw;
-    const double m_cfg = memory_scale * target_bytes[i] / target_bw;
+    const double m_fp32 = memory_scale * memory_time(target_fp32_bytes[i], at_fp32, n, k, target_, target_bw, terms);
+    const double m_cfg = memory_scale * memory_time(target_bytes[i], at_cfg, n, k, target_, target_bw, terms);
     double converted = 0;  // values that pass through a converter
     for (const core::TensorAccess& t : k.tensors)
       if (!config.formats[static_cast<int>(t.tensor)].is_fp32()) converted += static_cast<double>(t.elements);
@@ -244,14 +306,16 @@ Prediction TrafficModel::predict(const core::Trace& trace, const core::Precision
     double latency = 0;
     if (converted > 0) {
       const ConverterCost& cc = options_.converter;
+      // Converters sit in every SM: only the SMs the launch occupies convert.
+      const double occupied_cycles_per_us = occupied_sms(k, target_) * target_.sm_clock_mhz.value;
       if (options_.placement == Placement::kLoadStoreUnit) {
-        const double convert_time = converted / (cc.values_per_cycle_per_sm * sm_cycles_per_us(target_));
+        const double convert_time = converted / (cc.values_per_cycle_per_sm * occupied_cycles_per_us);
         m_path = std::max(m_cfg, convert_time);
         latency = n * cc.latency_cycles / target_.sm_clock_mhz.value;
       } else {
         // Each warp scheduler issues one warp instruction, i.e. 32 thread instructions, a cycle.
         c_cfg += converted * cc.sm_issue_slots_per_value /
-                 (32.0 * target_.warp_schedulers_per_sm.value * sm_cycles_per_us(target_));
+                 (32.0 * target_.warp_schedulers_per_sm.value * occupied_cycles_per_us);
       }
     }
     kp.fp32_us = combine(launch, c_target, m_fp32, o);
@@ -259,6 +323,8 @@ Prediction TrafficModel::predict(const core::Trace& trace, const core::Precision
     kp.convert_us = kp.predicted_us - combine(launch, c_target, m_cfg, o);
     kp.dram_bytes_fp32 = target_fp32_bytes[i];
     kp.dram_bytes = target_bytes[i];
+    kp.l2_bytes_fp32 = at_fp32.l2_bytes * n;
+    kp.l2_bytes = at_cfg.l2_bytes * n;
     for (const core::TensorAccess& t : k.tensors) {
       kp.tensor_bytes_fp32 += static_cast<double>(t.bytes) * n;
       kp.tensor_bytes += static_cast<double>(core::packed_bytes(t.elements, config.formats[static_cast<int>(t.tensor)])) * n;

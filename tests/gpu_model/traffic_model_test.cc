@@ -142,6 +142,87 @@ TEST(TrafficModel, OtherDevicesScaleComputeAndMemory) {
   EXPECT_GT(orin.speedup(), 1.0);
 }
 
+// A launch of 4224 blocks of 256 threads: 8 resident a SM, 4 waves on 132 SMs, 16 on 33.
+core::KernelInvocation launch_shaped(uint32_t blocks, double time_us) {
+  core::KernelInvocation k = kernel("latency_bound", time_us, {fp32(Tensor::kOutVec, Access::kWrite, 1000)});
+  k.grid = {blocks, 1, 1};
+  k.block = {256, 1, 1};
+  return k;
+}
+
+TEST(TrafficModel, LatencyBoundKernelsScaleWithTheirWaves) {
+  core::Trace t;
+  t.source_json = R"({"storage": "fp32"})";
+  t.invocations = {launch_shaped(4224, 102.0), launch_shaped(125, 102.0)};
+  DeviceProfile quarter = h100();
+  quarter.sms.value = 33;
+  ModelOptions o;
+  o.default_issue_demand = 0;  // latency-bound: no issue capacity to run out of
+  const Prediction p = TrafficModel(h100(), quarter, o).predict(t, core::PrecisionConfig{});
+  const double launch = o.launch_us;
+  EXPECT_NEAR((p.kernels[0].fp32_us - launch) / (102.0 - launch), 4.0, 1e-3);  // 16 waves for 4
+  EXPECT_NEAR((p.kernels[1].fp32_us - launch) / (102.0 - launch), 1.0, 1e-3);  // one wave either way
+  // A throughput-bound kernel (u = 1) follows the occupied SMs instead: 125 blocks on 33 SMs.
+  o.default_issue_demand = 1;
+  const Prediction q = TrafficModel(h100(), quarter, o).predict(t, core::PrecisionConfig{});
+  EXPECT_NEAR((q.kernels[1].fp32_us - launch) / (102.0 - launch), 125.0 / 33.0, 1e-3);
+}
+
+// A producer writes 1M values and a consumer reads them back: both stay in L2, so the DRAM
+// term sees no change, and only the L2 (and LSU) terms price the narrower format.
+core::Trace l2_resident_pair(double time_us) {
+  const uint64_t n = 1 << 20;
+  core::Trace t;
+  t.source_json = R"({"storage": "fp32"})";
+  t.invocations.push_back(kernel("producer", time_us, {fp32(Tensor::kOutSpheres, Access::kWrite, n)}));
+  t.invocations.push_back(kernel("consumer", time_us, {fp32(Tensor::kOutSpheres, Access::kRead, n)}));
+  return t;
+}
+
+TEST(TrafficModel, L2AndLsuTermsPriceTensorsThatStayInL2) {
+  // 4 MiB through L2 at 64 B per SM cycle on 132 SMs at 1980 MHz take 0.25 us: an L2-bound
+  // kernel of 0.25 us beyond its launch.
+  const core::Trace t = l2_resident_pair(2.0 + 0.26);
+  core::PrecisionConfig e4m3;
+  e4m3.format(Tensor::kOutSpheres) = core::parse_format("e4m3fn");
+  auto consumer_speedup = [&](MemoryTerms terms, Placement placement) {
+    ModelOptions o;
+    o.memory_terms = terms;
+    o.placement = placement;
+    o.converter.latency_cycles = 0;
+    o.converter.sm_issue_slots_per_value = 0;
+    const KernelPrediction k = TrafficModel(h100(), h100(), o).predict(t, e4m3).kernels[1];
+    EXPECT_DOUBLE_EQ(k.dram_bytes, 0.0);
+    EXPECT_DOUBLE_EQ(k.l2_bytes, k.l2_bytes_fp32 / 4);
+    return k.fp32_us / k.predicted_us;
+  };
+  EXPECT_NEAR(consumer_speedup({false, false}, Placement::kSmInstructions), 1.0, 1e-9);
+  const double l2 = consumer_speedup({true, false}, Placement::kSmInstructions);
+  EXPECT_GT(l2, 1.05);
+  // SM placement loads packed words (4 values an access), so the LSU term does not bind ...
+  EXPECT_NEAR(consumer_speedup({true, true}, Placement::kSmInstructions), l2, 1e-9);
+  // ... but the LSU unit hands one FP32 value an access: 1M accesses at 32 a cycle cap the gain.
+  const double lsu = consumer_speedup({true, true}, Placement::kLoadStoreUnit);
+  EXPECT_GT(lsu, 1.0);
+  EXPECT_LT(lsu, l2 - 0.01);
+}
+
+TEST(TrafficModel, MemoryTermsHaveNames) {
+  for (const bool l2 : {false, true})
+    for (const bool lsu : {false, true}) {
+      const MemoryTerms terms = parse_memory_terms(memory_terms_name({l2, lsu}), "--memory-terms");
+      EXPECT_EQ(terms.l2, l2);
+      EXPECT_EQ(terms.lsu, lsu);
+    }
+  EXPECT_EQ(memory_terms_name({}), "dram+l2+lsu");
+  try {
+    parse_memory_terms("l2", "--memory-terms");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("--memory-terms l2: expected dram"), std::string::npos) << e.what();
+  }
+}
+
 TEST(TrafficModel, RejectsWhatItCannotCalibrate) {
   core::Trace fp16 = trace();
   fp16.source_json = R"({"storage": "fp16"})";

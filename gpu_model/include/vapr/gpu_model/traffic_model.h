@@ -15,25 +15,41 @@
 // Under a configuration the tensors shrink to their packed bytes (core/pack.h), and the
 // converter cost enters where the conversion happens:
 //   - Placement::kLoadStoreUnit (the proposed unit): a stage of the memory path converting
-//     values_per_cycle_per_sm values per SM cycle; the DRAM part becomes max(m, conversion
+//     values_per_cycle_per_sm values per cycle of each occupied SM; the DRAM part becomes max(m, conversion
 //     time), plus the pipeline latency once per kernel;
 //   - Placement::kSmInstructions (today's FP16/FP8 paths): thread instructions per converted
 //     value are added to the compute part, at 32 per warp scheduler and cycle.
 // Moving to another device scales m by bandwidth and the L2 model by its capacity, and c by
-// the clock and by how many SMs the kernel can occupy (SmScaling::kOccupancy): a launch of G
-// blocks occupies min(G, SMs) SMs, so a kernel that fills a fraction of one wave gains nothing
-// from more SMs and loses only where its issue demand saturates the fewer SMs it gets,
-//   c' = c x (clock ratio) x max(1, u x min(G, SMs_trace) / min(G, SMs_target)),
-// u being the kernel's issue demand (the share of the occupied SMs' issue capacity it needs at
-// the trace's SM count; 1: throughput-bound, the old linear scaling for a smaller device). u
-// comes per kernel from a fit on SM-restricted runs (gpu_model/sm_scaling.h), which the
-// report names; kernels without one, and records without a launch shape, get
-// default_issue_demand. SmScaling::kLinear is the old model: c x (SMs x clock) ratio.
-// Every parameter is stated in ModelOptions; none is fitted to the prediction it makes.
+// the clock and by how many SMs and waves the kernel gets (SmScaling::kOccupancy): a launch of
+// G blocks occupies min(G, SMs) SMs and runs in W = ceil(G / (resident blocks per SM x SMs))
+// waves (resident blocks from the block's warps and max_warps_per_sm). A latency-bound kernel
+// takes as long per wave anywhere, so its time follows W; one that saturates the issue
+// capacity of the SMs it occupies follows the occupied SMs, weighted by its issue demand u:
+//   c' = c x (clock ratio) x max(W_target / W_trace, u x min(G, SMs_trace) / min(G, SMs_target)).
+// A kernel that fills a fraction of one wave on both devices scales with the clock alone
+// unless its issue demand saturates the fewer SMs it gets. u (the share of the occupied SMs'
+// issue capacity a kernel needs at the trace's SM count; 1: throughput-bound, the linear
+// scaling for a smaller device) comes per kernel from a fit on SM-restricted runs
+// (gpu_model/sm_scaling.h), which the report names; kernels without one get
+// default_issue_demand, and records without a launch shape W ratio 1 and every SM occupied.
+// SmScaling::kLinear is the first round's model: c x (SMs x clock) ratio.
+// The memory part m is the largest of three terms (MemoryTerms), each over the SMs a launch
+// occupies where the resource is per SM:
+//   DRAM:  the L2 model's DRAM bytes over the device's DRAM bandwidth;
+//   L2:    every byte the kernel loads or stores (tensors at their stored size, other buffers)
+//          over l2_bytes_per_cycle_per_sm x occupied SMs x clock, the L2 serving what stays
+//          resident: what makes a narrow tensor faster although it never left L2;
+//   LSU:   load/store thread instructions over lsu_lanes_per_sm x occupied SMs x clock. One
+//          32-bit access per FP32 value; under SM placement a packed word brings floor(32 / w)
+//          values per access, under LSU placement the unit hands the thread one FP32 value per
+//          access, so the count does not change. Other buffers: one access per 4 bytes.
+// Every parameter is stated in ModelOptions or the device profile (each with its source);
+// none is fitted to the prediction it makes.
 #pragma once
 
 #include <map>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "vapr/core/precision_config.h"
@@ -55,6 +71,16 @@ struct ConverterCost {
 
 enum class SmScaling { kOccupancy, kLinear };
 
+/// Which terms bound the memory part (traffic_model.h): DRAM alone is the first round's model.
+struct MemoryTerms {
+  bool l2 = true;
+  bool lsu = true;
+};
+/// "dram", "dram+l2", "dram+lsu" or "dram+l2+lsu" (the default).
+std::string memory_terms_name(MemoryTerms terms);
+/// The inverse of memory_terms_name; throws vapr::ConfigError naming `option` for anything else.
+MemoryTerms parse_memory_terms(std::string_view text, std::string_view option);
+
 struct ModelOptions {
   Placement placement = Placement::kLoadStoreUnit;
   ConverterCost converter;
@@ -63,6 +89,7 @@ struct ModelOptions {
   double launch_us = 2.0;            ///< fixed time of one kernel launch that neither scales
   bool measured_bandwidth = true;    ///< use measured copy bandwidth where a profile has one
   SmScaling sm_scaling = SmScaling::kOccupancy;
+  MemoryTerms memory_terms;
   std::map<std::string, double> issue_demand;  ///< kernel name -> u, 0..1 (fitted)
   double default_issue_demand = 1.0;           ///< u of kernels not in issue_demand
 };
@@ -77,6 +104,8 @@ struct KernelPrediction {
   double predicted_us = 0;        ///< model: the configuration on the target device
   double dram_bytes_fp32 = 0;     ///< model: DRAM bytes at FP32 (target device's L2)
   double dram_bytes = 0;          ///< model: DRAM bytes under the configuration
+  double l2_bytes_fp32 = 0;       ///< every byte loaded or stored at FP32 (through L2)
+  double l2_bytes = 0;            ///< ... under the configuration
   double tensor_bytes_fp32 = 0;   ///< the five tensors' bytes at FP32 (before L2)
   double tensor_bytes = 0;        ///< ... under the configuration
   double convert_us = 0;          ///< converter time inside predicted_us (exposed part)
