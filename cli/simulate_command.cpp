@@ -27,6 +27,7 @@
 #include "vapr/core/atomic_file.h"
 #include "vapr/core/error.h"
 #include "vapr/core/precision_config.h"
+#include "vapr/core/trace.h"
 #include "vapr/gpu_model/converter_timing.h"
 #include "vapr/gpu_model/device_profile.h"
 #include "vapr/gpu_model/emulated_run.h"
@@ -41,7 +42,7 @@ namespace fs = std::filesystem;
 using gpu_model::Placement;
 
 struct SimulateArgs {
-  std::vector<std::string> traces, precisions, devices;
+  std::vector<std::string> traces, precisions, devices, batch_traces;
   std::string trace_device, converter, placement = "lsu", out, emulated, issue_demand, sm_scaling = "occupancy";
   std::string memory_terms = gpu_model::memory_terms_name({});
   double l2_fraction = gpu_model::ModelOptions{}.l2_usable_fraction;
@@ -55,9 +56,79 @@ constexpr std::string_view kTraceLayout =
     "traces/h100/<env>_<seeds>_fp32.trace.json (schema vapr.trace/1, source fields gpu, env, seeds, ik_seeds, "
     "to_seeds, storage), captured from the planner on the GPU";
 
+// A trace file (.trace.json or .trace.json.gz) whose name says FP32.
 bool is_fp32_trace_name(const fs::path& p) {
-  const std::string name = p.filename().string();
-  return name.ends_with(".trace.json") && name.find("fp32") != std::string::npos;
+  return core::is_trace_file_name(p) && p.filename().string().find("fp32") != std::string::npos;
+}
+
+// FP32 trace files under `dir` and its subfolders, sorted.
+std::vector<fs::path> fp32_traces_under(const fs::path& dir) {
+  std::vector<fs::path> found;
+  for (const auto& entry : fs::recursive_directory_iterator(dir))
+    if (entry.is_regular_file() && is_fp32_trace_name(entry.path())) found.push_back(entry.path());
+  std::sort(found.begin(), found.end());
+  return found;
+}
+
+// The batch-size traces: one environment's FP32 traces at distinct (IK, TO) seed counts. By
+// default the batch sweeps of traces/ (<gpu>_sweep/ and <gpu>_model/sweep/) with the same
+// environment's default and large traces beside them; "none" turns the section off.
+std::vector<gpu_model::SimulationTrace> batch_traces(const std::vector<std::string>& args, const fs::path& root,
+                                                     const std::string& trace_device) {
+  if (args.size() == 1 && args[0] == "none") return {};
+  std::vector<fs::path> files;
+  const bool defaulted = args.empty();
+  if (defaulted) {
+    const fs::path traces = root / "traces";
+    if (!fs::is_directory(traces)) return {};
+    std::vector<fs::path> sweeps, singles;
+    for (const auto& entry : fs::directory_iterator(traces)) {
+      const std::string name = entry.path().filename().string();
+      if (!entry.is_directory()) continue;
+      if (name.ends_with("_sweep")) sweeps.push_back(entry.path());
+      if (name.ends_with("_model") && fs::is_directory(entry.path() / "sweep")) sweeps.push_back(entry.path() / "sweep");
+      if (fs::exists(traces / (name + "_sweep"))) singles.push_back(entry.path());  // traces/h100 beside traces/h100_sweep
+    }
+    std::sort(sweeps.begin(), sweeps.end());
+    for (const fs::path& d : sweeps)
+      for (const fs::path& f : fp32_traces_under(d)) files.push_back(f);
+    if (files.empty()) return {};
+    std::sort(singles.begin(), singles.end());
+    for (const fs::path& d : singles)
+      for (const auto& entry : fs::directory_iterator(d))
+        if (entry.is_regular_file() && is_fp32_trace_name(entry.path())) files.push_back(entry.path());
+  } else {
+    for (const std::string& a : args) {
+      if (fs::is_directory(a)) {
+        const std::vector<fs::path> found = fp32_traces_under(a);
+        if (found.empty()) throw ConfigError(fmt::format("--batch-traces {}: no FP32 traces (*fp32*.trace.json[.gz]) under it", a));
+        files.insert(files.end(), found.begin(), found.end());
+      } else if (fs::exists(a)) {
+        files.emplace_back(a);
+      } else {
+        throw ConfigError(fmt::format("--batch-traces {}: no such file or folder", a));
+      }
+    }
+  }
+  // One environment (the first sweep trace's), one trace per seed pair (the first found).
+  std::vector<gpu_model::SimulationTrace> out;
+  std::set<std::pair<int, int>> seen;
+  std::string env;
+  for (const fs::path& f : files) {
+    gpu_model::SimulationTrace t = gpu_model::load_simulation_trace(f, trace_device);
+    if (t.ik_seeds <= 0 || t.to_seeds <= 0) {
+      if (defaulted) continue;
+      throw ConfigError(fmt::format("--batch-traces {}: the trace's source has no ik_seeds / to_seeds", f.string()));
+    }
+    if (env.empty()) env = t.env;
+    if (t.env != env) {
+      if (defaulted) continue;
+      throw ConfigError(fmt::format("--batch-traces {}: environment '{}', but the first trace's is '{}'; give one "
+                                    "environment's traces", f.string(), t.env, env));
+    }
+    if (seen.insert({t.ik_seeds, t.to_seeds}).second) out.push_back(std::move(t));
+  }
+  return out;
 }
 
 // --trace arguments: files as they are, folders expanded to their *fp32*.trace.json files.
@@ -72,7 +143,7 @@ std::vector<fs::path> trace_files(const std::vector<std::string>& args, const fs
         if (entry.is_regular_file() && is_fp32_trace_name(entry.path())) found.push_back(entry.path());
       std::sort(found.begin(), found.end());
       if (found.empty())
-        throw ConfigError(fmt::format("{}: no FP32 traces (*fp32*.trace.json) in this folder; expected {}. Point "
+        throw ConfigError(fmt::format("{}: no FP32 traces (*fp32*.trace.json[.gz]) in this folder; expected {}. Point "
                                       "--trace at trace files or a folder of them",
                                       a, kTraceLayout));
       files.insert(files.end(), found.begin(), found.end());
@@ -163,6 +234,7 @@ void run_simulate(const SimulateArgs& a, const std::string& command) {
   }
   for (const fs::path& f : trace_paths)
     in.traces.push_back(gpu_model::load_simulation_trace(f, a.trace_device));
+  in.batch_traces = batch_traces(a.batch_traces, root, a.trace_device);
   // --emulated: the configurations' own runs, priced with the FP32 traces' per-call times.
   std::vector<gpu_model::EmulatedEstimate> emulated;
   if (!a.emulated.empty()) {
@@ -222,6 +294,10 @@ void add_simulate_command(CLI::App& app) {
                   "FP32 trace files or folders of *fp32*.trace.json (default: traces/h100/ of the repository)");
   cmd->add_option("--precision", args->precisions,
                   "vapr.precision/1 files or shipped names from configs/precision/ (default: vapr_default)");
+  cmd->add_option("--batch-traces", args->batch_traces,
+                  "FP32 traces (files or folders) of one environment at several IK / TO seed counts, for the batch size "
+                  "at which each configuration first gains 5% (default: traces/<gpu>_sweep/ and traces/<gpu>_model/sweep/ "
+                  "with that environment's traces of traces/<gpu>/; 'none' skips the section)");
   cmd->add_option("--device", args->devices, "device profiles: shipped names or YAML files (default: all shipped)");
   cmd->add_option("--trace-device", args->trace_device,
                   "profile of the GPU the traces were measured on (default: from the traces' source.gpu)");

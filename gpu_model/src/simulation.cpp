@@ -184,6 +184,43 @@ SimulationResult simulate(SimulationInputs inputs, const std::function<void(cons
         }
         result.speedups.push_back(row);
       }
+
+  // Batch sizes: every batch trace under every placement, per item.
+  std::vector<SimulationTrace>& batch = result.inputs.batch_traces;
+  std::stable_sort(batch.begin(), batch.end(), [](const SimulationTrace& a, const SimulationTrace& b) {
+    return std::pair(a.ik_seeds, a.to_seeds) < std::pair(b.ik_seeds, b.to_seeds);
+  });
+  for (size_t t = 0; t < batch.size(); ++t)
+    for (size_t c = 0; c < in.configs.size(); ++c)
+      for (const Placement placement : {Placement::kLoadStoreUnit, Placement::kSmInstructions}) {
+        ModelOptions options = in.options;
+        options.converter = in.configs[c].converter;
+        options.placement = placement;
+        for (size_t d = 0; d < in.devices.size(); ++d) {
+          Prediction p;
+          try {
+            p = TrafficModel(batch[t].measured_on, in.devices[d], options).predict(batch[t].trace, in.configs[c].config);
+          } catch (const TraceError& e) {
+            throw TraceError(fmt::format("{}: {}", batch[t].file, e.what()));
+          }
+          auto add = [&](const std::string& item, double fp32_us, double us) {
+            if (fp32_us > 0) result.batch_gain.push_back({t, d, c, placement, item, fp32_us, us});
+          };
+          add("run", p.total_fp32_us(), p.total_us());
+          for (size_t ph = 0; ph < core::kPhaseNames.size(); ++ph)
+            add(std::string(core::kPhaseNames[ph]), p.phase_fp32_us(static_cast<core::Phase>(ph)),
+                p.phase_us(static_cast<core::Phase>(ph)));
+          for (const char* kernel : kTensorKernels) {
+            double fp32_us = 0, us = 0;
+            for (const KernelPrediction& k : p.kernels)
+              if (k.kernel == kernel) fp32_us += k.fp32_us, us += k.predicted_us;
+            add(std::string(kernel), fp32_us, us);
+          }
+        }
+      }
+  if (!batch.empty())
+    say(fmt::format("simulate: {} batch sizes x {} devices x {} configurations x 2 placements", batch.size(),
+                    in.devices.size(), in.configs.size()));
   return result;
 }
 

@@ -94,6 +94,7 @@ std::string gp_string(const std::string& s) {
 }
 
 const std::string& config_name(const SimulationResult& r, size_t c) { return r.inputs.configs[c].config.name; }
+std::string placement_name(Placement p) { return p == Placement::kLoadStoreUnit ? "lsu" : "sm"; }
 
 double bytes_in(double elements, const core::FpFormat& f) {
   return static_cast<double>(core::packed_bytes(static_cast<size_t>(elements), f));
@@ -202,6 +203,81 @@ void write_speedups(const SimulationResult& r, const SimulationReportOptions& o,
   }
   gp += "unset multiplot\n";
   write_plot(o, files, "speedups", gp);
+}
+
+// ---- batch sizes -----------------------------------------------------------------------------
+
+std::string batch_label(const SimulationTrace& t) { return fmt::format("{}/{}", t.ik_seeds, t.to_seeds); }
+
+// The first batch trace (in IK-seed order) where `item` gains kFirstGainSpeedup, or -1.
+struct FirstGain {
+  int trace = -1;
+  double speedup_there = 0, speedup_at_largest = 0;
+};
+FirstGain first_gain(const SimulationResult& r, size_t device, size_t config, Placement placement, const std::string& item) {
+  FirstGain g;
+  for (const BatchGainPoint& b : r.batch_gain) {
+    if (b.device != device || b.config != config || b.placement != placement || b.item != item) continue;
+    if (g.trace < 0 && b.speedup() >= kFirstGainSpeedup) g.trace = static_cast<int>(b.trace), g.speedup_there = b.speedup();
+    g.speedup_at_largest = b.speedup();  // points come in batch order
+  }
+  return g;
+}
+
+std::vector<std::string> batch_items(const SimulationResult& r) {
+  std::vector<std::string> items;
+  for (const BatchGainPoint& b : r.batch_gain)
+    if (std::find(items.begin(), items.end(), b.item) == items.end()) items.push_back(b.item);
+  return items;
+}
+
+void write_batch_gain(const SimulationResult& r, const SimulationReportOptions& o, SimulationReportFiles& files) {
+  const SimulationInputs& in = r.inputs;
+  if (in.batch_traces.empty()) return;
+  std::string csv = "device,config,placement,env,ik_seeds,to_seeds,item,fp32_us,predicted_us,speedup\n";
+  for (const BatchGainPoint& b : r.batch_gain) {
+    const SimulationTrace& t = in.batch_traces[b.trace];
+    csv += fmt::format("{},{},{},{},{},{},{},{},{},{}\n", in.devices[b.device].name, config_name(r, b.config),
+                       placement_name(b.placement), t.env, t.ik_seeds, t.to_seeds, b.item, csv_number(b.fp32_us),
+                       csv_number(b.us), csv_number(b.speedup()));
+  }
+  write_output(o, files, "batch_gain.csv", csv);
+
+  // One block per configuration x device x placement: IK seeds, TO seeds, whole-run speedup.
+  std::string dat = "# ik_seeds to_seeds run_speedup\n";
+  std::string gp = gp_header("batch_gain", 1100, static_cast<int>(480 * in.configs.size()));
+  gp += fmt::format("set multiplot layout {},1\nset logscale x\nset xlabel 'IK seeds of the trace (batch_gain.csv "
+                    "lists its TO seeds)'\nset ylabel 'predicted whole-run speedup over FP32'\nset grid\n"
+                    "set yrange [*<0.99:1.06<*]\n"
+                    "set key outside right top\n",
+                    in.configs.size());
+  gp += fmt::format("set arrow 1 from graph 0, first {0} to graph 1, first {0} nohead dt 2 lc rgb '#aa0000'\n",
+                    kFirstGainSpeedup);
+  int block = 0;
+  for (size_t c = 0; c < in.configs.size(); ++c) {
+    std::string plot;
+    for (size_t d = 0; d < in.devices.size(); ++d)
+      for (const Placement placement : {Placement::kLoadStoreUnit, Placement::kSmInstructions}) {
+        dat += fmt::format("# {} {} {}\n", config_name(r, c), in.devices[d].name, placement_name(placement));
+        for (const BatchGainPoint& b : r.batch_gain)
+          if (b.config == c && b.device == d && b.placement == placement && b.item == "run")
+            dat += fmt::format("{} {} {}\n", in.batch_traces[b.trace].ik_seeds, in.batch_traces[b.trace].to_seeds,
+                               dat_number(b.speedup()));
+        dat += "\n\n";
+        plot += fmt::format("{}'batch_gain.dat' index {} using 1:3 with linespoints lc {} dt {} title {}",
+                            plot.empty() ? "plot " : ", ", block++, d + 1,
+                            placement == Placement::kLoadStoreUnit ? 1 : 2,
+                            gp_string(fmt::format("{} {}", in.devices[d].name, placement_name(placement))));
+      }
+    gp += fmt::format("set title {}\n{}\n", gp_string(fmt::format("vapr simulate: {} against batch size ({}; dashed "
+                                                                 "line: {:.0f}% gain)", config_name(r, c),
+                                                                 in.batch_traces.front().env,
+                                                                 100 * (kFirstGainSpeedup - 1))),
+                      plot);
+  }
+  gp += "unset multiplot\n";
+  write_output(o, files, "batch_gain.dat", dat);
+  write_plot(o, files, "batch_gain", gp);
 }
 
 // ---- kernels and phases ----------------------------------------------------------------------
@@ -374,7 +450,6 @@ void write_tensor_sizes(const SimulationResult& r, const SimulationReportOptions
 
 // ---- markdown --------------------------------------------------------------------------------
 
-std::string placement_name(Placement p) { return p == Placement::kLoadStoreUnit ? "lsu" : "sm"; }
 
 std::string markdown(const SimulationResult& r, const SimulationReportOptions& o, const SimulationReportFiles& files,
                      const std::string& revision, const std::string& time) {
@@ -490,6 +565,42 @@ std::string markdown(const SimulationResult& r, const SimulationReportOptions& o
               k.kernel, k.invocations, k.measured_us / 1e3, k.fp32_us / 1e3, k.us / 1e3, times(k.speedup()),
               k.dram_fp32 / 1e6, k.dram / 1e6, k.convert_us);
       }
+
+  if (!in.batch_traces.empty()) {
+    out("\n## Batch size at which the configuration first gains {:.0f}%\n\n"
+        "FP32 traces of {} at {} batch sizes (IK / TO seeds: ",
+        100 * (kFirstGainSpeedup - 1), in.batch_traces.front().env, in.batch_traces.size());
+    for (size_t t = 0; t < in.batch_traces.size(); ++t)
+      out("{}{} (`{}`)", t ? ", " : "", batch_label(in.batch_traces[t]), path_for_report(in.batch_traces[t].file, o.path_base));
+    out("), each predicted under both placements: `lsu` (the proposed converter in the load/store path) and `sm` "
+        "(conversion in SM instructions, today's paths). Each row names the first measured batch size whose "
+        "predicted speedup reaches {:.2f}x (with the speedup there), or `none` when no measured batch size does; "
+        "the speedup in parentheses after it is the prediction at the largest measured batch, {}. Kernel columns add the kernel's calls in every phase. Data: "
+        "`batch_gain.csv`; plot (whole run): `batch_gain.png`. These are predictions from measured FP32 traces, "
+        "not measured narrow runs.\n",
+        kFirstGainSpeedup, batch_label(in.batch_traces.back()));
+    const std::vector<std::string> items = batch_items(r);
+    for (size_t c = 0; c < in.configs.size(); ++c) {
+      out("\n### {}\n\n| device | placement |", config_name(r, c));
+      for (const std::string& item : items) out(" {} |", item);
+      out("\n|---|---|");
+      for (size_t i = 0; i < items.size(); ++i) out("---|");
+      out("\n");
+      for (size_t d = 0; d < in.devices.size(); ++d)
+        for (const Placement placement : {Placement::kLoadStoreUnit, Placement::kSmInstructions}) {
+          out("| {} | {} |", in.devices[d].name, placement_name(placement));
+          for (const std::string& item : items) {
+            const FirstGain g = first_gain(r, d, c, placement, item);
+            if (g.trace >= 0)
+              out(" {} ({}; {}) |", batch_label(in.batch_traces[static_cast<size_t>(g.trace)]), times(g.speedup_there),
+                  times(g.speedup_at_largest));
+            else
+              out(" none ({}) |", times(g.speedup_at_largest));
+          }
+          out("\n");
+        }
+    }
+  }
 
   out("\n## Tensor sizes against seeds\n\nEach tensor's largest buffer in each phase of each trace (MiB); the model "
       "keeps the five tensors in {:g} % of L2 between kernels. Sweep over seed counts (values per seed from the "
@@ -622,6 +733,15 @@ Json result_json(const SimulationResult& r, const SimulationReportOptions& o, co
     for (const SimulationConfig& c : in.configs) sj["bytes"][c.config.name] = bytes_in(s.elements, c.config.format(s.tensor));
     j["tensor_size_sweep"].push_back(sj);
   }
+  j["batch_gain"] = Json::array();
+  for (const BatchGainPoint& b : r.batch_gain) {
+    const SimulationTrace& t = in.batch_traces[b.trace];
+    j["batch_gain"].push_back({{"device", in.devices[b.device].name}, {"config", config_name(r, b.config)},
+                               {"placement", placement_name(b.placement)}, {"trace", path_for_report(t.file, o.path_base)},
+                               {"ik_seeds", t.ik_seeds}, {"to_seeds", t.to_seeds}, {"item", b.item},
+                               {"fp32_us", b.fp32_us}, {"predicted_us", b.us}, {"speedup", b.speedup()}});
+  }
+  j["first_gain_speedup"] = kFirstGainSpeedup;
   j["notes"] = files.notes;
   return j;
 }
@@ -654,6 +774,7 @@ SimulationReportFiles write_simulation_report(const SimulationResult& r, const S
   write_speedups(r, o, files);
   write_kernels(r, o, files);
   write_tensor_sizes(r, o, files);
+  write_batch_gain(r, o, files);
   const std::string revision = git_revision(), time = utc_timestamp();
   write_file_atomically(o.out_dir / "simulate.md", markdown(r, o, files, revision, time));
   write_file_atomically(o.out_dir / "simulate.json", result_json(r, o, files, revision, time).dump(1) + "\n");

@@ -103,6 +103,9 @@ INSTANTIATE_TEST_SUITE_P(
                       BadCall{"simulate --out ''", "--out: expected a path, got an empty string"},
                       BadCall{"validate-model --proxy /nonexistent", "--proxy /nonexistent: no proxy_measured.json there"},
                       BadCall{"validate-model --ncu /nonexistent", "--ncu /nonexistent: not a folder"},
+                      BadCall{"validate-model --memory-terms l2", "--memory-terms l2: expected dram"},
+                      BadCall{"simulate --memory-terms dram+sm", "--memory-terms dram+sm: expected dram"},
+                      BadCall{"simulate --batch-traces /nonexistent", "--batch-traces /nonexistent: no such file or folder"},
                       BadCall{"frobnicate", "subcommand"}));
 
 #if VAPR_WITH_SIM

@@ -204,7 +204,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadSimulate{kTraces + "--device no_such_gpu", "device 'no_such_gpu': no such profile (shipped: h100_sxm5_80gb"},
         BadSimulate{"--trace " + kBad + "/cut_fp32.trace.json", "cut_fp32.trace.json: malformed JSON at byte "},
         BadSimulate{"--trace " + kBad + "/missing_fp32.trace.json", "--trace " + kBad + "/missing_fp32.trace.json: no such file"},
-        BadSimulate{"--trace " + kBad + "/empty", "no FP32 traces (*fp32*.trace.json) in this folder"},
+        BadSimulate{"--trace " + kBad + "/empty", "no FP32 traces (*fp32*.trace.json[.gz]) in this folder"},
         BadSimulate{kTraces + "--precision " + kBad + "/bad_precision.yaml", "bad_precision.yaml: line 3"},
         BadSimulate{kTraces + "--precision no_such_config", "--precision no_such_config: no such file, nor a shipped"},
         BadSimulate{kTraces + "--converter " + kBad + "/none.json", "none.json: cannot read converter timing"},

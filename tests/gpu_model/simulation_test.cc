@@ -269,6 +269,60 @@ TEST(Simulation, ReportFilesExistAndParse) {
   EXPECT_NE(summary.find("trajopt"), std::string::npos);
 }
 
+// Two batch sizes, given largest first: at 5 / 10 seeds every tensor stays in L2 and the kernels'
+// fixed times are compute, so nothing gains; at 500 / 1000 the trajopt tensors stream and E4M3
+// gains. The table names the first batch size that gains 5%, per placement and item.
+TEST(Simulation, NamesTheBatchSizeThatFirstGains) {
+  SimulationInputs in = inputs({all("e4m3_all", "e4m3fn")});
+  const char* small_source =
+      R"({"gpu": "NVIDIA H100 80GB HBM3", "env": "box_panda", "ik_seeds": 5, "to_seeds": 10, "storage": "fp32"})";
+  in.batch_traces = {in.traces[0],
+                     load_simulation_trace(write_trace("small_fp32.trace.json", synthetic_trace(small_source, 5, 10)))};
+  const SimulationResult r = simulate(in);
+  ASSERT_EQ(r.inputs.batch_traces.size(), 2u);
+  EXPECT_EQ(r.inputs.batch_traces[0].ik_seeds, 5);  // sorted by seeds
+  auto speedup = [&](size_t trace, Placement placement, const std::string& item) {
+    for (const BatchGainPoint& b : r.batch_gain)
+      if (b.trace == trace && b.device == 0 && b.placement == placement && b.item == item) return b.speedup();
+    ADD_FAILURE() << "no point " << trace << " " << item;
+    return 0.0;
+  };
+  for (const Placement p : {Placement::kLoadStoreUnit, Placement::kSmInstructions}) {
+    EXPECT_LT(speedup(0, p, "trajopt"), kFirstGainSpeedup);
+    EXPECT_GT(speedup(1, p, "trajopt"), kFirstGainSpeedup);
+    EXPECT_GT(speedup(1, p, "run"), 1.0);
+  }
+  // Conversion in SM instructions costs issue slots the LSU unit does not.
+  EXPECT_GT(speedup(1, Placement::kLoadStoreUnit, "trajopt"), speedup(1, Placement::kSmInstructions, "trajopt"));
+  // A tensor kernel row adds its calls of every phase (forward_kinematics runs in IK and trajopt).
+  double fk_fp32 = 0;
+  for (const KernelPrediction& k :
+       TrafficModel(in.traces[0].measured_on, in.devices[0], ModelOptions{}).predict(in.traces[0].trace, in.configs[0].config).kernels)
+    if (k.kernel == "forward_kinematics") fk_fp32 += k.fp32_us;
+  for (const BatchGainPoint& b : r.batch_gain)
+    if (b.trace == 1 && b.device == 0 && b.item == "forward_kinematics") EXPECT_NEAR(b.fp32_us, fk_fp32, 1e-9);
+
+  SimulationReportOptions o;
+  o.out_dir = temp_dir() / "simulate_report_batch";
+  fs::remove_all(o.out_dir);
+  o.command = "test";
+  write_simulation_report(r, o);
+  const std::string md = read(o.out_dir / "simulate.md");
+  EXPECT_NE(md.find("## Batch size at which the configuration first gains 5%"), std::string::npos);
+  // h100, lsu: the whole run and trajopt gain first at 500 / 1000; world collision (IK, in L2) never does.
+  const size_t h100_lsu = md.find("| h100_sxm5_80gb | lsu |");
+  ASSERT_NE(h100_lsu, std::string::npos);
+  const std::string line = md.substr(h100_lsu, md.find('\n', h100_lsu) - h100_lsu);
+  EXPECT_NE(line.find("| 500/1000 ("), std::string::npos) << line;
+  EXPECT_NE(line.find("| none ("), std::string::npos) << line;
+  const std::string csv = read(o.out_dir / "batch_gain.csv");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "device,config,placement,env,ik_seeds,to_seeds,item,fp32_us,predicted_us,speedup");
+  EXPECT_EQ(static_cast<size_t>(std::count(csv.begin(), csv.end(), '\n')), 1 + r.batch_gain.size());
+  const auto j = nlohmann::json::parse(read(o.out_dir / "simulate.json"));
+  EXPECT_EQ(j["batch_gain"].size(), r.batch_gain.size());
+  EXPECT_TRUE(fs::exists(o.out_dir / "batch_gain.gp"));
+}
+
 TEST(Simulation, FailingGnuplotIsANoteNotAnError) {
   const SimulationResult r = simulate(inputs({all("fp16_all", "fp16")}));
   SimulationReportOptions o;

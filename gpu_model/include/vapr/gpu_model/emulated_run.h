@@ -69,9 +69,6 @@ struct EmulatedEstimate {
   double measured_speedup = 0;  ///< native runs measured on this device: FP32 kernel time / native; else 0
 };
 
-inline constexpr std::array<const char*, 4> kTensorKernels = {"world_collision", "self_collision",
-                                                              "forward_kinematics", "backward_kinematics"};
-
 struct EmulatedInputs {
   std::vector<EmulatedRun> runs;               ///< FP32 and configuration runs, paired by source fields
   std::vector<core::Trace> fp32_measurements;  ///< GPU FP32 traces for runs traced off the GPU

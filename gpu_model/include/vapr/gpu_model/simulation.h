@@ -61,6 +61,9 @@ struct SimulationInputs {
   ModelOptions options;        ///< placement and model parameters; the converter is per config
   std::string converter_file;  ///< where the converter costs came from
   std::string issue_demand_file;  ///< where options.issue_demand came from ("" : none, u = default for all)
+  /// FP32 traces of one environment at several batch sizes (IK / TO seeds), for the batch size
+  /// at which a configuration first gains (BatchGainPoint); may be empty.
+  std::vector<SimulationTrace> batch_traces;
 };
 
 /// One prediction: traces[trace] on devices[device] under configs[config].
@@ -101,12 +104,27 @@ struct SpeedupRow {
   }
 };
 
+/// A configuration's predicted speedup at one batch size, for the whole run, one phase or one
+/// tensor kernel (all its calls in all phases).
+struct BatchGainPoint {
+  size_t trace = 0, device = 0, config = 0;  ///< trace: into SimulationInputs::batch_traces
+  Placement placement = Placement::kLoadStoreUnit;
+  std::string item;  ///< "run", a phase name ("ik", "trajopt", ...) or one of kTensorKernels
+  double fp32_us = 0, us = 0;
+  double speedup() const { return us > 0 ? fp32_us / us : 0.0; }
+};
+
+/// The speedup a configuration must reach to count as a gain.
+inline constexpr double kFirstGainSpeedup = 1.05;
+
 struct SimulationResult {
   SimulationInputs inputs;
   std::vector<SimulationRun> runs;  ///< every trace x device x config
   std::vector<TensorFootprint> footprints;
   std::vector<SweepPoint> sweep;    ///< phases ik and trajopt, where the seeds are known
   std::vector<SpeedupRow> speedups; ///< per device x config x seed setting
+  /// batch_traces (sorted by IK then TO seeds) x device x config x placement x item.
+  std::vector<BatchGainPoint> batch_gain;
 
   /// The seed setting a trace's runs are grouped under.
   std::string group_of(const SimulationTrace& t) const { return t.seeds.empty() ? "all" : t.seeds; }

@@ -11,6 +11,10 @@
 //   speedups.{dat,gp,png}  bar plot of the speedups per device
 //   kernels.{dat,gp,png}   FP32 vs configuration time per kernel, one panel per device
 //   tensor_sizes.{dat,gp,png}  sizes against seeds, with each device's L2 marked
+//   batch_gain.csv         (with batch traces) speedup per batch size x device x configuration x
+//                          placement x item (run, phase, tensor kernel); simulate.md names the
+//                          first batch size that gains kFirstGainSpeedup
+//   batch_gain.{dat,gp,png}  whole-run speedup against IK seeds, per device and placement
 //
 // PNGs need gnuplot; without it the .gp/.dat files are still written and a note says so.
 #pragma once

@@ -47,6 +47,7 @@
 // none is fitted to the prediction it makes.
 #pragma once
 
+#include <array>
 #include <map>
 #include <string>
 #include <string_view>
@@ -59,6 +60,11 @@
 namespace vapr::gpu_model {
 
 enum class Placement { kLoadStoreUnit, kSmInstructions };
+
+/// The planner's four tensor kernels, which the reports break out: the two collision checks
+/// and forward and backward kinematics.
+inline constexpr std::array<const char*, 4> kTensorKernels = {"world_collision", "self_collision",
+                                                              "forward_kinematics", "backward_kinematics"};
 
 /// What converting one value costs (from the SystemC model's measurements, or stated).
 struct ConverterCost {
