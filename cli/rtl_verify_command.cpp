@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <chrono>
 #include <condition_variable>
 #include <csignal>
@@ -59,6 +60,8 @@ struct Options {
   std::string state;
   std::string report;
   double time_limit = 0;  // seconds; 0 = none
+  std::string wave;       // FST file of the replayed conversions; "" = none
+  int wave_values = 64;   // first inputs replayed per format
   std::string command_line;
 };
 
@@ -366,6 +369,51 @@ nlohmann::ordered_json report_json(const Options& o, const std::vector<Target>& 
   return j;
 }
 
+// --wave: replays, per format the configurable unit can express, first the inputs that
+// mismatched (any unit) and then the first `wave_values` inputs of the run through one traced
+// vapr_cast_multi lane, encoding each input and decoding the code back, into one FST file. The
+// waveform shows the configurable unit: a fixed unit's mismatch appears as the same inputs on
+// the configurable unit, whose result the summary line compares with vapr::core.
+void write_wave(const Options& o, const std::vector<Target>& targets, const std::vector<uint32_t>& first_inputs) {
+  const std::filesystem::path tmp = o.wave + ".tmp";
+  uint64_t replayed = 0, differing = 0;
+  std::string formats;
+  {
+    rtl::WaveModel wave(tmp.string());
+    std::vector<std::string> seen;
+    for (const Target& t : targets) {
+      const std::string name = core::format_name(t.format);
+      if (std::find(seen.begin(), seen.end(), name) != seen.end()) continue;
+      seen.push_back(name);
+      const auto select = wave.select_for(t.format);
+      if (!select) {
+        fmt::print(stderr, "rtl-verify: --wave: '{}' is not in vapr_cast_multi's table; not in the waveform\n", t.label);
+        continue;
+      }
+      std::vector<uint32_t> inputs;
+      for (const Target& u : targets)
+        if (core::format_name(u.format) == name)
+          for (const verify::Mismatch& m : u.examples) inputs.push_back(m.input);
+      inputs.insert(inputs.end(), first_inputs.begin(),
+                    first_inputs.begin() + std::min<size_t>(first_inputs.size(), static_cast<size_t>(o.wave_values)));
+      for (const uint32_t in : inputs) {
+        const uint32_t code = wave.convert(*select, false, in);
+        wave.convert(*select, true, code);
+        ++replayed;
+        if (code != core::encode(std::bit_cast<float>(in), t.format)) ++differing;
+      }
+      formats += (formats.empty() ? "" : ", ") + fmt::format("{} (fmt_sel {}, {} inputs)", name, select->fmt_sel, inputs.size());
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, o.wave, ec);
+  if (ec) throw Error(fmt::format("--wave {}: cannot rename {} into place: {}", o.wave, tmp.string(), ec.message()));
+  fmt::print(stderr,
+             "rtl-verify: wrote {}: {} conversions, each an encode then a decode at 1 ns a step: {}; {} encodes differ "
+             "from vapr::core. View: gtkwave {}\n",
+             o.wave, replayed, formats.empty() ? "no format" : formats, differing, o.wave);
+}
+
 void run(const Options& o) {
   if (o.threads < 1) throw ConfigError("--threads must be at least 1");
   if (o.unit != "fixed" && o.unit != "multi" && o.unit != "both")
@@ -524,6 +572,13 @@ void run(const Options& o) {
     fmt::print("wrote {}.md and {}.json\n", o.report, o.report);
   }
   (void)run_worker_seconds;
+  if (!o.wave.empty()) {
+    // The run's first inputs: the boundary set's head, or chunk 0 (0, 1, 2, ...) when exhaustive.
+    std::vector<uint32_t> first = o.exhaustive ? std::vector<uint32_t>() : verify::boundary_inputs();
+    if (o.exhaustive)
+      for (int i = 0; i < o.wave_values; ++i) first.push_back(static_cast<uint32_t>(i));
+    write_wave(o, targets, first);
+  }
   if (mismatches != 0) throw Error(fmt::format("{} mismatches between the RTL and vapr::core", mismatches));
 }
 
@@ -544,6 +599,12 @@ void add_rtl_verify_command(CLI::App& app) {
   add_finite_option(cmd, "--time-limit", &o->time_limit, 0, 1e9,
                     "Stop taking new chunks after this many seconds (state and report are kept; 0: none)");
   cmd->add_option("--report", o->report, "Write PREFIX.md and PREFIX.json (atomically)");
+  add_path_option(cmd, "--wave", &o->wave,
+                  "Write an FST waveform (gtkwave FILE) of one configurable-unit lane converting each format's "
+                  "mismatching inputs, then its first --wave-values inputs");
+  cmd->add_option("--wave-values", o->wave_values, "Inputs per format in the --wave waveform, 1..65536")
+      ->check(CLI::Range(1, 65536))
+      ->capture_default_str();
   cmd->callback([o] {
     Options copy = *o;
     copy.command_line = "vapr rtl-verify";
@@ -554,6 +615,7 @@ void add_rtl_verify_command(CLI::App& app) {
     if (!copy.state.empty()) copy.command_line += " --state " + copy.state;
     if (copy.time_limit > 0) copy.command_line += fmt::format(" --time-limit {}", copy.time_limit);
     if (!copy.report.empty()) copy.command_line += " --report " + copy.report;
+    if (!copy.wave.empty()) copy.command_line += fmt::format(" --wave {} --wave-values {}", copy.wave, copy.wave_values);
     run(copy);
   });
 }

@@ -6,6 +6,7 @@
 #   Vvapr_verif_codec_top  the same top's decoders, packers and unpackers (Part 1)
 #   Vvapr_verif_multi_top  vapr_cast_multi lanes (no tracing)
 #   Vvapr_verif_pipe_top   the handshake units, built with FST tracing (small)
+#   Vvapr_verif_wave_top   one vapr_cast_multi lane with FST tracing: `rtl-verify --wave`
 set(VAPR_RTL_UNIT_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/vapr_pkg.sv
   ${CMAKE_CURRENT_SOURCE_DIR}/vapr_encode.sv
@@ -51,5 +52,9 @@ verilate(vapr_rtl_model TRACE_FST
   SOURCES ${VAPR_RTL_UNIT_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/verif/vapr_verif_pipe_top.sv
   TOP_MODULE vapr_verif_pipe_top PREFIX Vvapr_verif_pipe_top
   VERILATOR_ARGS ${VAPR_VERILATOR_ARGS})
+verilate(vapr_rtl_model TRACE_FST
+  SOURCES ${VAPR_RTL_UNIT_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/verif/vapr_verif_multi_top.sv
+  TOP_MODULE vapr_verif_multi_top PREFIX Vvapr_verif_wave_top
+  VERILATOR_ARGS ${VAPR_VERILATOR_ARGS} -GLANES=1)
 # Verilator's own headers are not held to vapr's warning flags.
 target_include_directories(vapr_rtl_model SYSTEM PUBLIC ${VERILATOR_ROOT}/include ${VERILATOR_ROOT}/include/vltstd)

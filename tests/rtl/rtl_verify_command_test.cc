@@ -43,6 +43,42 @@ TEST(RtlVerifyCommand, RejectsBadOptionsWithAClearMessage) {
   EXPECT_NE(r.out.find("vapr_verif_fixed_top has no unit for it"), std::string::npos) << r.out;
 }
 
+// FST's header block (fstapi.c): type byte 0, section length, start time, end time, all
+// big-endian 64-bit.
+uint64_t fst_end_time(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::array<unsigned char, 25> h{};
+  in.read(reinterpret_cast<char*>(h.data()), h.size());
+  if (!in || h[0] != 0) return 0;
+  uint64_t end = 0;
+  for (int i = 17; i < 25; ++i) end = end << 8 | h[i];
+  return end;
+}
+
+TEST(RtlVerifyCommand, WaveWritesAnFstOfTheFirstConversions) {
+  const std::filesystem::path wave = temp_path("wave.fst");
+  std::filesystem::remove(wave);
+  Result r = run_vapr("rtl-verify --unit multi --format e4m3fn --format e2m1fn --wave " + wave.string() +
+                      " --wave-values 8");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find("16 conversions"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("0 encodes differ from vapr::core"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("gtkwave " + wave.string()), std::string::npos) << r.out;
+  // Two formats x 8 inputs x (encode + decode), one step a nanosecond in picoseconds.
+  EXPECT_EQ(fst_end_time(wave), 2u * 8 * 2 * 1000);
+  EXPECT_FALSE(std::filesystem::exists(wave.string() + ".tmp"));
+  std::filesystem::remove(wave);
+
+  r = run_vapr("rtl-verify --unit multi --format e4m3fn --wave-values 0 --wave " + wave.string());
+  EXPECT_NE(r.exit_code, 0) << r.out;
+  EXPECT_LT(r.exit_code, 128) << r.out;
+  EXPECT_NE(r.out.find("--wave-values"), std::string::npos) << r.out;
+  r = run_vapr("rtl-verify --unit multi --format e4m3fn --wave /nonexistent/dir/w.fst");
+  EXPECT_NE(r.exit_code, 0) << r.out;
+  EXPECT_LT(r.exit_code, 128) << r.out;
+  EXPECT_NE(r.out.find("cannot open waveform file '/nonexistent/dir/w.fst.tmp'"), std::string::npos) << r.out;
+}
+
 TEST(RtlVerifyCommand, ExhaustiveShardRunsAndResumes) {
   const std::filesystem::path state = temp_path("state.json");
   const std::filesystem::path report = temp_path("report");

@@ -10,6 +10,7 @@
 #include "Vvapr_verif_fixed_top.h"
 #include "Vvapr_verif_multi_top.h"
 #include "Vvapr_verif_pipe_top.h"
+#include "Vvapr_verif_wave_top.h"
 #include "verilated.h"
 #include "verilated_fst_c.h"
 #include "vapr/core/error.h"
@@ -119,30 +120,39 @@ struct MultiModel::Impl {
   Vvapr_verif_multi_top top{&context, "multi"};
 };
 
-MultiModel::MultiModel() : impl_(std::make_unique<Impl>()) {
-  impl_->top.eval();
-  const uint32_t* words = impl_->top.formats_o.data();
+// vapr_pkg::FORMATS from a multi top's formats_o port (12-bit entries, zero padding after).
+static std::vector<core::FpFormat> read_format_table(const uint32_t* words, size_t bits) {
   constexpr int kEntryBits = 12;
-  const int count = static_cast<int>(sizeof(impl_->top.formats_o) * 8 / kEntryBits);
-  for (int i = 0; i < count; ++i) {
+  std::vector<core::FpFormat> table;
+  for (int i = 0; i < static_cast<int>(bits / kEntryBits); ++i) {
     const uint32_t d = bits_of(words, kEntryBits * i, kEntryBits);
     if (d == 0) break;  // padding beyond NUM_FORMATS
-    table_.push_back(format_from_fields((d >> 8) & 0xF, (d >> 3) & 0x1F, (d >> 1) & 3, d & 1, 0,
-                                        false));
+    table.push_back(format_from_fields((d >> 8) & 0xF, (d >> 3) & 0x1F, (d >> 1) & 3, d & 1, 0, false));
   }
+  return table;
+}
+
+// The select that makes a vapr_cast_multi with `table` convert `format`, if any.
+static std::optional<MultiModel::Select> select_in(const std::vector<core::FpFormat>& table, const core::FpFormat& format) {
+  for (size_t i = 0; i < table.size(); ++i) {
+    core::FpFormat f = table[i];
+    f.rounding = format.rounding;
+    f.subnormals = format.subnormals;
+    if (f == format)
+      return MultiModel::Select{static_cast<int>(i), static_cast<int>(format.rounding),
+                                format.subnormals == core::Subnormals::kFlush};
+  }
+  return std::nullopt;
+}
+
+MultiModel::MultiModel() : impl_(std::make_unique<Impl>()) {
+  impl_->top.eval();
+  table_ = read_format_table(impl_->top.formats_o.data(), sizeof(impl_->top.formats_o) * 8);
 }
 MultiModel::~MultiModel() = default;
 
 std::optional<MultiModel::Select> MultiModel::select_for(const core::FpFormat& format) const {
-  for (size_t i = 0; i < table_.size(); ++i) {
-    core::FpFormat f = table_[i];
-    f.rounding = format.rounding;
-    f.subnormals = format.subnormals;
-    if (f == format)
-      return Select{static_cast<int>(i), static_cast<int>(format.rounding),
-                    format.subnormals == core::Subnormals::kFlush};
-  }
-  return std::nullopt;
+  return select_in(table_, format);
 }
 
 // Drives the configurable unit over n operands, kLanes per eval; `op` 0 encodes, 1 decodes.
@@ -170,6 +180,45 @@ void MultiModel::encode(const Select& select, const uint32_t* in, const uint32_t
 
 void MultiModel::decode(const Select& select, const uint32_t* in, uint32_t* out, size_t n) {
   run_multi(impl_->top, select, 1, in, nullptr, out, n);
+}
+
+// ---------------------------------------------------------------- WaveModel
+
+struct WaveModel::Impl {
+  VerilatedContext context;
+  std::unique_ptr<Vvapr_verif_wave_top> top;
+  VerilatedFstC trace;
+};
+
+WaveModel::WaveModel(const std::string& path) : impl_(std::make_unique<Impl>()) {
+  impl_->context.traceEverOn(true);
+  impl_->top = std::make_unique<Vvapr_verif_wave_top>(&impl_->context, "wave");
+  impl_->top->trace(&impl_->trace, 99);
+  impl_->trace.open(path.c_str());
+  if (!impl_->trace.isOpen()) throw Error(fmt::format("cannot open waveform file '{}'", path));
+  impl_->top->eval();
+  table_ = read_format_table(impl_->top->formats_o.data(), sizeof(impl_->top->formats_o) * 8);
+  impl_->trace.dump(0);
+}
+
+WaveModel::~WaveModel() { impl_->trace.close(); }
+
+std::optional<MultiModel::Select> WaveModel::select_for(const core::FpFormat& format) const {
+  return select_in(table_, format);
+}
+
+uint32_t WaveModel::convert(const MultiModel::Select& select, bool decode, uint32_t operand, uint32_t random) {
+  Vvapr_verif_wave_top& top = *impl_->top;
+  top.fmt_sel_i = static_cast<uint8_t>(select.fmt_sel);
+  top.rnd_mode_i = static_cast<uint8_t>(select.rounding);
+  top.ftz_i = select.ftz;
+  top.op_i = decode;
+  top.operand_i = operand;
+  top.rand_i = random;
+  top.eval();
+  ++steps_;
+  impl_->trace.dump(steps_ * 1000);  // one conversion a nanosecond (time unit ps)
+  return top.result_o;
 }
 
 // ---------------------------------------------------------------- PipeModel

@@ -85,6 +85,31 @@ class MultiModel {
   std::vector<core::FpFormat> table_;
 };
 
+/// One vapr_cast_multi lane (vapr_verif_multi_top with LANES = 1) writing an FST waveform:
+/// each conversion is one time step (1 ns) with the select, operand and result on the ports,
+/// so a waveform viewer shows the unit's internal signals for exactly the inputs given.
+class WaveModel {
+ public:
+  /// Opens `path` for the waveform; throws vapr::Error when it cannot be written.
+  explicit WaveModel(const std::string& path);
+  ~WaveModel();
+  WaveModel(const WaveModel&) = delete;
+  WaveModel& operator=(const WaveModel&) = delete;
+
+  const std::vector<core::FpFormat>& table() const { return table_; }
+  std::optional<MultiModel::Select> select_for(const core::FpFormat& format) const;
+  /// One conversion (`decode` false: FP32 bits to a code; true: a code to FP32 bits).
+  uint32_t convert(const MultiModel::Select& select, bool decode, uint32_t operand, uint32_t random = 0);
+  /// Conversions dumped so far.
+  uint64_t steps() const { return steps_; }
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  std::vector<core::FpFormat> table_;
+  uint64_t steps_ = 0;
+};
+
 /// vapr_verif_pipe_top: four vapr_cast_pipe units driven cycle by cycle; writes an FST
 /// waveform when constructed with a path (or when the VAPR_TRACE environment variable names
 /// one and the path is empty).
