@@ -15,6 +15,7 @@ include(cmake/VaprOptions.cmake)
 
 # Folders in dependency order (a folder may use only those before it).
 add_subdirectory(core)
+add_subdirectory(parallel)  # one process or MPI ranks; used by plan-bench and the search
 add_subdirectory(verify)
 foreach(part rtl synth gpu_model sim planner traces)  # each after what it links
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
@@ -48,4 +49,4 @@ install(FILES ${PROJECT_BINARY_DIR}/vapr.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/
 
 message(STATUS "vapr: CUDA=${VAPR_CUDA} hardware tools=${VAPR_HW} "
                "(verilator=${VAPR_HAVE_VERILATOR} systemc=${VAPR_HAVE_SYSTEMC} yosys=${VAPR_HAVE_YOSYS}) "
-               "CUDA host references=${VAPR_HAVE_CUDA_HEADERS} fuzzers=${VAPR_BUILD_FUZZERS}")
+               "CUDA host references=${VAPR_HAVE_CUDA_HEADERS} MPI=${VAPR_MPI} fuzzers=${VAPR_BUILD_FUZZERS}")

@@ -1,6 +1,7 @@
 # Options that switch themselves on when their tools are found and can be forced off.
 #   -DVAPR_ENABLE_CUDA=AUTO|ON|OFF   CUDA backend of the planner (nvcc)
 #   -DVAPR_ENABLE_HW=AUTO|ON|OFF     hardware parts: Verilator, SystemC, Yosys
+#   -DVAPR_ENABLE_MPI=AUTO|ON|OFF    plan-bench and search over MPI ranks (parallel/)
 # AUTO uses what is found; ON fails when it is missing; OFF never builds it.
 include(CheckLanguage)
 include(CMakeDependentOption)
@@ -8,7 +9,9 @@ include(CMakeDependentOption)
 set(VAPR_ENABLE_CUDA AUTO CACHE STRING "CUDA backend: AUTO, ON or OFF")
 set(VAPR_ENABLE_HW AUTO CACHE STRING "Hardware tools (Verilator, SystemC, Yosys): AUTO, ON or OFF")
 set_property(CACHE VAPR_ENABLE_CUDA PROPERTY STRINGS AUTO ON OFF)
+set(VAPR_ENABLE_MPI AUTO CACHE STRING "MPI (plan-bench and search over ranks): AUTO, ON or OFF")
 set_property(CACHE VAPR_ENABLE_HW PROPERTY STRINGS AUTO ON OFF)
+set_property(CACHE VAPR_ENABLE_MPI PROPERTY STRINGS AUTO ON OFF)
 option(VAPR_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(VAPR_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(VAPR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
@@ -94,6 +97,19 @@ if(VAPR_HAVE_VERILATOR OR VAPR_HAVE_SYSTEMC OR VAPR_HAVE_YOSYS)
   set(VAPR_HW ON)
 else()
   set(VAPR_HW OFF)
+endif()
+
+# MPI (OpenMPI from Debian): without it every command runs as one process, as before.
+set(VAPR_MPI OFF)
+if(NOT VAPR_ENABLE_MPI STREQUAL "OFF")
+  find_package(MPI COMPONENTS CXX QUIET)
+  if(MPI_CXX_FOUND)
+    set(VAPR_MPI ON)
+    # The tests launch ranks with the mpiexec that belongs to the library found.
+    set(VAPR_MPIEXEC ${MPIEXEC_EXECUTABLE})
+  elseif(VAPR_ENABLE_MPI STREQUAL "ON")
+    message(FATAL_ERROR "VAPR_ENABLE_MPI=ON but no MPI (C++) was found (Debian: libopenmpi-dev openmpi-bin)")
+  endif()
 endif()
 
 # libFuzzer targets need clang.
