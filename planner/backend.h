@@ -24,6 +24,10 @@ class KernelBackend {
   virtual bool is_device() const = 0;
   /// SMs the process may use (under CUDA MPS, the slice's); 0 for the CPU.
   virtual int multiprocessors() const { return 0; }
+  /// Makes the backend's device the calling thread's current one (CUDA: cudaSetDevice). The CUDA
+  /// runtime keeps the current device per thread and a launch on another device's stream fails,
+  /// so a thread other than the one that made the backend calls this before using it.
+  virtual void bind_thread() {}
 
   virtual void* allocate(size_t bytes) = 0;  ///< zero-filled
   virtual void release(void* ptr) = 0;

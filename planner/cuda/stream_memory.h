@@ -17,12 +17,13 @@ namespace vapr::planner::cuda {
 template <class Backend>
 class StreamMemory : public Backend {
  public:
-  explicit StreamMemory(int device) : stream_(create_stream(device)) {}
+  explicit StreamMemory(int device) : stream_(create_stream(device)), stream_device_(device) {}
   ~StreamMemory() override { cudaStreamDestroy(stream_); }
   StreamMemory(const StreamMemory&) = delete;
   StreamMemory& operator=(const StreamMemory&) = delete;
 
   bool is_device() const override { return true; }
+  void bind_thread() override { VAPR_CUDA_CHECK(cudaSetDevice(stream_device_), "cudaSetDevice"); }
   void* allocate(size_t bytes) override {
     void* p = nullptr;
     VAPR_CUDA_CHECK(cudaMalloc(&p, bytes == 0 ? 1 : bytes), "cudaMalloc");
@@ -57,6 +58,7 @@ class StreamMemory : public Backend {
   cudaStream_t stream_;
 
  private:
+  int stream_device_;
   static cudaStream_t create_stream(int device) {
     VAPR_CUDA_CHECK(cudaSetDevice(device), "cudaSetDevice");
     cudaStream_t s = nullptr;

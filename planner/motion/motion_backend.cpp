@@ -256,9 +256,12 @@ class CpuMotionBackend final : public planner::cpu::HostMemory<MotionBackend> {
 
 std::unique_ptr<MotionBackend> make_cpu_motion_backend() { return std::make_unique<CpuMotionBackend>(); }
 
-std::unique_ptr<MotionBackend> make_motion_backend(const std::string& name) {
+std::unique_ptr<MotionBackend> make_motion_backend(const std::string& name, int host_rank) {
   if (name == "cpu") return make_cpu_motion_backend();
-  if (name == "cuda") return make_cuda_motion_backend(0);
+  if (name == "cuda") {
+    const int devices = cuda_device_count();
+    return make_cuda_motion_backend(devices > 0 ? host_rank % devices : 0);  // none: its own error
+  }
   throw ConfigError("backend \"" + name + "\" unknown (expected cpu or cuda)");
 }
 
