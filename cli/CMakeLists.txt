@@ -10,7 +10,8 @@ add_executable(vapr
   validate_model_command.cpp
   validate_slices_command.cpp)
 target_include_directories(vapr PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(vapr PRIVATE vapr::core vapr::verify vapr::gpu_model CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(vapr PRIVATE vapr::core vapr::parallel vapr::verify vapr::gpu_model CLI11::CLI11
+                      nlohmann_json::nlohmann_json)
 # `vapr simulate` finds the repository's traces, configurations and reports here when the
 # current directory is not a checkout.
 target_compile_definitions(vapr PRIVATE VAPR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -11,9 +11,13 @@
 
 #include "cli/commands.h"
 #include "cli/options.h"
+#include "parallel/communicator.h"
+#include "parallel/same_inputs.h"
 #include "planner/motion/plan_bench.h"
+#include "vapr/core/data_dir.h"
 #include "vapr/core/error.h"
 #include "vapr/core/format_name.h"
+#include "vapr/core/provenance.h"
 
 namespace vapr::cli {
 namespace {
@@ -44,6 +48,48 @@ BenchRun parse_precision(const std::string& text) {
   }
   throw ConfigError(fmt::format("--precision {}: expected fp32, fp16, e4m3, e5m2, fake:<format> or a precision file",
                                 text));
+}
+
+// What every rank's share depends on; the ranks compare it before planning.
+parallel::Inputs bench_inputs(const BenchOptions& o, const std::vector<std::string>& precisions) {
+  parallel::Inputs inputs{{"binary", parallel::executable_hash()},
+                          {"command line", command_line()},
+                          {"dataset " + o.dataset.string(), content_hash(o.dataset)},
+                          {"robot data", parallel::folder_hash(vapr::data_dir() / "robots" / "franka")}};
+  for (const std::string& p : precisions)
+    if (std::filesystem::is_regular_file(p)) inputs.push_back({"precision file " + p, content_hash(p)});
+  return inputs;
+}
+
+// plan-bench over MPI ranks: each rank plans every N-th problem of the benchmark's order on
+// its host's GPU (host rank), every rank sends its share to every other, and rank 0 writes the
+// one report, the same as one process's but for times. An error on any rank stops every
+// rank, naming the rank.
+void plan_bench_on_ranks(BenchOptions& o, const std::vector<std::string>& precisions, parallel::Communicator& ranks) {
+  if (!o.trace_dir.empty())
+    throw ConfigError("plan-bench: --trace-dir captures one trace per run and environment in one process; run it "
+                      "without mpirun");
+  parallel::require_same_inputs(ranks, [&] { return bench_inputs(o, precisions); });
+  o.shard_index = ranks.rank();
+  o.shard_count = ranks.size();
+  o.host_rank = ranks.host_rank();
+  o.progress = o.progress && ranks.rank() == 0;  // rank 0's lines stand for its share
+  std::string mine;
+  try {
+    mine = "R" + planner::motion::encode_bench_shard(planner::motion::run_plan_bench(o));
+  } catch (const std::exception& e) {
+    mine = std::string("E") + e.what();
+  }
+  const std::vector<std::string> shards = ranks.all_gather(mine);
+  for (size_t r = 0; r < shards.size(); ++r)
+    if (shards[r].empty() || shards[r][0] != 'R')
+      throw vapr::Error(fmt::format("rank {}: {}", r, shards[r].empty() ? std::string("no report") : shards[r].substr(1)));
+  if (ranks.rank() != 0) return;
+  std::vector<planner::motion::BenchReport> reports;
+  for (const std::string& shard : shards) reports.push_back(planner::motion::decode_bench_shard(shard.substr(1)));
+  const planner::motion::BenchReport report = planner::motion::merge_bench_shards(std::move(reports), o);
+  planner::motion::write_bench_outputs(report, o);
+  std::fputs(planner::motion::bench_markdown(report, o).c_str(), stdout);
 }
 
 }  // namespace
@@ -115,6 +161,9 @@ void add_plan_bench_command(CLI::App& app) {
         opts->runs.push_back(run);
       }
     }
+    // Started by mpirun with several ranks: the problems are shared out (one process: as ever).
+    parallel::Communicator& ranks = parallel::world();
+    if (ranks.distributed()) return plan_bench_on_ranks(*opts, ps, ranks);
     const planner::motion::BenchReport report = planner::motion::run_plan_bench(*opts);
     planner::motion::write_bench_outputs(report, *opts);
     std::fputs(planner::motion::bench_markdown(report, *opts).c_str(), stdout);

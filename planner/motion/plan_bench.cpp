@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <bit>
 #include <cstdlib>
 #include <cctype>
 #include <chrono>
@@ -206,15 +207,46 @@ ProblemRecord plan_and_validate(MotionPlanner& planner, const Validator& validat
   return r;
 }
 
+namespace {
+
+// Summaries per run (in the options' order) and environment, then per run over all of them.
+void summarise_report(BenchReport* report, const BenchOptions& o) {
+  report->summaries.clear();
+  for (const BenchRun& run : o.runs) {
+    const std::string label = run.precision_name + "/" + run.seeds;
+    std::vector<const ProblemRecord*> run_records;
+    for (const ProblemRecord& r : report->records)
+      if (r.run == label) run_records.push_back(&r);
+    for (const std::string& env : report->envs) {
+      std::vector<const ProblemRecord*> rs;
+      for (const ProblemRecord* r : run_records)
+        if (r->set == env) rs.push_back(r);
+      report->summaries.push_back(summarise(label, env, rs));
+    }
+    report->summaries.push_back(summarise(label, "all", run_records));
+  }
+}
+
+}  // namespace
+
 BenchReport run_plan_bench(const BenchOptions& o) {
   if (o.runs.empty()) throw ConfigError("plan-bench: no runs");
   if (!o.dump_dir.empty() && o.trace_dir.empty())
     throw ConfigError("plan-bench: --dump-tensors needs --trace-dir (tensors are sampled during trace capture)");
+  if (o.shard_count < 1 || o.shard_index < 0 || o.shard_index >= o.shard_count)
+    throw ConfigError(fmt::format("plan-bench: shard {} of {} does not exist", o.shard_index, o.shard_count));
+  if (o.shard_count > 1 && !o.trace_dir.empty())
+    throw ConfigError("plan-bench: --trace-dir captures one trace per run and environment in one process; run it "
+                      "without MPI ranks");
+  // The position of a problem in the benchmark's order decides which shard plans it.
+  auto in_shard = [&](size_t position) {
+    return position % static_cast<size_t>(o.shard_count) == static_cast<size_t>(o.shard_index);
+  };
   const std::vector<MbmProblem> all = load_mbm(o.dataset);
   const std::vector<std::string> chosen = select_environments(all, o.dataset, o.envs);
   const Robot robot = load_default_robot();
   const Validator validator(robot, vapr::data_dir() / "robots" / "franka" / "spheres.yaml");
-  std::unique_ptr<MotionBackend> backend = make_motion_backend(o.backend);
+  std::unique_ptr<MotionBackend> backend = make_motion_backend(o.backend, o.host_rank);
   const auto t_start = std::chrono::steady_clock::now();
   auto out_of_time = [&] {
     return o.time_limit_s > 0 &&
@@ -223,9 +255,13 @@ BenchReport run_plan_bench(const BenchOptions& o) {
   BenchReport report;
   report.backend = o.backend;
   report.device = backend->name();
-  // Progress: k of N problems planned, elapsed time and a linear estimate of the rest.
-  size_t total = 0, done = 0;
-  for (const std::string& env : chosen) total += environment_problems(all, env, o.problems).size() * o.runs.size();
+  report.envs = chosen;
+  // Progress: k of N problems (this shard's) planned, elapsed time and a linear estimate of the rest.
+  size_t total = 0, done = 0, position = 0;
+  for (size_t r = 0; r < o.runs.size(); ++r)
+    for (const std::string& env : chosen)
+      for (size_t k = 0; k < environment_problems(all, env, o.problems).size(); ++k) total += in_shard(position++);
+  position = 0;
   auto progress_prefix = [&] {
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
     const double eta = done > 0 ? s / static_cast<double>(done) * static_cast<double>(total - done) : 0.0;
@@ -251,12 +287,15 @@ BenchReport run_plan_bench(const BenchOptions& o) {
       if (!o.dump_dir.empty() && storage_token(run) == "fp32") dump = std::make_unique<TensorDump>(*backend, o.dump_values);
       const std::vector<const MbmProblem*> problems = environment_problems(all, env, o.problems);
       // One-time warm-up (first launches, plan caches, allocator): timed and reported apart.
-      for (const MbmProblem* p : problems)
-        if (!(o.skip_marked && p->marked_skip()) && !out_of_time()) {
-          report.warm_up_ms.push_back({label + " " + env, planner.warm_up(*p)});
+      // A shard warms up on its own first problem of the environment.
+      for (size_t k = 0; k < problems.size(); ++k)
+        if (in_shard(position + k) && !(o.skip_marked && problems[k]->marked_skip()) && !out_of_time()) {
+          report.warm_up_ms.push_back({label + " " + env, planner.warm_up(*problems[k])});
           break;
         }
       for (const MbmProblem* p : problems) {
+        const size_t here = position++;
+        if (!in_shard(here)) continue;
         if (out_of_time()) {
           ++report.not_run;
           ++done;
@@ -272,6 +311,7 @@ BenchReport run_plan_bench(const BenchOptions& o) {
         if (r.skipped) {
           ++done;
           report.records.push_back(r);
+          report.positions.push_back(here);
           continue;
         }
         add_profile(&run_profile, res.profile);
@@ -286,6 +326,7 @@ BenchReport run_plan_bench(const BenchOptions& o) {
                                    label, env, p->index, r.success ? "ok" : "FAIL", r.success ? "valid" : r.reason,
                                    r.planning_ms, r.attempts, r.seed_kind.empty() ? "-" : r.seed_kind);
         report.records.push_back(r);
+        report.positions.push_back(here);
       }
       if (backend->profiler().capturing()) {
         backend->profiler().set_capture(nullptr);
@@ -296,16 +337,147 @@ BenchReport run_plan_bench(const BenchOptions& o) {
       }
     }
     report.profiles.push_back({label, run_profile});
-    std::vector<const ProblemRecord*> run_records;
-    for (const ProblemRecord& r : report.records)
-      if (r.run == label) run_records.push_back(&r);
-    for (const std::string& env : chosen) {
-      std::vector<const ProblemRecord*> rs;
-      for (const ProblemRecord* r : run_records)
-        if (r->set == env) rs.push_back(r);
-      report.summaries.push_back(summarise(label, env, rs));
+  }
+  summarise_report(&report, o);
+  return report;
+}
+
+BenchReport merge_bench_shards(std::vector<BenchReport> shards, const BenchOptions& o) {
+  if (shards.empty()) throw vapr::Error("plan-bench: no shard to merge");
+  BenchReport out;
+  out.backend = shards.front().backend;
+  out.device = shards.front().device;
+  out.envs = shards.front().envs;
+  out.ranks = static_cast<int>(shards.size());
+  std::vector<std::pair<size_t, ProblemRecord>> records;
+  for (BenchReport& shard : shards) {
+    if (shard.envs != out.envs || shard.profiles.size() != o.runs.size() ||
+        shard.positions.size() != shard.records.size())
+      throw vapr::Error("plan-bench: the ranks' reports do not fit together (environments, runs or records)");
+    out.not_run += shard.not_run;
+    for (size_t i = 0; i < shard.records.size(); ++i) records.emplace_back(shard.positions[i], std::move(shard.records[i]));
+  }
+  std::sort(records.begin(), records.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (size_t i = 0; i < records.size(); ++i) {
+    if (i > 0 && records[i].first == records[i - 1].first)
+      throw vapr::Error(fmt::format("plan-bench: two ranks planned problem {} of the benchmark", records[i].first));
+    out.positions.push_back(records[i].first);
+    out.records.push_back(std::move(records[i].second));
+  }
+  for (size_t r = 0; r < o.runs.size(); ++r) {
+    Profile sum;
+    for (const BenchReport& shard : shards) add_profile(&sum, shard.profiles[r].second);
+    out.profiles.push_back({shards.front().profiles[r].first, sum});
+  }
+  // Warm-ups in the benchmark's order (run, environment), each from the first shard that has it.
+  for (const BenchRun& run : o.runs)
+    for (const std::string& env : out.envs) {
+      const std::string key = run.precision_name + "/" + run.seeds + " " + env;
+      bool found = false;
+      for (const BenchReport& shard : shards)
+        for (const auto& [k, ms] : shard.warm_up_ms)
+          if (!found && k == key) {
+            out.warm_up_ms.push_back({k, ms});
+            found = true;
+          }
     }
-    report.summaries.push_back(summarise(label, "all", run_records));
+  summarise_report(&out, o);
+  return out;
+}
+
+namespace {
+uint64_t bits_of(double x) { return std::bit_cast<uint64_t>(x); }
+double from_bits(const nlohmann::json& j) { return std::bit_cast<double>(j.get<uint64_t>()); }
+}  // namespace
+
+std::string encode_bench_shard(const BenchReport& report) {
+  using nlohmann::json;
+  json j{{"backend", report.backend}, {"device", report.device}, {"not_run", report.not_run}, {"envs", report.envs},
+         {"positions", report.positions}, {"records", json::array()}, {"warm_up", json::array()},
+         {"profiles", json::array()}};
+  for (const ProblemRecord& r : report.records)
+    j["records"].push_back(
+        {{"run", r.run}, {"set", r.set}, {"index", r.index}, {"skipped", r.skipped}, {"planned", r.planned},
+         {"success", r.success}, {"success_no_rule", r.success_no_rule}, {"reason", r.reason},
+         {"reason_no_rule", r.reason_no_rule}, {"attempts", r.attempts}, {"ik_seeds", r.ik_seeds},
+         {"to_seeds", r.to_seeds}, {"seed_kind", r.seed_kind},
+         {"times", {bits_of(r.planning_ms), bits_of(r.ik_ms), bits_of(r.geometric_ms), bits_of(r.trajopt_ms)}},
+         {"path", {bits_of(r.path_length), bits_of(r.motion_time), bits_of(r.position_error), bits_of(r.rotation_error)}},
+         {"ik", {r.ik.candidates, r.ik.free, r.ik.pose_ok, r.ik.accepted}},
+         {"ik_errors", {bits_of(r.ik.best_position_error), bits_of(r.ik.best_rotation_error),
+                        bits_of(r.ik.best_free_position_error)}}});
+  for (const auto& [k, ms] : report.warm_up_ms) j["warm_up"].push_back({k, bits_of(ms)});
+  for (const auto& [run, prof] : report.profiles) {
+    json phases = json::array();
+    for (const auto& [phase, st] : prof) {
+      json kernels = json::array();
+      for (const auto& [k, ks] : st.kernels) kernels.push_back({k, ks.calls, bits_of(ks.ms)});
+      phases.push_back({phase, st.count, bits_of(st.ms), kernels});
+    }
+    j["profiles"].push_back({run, phases});
+  }
+  return j.dump();
+}
+
+BenchReport decode_bench_shard(const std::string& text) {
+  using nlohmann::json;
+  BenchReport report;
+  try {
+    const json j = json::parse(text);
+    report.backend = j.at("backend").get<std::string>();
+    report.device = j.at("device").get<std::string>();
+    report.not_run = j.at("not_run").get<int>();
+    report.envs = j.at("envs").get<std::vector<std::string>>();
+    report.positions = j.at("positions").get<std::vector<size_t>>();
+    for (const json& e : j.at("records")) {
+      ProblemRecord r;
+      r.run = e.at("run").get<std::string>();
+      r.set = e.at("set").get<std::string>();
+      r.index = e.at("index").get<int>();
+      r.skipped = e.at("skipped").get<bool>();
+      r.planned = e.at("planned").get<bool>();
+      r.success = e.at("success").get<bool>();
+      r.success_no_rule = e.at("success_no_rule").get<bool>();
+      r.reason = e.at("reason").get<std::string>();
+      r.reason_no_rule = e.at("reason_no_rule").get<std::string>();
+      r.attempts = e.at("attempts").get<int>();
+      r.ik_seeds = e.at("ik_seeds").get<int>();
+      r.to_seeds = e.at("to_seeds").get<int>();
+      r.seed_kind = e.at("seed_kind").get<std::string>();
+      const json& t = e.at("times");
+      r.planning_ms = from_bits(t.at(0));
+      r.ik_ms = from_bits(t.at(1));
+      r.geometric_ms = from_bits(t.at(2));
+      r.trajopt_ms = from_bits(t.at(3));
+      const json& p = e.at("path");
+      r.path_length = from_bits(p.at(0));
+      r.motion_time = from_bits(p.at(1));
+      r.position_error = from_bits(p.at(2));
+      r.rotation_error = from_bits(p.at(3));
+      const json& ik = e.at("ik");
+      r.ik.candidates = ik.at(0).get<int>();
+      r.ik.free = ik.at(1).get<int>();
+      r.ik.pose_ok = ik.at(2).get<int>();
+      r.ik.accepted = ik.at(3).get<int>();
+      const json& ie = e.at("ik_errors");
+      r.ik.best_position_error = from_bits(ie.at(0));
+      r.ik.best_rotation_error = from_bits(ie.at(1));
+      r.ik.best_free_position_error = from_bits(ie.at(2));
+      report.records.push_back(std::move(r));
+    }
+    for (const json& w : j.at("warm_up")) report.warm_up_ms.push_back({w.at(0).get<std::string>(), from_bits(w.at(1))});
+    for (const json& pr : j.at("profiles")) {
+      Profile prof;
+      for (const json& ph : pr.at(1)) {
+        PhaseStat& st = prof[ph.at(0).get<std::string>()];
+        st.count = ph.at(1).get<long>();
+        st.ms = from_bits(ph.at(2));
+        for (const json& k : ph.at(3)) st.kernels[k.at(0).get<std::string>()] = {k.at(1).get<long>(), from_bits(k.at(2))};
+      }
+      report.profiles.push_back({pr.at(0).get<std::string>(), prof});
+    }
+  } catch (const json::exception& e) {
+    throw vapr::Error(fmt::format("plan-bench: a rank's report is malformed: {}", e.what()));
   }
   return report;
 }
@@ -314,6 +486,8 @@ std::string bench_markdown(const BenchReport& report, const BenchOptions& o) {
   std::ostringstream md;
   md << fmt::format("# plan-bench: {} ({}), sphere buffer {} m, dataset {}\n\n", report.device, report.backend,
                     o.sphere_buffer, o.dataset.filename().string());
+  if (report.ranks > 1)
+    md << fmt::format("Planned by {} MPI ranks, problems dealt out in turn.\n\n", report.ranks);
   if (report.not_run > 0)
     md << fmt::format("**Time limit reached: {} problems not run (not counted below).**\n\n", report.not_run);
   md << "Success: validator with the grasp-target rule (rule) and without it (all obstacles). Planning time "
@@ -352,6 +526,7 @@ void write_bench_outputs(const BenchReport& report, const BenchOptions& o) {
   j["backend"] = report.backend;
   j["device"] = report.device;
   j["not_run_time_limit"] = report.not_run;
+  j["ranks"] = report.ranks;  // processes that planned the problems (MPI ranks; 1: one process)
   j["dataset"] = o.dataset.string();
   j["kernel_timing"] = o.planner.kernel_timing;  // false: kernel "ms" are not measured (phases only)
   j["policies"] = {{"sphere_buffer_validator", o.sphere_buffer},

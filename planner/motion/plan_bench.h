@@ -47,6 +47,12 @@ struct BenchOptions {
   std::filesystem::path dump_dir;
   int dump_values = 4096;
   std::string command;                   ///< the command line, recorded in traces
+  /// Sharding over processes (MPI ranks): of the benchmark's problems in its order (run,
+  /// environment, problem), this process plans those at positions p with p % shard_count ==
+  /// shard_index, and merge_bench_shards joins the shards' reports. Trace capture and tensor
+  /// dumps need the whole benchmark in one process (shard_count 1).
+  int shard_index = 0, shard_count = 1;
+  int host_rank = 0;                     ///< this process's rank on its host: the CUDA device (make_motion_backend)
 };
 
 struct ProblemRecord {
@@ -79,9 +85,23 @@ struct BenchReport {
   std::vector<std::pair<std::string, double>> warm_up_ms;  ///< per run and environment
   std::vector<std::pair<std::string, Profile>> profiles;   ///< per run: phases and kernels summed
   int not_run = 0;                       ///< problems left out by the time limit
+  std::vector<std::string> envs;         ///< the environments run, in order
+  /// Per record, its position in the benchmark's order (run, environment, problem), by which
+  /// merge_bench_shards interleaves the shards.
+  std::vector<size_t> positions;
+  int ranks = 1;                         ///< processes whose shards this report joins
 };
 
 BenchReport run_plan_bench(const BenchOptions& options);
+
+/// One report from the reports of every shard (BenchOptions::shard_*; any order), as one
+/// process planning everything would have made it: records in the benchmark's order, kernel
+/// calls and phase times summed per run, summaries recomputed, each warm-up from the first
+/// shard that ran one. Throws vapr::Error when the shards do not fit together.
+BenchReport merge_bench_shards(std::vector<BenchReport> shards, const BenchOptions& options);
+/// A shard's report as text for another process, and back, exactly (every double by its bits).
+std::string encode_bench_shard(const BenchReport& report);
+BenchReport decode_bench_shard(const std::string& text);
 
 // The pieces of run_plan_bench that other drivers (the format search) share with it, so that
 // they plan, select and judge exactly as the benchmark does.

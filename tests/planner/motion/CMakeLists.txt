@@ -9,6 +9,7 @@ function(vapr_motion_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 endfunction()
 
-vapr_motion_test(planner_motion_test lbfgs_test.cc motion_planner_test.cc trace_capture_test.cc)
+vapr_motion_test(planner_motion_test lbfgs_test.cc motion_planner_test.cc trace_capture_test.cc
+                 plan_bench_shards_test.cc)
 # CUDA against CPU; skips without a GPU (scripts/gpu/run_plan_bench.sh runs it there).
 vapr_motion_test(planner_motion_cuda_test motion_cuda_test.cc)
