@@ -31,6 +31,7 @@ class RecyclingBackend final : public motion::MotionBackend {
 
   std::string name() const override { return inner_->name(); }
   bool is_device() const override { return inner_->is_device(); }
+  void bind_thread() override { inner_->bind_thread(); }
   void* allocate(size_t bytes) override {
     auto it = free_.find(bytes);
     if (it != free_.end() && !it->second.empty()) {
@@ -118,12 +119,23 @@ class RecyclingBackend final : public motion::MotionBackend {
 
 class PlannerEvaluator::Worker {
  public:
-  explicit Worker(const std::string& backend) : backend_(motion::make_motion_backend(backend)) {}
+  Worker(const std::string& backend, int host_rank) : backend_(motion::make_motion_backend(backend, host_rank)) {}
   motion::MotionBackend& backend() { return backend_; }
 
  private:
   RecyclingBackend backend_;
 };
+
+Evaluation combine_outcomes(const std::vector<PlanOutcome>& per_problem) {
+  Evaluation e;
+  e.problems = static_cast<int>(per_problem.size());
+  for (const PlanOutcome& o : per_problem) {
+    e.successes += o.success ? 1 : 0;
+    e.seconds += o.seconds;
+    e.work_us += o.work_us;
+  }
+  return e;
+}
 
 PlannerEvaluator::PlannerEvaluator(const Robot& robot, const motion::Validator& validator,
                                    std::vector<const MbmProblem*> problems, const PlannerEvaluatorOptions& options)
@@ -132,51 +144,49 @@ PlannerEvaluator::PlannerEvaluator(const Robot& robot, const motion::Validator& 
   for (const MbmProblem* p : problems)
     problems_.push_back(p);  // marked problems too (world.h: every problem is planned)
   if (problems_.empty()) throw ConfigError("search: no problem to evaluate");
-  for (int k = 0; k < options.workers; ++k) workers_.push_back(std::make_unique<Worker>(options.backend));
+  for (int k = 0; k < options.workers; ++k)
+    workers_.push_back(std::make_unique<Worker>(options.backend, options.host_rank));
 }
 
 PlannerEvaluator::~PlannerEvaluator() = default;
 
 std::string PlannerEvaluator::device() const { return workers_.front()->backend().name(); }
 
-void PlannerEvaluator::evaluate(const std::vector<Genome>& batch, const EvaluationDone& done,
-                                const StopRequested& stop) {
-  const size_t per_config = problems_.size();
-  const size_t items = batch.size() * per_config;  // configuration-major: a configuration's problems are together
+void PlannerEvaluator::plan(const std::vector<PlanItem>& items,
+                            const std::function<void(size_t, const PlanOutcome&)>& done, const StopRequested& stop) {
+  for (const PlanItem& item : items)
+    if (item.problem < 0 || item.problem >= problems())
+      throw ConfigError(fmt::format("search: problem {} of an evaluation is outside the {} of the subset", item.problem,
+                                    problems()));
   std::atomic<size_t> next{0};
   std::atomic<bool> failed{false};
-  std::vector<std::atomic<int>> remaining(batch.size()), successes(batch.size());
-  std::vector<double> seconds(batch.size(), 0.0), work_us(batch.size(), 0.0);
-  for (size_t i = 0; i < batch.size(); ++i) remaining[i] = static_cast<int>(per_config);
   std::mutex report_mutex;
   std::exception_ptr error;
 
   auto work = [&](Worker& worker) {
     try {
+      worker.backend().bind_thread();
       for (;;) {
         if (failed || (stop && stop())) return;
-        const size_t item = next++;
-        if (item >= items) return;
-        const size_t c = item / per_config;
-        const MbmProblem& problem = *problems_[item % per_config];
+        const size_t i = next++;
+        if (i >= items.size()) return;
+        const PlanItem& item = items[i];
         motion::PlannerOptions po = options_.planner;
-        po.precision = genome_config(batch[c], genome_key(batch[c]));
+        po.precision = genome_config(item.genome, genome_key(item.genome));
         po.storage = StorageMode::kFakeQuant;
         po.check_buffer = static_cast<float>(options_.sphere_buffer);
         po.kernel_timing = false;
         const auto t0 = std::chrono::steady_clock::now();
         motion::MotionPlanner planner(worker.backend(), robot_, po);
-        motion::PlanResult plan;
-        const motion::ProblemRecord r =
-            motion::plan_and_validate(planner, validator_, problem, options_.sphere_buffer, &plan);
-        const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        const double w = options_.work_weights ? options_.work_weights->work_us(plan.profile) : 0.0;
-        successes[c] += r.success ? 1 : 0;
+        motion::PlanResult result;
+        const motion::ProblemRecord r = motion::plan_and_validate(
+            planner, validator_, *problems_[static_cast<size_t>(item.problem)], options_.sphere_buffer, &result);
+        PlanOutcome outcome;
+        outcome.success = r.success;
+        outcome.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        outcome.work_us = options_.work_weights ? options_.work_weights->work_us(result.profile) : 0.0;
         std::lock_guard<std::mutex> lock(report_mutex);
-        seconds[c] += s;
-        work_us[c] += w;
-        if (--remaining[c] == 0)
-          done(c, Evaluation{successes[c].load(), static_cast<int>(per_config), seconds[c], work_us[c]});
+        done(i, outcome);
       }
     } catch (...) {
       std::lock_guard<std::mutex> lock(report_mutex);
@@ -193,6 +203,24 @@ void PlannerEvaluator::evaluate(const std::vector<Genome>& batch, const Evaluati
     for (std::thread& t : threads) t.join();
   }
   if (error) std::rethrow_exception(error);
+}
+
+void PlannerEvaluator::evaluate(const std::vector<Genome>& batch, const EvaluationDone& done,
+                                const StopRequested& stop) {
+  const size_t per_config = problems_.size();
+  std::vector<PlanItem> items;  // configuration-major: a configuration's problems are together
+  for (const Genome& g : batch)
+    for (size_t p = 0; p < per_config; ++p) items.push_back(PlanItem{g, static_cast<int>(p)});
+  std::vector<std::vector<PlanOutcome>> outcomes(batch.size(), std::vector<PlanOutcome>(per_config));
+  std::vector<size_t> remaining(batch.size(), per_config);
+  plan(
+      items,
+      [&](size_t i, const PlanOutcome& outcome) {  // serialised by plan()
+        const size_t c = i / per_config;
+        outcomes[c][i % per_config] = outcome;
+        if (--remaining[c] == 0) done(c, combine_outcomes(outcomes[c]));
+      },
+      stop);
 }
 
 }  // namespace vapr::planner::search
