@@ -15,11 +15,15 @@
 
 #include "cli/commands.h"
 #include "cli/options.h"
+#include "parallel/communicator.h"
+#include "parallel/same_inputs.h"
 #include "planner/robot.h"
+#include "planner/search/distributed_evaluator.h"
 #include "planner/search/format_search.h"
 #include "vapr/core/data_dir.h"
 #include "vapr/core/error.h"
 #include "vapr/core/number.h"
+#include "vapr/core/provenance.h"
 
 namespace vapr::cli {
 namespace {
@@ -39,6 +43,44 @@ struct SearchArgs {
   std::string checks = "quantized", max_extra_work = "0.02", work_weights;
   bool scan = false, quiet = false, no_geometric = false;
 };
+
+// What every rank's evaluations depend on; the ranks compare it before any work.
+parallel::Inputs search_inputs(const SearchOptions& o) {
+  nlohmann::json settings = planner::search::search_settings(o);
+  const std::string dataset = settings.at("dataset_hash").get<std::string>();
+  const std::string weights = settings.at("work_weights").get<std::string>();
+  settings.erase("dataset_hash");  // compared on their own, so that a difference is named once
+  settings.erase("work_weights");
+  return {{"binary", parallel::executable_hash()},
+          {"command line", command_line()},
+          {"dataset " + o.dataset.string(), dataset},
+          {"robot data", parallel::folder_hash(vapr::data_dir() / "robots" / "franka")},
+          {"work weights", weights},
+          {"settings", fmt::format("fnv1a64:{:016x}", fnv1a64(settings.dump()))}};
+}
+
+// The search over MPI ranks: rank 0 searches and keeps the state file, the others plan what it
+// sends (planner/search/distributed_evaluator.h). Rank 0 stops the others however it ends, so
+// none is left waiting; they exit with its status, and it alone prints the error.
+planner::search::SearchReport search_on_ranks(const SearchOptions& o, parallel::Communicator& ranks) {
+  parallel::require_same_inputs(ranks, [&] { return search_inputs(o); });
+  if (ranks.rank() != 0) {
+    const int code = planner::search::serve_search(o, ranks);
+    if (code != 0) throw CLI::RuntimeError(code);  // quietly: rank 0 has said why
+    return {};
+  }
+  try {
+    planner::search::SearchReport report = planner::search::run_search(o, &ranks);
+    planner::search::stop_evaluation_ranks(ranks, 0, "the search is done");
+    return report;
+  } catch (const vapr::Error& e) {
+    planner::search::stop_evaluation_ranks(ranks, 2, e.what());  // main()'s status for vapr::Error
+    throw;
+  } catch (const std::exception& e) {
+    planner::search::stop_evaluation_ranks(ranks, 3, e.what());
+    throw;
+  }
+}
 
 }  // namespace
 
@@ -113,7 +155,11 @@ void add_search_command(CLI::App& app) {
     o.config_dir = a->config_out;
     o.state = !a->state.empty() ? std::filesystem::path(a->state)
                                 : (a->out.empty() ? std::filesystem::path() : std::filesystem::path(a->out) / "search_state.json");
-    const planner::search::SearchReport report = planner::search::run_search(o);
+    // Started by mpirun with several ranks: rank 0 searches, every rank plans (one process: as ever).
+    parallel::Communicator& ranks = parallel::world();
+    const planner::search::SearchReport report =
+        ranks.distributed() ? search_on_ranks(o, ranks) : planner::search::run_search(o);
+    if (ranks.rank() != 0) return;  // only rank 0 writes and prints
     planner::search::write_search_outputs(report, o);
     std::fputs(planner::search::search_markdown(report, o).c_str(), stdout);
     if (!report.complete())

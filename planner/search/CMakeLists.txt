@@ -13,10 +13,11 @@ add_library(vapr_planner_search STATIC
   nsga_search.cpp
   planner_evaluator.cpp
   work_weights.cpp
+  distributed_evaluator.cpp
   format_search.cpp)
 add_library(vapr::planner_search ALIAS vapr_planner_search)
 target_link_libraries(vapr_planner_search
-  PUBLIC vapr::planner_motion nlohmann_json::nlohmann_json
+  PUBLIC vapr::planner_motion vapr::parallel nlohmann_json::nlohmann_json
   PRIVATE vapr::gpu_model Pagmo::pagmo fmt::fmt Threads::Threads)
 vapr_warnings(vapr_planner_search)
 

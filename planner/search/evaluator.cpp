@@ -36,7 +36,9 @@ double evaluations_per_second(const std::vector<RunRecord>& runs) {
 }
 
 nlohmann::json run_json(const RunRecord& r) {
-  return {{"new", r.new_evaluations}, {"evaluation_s", r.evaluation_s}, {"device", r.device}, {"workers", r.workers}};
+  nlohmann::json j{{"new", r.new_evaluations}, {"evaluation_s", r.evaluation_s}, {"device", r.device}, {"workers", r.workers}};
+  if (r.ranks > 1) j["ranks"] = r.ranks;
+  return j;
 }
 
 namespace {
@@ -126,6 +128,7 @@ EvaluationCache::EvaluationCache(std::filesystem::path path, json settings)
       run.workers = integer_field(runs[i], "workers", where, file, 1);
       run.evaluation_s = seconds_field(runs[i], "evaluation_s", where, file);
       run.device = string_field(runs[i], "device", where, file);
+      if (runs[i].contains("ranks")) run.ranks = integer_field(runs[i], "ranks", where, file, 1);
       runs_[env].push_back(run);
     }
   }

@@ -11,6 +11,8 @@
 //        {"config": "E4M3,E8M23,E8M23,E8M23,E8M23", "successes": 17, "problems": 20, "seconds": 41.2}],
 //      "runs": [{"new": 208, "evaluation_s": 27.8, "device": "cuda:NVIDIA H100 80GB HBM3", "workers": 8}]}}}
 //
+// A run over several MPI ranks adds "ranks": N to its run record (absent: one process).
+//
 // `runs` (optional) keeps the throughput of every run that evaluated something, so a report
 // written by a later run that served everything from the cache still states evaluations/s.
 //
@@ -59,7 +61,8 @@ struct RunRecord {
   int new_evaluations = 0;
   double evaluation_s = 0;  ///< wall time spent waiting for the evaluator
   std::string device;
-  int workers = 1;
+  int workers = 1;  ///< per rank
+  int ranks = 1;    ///< MPI ranks (distributed_evaluator.h); kept in the state file when > 1
 };
 
 /// Evaluations per second over runs (0 when none took any time).

@@ -8,9 +8,12 @@
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
+#include "parallel/communicator.h"
 #include "planner/motion/plan_bench.h"
+#include "planner/search/distributed_evaluator.h"
 #include "vapr/core/atomic_file.h"
 #include "vapr/core/data_dir.h"
 #include "vapr/core/error.h"
@@ -32,6 +35,9 @@ double seconds_since(Clock::time_point t0) { return std::chrono::duration<double
 double rate(const Evaluation& e) { return e.problems ? static_cast<double>(e.successes) / e.problems : 0.0; }
 
 std::string tensor_label(size_t t) { return std::string(core::kTensorNames[t]); }
+
+// " on each of N MPI ranks" after a worker count, nothing for one process.
+std::string ranks_note(int ranks) { return ranks > 1 ? fmt::format(" on each of {} MPI ranks", ranks) : std::string(); }
 
 /// Fewest bits, then least traffic, then most successes, then catalog order.
 bool better_answer(const std::pair<Genome, Evaluation>& a, const std::pair<Genome, Evaluation>& b,
@@ -236,8 +242,51 @@ double predicted_speedup(const Genome& genome, const std::filesystem::path& fp32
   return model.predict(t.trace, config).speedup();
 }
 
-SearchReport run_search(const SearchOptions& o) {
+namespace {
+// The evaluator options of one environment: the seed setting and its overrides, the work
+// weights; the same on every rank (serve_search builds its evaluators with it too).
+PlannerEvaluatorOptions environment_options(const SearchOptions& o, const std::string& env, int host_rank) {
+  PlannerEvaluatorOptions eo = o.evaluator;
+  motion::apply_seed_setting(o.seeds, env, &eo.planner);
+  if (o.ik_seeds_override > 0) eo.planner.ik_seeds = o.ik_seeds_override;
+  if (o.to_seeds_override > 0) eo.planner.to_seeds = o.to_seeds_override;
+  if (o.max_extra_work >= 0)
+    eo.work_weights = std::make_shared<const WorkWeights>(WorkWeights::from_trace_file(work_weights_file(o, env)));
+  eo.host_rank = host_rank;
+  return eo;
+}
+}  // namespace
+
+int serve_search(const SearchOptions& o, parallel::Communicator& comm, std::string* reason) {
+  // What run_search loads, loaded again here; an error becomes the answer to rank 0's first
+  // work (serve_evaluations), so rank 0 reports it and stops every rank.
+  std::vector<MbmProblem> all;
+  std::unique_ptr<Robot> robot;
+  std::unique_ptr<motion::Validator> validator;
+  std::string current;
+  std::unique_ptr<PlannerEvaluator> evaluator;
+  auto evaluator_for = [&](const std::string& env) -> PlannerEvaluator& {
+    if (!robot) {
+      check_search_options(o);
+      all = load_mbm(o.dataset);
+      robot = std::make_unique<Robot>(load_default_robot());
+      validator = std::make_unique<motion::Validator>(*robot, vapr::data_dir() / "robots" / "franka" / "spheres.yaml");
+    }
+    if (!evaluator || env != current) {
+      evaluator.reset();
+      motion::select_environments(all, o.dataset, {env});  // an unknown one is an error, as on rank 0
+      evaluator = std::make_unique<PlannerEvaluator>(*robot, *validator, motion::environment_problems(all, env, o.problems),
+                                                     environment_options(o, env, comm.host_rank()));
+      current = env;
+    }
+    return *evaluator;
+  };
+  return serve_evaluations(comm, evaluator_for, reason);
+}
+
+SearchReport run_search(const SearchOptions& o, parallel::Communicator* ranks) {
   check_search_options(o);
+  const bool distributed = ranks != nullptr && ranks->distributed();
   const auto t0 = Clock::now();
   const std::vector<MbmProblem> all = load_mbm(o.dataset);
   const std::vector<std::string> envs = motion::select_environments(all, o.dataset, o.envs);
@@ -252,27 +301,28 @@ SearchReport run_search(const SearchOptions& o) {
   SearchReport report;
   report.backend = o.evaluator.backend;
   report.workers = o.evaluator.workers;
+  report.ranks = distributed ? ranks->size() : 1;
   // Every environment is attempted even after the time limit: each runs on from the state file
   // and stops at its first evaluation that is not there.
   for (const std::string& env : envs) {
-    PlannerEvaluatorOptions eo = o.evaluator;
-    motion::apply_seed_setting(o.seeds, env, &eo.planner);
-    if (o.ik_seeds_override > 0) eo.planner.ik_seeds = o.ik_seeds_override;
-    if (o.to_seeds_override > 0) eo.planner.to_seeds = o.to_seeds_override;
-    if (o.max_extra_work >= 0) eo.work_weights = std::make_shared<const WorkWeights>(
-                                   WorkWeights::from_trace_file(work_weights_file(o, env)));
+    const PlannerEvaluatorOptions eo = environment_options(o, env, distributed ? ranks->host_rank() : 0);
     PlannerEvaluator planner_evaluator(robot, validator, motion::environment_problems(all, env, o.problems), eo);
     report.device = planner_evaluator.device();
-    progress(fmt::format("[{}] {} problems, {} IK / {} TO seeds, {} on {} with {} worker(s); {} evaluations cached",
+    progress(fmt::format("[{}] {} problems, {} IK / {} TO seeds, {} on {} with {} worker(s){}; {} evaluations cached",
                          env, planner_evaluator.problems(), eo.planner.ik_seeds, eo.planner.to_seeds, o.evaluator.backend,
-                         report.device, eo.workers, cache.size(env)));
-    CachedEvaluator ev(planner_evaluator, cache, env, stop, progress);
+                         report.device, eo.workers,
+                         ranks_note(report.ranks),
+                         cache.size(env)));
+    std::optional<DistributedEvaluator> spread;
+    if (distributed) spread.emplace(planner_evaluator, *ranks, env);
+    CachedEvaluator ev(distributed ? static_cast<ConfigEvaluator&>(*spread) : planner_evaluator, cache, env, stop,
+                       progress);
     EnvSearch result =
         search_environment(ev, o.nsga, o.scan_widths, tensor_traffic(eo.planner, robot.spheres()), o.max_extra_work);
     if (result.complete && o.max_extra_work >= 0)
       result.predicted_speedup = predicted_speedup(result.best, work_weights_file(o, env), &result.predicted_on);
     if (result.new_evaluations > 0)
-      cache.add_run(env, RunRecord{result.new_evaluations, result.evaluation_s, report.device, eo.workers});
+      cache.add_run(env, RunRecord{result.new_evaluations, result.evaluation_s, report.device, eo.workers, report.ranks});
     result.runs = cache.runs(env);
     progress(result.complete
                  ? fmt::format("[{}] done: best {} ({} bits, {}/{}), {} new + {} cached evaluations, {:.1f} s, "
@@ -366,16 +416,16 @@ std::string environment_markdown(const EnvSearch& e, const SearchReport& report,
                       e.requirement.work_us > 0 ? fmt::format("{:.3f}", e.requirement.work_ratio(ev)) : "-",
                       genome_key(g));
   md << fmt::format("\nEvaluations: {} configurations, {} new, {} from the state file; this run's wall {:.1f} s ({} on "
-                    "{}, {} worker(s)).\n\n",
+                    "{}, {} worker(s){}).\n\n",
                     e.evaluations.size(), e.new_evaluations, e.cached_evaluations, e.wall_s, report.backend,
-                    report.device, report.workers);
+                    report.device, report.workers, ranks_note(report.ranks));
   if (!e.runs.empty()) {
     md << "Throughput of every run that evaluated (from the state file):\n\n| run | new evaluations | evaluation time (s) "
           "| evaluations/s | device | workers |\n|---|---|---|---|---|---|\n";
     for (size_t i = 0; i < e.runs.size(); ++i) {
       const RunRecord& r = e.runs[i];
-      md << fmt::format("| {} | {} | {:.1f} | {:.3f} | {} | {} |\n", i + 1, r.new_evaluations, r.evaluation_s,
-                        evaluations_per_second({r}), r.device, r.workers);
+      md << fmt::format("| {} | {} | {:.1f} | {:.3f} | {} | {}{} |\n", i + 1, r.new_evaluations, r.evaluation_s,
+                        evaluations_per_second({r}), r.device, r.workers, ranks_note(r.ranks));
     }
     md << fmt::format("\nOver all runs: {:.3f} evaluations/s.\n\n", evaluations_per_second(e.runs));
   }
@@ -384,8 +434,9 @@ std::string environment_markdown(const EnvSearch& e, const SearchReport& report,
 
 std::string search_markdown(const SearchReport& report, const SearchOptions& o) {
   std::ostringstream md;
-  md << fmt::format("# vapr search: {} ({}, {} worker(s)), {} problems per environment, dataset {}\n\n", report.device,
-                    report.backend, report.workers, o.problems, o.dataset.filename().string());
+  md << fmt::format("# vapr search: {} ({}, {} worker(s){}), {} problems per environment, dataset {}\n\n",
+                    report.device, report.backend, report.workers, ranks_note(report.ranks), o.problems,
+                    o.dataset.filename().string());
   md << "| env | baseline | best (out_spheres, grad_out_spheres, out_vec, closest_pt, closest_pt_swept) | bits | "
         "successes | traffic reduction | evaluations (new) | wall (s) | evaluations/s (all runs) |\n|---|---|---|---|---|---|---|---|---|\n";
   for (const EnvSearch& e : report.envs) {
@@ -419,6 +470,7 @@ void write_search_outputs(const SearchReport& report, const SearchOptions& o) {
     j["backend"] = report.backend;
     j["device"] = report.device;
     j["workers"] = report.workers;
+    j["ranks"] = report.ranks;
     j["settings"] = search_settings(o);
     j["nsga"] = {{"population", o.nsga.population}, {"evaluations", o.nsga.evaluations}, {"seed", o.nsga.seed},
                  {"generations", e.phase2.generations}, {"fitness_evaluations", e.phase2.fitness_evaluations}};

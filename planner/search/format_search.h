@@ -17,6 +17,10 @@
 #include "planner/search/planner_evaluator.h"
 #include "planner/search/width_search.h"
 
+namespace vapr::parallel {
+class Communicator;
+}
+
 namespace vapr::planner::search {
 
 struct SearchOptions {
@@ -69,7 +73,8 @@ double predicted_speedup(const Genome& genome, const std::filesystem::path& fp32
 
 struct SearchReport {
   std::string backend, device;
-  int workers = 1;
+  int workers = 1;                         ///< per rank
+  int ranks = 1;                           ///< MPI ranks that evaluated (1: one process)
   std::vector<EnvSearch> envs;             ///< every selected environment (incomplete ones stopped by the time limit)
   double wall_s = 0;
   bool complete() const;
@@ -83,8 +88,15 @@ nlohmann::json search_settings(const SearchOptions& options);
 /// the evaluator's stop request cut it short.
 EnvSearch search_environment(CachedEvaluator& evaluator, const NsgaOptions& nsga, bool scan_widths,
                              const TensorTraffic& traffic, double max_extra_work = 0.02);
-/// Everything: the planner-backed search of every selected environment.
-SearchReport run_search(const SearchOptions& options);
+/// Everything: the planner-backed search of every selected environment. With `ranks` of
+/// several processes this is rank 0's part: the evaluations are planned on every rank
+/// (distributed_evaluator.h), each other rank inside serve_search, and rank 0 alone keeps the
+/// state file; the caller stops the other ranks afterwards (stop_evaluation_ranks), also when
+/// this throws.
+SearchReport run_search(const SearchOptions& options, parallel::Communicator* ranks = nullptr);
+/// A rank other than 0 of a distributed search: plans what rank 0 sends until it stops the
+/// ranks; returns rank 0's exit code and sets `reason`.
+int serve_search(const SearchOptions& options, parallel::Communicator& ranks, std::string* reason = nullptr);
 
 /// Drop (problems) of an evaluation below the baseline's successes, 0 when none.
 int success_drop(const Evaluation& evaluation, const Evaluation& baseline);
