@@ -37,6 +37,7 @@ constexpr int64_t kMaxCount = 10'000'000;
 struct SearchArgs {
   std::string dataset, state, out, config_out, backend = "cpu", seeds = "default";
   std::vector<std::string> envs;
+  std::string confirm_problems = "0";
   std::string problems = "20", evals = "200", population = "20", seed = "1", workers, time_limit = "0";
   std::string ik_seeds = "0", to_seeds = "0", ik_iterations, to_iterations, attempts, planner_seed = "1",
               sphere_buffer = "0";
@@ -91,6 +92,10 @@ void add_search_command(CLI::App& app) {
   cmd->add_option("--env", a->envs, "environments (MotionBenchMaker sets) to search; default all")->type_name("ENV");
   cmd->add_option("--dataset", a->dataset, "MotionBenchMaker problem file (default: data/mbm/mb_set.json)")->type_name("FILE");
   cmd->add_option("--problems", a->problems, "first N problems per environment (default 20)")->type_name("N");
+  cmd->add_option("--confirm-problems", a->confirm_problems,
+                  "multi-fidelity rule: plan the FP32 baseline and the screening front again on the first N problems "
+                  "(more than --problems) and choose the answer there (default 0: off)")
+      ->type_name("N");
   cmd->add_option("--evals", a->evals, "NSGA-II fitness evaluations per environment (default 200)")->type_name("N");
   cmd->add_option("--population", a->population, "NSGA-II population, a multiple of 4 >= 8 (default 20)")->type_name("N");
   cmd->add_option("--seed", a->seed, "NSGA-II seed (default 1)")->type_name("S");
@@ -127,6 +132,7 @@ void add_search_command(CLI::App& app) {
     o.dataset = a->dataset.empty() ? vapr::data_dir() / "mbm" / "mb_set.json" : std::filesystem::path(a->dataset);
     o.envs = a->envs;
     o.problems = parse_int("--problems", a->problems, 1, kMaxCount);
+    o.confirm_problems = parse_int("--confirm-problems", a->confirm_problems, 0, kMaxCount);
     o.nsga.evaluations = parse_int("--evals", a->evals, 1, kMaxCount);
     o.nsga.population = parse_int("--population", a->population, 1, 100000);
     o.nsga.seed = static_cast<unsigned>(parse_whole("--seed", a->seed, 0, UINT32_MAX));

@@ -83,6 +83,9 @@ int success_drop(const Evaluation& e, const Evaluation& baseline) { return std::
 
 void check_search_options(const SearchOptions& o) {
   if (o.problems < 1) throw ConfigError(fmt::format("--problems {}: at least 1 is needed", o.problems));
+  if (o.confirm_problems != 0 && o.confirm_problems <= o.problems)
+    throw ConfigError(fmt::format("--confirm-problems {}: must be more than --problems {} (or 0: no confirmation)",
+                                  o.confirm_problems, o.problems));
   if (o.evaluator.workers < 1) throw ConfigError(fmt::format("--workers {}: at least 1 is needed", o.evaluator.workers));
   if (!std::isfinite(o.time_limit_s) || o.time_limit_s < 0)
     throw ConfigError(fmt::format("--time-limit {}: expected a number of seconds >= 0", o.time_limit_s));
@@ -216,6 +219,39 @@ EnvSearch search_environment(CachedEvaluator& ev, const NsgaOptions& nsga, bool 
   return out;
 }
 
+void confirm_front(EnvSearch& e, CachedEvaluator& confirm, double max_extra_work) {
+  if (!e.complete) return;
+  std::vector<Genome> batch{fp32_genome()};
+  for (const auto& entry : e.pareto) batch.push_back(entry.first);
+  confirm.note(fmt::format("confirming the baseline and {} front configuration(s) on {} problems", e.pareto.size(),
+                           confirm.problems()));
+  const std::vector<Evaluation> results = confirm.evaluate(batch);
+  e.confirm_baseline = results[0];
+  e.confirm_requirement = Requirement{e.confirm_baseline.successes, max_extra_work < 0 ? 0.0 : e.confirm_baseline.work_us,
+                                      std::max(0.0, max_extra_work)};
+  e.screen_best = e.best;
+  e.screen_best_evaluation = e.best_evaluation;
+  std::pair<Genome, Evaluation> best{fp32_genome(), e.confirm_baseline};
+  for (size_t i = 0; i < e.pareto.size(); ++i) {
+    e.confirmed.emplace_back(e.pareto[i].first, results[i + 1]);
+    if (e.confirm_requirement.kept(results[i + 1]) && better_answer(e.confirmed.back(), best, e.traffic))
+      best = e.confirmed.back();
+  }
+  e.best = best.first;
+  e.best_evaluation = best.second;
+}
+
+std::string fidelity_key(const std::string& env, int problems) { return fmt::format("{}@{}", env, problems); }
+
+std::pair<std::string, int> parse_fidelity_key(const std::string& key) {
+  const size_t at = key.rfind('@');
+  if (at == std::string::npos) return {key, 0};
+  const std::string count = key.substr(at + 1);
+  if (count.empty() || count.find_first_not_of("0123456789") != std::string::npos || count.size() > 9)
+    throw ConfigError(fmt::format("environment key '{}': expected ENV@PROBLEMS", key));
+  return {key.substr(0, at), std::stoi(count)};
+}
+
 namespace {
 // The FP32 trace that weighs an environment's kernel calls (SearchOptions::work_weights_dir).
 std::filesystem::path work_weights_file(const SearchOptions& o, const std::string& env) {
@@ -274,9 +310,12 @@ int serve_search(const SearchOptions& o, parallel::Communicator& comm, std::stri
     }
     if (!evaluator || env != current) {
       evaluator.reset();
-      motion::select_environments(all, o.dataset, {env});  // an unknown one is an error, as on rank 0
-      evaluator = std::make_unique<PlannerEvaluator>(*robot, *validator, motion::environment_problems(all, env, o.problems),
-                                                     environment_options(o, env, comm.host_rank()));
+      // "env" at the screening problem count, "env@N" at a confirmation's (confirm_front).
+      const auto [name, problems] = parse_fidelity_key(env);
+      motion::select_environments(all, o.dataset, {name});  // an unknown one is an error, as on rank 0
+      evaluator = std::make_unique<PlannerEvaluator>(
+          *robot, *validator, motion::environment_problems(all, name, problems > 0 ? problems : o.problems),
+          environment_options(o, name, comm.host_rank()));
       current = env;
     }
     return *evaluator;
@@ -319,6 +358,23 @@ SearchReport run_search(const SearchOptions& o, parallel::Communicator* ranks) {
                        progress);
     EnvSearch result =
         search_environment(ev, o.nsga, o.scan_widths, tensor_traffic(eo.planner, robot.spheres()), o.max_extra_work);
+    if (result.complete && o.confirm_problems > 0) {
+      PlannerEvaluator confirm_evaluator(robot, validator, motion::environment_problems(all, env, o.confirm_problems), eo);
+      const std::string key = fidelity_key(env, confirm_evaluator.problems());
+      std::optional<DistributedEvaluator> confirm_spread;
+      if (distributed) confirm_spread.emplace(confirm_evaluator, *ranks, key);
+      CachedEvaluator confirm(distributed ? static_cast<ConfigEvaluator&>(*confirm_spread) : confirm_evaluator, cache,
+                              key, stop, progress);
+      try {
+        confirm_front(result, confirm, o.max_extra_work);
+      } catch (const SearchStopped& stopped) {
+        result.complete = false;
+        result.stopped = fmt::format("confirmation on {} problems: {}", confirm.problems(), stopped.what());
+      }
+      result.new_evaluations += confirm.new_evaluations();
+      result.cached_evaluations += confirm.cached_evaluations();
+      result.evaluation_s += confirm.evaluation_seconds();
+    }
     if (result.complete && o.max_extra_work >= 0)
       result.predicted_speedup = predicted_speedup(result.best, work_weights_file(o, env), &result.predicted_on);
     if (result.new_evaluations > 0)
@@ -393,17 +449,39 @@ std::string environment_markdown(const EnvSearch& e, const SearchReport& report,
                     "{} generations, {} fitness evaluations, seed {}.\n\n",
                     e.phase2.space_before, e.phase2.space_after, fmt::join(sizes, " x "), o.nsga.population,
                     e.phase2.generations, e.phase2.fitness_evaluations, o.nsga.seed);
-  md << fmt::format("**Best (fewest bits, no drop{}):** {} — {} bits (FP32: 160), {}/{}, traffic reduction {:.1f}% "
+  const Requirement& chosen = e.answer_requirement();
+  md << fmt::format("**Best (fewest bits, no drop{}{}):** {} — {} bits (FP32: 160), {}/{}, traffic reduction {:.1f}% "
                     "(packed, weighted by tensor sizes){}.\n\n",
-                    e.requirement.work_us > 0
-                        ? fmt::format(", planner work at most {:.0f}% above FP32's", 100 * e.requirement.max_extra_work)
+                    chosen.work_us > 0
+                        ? fmt::format(", planner work at most {:.0f}% above FP32's", 100 * chosen.max_extra_work)
                         : "",
-                    genome_formats(e.best), total_bits(e.best), e.best_evaluation.successes, n,
+                    e.confirmed_answer() ? fmt::format(", confirmed on {} problems", e.confirm_baseline.problems) : "",
+                    genome_formats(e.best), total_bits(e.best), e.best_evaluation.successes, e.best_evaluation.problems,
                     100 * traffic_reduction(e.best, e.traffic),
-                    e.requirement.work_us > 0
+                    chosen.work_us > 0
                         ? fmt::format("; planner work {:.3f} x FP32's (kernel calls at a GPU's FP32 time per call)",
-                                      e.requirement.work_ratio(e.best_evaluation))
+                                      chosen.work_ratio(e.best_evaluation))
                         : "");
+  if (e.confirmed_answer()) {
+    md << fmt::format("Multi-fidelity rule: the search screened on {} problems; the FP32 baseline ({}/{}) and every "
+                      "configuration of the screening front below were planned again on {} problems, and the answer is "
+                      "the fewest bits that keeps the baseline's successes there{}. On the screening problems alone the "
+                      "answer would have been {} ({} bits, {}/{}).\n\n",
+                      n, e.confirm_baseline.successes, e.confirm_baseline.problems, e.confirm_baseline.problems,
+                      e.confirm_requirement.work_us > 0 ? " and the work constraint" : "", genome_key(e.screen_best),
+                      total_bits(e.screen_best), e.screen_best_evaluation.successes, e.screen_best_evaluation.problems);
+    md << fmt::format("| bits | screening ({} problems) | confirmed ({} problems) | drop confirmed | work confirmed (x FP32) "
+                      "| kept | configuration |\n|---|---|---|---|---|---|---|\n",
+                      n, e.confirm_baseline.problems);
+    for (size_t i = 0; i < e.confirmed.size(); ++i) {
+      const auto& [g, ev] = e.confirmed[i];
+      md << fmt::format("| {} | {}/{} | {}/{} | {} | {} | {} | {} |\n", total_bits(g), e.pareto[i].second.successes,
+                        e.pareto[i].second.problems, ev.successes, ev.problems, success_drop(ev, e.confirm_baseline),
+                        e.confirm_requirement.work_us > 0 ? fmt::format("{:.3f}", e.confirm_requirement.work_ratio(ev)) : "-",
+                        e.confirm_requirement.kept(ev) ? "yes" : "no", genome_key(g));
+    }
+    md << "\n";
+  }
   if (e.predicted_speedup > 0)
     md << fmt::format("Predicted whole-run speedup of the answer: {:.3f}x on {} (the traffic model, FP32's kernel "
                       "sequence at the answer's formats; `vapr simulate --emulated` prices its own sequence).\n\n",
@@ -499,6 +577,18 @@ void write_search_outputs(const SearchReport& report, const SearchOptions& o) {
       for (int f : e.phase2.allowed[t]) j["phase2"]["allowed"][tensor_label(t)].push_back(format_label(f));
     j["best"] = evaluation_json(e.best, e.best_evaluation, e.baseline, e.traffic);
     if (e.predicted_speedup > 0) j["best"]["predicted_speedup"] = {{"speedup", e.predicted_speedup}, {"on", e.predicted_on}};
+    if (e.confirmed_answer()) {
+      json c = {{"problems", e.confirm_baseline.problems},
+                {"baseline", {{"successes", e.confirm_baseline.successes}, {"work_us", e.confirm_baseline.work_us}}},
+                {"screen_best", evaluation_json(e.screen_best, e.screen_best_evaluation, e.baseline, e.traffic)},
+                {"front", json::array()}};
+      for (const auto& [g, ev] : e.confirmed) {
+        json f = evaluation_json(g, ev, e.confirm_baseline, e.traffic);
+        f["kept"] = e.confirm_requirement.kept(ev);
+        c["front"].push_back(f);
+      }
+      j["confirmation"] = c;
+    }
     j["traffic_model"] = "packed bytes of the five tensors (floor(32/width) codes per word) per IK and per "
                          "trajectory-optimisation iteration at the planner's batch shapes, times the iteration counts";
     for (const auto& [g, ev] : e.pareto) j["pareto"].push_back(evaluation_json(g, ev, e.baseline, e.traffic));
@@ -554,8 +644,9 @@ void write_search_outputs(const SearchReport& report, const SearchOptions& o) {
                           precision_yaml(e.best, "search-" + e.env,
                                          fmt::format("vapr search: {}, fewest bits with no success drop ({}/{} as FP32, "
                                                      "{} problems, {} on {}), {} bits, traffic reduction {:.1f}%",
-                                                     e.env, e.best_evaluation.successes, e.baseline.successes,
-                                                     e.baseline.problems, report.backend, report.device,
+                                                     e.env, e.best_evaluation.successes,
+                                                     e.confirmed_answer() ? e.confirm_baseline.successes : e.baseline.successes,
+                                                     e.best_evaluation.problems, report.backend, report.device,
                                                      total_bits(e.best), 100 * traffic_reduction(e.best, e.traffic))));
   }
   write_file_atomically(o.out_dir / "search.md", search_markdown(report, o));

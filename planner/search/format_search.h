@@ -43,6 +43,10 @@ struct SearchOptions {
   /// FP32 traces of each environment (<env>_<seeds>_fp32.trace.json[.gz]) giving the weights;
   /// empty: traces/h100 beside the data folder (the repository's).
   std::filesystem::path work_weights_dir;
+  /// The multi-fidelity rule: > problems: after the search (screened on `problems`), the FP32
+  /// baseline and every configuration of the Pareto front are planned again on the first
+  /// `confirm_problems` problems, and the answer is chosen there. 0: off.
+  int confirm_problems = 0;
 };
 
 struct EnvSearch {
@@ -61,6 +65,17 @@ struct EnvSearch {
   double predicted_speedup = 0;
   std::string predicted_on;                ///< that GPU's profile and the trace
   std::vector<std::pair<Genome, Evaluation>> pareto;  ///< non-dominated (bits, drop), fewest bits first
+  /// The multi-fidelity confirmation (SearchOptions::confirm_problems; empty when off): the
+  /// baseline and the front on more problems. `best` is then the confirmed answer, and
+  /// screen_best the one the screening problems alone would have chosen.
+  Evaluation confirm_baseline;
+  Requirement confirm_requirement;
+  std::vector<std::pair<Genome, Evaluation>> confirmed;  ///< the front, in its order, on the confirm problems
+  Genome screen_best{};
+  Evaluation screen_best_evaluation;
+  bool confirmed_answer() const { return !confirmed.empty(); }
+  /// The requirement the answer was chosen under (confirmed or screening).
+  const Requirement& answer_requirement() const { return confirmed_answer() ? confirm_requirement : requirement; }
   std::vector<std::pair<Genome, Evaluation>> evaluations;  ///< every configuration this run asked for
   int new_evaluations = 0, cached_evaluations = 0;   ///< this run's
   double wall_s = 0, evaluation_s = 0;               ///< this run's
@@ -88,6 +103,14 @@ nlohmann::json search_settings(const SearchOptions& options);
 /// the evaluator's stop request cut it short.
 EnvSearch search_environment(CachedEvaluator& evaluator, const NsgaOptions& nsga, bool scan_widths,
                              const TensorTraffic& traffic, double max_extra_work = 0.02);
+/// The multi-fidelity rule on a complete search: evaluates the baseline and every front
+/// configuration through `confirm` (more problems), and makes the fewest-bits configuration that
+/// keeps the confirmed baseline's successes and the work constraint the answer (FP32 when none).
+void confirm_front(EnvSearch& env, CachedEvaluator& confirm, double max_extra_work);
+/// The state file's environment key of an evaluation at another problem count: "env@N".
+std::string fidelity_key(const std::string& env, int problems);
+/// Splits a key of fidelity_key (or a plain environment: problems 0).
+std::pair<std::string, int> parse_fidelity_key(const std::string& key);
 /// Everything: the planner-backed search of every selected environment. With `ranks` of
 /// several processes this is rank 0's part: the evaluations are planned on every rank
 /// (distributed_evaluator.h), each other rank inside serve_search, and rank 0 alone keeps the

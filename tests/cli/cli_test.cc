@@ -138,7 +138,9 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(BadCall{"search --problems 4294967297", "--problems 4294967297: expected a whole number in [1, 10000000]"},
                       BadCall{"search --workers 1000000000", "--workers 1000000000: expected a whole number in [1, 256]"},
                       BadCall{"search --seed 4294967296", "--seed 4294967296: expected a whole number in [0, 4294967295]"},
-                      BadCall{"search --evals 1e3", "--evals 1e3: expected a whole number"}));
+                      BadCall{"search --evals 1e3", "--evals 1e3: expected a whole number"},
+                      BadCall{"search --problems 5 --confirm-problems 3",
+                              "--confirm-problems 3: must be more than --problems 5"}));
 #endif
 
 // Issue 15: with M = 0 the kept bit is the hidden bit; 3 is a tie between 2 (code 2) and 4.

@@ -169,6 +169,61 @@ TEST(SearchLogic, AnswersKeepThePlannersWorkWithinTheConstraint) {
   EXPECT_EQ(width_of(free.best, Tensor::kOutSpheres), 8) << genome_key(free.best);
 }
 
+// The multi-fidelity rule: the screening front is planned again on more problems and the
+// answer chosen there. A front entry that dropped on the screening problems but keeps the
+// baseline on the larger set becomes the answer; an answer that drops there is replaced (FP32
+// when nothing on the front keeps the baseline).
+TEST(SearchLogic, ConfirmationOnMoreProblemsChoosesTheAnswer) {
+  FunctionEvaluator screen(20, interacting);
+  EvaluationCache cache({}, {});
+  CachedEvaluator ev(screen, cache, "synthetic");
+  NsgaOptions nsga;
+  nsga.evaluations = 400;
+  nsga.population = 20;
+  const EnvSearch screened = search_environment(ev, nsga, false, tensor_traffic(motion::PlannerOptions{}, 59), -1);
+  ASSERT_TRUE(screened.complete);
+  ASSERT_GE(screened.pareto.size(), 2u);
+  const Genome answer = screened.best, narrower = screened.pareto[screened.pareto.size() - 2].first;
+  ASSERT_GT(success_drop(screened.pareto[screened.pareto.size() - 2].second, screened.baseline), 0);
+
+  auto confirm_with = [&](std::function<int(const Genome&)> successes, const std::string& key) {
+    FunctionEvaluator more(80, std::move(successes));
+    CachedEvaluator confirm(more, cache, key);
+    EnvSearch e = screened;
+    confirm_front(e, confirm, -1);
+    EXPECT_EQ(confirm.new_evaluations(), static_cast<int>(screened.pareto.size()) + 1);  // baseline + front
+    EXPECT_EQ(e.confirm_baseline.problems, 80);
+    EXPECT_EQ(e.screen_best, answer);
+    EXPECT_EQ(e.confirmed.size(), screened.pareto.size());
+    return e;
+  };
+  // Larger set agrees with the screening: the same answer, judged on 80 problems.
+  EnvSearch same = confirm_with([](const Genome& g) { return 4 * interacting(g); }, fidelity_key("synthetic", 80));
+  EXPECT_EQ(same.best, answer);
+  EXPECT_EQ(same.best_evaluation.problems, 80);
+  // The narrower front entry keeps all 80 (its screening drop was noise): it is the answer.
+  EnvSearch narrower_wins = confirm_with(
+      [&](const Genome& g) { return g == narrower ? 80 : 4 * interacting(g); }, fidelity_key("synthetic2", 80));
+  EXPECT_EQ(narrower_wins.best, narrower) << genome_key(narrower_wins.best);
+  EXPECT_LT(total_bits(narrower_wins.best), total_bits(answer));
+  // The screening answer drops one of 80 and nothing else on the front keeps them: FP32.
+  EnvSearch none = confirm_with([&](const Genome& g) { return 4 * interacting(g) - (g == answer ? 1 : 0); },
+                                fidelity_key("synthetic3", 80));
+  EXPECT_EQ(none.best, fp32_genome());
+  EXPECT_EQ(none.best_evaluation.successes, 80);
+  const std::string md = environment_markdown(none, SearchReport{}, SearchOptions{});
+  EXPECT_NE(md.find("confirmed on 80 problems"), std::string::npos);
+  EXPECT_NE(md.find("Multi-fidelity rule: the search screened on 20 problems"), std::string::npos);
+}
+
+TEST(SearchLogic, FidelityKeysRoundTrip) {
+  EXPECT_EQ(fidelity_key("box_panda", 100), "box_panda@100");
+  EXPECT_EQ(parse_fidelity_key("box_panda@100"), std::make_pair(std::string("box_panda"), 100));
+  EXPECT_EQ(parse_fidelity_key("box_panda"), std::make_pair(std::string("box_panda"), 0));
+  EXPECT_THROW(parse_fidelity_key("box_panda@x"), ConfigError);
+  EXPECT_THROW(parse_fidelity_key("box_panda@"), ConfigError);
+}
+
 class NsgaSeeds : public ::testing::TestWithParam<unsigned> {};
 
 TEST_P(NsgaSeeds, FindsTheFewestBitsConfigurationWithNoDrop) {
