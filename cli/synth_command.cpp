@@ -10,6 +10,7 @@
 #include "cli/options.h"
 #include "vapr/core/error.h"
 #include "vapr/core/format_name.h"
+#include "vapr/synth/power.h"
 #include "vapr/synth/report.h"
 #include "vapr/synth/sweep.h"
 
@@ -29,7 +30,21 @@ struct SynthArgs {
   int max_pipe_regs = 6;
   bool quiet = false;
   std::string work_dir, rtl_dir, liberty_dir, osu_lib, report_dir;
+  std::string power;  // a .f32 stimulus, "random" or "tensors"; "" = no power
+  bool power_report = false;
 };
+
+// --power: the committed tensor sample, uniform random words, or a .f32 file of FP32 values.
+synth::Stimulus stimulus_named(const std::string& name) {
+  if (name == "random") return {"random", "65536 uniform random FP32 words (mt19937_64, seed 0x5EEDF00D)", synth::random_stimulus(65536)};
+  const std::filesystem::path file =
+      name == "tensors" ? repo_root() / "synth" / "stimulus" / "box_panda_default_fp32.f32" : std::filesystem::path(name);
+  return {name == "tensors" ? "tensors" : file.stem().string(),
+          name == "tensors" ? "synth/stimulus/box_panda_default_fp32.f32: 8192 values of the five tensors, dumped by "
+                              "the CPU backend (synth/stimulus/README.md)"
+                            : file.string(),
+          synth::read_stimulus(file)};
+}
 
 void run(const SynthArgs& a) {
   synth::SweepOptions opt;
@@ -42,6 +57,15 @@ void run(const SynthArgs& a) {
   if (a.pipe_regs < 0 || a.max_pipe_regs < 0) throw ConfigError("--pipe-regs/--max-pipe-regs: expected >= 0");
   if (!a.quiet) opt.progress = [](const std::string& line) { fmt::print("{}\n", line), std::fflush(stdout); };
 
+  if (a.power_report) {
+    opt.only_libraries = a.libraries;
+    synth::PowerSweep sweep = synth::run_power_sweep(opt, {stimulus_named("tensors"), stimulus_named("random")});
+    sweep.command = "vapr synth --power-report" + (a.report_dir.empty() ? "" : " --report-dir " + a.report_dir);
+    const std::filesystem::path dir = a.report_dir.empty() ? default_output_dir("synth") : std::filesystem::path(a.report_dir);
+    synth::write_power_report(sweep, dir);
+    fmt::print("wrote {}/power.{{md,csv,json}} ({} figures)\n", dir.string(), sweep.points.size());
+    return;
+  }
   if (a.all) {
     opt.only_libraries = a.libraries;
     opt.max_pipe_regs = a.max_pipe_regs;
@@ -77,6 +101,20 @@ void run(const SynthArgs& a) {
              1000.0 / r.sta_min_period_ps, job.target_ps, r.sta_slack_ps >= 0 ? "met" : "VIOLATED");
   if (r.sta_reg2reg_ps) fmt::print("  STA reg-to-reg  {:.1f} ps\n", *r.sta_reg2reg_ps);
   fmt::print("  run folder      {}\n", r.run_dir.string());
+  if (!a.power.empty()) {
+    if (spec.kind != synth::UnitKind::kEncode && spec.kind != synth::UnitKind::kDecode)
+      throw ConfigError(fmt::format("--power: unit '{}' has no measured stimulus mapping; use encode or decode", a.unit));
+    const synth::Stimulus st = stimulus_named(a.power);
+    const bool encode = spec.kind == synth::UnitKind::kEncode;
+    const auto activity = encode ? synth::bit_activity(st.words, 32)
+                                 : synth::bit_activity(synth::codes_of(st.words, spec.format), spec.format.width());
+    const synth::PowerResult p = synth::measure_power(r, job, encode ? "fp32_i" : "code_i", activity, a.clock_ghz, opt.flow);
+    fmt::print("  power           {:.4g} mW dynamic ({:.4g} internal + {:.4g} switching), {:.4g} uW leakage at {} GHz, "
+               "stimulus {} ({} values)\n",
+               p.dynamic_w() * 1e3, p.internal_w * 1e3, p.switching_w * 1e3, p.leakage_w * 1e6, a.clock_ghz, st.name,
+               st.words.size());
+    fmt::print("  energy          {:.4g} pJ per converted value\n", p.pj_per_value());
+  }
 }
 
 }  // namespace
@@ -101,6 +139,12 @@ void add_synth_command(CLI::App& app) {
   cmd->add_option("--liberty-dir", args->liberty_dir, "Folder with the ASAP7 and Nangate45 .lib.gz files");
   cmd->add_option("--osu-lib", args->osu_lib, "osu018_stdcells.lib");
   add_path_option(cmd, "--report-dir", &args->report_dir, "--all: where area_latency.* go (default: build/reports/synth/)");
+  cmd->add_option("--power", args->power,
+                  "Also report power (OpenSTA report_power, input activity measured on a stimulus): tensors (the "
+                  "committed tensor sample), random, or a .f32 file of FP32 values");
+  cmd->add_flag("--power-report", args->power_report,
+                "Power and energy per value of every representative encoder and decoder, tensors and random "
+                "stimuli, at 1.3 / 1.545 / 1.98 GHz: power.{md,csv,json} in --report-dir");
   cmd->add_flag("--quiet", args->quiet, "No progress lines");
   cmd->callback([args] { run(*args); });
 }

@@ -15,6 +15,7 @@ add_library(vapr_synth STATIC
   src/flow.cpp
   src/unit.cpp
   src/sweep.cpp
+  src/power.cpp
   src/report.cpp)
 add_library(vapr::synth ALIAS vapr_synth)
 target_include_directories(vapr_synth PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -5,6 +5,8 @@
 // result that looks complete. The hash covers every input that changes the figures.
 #include "vapr/synth/flow.h"
 
+#include "tool_io.h"
+
 #include <fmt/format.h>
 
 #include <chrono>
@@ -47,7 +49,8 @@ FlowSettings default_flow_settings() {
   return s;
 }
 
-namespace {
+// Shared with power.cpp through tool_io.h.
+namespace detail {
 
 std::string read_text(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -174,7 +177,8 @@ std::string section(const std::string& log, const std::string& name) {
   return log.substr(from, end == std::string::npos ? std::string::npos : end - from);
 }
 
-}  // namespace
+}  // namespace detail
+using namespace detail;
 
 std::string yosys_version(const FlowSettings& settings) {
   return first_line_of(quote(settings.yosys) + " -V 2>&1");

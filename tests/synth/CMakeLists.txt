@@ -6,4 +6,5 @@ vapr_add_test(synth_test flow_test.cc)
 target_link_libraries(synth_test PRIVATE vapr::synth)
 target_compile_definitions(synth_test PRIVATE
   VAPR_SYNTH_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
-  VAPR_SYNTH_TEST_WORK="${CMAKE_CURRENT_BINARY_DIR}/synth-test-work")
+  VAPR_SYNTH_TEST_WORK="${CMAKE_CURRENT_BINARY_DIR}/synth-test-work"
+  VAPR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

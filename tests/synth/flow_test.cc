@@ -4,10 +4,12 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 
 #include "vapr/core/error.h"
 #include "vapr/core/format_name.h"
 #include "vapr/synth/flow.h"
+#include "vapr/synth/power.h"
 #include "vapr/synth/report.h"
 #include "vapr/synth/sweep.h"
 #include "vapr/synth/unit.h"
@@ -149,6 +151,53 @@ TEST(SynthReport, GpuScaleArithmetic) {
   EXPECT_TRUE(fs::exists(o.report_dir / "area_latency.json"));
 }
 
+TEST(SynthPower, ActivityIsCountedOnTheStimulus) {
+  // Bit 0 toggles every value, bit 1 every other, bit 2 never (always 1), bit 3 never (0).
+  const std::vector<uint32_t> words = {0b0100, 0b0111, 0b0110, 0b0101, 0b0100};
+  const std::vector<BitActivity> a = bit_activity(words, 4);
+  ASSERT_EQ(a.size(), 4u);
+  EXPECT_DOUBLE_EQ(a[0].activity, 1.0);
+  EXPECT_DOUBLE_EQ(a[0].duty, 2.0 / 5);
+  EXPECT_DOUBLE_EQ(a[1].activity, 0.5);
+  EXPECT_DOUBLE_EQ(a[2].activity, 0.0);
+  EXPECT_DOUBLE_EQ(a[2].duty, 1.0);
+  EXPECT_DOUBLE_EQ(a[3].duty, 0.0);
+  EXPECT_THROW(bit_activity({1}, 4), ConfigError);
+  EXPECT_THROW(bit_activity(words, 33), ConfigError);
+  // Uniform random words toggle each bit about half the time.
+  for (const BitActivity& b : bit_activity(random_stimulus(65536), 32)) EXPECT_NEAR(b.activity, 0.5, 0.02);
+  // A decoder reads codes: 1.0 in E4M3 is 0x38.
+  EXPECT_EQ(codes_of({0x3F800000u}, core::parse_format("e4m3fn")), std::vector<uint32_t>{0x38});
+}
+
+TEST(SynthPower, ReportAndStimulusParsing) {
+  const std::string report =
+      "Group                  Internal  Switching    Leakage      Total\n"
+      "                          Power      Power      Power      Power\n"
+      "----------------------------------------------------------------\n"
+      "Combinational          3.91e-03   1.72e-03   1.61e-08   5.63e-03 100.0%\n"
+      "----------------------------------------------------------------\n"
+      "Total                  3.91e-03   1.72e-03   1.61e-08   5.63e-03 100.0%\n";
+  PowerResult p = parse_power_report(report, "test");
+  EXPECT_DOUBLE_EQ(p.internal_w, 3.91e-3);
+  EXPECT_DOUBLE_EQ(p.switching_w, 1.72e-3);
+  EXPECT_DOUBLE_EQ(p.leakage_w, 1.61e-8);
+  EXPECT_DOUBLE_EQ(p.total_w, 5.63e-3);
+  p.clock_ghz = 2;
+  EXPECT_NEAR(p.pj_per_value(), 5.63e-3 / 2e9 * 1e12, 1e-12);
+  EXPECT_THROW(parse_power_report("no table", "test"), Error);
+  const fs::path bad = fs::temp_directory_path() / "vapr_bad_stimulus.f32";
+  { std::ofstream(bad, std::ios::binary) << "abc"; }
+  try {
+    read_stimulus(bad);
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("3 bytes is not a whole number"), std::string::npos) << e.what();
+  }
+  fs::remove(bad);
+  EXPECT_THROW(read_stimulus("/nonexistent.f32"), ConfigError);
+}
+
 class SynthOsu : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -223,6 +272,32 @@ TEST_F(SynthOsu, EncodeAreaGrowsWithMantissa) {
   const SynthResult dec = unit(UnitKind::kDecode, "E5M10");
   EXPECT_GT(dec.area_um2, 0);
   EXPECT_LT(dec.area_um2, e5m10.area_um2);
+}
+
+// report_power on a real netlist: no input activity burns leakage only; dynamic power grows
+// with the activity (random words toggle more than the planner's tensors) and with the clock,
+// while the dynamic energy per value stays put.
+TEST_F(SynthOsu, PowerFollowsTheMeasuredActivity) {
+  UnitSpec spec;
+  spec.kind = UnitKind::kEncode;
+  spec.format = core::parse_format("E5M2");
+  const SynthJob job = make_unit_job(spec, lib_, 3000, default_rtl_dir());
+  const SynthResult run = run_synthesis(job, flow_);
+  const std::vector<BitActivity> idle(32);
+  const PowerResult none = measure_power(run, job, "fp32_i", idle, 0.3, flow_);
+  EXPECT_DOUBLE_EQ(none.dynamic_w(), 0.0);
+  EXPECT_GT(none.leakage_w, 0.0);
+  const std::vector<uint32_t> tensors = read_stimulus(fs::path(VAPR_SOURCE_DIR) / "synth" / "stimulus" / "box_panda_default_fp32.f32");
+  ASSERT_EQ(tensors.size(), 8192u);
+  const PowerResult real = measure_power(run, job, "fp32_i", bit_activity(tensors, 32), 0.3, flow_);
+  const PowerResult random = measure_power(run, job, "fp32_i", bit_activity(random_stimulus(4096), 32), 0.3, flow_);
+  const PowerResult fast = measure_power(run, job, "fp32_i", bit_activity(random_stimulus(4096), 32), 0.6, flow_);
+  EXPECT_GT(real.dynamic_w(), 0.0);
+  EXPECT_GT(random.dynamic_w(), real.dynamic_w());
+  EXPECT_NEAR(fast.dynamic_w(), 2 * random.dynamic_w(), 0.02 * random.dynamic_w());
+  EXPECT_NEAR(fast.dynamic_w() / 0.6, random.dynamic_w() / 0.3, 0.02 * random.dynamic_w() / 0.3);
+  // An input bus the netlist does not have is an error, not silently idle inputs.
+  EXPECT_THROW(measure_power(run, job, "no_such_port", bit_activity(tensors, 32), 0.3, flow_), Error);
 }
 
 }  // namespace
