@@ -44,6 +44,9 @@ bool parse_small_int(std::string_view text, int& value) {
 }
 
 FpFormat parse_base(std::string_view text, const std::string& base) {
+  if (base == "e8m0")  // would read as E8M0 below, which no specials choice makes valid
+    fail(text, "e8m0 is OCP MX's unsigned power-of-two scale type, outside the signed EkMj "
+               "grammar (it is a block format's scale, e.g. of mxfp4)");
   for (const NamedFormat& preset : kPresets)
     if (base == preset.name) return preset.format;
   // EkMj
@@ -59,6 +62,9 @@ FpFormat parse_base(std::string_view text, const std::string& base) {
       return default_format_for(e, m);
     }
   }
+  if (base.rfind("mxfp", 0) == 0 || base == "nvfp4")
+    fail(text, fmt::format("unknown format name '{}' (a block-scaled format: block formats are "
+                           "read where a block format is expected)", base));
   fail(text, fmt::format("unknown format name '{}'", base));
 }
 
@@ -90,6 +96,39 @@ FpFormat parse_format(std::string_view text) {
   }
   if (const char* reason = format.invalid_reason()) fail(text, reason);
   return format;
+}
+
+std::string_view block_format_grammar_help() {
+  return "Valid block formats (case-insensitive, no options): mxfp8e4m3, mxfp8e5m2, mxfp6e2m3, "
+         "mxfp6e3m2, mxfp4 (or mxfp4e2m1), nvfp4";
+}
+
+BlockFormat parse_block_format(std::string_view text) {
+  const std::string lowered = lower(text);
+  if (lowered == "mxfp4e2m1") return kMxfp4;
+  for (const NamedBlockFormat& entry : kBlockFormats)
+    if (lowered == entry.name) return entry.format;
+  std::string what = "unknown name";
+  if (lowered.find(':') != std::string::npos) what += " (block formats take no options)";
+  else if (lowered == "e8m0") what += " (e8m0 is the scale type of the MX formats, not a block format)";
+  throw ConfigError(fmt::format("block format '{}': {}. {}", text, what, block_format_grammar_help()));
+}
+
+std::string block_format_name(const BlockFormat& format) {
+  for (const NamedBlockFormat& entry : kBlockFormats)
+    if (format == entry.format) return std::string(entry.name);
+  return "?";
+}
+
+ScaleType parse_scale_type(std::string_view text) {
+  const std::string lowered = lower(text);
+  if (lowered == "e8m0") return ScaleType::kE8M0;
+  if (lowered == "e4m3fn") return ScaleType::kE4M3;
+  throw ConfigError(fmt::format("scale type '{}': unknown; valid: e8m0 (OCP MX), e4m3fn (NVFP4)", text));
+}
+
+std::string_view to_string(ScaleType scale) {
+  return scale == ScaleType::kE8M0 ? "e8m0" : "e4m3fn";
 }
 
 std::string format_name(const FpFormat& format) {

@@ -4,6 +4,8 @@ vapr_add_test(core_test
   format_name_test.cc
   pack_test.cc
   e8m0_test.cc
+  block_format_test.cc
+  block_convert_test.cc
   precision_config_test.cc
   atomic_file_test.cc
   number_test.cc

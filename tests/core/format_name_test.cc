@@ -79,7 +79,55 @@ INSTANTIATE_TEST_SUITE_P(
                       BadName{"E1M3:ieee", "ieee specials need E >= 2 and M >= 1"},
                       BadName{"E5M0:ieee", "ieee specials need E >= 2 and M >= 1"},
                       BadName{"E1M0:nanonly", "nanonly specials need E + M >= 2"},
-                      BadName{"E123M1", "unknown format name 'e123m1'"}));
+                      BadName{"E123M1", "unknown format name 'e123m1'"},
+                      BadName{"e8m0", "e8m0 is OCP MX's unsigned power-of-two scale type"},
+                      BadName{"E8M0:ieee", "outside the signed EkMj grammar"},
+                      BadName{"mxfp4", "unknown format name 'mxfp4' (a block-scaled format"}));
+
+TEST(FormatName, BlockFormatsParse) {
+  for (const NamedBlockFormat& n : kBlockFormats) {
+    EXPECT_EQ(parse_block_format(n.name), n.format) << n.name;
+    EXPECT_EQ(block_format_name(n.format), n.name);
+  }
+  EXPECT_EQ(parse_block_format("MXFP4E2M1"), kMxfp4);
+  EXPECT_EQ(parse_block_format("NvFp4"), kNvfp4);
+  EXPECT_EQ(parse_block_format("mxfp6e2m3").element, kE2M3Fn);
+  EXPECT_EQ(parse_block_format("mxfp8e5m2").block_size, 32);
+  EXPECT_EQ(parse_block_format("nvfp4").block_size, 16);
+  BlockFormat odd = kMxfp4;
+  odd.block_size = 64;
+  EXPECT_EQ(block_format_name(odd), "?");
+  EXPECT_EQ(parse_scale_type("E8M0"), ScaleType::kE8M0);
+  EXPECT_EQ(parse_scale_type("e4m3fn"), ScaleType::kE4M3);
+  EXPECT_EQ(to_string(kNvfp4.scale), "e4m3fn");
+  EXPECT_EQ(to_string(kMxfp4.scale), "e8m0");
+}
+
+TEST(FormatName, BadBlockFormatNamesNameTheInput) {
+  const std::pair<const char*, const char*> bad[] = {
+      {"mxfp5", "block format 'mxfp5': unknown name"},
+      {"", "block format '': unknown name"},
+      {"mxfp4:rtz", "block format 'mxfp4:rtz': unknown name (block formats take no options)"},
+      {"e8m0", "(e8m0 is the scale type of the MX formats, not a block format)"},
+      {"e4m3fn", "block format 'e4m3fn': unknown name"},
+  };
+  for (const auto& [text, part] : bad) {
+    try {
+      parse_block_format(text);
+      ADD_FAILURE() << "accepted '" << text << "'";
+    } catch (const ConfigError& e) {
+      const std::string message = e.what();
+      EXPECT_NE(message.find(part), std::string::npos) << message;
+      EXPECT_NE(message.find("Valid block formats"), std::string::npos) << message;
+    }
+  }
+  try {
+    parse_scale_type("e5m2");
+    ADD_FAILURE() << "accepted e5m2 as a scale type";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("scale type 'e5m2': unknown"), std::string::npos) << e.what();
+  }
+}
 
 }  // namespace
 }  // namespace vapr::core
