@@ -13,8 +13,8 @@
 namespace vapr::core::testing {
 
 struct BlockVector {
-  std::string format;   // kBlockFormats name (MX lines) or "nvfp4"
-  uint32_t tensor_scale = 0;  // FP32 bits (NVFP4 lines)
+  std::string format;            // kBlockFormats name (MX lines) or "nvfp4"
+  uint32_t tensor_scale = 0;     // FP32 bits (NVFP4 lines)
   std::vector<uint32_t> inputs;  // FP32 bits
   uint32_t scale = 0;
   std::vector<uint32_t> codes;
@@ -68,8 +68,12 @@ inline const BlockReference& block_reference() {
         r.elements.push_back(v);
       } else if (kind == "m" || kind == "v") {
         BlockVector v;
-        if (kind == "m") in >> v.format;
-        else v.format = "nvfp4", v.tensor_scale = hex(in);
+        if (kind == "m") {
+          in >> v.format;
+        } else {
+          v.format = "nvfp4";
+          v.tensor_scale = hex(in);
+        }
         int n = 0;
         in >> n;
         for (int i = 0; i < n; ++i) v.inputs.push_back(hex(in));
