@@ -145,12 +145,7 @@ PowerSweep run_power_sweep(const SweepOptions& options, const std::vector<Stimul
   sweep.timestamp = utc_timestamp();
   sweep.map_target_ps = map_target_ps();
   for (const Stimulus& st : stimuli) sweep.stimuli.push_back({st.name, st.source, {}});
-  std::vector<CellLibrary> libraries;
-  for (const CellLibrary& lib : available_libraries(options.libraries))
-    if (options.only_libraries.empty() ||
-        std::find(options.only_libraries.begin(), options.only_libraries.end(), lib.name) != options.only_libraries.end())
-      libraries.push_back(unpack_library(lib, options.flow.work_dir));
-  if (libraries.empty()) throw ConfigError("no cell library found (check --osu-lib and --liberty-dir)");
+  const std::vector<CellLibrary> libraries = selected_libraries(options);
   for (const CellLibrary& lib : libraries)
     for (const char* name : kRepresentative)
       for (const UnitKind kind : {UnitKind::kEncode, UnitKind::kDecode}) {

@@ -127,6 +127,16 @@ struct Runner {
 
 }  // namespace
 
+std::vector<CellLibrary> selected_libraries(const SweepOptions& options) {
+  std::vector<CellLibrary> out;
+  for (const CellLibrary& lib : available_libraries(options.libraries))
+    if (options.only_libraries.empty() ||
+        std::find(options.only_libraries.begin(), options.only_libraries.end(), lib.name) != options.only_libraries.end())
+      out.push_back(unpack_library(lib, options.flow.work_dir));
+  if (out.empty()) throw ConfigError("no cell library found (check --osu-lib and --liberty-dir)");
+  return out;
+}
+
 SweepResult run_sweep(const SweepOptions& options) {
   SweepResult result;
   result.yosys_version = yosys_version(options.flow);
@@ -134,14 +144,7 @@ SweepResult run_sweep(const SweepOptions& options) {
   result.git_revision = git_revision();
   result.timestamp = utc_timestamp();
   result.map_target_ps = map_target_ps();
-  for (const CellLibrary& lib : available_libraries(options.libraries)) {
-    if (!options.only_libraries.empty() &&
-        std::find(options.only_libraries.begin(), options.only_libraries.end(), lib.name) ==
-            options.only_libraries.end())
-      continue;
-    result.libraries.push_back(unpack_library(lib, options.flow.work_dir));
-  }
-  if (result.libraries.empty()) throw ConfigError("no cell library found (check --osu-lib and --liberty-dir)");
+  result.libraries = selected_libraries(options);
   for (const char* missing : {"nangate45", "asap7"})
     if (std::none_of(result.libraries.begin(), result.libraries.end(),
                      [&](const CellLibrary& l) { return l.name == missing; }))

@@ -108,6 +108,10 @@ double map_target_ps();
 /// hardware is the same (decode ignores overflow and rounding). Each entry: format, aliases.
 std::vector<std::pair<core::FpFormat, std::string>> sweep_formats(UnitKind kind);
 
+/// The libraries the options select (only_libraries, else every available one), unpacked into
+/// the work folder; throws vapr::ConfigError when none is found.
+std::vector<CellLibrary> selected_libraries(const SweepOptions& options);
+
 /// Runs the whole sweep (cached runs are reused). Throws vapr::Error on a tool failure.
 SweepResult run_sweep(const SweepOptions& options);
 
