@@ -35,6 +35,7 @@ void add_plan_bench_command(CLI::App& app);
 #endif
 #if VAPR_WITH_SEARCH
 void add_search_command(CLI::App& app);
+void add_trade_command(CLI::App& app);
 #endif
 #if VAPR_WITH_SYNTH
 void add_synth_command(CLI::App& app);

@@ -50,6 +50,7 @@ int main(int argc, char** argv) {
 #endif
 #if VAPR_WITH_SEARCH
   vapr::cli::add_search_command(app);
+  vapr::cli::add_trade_command(app);
 #endif
 #if VAPR_WITH_SYNTH
   vapr::cli::add_synth_command(app);

@@ -4,12 +4,14 @@
 // configuration per environment as vapr.precision/1 YAML, resumable through a state file.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -20,6 +22,8 @@
 #include "planner/robot.h"
 #include "planner/search/distributed_evaluator.h"
 #include "planner/search/format_search.h"
+#include "planner/search/trade_report.h"
+#include "vapr/gpu_model/device_profile.h"
 #include "vapr/core/data_dir.h"
 #include "vapr/core/error.h"
 #include "vapr/core/number.h"
@@ -172,6 +176,45 @@ void add_search_command(CLI::App& app) {
       std::cerr << fmt::format("vapr search: stopped by --time-limit; {} holds every finished evaluation, rerun the "
                                "same command to continue\n",
                                o.state.empty() ? std::string("nothing (no --state)") : o.state.string());
+  });
+}
+
+void add_trade_command(CLI::App& app) {
+  struct TradeArgs {
+    std::string search_dir, traces, converter, out;
+    std::vector<std::string> devices;
+  };
+  auto a = std::make_shared<TradeArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "trade", "The search's answers and Pareto fronts as a trade: bits, traffic, success, planner work and the "
+               "predicted speedup on every device (trade.md/.csv/.json and a plot)");
+  cmd->add_option("search_dir", a->search_dir, "folder of a search's results (ENV.json, e.g. reports/search/h100_quantized)")
+      ->required();
+  cmd->add_option("--traces", a->traces, "FP32 traces <env>_<seeds>_fp32.trace.json[.gz] (default: traces/h100)");
+  cmd->add_option("--device", a->devices, "device profiles: shipped names or YAML files (default: all shipped)");
+  cmd->add_option("--converter", a->converter,
+                  "converter timing (default: reports/sim/converter_timing_catalog_h100_sxm5_80gb.json)");
+  add_path_option(cmd, "--out", &a->out, "output folder (default: build/reports/trade/)");
+  cmd->callback([a] {
+    const std::filesystem::path root = repo_root();
+    std::vector<gpu_model::DeviceProfile> devices;
+    for (const std::string& d : a->devices.empty() ? gpu_model::shipped_device_names() : a->devices)
+      devices.push_back(gpu_model::find_device_profile(d));
+    planner::search::TradeReport report = planner::search::build_trade_report(
+        a->search_dir, a->traces.empty() ? root / "traces" / "h100" : std::filesystem::path(a->traces), devices,
+        a->converter.empty() ? root / "reports" / "sim" / "converter_timing_catalog_h100_sxm5_80gb.json"
+                             : std::filesystem::path(a->converter));
+    if (a->traces.empty()) report.trace_dir = "traces/h100";  // named as the repository has it
+    if (a->converter.empty()) report.converter_timing = "reports/sim/converter_timing_catalog_h100_sxm5_80gb.json";
+    const std::filesystem::path out = a->out.empty() ? default_output_dir("trade") : std::filesystem::path(a->out);
+    std::string command = "vapr trade " + a->search_dir;
+    if (!a->out.empty()) command += " --out " + a->out;
+    planner::search::write_trade_report(report, out, command);
+    fmt::print("{} rows ({} environments' answers and fronts) on {} devices: wrote {}/trade.{{md,csv,json}}\n",
+               report.rows.size(),
+               std::count_if(report.rows.begin(), report.rows.end(), [](const auto& r) { return r.role == "answer"; }),
+               report.devices.size(), out.string());
+    for (const std::string& n : report.notes) fmt::print(stderr, "vapr trade: note: {}\n", n);
   });
 }
 

@@ -14,11 +14,12 @@ add_library(vapr_planner_search STATIC
   planner_evaluator.cpp
   work_weights.cpp
   distributed_evaluator.cpp
-  format_search.cpp)
+  format_search.cpp
+  trade_report.cpp)
 add_library(vapr::planner_search ALIAS vapr_planner_search)
 target_link_libraries(vapr_planner_search
-  PUBLIC vapr::planner_motion vapr::parallel nlohmann_json::nlohmann_json
-  PRIVATE vapr::gpu_model Pagmo::pagmo fmt::fmt Threads::Threads)
+  PUBLIC vapr::planner_motion vapr::parallel vapr::gpu_model nlohmann_json::nlohmann_json
+  PRIVATE Pagmo::pagmo fmt::fmt Threads::Threads)
 vapr_warnings(vapr_planner_search)
 
 # Its tests live in tests/planner/search (added from here, as planner/motion does).
