@@ -29,6 +29,7 @@ void add_encode_file_command(CLI::App& app);
 void add_trace_command(CLI::App& app);
 void add_simulate_command(CLI::App& app);
 void add_validate_model_command(CLI::App& app);
+void add_fit_launch_command(CLI::App& app);
 void add_validate_slices_command(CLI::App& app);
 #if VAPR_WITH_PLANNER
 void add_plan_bench_command(CLI::App& app);

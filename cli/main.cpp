@@ -44,6 +44,7 @@ int main(int argc, char** argv) {
   vapr::cli::add_trace_command(app);
   vapr::cli::add_simulate_command(app);
   vapr::cli::add_validate_model_command(app);
+  vapr::cli::add_fit_launch_command(app);
   vapr::cli::add_validate_slices_command(app);
 #if VAPR_WITH_PLANNER
   vapr::cli::add_plan_bench_command(app);

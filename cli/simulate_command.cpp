@@ -31,6 +31,7 @@
 #include "vapr/gpu_model/converter_timing.h"
 #include "vapr/gpu_model/device_profile.h"
 #include "vapr/gpu_model/emulated_run.h"
+#include "vapr/gpu_model/launch_fit.h"
 #include "vapr/gpu_model/simulation.h"
 #include "vapr/gpu_model/simulation_report.h"
 #include "vapr/gpu_model/sm_scaling.h"
@@ -45,6 +46,7 @@ struct SimulateArgs {
   std::vector<std::string> traces, precisions, devices, batch_traces;
   std::string trace_device, converter, placement = "lsu", out, emulated, issue_demand, sm_scaling = "occupancy";
   std::string memory_terms = gpu_model::memory_terms_name({});
+  std::string launch_fit;  // "" : the committed fit when there is one; "none": the constant
   double l2_fraction = gpu_model::ModelOptions{}.l2_usable_fraction;
   double overlap = gpu_model::ModelOptions{}.overlap;
   double launch_us = gpu_model::ModelOptions{}.launch_us;
@@ -204,6 +206,12 @@ void run_simulate(const SimulateArgs& a, const std::string& command) {
   in.options.measured_bandwidth = !a.peak_bandwidth;
   in.options.memory_terms = gpu_model::parse_memory_terms(a.memory_terms, "--memory-terms");
   in.options.sm_scaling = a.sm_scaling == "linear" ? gpu_model::SmScaling::kLinear : gpu_model::SmScaling::kOccupancy;
+  // The fixed time per call fitted on measured traces (`vapr fit-launch`), when committed.
+  const fs::path committed_launch = root / "reports" / "validation" / "launch" / "fit.json";
+  if (a.launch_fit != "none" && (!a.launch_fit.empty() || fs::exists(committed_launch))) {
+    in.launch_fit_file = a.launch_fit.empty() ? committed_launch.string() : a.launch_fit;
+    in.options.fixed_us_by_kernel = gpu_model::read_launch_fit(in.launch_fit_file);
+  }
   // The per-kernel issue demands fitted on MPS slices (`vapr validate-slices`), when committed.
   const fs::path fitted = root / "reports" / "validation" / "slices" / "fit.json";
   if (a.issue_demand != "none" && (!a.issue_demand.empty() || fs::exists(fitted))) {
@@ -313,6 +321,9 @@ void add_simulate_command(CLI::App& app) {
   cmd->add_option("--l2-fraction", args->l2_fraction, "share of L2 that keeps the five tensors, 0..1");
   cmd->add_option("--overlap", args->overlap, "overlap of compute and DRAM time, 0..1");
   cmd->add_option("--launch-us", args->launch_us, "fixed time of one kernel launch, us");
+  cmd->add_option("--launch-fit", args->launch_fit,
+                  "fixed time per kernel call fitted by `vapr fit-launch` (default: reports/validation/launch/fit.json "
+                  "when committed; 'none': --launch-us for every kernel)");
   cmd->add_option("--memory-terms", args->memory_terms,
                   "what bounds a kernel's memory part: dram, dram+l2, dram+lsu or dram+l2+lsu (traffic_model.h)")
       ->capture_default_str();

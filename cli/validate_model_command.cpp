@@ -30,6 +30,7 @@
 #include "vapr/core/provenance.h"
 #include "vapr/gpu_model/converter_timing.h"
 #include "vapr/gpu_model/device_profile.h"
+#include "vapr/gpu_model/launch_fit.h"
 #include "vapr/gpu_model/simulation.h"
 #include "vapr/gpu_model/validation.h"
 
@@ -42,7 +43,18 @@ struct Args {
   std::vector<std::string> traces;
   std::string proxy, ncu, converter, out;
   std::string memory_terms = gpu_model::memory_terms_name({});
+  std::string launch_fit;  // "" : the committed fit when there is one; "none": the constant
 };
+
+// --launch-fit: the fixed time per call fitted by `vapr fit-launch` (committed under
+// reports/validation/launch/), or none. Returns the file used ("" when none).
+std::string apply_launch_fit(const std::string& arg, const fs::path& root, gpu_model::ModelOptions* o) {
+  const fs::path committed = root / "reports" / "validation" / "launch" / "fit.json";
+  if (arg == "none" || (arg.empty() && !fs::exists(committed))) return "";
+  const fs::path file = arg.empty() ? committed : fs::path(arg);
+  o->fixed_us_by_kernel = gpu_model::read_launch_fit(file);
+  return file.string();
+}
 
 // FP32 traces (.trace.json or .trace.json.gz), in the given folders (and their subfolders).
 std::vector<fs::path> fp32_traces(const std::vector<fs::path>& dirs) {
@@ -70,6 +82,9 @@ void add_validate_model_command(CLI::App& app) {
       "Compare the memory-traffic model's predictions with measured GPU runs: native FP16/FP8 storage traces "
       "and the traffic proxy; writes build/reports/validation/ (or --out)");
   cmd->add_option("--traces", a->traces, "folders of captured traces (default traces/h100 traces/h100_sweep)");
+  cmd->add_option("--launch-fit", a->launch_fit,
+                  "fixed time per kernel call fitted by `vapr fit-launch` (default: reports/validation/launch/fit.json "
+                  "when committed; 'none': the constant)");
   cmd->add_option("--memory-terms", a->memory_terms,
                   "what bounds a kernel's memory part: dram, dram+l2, dram+lsu or dram+l2+lsu (traffic_model.h)")
       ->capture_default_str();
@@ -83,6 +98,7 @@ void add_validate_model_command(CLI::App& app) {
     const fs::path root = repo_root();
     gpu_model::ModelOptions base_options;
     base_options.memory_terms = gpu_model::parse_memory_terms(a->memory_terms, "--memory-terms");
+    const std::string launch_fit = apply_launch_fit(a->launch_fit, root, &base_options);
     std::vector<fs::path> dirs;
     for (const std::string& t : a->traces) dirs.emplace_back(t);
     if (dirs.empty())
@@ -125,7 +141,7 @@ void add_validate_model_command(CLI::App& app) {
     std::string md = fmt::format(
         "# The memory-traffic model against measured GPU runs\n\n<!-- {} | {} | git {} -->\n\n"
         "Traces measured on {}; the model calibrates on each FP32 trace and predicts the same run with all five "
-        "tensors in FP16 or FP8 (E4M3) storage, converted in SM instructions (converter table {}; memory part bounded by `{}`). Measured: the "
+        "tensors in FP16 or FP8 (E4M3) storage, converted in SM instructions (converter table {}; memory part bounded by `{}`; fixed time per call {}). Measured: the "
         "FP16 / FP8 trace of the same problems and seeds. Kernels are compared per call shape; phase and run times "
         "weight each shape by its FP32 call count. Aims: speedup error within 2 points, kernel time error under 10%.\n\n"
         "## Native storage paths\n\n"
@@ -133,13 +149,17 @@ void add_validate_model_command(CLI::App& app) {
         "run measured / predicted | speedup error | run time error | tensor kernels measured / predicted | "
         "tensor kernels speedup error |\n|---|---|---|---|---|---|---|---|---|---|\n",
         command_line(), utc_timestamp(), git_revision(), device_name, path_for_report(timing.file, root),
-        gpu_model::memory_terms_name(base_options.memory_terms));
+        gpu_model::memory_terms_name(base_options.memory_terms),
+        launch_fit.empty() ? fmt::format("{} us for every kernel", base_options.launch_us)
+                           : fmt::format("fitted per kernel in `{}` ({} kernels; others {} us)", path_for_report(launch_fit, root),
+                                         base_options.fixed_us_by_kernel.size(), base_options.launch_us));
     nlohmann::ordered_json j;
     j["schema"] = "vapr.model-validation/1";
     j["command"] = command_line();
     j["git_revision"] = git_revision();
     j["date"] = utc_timestamp();
     j["memory_terms"] = gpu_model::memory_terms_name(base_options.memory_terms);
+    j["launch_fit"] = launch_fit.empty() ? "" : path_for_report(launch_fit, root);
     j["device"] = device_name;
     std::string csv =
         "run,phase,kernel,grid,elements,fp32_calls,fp32_us,measured_us,predicted_us,measured_speedup,"
@@ -329,6 +349,42 @@ void add_validate_model_command(CLI::App& app) {
     write_file_atomically(out.string() + ".json", j.dump(1) + "\n");
     write_file_atomically(out.string() + "_shapes.csv", csv);
     std::fputs(md.c_str(), stdout);
+  });
+}
+
+void add_fit_launch_command(CLI::App& app) {
+  struct FitArgs {
+    std::vector<std::string> traces;
+    std::string out;
+  };
+  auto a = std::make_shared<FitArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "fit-launch", "Fit each kernel class's fixed time per call on measured FP32 traces at several batch sizes "
+                    "(fit.json, fit.md; vapr simulate and validate-model read a committed fit)");
+  cmd->add_option("--traces", a->traces, "folders of FP32 traces (default traces/h100 traces/h100_sweep)");
+  add_path_option(cmd, "--out", &a->out, "output folder (default: build/reports/validation/launch/)");
+  cmd->callback([a] {
+    const fs::path root = repo_root();
+    std::vector<fs::path> dirs;
+    for (const std::string& t : a->traces) dirs.emplace_back(t);
+    if (dirs.empty())
+      for (const char* d : {"traces/h100", "traces/h100_sweep"})
+        if (fs::is_directory(root / d)) dirs.push_back(root / d);
+    std::vector<gpu_model::SimulationTrace> traces;
+    for (const fs::path& f : fp32_traces(dirs)) {
+      traces.push_back(gpu_model::load_simulation_trace(f));
+      traces.back().file = path_for_report(f, root);
+    }
+    const gpu_model::LaunchFit fit = gpu_model::fit_launch_costs(traces, gpu_model::ModelOptions{}.launch_us);
+    const fs::path out = a->out.empty() ? default_output_dir("validation") / "launch" : fs::path(a->out);
+    fs::create_directories(out);
+    write_file_atomically(out / "fit.json", gpu_model::launch_fit_json(fit, command_line()));
+    write_file_atomically(out / "fit.md", gpu_model::launch_fit_markdown(fit, command_line()));
+    fmt::print("{} kernel classes fitted on {} traces, {} used: wrote {}/fit.{{json,md}}\n", fit.kernels.size(),
+               fit.traces.size(), fit.launch_us().size(), out.string());
+    for (const gpu_model::KernelLaunchFit& k : fit.kernels)
+      fmt::print("  {:<24} {:>4} fixed {:8.2f} us  {:8.3f} us/MB  R^2 {:.3f}{}\n", k.kernel, k.used ? "used" : "-",
+                 k.fixed_us, k.us_per_mb, k.r2, k.used ? "" : "  (" + k.why + ")");
   });
 }
 

@@ -8,6 +8,7 @@ add_library(vapr_gpu_model STATIC
   src/simulation.cpp
   src/emulated_run.cpp
   src/sm_scaling.cpp
+  src/launch_fit.cpp
   src/simulation_report.cpp
   src/validation.cpp)
 add_library(vapr::gpu_model ALIAS vapr_gpu_model)

@@ -483,6 +483,11 @@ std::string markdown(const SimulationResult& r, const SimulationReportOptions& o
                           path_for_report(in.issue_demand_file, o.path_base), mo.issue_demand.size(),
                           mo.default_issue_demand));
 
+  out("Fixed time per kernel call: {}.\n\n",
+      in.launch_fit_file.empty()
+          ? fmt::format("{} us for every kernel (an assumption; no fit given)", mo.launch_us)
+          : fmt::format("fitted per kernel class on measured traces in `{}` ({} kernels; others {} us)",
+                        path_for_report(in.launch_fit_file, o.path_base), mo.fixed_us_by_kernel.size(), mo.launch_us));
   out("## Inputs\n\n| configuration | file |");
   for (std::string_view t : core::kTensorNames) out(" {} |", t);
   out(" converter latency (cycles) | values/cycle/SM | SM ops/value |\n|---|---|");
@@ -672,6 +677,8 @@ Json result_json(const SimulationResult& r, const SimulationReportOptions& o, co
                 {"sm_scaling", in.options.sm_scaling == SmScaling::kLinear ? "linear" : "occupancy"},
                 {"issue_demand", in.options.issue_demand},
                 {"issue_demand_file", in.issue_demand_file.empty() ? "" : path_for_report(in.issue_demand_file, o.path_base)},
+                {"fixed_us_by_kernel", in.options.fixed_us_by_kernel},
+                {"launch_fit_file", in.launch_fit_file.empty() ? "" : path_for_report(in.launch_fit_file, o.path_base)},
                 {"converter_timing", path_for_report(in.converter_file, o.path_base)}};
   for (const SimulationConfig& c : in.configs) {
     Json cj;

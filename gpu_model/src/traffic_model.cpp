@@ -195,6 +195,8 @@ void check_options(const ModelOptions& o) {
   if (!in(c.values_per_cycle_per_sm, 1e-9, 1e6)) throw ConfigError(fmt::format("converter values_per_cycle_per_sm = {} must be finite and > 0", c.values_per_cycle_per_sm));
   if (!in(c.sm_issue_slots_per_value, 0.0, 1e6)) throw ConfigError(fmt::format("converter sm_issue_slots_per_value = {} must be finite and >= 0", c.sm_issue_slots_per_value));
   if (!in(o.default_issue_demand, 0.0, 1.0)) throw ConfigError(fmt::format("model option default_issue_demand = {} is outside [0, 1]", o.default_issue_demand));
+  for (const auto& [kernel, us] : o.fixed_us_by_kernel)
+    if (!in(us, 0.0, 1e6)) throw ConfigError(fmt::format("model option launch_us of {} = {} must be finite and >= 0", kernel, us));
   for (const auto& [kernel, u] : o.issue_demand)
     if (!in(u, 0.0, 1.0)) throw ConfigError(fmt::format("model option issue_demand of {} = {} is outside [0, 1]", kernel, u));
 }
@@ -277,7 +279,14 @@ Prediction TrafficModel::predict(const core::Trace& trace, const core::Precision
     kp.measured_us = k.time_us * n;
     // Calibrate on the trace device: solve for the compute part c (all invocations together).
     const double launch = options_.launch_us * n;
-    const double busy = std::max(kp.measured_us - launch, 0.0);
+    // A fitted fixed time per call: its part above the launch is latency the bytes do not move.
+    const auto fitted = options_.fixed_us_by_kernel.find(k.kernel);
+    const double fixed = fitted != options_.fixed_us_by_kernel.end()
+                             ? std::min(std::max(fitted->second - options_.launch_us, 0.0) * n,
+                                        std::max(kp.measured_us - launch, 0.0))
+                             : 0.0;
+    const double fixed_target = fixed * trace_device_.sm_clock_mhz.value / target_.sm_clock_mhz.value;
+    const double busy = std::max(kp.measured_us - launch - fixed, 0.0);
     const Accesses at_fp32 = accesses(k, fp32, options_.placement);
     const Accesses at_cfg = accesses(k, config.formats, options_.placement);
     const MemoryTerms& terms = options_.memory_terms;
@@ -318,9 +327,9 @@ Prediction TrafficModel::predict(const core::Trace& trace, const core::Precision
                  (32.0 * target_.warp_schedulers_per_sm.value * occupied_cycles_per_us);
       }
     }
-    kp.fp32_us = combine(launch, c_target, m_fp32, o);
-    kp.predicted_us = combine(launch, c_cfg, m_path, o) + latency;
-    kp.convert_us = kp.predicted_us - combine(launch, c_target, m_cfg, o);
+    kp.fp32_us = combine(launch, c_target, m_fp32, o) + fixed_target;
+    kp.predicted_us = combine(launch, c_cfg, m_path, o) + latency + fixed_target;
+    kp.convert_us = kp.predicted_us - combine(launch, c_target, m_cfg, o) - fixed_target;
     kp.dram_bytes_fp32 = target_fp32_bytes[i];
     kp.dram_bytes = target_bytes[i];
     kp.l2_bytes_fp32 = at_fp32.l2_bytes * n;

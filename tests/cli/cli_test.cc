@@ -106,6 +106,7 @@ INSTANTIATE_TEST_SUITE_P(
                       BadCall{"validate-model --memory-terms l2", "--memory-terms l2: expected dram"},
                       BadCall{"simulate --memory-terms dram+sm", "--memory-terms dram+sm: expected dram"},
                       BadCall{"simulate --batch-traces /nonexistent", "--batch-traces /nonexistent: no such file or folder"},
+                      BadCall{"simulate --launch-fit /nonexistent.json", "/nonexistent.json"},
                       BadCall{"frobnicate", "subcommand"}));
 
 #if VAPR_WITH_SIM

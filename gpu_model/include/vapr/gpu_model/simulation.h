@@ -61,6 +61,7 @@ struct SimulationInputs {
   ModelOptions options;        ///< placement and model parameters; the converter is per config
   std::string converter_file;  ///< where the converter costs came from
   std::string issue_demand_file;  ///< where options.issue_demand came from ("" : none, u = default for all)
+  std::string launch_fit_file;    ///< where options.fixed_us_by_kernel came from ("" : none)
   /// FP32 traces of one environment at several batch sizes (IK / TO seeds), for the batch size
   /// at which a configuration first gains (BatchGainPoint); may be empty.
   std::vector<SimulationTrace> batch_traces;

@@ -43,6 +43,8 @@
 //          32-bit access per FP32 value; under SM placement a packed word brings floor(32 / w)
 //          values per access, under LSU placement the unit hands the thread one FP32 value per
 //          access, so the count does not change. Other buffers: one access per 4 bytes.
+// A kernel with a fitted fixed time per call F (launch_fit.h) keeps F - launch out of c and m:
+// that part does not move with the bytes and scales with the clock ratio across devices.
 // Every parameter is stated in ModelOptions or the device profile (each with its source);
 // none is fitted to the prediction it makes.
 #pragma once
@@ -93,6 +95,10 @@ struct ModelOptions {
   double l2_usable_fraction = 0.75;  ///< share of L2 that keeps the five tensors between kernels
   double overlap = 0.8;              ///< how far compute and DRAM time overlap, 0..1
   double launch_us = 2.0;            ///< fixed time of one kernel launch that neither scales
+  /// Fixed time per call of kernels, fitted on measured traces (launch_fit.h): the launch plus
+  /// the latency a call pays whatever it moves. The part above launch_us is taken out of the
+  /// calibration, does not change with the format, and scales with the clock across devices.
+  std::map<std::string, double> fixed_us_by_kernel;
   bool measured_bandwidth = true;    ///< use measured copy bandwidth where a profile has one
   SmScaling sm_scaling = SmScaling::kOccupancy;
   MemoryTerms memory_terms;
