@@ -89,7 +89,9 @@ class SimulateCli : public ::testing::Test {
   static void TearDownTestSuite() { fs::remove_all(kTmp); }
   // Explicit inputs, never the repository's traces (they change as the lead commits them).
   static std::string args(const std::string& out, const std::string& extra = "") {
-    return "simulate --quiet --trace " + (kTmp / "traces").string() + " --out " + (kTmp / out).string() + " " + extra;
+    // The synthetic traces test the model's mechanics, not the repository's committed fits.
+    return "simulate --quiet --launch-fit none --batch-traces none --trace " + (kTmp / "traces").string() + " --out " +
+           (kTmp / out).string() + " " + extra;
   }
 };
 
