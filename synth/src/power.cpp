@@ -174,11 +174,15 @@ PowerSweep run_power_sweep(const SweepOptions& options, const std::vector<Stimul
   return sweep;
 }
 
+// Converters per SM in the GPU-scale rule: one per load/store lane, as the area table assumes.
+constexpr int kLanesPerSm = 32;
+
 void write_power_report(const PowerSweep& s, const fs::path& dir) {
   fs::create_directories(dir);
   std::string csv = "library,unit,format,stimulus,clock_ghz,area_um2,min_period_ps,mean_input_activity,internal_w,"
                     "switching_w,leakage_w,total_w,pj_per_value\n";
   nlohmann::ordered_json j;
+  using json = nlohmann::ordered_json;
   j["schema"] = "vapr.power/1";
   j["provenance"] = {{"command", s.command}, {"revision", s.git_revision}, {"time", s.timestamp},
                      {"yosys", s.yosys_version}, {"opensta", s.sta_version}};
@@ -225,6 +229,43 @@ void write_power_report(const PowerSweep& s, const fs::path& dir) {
         if (!row.empty()) md += row + "\n";
       }
   }
+  // GPU scale: every load/store lane of an SM converting one value a cycle (the area table's
+  // 32 converter pairs per SM), on the full die's SMs, at the die's own clock; tensors stimulus.
+  auto clock_of = [](const GpuDie& d) {
+    for (const ClockTarget& c : kClockTargets)
+      if (std::string(d.chip).find(c.device) != std::string::npos) return c.ghz;
+    return kClockTargets.back().ghz;
+  };
+  md += fmt::format("\n## At GPU scale (a stated rule, not a measurement)\n\nRule: {} lanes per SM each convert one "
+                    "value a cycle, every value an encode (the dearer direction; tensors stimulus); per SM = lanes x "
+                    "the encoder's power at the die's clock; per die = per SM x the full die's SMs. The netlists are "
+                    "of the libraries here, not the dies' processes (ASAP7 is a 7 nm predictive kit; GH100 is TSMC "
+                    "4N, TU102 TSMC 12 nm): the figures are an order of magnitude, not a prediction of either chip.\n\n"
+                    "| library | format |",
+                    kLanesPerSm);
+  for (const GpuDie& d : kGpuDies) md += fmt::format(" {} per SM W at {} GHz | {} x {} SMs W |", d.chip, clock_of(d), d.chip, d.sms);
+  md += "\n|---|---|";
+  for (size_t i = 0; i < kGpuDies.size(); ++i) md += "---|---|";
+  md += "\n";
+  json scale = json::array();
+  for (const std::string& lib : libraries)
+    for (const char* name : kRepresentative) {
+      std::string row_md = fmt::format("| {} | {} |", lib, name);
+      json row = {{"library", lib}, {"format", name}, {"dies", json::array()}};
+      bool any = false;
+      for (const GpuDie& d : kGpuDies)
+        for (const PowerPoint& p : s.points)
+          if (p.library == lib && p.format == name && p.unit == "encode" && p.stimulus == "tensors" &&
+              p.clock_ghz == clock_of(d)) {
+            const double per_sm = kLanesPerSm * p.power.total_w;
+            row_md += fmt::format(" {:.4g} | {:.4g} |", per_sm, per_sm * d.sms);
+            row["dies"].push_back({{"chip", d.chip}, {"clock_ghz", p.clock_ghz}, {"sms", d.sms}, {"per_sm_w", per_sm},
+                                   {"die_w", per_sm * d.sms}});
+            any = true;
+          }
+      if (any) md += row_md + "\n", scale.push_back(row);
+    }
+  j["gpu_scale"] = {{"lanes_per_sm", kLanesPerSm}, {"rows", scale}};
   md += "\nEvery clock (1.3, 1.545, 1.98 GHz) and the internal / switching split: `power.csv`, `power.json`.\n";
   for (const PowerPoint& p : s.points) {
     csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{}\n", p.library, p.unit, p.format, p.stimulus, p.clock_ghz,
