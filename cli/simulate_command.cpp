@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "cli/commands.h"
+#include "cli/model_options.h"
 #include "cli/options.h"
 #include "vapr/core/atomic_file.h"
 #include "vapr/core/error.h"
@@ -45,8 +46,7 @@ using gpu_model::Placement;
 struct SimulateArgs {
   std::vector<std::string> traces, precisions, devices, batch_traces;
   std::string trace_device, converter, placement = "lsu", out, emulated, issue_demand, sm_scaling = "occupancy";
-  std::string memory_terms = gpu_model::memory_terms_name({});
-  std::string launch_fit;  // "" : the committed fit when there is one; "none": the constant
+  ModelTermArgs model_terms;
   double l2_fraction = gpu_model::ModelOptions{}.l2_usable_fraction;
   double overlap = gpu_model::ModelOptions{}.overlap;
   double launch_us = gpu_model::ModelOptions{}.launch_us;
@@ -204,14 +204,9 @@ void run_simulate(const SimulateArgs& a, const std::string& command) {
   in.options.overlap = checked("--overlap", a.overlap, 0.0, 1.0);
   in.options.launch_us = checked("--launch-us", a.launch_us, 0.0, 1e6);
   in.options.measured_bandwidth = !a.peak_bandwidth;
-  in.options.memory_terms = gpu_model::parse_memory_terms(a.memory_terms, "--memory-terms");
   in.options.sm_scaling = a.sm_scaling == "linear" ? gpu_model::SmScaling::kLinear : gpu_model::SmScaling::kOccupancy;
-  // The fixed time per call fitted on measured traces (`vapr fit-launch`), when committed.
-  const fs::path committed_launch = root / "reports" / "validation" / "launch" / "fit.json";
-  if (a.launch_fit != "none" && (!a.launch_fit.empty() || fs::exists(committed_launch))) {
-    in.launch_fit_file = a.launch_fit.empty() ? committed_launch.string() : a.launch_fit;
-    in.options.fixed_us_by_kernel = gpu_model::read_launch_fit(in.launch_fit_file);
-  }
+  // The memory terms, and the fixed time per call fitted on measured traces when committed.
+  in.launch_fit_file = apply_model_term_options(a.model_terms, root, &in.options);
   // The per-kernel issue demands fitted on MPS slices (`vapr validate-slices`), when committed.
   const fs::path fitted = root / "reports" / "validation" / "slices" / "fit.json";
   if (a.issue_demand != "none" && (!a.issue_demand.empty() || fs::exists(fitted))) {
@@ -321,12 +316,7 @@ void add_simulate_command(CLI::App& app) {
   cmd->add_option("--l2-fraction", args->l2_fraction, "share of L2 that keeps the five tensors, 0..1");
   cmd->add_option("--overlap", args->overlap, "overlap of compute and DRAM time, 0..1");
   cmd->add_option("--launch-us", args->launch_us, "fixed time of one kernel launch, us");
-  cmd->add_option("--launch-fit", args->launch_fit,
-                  "fixed time per kernel call fitted by `vapr fit-launch` (default: reports/validation/launch/fit.json "
-                  "when committed; 'none': --launch-us for every kernel)");
-  cmd->add_option("--memory-terms", args->memory_terms,
-                  "what bounds a kernel's memory part: dram, dram+l2, dram+lsu or dram+l2+lsu (traffic_model.h)")
-      ->capture_default_str();
+  add_model_term_options(cmd, &args->model_terms);
   cmd->add_option("--sm-scaling", args->sm_scaling,
                   "compute scaling across devices: occupancy (clock and occupied SMs, with issue demands) or linear "
                   "(SMs x clock)")

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "cli/commands.h"
+#include "cli/model_options.h"
 #include "cli/options.h"
 #include "vapr/core/atomic_file.h"
 #include "vapr/core/error.h"
@@ -42,19 +43,8 @@ namespace fs = std::filesystem;
 struct Args {
   std::vector<std::string> traces;
   std::string proxy, ncu, converter, out;
-  std::string memory_terms = gpu_model::memory_terms_name({});
-  std::string launch_fit;  // "" : the committed fit when there is one; "none": the constant
+  ModelTermArgs model_terms;
 };
-
-// --launch-fit: the fixed time per call fitted by `vapr fit-launch` (committed under
-// reports/validation/launch/), or none. Returns the file used ("" when none).
-std::string apply_launch_fit(const std::string& arg, const fs::path& root, gpu_model::ModelOptions* o) {
-  const fs::path committed = root / "reports" / "validation" / "launch" / "fit.json";
-  if (arg == "none" || (arg.empty() && !fs::exists(committed))) return "";
-  const fs::path file = arg.empty() ? committed : fs::path(arg);
-  o->fixed_us_by_kernel = gpu_model::read_launch_fit(file);
-  return file.string();
-}
 
 // FP32 traces (.trace.json or .trace.json.gz), in the given folders (and their subfolders).
 std::vector<fs::path> fp32_traces(const std::vector<fs::path>& dirs) {
@@ -82,12 +72,7 @@ void add_validate_model_command(CLI::App& app) {
       "Compare the memory-traffic model's predictions with measured GPU runs: native FP16/FP8 storage traces "
       "and the traffic proxy; writes build/reports/validation/ (or --out)");
   cmd->add_option("--traces", a->traces, "folders of captured traces (default traces/h100 traces/h100_sweep)");
-  cmd->add_option("--launch-fit", a->launch_fit,
-                  "fixed time per kernel call fitted by `vapr fit-launch` (default: reports/validation/launch/fit.json "
-                  "when committed; 'none': the constant)");
-  cmd->add_option("--memory-terms", a->memory_terms,
-                  "what bounds a kernel's memory part: dram, dram+l2, dram+lsu or dram+l2+lsu (traffic_model.h)")
-      ->capture_default_str();
+  add_model_term_options(cmd, &a->model_terms);
   cmd->add_option("--proxy", a->proxy, "traffic proxy results (default traces/h100_proxy; 'none' to skip)");
   cmd->add_option("--ncu", a->ncu,
                   "ncu CSVs ncu_<fp32|fp16>_*.csv of box_panda at default seeds (default traces/h100_ncu; 'none' to skip)");
@@ -97,8 +82,7 @@ void add_validate_model_command(CLI::App& app) {
   cmd->callback([a] {
     const fs::path root = repo_root();
     gpu_model::ModelOptions base_options;
-    base_options.memory_terms = gpu_model::parse_memory_terms(a->memory_terms, "--memory-terms");
-    const std::string launch_fit = apply_launch_fit(a->launch_fit, root, &base_options);
+    const std::string launch_fit = apply_model_term_options(a->model_terms, root, &base_options);
     std::vector<fs::path> dirs;
     for (const std::string& t : a->traces) dirs.emplace_back(t);
     if (dirs.empty())
