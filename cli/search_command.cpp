@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "cli/commands.h"
+#include "cli/model_options.h"
 #include "cli/options.h"
 #include "parallel/communicator.h"
 #include "parallel/same_inputs.h"
@@ -183,6 +184,7 @@ void add_trade_command(CLI::App& app) {
   struct TradeArgs {
     std::string search_dir, traces, converter, out;
     std::vector<std::string> devices;
+    ModelTermArgs model_terms;
   };
   auto a = std::make_shared<TradeArgs>();
   CLI::App* cmd = app.add_subcommand(
@@ -195,15 +197,20 @@ void add_trade_command(CLI::App& app) {
   cmd->add_option("--converter", a->converter,
                   "converter timing (default: reports/sim/converter_timing_catalog_h100_sxm5_80gb.json)");
   add_path_option(cmd, "--out", &a->out, "output folder (default: build/reports/trade/)");
+  add_model_term_options(cmd, &a->model_terms);
   cmd->callback([a] {
     const std::filesystem::path root = repo_root();
+    gpu_model::ModelOptions options;
+    const std::string launch_fit = apply_model_term_options(a->model_terms, root, &options);
     std::vector<gpu_model::DeviceProfile> devices;
     for (const std::string& d : a->devices.empty() ? gpu_model::shipped_device_names() : a->devices)
       devices.push_back(gpu_model::find_device_profile(d));
     planner::search::TradeReport report = planner::search::build_trade_report(
         a->search_dir, a->traces.empty() ? root / "traces" / "h100" : std::filesystem::path(a->traces), devices,
         a->converter.empty() ? root / "reports" / "sim" / "converter_timing_catalog_h100_sxm5_80gb.json"
-                             : std::filesystem::path(a->converter));
+                             : std::filesystem::path(a->converter),
+        options);
+    if (!launch_fit.empty()) report.model += fmt::format(" (`{}`)", path_for_report(launch_fit, root));
     if (a->traces.empty()) report.trace_dir = "traces/h100";  // named as the repository has it
     if (a->converter.empty()) report.converter_timing = "reports/sim/converter_timing_catalog_h100_sxm5_80gb.json";
     const std::filesystem::path out = a->out.empty() ? default_output_dir("trade") : std::filesystem::path(a->out);

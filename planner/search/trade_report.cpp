@@ -58,11 +58,16 @@ std::string times(double x) { return x > 0 ? fmt::format("{:.3f}x", x) : "-"; }
 }  // namespace
 
 TradeReport build_trade_report(const fs::path& search_dir, const fs::path& trace_dir,
-                               const std::vector<gpu_model::DeviceProfile>& devices, const fs::path& converter_timing) {
+                               const std::vector<gpu_model::DeviceProfile>& devices, const fs::path& converter_timing,
+                               const gpu_model::ModelOptions& base) {
   TradeReport report;
   report.search_dir = search_dir;
   report.trace_dir = trace_dir;
   report.converter_timing = converter_timing;
+  report.model = fmt::format("memory part bounded by {}; fixed time per call {}", gpu_model::memory_terms_name(base.memory_terms),
+                             base.fixed_us_by_kernel.empty() ? fmt::format("{} us for every kernel", base.launch_us)
+                                                             : fmt::format("fitted for {} kernels (others {} us)",
+                                                                           base.fixed_us_by_kernel.size(), base.launch_us));
   for (const gpu_model::DeviceProfile& d : devices) report.devices.push_back(d.name);
   if (!fs::is_directory(search_dir)) throw ConfigError(fmt::format("{}: not a folder of search results", search_dir.string()));
   const gpu_model::ConverterTiming timing = gpu_model::load_converter_timing(converter_timing);
@@ -105,7 +110,8 @@ TradeReport build_trade_report(const fs::path& search_dir, const fs::path& trace
       const gpu_model::SimulationTrace trace = gpu_model::load_simulation_trace(trace_file);
       for (TradeRow& r : rows) {
         const core::PrecisionConfig config = genome_config(parse_genome_key(r.config, file.string()), r.config);
-        gpu_model::ModelOptions options;
+        gpu_model::ModelOptions options = base;
+        options.placement = gpu_model::Placement::kLoadStoreUnit;
         options.converter = timing.cost_for(config);
         for (const gpu_model::DeviceProfile& d : devices)
           r.predicted[d.name] = gpu_model::TrafficModel(trace.measured_on, d, options).predict(trace.trace, config).speedup();
@@ -134,10 +140,10 @@ void write_trade_report(const TradeReport& r, const fs::path& out, const std::st
       "on the search's problems, FP32 beside it; *confirmed*: on the multi-fidelity rule's larger set where it "
       "ran; *work*: the planner's kernel calls at a GPU's FP32 time per call, over FP32's, where the search "
       "measured it. *predicted*: the traffic model's whole-run speedup, bytes only (FP32's kernel sequence at the "
-      "configuration's formats, LSU placement, converter cost from `{}`): a configuration's extra planner work is "
+      "configuration's formats, LSU placement, converter cost from `{}`; {}): a configuration's extra planner work is "
       "in the work column, not in this figure (`vapr simulate --emulated` prices a run's own sequence). Success "
       "on perturbed problems the search did not see is not part of a search's results and is not measured here.\n\n",
-      command, time, revision, r.search_dir.string(), r.trace_dir.string(), r.converter_timing.string());
+      command, time, revision, r.search_dir.string(), r.trace_dir.string(), r.converter_timing.string(), r.model);
   md += "| env | role | configuration | bits | traffic reduction | success (FP32) | confirmed | work (x FP32) |";
   for (const std::string& d : r.devices) md += fmt::format(" {} |", d);
   md += "\n|---|---|---|---|---|---|---|---|";
@@ -153,6 +159,7 @@ void write_trade_report(const TradeReport& r, const fs::path& out, const std::st
   j["search_dir"] = r.search_dir.string();
   j["trace_dir"] = r.trace_dir.string();
   j["devices"] = r.devices;
+  j["model"] = r.model;
   j["rows"] = json::array();
   std::string dat = "# success_rate predicted_speedup_first_device bits env config\n";
   for (const TradeRow& row : r.rows) {
@@ -164,7 +171,8 @@ void write_trade_report(const TradeReport& r, const fs::path& out, const std::st
       md += fmt::format(" {} |", it == row.predicted.end() ? "-" : times(it->second));
     }
     md += "\n";
-    csv += fmt::format("{},{},{},{},{},{:.6g},{},{},{},{},{},{},{}", row.env, row.seeds, row.role, row.config, row.bits,
+    // The configuration key holds commas: quoted.
+    csv += fmt::format("{},{},{},\"{}\",{},{:.6g},{},{},{},{},{},{},{}", row.env, row.seeds, row.role, row.config, row.bits,
                        row.traffic_reduction, row.successes, row.problems, row.baseline_successes,
                        row.confirmed_successes ? std::to_string(*row.confirmed_successes) : "",
                        row.confirmed_problems ? std::to_string(*row.confirmed_problems) : "",

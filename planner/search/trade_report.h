@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "vapr/gpu_model/device_profile.h"
+#include "vapr/gpu_model/traffic_model.h"
 
 namespace vapr::planner::search {
 
@@ -39,15 +40,19 @@ struct TradeReport {
   std::vector<std::string> devices;
   std::vector<TradeRow> rows;
   std::vector<std::string> notes;  ///< environments left out, and why
+  std::string model;               ///< the model settings, as the report states them
 };
 
 /// Reads every ENV.json of `search_dir` and predicts each row on `devices` from
 /// `trace_dir`/<env>_<seeds>_fp32.trace.json[.gz]. Throws vapr::ConfigError naming the file for
 /// a folder without search results or a result that cannot be read; an environment without a
 /// trace is left out with a note.
+/// `options`: the model's settings (memory terms, fitted fixed times); the converter cost comes
+/// per configuration from the timing table and the placement is LSU.
 TradeReport build_trade_report(const std::filesystem::path& search_dir, const std::filesystem::path& trace_dir,
                                const std::vector<gpu_model::DeviceProfile>& devices,
-                               const std::filesystem::path& converter_timing);
+                               const std::filesystem::path& converter_timing,
+                               const gpu_model::ModelOptions& options = {});
 
 /// trade.md, trade.csv, trade.json (schema vapr.trade/1) and trade_pareto.{dat,gp} (.png where
 /// gnuplot runs) in `out_dir`, each written atomically.

@@ -68,6 +68,12 @@ TEST(TradeReport, RowsJoinTheFrontTheConfirmationAndThePredictions) {
   write_trade_report(r, out, "test");
   for (const char* f : {"trade.md", "trade.csv", "trade.json", "trade_pareto.dat", "trade_pareto.gp"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
+  // The configuration key holds commas; the CSV quotes it, so every row has the header's columns.
+  std::ifstream csv(out / "trade.csv");
+  std::string header, line;
+  std::getline(csv, header);
+  std::getline(csv, line);
+  EXPECT_NE(line.find(",\"E5M10,E5M10,E5M10,E5M10,E5M10\","), std::string::npos) << line;
   const auto tj = nlohmann::json::parse(std::ifstream(out / "trade.json"));
   EXPECT_EQ(tj["schema"], "vapr.trade/1");
   EXPECT_EQ(tj["rows"].size(), 2u);
