@@ -75,8 +75,10 @@ std::vector<fs::path> fp32_traces_under(const fs::path& dir) {
 // The batch-size traces: one environment's FP32 traces at distinct (IK, TO) seed counts. By
 // default the batch sweeps of traces/ (<gpu>_sweep/ and <gpu>_model/sweep/) with the same
 // environment's default and large traces beside them; "none" turns the section off.
+// `loaded`: traces read already (the --trace ones), served from memory instead of read again.
 std::vector<gpu_model::SimulationTrace> batch_traces(const std::vector<std::string>& args, const fs::path& root,
-                                                     const std::string& trace_device) {
+                                                     const std::string& trace_device,
+                                                     const std::vector<gpu_model::SimulationTrace>& loaded) {
   if (args.size() == 1 && args[0] == "none") return {};
   std::vector<fs::path> files;
   const bool defaulted = args.empty();
@@ -117,7 +119,9 @@ std::vector<gpu_model::SimulationTrace> batch_traces(const std::vector<std::stri
   std::set<std::pair<int, int>> seen;
   std::string env;
   for (const fs::path& f : files) {
-    gpu_model::SimulationTrace t = gpu_model::load_simulation_trace(f, trace_device);
+    const auto same = std::find_if(loaded.begin(), loaded.end(),
+                                   [&](const gpu_model::SimulationTrace& l) { return fs::path(l.file) == f; });
+    gpu_model::SimulationTrace t = same != loaded.end() ? *same : gpu_model::load_simulation_trace(f, trace_device);
     if (t.ik_seeds <= 0 || t.to_seeds <= 0) {
       if (defaulted) continue;
       throw ConfigError(fmt::format("--batch-traces {}: the trace's source has no ik_seeds / to_seeds", f.string()));
@@ -237,7 +241,7 @@ void run_simulate(const SimulateArgs& a, const std::string& command) {
   }
   for (const fs::path& f : trace_paths)
     in.traces.push_back(gpu_model::load_simulation_trace(f, a.trace_device));
-  in.batch_traces = batch_traces(a.batch_traces, root, a.trace_device);
+  in.batch_traces = batch_traces(a.batch_traces, root, a.trace_device, in.traces);
   // --emulated: the configurations' own runs, priced with the FP32 traces' per-call times.
   std::vector<gpu_model::EmulatedEstimate> emulated;
   if (!a.emulated.empty()) {

@@ -123,10 +123,15 @@ double bandwidth_bytes_per_us(const DeviceProfile& d, bool measured) {
 
 double sm_cycles_per_us(const DeviceProfile& d) { return d.sms.value * d.sm_clock_mhz.value; }
 
+// Blocks of a launch (0 for a record without a launch shape).
+double launch_blocks(const KernelInvocation& k) {
+  return static_cast<double>(k.grid[0]) * std::max(1u, k.grid[1]) * std::max(1u, k.grid[2]);
+}
+
 // SMs a launch of G blocks occupies: min(G, SMs). A record without a launch shape (a trace from
 // before shapes were recorded) counts every SM as occupied.
 double occupied_sms(const KernelInvocation& k, const DeviceProfile& d) {
-  const double blocks = static_cast<double>(k.grid[0]) * std::max(1u, k.grid[1]) * std::max(1u, k.grid[2]);
+  const double blocks = launch_blocks(k);
   return blocks > 0 ? std::min(blocks, d.sms.value) : d.sms.value;
 }
 
@@ -134,7 +139,7 @@ double occupied_sms(const KernelInvocation& k, const DeviceProfile& d) {
 // against max_warps_per_sm (registers and shared memory are not in the trace, so this is the
 // most that can be resident). 0 when the record has no launch shape.
 double waves(const KernelInvocation& k, const DeviceProfile& d) {
-  const double blocks = static_cast<double>(k.grid[0]) * std::max(1u, k.grid[1]) * std::max(1u, k.grid[2]);
+  const double blocks = launch_blocks(k);
   const double threads = static_cast<double>(k.block[0]) * std::max(1u, k.block[1]) * std::max(1u, k.block[2]);
   if (blocks <= 0 || threads <= 0) return 0;
   const double resident_per_sm = std::max(1.0, std::floor(d.max_warps_per_sm.value / std::ceil(threads / 32.0)));
@@ -196,7 +201,7 @@ void check_options(const ModelOptions& o) {
   if (!in(c.sm_issue_slots_per_value, 0.0, 1e6)) throw ConfigError(fmt::format("converter sm_issue_slots_per_value = {} must be finite and >= 0", c.sm_issue_slots_per_value));
   if (!in(o.default_issue_demand, 0.0, 1.0)) throw ConfigError(fmt::format("model option default_issue_demand = {} is outside [0, 1]", o.default_issue_demand));
   for (const auto& [kernel, us] : o.fixed_us_by_kernel)
-    if (!in(us, 0.0, 1e6)) throw ConfigError(fmt::format("model option launch_us of {} = {} must be finite and >= 0", kernel, us));
+    if (!in(us, 0.0, 1e6)) throw ConfigError(fmt::format("model option fixed_us of {} = {} must be finite and >= 0", kernel, us));
   for (const auto& [kernel, u] : o.issue_demand)
     if (!in(u, 0.0, 1.0)) throw ConfigError(fmt::format("model option issue_demand of {} = {} is outside [0, 1]", kernel, u));
 }
