@@ -102,13 +102,9 @@ void run(const SynthArgs& a) {
   if (r.sta_reg2reg_ps) fmt::print("  STA reg-to-reg  {:.1f} ps\n", *r.sta_reg2reg_ps);
   fmt::print("  run folder      {}\n", r.run_dir.string());
   if (!a.power.empty()) {
-    if (spec.kind != synth::UnitKind::kEncode && spec.kind != synth::UnitKind::kDecode)
-      throw ConfigError(fmt::format("--power: unit '{}' has no measured stimulus mapping; use encode or decode", a.unit));
     const synth::Stimulus st = stimulus_named(a.power);
-    const bool encode = spec.kind == synth::UnitKind::kEncode;
-    const auto activity = encode ? synth::bit_activity(st.words, 32)
-                                 : synth::bit_activity(synth::codes_of(st.words, spec.format), spec.format.width());
-    const synth::PowerResult p = synth::measure_power(r, job, encode ? "fp32_i" : "code_i", activity, a.clock_ghz, opt.flow);
+    const synth::UnitInput input = synth::unit_input(spec.kind, spec.format, st.words);
+    const synth::PowerResult p = synth::measure_power(r, job, input.port, input.activity, a.clock_ghz, opt.flow);
     fmt::print("  power           {:.4g} mW dynamic ({:.4g} internal + {:.4g} switching), {:.4g} uW leakage at {} GHz, "
                "stimulus {} ({} values)\n",
                p.dynamic_w() * 1e3, p.internal_w * 1e3, p.switching_w * 1e3, p.leakage_w * 1e6, a.clock_ghz, st.name,

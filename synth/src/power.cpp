@@ -5,7 +5,6 @@
 
 #include <bit>
 #include <cstdlib>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <regex>
@@ -13,6 +12,7 @@
 #include "tool_io.h"
 #include "vapr/core/atomic_file.h"
 #include "vapr/core/convert.h"
+#include "vapr/core/document.h"
 #include "vapr/core/error.h"
 #include "vapr/core/format_name.h"
 #include "vapr/core/provenance.h"
@@ -47,10 +47,14 @@ std::vector<uint32_t> codes_of(const std::vector<uint32_t>& words, const core::F
   return out;
 }
 
+UnitInput unit_input(UnitKind kind, const core::FpFormat& format, const std::vector<uint32_t>& words) {
+  if (kind == UnitKind::kEncode) return {"fp32_i", bit_activity(words, 32)};
+  if (kind == UnitKind::kDecode) return {"code_i", bit_activity(codes_of(words, format), format.width())};
+  throw ConfigError(fmt::format("power: unit '{}' has no measured stimulus mapping; use encode or decode", unit_name(kind)));
+}
+
 std::vector<uint32_t> read_stimulus(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw ConfigError(fmt::format("{}: cannot read the stimulus", file.string()));
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string bytes = vapr::read_text_file(file);
   if (bytes.empty() || bytes.size() % 4 != 0)
     throw ConfigError(fmt::format("{}: {} bytes is not a whole number of (non-zero) FP32 words", file.string(), bytes.size()));
   std::vector<uint32_t> words(bytes.size() / 4);
@@ -155,15 +159,13 @@ PowerSweep run_power_sweep(const SweepOptions& options, const std::vector<Stimul
         const SynthJob job = make_unit_job(spec, lib, sweep.map_target_ps, options.rtl_dir);
         const SynthResult run = run_synthesis(job, options.flow);
         for (const Stimulus& st : stimuli) {
-          const bool encode = kind == UnitKind::kEncode;
-          const std::vector<BitActivity> activity =
-              encode ? bit_activity(st.words, 32) : bit_activity(codes_of(st.words, spec.format), spec.format.width());
+          const UnitInput input = unit_input(kind, spec.format, st.words);
           double mean = 0;
-          for (const BitActivity& a : activity) mean += a.activity / static_cast<double>(activity.size());
+          for (const BitActivity& a : input.activity) mean += a.activity / static_cast<double>(input.activity.size());
           for (const ClockTarget& clock : kClockTargets) {
             PowerPoint p{lib.name, std::string(unit_name(kind)), name, st.name, clock.ghz, run.area_um2,
                          run.sta_min_period_ps, mean, {}, run.run_dir.string()};
-            p.power = measure_power(run, job, encode ? "fp32_i" : "code_i", activity, clock.ghz, options.flow);
+            p.power = measure_power(run, job, input.port, input.activity, clock.ghz, options.flow);
             if (options.progress)
               options.progress(fmt::format("{:<10} {:<7} {:<6} {:<8} {:5.3f} GHz  {:9.4g} W  {:8.4g} pJ/value", lib.name,
                                            p.unit, name, st.name, clock.ghz, p.power.total_w, p.power.pj_per_value()));

@@ -24,6 +24,7 @@
 #include "vapr/core/fp_format.h"
 #include "vapr/synth/flow.h"
 #include "vapr/synth/sweep.h"
+#include "vapr/synth/unit.h"
 
 namespace vapr::synth {
 
@@ -40,6 +41,15 @@ std::vector<BitActivity> bit_activity(const std::vector<uint32_t>& words, int bi
 /// Words a decoder of `format` reads for FP32 values `words`: their codes (round to nearest
 /// even, the format's own overflow and specials).
 std::vector<uint32_t> codes_of(const std::vector<uint32_t>& words, const core::FpFormat& format);
+
+/// What a unit's input port sees of a stimulus: an encoder's FP32 bus (fp32_i) carries the words
+/// as they are, a decoder's code bus (code_i) their codes (codes_of).
+struct UnitInput {
+  std::string port;
+  std::vector<BitActivity> activity;
+};
+/// Throws vapr::ConfigError for a unit other than an encoder or a decoder (no stimulus mapping).
+UnitInput unit_input(UnitKind kind, const core::FpFormat& format, const std::vector<uint32_t>& words);
 
 /// FP32 bit patterns of a little-endian .f32 file (a tensor dump's inputs.f32). Throws
 /// vapr::ConfigError naming the file when it is missing, empty or not a whole number of words.
