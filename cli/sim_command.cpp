@@ -30,6 +30,8 @@ struct SimOptions {
   double sm_ops_per_value = -1;
   std::string sweep;  // "", catalog, pipeline
   std::string out;
+  std::string wave;  // FST of the converter slices; "" = none
+  uint64_t wave_cycles = 2000;
 };
 
 void print_result(const sim::SimResult& r) {
@@ -124,9 +126,15 @@ void add_sim_command(CLI::App& app) {
   cmd->add_flag("--json", opts->json, "print JSON");
   cmd->add_option("--sweep", opts->sweep, "catalog (21 formats) or pipeline (lanes x regs x units for --format)");
   cmd->add_option("--out", opts->out, "--sweep: folder for converter_timing_<sweep>_<device>.{json,md}");
+  cmd->add_option("--wave", opts->wave,
+                  "write every signal of the converter slices (Verilated RTL) for the first "
+                  "--wave-cycles cycles to this FST file (placement lsu; view with gtkwave FILE)");
+  add_whole_option(cmd, "--wave-cycles", &opts->wave_cycles, 1, 100'000'000,
+                   "--wave: SM clock cycles to record from the start, reset included (default 2000)");
   cmd->callback([opts, cmd] {
     const SimOptions& o = *opts;
     if (!o.sweep.empty()) {
+      if (!o.wave.empty()) throw ConfigError("sim: --wave records one run; it does not combine with --sweep");
       std::string command = "vapr sim";
       for (const auto& [name, value] : std::vector<std::pair<std::string, std::string>>{
                {"--sweep", o.sweep}, {"--device", o.device}, {"--elements", std::to_string(o.elements)}})
@@ -148,11 +156,14 @@ void add_sim_command(CLI::App& app) {
     c.path = sim::from_device(gpu_model::find_device_profile(o.device), o.measured_bandwidth);
     c.path.l2_resident = o.l2_resident;
     c.path.sm_ops_per_value = o.sm_ops_per_value;
-    const sim::SimResult r = sim::simulate(c);
+    const sim::SimResult r = sim::simulate(c, {o.wave, o.wave_cycles});
     if (o.json) {
       fmt::print("{}\n", sim::result_json(r));
     } else {
       print_result(r);
+      if (!o.wave.empty())
+        fmt::print("waveform: {} (first {} cycles of the converter slices; gtkwave {})\n", o.wave,
+                   o.wave_cycles, o.wave);
     }
   });
 }

@@ -4,7 +4,9 @@
 # units plus the memory path around them, behind a plain C++ API (vapr/sim/*.h) that
 # includes no SystemC header, so C++20 clients (the CLI) never see SystemC.
 #   Vvapr_sim_slice_p<N>   sim/rtl/vapr_sim_slice.sv (vapr_cast_multi lanes + vapr_pipe_stage)
-#                          with NumPipeRegs = N, for N in VAPR_SIM_PIPE_REGS
+#                          with NumPipeRegs = N, for N in VAPR_SIM_PIPE_REGS; built with FST
+#                          tracing for `vapr sim --wave` (a run without --wave never opens a
+#                          trace file, so it pays only Verilator's activity flags)
 #   Vvapr_cast_pipe_p<N>   rtl/vapr_cast_pipe.sv as it is (e4m3fn encode), NumPipeRegs = N
 # Debian's SystemC 2.3.4 is built for C++17; the model compiles as C++20 (vapr::core needs
 # it) with SC_CPLUSPLUS=201703L, so its headers pick the library's C++17 API.
@@ -37,7 +39,7 @@ set_source_files_properties(
 
 set(VAPR_SIM_VERILATOR_ARGS -O3 -Wall --x-assign fast --x-initial fast)
 foreach(regs ${VAPR_SIM_PIPE_REGS})
-  verilate(vapr_sim SYSTEMC
+  verilate(vapr_sim SYSTEMC TRACE_FST
     SOURCES ${CMAKE_SOURCE_DIR}/rtl/vapr_pkg.sv ${CMAKE_SOURCE_DIR}/rtl/vapr_pipe_stage.sv
             ${CMAKE_SOURCE_DIR}/rtl/vapr_cast_multi.sv ${CMAKE_CURRENT_SOURCE_DIR}/rtl/vapr_sim_slice.sv
     TOP_MODULE vapr_sim_slice PREFIX Vvapr_sim_slice_p${regs}

@@ -30,6 +30,10 @@ ConverterUnit::ConverterUnit(sc_core::sc_module_name name, int slices, int pipe_
   }
 }
 
+void ConverterUnit::trace(VerilatedFstSc& file, int levels) {
+  for (SliceState& s : slices_) trace_slice(*s.model, file, levels);
+}
+
 bool ConverterUnit::idle() const {
   if (!queue_.empty()) return false;
   for (const SliceState& s : slices_)

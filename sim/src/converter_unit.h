@@ -56,6 +56,8 @@ class ConverterUnit : public sc_core::sc_module {
   /// Called at each rising edge; `edge` counts edges from 1.
   void cycle(uint64_t edge);
   bool idle() const;
+  /// Adds every slice's Verilated model to `file` (slice.h's trace_slice).
+  void trace(VerilatedFstSc& file, int levels);
 
   uint64_t stall_cycles() const { return stall_cycles_; }
   uint64_t busy_cycles() const { return busy_cycles_; }

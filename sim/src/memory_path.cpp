@@ -13,6 +13,8 @@
 #include <numeric>
 #include <stdexcept>
 
+#include <verilated_fst_sc.h>
+
 #include "converter_unit.h"
 #include "vapr/core/convert.h"
 #include "vapr/core/pack.h"
@@ -157,6 +159,11 @@ class PathTop : public sc_core::sc_module {
   }
 
   PathOutput take() { return std::move(out_); }
+  bool has_converters() const { return !units_.empty(); }
+  void trace(VerilatedFstSc& file, int levels) {
+    for (auto& unit : units_) unit->trace(file, levels);
+  }
+  sc_core::sc_time clock_period() const { return clock_.period(); }
 
  private:
   // ---- phase control ----
@@ -589,9 +596,27 @@ std::vector<uint32_t> synthetic_tensor(uint64_t count, uint64_t seed) {
   return bits;
 }
 
-PathOutput run_path(const SimConfig& config, const core::FpFormat& format, uint32_t fmt_sel) {
+PathOutput run_path(const SimConfig& config, const core::FpFormat& format, uint32_t fmt_sel,
+                    const WaveRequest& wave) {
+  // Verilated models decide at construction whether they can ever trace.
+  if (!wave.path.empty()) Verilated::traceEverOn(true);
   PathTop top("path", config, format, fmt_sel);
-  sc_core::sc_start();
+  if (wave.path.empty()) {
+    sc_core::sc_start();
+    return top.take();
+  }
+  if (!top.has_converters()) throw std::logic_error("run_path: a waveform needs converter units");
+  sc_core::sc_start(sc_core::SC_ZERO_TIME);  // elaboration, which VerilatedFstSc::open needs
+  // The kernel keeps calling a registered trace file until the simulation ends, so it lives
+  // as long as the run; once closed it records nothing more.
+  VerilatedFstSc file;
+  top.trace(file, 99);
+  file.open(wave.path.c_str());
+  if (!file.isOpen()) throw std::runtime_error("cannot write the waveform " + wave.path);
+  sc_core::sc_start(top.clock_period() * static_cast<double>(wave.cycles));
+  file.close();
+  // The run goes on untraced unless it ended inside the traced window.
+  if (sc_core::sc_get_status() == sc_core::SC_PAUSED) sc_core::sc_start();
   return top.take();
 }
 

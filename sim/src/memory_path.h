@@ -26,7 +26,10 @@ struct PathOutput {
 
 /// Elaborates the path for `config`, runs it to completion and returns what it measured.
 /// Call once per process (SystemC elaborates once).
-PathOutput run_path(const SimConfig& config, const core::FpFormat& format, uint32_t fmt_sel);
+/// With a `wave` path, the converter slices' signals of the first `wave.cycles` cycles go
+/// to that FST file (the caller renames it into place).
+PathOutput run_path(const SimConfig& config, const core::FpFormat& format, uint32_t fmt_sel,
+                    const WaveRequest& wave = {});
 
 /// The synthetic tensor: `count` FP32 bit patterns from `seed`, a mix of normal values over a
 /// wide exponent range, values near every format's subnormal range, zeros, FP32 subnormals,

@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <functional>
 #include <systemc>
 
@@ -206,6 +207,41 @@ class CastPipeTop : public sc_core::sc_module {
   std::vector<uint64_t> accept_edge_;
 };
 
+/// One run of the memory path, in the simulation process: its result as JSON.
+nlohmann::json run_in_child(const SimConfig& config, const core::FpFormat& format, uint32_t fmt_sel,
+                            const WaveRequest& wave) {
+  SimResult r;
+  r.config = config;
+  r.format_name = core::format_name(format);
+  r.width_bits = format.width();
+  const auto t0 = Clock::now();
+  detail::PathOutput out = detail::run_path(config, format, fmt_sel, wave);
+  r.wall_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  r.phases = out.phases;
+  r.simulated_cycles = out.edges;
+  r.cycles_per_second = double(out.edges) / r.wall_seconds;
+  r.values_per_second = double(config.stream.elements * out.phases.size()) / r.wall_seconds;
+  if (config.stream.direction == Direction::kStoreLoad && config.placement == Placement::kLsu) {
+    for (uint64_t i = 0; i < config.stream.elements; ++i) {
+      float v;
+      std::memcpy(&v, &out.input[i], 4);
+      const float expect = core::round_trip(v, format, 0);
+      uint32_t bits;
+      std::memcpy(&bits, &expect, 4);
+      ++r.values_checked;
+      if (bits != out.loaded[i]) ++r.mismatches;
+    }
+    // The stored words must be the library's packing too.
+    std::vector<float> values(config.stream.elements);
+    std::memcpy(values.data(), out.input.data(), values.size() * 4);
+    std::vector<uint32_t> words(core::packed_word_count(values.size(), format));
+    core::encode_packed(values.data(), values.size(), format, nullptr, words.data());
+    for (size_t w = 0; w < words.size(); ++w) r.mismatches += words[w] != out.memory[w];
+    r.values_checked += words.size();
+  }
+  return to_json(r);
+}
+
 }  // namespace
 
 UnitTiming measure_unit(const ConverterConfig& converter, bool unpack, uint64_t words) {
@@ -238,46 +274,30 @@ CastPipeRun run_cast_pipe(int num_pipe_regs, const std::vector<uint32_t>& inputs
   return run;
 }
 
-SimResult simulate(const SimConfig& input) {
+SimResult simulate(const SimConfig& input, const WaveRequest& wave) {
   SimConfig config = input;
   if (config.placement == Placement::kNone) config.converter.format = "fp32";
   validate(config);
+  const std::string wave_tmp = wave.path.empty() ? "" : wave.path + ".tmp";
+  if (!wave.path.empty()) {
+    if (config.placement != Placement::kLsu)
+      throw ConfigError("sim --wave: only --placement lsu has converter slices to trace");
+    if (wave.cycles < 1 || wave.cycles > 100'000'000)
+      throw ConfigError(fmt::format("sim --wave-cycles: {} is outside [1, 100000000]", wave.cycles));
+  }
   const core::FpFormat format = core::parse_format(config.converter.format);
   if (config.path.sm_ops_per_value < 0)
     config.path.sm_ops_per_value = detail::default_sm_ops_per_value(format);
   const uint32_t fmt_sel = detail::rtl_format_index(format);
-  const nlohmann::json j = run_isolated([&] {
-    SimResult r;
-    r.config = config;
-    r.format_name = core::format_name(format);
-    r.width_bits = format.width();
-    const auto t0 = Clock::now();
-    detail::PathOutput out = detail::run_path(config, format, fmt_sel);
-    r.wall_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-    r.phases = out.phases;
-    r.simulated_cycles = out.edges;
-    r.cycles_per_second = double(out.edges) / r.wall_seconds;
-    r.values_per_second = double(config.stream.elements * out.phases.size()) / r.wall_seconds;
-    if (config.stream.direction == Direction::kStoreLoad && config.placement == Placement::kLsu) {
-      for (uint64_t i = 0; i < config.stream.elements; ++i) {
-        float v;
-        std::memcpy(&v, &out.input[i], 4);
-        const float expect = core::round_trip(v, format, 0);
-        uint32_t bits;
-        std::memcpy(&bits, &expect, 4);
-        ++r.values_checked;
-        if (bits != out.loaded[i]) ++r.mismatches;
-      }
-      // The stored words must be the library's packing too.
-      std::vector<float> values(config.stream.elements);
-      std::memcpy(values.data(), out.input.data(), values.size() * 4);
-      std::vector<uint32_t> words(core::packed_word_count(values.size(), format));
-      core::encode_packed(values.data(), values.size(), format, nullptr, words.data());
-      for (size_t w = 0; w < words.size(); ++w) r.mismatches += words[w] != out.memory[w];
-      r.values_checked += words.size();
-    }
-    return to_json(r);
-  });
+  nlohmann::json j;
+  try {
+    j = run_isolated(
+        [&] { return run_in_child(config, format, fmt_sel, WaveRequest{wave_tmp, wave.cycles}); });
+  } catch (...) {
+    if (!wave_tmp.empty()) std::filesystem::remove(wave_tmp);
+    throw;
+  }
+  if (!wave_tmp.empty()) std::filesystem::rename(wave_tmp, wave.path);
   SimResult r = result_from_json(j, config);
   if (config.placement == Placement::kLsu) r.unit = measure_unit(config.converter, true);
   return r;

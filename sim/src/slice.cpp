@@ -2,6 +2,10 @@
 // (one class per NumPipeRegs variant) to the signal bundles of slice.h.
 #include "slice.h"
 
+#include <verilated_fst_sc.h>
+
+#include <stdexcept>
+
 #include "Vvapr_cast_pipe_p0.h"
 #include "Vvapr_cast_pipe_p1.h"
 #include "Vvapr_cast_pipe_p3.h"
@@ -73,6 +77,21 @@ std::unique_ptr<sc_core::sc_module> make_slice(const char* name, int pipe_regs,
     case 4: return bind_slice<Vvapr_sim_slice_p4>(name, clock, rst_n, io);
     default: return nullptr;
   }
+}
+
+template <class V>
+bool trace_if(sc_core::sc_module& slice, VerilatedFstSc& file, int levels) {
+  auto* v = dynamic_cast<V*>(&slice);
+  if (v) v->trace(&file, levels);
+  return v != nullptr;
+}
+
+void trace_slice(sc_core::sc_module& slice, VerilatedFstSc& file, int levels) {
+  if (!(trace_if<Vvapr_sim_slice_p0>(slice, file, levels) ||
+        trace_if<Vvapr_sim_slice_p1>(slice, file, levels) ||
+        trace_if<Vvapr_sim_slice_p2>(slice, file, levels) ||
+        trace_if<Vvapr_sim_slice_p4>(slice, file, levels)))
+    throw std::logic_error("trace_slice: not a model made by make_slice");
 }
 
 std::unique_ptr<sc_core::sc_module> make_cast_pipe(const char* name, int pipe_regs,

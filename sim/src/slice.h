@@ -12,6 +12,8 @@
 #include <cstdint>
 #include <memory>
 
+class VerilatedFstSc;
+
 namespace vapr::sim::detail {
 
 /// The signals around one slice; the caller drives inputs and samples outputs at the
@@ -33,6 +35,10 @@ inline constexpr std::array<int, 4> kSlicePipeRegs = {0, 1, 2, 4};
 std::unique_ptr<sc_core::sc_module> make_slice(const char* name, int pipe_regs,
                                                sc_core::sc_clock& clock,
                                                sc_core::sc_signal<bool>& rst_n, SliceIo& io);
+
+/// Adds a model made by make_slice() to `file` (every signal, `levels` scopes deep). Call after
+/// elaboration and before the file is opened.
+void trace_slice(sc_core::sc_module& slice, VerilatedFstSc& file, int levels);
 
 /// The signals around rtl/vapr_cast_pipe (TagWidth 16).
 struct CastPipeIo {

@@ -3,7 +3,11 @@
 // bit; the memory path moves the bytes the format implies and responds to its parameters.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 
 #include "vapr/core/catalog.h"
 #include "vapr/core/convert.h"
@@ -128,6 +132,64 @@ TEST(MemoryPath, TimingMovesWithBandwidthAndPipeline) {
   const SimResult sm = simulate(small("E3M4", Placement::kSm, Direction::kLoad, 8192));
   EXPECT_GT(sm.phases[0].cvt_instructions, 0u);
   EXPECT_EQ(base.phases[0].cvt_instructions, 0u);
+}
+
+// The FST header block (type 0) opens the file: 8-byte big-endian block length, then start
+// and end time, an endianness double, memory used, and the scope and variable counts; the
+// timescale exponent follows the value-change section count.
+struct FstHeader {
+  uint64_t start = 0, end = 0, scopes = 0, vars = 0;
+  int timescale = 0;
+};
+
+FstHeader read_fst_header(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  const std::vector<unsigned char> b{std::istreambuf_iterator<char>(in), {}};
+  EXPECT_GE(b.size(), 330u);
+  if (b.size() < 330 || b[0] != 0) return {};
+  auto u64 = [&](size_t at) {
+    uint64_t v = 0;
+    for (size_t i = 0; i < 8; ++i) v = v << 8 | b[at + i];
+    return v;
+  };
+  return FstHeader{u64(9), u64(17), u64(41), u64(49), static_cast<signed char>(b[73])};
+}
+
+TEST(MemoryPath, WaveRecordsEverySliceForTheRequestedCyclesAndChangesNothing) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "vapr_sim_wave_test";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  SimConfig c = small("e4m3fn", Placement::kLsu, Direction::kStoreLoad, 4096);
+  const SimResult plain = simulate(c);
+  const uint64_t cycles = 200;
+  const SimResult traced = simulate(c, {(dir / "four.fst").string(), cycles});
+  ASSERT_EQ(traced.phases.size(), plain.phases.size());
+  for (size_t i = 0; i < plain.phases.size(); ++i) EXPECT_EQ(traced.phases[i].cycles, plain.phases[i].cycles);
+  EXPECT_EQ(traced.mismatches, 0u);
+  EXPECT_FALSE(std::filesystem::exists(dir / "four.fst.tmp"));
+
+  const FstHeader four = read_fst_header(dir / "four.fst");
+  const double period = 1e-6 / c.path.sm_clock_mhz;  // seconds
+  const double end_s = double(four.end) * std::pow(10.0, four.timescale);
+  EXPECT_EQ(four.start, 0u);
+  EXPECT_LE(end_s, cycles * period * 1.0001);
+  EXPECT_GE(end_s, (cycles - 1) * period);
+  // 32 lanes of an 8-bit format are four word slices, 8 lanes one: the same signals, 4 times.
+  c.converter.lanes_per_cycle = 8;
+  simulate(c, {(dir / "one.fst").string(), cycles});
+  const FstHeader one = read_fst_header(dir / "one.fst");
+  EXPECT_GT(one.vars, 100u);
+  EXPECT_EQ(four.vars, 4 * one.vars);
+  EXPECT_EQ(four.scopes, 4 * one.scopes);
+
+  // Nothing to trace, or nowhere to write: an error and no file.
+  EXPECT_THROW(simulate(small("fp32", Placement::kNone, Direction::kLoad, 64), {(dir / "none.fst").string(), 10}),
+               ConfigError);
+  EXPECT_THROW(simulate(c, {(dir / "missing" / "x.fst").string(), 10}), Error);
+  EXPECT_THROW(simulate(c, {(dir / "zero.fst").string(), 0}), ConfigError);
+  EXPECT_FALSE(std::filesystem::exists(dir / "none.fst"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "zero.fst"));
+  std::filesystem::remove_all(dir);
 }
 
 TEST(SimConfig, RejectsWhatTheModelCannotRun) {

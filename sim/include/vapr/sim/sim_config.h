@@ -132,8 +132,18 @@ struct SimResult {
 /// sizes); throws vapr::ConfigError naming the bad setting.
 void validate(const SimConfig& config);
 
-/// Runs one configuration (in a child process); throws vapr::Error when it fails.
-SimResult simulate(const SimConfig& config);
+/// A waveform of one run: every signal of the Verilated converter slices (sim/rtl/
+/// vapr_sim_slice.sv and the rtl/ units inside) for the first `cycles` SM clock cycles, reset
+/// included, written as FST to `path` once the run has succeeded (temporary file + rename).
+/// Only runs with converter units (Placement::kLsu) have slices to trace.
+struct WaveRequest {
+  std::string path;  ///< "" = no waveform
+  uint64_t cycles = 2000;
+};
+
+/// Runs one configuration (in a child process); throws vapr::Error when it fails, and
+/// vapr::ConfigError for a bad configuration or waveform request.
+SimResult simulate(const SimConfig& config, const WaveRequest& wave = {});
 
 /// Runs one converter unit on its own for `words` words (pack when `unpack` is false).
 UnitTiming measure_unit(const ConverterConfig& converter, bool unpack, uint64_t words = 256);
