@@ -10,8 +10,12 @@
 #include "cli/options.h"
 #include "vapr/core/error.h"
 #include "vapr/core/format_name.h"
+#include "vapr/core/provenance.h"
+#include "vapr/gpu_model/converter_timing.h"
+#include "vapr/gpu_model/device_profile.h"
 #include "vapr/synth/power.h"
 #include "vapr/synth/report.h"
+#include "vapr/synth/share_report.h"
 #include "vapr/synth/sweep.h"
 
 namespace vapr::cli {
@@ -32,7 +36,50 @@ struct SynthArgs {
   std::string work_dir, rtl_dir, liberty_dir, osu_lib, report_dir;
   std::string power;  // a .f32 stimulus, "random" or "tensors"; "" = no power
   bool power_report = false;
+  bool share_report = false;
+  std::string share_inputs;             // folder with power.json, area_latency.json, sim/; "" = reports/
+  std::vector<std::string> devices;     // --share-report: profiles; empty = every shipped one
 };
+
+// --share-report: the committed figures against each device profile's die and power budget.
+void write_share(const SynthArgs& a) {
+  const std::filesystem::path inputs = a.share_inputs.empty() ? repo_root() / "reports" : std::filesystem::path(a.share_inputs);
+  const std::filesystem::path timing_file = inputs / "sim" / "converter_timing_catalog_h100_sxm5_80gb.json";
+  synth::ShareInputs in;
+  in.power_file = path_for_report(inputs / "power.json", repo_root());
+  in.area_file = path_for_report(inputs / "area_latency.json", repo_root());
+  in.timing_file = path_for_report(timing_file, repo_root());
+  in.power = synth::read_power_points(inputs / "power.json", &in.power_provenance);
+  in.configurable_area_um2 = synth::read_configurable_area(inputs / "area_latency.json");
+  const gpu_model::ConverterTiming timing = gpu_model::load_converter_timing(timing_file);
+  for (const char* name : synth::kRepresentative) {
+    const gpu_model::ConverterTimingEntry& e = timing.entry_for(core::parse_format(name));
+    if (e.pack_lanes != e.unpack_lanes)
+      throw ConfigError(fmt::format("{}: {} packs {} lanes but unpacks {}; one lane count per unit expected",
+                                    timing_file.string(), name, e.pack_lanes, e.unpack_lanes));
+    in.units.push_back({name, e.unpack_lanes, e.pack_values_per_cycle, e.unpack_values_per_cycle});
+  }
+  const std::vector<std::string> names = a.devices.empty() ? gpu_model::shipped_device_names() : a.devices;
+  for (const std::string& name : names) {
+    const gpu_model::DeviceProfile p = gpu_model::find_device_profile(name);
+    synth::ShareDevice d;
+    d.name = p.name;
+    d.description = p.description;
+    d.process = p.process;
+    d.file = path_for_report(p.file, repo_root());
+    d.sms = static_cast<int>(p.sms.value);
+    d.sm_clock_ghz = p.sm_clock_mhz.value / 1e3;
+    if (p.die_sms) d.die_sms = static_cast<int>(p.die_sms->value);
+    if (p.die_area_mm2) d.die_area_mm2 = p.die_area_mm2->value;
+    if (p.board_power_w) d.board_power_w = p.board_power_w->value;
+    in.devices.push_back(std::move(d));
+  }
+  const std::filesystem::path dir = a.report_dir.empty() ? default_output_dir("synth") : std::filesystem::path(a.report_dir);
+  in.command = "vapr synth --share-report" + (a.report_dir.empty() ? "" : " --report-dir " + a.report_dir);
+  synth::write_share_report(in, dir, dir / "synth");
+  fmt::print("wrote {0}/share.{{md,csv,json}} and {0}/synth/share_*.svg ({1} devices x {2} formats x {3} power points read)\n",
+             dir.string(), in.devices.size(), in.units.size(), in.power.size());
+}
 
 // --power: the committed tensor sample, uniform random words, or a .f32 file of FP32 values.
 synth::Stimulus stimulus_named(const std::string& name) {
@@ -57,6 +104,10 @@ void run(const SynthArgs& a) {
   if (a.pipe_regs < 0 || a.max_pipe_regs < 0) throw ConfigError("--pipe-regs/--max-pipe-regs: expected >= 0");
   if (!a.quiet) opt.progress = [](const std::string& line) { fmt::print("{}\n", line), std::fflush(stdout); };
 
+  if (a.share_report) {
+    write_share(a);
+    return;
+  }
   if (a.power_report) {
     opt.only_libraries = a.libraries;
     synth::PowerSweep sweep = synth::run_power_sweep(opt, {stimulus_named("tensors"), stimulus_named("random")});
@@ -141,6 +192,12 @@ void add_synth_command(CLI::App& app) {
   cmd->add_flag("--power-report", args->power_report,
                 "Power and energy per value of every representative encoder and decoder, tensors and random "
                 "stimuli, at 1.3 / 1.545 / 1.98 GHz: power.{md,csv,json} in --report-dir");
+  cmd->add_flag("--share-report", args->share_report,
+                "What the converters cost an SM, a die and a power budget, per device profile: share.{md,csv,json} "
+                "in --report-dir and plots in its synth/ (reads power.json, area_latency.json and "
+                "sim/converter_timing_catalog_h100_sxm5_80gb.json from --share-inputs; runs no tool)");
+  add_path_option(cmd, "--share-inputs", &args->share_inputs, "--share-report: folder of its inputs (default: reports/)");
+  cmd->add_option("--devices", args->devices, "--share-report: device profiles (default: every shipped one)");
   cmd->add_flag("--quiet", args->quiet, "No progress lines");
   cmd->callback([args] { run(*args); });
 }

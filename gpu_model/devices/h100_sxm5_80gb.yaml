@@ -14,3 +14,8 @@ max_warps_per_sm: {value: 64, source: "CUDA C++ Programming Guide, compute capab
 l2_bytes_per_cycle_per_sm: {value: 64, source: "assumption: one 64 B L2 slice port per SM per SM clock; not published, not measured"}
 l2_hit_latency_cycles: {value: 260, source: "assumption: order of published pointer-chase microbenchmarks on Hopper; not measured here"}
 dram_latency_ns: {value: 480, source: "assumption: order of published pointer-chase microbenchmarks on Hopper; not measured here"}
+# The chip, for synth's converter-cost share report (optional keys).
+process: "TSMC 4N (NVIDIA Hopper architecture whitepaper)"
+die_area_mm2: {value: 814, source: "NVIDIA Hopper architecture whitepaper: GH100, 80 billion transistors, 814 mm2"}
+die_sms: {value: 144, source: "NVIDIA Hopper architecture whitepaper: the full GH100 has 144 SMs (H100 SXM5 enables 132)"}
+board_power_w: {value: 700, source: "NVIDIA H100 datasheet: H100 SXM max thermal design power up to 700 W (configurable)"}

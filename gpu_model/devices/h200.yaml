@@ -14,3 +14,8 @@ max_warps_per_sm: {value: 64, source: "CUDA C++ Programming Guide, compute capab
 l2_bytes_per_cycle_per_sm: {value: 64, source: "assumption: one 64 B L2 slice port per SM per SM clock; not published, not measured"}
 l2_hit_latency_cycles: {value: 260, source: "assumption: as H100 (same GH100 die); not measured here"}
 dram_latency_ns: {value: 480, source: "assumption: as H100; not measured here"}
+# The chip, for synth's converter-cost share report (optional keys).
+process: "TSMC 4N (GH100, as H100)"
+die_area_mm2: {value: 814, source: "the GH100 die of H100 (NVIDIA Hopper architecture whitepaper: 814 mm2)"}
+die_sms: {value: 144, source: "NVIDIA Hopper architecture whitepaper: the full GH100 has 144 SMs"}
+board_power_w: {value: 700, source: "NVIDIA H200 datasheet: H200 SXM max thermal design power up to 700 W (configurable)"}

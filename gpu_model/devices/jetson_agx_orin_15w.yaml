@@ -13,3 +13,7 @@ max_warps_per_sm: {value: 48, source: "CUDA C++ Programming Guide, compute capab
 l2_bytes_per_cycle_per_sm: {value: 64, source: "assumption: one 64 B L2 slice port per SM per SM clock; not published, not measured"}
 l2_hit_latency_cycles: {value: 200, source: "assumption: order of published pointer-chase microbenchmarks on Ampere; not measured here"}
 dram_latency_ns: {value: 500, source: "assumption: order of published LPDDR5 SoC latencies; not measured here"}
+# The chip, for synth's converter-cost share report (optional keys).
+process: "not published by NVIDIA for the Orin SoC"
+die_sms: {value: 16, source: "NVIDIA Jetson AGX Orin Series technical brief: the Orin GPU has 2 GPCs, 8 TPCs, 16 SMs"}
+board_power_w: {value: 15, source: "NVIDIA Jetson AGX Orin power mode 15W: the module power budget (CPU, GPU, DLA, memory)"}

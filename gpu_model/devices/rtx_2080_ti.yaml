@@ -13,3 +13,8 @@ max_warps_per_sm: {value: 32, source: "CUDA C++ Programming Guide, compute capab
 l2_bytes_per_cycle_per_sm: {value: 64, source: "assumption: one 64 B L2 slice port per SM per SM clock; not published, not measured"}
 l2_hit_latency_cycles: {value: 190, source: "assumption: order of published pointer-chase microbenchmarks on Turing; not measured here"}
 dram_latency_ns: {value: 400, source: "assumption: order of published pointer-chase microbenchmarks on Turing; not measured here"}
+# The chip, for synth's converter-cost share report (optional keys).
+process: "TSMC 12 nm FFN (NVIDIA Turing architecture whitepaper)"
+die_area_mm2: {value: 754, source: "NVIDIA Turing architecture whitepaper: TU102, 18.6 billion transistors, 754 mm2"}
+die_sms: {value: 72, source: "NVIDIA Turing architecture whitepaper: the full TU102 has 72 SMs (RTX 2080 Ti enables 68)"}
+board_power_w: {value: 250, source: "NVIDIA RTX 2080 Ti reference specification: 250 W graphics card power (Founders Edition 260 W)"}

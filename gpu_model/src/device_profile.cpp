@@ -41,7 +41,18 @@ constexpr FactField kRequired[] = {
     {"l2_hit_latency_cycles", &DeviceProfile::l2_hit_latency_cycles, 1, 100000, false},
     {"dram_latency_ns", &DeviceProfile::dram_latency_ns, 1, 100000, false},
 };
-constexpr std::string_view kOptional = "measured_copy_bandwidth_gbps";
+struct OptionalFactField {
+  std::string_view key;
+  std::optional<DeviceFact> DeviceProfile::*member;
+  double lo, hi;
+  bool whole;
+};
+constexpr OptionalFactField kOptional[] = {
+    {"measured_copy_bandwidth_gbps", &DeviceProfile::measured_copy_bandwidth_gbps, kBandwidthLo, kBandwidthHi, false},
+    {"die_area_mm2", &DeviceProfile::die_area_mm2, 1, 10000, false},
+    {"die_sms", &DeviceProfile::die_sms, 1, 1024, true},
+    {"board_power_w", &DeviceProfile::board_power_w, 0.1, 10000, false},
+};
 
 [[noreturn]] void fail(const std::string& file, const YAML::Node& node, std::string_view key,
                        const std::string& what) {
@@ -103,9 +114,9 @@ DeviceProfile parse_device_profile(std::string_view text, std::string_view sourc
   const YAML::Node root = vapr::parse_yaml(text, source);
   if (!root.IsMap()) throw ConfigError(fmt::format("{}:1: expected a mapping of device facts", file));
 
-  std::set<std::string, std::less<>> known = {"schema", "name", "description",
-                                              std::string(kOptional)};
+  std::set<std::string, std::less<>> known = {"schema", "name", "description", "process"};
   for (const FactField& f : kRequired) known.insert(std::string(f.key));
+  for (const OptionalFactField& f : kOptional) known.insert(std::string(f.key));
   for (const auto& item : root) {
     const std::string key = item.first.as<std::string>();
     if (!known.count(key)) fail(file, item.first, key, "unknown key");
@@ -123,8 +134,13 @@ DeviceProfile parse_device_profile(std::string_view text, std::string_view sourc
     if (!node) fail(file, root, f.key, "missing");
     profile.*f.member = read_fact(file, node, f.key, f.lo, f.hi, f.whole);
   }
-  if (const YAML::Node node = root[std::string(kOptional)])
-    profile.measured_copy_bandwidth_gbps = read_fact(file, node, kOptional, kBandwidthLo, kBandwidthHi, false);
+  for (const OptionalFactField& f : kOptional)
+    if (const YAML::Node node = root[std::string(f.key)])
+      profile.*f.member = read_fact(file, node, f.key, f.lo, f.hi, f.whole);
+  if (root["process"]) profile.process = read_string(file, root, "process");
+  if (profile.die_sms && profile.die_sms->value < profile.sms.value)
+    fail(file, root["die_sms"], "die_sms", fmt::format("{} is fewer than the {} SMs in use (sms)",
+                                                        profile.die_sms->value, profile.sms.value));
   return profile;
 }
 

@@ -177,6 +177,16 @@ std::string section(const std::string& log, const std::string& name) {
   return log.substr(from, end == std::string::npos ? std::string::npos : end - from);
 }
 
+bool run_gnuplot(const fs::path& dir, const std::string& gnuplot, const std::string& name,
+                 const std::string& script) {
+  write_file_atomically(dir / (name + ".gp"), script);
+  const std::string cmd =
+      fmt::format("cd {} && {} '{}.gp' > '{}.gnuplot.log' 2>&1", quote(dir), quote(gnuplot), name, name);
+  if (std::system(cmd.c_str()) != 0) return false;
+  fs::remove(dir / (name + ".gnuplot.log"));
+  return true;
+}
+
 }  // namespace detail
 using namespace detail;
 

@@ -2,6 +2,8 @@
 // computed here except sums, ratios and the GPU-scale products, each with its rule stated.
 #include "vapr/synth/report.h"
 
+#include "tool_io.h"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -50,13 +52,8 @@ std::string cell(const Measurement* m, bool area) {
 
 void run_gnuplot(const ReportOptions& o, const std::string& name, const std::string& script,
                  std::vector<std::string>& notes) {
-  write_file_atomically(o.plot_dir / (name + ".gp"), script);
-  const std::string cmd = fmt::format("cd '{}' && '{}' '{}.gp' > '{}.gnuplot.log' 2>&1", o.plot_dir.string(),
-                                      o.gnuplot, name, name);
-  if (std::system(cmd.c_str()) != 0)
+  if (!detail::run_gnuplot(o.plot_dir, o.gnuplot, name, script))
     notes.push_back(fmt::format("gnuplot failed for {}.svg; see reports/synth/{}.gnuplot.log", name, name));
-  else
-    fs::remove(o.plot_dir / (name + ".gnuplot.log"));
 }
 
 }  // namespace

@@ -21,5 +21,9 @@ std::string quote(const std::filesystem::path& p);
 std::string num(double v);
 /// The text between "VAPR_SECTION name" and the next section marker ("" when absent).
 std::string section(const std::string& log, const std::string& name);
+/// Writes `name`.gp into `dir` and runs `gnuplot` on it there (the script names its output);
+/// false when gnuplot failed, its log left as `name`.gnuplot.log.
+bool run_gnuplot(const std::filesystem::path& dir, const std::string& gnuplot, const std::string& name,
+                 const std::string& script);
 
 }  // namespace vapr::synth::detail

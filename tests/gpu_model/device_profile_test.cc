@@ -39,6 +39,15 @@ TEST(DeviceProfile, PublishedFacts) {
   EXPECT_EQ(orin.sm_clock_mhz.value, 421);
   EXPECT_FALSE(orin.measured_copy_bandwidth_gbps.has_value());
   EXPECT_EQ(find_device_profile("rtx_2080_ti").sms.value, 68);
+  // The chip facts of synth's share report: optional, absent where unpublished.
+  ASSERT_TRUE(h100.die_area_mm2 && h100.die_sms && h100.board_power_w);
+  EXPECT_EQ(h100.die_area_mm2->value, 814);
+  EXPECT_EQ(h100.die_sms->value, 144);
+  EXPECT_EQ(h100.board_power_w->value, 700);
+  EXPECT_EQ(h100.process.rfind("TSMC 4N", 0), 0u);
+  EXPECT_FALSE(orin.die_area_mm2.has_value());
+  ASSERT_TRUE(orin.board_power_w.has_value());
+  EXPECT_EQ(orin.board_power_w->value, 15);
 }
 
 class BadProfile : public ::testing::Test {
@@ -79,7 +88,7 @@ class BadProfile : public ::testing::Test {
 };
 
 TEST_F(BadProfile, UnknownKey) {
-  expect_error(good() + "l3_size_mib: {value: 1, source: x}\n", ":16: key 'l3_size_mib': unknown key");
+  expect_error(good() + "l3_size_mib: {value: 1, source: x}\n", ":21: key 'l3_size_mib': unknown key");
 }
 TEST_F(BadProfile, UnknownSubKey) {
   expect_error(replace(good(), "sms: {value: 68,", "sms: {unit: SM, value: 68,"),
@@ -112,6 +121,14 @@ TEST_F(BadProfile, ImplausibleValues) {
   const size_t start = clock + std::string("sm_clock_mhz: {value: ").size();
   expect_error(text.substr(0, start) + "1e-300" + text.substr(text.find(',', start)),
                "key 'sm_clock_mhz.value': 1e-300 is not a finite number in [50, 10000]");
+}
+TEST_F(BadProfile, ChipFacts) {
+  expect_error(replace(good(), "die_sms: {value: 72,", "die_sms: {value: 64,"),
+               "key 'die_sms': 64 is fewer than the 68 SMs in use (sms)");
+  expect_error(replace(good(), "board_power_w: {value: 250,", "board_power_w: {value: .nan,"),
+               "key 'board_power_w.value': .nan is not");
+  expect_error(replace(good(), "die_area_mm2: {value: 754,", "die_area_mm2: {value: 0,"),
+               "key 'die_area_mm2.value': 0 is not");
 }
 TEST_F(BadProfile, DuplicateKey) {
   expect_error(good() + "sms: {value: 68, source: \"again\"}\n", "key 'sms' appears twice in one mapping");

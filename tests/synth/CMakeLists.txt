@@ -2,7 +2,7 @@
 if(NOT VAPR_HAVE_YOSYS)
   return()
 endif()
-vapr_add_test(synth_test flow_test.cc)
+vapr_add_test(synth_test flow_test.cc share_report_test.cc)
 target_link_libraries(synth_test PRIVATE vapr::synth)
 target_compile_definitions(synth_test PRIVATE
   VAPR_SYNTH_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"

@@ -37,6 +37,12 @@ struct DeviceProfile {
   DeviceFact l2_bytes_per_cycle_per_sm;  ///< L2 bandwidth one SM sees, bytes per SM cycle
   DeviceFact l2_hit_latency_cycles;      ///< L2 hit latency, SM cycles
   DeviceFact dram_latency_ns;            ///< DRAM access latency beyond L2, ns
+  // The chip, for the converter-cost share of an SM and of the die (synth's share report);
+  // optional, since not every vendor publishes them (Jetson Orin's die area is not).
+  std::optional<DeviceFact> die_area_mm2;   ///< the whole die as published, mm^2
+  std::optional<DeviceFact> die_sms;        ///< SMs on the full die (a product may enable fewer)
+  std::optional<DeviceFact> board_power_w;  ///< TDP / power limit of this product or power mode, W
+  std::string process;                      ///< foundry process as published ("" = not given)
 
   /// L2 capacity in bytes.
   double l2_bytes() const { return l2_size_mib.value * 1024.0 * 1024.0; }

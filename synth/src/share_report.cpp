@@ -1,0 +1,319 @@
+// The converter-cost share report (share_report.h): reads the committed power and area
+// figures, multiplies them by the converters an SM needs, and sets them against each device's
+// die and power budget. The rules are in share_report.h and printed in the report.
+#include "vapr/synth/share_report.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "tool_io.h"
+#include "vapr/core/atomic_file.h"
+#include "vapr/core/document.h"
+#include "vapr/core/error.h"
+#include "vapr/core/format_name.h"
+#include "vapr/core/provenance.h"
+#include "vapr/synth/sweep.h"
+
+namespace vapr::synth {
+namespace fs = std::filesystem;
+using json = nlohmann::ordered_json;
+
+namespace {
+
+// The clock OpenSTA's power points were taken at for the dynamic energy per value (any of the
+// three gives the same energy: the activity is per cycle, so dynamic power scales with it).
+constexpr double kEnergyClockGhz = kClockTargets.back().ghz;
+constexpr const char* kStimulus = "tensors";
+
+[[noreturn]] void fail(const fs::path& file, const std::string& pointer, const std::string& what) {
+  throw ConfigError(fmt::format("{}: {}: {}", file.string(), pointer, what));
+}
+
+const json& member(const fs::path& file, const json& j, const std::string& pointer, const char* key) {
+  if (!j.is_object() || !j.contains(key)) fail(file, pointer + "/" + key, "missing");
+  return j.at(key);
+}
+
+double number(const fs::path& file, const json& j, const std::string& pointer, const char* key) {
+  const json& v = member(file, j, pointer, key);
+  if (!v.is_number() || !std::isfinite(v.get<double>()) || v.get<double>() < 0)
+    fail(file, pointer + "/" + key, fmt::format("{} is not a finite number >= 0", v.dump()));
+  return v.get<double>();
+}
+
+std::string text(const fs::path& file, const json& j, const std::string& pointer, const char* key) {
+  const json& v = member(file, j, pointer, key);
+  if (!v.is_string()) fail(file, pointer + "/" + key, fmt::format("{} is not a string", v.dump()));
+  return v.get<std::string>();
+}
+
+json parse_file(const fs::path& file) {
+  try {
+    return json::parse(read_text_file(file));
+  } catch (const json::parse_error& e) {
+    throw ConfigError(fmt::format("{}: not JSON: {}", file.string(), e.what()));
+  }
+}
+
+const PowerPoint* find_point(const ShareInputs& in, const std::string& lib, const char* unit, const std::string& format) {
+  for (const PowerPoint& p : in.power)
+    if (p.library == lib && p.unit == unit && p.format == format && p.stimulus == kStimulus &&
+        p.clock_ghz == kEnergyClockGhz)
+      return &p;
+  return nullptr;
+}
+
+/// Dynamic energy per converted value, J (one value a cycle at the point's clock).
+double dynamic_joules(const PowerPoint& p) { return p.power.dynamic_w() / (p.clock_ghz * 1e9); }
+
+/// One row: a library's units for one format on one device.
+struct Row {
+  std::string device, library, format;
+  int width = 0, lanes = 0;
+  double area_sm_um2 = 0, store_w_sm = 0, load_w_sm = 0;
+  std::optional<double> die_mm2, die_share, store_w_die, board_share;
+  double load_w_die = 0;
+};
+
+std::string opt(const std::optional<double>& v, const char* spec = "{:.3g}") {
+  return v ? fmt::format(fmt::runtime(spec), *v) : std::string("-");
+}
+std::string pct(const std::optional<double>& v) { return v ? fmt::format("{:.3g}%", 100 * *v) : std::string("-"); }
+json jopt(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
+
+Row make_row(const ShareDevice& d, const ShareUnit& u, const std::string& lib, const PowerPoint& enc,
+             const PowerPoint& dec) {
+  Row r;
+  r.device = d.name;
+  r.library = lib;
+  r.format = u.format;
+  r.width = core::parse_format(u.format).width();
+  r.lanes = u.lanes;
+  const double hz = d.sm_clock_ghz * 1e9;
+  const double leakage = u.lanes * (enc.power.leakage_w + dec.power.leakage_w);
+  r.area_sm_um2 = u.lanes * (enc.area_um2 + dec.area_um2);
+  r.store_w_sm = u.store_values_per_cycle * hz * dynamic_joules(enc) + leakage;
+  r.load_w_sm = u.load_values_per_cycle * hz * dynamic_joules(dec) + leakage;
+  if (d.die_sms) r.die_mm2 = r.area_sm_um2 * *d.die_sms * 1e-6;
+  if (r.die_mm2 && d.die_area_mm2) r.die_share = *r.die_mm2 / *d.die_area_mm2;
+  r.store_w_die = r.store_w_sm * d.sms;
+  r.load_w_die = r.load_w_sm * d.sms;
+  if (d.board_power_w) r.board_share = *r.store_w_die / *d.board_power_w;
+  return r;
+}
+
+}  // namespace
+
+std::vector<PowerPoint> read_power_points(const fs::path& file, std::string* provenance) {
+  const json j = parse_file(file);
+  if (text(file, j, "", "schema") != "vapr.power/1")
+    fail(file, "/schema", fmt::format("'{}' (expected 'vapr.power/1')", j.at("schema").get<std::string>()));
+  if (provenance) {
+    const json& p = member(file, j, "", "provenance");
+    *provenance = fmt::format("`{}` (revision {}, {})", text(file, p, "/provenance", "command"),
+                              text(file, p, "/provenance", "revision"), text(file, p, "/provenance", "time"));
+  }
+  const json& points = member(file, j, "", "points");
+  if (!points.is_array()) fail(file, "/points", "expected an array");
+  std::vector<PowerPoint> out;
+  for (size_t i = 0; i < points.size(); ++i) {
+    const std::string at = fmt::format("/points/{}", i);
+    const json& p = points[i];
+    PowerPoint q;
+    q.library = text(file, p, at, "library");
+    q.unit = text(file, p, at, "unit");
+    q.format = text(file, p, at, "format");
+    q.stimulus = text(file, p, at, "stimulus");
+    q.clock_ghz = number(file, p, at, "clock_ghz");
+    q.area_um2 = number(file, p, at, "area_um2");
+    q.power.internal_w = number(file, p, at, "internal_w");
+    q.power.switching_w = number(file, p, at, "switching_w");
+    q.power.leakage_w = number(file, p, at, "leakage_w");
+    q.power.total_w = number(file, p, at, "total_w");
+    q.power.clock_ghz = q.clock_ghz;
+    if (q.clock_ghz <= 0) fail(file, at + "/clock_ghz", "expected a positive clock");
+    out.push_back(std::move(q));
+  }
+  return out;
+}
+
+std::optional<double> read_configurable_area(const fs::path& file) {
+  const json j = parse_file(file);
+  if (!j.contains("configurable_vs_fixed")) return std::nullopt;
+  return number(file, j.at("configurable_vs_fixed"), "/configurable_vs_fixed", "configurable_um2");
+}
+
+void write_share_report(const ShareInputs& in, const fs::path& dir, const fs::path& plot_dir, const std::string& gnuplot) {
+  std::vector<std::string> libraries;
+  for (const PowerPoint& p : in.power)
+    if (std::find(libraries.begin(), libraries.end(), p.library) == libraries.end()) libraries.push_back(p.library);
+  if (libraries.empty()) throw ConfigError(fmt::format("{}: no power points", in.power_file));
+
+  std::vector<Row> rows;
+  for (const ShareDevice& d : in.devices) {
+    if (d.sm_clock_ghz <= 0 || d.sms <= 0) throw ConfigError(fmt::format("{}: no SM clock or SM count", d.file));
+    for (const std::string& lib : libraries)
+      for (const ShareUnit& u : in.units) {
+        const PowerPoint* enc = find_point(in, lib, "encode", u.format);
+        const PowerPoint* dec = find_point(in, lib, "decode", u.format);
+        if (!enc || !dec)
+          throw ConfigError(fmt::format("{}: no {} encode and decode power of {} at {} GHz ({} stimulus)", in.power_file,
+                                        lib, u.format, kEnergyClockGhz, kStimulus));
+        rows.push_back(make_row(d, u, lib, *enc, *dec));
+      }
+  }
+  const int configurable_lanes =
+      in.units.empty() ? 0 : std::max_element(in.units.begin(), in.units.end(), [](const ShareUnit& a, const ShareUnit& b) {
+                               return a.lanes < b.lanes;
+                             })->lanes;
+
+  std::string md = fmt::format(
+      "# What the converters cost an SM, a die and a power budget\n\n"
+      "Generated by `{}` ({}, {}). Nothing is typed in: each figure below is arithmetic on\n\n"
+      "- power and area of the unpipelined fixed encoders and decoders: `{}`, from {} (OpenSTA `report_power`, "
+      "`{}` stimulus, dynamic energy per value taken at {} GHz);\n"
+      "- the configurable unit's area (ASAP7): `{}`;\n"
+      "- converters per SM and sustained values per cycle: the SystemC model's converter unit at the load/store "
+      "path's 32 FP32 values a cycle, `{}` (the unit measured on its own, which does not depend on the device);\n"
+      "- die area, SMs and power budget: the device profiles (`gpu_model/devices/*.yaml`, each with its source).\n\n"
+      "Rules (stated, not measured):\n\n"
+      "- converters per SM = the unit's lanes: one encoder (stores) and one decoder (loads) per lane;\n"
+      "- power = sustained values/cycle x SM clock x dynamic energy per value + lanes x leakage; *store* is every "
+      "value an encode (the dearer direction), *load* every value a decode; per die = per SM x the SMs in use, all "
+      "converting at full rate, a worst case no kernel reaches;\n"
+      "- per die area = per SM x the full die's SMs (disabled SMs carry the units too). No vendor publishes an SM's "
+      "area; die area / SMs is an upper bound on it (the die also holds L2, memory controllers and I/O), so the "
+      "converters' share of one SM is at least their share of the die;\n"
+      "- the libraries are not the dies' processes: ASAP7 is a 7 nm predictive kit, Nangate45 a 45 nm open library, "
+      "OSU 0.18 um a 180 nm one; each device's process is printed beside it. The shares are an order of magnitude, "
+      "not a prediction of any chip, and they are of unpipelined netlists (pipeline registers would add flops).\n",
+      in.command, git_revision(), utc_timestamp(), in.power_file, in.power_provenance, kStimulus, kEnergyClockGhz,
+      in.area_file, in.timing_file);
+
+  for (const ShareDevice& d : in.devices) {
+    md += fmt::format(
+        "\n## {} ({})\n\n{} SMs in use of {} on the die, {} GHz; die {}; power budget {}; process: {}.\n\n"
+        "| library | format | bits | converters/SM | area/SM um^2 | per die mm^2 | of the die (<= of an SM) | "
+        "store W/SM | store W die | of the power budget | load W die |\n|---|---|---|---|---|---|---|---|---|---|---|\n",
+        d.description, d.name, d.sms, d.die_sms ? std::to_string(*d.die_sms) : "?", d.sm_clock_ghz,
+        d.die_area_mm2 ? fmt::format("{} mm^2", *d.die_area_mm2) : "area not published",
+        d.board_power_w ? fmt::format("{} W", *d.board_power_w) : "not given", d.process.empty() ? "not given" : d.process);
+    for (const Row& r : rows)
+      if (r.device == d.name)
+        md += fmt::format("| {} | {} | {} | {} | {:.4g} | {} | {} | {:.3g} | {:.3g} | {} | {:.3g} |\n", r.library,
+                          r.format, r.width, r.lanes, r.area_sm_um2, opt(r.die_mm2), pct(r.die_share),
+                          r.store_w_sm, *r.store_w_die, pct(r.board_share), r.load_w_die);
+    if (in.configurable_area_um2) {
+      const double sm_um2 = configurable_lanes * *in.configurable_area_um2;
+      std::optional<double> die_mm2, die_share;
+      if (d.die_sms) die_mm2 = sm_um2 * *d.die_sms * 1e-6;
+      if (die_mm2 && d.die_area_mm2) die_share = *die_mm2 / *d.die_area_mm2;
+      md += fmt::format("| asap7 | vapr_cast_multi (every format, one direction a cycle) | any | {} | {:.4g} | {} | {} | "
+                        "not measured | | | |\n",
+                        configurable_lanes, sm_um2, opt(die_mm2), pct(die_share));
+    }
+  }
+
+  // CSV and JSON carry every row; the plots show ASAP7, the library nearest the dies' nodes.
+  std::string csv = "device,library,format,width_bits,converters_per_sm,area_per_sm_um2,area_per_die_mm2,"
+                    "share_of_die,store_w_per_sm,store_w_per_die,share_of_power_budget,"
+                    "load_w_per_sm,load_w_per_die\n";
+  auto cnum = [](const std::optional<double>& v) { return v ? fmt::format("{:.6g}", *v) : std::string(); };
+  json j;
+  j["schema"] = "vapr.converter-share/1";
+  j["provenance"] = {{"command", in.command}, {"revision", git_revision()}, {"time", utc_timestamp()},
+                     {"machine", cpu_description()}};
+  j["inputs"] = {{"power", in.power_file}, {"power_provenance", in.power_provenance}, {"area", in.area_file},
+                 {"converter_timing", in.timing_file}, {"stimulus", kStimulus}, {"energy_clock_ghz", kEnergyClockGhz}};
+  j["devices"] = json::array();
+  for (const ShareDevice& d : in.devices)
+    j["devices"].push_back({{"name", d.name}, {"description", d.description}, {"file", d.file}, {"sms", d.sms},
+                            {"die_sms", d.die_sms ? json(*d.die_sms) : json(nullptr)}, {"sm_clock_ghz", d.sm_clock_ghz},
+                            {"die_area_mm2", jopt(d.die_area_mm2)}, {"board_power_w", jopt(d.board_power_w)},
+                            {"process", d.process}});
+  j["units"] = json::array();
+  for (const ShareUnit& u : in.units)
+    j["units"].push_back({{"format", u.format}, {"lanes", u.lanes}, {"store_values_per_cycle", u.store_values_per_cycle},
+                          {"load_values_per_cycle", u.load_values_per_cycle}});
+  j["rows"] = json::array();
+  for (const Row& r : rows) {
+    csv += fmt::format("{},{},{},{},{},{:.6g},{},{},{:.6g},{:.6g},{},{:.6g},{:.6g}\n", r.device, r.library, r.format,
+                       r.width, r.lanes, r.area_sm_um2, cnum(r.die_mm2), cnum(r.die_share),
+                       r.store_w_sm, *r.store_w_die, cnum(r.board_share), r.load_w_sm, r.load_w_die);
+    j["rows"].push_back({{"device", r.device}, {"library", r.library}, {"format", r.format}, {"width_bits", r.width},
+                         {"converters_per_sm", r.lanes}, {"area_per_sm_um2", r.area_sm_um2},
+                         {"area_per_die_mm2", jopt(r.die_mm2)},
+                         {"share_of_die", jopt(r.die_share)}, {"store_w_per_sm", r.store_w_sm},
+                         {"store_w_per_die", *r.store_w_die}, {"share_of_power_budget", jopt(r.board_share)},
+                         {"load_w_per_sm", r.load_w_sm}, {"load_w_per_die", r.load_w_die}});
+  }
+  if (in.configurable_area_um2)
+    j["configurable"] = {{"area_um2", *in.configurable_area_um2}, {"converters_per_sm", configurable_lanes},
+                         {"area_per_sm_um2", configurable_lanes * *in.configurable_area_um2}, {"power", nullptr}};
+
+  // Plots: share of the die (area) and of the power budget (store) against format width, ASAP7.
+  fs::create_directories(plot_dir);
+  std::vector<const ShareDevice*> with_die, with_budget;
+  for (const ShareDevice& d : in.devices) {
+    if (d.die_area_mm2 && d.die_sms) with_die.push_back(&d);
+    if (d.board_power_w) with_budget.push_back(&d);
+  }
+  auto data = [&](const std::vector<const ShareDevice*>& devices, bool area) {
+    std::string dat = "# format(bits)";
+    for (const ShareDevice* d : devices) dat += " " + d->name;
+    if (area && in.configurable_area_um2)
+      for (const ShareDevice* d : devices) dat += " " + d->name + "_configurable";
+    dat += "\n";
+    for (const ShareUnit& u : in.units) {
+      dat += fmt::format("\"{} ({})\"", u.format, core::parse_format(u.format).width());
+      for (const ShareDevice* d : devices)
+        for (const Row& r : rows)
+          if (r.device == d->name && r.library == "asap7" && r.format == u.format)
+            dat += fmt::format(" {:.6g}", 100 * (area ? *r.die_share : *r.board_share));
+      if (area && in.configurable_area_um2)
+        for (const ShareDevice* d : devices)
+          dat += fmt::format(" {:.6g}", 100 * configurable_lanes * *in.configurable_area_um2 * *d->die_sms * 1e-6 /
+                                            *d->die_area_mm2);
+      dat += "\n";
+    }
+    return dat;
+  };
+  auto plot = [&](const std::string& name, const std::vector<const ShareDevice*>& devices, bool area,
+                  const std::string& title, const std::string& ylabel) {
+    if (devices.empty() || std::none_of(libraries.begin(), libraries.end(), [](const std::string& l) { return l == "asap7"; }))
+      return std::string();
+    write_file_atomically(plot_dir / (name + ".dat"), data(devices, area));
+    std::string script = fmt::format(
+        "set terminal svg size 900,520 dynamic font 'sans,11'\nset output '{0}.svg'\nset title '{1}'\n"
+        "set termoption noenhanced\nset ylabel '{2}'\nset xlabel 'format (bits)'\nset logscale y\nset grid\nset key outside right\n"
+        "set xtics rotate by -30\nplot ",
+        name, title, ylabel);
+    int column = 2;
+    for (const ShareDevice* d : devices)
+      script += fmt::format("'{}.dat' using 0:{}:xtic(1) with linespoints title '{}', ", name, column++, d->name);
+    if (area && in.configurable_area_um2)
+      for (const ShareDevice* d : devices)
+        script += fmt::format("'{}.dat' using 0:{} with lines dashtype 2 title '{} configurable', ", name, column++, d->name);
+    script.resize(script.size() - 2);
+    script += "\n";
+    return detail::run_gnuplot(plot_dir, gnuplot, name, script) ? name + ".svg"
+                                                                 : name + ".svg (gnuplot failed, see its .gnuplot.log)";
+  };
+  const std::string area_svg = plot("share_area_vs_width", with_die, true,
+                                    "ASAP7 converters (encoder + decoder per lane) as a share of the die", "% of die area");
+  const std::string power_svg =
+      plot("share_power_vs_width", with_budget, false, "ASAP7 encoders at full store rate as a share of the power budget",
+           "% of board / module power");
+  md += fmt::format("\nPlots (ASAP7): {}, {} in `{}`. Every row, Nangate45 and OSU 0.18 um included: `share.csv`, "
+                    "`share.json`.\n",
+                    area_svg.empty() ? "-" : area_svg, power_svg.empty() ? "-" : power_svg, plot_dir.filename().string());
+  fs::create_directories(dir);
+  write_file_atomically(dir / "share.md", md);
+  write_file_atomically(dir / "share.csv", csv);
+  write_file_atomically(dir / "share.json", j.dump(1) + "\n");
+}
+
+}  // namespace vapr::synth

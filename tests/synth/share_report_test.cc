@@ -1,0 +1,118 @@
+// Tests of synth's share report (share_report.h): the stated rules on hand-made inputs, and
+// the readers' errors on bad input files.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "vapr/core/document.h"
+#include "vapr/core/error.h"
+#include "vapr/synth/share_report.h"
+
+namespace vapr::synth {
+namespace {
+namespace fs = std::filesystem;
+
+PowerPoint point(const char* unit, double area, double dynamic_w, double leakage_w) {
+  PowerPoint p;
+  p.library = "asap7";
+  p.unit = unit;
+  p.format = "E4M3";
+  p.stimulus = "tensors";
+  p.clock_ghz = p.power.clock_ghz = 1.98;
+  p.area_um2 = area;
+  p.power.internal_w = dynamic_w;
+  p.power.leakage_w = leakage_w;
+  p.power.total_w = dynamic_w + leakage_w;
+  return p;
+}
+
+fs::path fresh_dir(const char* name) {
+  const fs::path dir = fs::temp_directory_path() / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+TEST(SynthShare, FiguresFollowTheStatedRules) {
+  ShareInputs in;
+  in.power = {point("encode", 20, 0.198, 1e-6), point("decode", 5, 0.0198, 2e-6)};
+  in.units = {{"E4M3", 32, 30, 31}};
+  in.configurable_area_um2 = 100;
+  ShareDevice d;
+  d.name = "chip";
+  d.description = "a chip";
+  d.sms = 100;
+  d.die_sms = 128;
+  d.sm_clock_ghz = 1.0;
+  d.die_area_mm2 = 500;
+  d.board_power_w = 300;
+  ShareDevice no_die = d;
+  no_die.name = "module";
+  no_die.die_area_mm2.reset();
+  in.devices = {d, no_die};
+  const fs::path dir = fresh_dir("vapr_share_test");
+  write_share_report(in, dir, dir / "plots", "true");  // `true` stands in for gnuplot
+  const nlohmann::json j = nlohmann::json::parse(read_text_file(dir / "share.json"));
+  ASSERT_EQ(j["rows"].size(), 2u);
+  const nlohmann::json& r = j["rows"][0];
+  EXPECT_DOUBLE_EQ(r["area_per_sm_um2"].get<double>(), 32 * 25.0);
+  EXPECT_DOUBLE_EQ(r["area_per_die_mm2"].get<double>(), 32 * 25.0 * 128 * 1e-6);
+  EXPECT_DOUBLE_EQ(r["share_of_die"].get<double>(), 32 * 25.0 * 128 * 1e-6 / 500);
+  // Store: 30 values a cycle at 1 GHz, 0.1 nJ... = 0.198 W / 1.98e9 = 1e-10 J per value.
+  const double leakage = 32 * 3e-6;
+  EXPECT_NEAR(r["store_w_per_sm"].get<double>(), 30 * 1e9 * 1e-10 + leakage, 1e-12);
+  EXPECT_NEAR(r["load_w_per_sm"].get<double>(), 31 * 1e9 * 1e-11 + leakage, 1e-12);
+  EXPECT_NEAR(r["store_w_per_die"].get<double>(), 100 * (3 + leakage), 1e-9);
+  EXPECT_NEAR(r["share_of_power_budget"].get<double>(), 100 * (3 + leakage) / 300, 1e-12);
+  // Without a published die area there is no area share, but the power share stays.
+  EXPECT_TRUE(j["rows"][1]["share_of_die"].is_null());
+  EXPECT_FALSE(j["rows"][1]["share_of_power_budget"].is_null());
+  EXPECT_DOUBLE_EQ(j["configurable"]["area_per_sm_um2"].get<double>(), 3200);
+  const std::string md = read_text_file(dir / "share.md");
+  EXPECT_NE(md.find("area not published"), std::string::npos);
+  EXPECT_NE(md.find("| asap7 | E4M3 | 8 | 32 | 800 |"), std::string::npos) << md;
+
+  // A format without power points is an error naming the power file, not a row of zeros.
+  in.units.push_back({"E5M2", 32, 32, 32});
+  in.power_file = "power.json";
+  EXPECT_THROW(write_share_report(in, dir, dir / "plots", "true"), ConfigError);
+  fs::remove_all(dir);
+}
+
+TEST(SynthShare, ReadersNameTheFileAndTheField) {
+  const fs::path dir = fresh_dir("vapr_share_read_test");
+  auto write = [&](const char* name, const std::string& text) {
+    std::ofstream(dir / name) << text;
+    return dir / name;
+  };
+  const std::string good_point =
+      R"({"library":"asap7","unit":"encode","format":"E4M3","stimulus":"tensors","clock_ghz":1.98,"area_um2":27,)"
+      R"("internal_w":0.05,"switching_w":0.02,"leakage_w":4e-8,"total_w":0.07})";
+  std::string provenance;
+  const auto points = read_power_points(
+      write("ok.json", R"({"schema":"vapr.power/1","provenance":{"command":"c","revision":"r","time":"t"},"points":[)" +
+                           good_point + "]}"),
+      &provenance);
+  ASSERT_EQ(points.size(), 1u);
+  EXPECT_DOUBLE_EQ(points[0].power.dynamic_w(), 0.07);
+  EXPECT_EQ(provenance, "`c` (revision r, t)");
+  try {
+    read_power_points(write("bad.json", R"({"schema":"vapr.power/1","points":[{"library":"asap7"}]})"));
+    ADD_FAILURE();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.json: /points/0/unit: missing"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(read_power_points(write("schema.json", R"({"schema":"vapr.area/1","points":[]})")), ConfigError);
+  EXPECT_THROW(read_power_points(write("trunc.json", R"({"schema":"vapr.po)")), ConfigError);
+  EXPECT_THROW(read_power_points(write("neg.json", R"({"schema":"vapr.power/1","points":[)" +
+                                                       std::string(good_point).replace(good_point.find("27"), 2, "-1") + "]}")),
+               ConfigError);
+  EXPECT_EQ(read_configurable_area(write("area.json", R"({"configurable_vs_fixed":{"configurable_um2":165.6}})")), 165.6);
+  EXPECT_FALSE(read_configurable_area(write("noarea.json", "{}")).has_value());
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace vapr::synth
