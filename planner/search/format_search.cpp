@@ -20,6 +20,7 @@
 #include "vapr/core/format_name.h"
 #include "vapr/core/provenance.h"
 #include "vapr/gpu_model/converter_timing.h"
+#include "vapr/gpu_model/launch_fit.h"
 #include "vapr/gpu_model/simulation.h"
 #include "vapr/gpu_model/traffic_model.h"
 
@@ -273,8 +274,14 @@ double predicted_speedup(const Genome& genome, const std::filesystem::path& fp32
   const std::filesystem::path table =
       vapr::data_dir().parent_path() / "reports" / "sim" / "converter_timing_catalog_h100_sxm5_80gb.json";
   if (std::filesystem::exists(table)) options.converter = gpu_model::load_converter_timing(table).cost_for(config);
+  // The same fixed time per call as `vapr simulate` by default: the committed launch fit.
+  const std::filesystem::path fit = vapr::data_dir().parent_path() / "reports" / "validation" / "launch" / "fit.json";
+  const bool fitted = std::filesystem::exists(fit);
+  if (fitted) options.fixed_us_by_kernel = gpu_model::read_launch_fit(fit);
   const gpu_model::TrafficModel model(t.measured_on, t.measured_on, options);
-  if (on) *on = fmt::format("{} ({})", t.measured_on.name, fp32_trace.filename().string());
+  if (on)
+    *on = fmt::format("{} ({}; {})", t.measured_on.name, fp32_trace.filename().string(),
+                      fitted ? "launch fit reports/validation/launch/fit.json" : "constant launch time");
   return model.predict(t.trace, config).speedup();
 }
 
