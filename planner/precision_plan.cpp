@@ -31,6 +31,7 @@ uint64_t tensor_capacity_bytes(int batch, int horizon, int spheres) {
 PrecisionPlan make_precision_plan(const std::vector<SliceConfig>& slices, int batch, int horizon, int spheres,
                                   uint64_t seed) {
   if (slices.empty()) throw ConfigError("precision plan: no configuration given");
+  for (const SliceConfig& slice : slices) core::require_element_formats(slice.config, "precision plan");
   if (slices.size() > static_cast<size_t>(kMaxSlices))
     throw ConfigError(fmt::format("precision plan: {} configurations, at most {} per launch", slices.size(), kMaxSlices));
   if (batch < static_cast<int>(slices.size()))

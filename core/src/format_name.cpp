@@ -114,6 +114,11 @@ BlockFormat parse_block_format(std::string_view text) {
   throw ConfigError(fmt::format("block format '{}': {}. {}", text, what, block_format_grammar_help()));
 }
 
+bool is_block_format_name(std::string_view text) {
+  const std::string lowered = lower(text);
+  return lowered.rfind("mxfp", 0) == 0 || lowered.rfind("nvfp", 0) == 0;
+}
+
 std::string block_format_name(const BlockFormat& format) {
   for (const NamedBlockFormat& entry : kBlockFormats)
     if (format == entry.format) return std::string(entry.name);

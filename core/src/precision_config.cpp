@@ -12,6 +12,7 @@
 #include "vapr/core/document.h"
 #include "vapr/core/error.h"
 #include "vapr/core/format_name.h"
+#include "vapr/core/pack.h"
 
 namespace vapr::core {
 namespace {
@@ -44,7 +45,13 @@ class ConfigBuilder {
     if (index < 0)
       fail(where, fmt::format("unknown tensor '{}' (expected one of: {})", tensor, tensor_list()));
     try {
-      config_.formats[index] = parse_format(format);
+      if (is_block_format_name(format)) {
+        config_.blocks[index] = parse_block_format(format);
+        config_.formats[index] = config_.blocks[index]->element;
+      } else {
+        config_.blocks[index].reset();
+        config_.formats[index] = parse_format(format);
+      }
     } catch (const ConfigError& e) {
       fail(where, fmt::format("tensor '{}': {}", tensor, e.what()));
     }
@@ -154,8 +161,32 @@ std::string precision_config_to_json(const PrecisionConfig& config) {
   out["schema"] = kPrecisionSchema;
   out["name"] = config.name;
   for (size_t i = 0; i < kTensorCount; ++i)
-    out["tensors"][std::string(kTensorNames[i])] = format_name(config.formats[i]);
+    out["tensors"][std::string(kTensorNames[i])] = config.format_name_of(static_cast<Tensor>(i));
   return out.dump(2) + "\n";
+}
+
+size_t PrecisionConfig::storage_bytes(Tensor t, size_t count) const {
+  if (const auto& b = block(t)) return b->packed_bytes(count);
+  return packed_bytes(count, format(t));
+}
+
+double PrecisionConfig::bits_per_value(Tensor t) const {
+  if (const auto& b = block(t)) return b->bits_per_value();
+  return 32.0 / format(t).values_per_word();  // floor(32 / width) codes a word (pack.h)
+}
+
+std::string PrecisionConfig::format_name_of(Tensor t) const {
+  if (const auto& b = block(t)) return block_format_name(*b);
+  return format_name(format(t));
+}
+
+void require_element_formats(const PrecisionConfig& config, std::string_view who) {
+  for (size_t i = 0; i < kTensorCount; ++i)
+    if (config.blocks[i])
+      throw ConfigError(fmt::format(
+          "{}: configuration '{}' stores {} as {}, a block-scaled format; only the traffic model prices block "
+          "formats so far (vapr simulate); the planner converts value by value and cannot apply a block's scale",
+          who, config.name, kTensorNames[i], block_format_name(*config.blocks[i])));
 }
 
 }  // namespace vapr::core

@@ -99,6 +99,10 @@ std::string placement_name(Placement p) { return p == Placement::kLoadStoreUnit 
 double bytes_in(double elements, const core::FpFormat& f) {
   return static_cast<double>(core::packed_bytes(static_cast<size_t>(elements), f));
 }
+/// Tensor `t` under `config`, a block format's scales included.
+double bytes_in(double elements, const core::PrecisionConfig& config, core::Tensor t) {
+  return static_cast<double>(config.storage_bytes(t, static_cast<size_t>(elements)));
+}
 
 // ---- gnuplot ---------------------------------------------------------------------------------
 
@@ -357,7 +361,7 @@ void write_tensor_sizes(const SimulationResult& r, const SimulationReportOptions
     csv += fmt::format("{},{},{},{},{},{}", r.inputs.traces[f.trace].label, phase_name(f.phase),
                        core::tensor_name(f.tensor), f.seeds, f.elements, bytes_in(f.elements, core::kFp32));
     for (const SimulationConfig& c : r.inputs.configs)
-      csv += fmt::format(",{}", bytes_in(static_cast<double>(f.elements), c.config.format(f.tensor)));
+      csv += fmt::format(",{}", bytes_in(static_cast<double>(f.elements), c.config, f.tensor));
     csv += "\n";
   }
   write_output(o, files, "tensor_sizes.csv", csv);
@@ -365,7 +369,7 @@ void write_tensor_sizes(const SimulationResult& r, const SimulationReportOptions
   for (const SweepPoint& s : r.sweep) {
     sweep += fmt::format("{},{},{},{},{}", phase_name(s.phase), core::tensor_name(s.tensor), s.seeds, s.elements,
                          bytes_in(s.elements, core::kFp32));
-    for (const SimulationConfig& c : r.inputs.configs) sweep += fmt::format(",{}", bytes_in(s.elements, c.config.format(s.tensor)));
+    for (const SimulationConfig& c : r.inputs.configs) sweep += fmt::format(",{}", bytes_in(s.elements, c.config, s.tensor));
     sweep += "\n";
   }
   write_output(o, files, "tensor_sizes_sweep.csv", sweep);
@@ -392,7 +396,7 @@ void write_tensor_sizes(const SimulationResult& r, const SimulationReportOptions
       std::map<int, double> total;
       for (const SweepPoint& s : r.sweep)
         if (static_cast<int>(s.phase) == phase)
-          total[s.seeds] += bytes_in(s.elements, c < 0 ? core::kFp32 : r.inputs.configs[c].config.format(s.tensor));
+          total[s.seeds] += c < 0 ? bytes_in(s.elements, core::kFp32) : bytes_in(s.elements, r.inputs.configs[c].config, s.tensor);
       const std::string which = c < 0 ? "FP32" : config_name(r, static_cast<size_t>(c));
       dat += fmt::format("# {} five tensors, {}: seeds MiB\n", core::kPhaseNames[phase], which);
       for (const auto& [seeds, bytes] : total) dat += fmt::format("{} {:.6g}\n", seeds, bytes / kMiB);
@@ -495,7 +499,7 @@ std::string markdown(const SimulationResult& r, const SimulationReportOptions& o
   out("\n");
   for (const SimulationConfig& c : in.configs) {
     out("| {} | {} |", c.config.name, c.file.empty() ? "-" : path_for_report(c.file, o.path_base));
-    for (const core::FpFormat& f : c.config.formats) out(" {} |", core::format_name(f));
+    for (size_t t = 0; t < core::kTensorCount; ++t) out(" {} |", c.config.format_name_of(static_cast<core::Tensor>(t)));
     out(" {:g} | {:g} | {:g} |\n", c.converter.latency_cycles, c.converter.values_per_cycle_per_sm,
         c.converter.sm_issue_slots_per_value);
   }
@@ -623,7 +627,7 @@ std::string markdown(const SimulationResult& r, const SimulationReportOptions& o
     out("| {} | {} | {} | {} | {} | {:.3f} |", in.traces[f.trace].label, phase_name(f.phase), core::tensor_name(f.tensor),
         f.seeds ? std::to_string(f.seeds) : "-", f.elements, bytes_in(static_cast<double>(f.elements), core::kFp32) / kMiB);
     for (const SimulationConfig& c : in.configs)
-      out(" {:.3f} |", bytes_in(static_cast<double>(f.elements), c.config.format(f.tensor)) / kMiB);
+      out(" {:.3f} |", bytes_in(static_cast<double>(f.elements), c.config, f.tensor) / kMiB);
     out("\n");
   }
   if (!r.sweep.empty()) {
@@ -637,7 +641,7 @@ std::string markdown(const SimulationResult& r, const SimulationReportOptions& o
       auto& t = totals[{static_cast<int>(s.phase), s.seeds}];
       t.resize(in.configs.size() + 1, 0.0);
       t[0] += bytes_in(s.elements, core::kFp32);
-      for (size_t c = 0; c < in.configs.size(); ++c) t[c + 1] += bytes_in(s.elements, in.configs[c].config.format(s.tensor));
+      for (size_t c = 0; c < in.configs.size(); ++c) t[c + 1] += bytes_in(s.elements, in.configs[c].config, s.tensor);
     }
     for (const auto& [key, t] : totals) {
       out("| {} | {} |", core::kPhaseNames[key.first], key.second);
@@ -684,7 +688,7 @@ Json result_json(const SimulationResult& r, const SimulationReportOptions& o, co
     Json cj;
     cj["name"] = c.config.name;
     cj["file"] = path_for_report(c.file, o.path_base);
-    for (size_t t = 0; t < core::kTensorCount; ++t) cj["tensors"][std::string(core::kTensorNames[t])] = core::format_name(c.config.formats[t]);
+    for (size_t t = 0; t < core::kTensorCount; ++t) cj["tensors"][std::string(core::kTensorNames[t])] = c.config.format_name_of(static_cast<core::Tensor>(t));
     cj["converter"] = {{"latency_cycles", c.converter.latency_cycles},
                        {"values_per_cycle_per_sm", c.converter.values_per_cycle_per_sm},
                        {"sm_issue_slots_per_value", c.converter.sm_issue_slots_per_value}};
@@ -730,14 +734,14 @@ Json result_json(const SimulationResult& r, const SimulationReportOptions& o, co
     Json fj = {{"trace", in.traces[f.trace].label}, {"phase", phase_name(f.phase)}, {"tensor", core::tensor_name(f.tensor)},
                {"seeds", f.seeds}, {"elements", f.elements}, {"fp32_bytes", bytes_in(static_cast<double>(f.elements), core::kFp32)}};
     for (const SimulationConfig& c : in.configs)
-      fj["bytes"][c.config.name] = bytes_in(static_cast<double>(f.elements), c.config.format(f.tensor));
+      fj["bytes"][c.config.name] = bytes_in(static_cast<double>(f.elements), c.config, f.tensor);
     j["tensor_sizes"].push_back(fj);
   }
   j["tensor_size_sweep"] = Json::array();
   for (const SweepPoint& s : r.sweep) {
     Json sj = {{"phase", phase_name(s.phase)}, {"tensor", core::tensor_name(s.tensor)}, {"seeds", s.seeds},
                {"elements", s.elements}, {"fp32_bytes", bytes_in(s.elements, core::kFp32)}};
-    for (const SimulationConfig& c : in.configs) sj["bytes"][c.config.name] = bytes_in(s.elements, c.config.format(s.tensor));
+    for (const SimulationConfig& c : in.configs) sj["bytes"][c.config.name] = bytes_in(s.elements, c.config, s.tensor);
     j["tensor_size_sweep"].push_back(sj);
   }
   j["batch_gain"] = Json::array();

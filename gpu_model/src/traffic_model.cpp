@@ -83,14 +83,13 @@ class L2State {
 
 // DRAM bytes of every record (all its invocations), following loops and repeats: the first
 // execution, then the steady state of a second one for the remaining executions.
-std::vector<double> dram_bytes(const core::Trace& trace, double capacity,
-                               const std::array<core::FpFormat, core::kTensorCount>& formats) {
+std::vector<double> dram_bytes(const core::Trace& trace, double capacity, const core::PrecisionConfig& config) {
   L2State l2(capacity);
   std::vector<double> out(trace.invocations.size(), 0.0);
   auto bytes_of = [&](const KernelInvocation& k) {
     std::array<double, core::kTensorCount> b{};
     for (const core::TensorAccess& t : k.tensors)
-      b[static_cast<int>(t.tensor)] = static_cast<double>(core::packed_bytes(t.elements, formats[static_cast<int>(t.tensor)]));
+      b[static_cast<int>(t.tensor)] = static_cast<double>(config.storage_bytes(t.tensor, t.elements));
     return b;
   };
   auto run_record = [&](size_t i) {
@@ -165,14 +164,13 @@ struct Accesses {
   double l2_bytes = 0;   ///< every byte loaded or stored
   double lsu_ops = 0;    ///< load/store thread instructions
 };
-Accesses accesses(const KernelInvocation& k, const std::array<core::FpFormat, core::kTensorCount>& formats,
-                  Placement placement) {
+Accesses accesses(const KernelInvocation& k, const core::PrecisionConfig& config, Placement placement) {
   Accesses a;
   const double other = static_cast<double>(k.other_read_bytes + k.other_write_bytes);
   a.l2_bytes = other;
   a.lsu_ops = other / 4.0;
   for (const core::TensorAccess& t : k.tensors) {
-    const double packed = static_cast<double>(core::packed_bytes(t.elements, formats[static_cast<int>(t.tensor)]));
+    const double packed = static_cast<double>(config.storage_bytes(t.tensor, t.elements));
     a.l2_bytes += packed;
     // SM placement loads packed words; the LSU unit hands over one FP32 value per access.
     a.lsu_ops += placement == Placement::kSmInstructions ? packed / 4.0 : static_cast<double>(t.elements);
@@ -259,13 +257,12 @@ Prediction TrafficModel::predict(const core::Trace& trace, const core::Precision
       if (t.bytes < t.elements * 4 || t.bytes > t.elements * 4 + 64)  // FP32, maybe aligned
         throw TraceError(fmt::format("/invocations/{}: tensor '{}' has {} bytes for {} values: not an FP32 trace", i,
                                      core::tensor_name(t.tensor), t.bytes, t.elements));
-  std::array<core::FpFormat, core::kTensorCount> fp32{};
-  fp32.fill(core::kFp32);
+  const core::PrecisionConfig fp32;
   const double trace_l2 = trace_device_.l2_bytes() * options_.l2_usable_fraction;
   const double target_l2 = target_.l2_bytes() * options_.l2_usable_fraction;
   const std::vector<double> calib_bytes = dram_bytes(trace, trace_l2, fp32);
   const std::vector<double> target_fp32_bytes = dram_bytes(trace, target_l2, fp32);
-  const std::vector<double> target_bytes = dram_bytes(trace, target_l2, config.formats);
+  const std::vector<double> target_bytes = dram_bytes(trace, target_l2, config);
 
   const double trace_bw = bandwidth_bytes_per_us(trace_device_, options_.measured_bandwidth);
   const double target_bw = bandwidth_bytes_per_us(target_, options_.measured_bandwidth);
@@ -293,7 +290,7 @@ Prediction TrafficModel::predict(const core::Trace& trace, const core::Precision
     const double fixed_target = fixed * trace_device_.sm_clock_mhz.value / target_.sm_clock_mhz.value;
     const double busy = std::max(kp.measured_us - launch - fixed, 0.0);
     const Accesses at_fp32 = accesses(k, fp32, options_.placement);
-    const Accesses at_cfg = accesses(k, config.formats, options_.placement);
+    const Accesses at_cfg = accesses(k, config, options_.placement);
     const MemoryTerms& terms = options_.memory_terms;
     double m = memory_time(calib_bytes[i], at_fp32, n, k, trace_device_, trace_bw, terms);
     double memory_scale = 1.0;
@@ -341,7 +338,7 @@ Prediction TrafficModel::predict(const core::Trace& trace, const core::Precision
     kp.l2_bytes = at_cfg.l2_bytes * n;
     for (const core::TensorAccess& t : k.tensors) {
       kp.tensor_bytes_fp32 += static_cast<double>(t.bytes) * n;
-      kp.tensor_bytes += static_cast<double>(core::packed_bytes(t.elements, config.formats[static_cast<int>(t.tensor)])) * n;
+      kp.tensor_bytes += static_cast<double>(config.storage_bytes(t.tensor, t.elements)) * n;
     }
     p.kernels.push_back(kp);
   }

@@ -30,6 +30,43 @@ TEST(PrecisionConfig, YamlAndJsonGiveTheSameConfig) {
   EXPECT_EQ(c.formats, a.formats);
 }
 
+TEST(PrecisionConfig, BlockFormatsCarryTheirScalesInTheBytes) {
+  const PrecisionConfig c = parse_precision_config(
+      "schema: vapr.precision/1\nname: mx\ntensors:\n  out_spheres: MXFP8E4M3\n  closest_pt: nvfp4\n"
+      "  out_vec: e4m3fn\n",
+      ConfigSyntax::kYaml, "mx.yaml");
+  ASSERT_TRUE(c.block(Tensor::kOutSpheres).has_value());
+  EXPECT_EQ(*c.block(Tensor::kOutSpheres), kMxfp8E4M3);
+  EXPECT_EQ(c.format(Tensor::kOutSpheres), kE4M3Fn);  // the block's element format
+  EXPECT_FALSE(c.block(Tensor::kOutVec).has_value());
+  EXPECT_TRUE(c.has_blocks());
+  // 1000 values: 1000 E4M3 bytes + 32 scale bytes (ceil(1000 / 32)); NVFP4 500 element bytes,
+  // 63 E4M3 scales and the 4-byte tensor scale; plain E4M3 packs 4 a word: 1000 bytes.
+  EXPECT_EQ(c.storage_bytes(Tensor::kOutSpheres, 1000), 1032u);
+  EXPECT_EQ(c.storage_bytes(Tensor::kClosestPt, 1000), 567u);
+  EXPECT_EQ(c.storage_bytes(Tensor::kOutVec, 1000), 1000u);
+  EXPECT_EQ(c.storage_bytes(Tensor::kGradOutSpheres, 1000), 4000u);
+  EXPECT_DOUBLE_EQ(c.bits_per_value(Tensor::kOutSpheres), 8.25);
+  EXPECT_DOUBLE_EQ(c.bits_per_value(Tensor::kClosestPt), 4.5);
+  EXPECT_DOUBLE_EQ(c.bits_per_value(Tensor::kOutVec), 8.0);
+  // Written and read back, the block formats keep their names.
+  const std::string json = precision_config_to_json(c);
+  EXPECT_NE(json.find("\"out_spheres\": \"mxfp8e4m3\""), std::string::npos) << json;
+  const PrecisionConfig back = parse_precision_config(json, ConfigSyntax::kJson, "back.json");
+  EXPECT_EQ(back.blocks, c.blocks);
+  EXPECT_EQ(back.formats, c.formats);
+  // Value-by-value converters refuse them, naming the tensor.
+  try {
+    require_element_formats(c, "planner");
+    ADD_FAILURE();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("planner: configuration 'mx' stores out_spheres as mxfp8e4m3"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_NO_THROW(require_element_formats(PrecisionConfig{}, "planner"));
+}
+
 TEST(PrecisionConfig, LoadsFilesByExtension) {
   const auto dir = std::filesystem::temp_directory_path() / "vapr_precision_test";
   std::filesystem::create_directories(dir);
@@ -72,6 +109,9 @@ INSTANTIATE_TEST_SUITE_P(
         BadConfig{Y, "schema: vapr.precision/1\ntensors:\n  out_vec: fp7\n",
                   "tensor 'out_vec': format 'fp7': unknown format name"},
         BadConfig{Y, "schema: vapr.precision/1\ntensors:\n  out_vec: E9M1\n", "E = 9 is outside 1..8"},
+        BadConfig{Y, "schema: vapr.precision/1\ntensors:\n  out_vec: mxfp5\n",
+                  "tensor 'out_vec': block format 'mxfp5': unknown name"},
+        BadConfig{Y, "schema: vapr.precision/1\ntensors:\n  out_vec: mxfp4:rtz\n", "block formats take no options"},
         BadConfig{Y, "schema: vapr.precision/1\ntensors:\n  out_vec: [E2M1]\n", "expected a string"},
         BadConfig{Y, "tensors:\n  out_vec: E2M1\n", "missing key 'schema'"},
         BadConfig{Y, "schema: vapr.precision/1\n", "missing key 'tensors'"},

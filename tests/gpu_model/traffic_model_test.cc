@@ -86,6 +86,28 @@ TEST(TrafficModel, NarrowFormatsSpeedUpMemoryBoundKernelsOnly) {
             on_small.predict(trace(), config("fp16", "e4m3fn")).speedup());
 }
 
+TEST(TrafficModel, BlockFormatsPayForTheirScales) {
+  // With a 4 MiB L2 the tensors stream, so the bytes decide: MXFP8 moves 8.25 bits a value,
+  // plain E4M3 8 (the same element, the same converter timing), MXFP4 4.25.
+  DeviceProfile small = h100();
+  small.l2_size_mib.value = 4;
+  const TrafficModel model(h100(), small, ModelOptions{});
+  core::PrecisionConfig mx = config("e4m3fn", "e4m3fn");
+  mx.blocks[static_cast<int>(Tensor::kOutSpheres)] = core::kMxfp8E4M3;
+  mx.blocks[static_cast<int>(Tensor::kClosestPt)] = core::kMxfp8E4M3;
+  const Prediction plain = model.predict(trace(), config("e4m3fn", "e4m3fn"));
+  const Prediction block = model.predict(trace(), mx);
+  const double n = 10'000'000;
+  EXPECT_DOUBLE_EQ(plain.kernels[1].tensor_bytes, 10.0 * (n + n));
+  EXPECT_DOUBLE_EQ(block.kernels[1].tensor_bytes, 10.0 * 2 * (n + n / 32));
+  EXPECT_GT(block.kernels[1].predicted_us, plain.kernels[1].predicted_us);
+  EXPECT_LT(block.kernels[1].predicted_us, block.kernels[1].fp32_us);
+  core::PrecisionConfig mx4 = mx;
+  mx4.format(Tensor::kOutSpheres) = mx4.format(Tensor::kClosestPt) = core::kE2M1Fn;
+  mx4.blocks[static_cast<int>(Tensor::kOutSpheres)] = mx4.blocks[static_cast<int>(Tensor::kClosestPt)] = core::kMxfp4;
+  EXPECT_GT(model.predict(trace(), mx4).speedup(), block.speedup());
+}
+
 TEST(TrafficModel, L2SizeMovesThePrediction) {
   // With out_spheres (40 MB at FP32) resident in a big L2 the collision kernel reads it from
   // L2; with a small L2 it comes from DRAM.

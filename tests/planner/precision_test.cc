@@ -142,6 +142,17 @@ TEST(Precision, PlanErrorsNameTheTensor) {
   EXPECT_THROW(make_precision_plan(cfg, StorageMode::kNative, 4, 1, 59), ConfigError);
   EXPECT_THROW(make_precision_plan(std::vector<SliceConfig>(17), 100, 1, 59), ConfigError);
   EXPECT_THROW(make_precision_plan(std::vector<SliceConfig>(4), 3, 1, 59), ConfigError);
+  // A block-scaled tensor: fake quantisation converts value by value and would drop the scale.
+  core::PrecisionConfig block;
+  block.format(Tensor::kOutSpheres) = core::kE2M1Fn;
+  block.blocks[static_cast<int>(Tensor::kOutSpheres)] = core::kMxfp4;
+  try {
+    make_precision_plan(block, StorageMode::kFakeQuant, 4, 1, 59);
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("stores out_spheres as mxfp4, a block-scaled format"), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(Rng, PhiloxKnownAnswers) {

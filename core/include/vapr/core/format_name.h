@@ -35,6 +35,9 @@ std::string_view to_string(Subnormals subnormals);
 
 /// Parses a block format name (see the file comment); throws vapr::ConfigError naming the input.
 BlockFormat parse_block_format(std::string_view text);
+/// Whether `text` is spelt as a block format (mxfp..., nvfp...): which of the two parsers a
+/// precision configuration's format goes to, so a misspelt block name gets the block grammar.
+bool is_block_format_name(std::string_view text);
 
 /// The canonical name of a block format (kBlockFormats); "?" for one that is not listed there.
 std::string block_format_name(const BlockFormat& format);

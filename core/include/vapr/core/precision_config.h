@@ -8,7 +8,9 @@
 //     out_spheres: fp16:sat
 //     grad_out_spheres: e4m3fn
 //
-// Every format is a name in the grammar of format_name.h. Unknown keys, unknown tensors,
+// Every format is a name in the grammar of format_name.h: an element format (EkMj, presets) or
+// a block-scaled format (mxfp8e4m3, ..., mxfp4, nvfp4; block_format.h), the block taken along
+// the tensor's flattened order as it is packed. Unknown keys, unknown tensors,
 // non-string formats and bad format names are errors naming the file, the key and its line
 // (YAML) or key path (JSON).
 #pragma once
@@ -19,6 +21,10 @@
 #include <string_view>
 #include <utility>
 
+#include <cstddef>
+#include <optional>
+
+#include "vapr/core/block_format.h"
 #include "vapr/core/catalog.h"
 #include "vapr/core/fp_format.h"
 #include "vapr/core/tensors.h"
@@ -29,11 +35,32 @@ inline constexpr std::string_view kPrecisionSchema = "vapr.precision/1";
 
 struct PrecisionConfig {
   std::string name = "fp32";
+  /// Each tensor's element format; for a block-scaled tensor, its block's element format.
   std::array<FpFormat, kTensorCount> formats = {kFp32, kFp32, kFp32, kFp32, kFp32};
+  /// The block-scaled format of a tensor stored as one (its elements are formats[t]).
+  std::array<std::optional<BlockFormat>, kTensorCount> blocks{};
 
   const FpFormat& format(Tensor t) const { return formats[static_cast<int>(t)]; }
   FpFormat& format(Tensor t) { return formats[static_cast<int>(t)]; }
+  const std::optional<BlockFormat>& block(Tensor t) const { return blocks[static_cast<int>(t)]; }
+  bool has_blocks() const {
+    for (const auto& b : blocks)
+      if (b) return true;
+    return false;
+  }
+  /// Bytes tensor `t` of `count` values occupies in storage: packed elements (pack.h), plus
+  /// the scales for a block-scaled tensor (BlockFormat::packed_bytes).
+  size_t storage_bytes(Tensor t, size_t count) const;
+  /// Bits per value of tensor `t`, a block's scale included (BlockFormat::bits_per_value).
+  double bits_per_value(Tensor t) const;
+  /// The name a tensor's format is written with (format_name or block_format_name).
+  std::string format_name_of(Tensor t) const;
 };
+
+/// Throws vapr::ConfigError when `config` stores a tensor block-scaled: for the code paths that
+/// convert value by value (the planner's fake quantisation, today's storage paths), which would
+/// otherwise drop the scale silently. `who` names the caller in the message.
+void require_element_formats(const PrecisionConfig& config, std::string_view who);
 
 /// Every tensor in `format` (the FP16 / FP8 storage paths, fake:<format>).
 inline PrecisionConfig uniform_precision(const FpFormat& format, std::string name) {

@@ -12,8 +12,10 @@
 // Calibration uses the FP32 trace alone: c is solved from the measured time, and when the
 // measured time is below launch + m (the L2 model overestimated the DRAM traffic) the DRAM
 // part is scaled down by the ratio, and that scale is kept for the other configurations.
-// Under a configuration the tensors shrink to their packed bytes (core/pack.h), and the
-// converter cost enters where the conversion happens:
+// Under a configuration the tensors shrink to their packed bytes (core/pack.h; a block-scaled
+// tensor's scales included, PrecisionConfig::storage_bytes), and the converter cost enters where
+// the conversion happens (a block format's conversion is timed as its element format's: the
+// block's max-reduction and scale are not priced):
 //   - Placement::kLoadStoreUnit (the proposed unit): a stage of the memory path converting
 //     values_per_cycle_per_sm values per cycle of each occupied SM; the DRAM part becomes max(m, conversion
 //     time), plus the pipeline latency once per kernel;
