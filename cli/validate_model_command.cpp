@@ -154,6 +154,8 @@ void add_validate_model_command(CLI::App& app) {
     // kernel as fast as its FP32 call). A model that does not beat it shows nothing.
     double none_sum_pp = 0, none_max_pp = 0, none_sum_tensor_pp = 0, none_max_tensor_pp = 0;
     size_t none_within = 0;
+    // The second baseline, on the tensor kernels: their speedup is the FP32 / narrow byte ratio.
+    double bytes_sum_tensor_pp = 0, bytes_max_tensor_pp = 0;
     for (const gpu_model::PathComparison& r : results) {
       const auto& ik = r.phases[static_cast<int>(core::Phase::kIk)];
       const auto& to = r.phases[static_cast<int>(core::Phase::kTrajopt)];
@@ -179,6 +181,8 @@ void add_validate_model_command(CLI::App& app) {
       none_max_tensor_pp = std::max(none_max_tensor_pp, std::abs(none_tensor_pp));
       for (const gpu_model::ShapeComparison& s : r.shapes)
         if (s.measured_us > 0 && std::abs(s.fp32_us / s.measured_us - 1.0) < 0.10) ++none_within;
+      bytes_sum_tensor_pp += std::abs(r.byte_ratio_error_pp());
+      bytes_max_tensor_pp = std::max(bytes_max_tensor_pp, std::abs(r.byte_ratio_error_pp()));
       nlohmann::ordered_json jr = {{"run", r.label},
                                    {"storage", r.storage},
                                    {"unmatched_shapes", r.unmatched_shapes},
@@ -189,7 +193,9 @@ void add_validate_model_command(CLI::App& app) {
                                    {"time_error", r.total.time_error()},
                                    {"tensor_kernels", {{"measured_speedup", tk.measured_speedup()},
                                                        {"predicted_speedup", tk.predicted_speedup()},
-                                                       {"speedup_error_pp", tk.speedup_error_pp()}}}};
+                                                       {"speedup_error_pp", tk.speedup_error_pp()},
+                                                       {"byte_ratio_speedup", r.byte_ratio_speedup()},
+                                                       {"byte_ratio_error_pp", r.byte_ratio_error_pp()}}}};
       for (size_t p = 0; p < core::kPhaseNames.size(); ++p)
         if (r.phases[p].fp32_us > 0)
           jr["phases"][std::string(core::kPhaseNames[p])] = {{"measured_speedup", r.phases[p].measured_speedup()},
@@ -215,6 +221,9 @@ void add_validate_model_command(CLI::App& app) {
                       "{:.1f} pp, largest {:.1f} pp); {} of {} call shapes within 10%.\n",
                       none_sum_pp / n_runs, none_max_pp, none_sum_tensor_pp / n_runs, none_max_tensor_pp, none_within,
                       shapes);
+    md += fmt::format("The byte-ratio predictor (tensor kernels sped up by FP32 bytes / narrow bytes) on the tensor "
+                      "kernels: mean {:.1f} pp, largest {:.1f} pp.\n",
+                      bytes_sum_tensor_pp / n_runs, bytes_max_tensor_pp);
     j["summary"] = {{"runs", results.size()}, {"mean_abs_speedup_error_pp", mean_pp},
                     {"mean_abs_tensor_kernel_speedup_error_pp", mean_tensor_pp},
                     {"max_abs_tensor_kernel_speedup_error_pp", max_abs_tensor_pp},
@@ -223,7 +232,9 @@ void add_validate_model_command(CLI::App& app) {
                                    {"max_abs_speedup_error_pp", none_max_pp},
                                    {"mean_abs_tensor_kernel_speedup_error_pp", none_sum_tensor_pp / n_runs},
                                    {"max_abs_tensor_kernel_speedup_error_pp", none_max_tensor_pp},
-                                   {"shapes_within_10pct", none_within}}}};
+                                   {"shapes_within_10pct", none_within}}},
+                    {"byte_ratio", {{"mean_abs_tensor_kernel_speedup_error_pp", bytes_sum_tensor_pp / n_runs},
+                                    {"max_abs_tensor_kernel_speedup_error_pp", bytes_max_tensor_pp}}}};
 
     // A folder the user named must be there; the defaults may be missing (a checkout without
     // those measurements), and the report says that the section was skipped.

@@ -51,6 +51,13 @@ PathComparison compare_native_path(const core::Trace& fp32, const core::Trace& n
     s.calls += prediction.kernels[i].invocations;
     s.us += prediction.kernels[i].predicted_us;
   }
+  std::map<ShapeKey, std::pair<double, double>> bytes;  // FP32 and configured tensor bytes, all calls
+  for (const core::KernelInvocation& k : fp32.invocations)
+    for (const core::TensorAccess& t : k.tensors) {
+      auto& b = bytes[key_of(k)];
+      b.first += static_cast<double>(t.bytes) * static_cast<double>(k.count());
+      b.second += static_cast<double>(config.storage_bytes(t.tensor, t.elements)) * static_cast<double>(k.count());
+    }
   const std::map<ShapeKey, Sum> base = measured_by_shape(fp32);
   const std::map<ShapeKey, Sum> meas = measured_by_shape(narrow);
   PathComparison out;
@@ -81,7 +88,11 @@ PathComparison compare_native_path(const core::Trace& fp32, const core::Trace& n
     };
     add(&out.phases[static_cast<int>(c.phase)]);
     add(&out.total);
-    if (c.elements > 0) add(&out.tensor_kernels);
+    if (c.elements > 0) {
+      add(&out.tensor_kernels);
+      const auto b = bytes.find(key);
+      if (b != bytes.end()) out.tensor_bytes_fp32 += b->second.first, out.tensor_bytes += b->second.second;
+    }
     out.shapes.push_back(c);
   }
   return out;

@@ -61,6 +61,9 @@ TEST(Validation, NativePathMatchesShapesAndWeightsByFp32Calls) {
   EXPECT_NEAR(ik.measured_speedup(), 2000.0 / 1500.0, 1e-12);
   EXPECT_NEAR(c.total.measured_speedup(), ik.measured_speedup(), 1e-12);
   EXPECT_NEAR(c.total.speedup_error_pp(), 100 * (c.total.predicted_speedup() - c.total.measured_speedup()), 1e-9);
+  // The byte-ratio baseline over the matched tensor kernels: FP16 halves their bytes.
+  EXPECT_NEAR(c.byte_ratio_speedup(), 2.0, 1e-12);
+  EXPECT_NEAR(c.byte_ratio_error_pp(), 100 * (2.0 - c.tensor_kernels.measured_speedup()), 1e-9);
 }
 
 TEST(Validation, ProxyPredictsEveryWidthAndRejectsBadFiles) {

@@ -62,6 +62,12 @@ struct PathComparison {
   /// where their measured time changes, the optimiser behaved differently (e.g. L-BFGS kept
   /// fewer curvature pairs), which no traffic model predicts.
   TimeTotals tensor_kernels;
+  /// Bytes of the five tensors those kernels move (FP32 calls), at FP32 and under the
+  /// configuration: the byte-ratio baseline predicts the tensor kernels' speedup as their ratio.
+  double tensor_bytes_fp32 = 0, tensor_bytes = 0;
+  double byte_ratio_speedup() const { return tensor_bytes > 0 ? tensor_bytes_fp32 / tensor_bytes : 0; }
+  /// (byte-ratio - measured tensor-kernel speedup) in percentage points.
+  double byte_ratio_error_pp() const { return 100.0 * (byte_ratio_speedup() - tensor_kernels.measured_speedup()); }
   size_t unmatched_shapes = 0;     ///< FP32 shapes the narrow trace does not have
   size_t kernels_within_10pct = 0; ///< shapes whose time error is under 10 %
 };
