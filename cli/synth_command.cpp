@@ -54,6 +54,9 @@ void write_share(const SynthArgs& a) {
   const gpu_model::ConverterTiming timing = gpu_model::load_converter_timing(timing_file);
   for (const char* name : synth::kRepresentative) {
     const gpu_model::ConverterTimingEntry& e = timing.entry_for(core::parse_format(name));
+    if (e.unpack_lanes < 1)
+      throw ConfigError(fmt::format("{}: {} has no unit lanes (sim/ writes them: vapr sim --sweep catalog)",
+                                    timing_file.string(), name));
     if (e.pack_lanes != e.unpack_lanes)
       throw ConfigError(fmt::format("{}: {} packs {} lanes but unpacks {}; one lane count per unit expected",
                                     timing_file.string(), name, e.pack_lanes, e.unpack_lanes));

@@ -95,8 +95,10 @@ ConverterTiming parse_converter_timing(std::string_view text, std::string_view s
     e.unpack_latency_cycles = r.number(unpack, at + "/unit/unpack", "latency_cycles", 0);
     e.pack_values_per_cycle = r.number(pack, at + "/unit/pack", "values_per_cycle", 1e-9);
     e.unpack_values_per_cycle = r.number(unpack, at + "/unit/unpack", "values_per_cycle", 1e-9);
-    e.pack_lanes = static_cast<int>(r.number(pack, at + "/unit/pack", "lanes", 1));
-    e.unpack_lanes = static_cast<int>(r.number(unpack, at + "/unit/unpack", "lanes", 1));
+    // Lanes are what sim/ writes beside the rates; the model does not need them (a hand-made
+    // table may leave them out, 0), synth's share report does.
+    if (pack.contains("lanes")) e.pack_lanes = static_cast<int>(r.number(pack, at + "/unit/pack", "lanes", 1));
+    if (unpack.contains("lanes")) e.unpack_lanes = static_cast<int>(r.number(unpack, at + "/unit/unpack", "lanes", 1));
     const Json& sm = r.member(rec, at, "sm");
     for (const char* direction : {"load", "store"}) {
       const Json& phase = r.member(sm, at + "/sm", direction);

@@ -44,6 +44,10 @@ TEST(ConverterTiming, ReadsTheCommittedCatalogTable) {
   EXPECT_EQ(e4m3.format_name, "e4m3fn");
   EXPECT_DOUBLE_EQ(e4m3.unpack_values_per_cycle, 32.0);
   EXPECT_DOUBLE_EQ(e4m3.sm_ops_per_value, 1.0);  // native on Hopper
+  // 32 lanes requested: 4 slices of 8-bit words hold 32 lanes, 6 slices of 5-bit words 30.
+  EXPECT_EQ(e4m3.unpack_lanes, 32);
+  EXPECT_EQ(e4m3.pack_lanes, 32);
+  EXPECT_EQ(t.entry_for(core::parse_format("E2M2")).unpack_lanes, 30);
   // fp16 (Inf on overflow) is timed by the saturating E5M10 entry: same datapath.
   EXPECT_EQ(t.entry_for(core::parse_format("fp16")).format_name, "E5M10");
   // E5M3 (9 bits) has no entry; it is stored three to a word, as the 10-bit formats.

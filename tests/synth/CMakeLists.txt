@@ -8,3 +8,14 @@ target_compile_definitions(synth_test PRIVATE
   VAPR_SYNTH_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   VAPR_SYNTH_TEST_WORK="${CMAKE_CURRENT_BINARY_DIR}/synth-test-work"
   VAPR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# One format per library end to end through the CLI, from an empty work folder (no cache):
+# Yosys + ABC mapping, OpenSTA timing and report_power on the tensor stimulus, about a second
+# each on the 2-core build machine.
+foreach(_lib osu018 nangate45 asap7)
+  set(_work ${CMAKE_CURRENT_BINARY_DIR}/synth-e2e-${_lib})
+  add_test(NAME synth_end_to_end_${_lib}
+    COMMAND sh -c "rm -rf '${_work}' && '$<TARGET_FILE:vapr>' synth --unit encode --format e4m3fn --library ${_lib} --work-dir '${_work}' --power tensors")
+  set_tests_properties(synth_end_to_end_${_lib} PROPERTIES
+    PASS_REGULAR_EXPRESSION "${_lib}-encode-e4m3fn-505ps: [0-9.]+ s.*area +[0-9.]+ um\\^2, [0-9]+ cells.*STA min period +[0-9.]+ ps.*energy +[0-9.e+-]+ pJ per converted value")
+endforeach()
