@@ -118,7 +118,13 @@ INSTANTIATE_TEST_SUITE_P(
                               "--sm-ops-per-value 1e300: expected a finite number in [0, 1000]"},
                       BadCall{"sim --placement sm --sm-ops-per-value -5 --elements 16",
                               "--sm-ops-per-value -5: expected a finite number in [0, 1000]"},
-                      BadCall{"sim --elements 0", "--elements 0: expected a whole number in [1, 4294967296]"}));
+                      BadCall{"sim --elements 0", "--elements 0: expected a whole number in [1, 4294967296]"},
+                      BadCall{"sim --placement none --wave /tmp/vapr_none.fst",
+                              "sim --wave: only --placement lsu has converter slices to trace"},
+                      BadCall{"sim --sweep catalog --wave /tmp/vapr_sweep.fst", "--wave records one run"},
+                      BadCall{"sim --wave /tmp/vapr_zero.fst --wave-cycles 0",
+                              "--wave-cycles 0: expected a whole number in [1, 100000000]"},
+                      BadCall{"sim --elements 64 --wave /nonexistent/dir/x.fst", "cannot write the waveform"}));
 #endif
 
 #if VAPR_WITH_PLANNER
