@@ -1,12 +1,13 @@
 # rtl/: SystemVerilog converter units (*.sv here), the Verilator verification tops
 # (verif/) and the C++ harness that drives their Verilated models (harness/).
 #
-# vapr::rtl_model (only when Verilator is found): three Verilated tops in one library:
+# vapr::rtl_model (only when Verilator is found): the Verilated tops in one library:
 #   Vvapr_verif_fixed_top  every fixed-format encoder (Part 0; no tracing: the fast path)
 #   Vvapr_verif_codec_top  the same top's decoders, packers and unpackers (Part 1)
 #   Vvapr_verif_multi_top  vapr_cast_multi lanes (no tracing)
 #   Vvapr_verif_pipe_top   the handshake units, built with FST tracing (small)
 #   Vvapr_verif_wave_top   one vapr_cast_multi lane with FST tracing: `rtl-verify --wave`
+#   Vvapr_verif_block_top  the OCP MX block quantisers and dequantisers (no tracing)
 set(VAPR_RTL_UNIT_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/vapr_pkg.sv
   ${CMAKE_CURRENT_SOURCE_DIR}/vapr_encode.sv
@@ -16,11 +17,14 @@ set(VAPR_RTL_UNIT_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/vapr_pipe_stage.sv
   ${CMAKE_CURRENT_SOURCE_DIR}/vapr_cast_pipe.sv
   ${CMAKE_CURRENT_SOURCE_DIR}/vapr_cast_multi.sv
+  ${CMAKE_CURRENT_SOURCE_DIR}/vapr_block_quant.sv
+  ${CMAKE_CURRENT_SOURCE_DIR}/vapr_block_dequant.sv
   CACHE INTERNAL "vapr RTL units, package first")
 set(VAPR_RTL_VERIF_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/verif/vapr_verif_fixed_top.sv
   ${CMAKE_CURRENT_SOURCE_DIR}/verif/vapr_verif_multi_top.sv
   ${CMAKE_CURRENT_SOURCE_DIR}/verif/vapr_verif_pipe_top.sv
+  ${CMAKE_CURRENT_SOURCE_DIR}/verif/vapr_verif_block_top.sv
   CACHE INTERNAL "vapr RTL verification tops")
 
 if(NOT VAPR_HAVE_VERILATOR)
@@ -56,5 +60,9 @@ verilate(vapr_rtl_model TRACE_FST
   SOURCES ${VAPR_RTL_UNIT_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/verif/vapr_verif_multi_top.sv
   TOP_MODULE vapr_verif_multi_top PREFIX Vvapr_verif_wave_top
   VERILATOR_ARGS ${VAPR_VERILATOR_ARGS} -GLANES=1)
+verilate(vapr_rtl_model
+  SOURCES ${VAPR_RTL_UNIT_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/verif/vapr_verif_block_top.sv
+  TOP_MODULE vapr_verif_block_top PREFIX Vvapr_verif_block_top
+  VERILATOR_ARGS ${VAPR_VERILATOR_ARGS})
 # Verilator's own headers are not held to vapr's warning flags.
 target_include_directories(vapr_rtl_model SYSTEM PUBLIC ${VERILATOR_ROOT}/include ${VERILATOR_ROOT}/include/vltstd)

@@ -19,7 +19,7 @@ if(VAPR_HAVE_VERILATOR)
       COMMAND ${VAPR_VERILATOR_BIN} --lint-only -Wall ${_lint_sources} --top-module ${_top})
   endforeach()
 
-  vapr_add_test(rtl_test rtl_equivalence_test.cc cast_pipe_test.cc)
+  vapr_add_test(rtl_test rtl_equivalence_test.cc cast_pipe_test.cc block_quant_test.cc)
   target_link_libraries(rtl_test PRIVATE vapr::rtl_model vapr::verify)
 
   vapr_add_test(rtl_verify_command_test rtl_verify_command_test.cc)
@@ -53,7 +53,9 @@ if(VAPR_HAVE_YOSYS)
     "cast_pipe_0|vapr_cast_pipe|-set NumPipeRegs 0"
     "cast_pipe_3_distributed_decode|vapr_cast_pipe|-set NumPipeRegs 3 -set PipeConfig 2 -set Direction 1"
     "cast_pipe_2_after_sr|vapr_cast_pipe|-set NumPipeRegs 2 -set PipeConfig 1 -set Rounding 2"
-    "cast_multi|vapr_cast_multi|")
+    "cast_multi|vapr_cast_multi|"
+    "block_quant_mxfp8e4m3|vapr_block_quant|-set ExpBits 4 -set ManBits 3 -set Specials 1"
+    "block_dequant_mxfp6e3m2|vapr_block_dequant|-set ExpBits 3 -set ManBits 2 -set Specials 2")
   foreach(_config ${_configs})
     string(REPLACE "|" ";" _fields "${_config}")
     list(GET _fields 0 _name)

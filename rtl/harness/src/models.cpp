@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <cstring>
 
+#include "Vvapr_verif_block_top.h"
 #include "Vvapr_verif_codec_top.h"
 #include "Vvapr_verif_fixed_top.h"
 #include "Vvapr_verif_multi_top.h"
@@ -318,6 +319,177 @@ void PipeModel::tick() {
   impl_->dump();
   top.clk_i = 0;
   top.eval();
+}
+
+// ---------------------------------------------------------------- BlockModel
+
+struct BlockModel::Impl {
+  VerilatedContext context;
+  std::unique_ptr<Vvapr_verif_block_top> top;
+};
+
+const std::array<BlockModel::UnitConfig, BlockModel::kUnits>& BlockModel::units() {
+  static const std::array<UnitConfig, kUnits> configs = {{
+      {core::kMxfp8E4M3, 2, 1},
+      {core::kMxfp8E5M2, 1, 0},
+      {core::kMxfp6E2M3, 2, 2},
+      {core::kMxfp6E3M2, 0, 1},
+      {core::kMxfp4, 2, 1},
+  }};
+  return configs;
+}
+
+BlockModel::BlockModel() : impl_(std::make_unique<Impl>()) {
+  impl_->top = std::make_unique<Vvapr_verif_block_top>(&impl_->context, "block");
+  Vvapr_verif_block_top& top = *impl_->top;
+  top.clk_i = 0;
+  top.rst_ni = 1;
+  top.flush_i = 0;
+  top.quant_valid_i = 0;
+  top.quant_out_ready_i = 0;
+  top.dequant_valid_i = 0;
+  top.dequant_out_ready_i = 0;
+  top.eval();
+}
+
+BlockModel::~BlockModel() = default;
+
+void BlockModel::reset() {
+  Vvapr_verif_block_top& top = *impl_->top;
+  top.rst_ni = 0;
+  top.eval();
+  tick();
+  tick();
+  top.rst_ni = 1;
+  top.eval();
+}
+
+namespace {
+uint8_t with_bit(uint8_t bits, int unit, bool on) {
+  const uint8_t bit = static_cast<uint8_t>(1u << unit);
+  return static_cast<uint8_t>(on ? (bits | bit) : (bits & ~bit));
+}
+}  // namespace
+
+void BlockModel::set_quant_inputs(int unit, const QuantInputs& in) {
+  Vvapr_verif_block_top& top = *impl_->top;
+  for (int i = 0; i < kBlockSize; ++i) top.values_i[i] = in.values[i];
+  top.quant_valid_i = with_bit(top.quant_valid_i, unit, in.in_valid);
+  top.quant_out_ready_i = with_bit(top.quant_out_ready_i, unit, in.out_ready);
+}
+
+BlockModel::QuantOutputs BlockModel::quant_outputs(int unit) {
+  Vvapr_verif_block_top& top = *impl_->top;
+  top.eval();
+  QuantOutputs o;
+  o.in_ready = (top.quant_ready_o >> unit) & 1;
+  o.out_valid = (top.quant_out_valid_o >> unit) & 1;
+  o.busy = (top.quant_busy_o >> unit) & 1;
+  uint32_t words[8];
+  for (int w = 0; w < 8; ++w) words[w] = top.codes_o[8 * unit + w];
+  const int width = units()[unit].format.element.width();
+  for (int i = 0; i < kBlockSize; ++i) o.codes[i] = bits_of(words, width * i, width);
+  for (int b = 0; b < 32; ++b) o.packed[b] = static_cast<uint8_t>(words[b / 4] >> (8 * (b % 4)));
+  o.scale = static_cast<uint32_t>((top.scales_o >> (8 * unit)) & 0xFFu);
+  return o;
+}
+
+void BlockModel::set_dequant_inputs(int unit, const DequantInputs& in) {
+  Vvapr_verif_block_top& top = *impl_->top;
+  const int width = units()[unit].format.element.width();
+  uint32_t words[8] = {};
+  for (int i = 0; i < kBlockSize; ++i) {
+    const uint64_t code = in.codes[i] & ((1u << width) - 1u);
+    const int lsb = width * i;
+    const uint64_t shifted = code << (lsb % 32);
+    words[lsb / 32] |= static_cast<uint32_t>(shifted);
+    if ((lsb % 32) + width > 32) words[lsb / 32 + 1] |= static_cast<uint32_t>(shifted >> 32);
+  }
+  for (int w = 0; w < 8; ++w) top.codes_i[w] = words[w];
+  top.scale_i = static_cast<uint8_t>(in.scale);
+  top.dequant_valid_i = with_bit(top.dequant_valid_i, unit, in.in_valid);
+  top.dequant_out_ready_i = with_bit(top.dequant_out_ready_i, unit, in.out_ready);
+}
+
+BlockModel::DequantOutputs BlockModel::dequant_outputs(int unit) {
+  Vvapr_verif_block_top& top = *impl_->top;
+  top.eval();
+  DequantOutputs o;
+  o.in_ready = (top.dequant_ready_o >> unit) & 1;
+  o.out_valid = (top.dequant_out_valid_o >> unit) & 1;
+  o.busy = (top.dequant_busy_o >> unit) & 1;
+  for (int i = 0; i < kBlockSize; ++i) o.values[i] = top.values_o[kBlockSize * unit + i];
+  return o;
+}
+
+void BlockModel::set_flush(bool flush) { impl_->top->flush_i = flush; }
+
+void BlockModel::tick() {
+  Vvapr_verif_block_top& top = *impl_->top;
+  top.eval();
+  top.clk_i = 1;
+  top.eval();
+  top.clk_i = 0;
+  top.eval();
+}
+
+namespace {
+// Never-stalled streaming: one block offered a cycle, the sink always ready. `offer(b, in)`
+// fills block b's inputs, `take(b, out)` stores result b; a unit that stops delivering is an
+// RTL fault, reported rather than waited on forever.
+template <class In, class Out, class Offer, class Set, class Get, class Take>
+void stream_blocks(size_t blocks, int latency, Offer offer, Set set, Get get, Take take,
+                   BlockModel& model) {
+  In in;
+  in.out_ready = true;
+  size_t sent = 0, got = 0;
+  const size_t cycle_limit = blocks + static_cast<size_t>(latency) + 4;
+  for (size_t cycle = 0; got < blocks; ++cycle) {
+    if (cycle > cycle_limit)
+      throw Error(fmt::format("block unit delivered {} of {} blocks in {} cycles", got, blocks, cycle));
+    in.in_valid = sent < blocks;
+    if (in.in_valid) offer(sent, in);
+    set(in);
+    const Out out = get();
+    if (out.out_valid) take(got++, out);
+    if (in.in_valid && out.in_ready) ++sent;
+    model.tick();
+  }
+  in.in_valid = false;
+  set(in);
+}
+}  // namespace
+
+void BlockModel::quantize(int unit, const uint32_t* values, size_t blocks, uint32_t* codes,
+                          uint32_t* scales) {
+  stream_blocks<QuantInputs, QuantOutputs>(
+      blocks, units()[unit].quant_regs,
+      [&](size_t b, QuantInputs& in) {
+        std::memcpy(in.values.data(), values + kBlockSize * b, sizeof(in.values));
+      },
+      [&](const QuantInputs& in) { set_quant_inputs(unit, in); },
+      [&] { return quant_outputs(unit); },
+      [&](size_t b, const QuantOutputs& out) {
+        std::memcpy(codes + kBlockSize * b, out.codes.data(), sizeof(out.codes));
+        scales[b] = out.scale;
+      },
+      *this);
+}
+
+void BlockModel::dequantize(int unit, const uint32_t* codes, const uint32_t* scales,
+                            size_t blocks, uint32_t* values) {
+  stream_blocks<DequantInputs, DequantOutputs>(
+      blocks, units()[unit].dequant_regs,
+      [&](size_t b, DequantInputs& in) {
+        std::memcpy(in.codes.data(), codes + kBlockSize * b, sizeof(in.codes));
+        in.scale = scales[b];
+      },
+      [&](const DequantInputs& in) { set_dequant_inputs(unit, in); },
+      [&] { return dequant_outputs(unit); },
+      [&](size_t b, const DequantOutputs& out) {
+        std::memcpy(values + kBlockSize * b, out.values.data(), sizeof(out.values));
+      },
+      *this);
 }
 
 // ---------------------------------------------------------------- BatchEncoder adapters

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "vapr/core/block_format.h"
 #include "vapr/core/fp_format.h"
 #include "vapr/verify/checks.h"
 
@@ -161,6 +162,77 @@ class PipeModel {
   struct Impl;
   std::unique_ptr<Impl> impl_;
   std::string trace_path_;
+};
+
+/// vapr_verif_block_top: one vapr_block_quant and one vapr_block_dequant per OCP MX element
+/// format (BlockSize kBlockSize). Streaming calls push one block a cycle, never stalled;
+/// the cycle-level calls drive one unit's handshake for the back-pressure tests.
+class BlockModel {
+ public:
+  static constexpr int kUnits = 5;
+  static constexpr int kBlockSize = 32;
+  struct UnitConfig {
+    core::BlockFormat format;
+    int quant_regs = 0;    ///< vapr_block_quant's NumPipeRegs
+    int dequant_regs = 0;  ///< vapr_block_dequant's NumPipeRegs
+  };
+  /// The configuration of each unit (mirrors vapr_verif_block_top's parameter arrays; the
+  /// tests check the results against vapr::core, so a mismatch here fails them).
+  static const std::array<UnitConfig, kUnits>& units();
+
+  using Block = std::array<uint32_t, kBlockSize>;
+  struct QuantInputs {
+    Block values{};  ///< FP32 bit patterns
+    bool in_valid = false;
+    bool out_ready = false;
+  };
+  struct QuantOutputs {
+    bool in_ready = false;
+    bool out_valid = false;
+    bool busy = false;
+    Block codes{};  ///< element codes, unpacked from the port
+    uint32_t scale = 0;
+    std::array<uint8_t, 32> packed{};  ///< codes_o as bytes (the first 4 * width are used)
+  };
+  struct DequantInputs {
+    Block codes{};
+    uint32_t scale = 0;
+    bool in_valid = false;
+    bool out_ready = false;
+  };
+  struct DequantOutputs {
+    bool in_ready = false;
+    bool out_valid = false;
+    bool busy = false;
+    Block values{};
+  };
+
+  BlockModel();
+  ~BlockModel();
+  BlockModel(const BlockModel&) = delete;
+  BlockModel& operator=(const BlockModel&) = delete;
+
+  /// Applies reset for two cycles.
+  void reset();
+  /// Streams blocks values[32*b ..] through unit `unit`'s quantiser: codes[32*b + i] and
+  /// scales[b] for b < blocks.
+  void quantize(int unit, const uint32_t* values, size_t blocks, uint32_t* codes, uint32_t* scales);
+  /// Streams blocks through unit `unit`'s dequantiser: values[32*b + i] (FP32 bits).
+  void dequantize(int unit, const uint32_t* codes, const uint32_t* scales, size_t blocks,
+                  uint32_t* values);
+
+  /// Cycle-level access (clock low): set a unit's inputs, read its settled outputs, tick.
+  /// The units share their data inputs, so drive one unit at a time.
+  void set_quant_inputs(int unit, const QuantInputs& in);
+  QuantOutputs quant_outputs(int unit);
+  void set_dequant_inputs(int unit, const DequantInputs& in);
+  DequantOutputs dequant_outputs(int unit);
+  void set_flush(bool flush);
+  void tick();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
 };
 
 /// A verify::BatchEncoder that runs the fixed-format RTL slot of `format` (throws
