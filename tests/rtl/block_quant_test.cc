@@ -9,7 +9,7 @@
 // * random blocks (fixed seed) over the whole FP32 range, compared code by code, as packed
 //   bytes with core's encode_blocks, and decoded again by the dequantiser;
 // * the scale's edge cases, against core and against values worked out from the
-//   specification (OCP MX v1.0 section 6.3);
+//   specification (OCP MX v1.0 section 6.3); a zero-padded block against core's partial block;
 // * the handshakes: random stalls lose nothing and keep order; never stalled, one block a
 //   cycle at the documented latency; flush empties the units.
 #include <gtest/gtest.h>
@@ -350,6 +350,29 @@ TEST_P(BlockRtl, ScaleEdgeCasesMatchCoreAndTheSpecification) {
     for (const auto& [lane, code] : c.want_codes) {
       EXPECT_EQ(codes[lane], code) << "lane " << lane << " vs the specification";
     }
+  }
+}
+
+// core encodes a tensor's last, partial block over its n values; the RTL always takes 32, and
+// zeros in the unused lanes leave the scale and the other codes as core's partial block has them.
+TEST_P(BlockRtl, ZeroPaddedPartialBlockIsCoresPartialBlock) {
+  const int unit = GetParam();
+  const core::FpFormat element = BlockModel::units()[unit].format.element;
+  BlockModel model;
+  model.reset();
+  const std::vector<uint32_t> random = random_blocks(64, 77);
+  for (int b = 0; b < 64; ++b) {
+    const int n = 1 + b % (kB - 1);
+    BlockModel::Block values{};
+    float block[kB];
+    for (int i = 0; i < n; ++i) {
+      values[i] = random[kB * b + i];
+      block[i] = float_of(values[i]);
+    }
+    uint32_t codes[kB], scale = 0, want[kB];
+    model.quantize(unit, values.data(), 1, codes, &scale);
+    EXPECT_EQ(scale, core::mx_encode_block(block, n, element, want)) << "n " << n;
+    for (int i = 0; i < n; ++i) EXPECT_EQ(codes[i], want[i]) << "n " << n << " lane " << i;
   }
 }
 
