@@ -8,6 +8,7 @@
 
 #include "cli/commands.h"
 #include "cli/options.h"
+#include "vapr/core/block_format.h"
 #include "vapr/core/error.h"
 #include "vapr/core/format_name.h"
 #include "vapr/synth/power.h"
@@ -44,6 +45,19 @@ synth::Stimulus stimulus_named(const std::string& name) {
                               "the CPU backend (synth/stimulus/README.md)"
                             : file.string(),
           synth::read_stimulus(file)};
+}
+
+// The block units take an MX block format name (mxfp4, ...) for their element, or the element
+// format itself.
+core::FpFormat unit_format(synth::UnitKind kind, const std::string& name) {
+  if (kind != synth::UnitKind::kBlockQuant && kind != synth::UnitKind::kBlockDequant) return core::parse_format(name);
+  for (const core::NamedBlockFormat& f : core::kBlockFormats)
+    if (name == f.name || (name == "mxfp4e2m1" && f.format == core::kMxfp4)) {
+      if (f.format.has_tensor_scale())
+        throw ConfigError(fmt::format("--format {}: the block units implement the OCP MX formats only", name));
+      return f.format.element;
+    }
+  return core::parse_format(name);
 }
 
 void run(const SynthArgs& a) {
@@ -83,7 +97,7 @@ void run(const SynthArgs& a) {
       synth::unpack_library(synth::find_library(opt.libraries, a.library), opt.flow.work_dir);
   synth::UnitSpec spec;
   spec.kind = synth::parse_unit(a.unit);
-  spec.format = core::parse_format(a.format);
+  spec.format = unit_format(spec.kind, a.format);
   spec.num_pipe_regs = a.pipe_regs;
   spec.decode = a.decode;
   synth::SynthJob job = synth::make_unit_job(spec, lib, 1000.0 / a.clock_ghz, opt.rtl_dir);
@@ -120,12 +134,18 @@ void add_synth_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "synth", "Synthesise converter units with Yosys+ABC and time them with OpenSTA (area/latency reports)");
   cmd->add_flag("--all", args->all, "Run the full sweep and write area_latency.{md,csv,json} and plots to --report-dir");
-  cmd->add_option("--unit", args->unit, "encode, decode, pack, unpack, pipe or multi (multi ignores --format)")->capture_default_str();
-  cmd->add_option("--format", args->format, "Format name, e.g. e4m3fn, E5M10, bf16:rtz")->capture_default_str();
+  cmd->add_option("--unit", args->unit,
+                  "encode, decode, pack, unpack, pipe, multi (ignores --format), block-quant or block-dequant "
+                  "(OCP MX, 32 elements)")
+      ->capture_default_str();
+  cmd->add_option("--format", args->format,
+                  "Format name, e.g. e4m3fn, E5M10, bf16:rtz; block units: mxfp8e4m3 ... mxfp4 or the element")
+      ->capture_default_str();
   cmd->add_option("--library", args->library, "osu018, nangate45 or asap7")->capture_default_str();
   cmd->add_option("--libraries", args->libraries, "--all: only these libraries");
   cmd->add_option("--clock-ghz", args->clock_ghz, "Target clock (ABC -D and the STA period)")->capture_default_str();
-  cmd->add_option("--pipe-regs", args->pipe_regs, "--unit pipe: NumPipeRegs")->capture_default_str();
+  cmd->add_option("--pipe-regs", args->pipe_regs, "--unit pipe, block-quant, block-dequant: NumPipeRegs")
+      ->capture_default_str();
   cmd->add_flag("--decode", args->decode, "--unit pipe: FPn -> FP32 direction");
   cmd->add_option("--per-sm", args->per_sm, "Converters per SM for the GPU-scale table")->capture_default_str();
   cmd->add_option("--max-pipe-regs", args->max_pipe_regs, "Deepest pipeline the depth search tries")

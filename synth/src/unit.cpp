@@ -18,8 +18,9 @@ std::string_view unit_name(UnitKind kind) { return kUnitNames[static_cast<int>(k
 UnitKind parse_unit(std::string_view text) {
   for (int i = 0; i < static_cast<int>(std::size(kUnitNames)); ++i)
     if (text == kUnitNames[i]) return static_cast<UnitKind>(i);
-  throw ConfigError(fmt::format("unit '{}' is not known; expected encode, decode, pack, unpack, pipe or multi",
-                                text));
+  throw ConfigError(fmt::format(
+      "unit '{}' is not known; expected encode, decode, pack, unpack, pipe, multi, block-quant or block-dequant",
+      text));
 }
 
 fs::path default_rtl_dir() { return VAPR_RTL_DIR; }
@@ -35,6 +36,10 @@ std::vector<std::string> files_of(UnitKind kind) {
     case UnitKind::kPipe:
       return {"vapr_pkg.sv", "vapr_encode.sv", "vapr_decode.sv", "vapr_pipe_stage.sv", "vapr_cast_pipe.sv"};
     case UnitKind::kMulti: return {"vapr_pkg.sv", "vapr_cast_multi.sv"};
+    case UnitKind::kBlockQuant:
+      return {"vapr_pkg.sv", "vapr_encode.sv", "vapr_pipe_stage.sv", "vapr_block_quant.sv"};
+    case UnitKind::kBlockDequant:
+      return {"vapr_pkg.sv", "vapr_decode.sv", "vapr_pipe_stage.sv", "vapr_block_dequant.sv"};
   }
   return {};
 }
@@ -47,6 +52,8 @@ const char* top_of(UnitKind kind) {
     case UnitKind::kUnpack: return "vapr_unpack";
     case UnitKind::kPipe: return "vapr_cast_pipe";
     case UnitKind::kMulti: return "vapr_cast_multi";
+    case UnitKind::kBlockQuant: return "vapr_block_quant";
+    case UnitKind::kBlockDequant: return "vapr_block_dequant";
   }
   return "";
 }
@@ -123,6 +130,17 @@ SynthJob make_unit_job(const UnitSpec& spec, const CellLibrary& library, double 
     case UnitKind::kMulti:  // no parameters: every vapr_pkg::FORMATS entry, both directions
       what = "all";
       break;
+    case UnitKind::kBlockQuant:
+    case UnitKind::kBlockDequant:
+      // The element format; the units always round to nearest-even and saturate (OCP MX).
+      if (spec.format.exp_bits > 7)
+        throw ConfigError(fmt::format("format {}: the block units take elements of at most 7 exponent bits",
+                                      core::format_name(spec.format)));
+      job.parameters = format_params(spec.format, false);
+      job.parameters.emplace_back("BlockSize", std::to_string(kSynthBlockSize));
+      job.parameters.emplace_back("NumPipeRegs", std::to_string(spec.num_pipe_regs));
+      what = core::format_name(spec.format);
+      break;
   }
   if (spec.kind == UnitKind::kPipe) {
     // PipeConfig 2 (DISTRIBUTED): half the registers before the datapath, the rest after.
@@ -130,14 +148,13 @@ SynthJob make_unit_job(const UnitSpec& spec, const CellLibrary& library, double 
     job.parameters.emplace_back("PipeConfig", "2");
     what += spec.decode ? "-dec" : "-enc";
   }
-  if (spec.kind == UnitKind::kPipe) {
-    job.parameters.emplace_back("NumPipeRegs", std::to_string(spec.num_pipe_regs));
-    job.clock_port = "clk_i";
-  }
+  const bool block = spec.kind == UnitKind::kBlockQuant || spec.kind == UnitKind::kBlockDequant;
+  if (spec.kind == UnitKind::kPipe) job.parameters.emplace_back("NumPipeRegs", std::to_string(spec.num_pipe_regs));
+  if (spec.kind == UnitKind::kPipe || (block && spec.num_pipe_regs > 0)) job.clock_port = "clk_i";
   for (char& c : what)
     if (c == ':') c = '_';
   job.label = fmt::format("{}-{}-{}", library.name, unit_name(spec.kind), what);
-  if (spec.kind == UnitKind::kPipe) job.label += fmt::format("-p{}", spec.num_pipe_regs);
+  if (spec.kind == UnitKind::kPipe || block) job.label += fmt::format("-p{}", spec.num_pipe_regs);
   job.label += fmt::format("-{:.0f}ps", target_ps);
   return job;
 }

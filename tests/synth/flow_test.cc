@@ -85,7 +85,9 @@ TEST(SynthUnit, NamesAndParameters) {
     parse_unit("adder");
     FAIL() << "no throw";
   } catch (const ConfigError& e) {
-    EXPECT_STREQ(e.what(), "unit 'adder' is not known; expected encode, decode, pack, unpack, pipe or multi");
+    EXPECT_STREQ(e.what(),
+                 "unit 'adder' is not known; expected encode, decode, pack, unpack, pipe, multi, block-quant or "
+                 "block-dequant");
   }
   const CellLibrary lib = find_library(default_library_settings(), "osu018");
   UnitSpec spec;
@@ -107,6 +109,37 @@ TEST(SynthUnit, NamesAndParameters) {
   EXPECT_THROW(find_library(default_library_settings(), "tsmc3"), ConfigError);
   LibrarySettings nowhere{"/nonexistent/osu.lib", "/nonexistent"};
   EXPECT_THROW(find_library(nowhere, "osu018"), ConfigError);
+}
+
+TEST(SynthUnit, BlockUnitsTakeTheElementFormatAndABlockOf32) {
+  EXPECT_EQ(parse_unit("block-quant"), UnitKind::kBlockQuant);
+  EXPECT_EQ(parse_unit("block-dequant"), UnitKind::kBlockDequant);
+  const CellLibrary lib = find_library(default_library_settings(), "osu018");
+  UnitSpec spec;
+  spec.kind = UnitKind::kBlockQuant;
+  spec.format = core::kMxfp4.element;
+  const SynthJob comb = make_unit_job(spec, lib, 2000, default_rtl_dir());
+  EXPECT_EQ(comb.top, "vapr_block_quant");
+  EXPECT_EQ(comb.label, "osu018-block-quant-e2m1fn-p0-2000ps");
+  EXPECT_TRUE(comb.clock_port.empty());  // no registers: timed as a combinational unit
+  const std::vector<std::pair<std::string, std::string>> want = {
+      {"ExpBits", "2"}, {"ManBits", "1"}, {"Specials", "2"}, {"BlockSize", "32"}, {"NumPipeRegs", "0"}};
+  EXPECT_EQ(comb.parameters, want);
+  EXPECT_EQ(comb.sources.back().filename(), "vapr_block_quant.sv");
+  spec.kind = UnitKind::kBlockDequant;
+  spec.format = core::kMxfp8E4M3.element;
+  spec.num_pipe_regs = 1;
+  const SynthJob reg = make_unit_job(spec, lib, 2000, default_rtl_dir());
+  EXPECT_EQ(reg.top, "vapr_block_dequant");
+  EXPECT_EQ(reg.label, "osu018-block-dequant-e4m3fn-p1-2000ps");
+  EXPECT_EQ(reg.clock_port, "clk_i");
+  spec.format = core::parse_format("bf16");
+  try {
+    make_unit_job(spec, lib, 2000, default_rtl_dir());
+    FAIL() << "no throw";
+  } catch (const ConfigError& e) {
+    EXPECT_STREQ(e.what(), "format bf16: the block units take elements of at most 7 exponent bits");
+  }
 }
 
 TEST(SynthUnit, SweepFormatsMergeSameHardware) {

@@ -19,9 +19,14 @@ enum class UnitKind {
   kUnpack,  ///< vapr_unpack: one 32-bit word -> lanes of FPn codes
   kPipe,    ///< vapr_cast_pipe: encode or decode behind valid/ready, NumPipeRegs registers
   kMulti,   ///< vapr_cast_multi: one runtime-configurable unit, every format, both directions
+  kBlockQuant,    ///< vapr_block_quant: an FP32 block of 32 -> OCP MX block (format = element)
+  kBlockDequant,  ///< vapr_block_dequant: an OCP MX block of 32 -> FP32
 };
 
-inline constexpr std::string_view kUnitNames[] = {"encode", "decode", "pack", "unpack", "pipe", "multi"};
+inline constexpr std::string_view kUnitNames[] = {"encode", "decode",      "pack",         "unpack",
+                                                  "pipe",   "multi",       "block-quant",  "block-dequant"};
+/// The block size the block units are synthesised at (OCP MX fixes it).
+inline constexpr int kSynthBlockSize = 32;
 
 std::string_view unit_name(UnitKind kind);
 /// Parses "encode", "decode", ...; throws vapr::ConfigError listing the names.
@@ -30,7 +35,7 @@ UnitKind parse_unit(std::string_view text);
 struct UnitSpec {
   UnitKind kind = UnitKind::kEncode;
   core::FpFormat format;             ///< the unit's format (not used by kMulti)
-  int num_pipe_regs = 0;             ///< kPipe only
+  int num_pipe_regs = 0;             ///< kPipe, kBlockQuant, kBlockDequant
   bool decode = false;               ///< kPipe: Direction 1 (FPn -> FP32) instead of encode
 };
 
