@@ -136,6 +136,12 @@ SynthJob make_unit_job(const UnitSpec& spec, const CellLibrary& library, double 
       if (spec.format.exp_bits > 7)
         throw ConfigError(fmt::format("format {}: the block units take elements of at most 7 exponent bits",
                                       core::format_name(spec.format)));
+      // vapr_block_dequant's exactness condition (its header): the element's smallest value
+      // times the smallest scale, 2^-127, must be an FP32 value.
+      if (spec.kind == UnitKind::kBlockDequant && spec.format.bias() + spec.format.man_bits > 23)
+        throw ConfigError(fmt::format("format {}: its smallest value times 2^-127 is below FP32; the block "
+                                      "dequantiser does not round",
+                                      core::format_name(spec.format)));
       job.parameters = format_params(spec.format, false);
       job.parameters.emplace_back("BlockSize", std::to_string(kSynthBlockSize));
       job.parameters.emplace_back("NumPipeRegs", std::to_string(spec.num_pipe_regs));

@@ -140,6 +140,14 @@ TEST(SynthUnit, BlockUnitsTakeTheElementFormatAndABlockOf32) {
   } catch (const ConfigError& e) {
     EXPECT_STREQ(e.what(), "format bf16: the block units take elements of at most 7 exponent bits");
   }
+  spec.format = core::parse_format("fp16");
+  try {
+    make_unit_job(spec, lib, 2000, default_rtl_dir());
+    FAIL() << "no throw";
+  } catch (const ConfigError& e) {
+    EXPECT_STREQ(e.what(),
+                 "format fp16: its smallest value times 2^-127 is below FP32; the block dequantiser does not round");
+  }
 }
 
 TEST(SynthUnit, SweepFormatsMergeSameHardware) {
