@@ -5,7 +5,8 @@
 //   magnitude of its binade) and the other 31 lanes carry the values under test: every
 //   element grid point and rounding midpoint times the scale, +-2 FP32 ulps around each, and
 //   a strided sweep of FP32 bit patterns from the anchor down to zero (FP32 subnormals
-//   included), at scales from the clamped 2^-127 to the largest an FP32 block reaches;
+//   included), at scales from the clamped 2^-127 to the largest an FP32 block reaches, and
+//   FP32 subnormals at every small scale, where the RTL normalises them;
 // * random blocks (fixed seed) over the whole FP32 range, compared code by code, as packed
 //   bytes with core's encode_blocks, and decoded again by the dequantiser;
 // * the scale's edge cases, against core and against values worked out from the
@@ -178,6 +179,40 @@ TEST_P(BlockRtl, EncodeAtFixedScalesMatchesCore) {
   EXPECT_GT(total, 8u * (1u << 16));
   // FP32 subnormals that the scale lifts to a non-zero element (the RTL normalises them).
   EXPECT_GT(lifted_subnormals, 1000u);
+}
+
+// Below scale code 1 - emin_elem an FP32 subnormal can become a normal element (the RTL's
+// normalisation path); check every scale code up to two past that, on FP32 subnormals only.
+TEST_P(BlockRtl, LiftedSubnormalsAtEverySmallScaleMatchCore) {
+  const int unit = GetParam();
+  const core::FpFormat element = BlockModel::units()[unit].format.element;
+  const int emax = core::largest_normal_exponent(element);
+  const int last = 3 - element.min_normal_exponent();
+  BlockModel model;
+  model.reset();
+  size_t normal_results = 0;
+  for (int scale = 0; scale <= last; ++scale) {
+    const uint32_t anchor_field = static_cast<uint32_t>(scale == 0 ? emax : scale + emax);
+    std::vector<uint32_t> values;
+    constexpr uint32_t kCount = 31 * 128;
+    for (uint32_t t = 0, n = 0; n < kCount; ++t) {
+      if (t % kB == 0) {
+        values.push_back(anchor_field << 23);  // pins the scale (mantissa 0: the binade's least)
+        continue;
+      }
+      const uint32_t f = 0x7FFFFFu - n * (0x7FFFFFu / kCount);  // down to 1, the odd step varies low bits
+      values.push_back(f | ((n & 1) ? 0x80000000u : 0u));
+      ++n;
+    }
+    while (values.size() % kB) values.push_back(0);
+    const Expected want = core_encode(element, values);
+    for (const uint32_t s : want.scales) ASSERT_EQ(s, static_cast<uint32_t>(scale));
+    EXPECT_EQ(check_encode(model, unit, values), 0u) << "scale " << scale;
+    for (size_t k = 0; k < values.size(); ++k)
+      normal_results += (values[k] & 0x7F800000u) == 0 &&
+                        ((want.codes[k] & element.magnitude_mask()) >> element.man_bits) != 0;
+  }
+  EXPECT_GT(normal_results, 100u);  // subnormal inputs that became normal elements
 }
 
 // Random blocks: a random top binade per block, elements spread up to 40 binades below it,
