@@ -15,6 +15,8 @@
 //   cycle at the documented latency; flush empties the units.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstring>
 #include <deque>
@@ -191,6 +193,7 @@ TEST_P(BlockRtl, LiftedSubnormalsAtEverySmallScaleMatchCore) {
   BlockModel model;
   model.reset();
   size_t normal_results = 0;
+  int lowest_nonzero_lead = 23;
   for (int scale = 0; scale <= last; ++scale) {
     const uint32_t anchor_field = static_cast<uint32_t>(scale == 0 ? emax : scale + emax);
     std::vector<uint32_t> values;
@@ -200,19 +203,30 @@ TEST_P(BlockRtl, LiftedSubnormalsAtEverySmallScaleMatchCore) {
         values.push_back(anchor_field << 23);  // pins the scale (mantissa 0: the binade's least)
         continue;
       }
-      const uint32_t f = 0x7FFFFFu - n * (0x7FFFFFu / kCount);  // down to 1, the odd step varies low bits
-      values.push_back(f | ((n & 1) ? 0x80000000u : 0u));
+      // Every leading-one position, below it a tie, a tie +- 1, all ones or pseudo-random bits.
+      const uint32_t lead = n % 23, below = (1u << lead) - 1u, pattern = (n / 23) % 5;
+      const uint32_t half = lead > 0 ? 1u << (lead - 1) : 0u;
+      const uint32_t low = pattern == 0 ? half : pattern == 1 ? (half + 1) & below
+                         : pattern == 2 ? (half - 1) & below : pattern == 3 ? below
+                                        : (n * 2654435761u) & below;
+      values.push_back((1u << lead) | low | ((n & 1) ? 0x80000000u : 0u));
       ++n;
     }
     while (values.size() % kB) values.push_back(0);
     const Expected want = core_encode(element, values);
     for (const uint32_t s : want.scales) ASSERT_EQ(s, static_cast<uint32_t>(scale));
     EXPECT_EQ(check_encode(model, unit, values), 0u) << "scale " << scale;
-    for (size_t k = 0; k < values.size(); ++k)
-      normal_results += (values[k] & 0x7F800000u) == 0 &&
-                        ((want.codes[k] & element.magnitude_mask()) >> element.man_bits) != 0;
+    for (size_t k = 0; k < values.size(); ++k) {
+      if ((values[k] & 0x7F800000u) != 0 || (values[k] & 0x7FFFFFu) == 0) continue;
+      const uint32_t magnitude = want.codes[k] & element.magnitude_mask();
+      normal_results += (magnitude >> element.man_bits) != 0;
+      if (magnitude != 0) lowest_nonzero_lead = std::min(lowest_nonzero_lead, static_cast<int>(std::bit_width(values[k] & 0x7FFFFFu)) - 1);
+    }
   }
   EXPECT_GT(normal_results, 100u);  // subnormal inputs that became normal elements
+  // The lowest leading-one position that can give a non-zero element (the quotient reaches
+  // half the smallest subnormal only from there; vapr_block_quant searches no lower), reached.
+  EXPECT_EQ(lowest_nonzero_lead, std::max(0, 22 - element.bias() - element.man_bits));
 }
 
 // Random blocks: a random top binade per block, elements spread up to 40 binades below it,
