@@ -20,10 +20,11 @@
 //            shortcut (FP32 subnormals need no normalisation, since FP32's emin is below the
 //            element's) no longer holds: dividing by a scale below 1 can lift an FP32
 //            subnormal into the element's normal range, so a subnormal V_i is normalised first
-//            (leading-one search). A quotient below 2^-126 is sent as a signed zero: it lies
-//            under half the element's smallest subnormal (ExpBits <= 7) and rounds to zero
-//            anyway. No quotient exceeds 2^(emax_elem+1), which FP32 holds. A NaN/Inf block
-//            writes element codes 0.
+//            (leading-one search, only over the positions that can give a non-zero element,
+//            LEAD_MIN up: 11 of 23 for E4M3, 18 for E5M2, 3 for E2M1). A quotient below
+//            2^-126 is sent as a signed zero: it lies under half the element's smallest
+//            subnormal (ExpBits <= 7) and rounds to zero anyway. No quotient exceeds
+//            2^(emax_elem+1), which FP32 holds. A NaN/Inf block writes element codes 0.
 // Pipeline: NumPipeRegs vapr_pipe_stage registers; the first sits between the scale and the
 // element encoders (the natural cut: compare tree, then normalise + round), any further ones
 // on the result. Latency NumPipeRegs cycles (0: combinational), one block per cycle, and
@@ -67,6 +68,11 @@ module vapr_block_quant #(
   // Exponent of the element's largest normal number: ieee formats lose the top binade to
   // Inf/NaN, nanonly and finite formats keep it.
   localparam int unsigned EMAX_ELEM = (Specials == vapr_pkg::SPECIALS_IEEE) ? BIAS : BIAS + 1;
+  // Lowest leading-one position of an FP32 subnormal that can give a non-zero element: a
+  // subnormal with its leading one at L, divided by the smallest scale 2^-127, is below
+  // 2^(L - 21), and rounds to zero when that is at most half the element's smallest
+  // subnormal, 2^(-BIAS - ManBits).
+  localparam int LEAD_MIN = (BIAS + ManBits >= 22) ? 0 : 22 - BIAS - ManBits;
   localparam int LEVELS = $clog2(BlockSize);  // signed: 0 for BlockSize 1 without a lint warning
   localparam int unsigned LEAVES = 1 << LEVELS;
   localparam int unsigned NUM_MID = (NumPipeRegs > 0) ? 1 : 0;
@@ -129,25 +135,34 @@ module vapr_block_quant #(
     logic [22:0] frac;
     assign {sign, exp_in, frac} = enc_values[32*i +: 32];
 
-    // Normalise: the exponent field the value would have with its leading one hidden
-    // (<= 0 for an FP32 subnormal), two's complement.
-    logic [4:0]  lead;  // index of frac's leading one
+    // Normalise an FP32 subnormal: its leading one at `lead` becomes the hidden bit and the
+    // exponent field it would have is lead - 22 (<= 0), two's complement. Only leads from
+    // LEAD_MIN up are searched: below, the quotient stays under half the element's smallest
+    // subnormal even at the smallest scale, and the value is sent as a signed zero.
+    logic [4:0]  lead;
+    logic [22:0] sub_frac;
+    logic        sub_tiny;
     always_comb begin
-      lead = '0;
-      for (int b = 0; b < 23; b++)
-        if (frac[b]) lead = 5'(b);
+      lead = 5'(LEAD_MIN);
+      sub_frac = '0;
+      for (int b = LEAD_MIN; b < 23; b++)
+        if (frac[b]) begin
+          lead = 5'(b);
+          sub_frac = frac << (23 - b);
+        end
     end
+    assign sub_tiny = frac[22:LEAD_MIN] == '0;
     logic [10:0] norm_exp, quot_exp;
     logic [22:0] norm_frac;
     assign norm_exp = (exp_in != 8'd0) ? {3'd0, exp_in} : 11'(lead) - 11'd22;
-    assign norm_frac = (exp_in != 8'd0) ? frac : frac << (5'd23 - lead);
+    assign norm_frac = (exp_in != 8'd0) ? frac : sub_frac;
     // The quotient's exponent field: - (scale - 127); in [-149, 127 + emax_elem].
     assign quot_exp = norm_exp + 11'd127 - {3'd0, enc_scale};
 
     logic        quot_zero;
     logic [31:0] quot;
     logic [W-1:0] code;
-    assign quot_zero = (exp_in == 8'd0 && frac == 23'd0) || quot_exp[10] || quot_exp == 11'd0;
+    assign quot_zero = (exp_in == 8'd0 && sub_tiny) || quot_exp[10] || quot_exp == 11'd0;
     assign quot = quot_zero ? {sign, 31'd0} : {sign, quot_exp[7:0], norm_frac};
     vapr_encode #(
       .ExpBits(ExpBits), .ManBits(ManBits), .Specials(Specials), .Saturate(1'b1),
