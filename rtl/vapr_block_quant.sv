@@ -73,6 +73,7 @@ module vapr_block_quant #(
   // 2^(L - 21), and rounds to zero when that is at most half the element's smallest
   // subnormal, 2^(-BIAS - ManBits).
   localparam int LEAD_MIN = (BIAS + ManBits >= 22) ? 0 : 22 - BIAS - ManBits;
+  localparam int SHIFT_W = $clog2(24 - LEAD_MIN);  // bits of a shift by 1 .. 23 - LEAD_MIN
   localparam int LEVELS = $clog2(BlockSize);  // signed: 0 for BlockSize 1 without a lint warning
   localparam int unsigned LEAVES = 1 << LEVELS;
   localparam int unsigned NUM_MID = (NumPipeRegs > 0) ? 1 : 0;
@@ -140,17 +141,16 @@ module vapr_block_quant #(
     // LEAD_MIN up are searched: below, the quotient stays under half the element's smallest
     // subnormal even at the smallest scale, and the value is sent as a signed zero.
     logic [4:0]  lead;
+    logic [SHIFT_W-1:0] sub_shift;  // 23 - lead, in [1, 23 - LEAD_MIN]
     logic [22:0] sub_frac;
     logic        sub_tiny;
     always_comb begin
       lead = 5'(LEAD_MIN);
-      sub_frac = '0;
       for (int b = LEAD_MIN; b < 23; b++)
-        if (frac[b]) begin
-          lead = 5'(b);
-          sub_frac = frac << (23 - b);
-        end
+        if (frac[b]) lead = 5'(b);
     end
+    assign sub_shift = SHIFT_W'(5'd23 - lead);
+    assign sub_frac = frac << sub_shift;
     assign sub_tiny = frac[22:LEAD_MIN] == '0;
     logic [10:0] norm_exp, quot_exp;
     logic [22:0] norm_frac;
