@@ -13,6 +13,7 @@ add_library(vapr_core STATIC
   src/atomic_file.cpp
   src/data_dir.cpp
   src/document.cpp
+  src/json_fields.cpp
   src/number.cpp
   src/provenance.cpp
   src/trace.cpp)

@@ -5,7 +5,6 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -13,46 +12,11 @@
 #include "vapr/core/document.h"
 #include "vapr/core/error.h"
 #include "vapr/core/format_name.h"
+#include "vapr/core/json_fields.h"
 
 namespace vapr::gpu_model {
-namespace {
 
 using Json = nlohmann::json;
-
-// Field access that names the file and JSON pointer of whatever is missing or wrong.
-class Reader {
- public:
-  explicit Reader(std::string file) : file_(std::move(file)) {}
-
-  [[noreturn]] void fail(const std::string& pointer, const std::string& what) const {
-    throw ConfigError(fmt::format("{}: {}: {}", file_, pointer.empty() ? "/" : pointer, what));
-  }
-  const Json& member(const Json& j, const std::string& pointer, const std::string& key) const {
-    if (!j.is_object()) fail(pointer, "expected an object");
-    const auto it = j.find(key);
-    if (it == j.end()) fail(pointer + "/" + key, "missing");
-    return *it;
-  }
-  std::string string(const Json& j, const std::string& pointer, const std::string& key) const {
-    const Json& v = member(j, pointer, key);
-    if (!v.is_string()) fail(pointer + "/" + key, "expected a string");
-    return v.get<std::string>();
-  }
-  /// A finite number >= `min`.
-  double number(const Json& j, const std::string& pointer, const std::string& key, double min) const {
-    const Json& v = member(j, pointer, key);
-    if (!v.is_number()) fail(pointer + "/" + key, fmt::format("expected a number, found {}", v.dump()));
-    const double x = v.get<double>();
-    if (!std::isfinite(x) || x < min)
-      fail(pointer + "/" + key, fmt::format("{} is not a finite number >= {}", v.dump(), min));
-    return x;
-  }
-
- private:
-  std::string file_;
-};
-
-}  // namespace
 
 ConverterTiming load_converter_timing(const std::filesystem::path& path) {
   const std::string file = path.string();
@@ -66,7 +30,7 @@ ConverterTiming load_converter_timing(const std::filesystem::path& path) {
 ConverterTiming parse_converter_timing(std::string_view text, std::string_view source) {
   const std::string file(source);
   const Json root = vapr::parse_json(text, source);
-  const Reader r(file);
+  const JsonFields r(file);
   const std::string schema = r.string(root, "", "schema");
   if (schema != kConverterTimingSchema)
     r.fail("/schema", fmt::format("'{}' (expected '{}')", schema, kConverterTimingSchema));

@@ -14,6 +14,7 @@
 #include "vapr/core/document.h"
 #include "vapr/core/error.h"
 #include "vapr/core/format_name.h"
+#include "vapr/core/json_fields.h"
 #include "vapr/core/provenance.h"
 #include "vapr/synth/sweep.h"
 
@@ -27,36 +28,6 @@ namespace {
 // three gives the same energy: the activity is per cycle, so dynamic power scales with it).
 constexpr double kEnergyClockGhz = kClockTargets.back().ghz;
 constexpr const char* kStimulus = "tensors";
-
-[[noreturn]] void fail(const fs::path& file, const std::string& pointer, const std::string& what) {
-  throw ConfigError(fmt::format("{}: {}: {}", file.string(), pointer, what));
-}
-
-const json& member(const fs::path& file, const json& j, const std::string& pointer, const char* key) {
-  if (!j.is_object() || !j.contains(key)) fail(file, pointer + "/" + key, "missing");
-  return j.at(key);
-}
-
-double number(const fs::path& file, const json& j, const std::string& pointer, const char* key) {
-  const json& v = member(file, j, pointer, key);
-  if (!v.is_number() || !std::isfinite(v.get<double>()) || v.get<double>() < 0)
-    fail(file, pointer + "/" + key, fmt::format("{} is not a finite number >= 0", v.dump()));
-  return v.get<double>();
-}
-
-std::string text(const fs::path& file, const json& j, const std::string& pointer, const char* key) {
-  const json& v = member(file, j, pointer, key);
-  if (!v.is_string()) fail(file, pointer + "/" + key, fmt::format("{} is not a string", v.dump()));
-  return v.get<std::string>();
-}
-
-json parse_file(const fs::path& file) {
-  try {
-    return json::parse(read_text_file(file));
-  } catch (const json::parse_error& e) {
-    throw ConfigError(fmt::format("{}: not JSON: {}", file.string(), e.what()));
-  }
-}
 
 const PowerPoint* find_point(const ShareInputs& in, const std::string& lib, const char* unit, const std::string& format) {
   for (const PowerPoint& p : in.power)
@@ -108,42 +79,43 @@ Row make_row(const ShareDevice& d, const ShareUnit& u, const std::string& lib, c
 }  // namespace
 
 std::vector<PowerPoint> read_power_points(const fs::path& file, std::string* provenance) {
-  const json j = parse_file(file);
-  if (text(file, j, "", "schema") != "vapr.power/1")
-    fail(file, "/schema", fmt::format("'{}' (expected 'vapr.power/1')", j.at("schema").get<std::string>()));
+  const nlohmann::json j = read_json_file(file);
+  const JsonFields r(file.string());
+  const std::string schema = r.string(j, "", "schema");
+  if (schema != "vapr.power/1") r.fail("/schema", fmt::format("'{}' (expected 'vapr.power/1')", schema));
   if (provenance) {
-    const json& p = member(file, j, "", "provenance");
-    *provenance = fmt::format("`{}` (revision {}, {})", text(file, p, "/provenance", "command"),
-                              text(file, p, "/provenance", "revision"), text(file, p, "/provenance", "time"));
+    const nlohmann::json& p = r.member(j, "", "provenance");
+    *provenance = fmt::format("`{}` (revision {}, {})", r.string(p, "/provenance", "command"),
+                              r.string(p, "/provenance", "revision"), r.string(p, "/provenance", "time"));
   }
-  const json& points = member(file, j, "", "points");
-  if (!points.is_array()) fail(file, "/points", "expected an array");
+  const nlohmann::json& points = r.member(j, "", "points");
+  if (!points.is_array()) r.fail("/points", "expected an array");
   std::vector<PowerPoint> out;
   for (size_t i = 0; i < points.size(); ++i) {
     const std::string at = fmt::format("/points/{}", i);
-    const json& p = points[i];
+    const nlohmann::json& p = points[i];
     PowerPoint q;
-    q.library = text(file, p, at, "library");
-    q.unit = text(file, p, at, "unit");
-    q.format = text(file, p, at, "format");
-    q.stimulus = text(file, p, at, "stimulus");
-    q.clock_ghz = number(file, p, at, "clock_ghz");
-    q.area_um2 = number(file, p, at, "area_um2");
-    q.power.internal_w = number(file, p, at, "internal_w");
-    q.power.switching_w = number(file, p, at, "switching_w");
-    q.power.leakage_w = number(file, p, at, "leakage_w");
-    q.power.total_w = number(file, p, at, "total_w");
+    q.library = r.string(p, at, "library");
+    q.unit = r.string(p, at, "unit");
+    q.format = r.string(p, at, "format");
+    q.stimulus = r.string(p, at, "stimulus");
+    q.clock_ghz = r.number(p, at, "clock_ghz", 0);
+    q.area_um2 = r.number(p, at, "area_um2", 0);
+    q.power.internal_w = r.number(p, at, "internal_w", 0);
+    q.power.switching_w = r.number(p, at, "switching_w", 0);
+    q.power.leakage_w = r.number(p, at, "leakage_w", 0);
+    q.power.total_w = r.number(p, at, "total_w", 0);
     q.power.clock_ghz = q.clock_ghz;
-    if (q.clock_ghz <= 0) fail(file, at + "/clock_ghz", "expected a positive clock");
+    if (q.clock_ghz <= 0) r.fail(at + "/clock_ghz", "expected a positive clock");
     out.push_back(std::move(q));
   }
   return out;
 }
 
 std::optional<double> read_configurable_area(const fs::path& file) {
-  const json j = parse_file(file);
+  const nlohmann::json j = read_json_file(file);
   if (!j.contains("configurable_vs_fixed")) return std::nullopt;
-  return number(file, j.at("configurable_vs_fixed"), "/configurable_vs_fixed", "configurable_um2");
+  return JsonFields(file.string()).number(j.at("configurable_vs_fixed"), "/configurable_vs_fixed", "configurable_um2", 0);
 }
 
 void write_share_report(const ShareInputs& in, const fs::path& dir, const fs::path& plot_dir, const std::string& gnuplot) {
