@@ -30,7 +30,7 @@ inline void add_model_term_options(CLI::App* cmd, ModelTermArgs* a) {
 inline std::string apply_model_term_options(const ModelTermArgs& a, const std::filesystem::path& root,
                                             gpu_model::ModelOptions* o) {
   o->memory_terms = gpu_model::parse_memory_terms(a.memory_terms, "--memory-terms");
-  const std::filesystem::path committed = root / "reports" / "validation" / "launch" / "fit.json";
+  const std::filesystem::path committed = gpu_model::committed_launch_fit(root);
   if (a.launch_fit == "none" || (a.launch_fit.empty() && !std::filesystem::exists(committed))) return "";
   const std::filesystem::path file = a.launch_fit.empty() ? committed : std::filesystem::path(a.launch_fit);
   o->fixed_us_by_kernel = gpu_model::read_launch_fit(file);

@@ -24,6 +24,7 @@
 #include "planner/search/distributed_evaluator.h"
 #include "planner/search/format_search.h"
 #include "planner/search/trade_report.h"
+#include "vapr/gpu_model/converter_timing.h"
 #include "vapr/gpu_model/device_profile.h"
 #include "vapr/core/data_dir.h"
 #include "vapr/core/error.h"
@@ -207,7 +208,7 @@ void add_trade_command(CLI::App& app) {
       devices.push_back(gpu_model::find_device_profile(d));
     planner::search::TradeReport report = planner::search::build_trade_report(
         a->search_dir, a->traces.empty() ? root / "traces" / "h100" : std::filesystem::path(a->traces), devices,
-        a->converter.empty() ? root / "reports" / "sim" / "converter_timing_catalog_h100_sxm5_80gb.json"
+        a->converter.empty() ? gpu_model::committed_converter_timing(root / "reports")
                              : std::filesystem::path(a->converter),
         options);
     if (!launch_fit.empty()) report.model += fmt::format(" (`{}`)", path_for_report(launch_fit, root));

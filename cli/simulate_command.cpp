@@ -224,8 +224,7 @@ void run_simulate(const SimulateArgs& a, const std::string& command) {
   const std::vector<std::string> device_names = a.devices.empty() ? gpu_model::shipped_device_names() : a.devices;
   for (const std::string& d : device_names) in.devices.push_back(gpu_model::find_device_profile(d));
   in.converter_file =
-      a.converter.empty() ? (root / "reports" / "sim" / "converter_timing_catalog_h100_sxm5_80gb.json").string()
-                          : a.converter;
+      a.converter.empty() ? gpu_model::committed_converter_timing(root / "reports").string() : a.converter;
   const gpu_model::ConverterTiming timing = gpu_model::load_converter_timing(in.converter_file);
   std::set<std::string> names;
   for (const std::string& p : a.precisions.empty() ? std::vector<std::string>{"vapr_default"} : a.precisions) {

@@ -45,7 +45,7 @@ struct SynthArgs {
 // --share-report: the committed figures against each device profile's die and power budget.
 void write_share(const SynthArgs& a) {
   const std::filesystem::path inputs = a.share_inputs.empty() ? repo_root() / "reports" : std::filesystem::path(a.share_inputs);
-  const std::filesystem::path timing_file = inputs / "sim" / "converter_timing_catalog_h100_sxm5_80gb.json";
+  const std::filesystem::path timing_file = gpu_model::committed_converter_timing(inputs);
   synth::ShareInputs in;
   in.power_file = path_for_report(inputs / "power.json", repo_root());
   in.area_file = path_for_report(inputs / "area_latency.json", repo_root());

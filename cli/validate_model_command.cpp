@@ -90,7 +90,7 @@ void add_validate_model_command(CLI::App& app) {
         if (fs::is_directory(root / d)) dirs.push_back(root / d);
     if (dirs.empty()) throw ConfigError(fmt::format("no trace folders: {}/traces/h100 does not exist; pass --traces", root.string()));
     const gpu_model::ConverterTiming timing = gpu_model::load_converter_timing(
-        a->converter.empty() ? root / "reports" / "sim" / "converter_timing_catalog_h100_sxm5_80gb.json" : fs::path(a->converter));
+        a->converter.empty() ? gpu_model::committed_converter_timing(root / "reports") : fs::path(a->converter));
     const fs::path out = a->out.empty() ? default_output_dir("validation") / "model" : fs::path(a->out);
 
     struct Path {

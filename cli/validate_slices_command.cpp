@@ -53,8 +53,7 @@ void add_validate_slices_command(CLI::App& app) {
     const fs::path root = repo_root();
     const std::vector<gpu_model::SliceRun> runs = gpu_model::load_slice_runs(a->dir);
     const gpu_model::ConverterTiming timing = gpu_model::load_converter_timing(
-        a->converter.empty() ? root / "reports" / "sim" / "converter_timing_catalog_h100_sxm5_80gb.json"
-                             : fs::path(a->converter));
+        a->converter.empty() ? gpu_model::committed_converter_timing(root / "reports") : fs::path(a->converter));
     gpu_model::SliceSplit split;
     split.test_sms.insert(a->test_sms.begin(), a->test_sms.end());
     split.test_envs.insert(a->test_envs.begin(), a->test_envs.end());

@@ -90,8 +90,9 @@ PathComparison compare_native_path(const core::Trace& fp32, const core::Trace& n
     add(&out.total);
     if (c.elements > 0) {
       add(&out.tensor_kernels);
-      const auto b = bytes.find(key);
-      if (b != bytes.end()) out.tensor_bytes_fp32 += b->second.first, out.tensor_bytes += b->second.second;
+      const auto moved = bytes.find(key);
+      if (moved != bytes.end())
+        out.tensor_bytes_fp32 += moved->second.first, out.tensor_bytes += moved->second.second;
     }
     out.shapes.push_back(c);
   }

@@ -271,11 +271,11 @@ double predicted_speedup(const Genome& genome, const std::filesystem::path& fp32
   const gpu_model::SimulationTrace t = gpu_model::load_simulation_trace(fp32_trace);
   const core::PrecisionConfig config = genome_config(genome, genome_key(genome));
   gpu_model::ModelOptions options;
-  const std::filesystem::path table =
-      vapr::data_dir().parent_path() / "reports" / "sim" / "converter_timing_catalog_h100_sxm5_80gb.json";
+  const std::filesystem::path root = vapr::data_dir().parent_path();
+  const std::filesystem::path table = gpu_model::committed_converter_timing(root / "reports");
   if (std::filesystem::exists(table)) options.converter = gpu_model::load_converter_timing(table).cost_for(config);
   // The same fixed time per call as `vapr simulate` by default: the committed launch fit.
-  const std::filesystem::path fit = vapr::data_dir().parent_path() / "reports" / "validation" / "launch" / "fit.json";
+  const std::filesystem::path fit = gpu_model::committed_launch_fit(root);
   const bool fitted = std::filesystem::exists(fit);
   if (fitted) options.fixed_us_by_kernel = gpu_model::read_launch_fit(fit);
   const gpu_model::TrafficModel model(t.measured_on, t.measured_on, options);

@@ -54,6 +54,12 @@ struct ConverterTiming {
   ConverterCost cost_for(const core::PrecisionConfig& config) const;
 };
 
+/// The committed H100 table below a folder of reports (`vapr sim --sweep catalog --out reports/sim`):
+/// every command's default converter timing.
+inline std::filesystem::path committed_converter_timing(const std::filesystem::path& reports_dir) {
+  return reports_dir / "sim" / "converter_timing_catalog_h100_sxm5_80gb.json";
+}
+
 /// Reads and validates a table; throws vapr::ConfigError naming the file and the JSON pointer
 /// of the first missing or bad field.
 ConverterTiming load_converter_timing(const std::filesystem::path& file);

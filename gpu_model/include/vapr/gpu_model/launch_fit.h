@@ -53,6 +53,11 @@ LaunchFit fit_launch_costs(const std::vector<SimulationTrace>& fp32_traces, doub
 std::string launch_fit_json(const LaunchFit& fit, const std::string& command);
 std::string launch_fit_markdown(const LaunchFit& fit, const std::string& command);
 
+/// Where the committed fit lives in a repository (`vapr simulate` and the search read it when it exists).
+inline std::filesystem::path committed_launch_fit(const std::filesystem::path& repo_root) {
+  return repo_root / "reports" / "validation" / "launch" / "fit.json";
+}
+
 /// The used classes of a fit.json; throws vapr::ConfigError naming the file and field.
 std::map<std::string, double> read_launch_fit(const std::filesystem::path& file);
 
