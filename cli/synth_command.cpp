@@ -14,6 +14,7 @@
 #include "vapr/core/provenance.h"
 #include "vapr/gpu_model/converter_timing.h"
 #include "vapr/gpu_model/device_profile.h"
+#include "vapr/synth/equivalence.h"
 #include "vapr/synth/power.h"
 #include "vapr/synth/report.h"
 #include "vapr/synth/share_report.h"
@@ -31,6 +32,8 @@ struct SynthArgs {
   double clock_ghz = 1.98;
   int pipe_regs = 0;
   bool decode = false;
+  bool retime = false;
+  bool check_equivalence = false;
   int per_sm = 32;
   int max_pipe_regs = 6;
   bool quiet = false;
@@ -154,6 +157,11 @@ void run(const SynthArgs& a) {
   spec.format = unit_format(spec.kind, a.format);
   spec.num_pipe_regs = a.pipe_regs;
   spec.decode = a.decode;
+  spec.retimed = a.retime;
+  if (a.check_equivalence && !a.retime)
+    throw ConfigError("--check-equivalence: only a --retime netlist is checked against its RTL");
+  if (a.retime && spec.kind != synth::UnitKind::kPipe)
+    throw ConfigError(fmt::format("--retime: only --unit pipe has retimable registers (got --unit {})", a.unit));
   synth::SynthJob job = synth::make_unit_job(spec, lib, 1000.0 / a.clock_ghz, opt.rtl_dir);
   if (!job.clock_port.empty()) {
     const synth::Calibration cal = synth::calibrate(lib, opt.flow);
@@ -168,7 +176,16 @@ void run(const SynthArgs& a) {
   fmt::print("  STA min period  {:.1f} ps ({:.3f} GHz) against target {:.1f} ps: {}\n", r.sta_min_period_ps,
              1000.0 / r.sta_min_period_ps, job.target_ps, r.sta_slack_ps >= 0 ? "met" : "VIOLATED");
   if (r.sta_reg2reg_ps) fmt::print("  STA reg-to-reg  {:.1f} ps\n", *r.sta_reg2reg_ps);
+  if (r.retime_mode) fmt::print("  retiming        ABC retime -M {}\n", r.retime_mode);
   fmt::print("  run folder      {}\n", r.run_dir.string());
+  if (a.check_equivalence) {
+    const synth::EquivalenceResult eq = synth::check_retimed_equivalence(job, r, opt.flow);
+    fmt::print("  equivalence     {} to the RTL over {} cycles from reset, outputs compared from cycle {} (bounded "
+               "SAT proof{}){}\n",
+               eq.equivalent ? "equivalent" : "NOT equivalent", eq.cycles, eq.compared_from,
+               eq.from_cache ? ", cached" : "", eq.equivalent ? "" : "; counterexample in " + eq.log.string());
+    if (!eq.equivalent) throw Error(fmt::format("{}: the retimed netlist differs from the RTL", job.label));
+  }
   if (!a.power.empty()) {
     const synth::Stimulus st = stimulus_named(a.power);
     const synth::UnitInput input = synth::unit_input(spec.kind, spec.format, st.words);
@@ -201,6 +218,11 @@ void add_synth_command(CLI::App& app) {
   cmd->add_option("--pipe-regs", args->pipe_regs, "--unit pipe, block-quant, block-dequant: NumPipeRegs")
       ->capture_default_str();
   cmd->add_flag("--decode", args->decode, "--unit pipe: FPn -> FP32 direction");
+  cmd->add_flag("--retime", args->retime,
+                "--unit pipe: registers in one shift register before the datapath (PipeConfig RETIMED), moved "
+                "into it by ABC's retiming");
+  cmd->add_flag("--check-equivalence", args->check_equivalence,
+                "--retime: prove the retimed netlist equal to the RTL over a bounded number of cycles (Yosys sat)");
   cmd->add_option("--per-sm", args->per_sm, "Converters per SM for the GPU-scale table")->capture_default_str();
   cmd->add_option("--max-pipe-regs", args->max_pipe_regs, "Deepest pipeline the depth search tries")
       ->capture_default_str();

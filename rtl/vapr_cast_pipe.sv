@@ -10,7 +10,13 @@
 //   0 BEFORE       all registers on the operand, before the datapath (default)
 //   1 AFTER        all registers on the result
 //   2 DISTRIBUTED  NumPipeRegs/2 before, the rest after
-// Synthesis retiming (Yosys `abc -dff`, or a retiming tool) can move them into the datapath.
+//   3 RETIMED      all registers before the datapath, as one shift register with a single
+//                  enable (the pipeline advances when its last register is empty or taken)
+//                  and no reset on the data, so synthesis retiming (`abc -dff`, which keeps
+//                  flops of one clock and enable together) can move them into the datapath.
+//                  A stall freezes every stage, so a bubble is not squeezed out; latency and
+//                  throughput unstalled are as above.
+// Configs 0-2 use vapr_pipe_stage, whose per-stage enable pins each register where it is.
 //
 // Parameters
 //   ExpBits, ManBits, Specials, Saturate, Rounding, FlushSubnormals   as vapr_encode
@@ -54,23 +60,56 @@ module vapr_cast_pipe #(
 );
   localparam int unsigned NUM_INP = (PipeConfig == 0) ? NumPipeRegs :
                                     (PipeConfig == 2) ? NumPipeRegs / 2 : 0;
-  localparam int unsigned NUM_OUT = NumPipeRegs - NUM_INP;
+  localparam int unsigned NUM_RET = (PipeConfig == 3) ? NumPipeRegs : 0;
+  localparam int unsigned NUM_OUT = NumPipeRegs - NUM_INP - NUM_RET;
   localparam int unsigned IW = 64 + TagWidth;  // operand, rand, tag
   localparam int unsigned OW = 32 + TagWidth;  // result, tag
   localparam int unsigned W = 1 + ExpBits + ManBits;
 
 `ifndef SYNTHESIS
   initial begin
-    if (PipeConfig > 2) $fatal(1, "vapr_cast_pipe: PipeConfig must be 0, 1 or 2");
+    if (PipeConfig > 3) $fatal(1, "vapr_cast_pipe: PipeConfig must be 0, 1, 2 or 3");
   end
 `endif
 
-  // Input side: stage i drives inp_*[i+1]; inp_*[0] is the unit's input.
+  // Input side: stage i drives inp_*[i+1]; inp_*[0] is the unit's input (RETIMED: the last
+  // register of its shift register).
   logic [NUM_INP:0]      inp_valid, inp_ready;
   logic [(NUM_INP+1)*IW-1:0] inp_data;
-  assign inp_valid[0] = in_valid_i;
-  assign in_ready_o = inp_ready[0];
-  assign inp_data[IW-1:0] = {tag_i, rand_i, operand_i};
+  logic ret_busy;
+  generate
+    if (NUM_RET > 0) begin : gen_retimed
+      logic               advance;
+      logic [NUM_RET-1:0] valid_q;
+      logic [IW-1:0]      data_q [NUM_RET];
+      assign advance = !valid_q[NUM_RET-1] || inp_ready[0];
+      always_ff @(posedge clk_i or negedge rst_ni) begin
+        if (!rst_ni) begin
+          valid_q <= '0;
+        end else if (flush_i) begin
+          valid_q <= '0;
+        end else if (advance) begin
+          for (int i = NUM_RET - 1; i > 0; i--) valid_q[i] <= valid_q[i-1];
+          valid_q[0] <= in_valid_i;
+        end
+      end
+      always_ff @(posedge clk_i) begin
+        if (advance) begin
+          for (int i = NUM_RET - 1; i > 0; i--) data_q[i] <= data_q[i-1];
+          data_q[0] <= {tag_i, rand_i, operand_i};
+        end
+      end
+      assign in_ready_o = advance;
+      assign inp_valid[0] = valid_q[NUM_RET-1];
+      assign inp_data[IW-1:0] = data_q[NUM_RET-1];
+      assign ret_busy = |valid_q;
+    end else begin : gen_ports
+      assign in_ready_o = inp_ready[0];
+      assign inp_valid[0] = in_valid_i;
+      assign inp_data[IW-1:0] = {tag_i, rand_i, operand_i};
+      assign ret_busy = 1'b0;
+    end
+  endgenerate
   for (genvar i = 0; i < NUM_INP; i++) begin : gen_inp_regs
     vapr_pipe_stage #(.Width(IW)) i_stage (
       .clk_i, .rst_ni, .flush_i,
@@ -118,7 +157,7 @@ module vapr_cast_pipe #(
 
   // busy: a register holds an operation (index 0 of each chain is not a register).
   always_comb begin
-    busy_o = 1'b0;
+    busy_o = ret_busy;
     for (int i = 1; i <= NUM_INP; i++) busy_o = busy_o || inp_valid[i];
     for (int i = 1; i <= NUM_OUT; i++) busy_o = busy_o || out_valid[i];
   end

@@ -17,7 +17,8 @@ add_library(vapr_synth STATIC
   src/sweep.cpp
   src/power.cpp
   src/report.cpp
-  src/share_report.cpp)
+  src/share_report.cpp
+  src/equivalence.cpp)
 add_library(vapr::synth ALIAS vapr_synth)
 target_include_directories(vapr_synth PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(vapr_synth PUBLIC vapr::core fmt::fmt nlohmann_json::nlohmann_json)

@@ -141,6 +141,7 @@ SynthResult result_from_json(const json& j) {
   r.sta_startpoint = j.at("sta_startpoint");
   r.sta_endpoint = j.at("sta_endpoint");
   r.seconds = j.at("seconds");
+  r.retime_mode = j.value("retime_mode", 0);
   return r;
 }
 
@@ -165,7 +166,8 @@ json result_to_json(const SynthResult& r, const SynthJob& job) {
                r.sta_reg2reg_arrival_ps ? json(*r.sta_reg2reg_arrival_ps) : json(nullptr)},
               {"sta_startpoint", r.sta_startpoint},
               {"sta_endpoint", r.sta_endpoint},
-              {"seconds", r.seconds}};
+              {"seconds", r.seconds},
+              {"retime_mode", r.retime_mode}};
 }
 
 std::string section(const std::string& log, const std::string& name) {
@@ -319,7 +321,7 @@ std::string split_concat_assigns(std::string_view netlist, std::string_view sour
 
 SynthResult run_synthesis(const SynthJob& job, const FlowSettings& settings) {
   const CellLibrary& lib = job.library;
-  const fs::path ys_template = settings.script_dir / "synth.ys.in";
+  const fs::path ys_template = settings.script_dir / (job.retime_enable ? "synth_retime.ys.in" : "synth.ys.in");
   const fs::path constr_template = settings.script_dir / "abc.constr.in";
   const fs::path sta_template = settings.script_dir / "sta.tcl.in";
 
@@ -358,21 +360,36 @@ SynthResult run_synthesis(const SynthJob& job, const FlowSettings& settings) {
   write_file_atomically(dir / "abc.constr",
                         fill(read_text(constr_template),
                              {{"DRIVING_CELL", lib.driving_cell}, {"OUTPUT_LOAD", load}}, constr_template));
-  write_file_atomically(dir / "synth.ys", fill(read_text(ys_template),
-                                               {{"READ_SOURCES", read_sources},
-                                                {"TOP", job.top},
-                                                {"CHPARAMS", chparams},
-                                                {"SEQ_LIB", lib.seq_lib.string()},
-                                                {"COMB_LIB", lib.comb_lib.string()},
-                                                {"CONSTR", "abc.constr"},
-                                                {"DELAY_PS", num(job.target_ps)},
-                                                {"STAT_LIBS", stat_libs}},
-                                               ys_template));
-  const std::string yosys_cmd =
-      fmt::format("cd {} && timeout {} {} -q -l yosys.log -s synth.ys > yosys.stdout 2>&1", quote(dir),
-                  settings.timeout_s, quote(settings.yosys));
-  if (std::system(yosys_cmd.c_str()) != 0)
-    throw Error(fmt::format("{}: Yosys failed; see {}", job.label, (dir / "yosys.log").string()));
+  const auto run_yosys = [&](int retime_mode) {
+    write_file_atomically(dir / "synth.ys",
+                          fill(read_text(ys_template),
+                               {{"READ_SOURCES", read_sources},
+                                {"TOP", job.top},
+                                {"CHPARAMS", chparams},
+                                {"SEQ_LIB", lib.seq_lib.string()},
+                                {"COMB_LIB", lib.comb_lib.string()},
+                                {"CONSTR", "abc.constr"},
+                                {"DELAY_PS", num(job.target_ps)},
+                                {"STAT_LIBS", stat_libs},
+                                {"CLOCK_DOMAIN", job.clock_port + "," + job.retime_enable.value_or("")},
+                                {"RETIME_MODE", std::to_string(retime_mode)}},
+                               ys_template));
+    const std::string yosys_cmd =
+        fmt::format("cd {} && timeout {} {} -q -l yosys.log -s synth.ys > yosys.stdout 2>&1", quote(dir),
+                    settings.timeout_s, quote(settings.yosys));
+    return std::system(yosys_cmd.c_str()) == 0;
+  };
+  // ABC's retiming mode 5 (min-area, then min-delay) leaves, for a few units, a network ABC
+  // then aborts on writing (an assertion in Abc_ObjAddFanin); mode 4 (min-delay only) is the
+  // fallback, recorded in the result.
+  r.retime_mode = job.retime_enable ? 5 : 0;
+  bool ok = run_yosys(r.retime_mode);
+  if (!ok && job.retime_enable && read_text(dir / "yosys.log").find("Abc_ObjAddFanin: Assertion") != std::string::npos) {
+    fs::rename(dir / "yosys.log", dir / "yosys_retime_mode5.log");
+    r.retime_mode = 4;
+    ok = run_yosys(r.retime_mode);
+  }
+  if (!ok) throw Error(fmt::format("{}: Yosys failed; see {}", job.label, (dir / "yosys.log").string()));
 
   const auto [area, cells] = parse_yosys_stat(read_text(dir / "stat.txt"), (dir / "stat.txt").string());
   r.area_um2 = area;
@@ -396,8 +413,11 @@ SynthResult run_synthesis(const SynthJob& job, const FlowSettings& settings) {
 
   {
     // A design with no logic between its ports and flops gives ABC nothing to map.
+    // A retimed run maps twice; its datapath delay is the first mapping's (the second maps
+    // only the enable multiplexers and inverters dfflibmap adds).
     const std::string log = read_text(dir / "yosys.log");
-    r.abc_delay_ps = r.cells == r.flops ? 0 : parse_abc_delay(log, (dir / "yosys.log").string());
+    const auto datapath_end = job.retime_enable ? log.find("Executing DFFLIBMAP pass") : std::string::npos;
+    r.abc_delay_ps = r.cells == r.flops ? 0 : parse_abc_delay(log.substr(0, datapath_end), (dir / "yosys.log").string());
   }
   write_file_atomically(dir / "netlist_sta.v",
                         split_concat_assigns(read_text(dir / "netlist.v"), (dir / "netlist.v").string()));

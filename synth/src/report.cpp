@@ -138,25 +138,55 @@ std::string write_reports(const SweepResult& s, const ReportOptions& o) {
   }
 
   if (!s.depths.empty()) {
-    out("\n## Pipeline registers for the target clocks (ASAP7)\n\n");
+    out("\n## Pipeline registers for the target clocks, measured on retimed netlists\n\n");
     out("*logic* is the datapath delay OpenSTA measures with ABC mapping at `-D` = the period (for "
         "vapr_cast_pipe with NumPipeRegs = 0: its shortest period with ports launched and captured by flops, "
-        "minus the flop overhead above). *registers* = ceil(logic / (period - overhead)) - 1, the extra "
-        "pipeline registers an ideally retimed design needs; 0 means the conversion fits in one cycle between "
-        "the surrounding pipeline's flops. vapr_cast_pipe is then re-synthesised at that NumPipeRegs "
-        "(PipeConfig DISTRIBUTED) for its area and flops; its last column is what OpenSTA measures for that "
-        "netlist as built, where the registers sit before and after the datapath (Yosys 0.23 does not move "
-        "them into it; see the notes).\n\n");
-    out("| unit | target | GHz | period ps | logic ps | registers | area um^2 | flops | STA period as built ps |\n"
-        "|---|---|---|---|---|---|---|---|---|\n");
+        "minus the flop overhead above). *rule* = ceil(logic / (period - overhead)) - 1, the estimate of the "
+        "extra registers an ideally retimed design needs. *measured* is the fewest NumPipeRegs for which "
+        "vapr_cast_pipe with PipeConfig RETIMED, synthesised at `-D` = the period with ABC retiming its "
+        "registers into the datapath (`synth/scripts/synth_retime.ys.in`), meets the period in OpenSTA with "
+        "every path register to register (the ports are launched and captured by the surrounding pipeline's "
+        "flops); 0 means the unpipelined unit meets it. Area and flops are that netlist's, flops included; "
+        "slack is period minus its shortest period. Where no depth up to {} met the period, the row shows "
+        "the deepest netlist tried. *equivalent*: Yosys's SAT solver found no input sequence that tells the "
+        "retimed netlist (before its flip-flops are swapped for library cells) from the RTL, over the cycles "
+        "given from reset, outputs compared once every register has been loaded (a bounded proof, "
+        "`synth/scripts/equivalence.ys.in`); *mode* is ABC's `retime -M` (4 where mode 5 made ABC abort).\n\n",
+        s.max_pipe_regs);
+    int compared = 0, rule_low = 0, rule_high = 0;
     for (const DepthResult& d : s.depths)
-      out("| {} {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", unit_name(d.unit), d.format, d.target.device,
-          d.target.ghz, f1(d.target.period_ps()), f1(d.logic_ps),
-          d.regs ? std::to_string(*d.regs) : "none: flop overhead exceeds the period",
-          d.at ? f3(d.at->result.area_um2) : "-", d.at ? std::to_string(d.at->result.flops) : "-",
-          d.at ? fmt::format("{}{}", f1(d.at->result.sta_min_period_ps),
-                             d.at->result.sta_min_period_ps <= d.target.period_ps() ? " (met)" : " (not met)")
-               : "-");
+      if (d.unit == UnitKind::kPipe && d.regs && d.measured_regs) {
+        ++compared;
+        if (*d.regs < *d.measured_regs) ++rule_low;
+        if (*d.regs > *d.measured_regs) ++rule_high;
+      }
+    if (compared > 0)
+      out("Of {} rows with both figures, the rule asks for fewer registers than the retimed netlists need in {} "
+          "and for more in {}.\n\n",
+          compared, rule_low, rule_high);
+    std::string library;
+    for (const DepthResult& d : s.depths) {
+      if (d.library != library) {
+        library = d.library;
+        out("\n### {}\n\n", library);
+        out("| unit | same hardware as | target | GHz | period ps | logic ps | rule | measured | area um^2 | flops "
+            "| STA period ps | slack ps | equivalent | mode |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+      }
+      const std::string measured =
+          d.measured_regs ? std::to_string(*d.measured_regs)
+          : d.unit != UnitKind::kPipe ? "-"
+          : d.regs ? fmt::format("not met with {}", d.deepest_tried)
+                   : "none: flop overhead exceeds the period";
+      const std::string equivalent =
+          !d.equivalence ? std::string(d.measured_regs && d.at && d.at->retimed ? "not checked" : "-")
+                         : fmt::format("{} ({} cycles)", d.equivalence->equivalent ? "yes" : "NO", d.equivalence->cycles);
+      out("| {} {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", unit_name(d.unit), d.format,
+          d.at ? d.at->aliases : "", d.target.device, d.target.ghz, f1(d.target.period_ps()), f1(d.logic_ps),
+          d.regs ? std::to_string(*d.regs) : "-", measured, d.at ? f3(d.at->result.area_um2) : "-",
+          d.at ? std::to_string(d.at->result.flops) : "-", d.at ? f1(d.at->result.sta_min_period_ps) : "-",
+          d.at ? fmt::format("{:+.1f}", d.target.period_ps() - d.at->result.sta_min_period_ps) : "-", equivalent,
+          d.at && d.at->retimed ? std::to_string(d.at->result.retime_mode) : "-");
+    }
   }
 
   // Configurable vs fixed.
@@ -258,17 +288,15 @@ std::string write_reports(const SweepResult& s, const ReportOptions& o) {
         n, f1(sum / n), f1(worst), unit_name(worst_m->unit), worst_m->format, worst_m->library);
 
   out("\n## Flow notes\n\n");
-  out("- Pipelining: vapr_cast_pipe places its registers before and after the datapath (PipeConfig "
-      "BEFORE/AFTER/DISTRIBUTED), and Yosys 0.23 cannot move them into it: it has no `synth -retime`; "
-      "`abc -dff` with a Liberty library crashed ABC (exit 139) on vapr_cast_pipe after `dfflegalize`, and "
-      "without `dfflegalize` it partitions the flops by their enable signal, so each stage's registers stay "
-      "where they are; `dffunmap` followed by ABC's generic (unit-delay) `abc -dff` ran but did not shorten "
-      "the mapped path in exploratory runs, since the stall muxes hold each register in place. The register counts above therefore use the stated ideal-retiming rule; the as-built "
-      "column shows the real netlist. A register placement inside the datapath (cvfpu's INSIDE, e.g. between "
-      "the rounder and the packer) would let this flow verify a depth directly.\n");
-  out("- Unpipelined units are mapped at `-D` = the 1.98 GHz period; where ABC cannot reach it, its "
-      "delay-driven sizing raises area a little (compare the Orin rows of the pipeline table, mapped at "
-      "769 ps).\n");
+  out("- Retiming: vapr_cast_pipe's PipeConfig RETIMED keeps its registers in one shift register with one "
+      "enable and no reset on the data, so `abc -dff` hands that clock/enable domain to ABC whole; the script "
+      "runs ABC's `retime -M 5` (min-area, then min-delay retiming) before mapping with `&nf -D <period>`. ABC "
+      "retimes on its unit-delay AIG, not the library's delays, so the measured depth is what OpenSTA finds for "
+      "the mapped netlist, not what the retimer aimed at. PipeConfig BEFORE/AFTER/DISTRIBUTED (vapr_pipe_stage, "
+      "one enable per stage) put each stage in a domain of its own, which ABC cannot move a register out of.\n");
+  out("- Unpipelined units are mapped at `-D` = {} ps, the fastest target's period ({} GHz); the depth tables "
+      "map each unit at its own target's period.\n",
+      f1(s.map_target_ps), kClockTargets.back().ghz);
   out("- OpenSTA applies nangate45_typ.lib's default wire-load model (5K_hvratio_1_1); ABC reports "
       "`WireLoad = \"none\"`. OpenSTA also counts the input driver cell's own delay from an ideal edge, "
       "which is most of the gap on the smallest (decode) netlists.\n");
@@ -351,7 +379,7 @@ std::string write_reports(const SweepResult& s, const ReportOptions& o) {
                        m.result.sta_min_period_ps, m.result.sta_reg2reg_ps ? f2(*m.result.sta_reg2reg_ps) : "",
                        m.result.hash);
     runs.push_back({{"library", m.library}, {"unit", unit_name(m.unit)}, {"format", m.format},
-                    {"aliases", m.aliases}, {"bits", m.width}, {"pipe_regs", m.pipe_regs}, {"target_ps", m.target_ps},
+                    {"aliases", m.aliases}, {"bits", m.width}, {"pipe_regs", m.pipe_regs}, {"retimed", m.retimed}, {"target_ps", m.target_ps},
                     {"area_um2", m.result.area_um2}, {"cells", m.result.cells}, {"flops", m.result.flops},
                     {"abc_delay_ps", m.result.abc_delay_ps}, {"sta_delay_ps", sta_delay(m)},
                     {"sta_min_period_ps", m.result.sta_min_period_ps},
@@ -365,10 +393,21 @@ std::string write_reports(const SweepResult& s, const ReportOptions& o) {
     if (d.at) add_run(*d.at);
     json row{{"library", d.library}, {"unit", unit_name(d.unit)}, {"format", d.format}, {"target", d.target.device},
              {"ghz", d.target.ghz}, {"period_ps", d.target.period_ps()}, {"logic_ps", d.logic_ps},
-             {"registers", d.regs ? json(*d.regs) : json(nullptr)}};
+             {"registers", d.regs ? json(*d.regs) : json(nullptr)},
+             {"measured_registers", d.measured_regs ? json(*d.measured_regs) : json(nullptr)},
+             {"deepest_tried", d.deepest_tried}};
     if (d.at)
-      row["resynthesised"] = {{"pipe_regs", d.at->pipe_regs}, {"area_um2", d.at->result.area_um2},
-                              {"flops", d.at->result.flops}, {"sta_min_period_ps", d.at->result.sta_min_period_ps}};
+      row["netlist"] = {{"pipe_regs", d.at->pipe_regs},
+                        {"retimed", d.at->retimed},
+                        {"area_um2", d.at->result.area_um2},
+                        {"flops", d.at->result.flops},
+                        {"sta_min_period_ps", d.at->result.sta_min_period_ps},
+                        {"retime_mode", d.at->result.retime_mode},
+                        {"hash", d.at->result.hash}};
+    if (d.equivalence)
+      row["equivalence"] = {{"equivalent", d.equivalence->equivalent},
+                            {"cycles", d.equivalence->cycles},
+                            {"compared_from", d.equivalence->compared_from}};
     depths.push_back(row);
   }
   json libs = json::array();

@@ -84,8 +84,10 @@ struct Runner {
       job.input_delay_ps = cal->clk_to_q_ps;
       job.output_delay_ps = cal->setup_ps;
     }
-    Measurement m{lib.name, spec.kind, std::move(format), std::move(aliases),
-                  spec.kind == UnitKind::kMulti ? 0 : spec.format.width(), spec.num_pipe_regs, target_ps, {}};
+    Measurement m{lib.name,        spec.kind,          std::move(format),
+                  std::move(aliases), spec.kind == UnitKind::kMulti ? 0 : spec.format.width(),
+                  spec.num_pipe_regs, spec.retimed,       target_ps,
+                  {}};
     m.result = run_synthesis(job, options.flow);
     ++result.runs;
     if (m.result.from_cache) ++result.cached_runs;
@@ -97,27 +99,51 @@ struct Runner {
     return m;
   }
 
-  // `spec` with NumPipeRegs 0 gives the logic delay; kMulti (no registered variant) is
-  // estimated only.
-  void depth_search(UnitSpec spec, const CellLibrary& lib, const Calibration& cal, const std::string& format) {
+  // `spec` with NumPipeRegs 0 gives the logic delay and the rule; for kPipe the retimed
+  // search then measures the depth. kMulti (no registered variant) is estimated only.
+  void depth_search(UnitSpec spec, const CellLibrary& lib, const Calibration& cal, const std::string& format,
+                    const std::string& aliases) {
     for (const ClockTarget& target : kClockTargets) {
       const double period = target.period_ps();
-      DepthResult d{lib.name, spec.kind, format, target, 0, std::nullopt, std::nullopt};
+      DepthResult d{lib.name, spec.kind, format, target, 0, std::nullopt, std::nullopt, std::nullopt, 0, std::nullopt};
       spec.num_pipe_regs = 0;
-      const Measurement comb = run(spec, lib, period, &cal, format, "");
+      spec.retimed = false;
+      const Measurement comb = run(spec, lib, period, &cal, format, aliases);
       d.logic_ps = spec.kind == UnitKind::kPipe ? comb.result.sta_min_period_ps - cal.overhead_ps()
                                                 : comb.result.sta_arrival_ps;
       const double budget = period - cal.overhead_ps();
-      if (budget > 0) {
-        const int stages = std::max(1, static_cast<int>(std::ceil(d.logic_ps / budget - 1e-9)));
-        d.regs = stages - 1;
-        if (spec.kind == UnitKind::kPipe) {
-          if (*d.regs == 0) {
-            d.at = comb;
-          } else {
-            spec.num_pipe_regs = *d.regs;
-            d.at = run(spec, lib, period, &cal, format, "");
+      if (budget > 0) d.regs = std::max(1, static_cast<int>(std::ceil(d.logic_ps / budget - 1e-9))) - 1;
+      if (spec.kind == UnitKind::kPipe && budget > 0) {
+        auto meets = [&](const Measurement& m) { return m.result.sta_min_period_ps <= period; };
+        if (meets(comb)) {
+          d.measured_regs = 0;
+          d.at = comb;
+        }
+        spec.retimed = true;
+        for (int k = 1; !d.measured_regs && k <= options.max_pipe_regs; ++k) {
+          spec.num_pipe_regs = k;
+          try {
+            d.at = run(spec, lib, period, &cal, format, aliases);
+          } catch (const Error& e) {  // one depth's tool failure does not end the sweep
+            result.notes.push_back(fmt::format("retimed depth {} not measured: {}", k, e.what()));
+            continue;
           }
+          d.deepest_tried = k;
+          if (meets(*d.at)) d.measured_regs = k;
+        }
+        // The netlist a row gives as its answer must still be the RTL (a row whose deepest try
+        // missed the period is left unchecked: its SAT problem is the largest and answers nothing).
+        if (d.measured_regs && d.at && d.at->retimed) {
+          SynthJob job = make_unit_job(UnitSpec{spec.kind, spec.format, d.at->pipe_regs, spec.decode, true}, lib,
+                                       period, options.rtl_dir);
+          try {
+            d.equivalence = check_retimed_equivalence(job, d.at->result, options.flow);
+          } catch (const Error& e) {
+            result.notes.push_back(fmt::format("equivalence not checked: {}", e.what()));
+          }
+          if (d.equivalence && !d.equivalence->equivalent)
+            result.notes.push_back(fmt::format("{}: the retimed netlist differs from the RTL; counterexample in {}",
+                                               job.label, d.equivalence->log.string()));
         }
       }
       result.depths.push_back(d);
@@ -144,6 +170,7 @@ SweepResult run_sweep(const SweepOptions& options) {
   result.git_revision = git_revision();
   result.timestamp = utc_timestamp();
   result.map_target_ps = map_target_ps();
+  result.max_pipe_regs = options.max_pipe_regs;
   result.libraries = selected_libraries(options);
   for (const char* missing : {"nangate45", "asap7"})
     if (std::none_of(result.libraries.begin(), result.libraries.end(),
@@ -174,6 +201,19 @@ SweepResult run_sweep(const SweepOptions& options) {
               runner.run(UnitSpec{kind, f, 0, false}, lib, target, nullptr, core::format_name(f), ""));
       }
     }
+    if (runner.have_rtl(UnitKind::kPipe))
+      for (bool decode : {false, true}) {
+        const auto add_depths = [&](const core::FpFormat& f, const std::string& aliases) {
+          runner.depth_search(UnitSpec{UnitKind::kPipe, f, 0, decode}, lib, cal,
+                              core::format_name(f) + (decode ? " FPn->FP32" : " FP32->FPn"), aliases);
+        };
+        if (full) {
+          for (const auto& [f, aliases] : sweep_formats(decode ? UnitKind::kDecode : UnitKind::kEncode))
+            add_depths(f, aliases);
+        } else {
+          for (const core::FpFormat& f : rep) add_depths(f, "");
+        }
+      }
     if (!full) continue;
     for (UnitKind kind : {UnitKind::kPack, UnitKind::kUnpack}) {
       if (!runner.have_rtl(kind)) continue;
@@ -181,15 +221,10 @@ SweepResult run_sweep(const SweepOptions& options) {
         result.measurements.push_back(
             runner.run(UnitSpec{kind, f, 0, false}, lib, target, nullptr, core::format_name(f), ""));
     }
-    if (runner.have_rtl(UnitKind::kPipe))
-      for (bool decode : {false, true})
-        for (const core::FpFormat& f : rep)
-          runner.depth_search(UnitSpec{UnitKind::kPipe, f, 0, decode}, lib, cal,
-                              core::format_name(f) + (decode ? " FPn->FP32" : " FP32->FPn"));
     if (runner.have_rtl(UnitKind::kMulti)) {
       const UnitSpec spec{UnitKind::kMulti, {}, 0, false};
       result.measurements.push_back(runner.run(spec, lib, target, nullptr, "all vapr_pkg::FORMATS", ""));
-      runner.depth_search(spec, lib, cal, "all vapr_pkg::FORMATS");
+      runner.depth_search(spec, lib, cal, "all vapr_pkg::FORMATS", "");
     }
   }
   return result;

@@ -149,10 +149,13 @@ SynthJob make_unit_job(const UnitSpec& spec, const CellLibrary& library, double 
       break;
   }
   if (spec.kind == UnitKind::kPipe) {
-    // PipeConfig 2 (DISTRIBUTED): half the registers before the datapath, the rest after.
+    // PipeConfig 2 (DISTRIBUTED): half the registers before the datapath, the rest after;
+    // PipeConfig 3 (RETIMED): all before it, for ABC to move into it.
     job.parameters.emplace_back("Direction", spec.decode ? "1" : "0");
-    job.parameters.emplace_back("PipeConfig", "2");
+    job.parameters.emplace_back("PipeConfig", spec.retimed ? "3" : "2");
+    if (spec.retimed) job.retime_enable = "in_ready_o";
     what += spec.decode ? "-dec" : "-enc";
+    if (spec.retimed) what += "-rt";
   }
   const bool block = spec.kind == UnitKind::kBlockQuant || spec.kind == UnitKind::kBlockDequant;
   if (spec.kind == UnitKind::kPipe) job.parameters.emplace_back("NumPipeRegs", std::to_string(spec.num_pipe_regs));

@@ -53,6 +53,7 @@ if(VAPR_HAVE_YOSYS)
     "cast_pipe_0|vapr_cast_pipe|-set NumPipeRegs 0"
     "cast_pipe_3_distributed_decode|vapr_cast_pipe|-set NumPipeRegs 3 -set PipeConfig 2 -set Direction 1"
     "cast_pipe_2_after_sr|vapr_cast_pipe|-set NumPipeRegs 2 -set PipeConfig 1 -set Rounding 2"
+    "cast_pipe_3_retimed|vapr_cast_pipe|-set NumPipeRegs 3 -set PipeConfig 3"
     "cast_multi|vapr_cast_multi|"
     "block_quant_mxfp8e4m3|vapr_block_quant|-set ExpBits 4 -set ManBits 3 -set Specials 1"
     "block_dequant_mxfp6e3m2|vapr_block_dequant|-set ExpBits 3 -set ManBits 2 -set Specials 2")

@@ -2,7 +2,8 @@
 // leaves exactly once, in order, no sooner than NumPipeRegs cycles after it was accepted and
 // with vapr::core's result; when never stalled the latency is exactly NumPipeRegs and one
 // operation completes per cycle; flush empties the pipeline. Units with 0, 1, 2 and 3
-// registers (vapr_verif_pipe_top). Set VAPR_TRACE=file.fst to get a waveform of a run.
+// registers, in each register placement (vapr_verif_pipe_top). Set VAPR_TRACE=file.fst to get
+// a waveform of a run.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -164,7 +165,8 @@ TEST_P(CastPipe, FlushEmptiesThePipeline) {
 
 INSTANTIATE_TEST_SUITE_P(Units, CastPipe, ::testing::Range(0, PipeModel::kUnits),
                          [](const ::testing::TestParamInfo<int>& param_info) {
-                           return "regs" + std::to_string(PipeModel::units()[param_info.param].num_pipe_regs);
+                           const PipeModel::UnitConfig& u = PipeModel::units()[param_info.param];
+                           return "regs" + std::to_string(u.num_pipe_regs) + (u.pipe_config == 3 ? "_retimed" : "");
                          });
 
 TEST(CastPipeTrace, WritesAnFstWaveformOnRequest) {

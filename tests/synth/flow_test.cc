@@ -3,11 +3,14 @@
 // few vapr units, checking that areas and delays parse, move the right way and are cached.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 
 #include "vapr/core/error.h"
 #include "vapr/core/format_name.h"
+#include "vapr/synth/equivalence.h"
 #include "vapr/synth/flow.h"
 #include "vapr/synth/power.h"
 #include "vapr/synth/report.h"
@@ -294,6 +297,40 @@ TEST_F(SynthOsu, FlopOverheadIsMeasured) {
   EXPECT_GT(cal.clk_to_q_ps, 50);
   EXPECT_GT(cal.setup_ps, 0);
   EXPECT_LT(cal.overhead_ps(), 3000);
+}
+
+TEST_F(SynthOsu, RetimedPipeMovesItsRegistersAndStaysTheRtl) {
+  UnitSpec spec;
+  spec.kind = UnitKind::kPipe;
+  spec.format = core::parse_format("e4m3fn");
+  spec.num_pipe_regs = 2;
+  spec.retimed = true;
+  const SynthJob job = make_unit_job(spec, lib_, 3000, default_rtl_dir());
+  EXPECT_EQ(job.label, "osu018-pipe-e4m3fn-enc-rt-p2-3000ps");
+  EXPECT_EQ(job.retime_enable, std::optional<std::string>("in_ready_o"));
+  EXPECT_NE(std::find(job.parameters.begin(), job.parameters.end(), std::pair<std::string, std::string>("PipeConfig", "3")),
+            job.parameters.end());
+  const SynthResult r = run_synthesis(job, flow_);
+  EXPECT_TRUE(r.retime_mode == 5 || r.retime_mode == 4) << r.retime_mode;
+  // As written, two registers of operand, random word and tag (65 bits each) plus two valid
+  // bits: 132 flops. Retimed into the datapath, where it narrows to an 8-bit code, fewer.
+  EXPECT_GT(r.flops, 2);
+  EXPECT_LT(r.flops, 132);
+  EXPECT_TRUE(r.sta_reg2reg_ps);
+
+  const EquivalenceResult same = check_retimed_equivalence(job, r, flow_, 4);
+  EXPECT_TRUE(same.equivalent) << same.log;
+  EXPECT_EQ(same.compared_from, 4);
+  EXPECT_EQ(same.cycles, 8);
+  // The check can fail: the same netlist against the RTL rounding toward zero instead.
+  std::vector<std::pair<std::string, std::string>> rtz = job.parameters;
+  for (auto& [k, v] : rtz)
+    if (k == "Rounding") v = "1";
+  const EquivalenceResult other = check_retimed_equivalence(job, r, flow_, 4, rtz);
+  EXPECT_FALSE(other.equivalent);
+
+  spec.retimed = false;
+  EXPECT_THROW(check_retimed_equivalence(make_unit_job(spec, lib_, 3000, default_rtl_dir()), r, flow_), ConfigError);
 }
 
 TEST_F(SynthOsu, EncodeAreaGrowsWithMantissa) {

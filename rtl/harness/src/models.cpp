@@ -236,10 +236,11 @@ struct PipeModel::Impl {
 
 const std::array<PipeModel::UnitConfig, PipeModel::kUnits>& PipeModel::units() {
   static const std::array<UnitConfig, kUnits> configs = {{
-      {core::parse_format("fp16"), false, 0},
-      {core::parse_format("e4m3fn"), false, 1},
-      {core::parse_format("e2m1fn:sr"), false, 2},
-      {core::parse_format("e5m2"), true, 3},
+      {core::parse_format("fp16"), false, 0, 0},
+      {core::parse_format("e4m3fn"), false, 1, 1},
+      {core::parse_format("e2m1fn:sr"), false, 2, 0},
+      {core::parse_format("e5m2"), true, 3, 2},
+      {core::parse_format("e5m2"), false, 3, 3},
   }};
   return configs;
 }
@@ -285,10 +286,10 @@ void PipeModel::set_inputs(int unit, const Inputs& in) {
   Vvapr_verif_pipe_top& top = *impl_->top;
   top.operand_i[unit] = in.operand;
   top.rand_i[unit] = in.random;
-  uint64_t tags = top.tag_i;
-  tags &= ~(uint64_t{0xFFFF} << (16 * unit));
-  tags |= uint64_t{in.tag} << (16 * unit);
-  top.tag_i = tags;
+  // 16-bit tag fields never straddle the wide port's 32-bit words.
+  uint32_t& tags = top.tag_i[unit / 2];
+  const int shift = 16 * (unit % 2);
+  tags = (tags & ~(0xFFFFu << shift)) | (uint32_t{in.tag} << shift);
   const uint8_t bit = static_cast<uint8_t>(1u << unit);
   top.in_valid_i = static_cast<uint8_t>(in.in_valid ? (top.in_valid_i | bit) : (top.in_valid_i & ~bit));
   top.out_ready_i = static_cast<uint8_t>(in.out_ready ? (top.out_ready_i | bit) : (top.out_ready_i & ~bit));
@@ -304,7 +305,7 @@ PipeModel::Outputs PipeModel::outputs(int unit) {
   o.out_valid = (top.out_valid_o >> unit) & 1;
   o.busy = (top.busy_o >> unit) & 1;
   o.result = top.result_o[unit];
-  o.tag = static_cast<uint16_t>(top.tag_o >> (16 * unit));
+  o.tag = static_cast<uint16_t>(top.tag_o[unit / 2] >> (16 * (unit % 2)));
   return o;
 }
 

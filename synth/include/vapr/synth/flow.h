@@ -43,6 +43,10 @@ struct SynthJob {
   std::string clock_port;        ///< empty: combinational (a virtual clock times the ports)
   double input_delay_ps = 0;     ///< launch overhead at the inputs (clock-to-Q)
   double output_delay_ps = 0;    ///< capture overhead at the outputs (setup)
+  /// When set, ABC retimes the flip-flops clocked by clock_port and enabled by this net
+  /// (synth_retime.ys.in: `abc -clk`), and no others: vapr_cast_pipe's PipeConfig RETIMED
+  /// data registers, enabled by in_ready_o. Its valid bits (reset, flushed) stay where they are.
+  std::optional<std::string> retime_enable;
 };
 
 /// Figures from one run. Times are in ps, areas in um^2 (Liberty area unit of all three libs).
@@ -53,7 +57,7 @@ struct SynthResult {
   double area_um2 = 0;         ///< Yosys `stat -liberty` chip area
   int cells = 0;               ///< mapped cell count
   int flops = 0;               ///< sequential cells among them
-  double abc_delay_ps = 0;     ///< ABC's `stime` delay of the mapped logic
+  double abc_delay_ps = 0;     ///< ABC's `stime` delay of the mapped logic (retimed: the datapath's)
   double sta_arrival_ps = 0;   ///< OpenSTA: data arrival time of the worst path
   double sta_slack_ps = 0;     ///< OpenSTA: its slack against target_ps
   double sta_min_period_ps = 0;  ///< target_ps - slack: shortest period this netlist meets
@@ -61,6 +65,7 @@ struct SynthResult {
   std::optional<double> sta_reg2reg_arrival_ps;  ///< that path's arrival (clock-to-Q + logic)
   std::string sta_startpoint, sta_endpoint;  ///< of the worst path
   double seconds = 0;          ///< wall time of the run (0 when cached)
+  int retime_mode = 0;         ///< ABC `retime -M` of a retimed run (5, or 4 as fallback); 0 otherwise
 };
 
 /// Runs (or fetches from the cache) one job. Throws vapr::Error naming the log on failure.

@@ -12,6 +12,7 @@
 
 #include "vapr/core/fp_format.h"
 #include "vapr/synth/cell_library.h"
+#include "vapr/synth/equivalence.h"
 #include "vapr/synth/flow.h"
 #include "vapr/synth/unit.h"
 
@@ -59,6 +60,7 @@ struct Measurement {
   std::string aliases; ///< other names with the same hardware ("e4m3fn")
   int width = 0;       ///< code bits (0 for kMulti)
   int pipe_regs = 0;
+  bool retimed = false;  ///< kPipe: PipeConfig RETIMED, registers moved by ABC's retiming
   double target_ps = 0;
   SynthResult result;
 };
@@ -71,23 +73,30 @@ struct Calibration {
   double overhead_ps() const { return clk_to_q_ps + setup_ps; }
 };
 
-/// Pipeline depth for one target clock. vapr_cast_pipe puts its registers before and after
-/// the datapath, and Yosys 0.23 does not retime them into it (see the report), so the depth
-/// is derived from measured figures under an ideal-retiming rule and then re-synthesised:
+/// Pipeline depth for one target clock, two ways.
+/// The rule (an estimate from the unpipelined figure, kept to show where it is wrong):
 ///   logic   = STA period of the unit with NumPipeRegs = 0, ports launched/captured by flops,
 ///             minus the library's flop overhead;
 ///   stages  = ceil(logic / (period - overhead)); registers = stages - 1
-///             (0: the conversion fits in one cycle between the surrounding pipeline's flops);
-/// the unit is then re-synthesised with that NumPipeRegs at -D = period for its area and
-/// flops, and OpenSTA says whether that netlist meets the period as built (no retiming).
+///             (0: the conversion fits in one cycle between the surrounding pipeline's flops).
+/// The measurement (kPipe): vapr_cast_pipe with PipeConfig RETIMED and NumPipeRegs = 1, 2, ...
+/// synthesised at -D = period with ABC retiming its registers into the datapath, until
+/// OpenSTA's shortest period for the netlist (ports launched and captured by flops, so every
+/// path is register to register) is at most the target period.
 struct DepthResult {
   std::string library;
   UnitKind unit;
   std::string format;
   ClockTarget target;
   double logic_ps = 0;             ///< measured datapath delay at this -D
-  std::optional<int> regs;         ///< nullopt: overhead alone leaves no time for logic
-  std::optional<Measurement> at;   ///< the re-synthesis at `regs` (kPipe only)
+  std::optional<int> regs;         ///< the rule; nullopt: overhead alone leaves no time for logic
+  std::optional<int> measured_regs;  ///< fewest retimed registers that meet the period, if any did
+  /// The retimed netlist at measured_regs, or the deepest one tried when none met (kPipe only;
+  /// the unpipelined run when it meets the period by itself).
+  std::optional<Measurement> at;
+  int deepest_tried = 0;           ///< registers of the last retimed run
+  /// `at`'s bounded equivalence check against the RTL (retimed netlists that met the period).
+  std::optional<EquivalenceResult> equivalence;
 };
 
 struct SweepResult {
@@ -99,6 +108,7 @@ struct SweepResult {
   std::vector<std::string> notes;         ///< what could not be run, and why
   double map_target_ps = 0;
   int runs = 0, cached_runs = 0;
+  int max_pipe_regs = 0;                  ///< the options' deepest retimed pipeline
 };
 
 /// ABC's -D for unpipelined runs: the fastest target clock's period (H100, 1.98 GHz).

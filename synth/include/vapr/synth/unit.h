@@ -37,6 +37,9 @@ struct UnitSpec {
   core::FpFormat format;             ///< the unit's format (not used by kMulti)
   int num_pipe_regs = 0;             ///< kPipe, kBlockQuant, kBlockDequant
   bool decode = false;               ///< kPipe: Direction 1 (FPn -> FP32) instead of encode
+  /// kPipe: PipeConfig 3 (RETIMED, one shift register before the datapath) synthesised with
+  /// register retiming, instead of PipeConfig 2 (DISTRIBUTED) left where the RTL puts it.
+  bool retimed = false;
 };
 
 /// The RTL files a unit reads, in order (vapr_pkg.sv first); throws vapr::ConfigError naming

@@ -111,16 +111,17 @@ class WaveModel {
   uint64_t steps_ = 0;
 };
 
-/// vapr_verif_pipe_top: four vapr_cast_pipe units driven cycle by cycle; writes an FST
+/// vapr_verif_pipe_top: five vapr_cast_pipe units driven cycle by cycle; writes an FST
 /// waveform when constructed with a path (or when the VAPR_TRACE environment variable names
 /// one and the path is empty).
 class PipeModel {
  public:
-  static constexpr int kUnits = 4;
+  static constexpr int kUnits = 5;
   struct UnitConfig {
     core::FpFormat format;
     bool decode = false;
     int num_pipe_regs = 0;
+    int pipe_config = 0;  ///< vapr_cast_pipe's PipeConfig (3: RETIMED)
   };
   /// The configuration of each unit (mirrors vapr_verif_pipe_top's parameter arrays; the
   /// tests check the results against vapr::core, so a mismatch here fails them).
