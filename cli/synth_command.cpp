@@ -55,6 +55,7 @@ void write_share(const SynthArgs& a) {
   in.timing_file = path_for_report(timing_file, repo_root());
   in.power = synth::read_power_points(inputs / "power.json", &in.power_provenance);
   in.configurable_area_um2 = synth::read_configurable_area(inputs / "area_latency.json");
+  in.pipelined = synth::read_pipelined_netlists(inputs / "area_latency.json");
   const gpu_model::ConverterTiming timing = gpu_model::load_converter_timing(timing_file);
   for (const char* name : synth::kRepresentative) {
     const gpu_model::ConverterTimingEntry& e = timing.entry_for(core::parse_format(name));

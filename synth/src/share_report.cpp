@@ -47,7 +47,23 @@ struct Row {
   double area_sm_um2 = 0, store_w_sm = 0, load_w_sm = 0;
   std::optional<double> die_mm2, die_share, store_w_die, board_share;
   double load_w_die = 0;
+  // The pipelined units at the device's clock, when the depth table has both directions.
+  std::optional<int> encode_regs, decode_regs;
+  std::optional<double> pipelined_sm_um2, pipelined_die_share;
 };
+
+std::string canonical(const std::string& format) { return core::format_name(core::parse_format(format)); }
+
+// The cheapest netlist of `lib`'s `format` in one direction whose period fits `period_ps`.
+const PipelinedNetlist* cheapest_pipelined(const ShareInputs& in, const std::string& lib, const std::string& format,
+                                           bool decode, double period_ps) {
+  const PipelinedNetlist* best = nullptr;
+  for (const PipelinedNetlist& n : in.pipelined)
+    if (n.library == lib && n.format == canonical(format) && n.decode == decode && n.min_period_ps <= period_ps &&
+        (!best || n.registers < best->registers || (n.registers == best->registers && n.area_um2 < best->area_um2)))
+      best = &n;
+  return best;
+}
 
 std::string opt(const std::optional<double>& v, const char* spec = "{:.3g}") {
   return v ? fmt::format(fmt::runtime(spec), *v) : std::string("-");
@@ -55,8 +71,8 @@ std::string opt(const std::optional<double>& v, const char* spec = "{:.3g}") {
 std::string pct(const std::optional<double>& v) { return v ? fmt::format("{:.3g}%", 100 * *v) : std::string("-"); }
 json jopt(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
 
-Row make_row(const ShareDevice& d, const ShareUnit& u, const std::string& lib, const PowerPoint& enc,
-             const PowerPoint& dec) {
+Row make_row(const ShareInputs& in, const ShareDevice& d, const ShareUnit& u, const std::string& lib,
+             const PowerPoint& enc, const PowerPoint& dec) {
   Row r;
   r.device = d.name;
   r.library = lib;
@@ -73,6 +89,15 @@ Row make_row(const ShareDevice& d, const ShareUnit& u, const std::string& lib, c
   r.store_w_die = r.store_w_sm * d.sms;
   r.load_w_die = r.load_w_sm * d.sms;
   if (d.board_power_w) r.board_share = *r.store_w_die / *d.board_power_w;
+  const double period_ps = 1000 / d.sm_clock_ghz;
+  const PipelinedNetlist* pe = cheapest_pipelined(in, lib, u.format, false, period_ps);
+  const PipelinedNetlist* pd = cheapest_pipelined(in, lib, u.format, true, period_ps);
+  if (pe && pd) {
+    r.encode_regs = pe->registers;
+    r.decode_regs = pd->registers;
+    r.pipelined_sm_um2 = u.lanes * (pe->area_um2 + pd->area_um2);
+    if (d.die_sms && d.die_area_mm2) r.pipelined_die_share = *r.pipelined_sm_um2 * *d.die_sms * 1e-6 / *d.die_area_mm2;
+  }
   return r;
 }
 
@@ -112,6 +137,37 @@ std::vector<PowerPoint> read_power_points(const fs::path& file, std::string* pro
   return out;
 }
 
+std::vector<PipelinedNetlist> read_pipelined_netlists(const fs::path& file) {
+  const nlohmann::json j = read_json_file(file);
+  const JsonFields r(file.string());
+  std::vector<PipelinedNetlist> out;
+  if (!j.contains("pipeline_depth")) return out;
+  const nlohmann::json& rows = j.at("pipeline_depth");
+  if (!rows.is_array()) r.fail("/pipeline_depth", "expected an array");
+  for (size_t i = 0; i < rows.size(); ++i) {
+    const std::string at = fmt::format("/pipeline_depth/{}", i);
+    const nlohmann::json& row = rows[i];
+    if (r.string(row, at, "unit") != "pipe" || !row.contains("measured_registers") || row.at("measured_registers").is_null())
+      continue;
+    const nlohmann::json& netlist = r.member(row, at, "netlist");
+    // "e4m3fn FP32->FPn" / "e4m3fn FPn->FP32"
+    const std::string name = r.string(row, at, "format");
+    const auto space = name.find(' ');
+    const std::string direction = space == std::string::npos ? "" : name.substr(space + 1);
+    if (direction != "FP32->FPn" && direction != "FPn->FP32")
+      r.fail(at + "/format", fmt::format("'{}' (expected '<format> FP32->FPn' or '<format> FPn->FP32')", name));
+    PipelinedNetlist n;
+    n.library = r.string(row, at, "library");
+    n.format = canonical(name.substr(0, space));
+    n.decode = direction == "FPn->FP32";
+    n.registers = static_cast<int>(r.number(netlist, at + "/netlist", "pipe_regs", 0));
+    n.area_um2 = r.number(netlist, at + "/netlist", "area_um2", 0);
+    n.min_period_ps = r.number(netlist, at + "/netlist", "sta_min_period_ps", 0);
+    out.push_back(std::move(n));
+  }
+  return out;
+}
+
 std::optional<double> read_configurable_area(const fs::path& file) {
   const nlohmann::json j = read_json_file(file);
   if (!j.contains("configurable_vs_fixed")) return std::nullopt;
@@ -134,7 +190,7 @@ void write_share_report(const ShareInputs& in, const fs::path& dir, const fs::pa
         if (!enc || !dec)
           throw ConfigError(fmt::format("{}: no {} encode and decode power of {} at {} GHz ({} stimulus)", in.power_file,
                                         lib, u.format, kEnergyClockGhz, kStimulus));
-        rows.push_back(make_row(d, u, lib, *enc, *dec));
+        rows.push_back(make_row(in, d, u, lib, *enc, *dec));
       }
   }
   const int configurable_lanes =
@@ -161,7 +217,12 @@ void write_share_report(const ShareInputs& in, const fs::path& dir, const fs::pa
       "converters' share of one SM is at least their share of the die;\n"
       "- the libraries are not the dies' processes: ASAP7 is a 7 nm predictive kit, Nangate45 a 45 nm open library, "
       "OSU 0.18 um a 180 nm one; each device's process is printed beside it. The shares are an order of magnitude, "
-      "not a prediction of any chip, and they are of unpipelined netlists (pipeline registers would add flops).\n",
+      "not a prediction of any chip;\n"
+      "- *pipelined*: the same lanes built from the cheapest retimed `vapr_cast_pipe` netlists of the sweep's depth "
+      "table (fewest registers, then least area) whose OpenSTA period fits the device's SM clock, flops and "
+      "handshake included; *regs* are their pipeline registers (encoder / decoder). A netlist mapped for a faster "
+      "clock than the device's is larger than one mapped for its own, so this is an upper bound; `-` where the table "
+      "has no netlist fast enough. The other columns are of the unpipelined netlists.\n",
       in.command, git_revision(), utc_timestamp(), in.power_file, in.power_provenance, kStimulus, kEnergyClockGhz,
       in.area_file, in.timing_file);
 
@@ -169,22 +230,26 @@ void write_share_report(const ShareInputs& in, const fs::path& dir, const fs::pa
     md += fmt::format(
         "\n## {} ({})\n\n{} SMs in use of {} on the die, {} GHz; die {}; power budget {}; process: {}.\n\n"
         "| library | format | bits | converters/SM | area/SM um^2 | per die mm^2 | of the die (<= of an SM) | "
-        "store W/SM | store W die | of the power budget | load W die |\n|---|---|---|---|---|---|---|---|---|---|---|\n",
+        "store W/SM | store W die | of the power budget | load W die | pipelined area/SM um^2 | regs | "
+        "pipelined of the die |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
         d.description, d.name, d.sms, d.die_sms ? std::to_string(*d.die_sms) : "?", d.sm_clock_ghz,
         d.die_area_mm2 ? fmt::format("{} mm^2", *d.die_area_mm2) : "area not published",
         d.board_power_w ? fmt::format("{} W", *d.board_power_w) : "not given", d.process.empty() ? "not given" : d.process);
     for (const Row& r : rows)
       if (r.device == d.name)
-        md += fmt::format("| {} | {} | {} | {} | {:.4g} | {} | {} | {:.3g} | {:.3g} | {} | {:.3g} |\n", r.library,
-                          r.format, r.width, r.lanes, r.area_sm_um2, opt(r.die_mm2), pct(r.die_share),
-                          r.store_w_sm, *r.store_w_die, pct(r.board_share), r.load_w_die);
+        md += fmt::format("| {} | {} | {} | {} | {:.4g} | {} | {} | {:.3g} | {:.3g} | {} | {:.3g} | {} | {} | {} |\n",
+                          r.library, r.format, r.width, r.lanes, r.area_sm_um2, opt(r.die_mm2), pct(r.die_share),
+                          r.store_w_sm, *r.store_w_die, pct(r.board_share), r.load_w_die,
+                          opt(r.pipelined_sm_um2, "{:.4g}"),
+                          r.encode_regs ? fmt::format("{} / {}", *r.encode_regs, *r.decode_regs) : "-",
+                          pct(r.pipelined_die_share));
     if (in.configurable_area_um2) {
       const double sm_um2 = configurable_lanes * *in.configurable_area_um2;
       std::optional<double> die_mm2, die_share;
       if (d.die_sms) die_mm2 = sm_um2 * *d.die_sms * 1e-6;
       if (die_mm2 && d.die_area_mm2) die_share = *die_mm2 / *d.die_area_mm2;
       md += fmt::format("| asap7 | vapr_cast_multi (every format, one direction a cycle) | any | {} | {:.4g} | {} | {} | "
-                        "not measured | | | |\n",
+                        "not measured | | | | | | |\n",
                         configurable_lanes, sm_um2, opt(die_mm2), pct(die_share));
     }
   }
@@ -192,7 +257,8 @@ void write_share_report(const ShareInputs& in, const fs::path& dir, const fs::pa
   // CSV and JSON carry every row; the plots show ASAP7, the library nearest the dies' nodes.
   std::string csv = "device,library,format,width_bits,converters_per_sm,area_per_sm_um2,area_per_die_mm2,"
                     "share_of_die,store_w_per_sm,store_w_per_die,share_of_power_budget,"
-                    "load_w_per_sm,load_w_per_die\n";
+                    "load_w_per_sm,load_w_per_die,pipelined_area_per_sm_um2,encoder_registers,decoder_registers,"
+                    "pipelined_share_of_die\n";
   auto cnum = [](const std::optional<double>& v) { return v ? fmt::format("{:.6g}", *v) : std::string(); };
   json j;
   j["schema"] = "vapr.converter-share/1";
@@ -212,15 +278,21 @@ void write_share_report(const ShareInputs& in, const fs::path& dir, const fs::pa
                           {"load_values_per_cycle", u.load_values_per_cycle}});
   j["rows"] = json::array();
   for (const Row& r : rows) {
-    csv += fmt::format("{},{},{},{},{},{:.6g},{},{},{:.6g},{:.6g},{},{:.6g},{:.6g}\n", r.device, r.library, r.format,
-                       r.width, r.lanes, r.area_sm_um2, cnum(r.die_mm2), cnum(r.die_share),
-                       r.store_w_sm, *r.store_w_die, cnum(r.board_share), r.load_w_sm, r.load_w_die);
+    auto cint = [](const std::optional<int>& v) { return v ? std::to_string(*v) : std::string(); };
+    csv += fmt::format("{},{},{},{},{},{:.6g},{},{},{:.6g},{:.6g},{},{:.6g},{:.6g},{},{},{},{}\n", r.device, r.library,
+                       r.format, r.width, r.lanes, r.area_sm_um2, cnum(r.die_mm2), cnum(r.die_share), r.store_w_sm,
+                       *r.store_w_die, cnum(r.board_share), r.load_w_sm, r.load_w_die, cnum(r.pipelined_sm_um2),
+                       cint(r.encode_regs), cint(r.decode_regs), cnum(r.pipelined_die_share));
     j["rows"].push_back({{"device", r.device}, {"library", r.library}, {"format", r.format}, {"width_bits", r.width},
                          {"converters_per_sm", r.lanes}, {"area_per_sm_um2", r.area_sm_um2},
                          {"area_per_die_mm2", jopt(r.die_mm2)},
                          {"share_of_die", jopt(r.die_share)}, {"store_w_per_sm", r.store_w_sm},
                          {"store_w_per_die", *r.store_w_die}, {"share_of_power_budget", jopt(r.board_share)},
-                         {"load_w_per_sm", r.load_w_sm}, {"load_w_per_die", r.load_w_die}});
+                         {"load_w_per_sm", r.load_w_sm}, {"load_w_per_die", r.load_w_die},
+                         {"pipelined_area_per_sm_um2", jopt(r.pipelined_sm_um2)},
+                         {"encoder_registers", r.encode_regs ? json(*r.encode_regs) : json(nullptr)},
+                         {"decoder_registers", r.decode_regs ? json(*r.decode_regs) : json(nullptr)},
+                         {"pipelined_share_of_die", jopt(r.pipelined_die_share)}});
   }
   if (in.configurable_area_um2)
     j["configurable"] = {{"area_um2", *in.configurable_area_um2}, {"converters_per_sm", configurable_lanes},

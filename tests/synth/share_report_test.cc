@@ -40,6 +40,13 @@ TEST(SynthShare, FiguresFollowTheStatedRules) {
   in.power = {point("encode", 20, 0.198, 1e-6), point("decode", 5, 0.0198, 2e-6)};
   in.units = {{"E4M3", 32, 30, 31}};
   in.configurable_area_um2 = 100;
+  // Pipelined netlists at the device's 1000 ps: the unpipelined encoder is too slow, the
+  // 1-register one fits and beats the 2-register one; the unpipelined decoder fits.
+  in.pipelined = {{"asap7", "e4m3fn", false, 0, 30, 1100},
+                  {"asap7", "e4m3fn", false, 1, 40, 900},
+                  {"asap7", "e4m3fn", false, 2, 35, 600},
+                  {"asap7", "e4m3fn", true, 0, 10, 500},
+                  {"nangate45", "e4m3fn", true, 0, 1, 500}};
   ShareDevice d;
   d.name = "chip";
   d.description = "a chip";
@@ -66,6 +73,10 @@ TEST(SynthShare, FiguresFollowTheStatedRules) {
   EXPECT_NEAR(r["load_w_per_sm"].get<double>(), 31 * 1e9 * 1e-11 + leakage, 1e-12);
   EXPECT_NEAR(r["store_w_per_die"].get<double>(), 100 * (3 + leakage), 1e-9);
   EXPECT_NEAR(r["share_of_power_budget"].get<double>(), 100 * (3 + leakage) / 300, 1e-12);
+  EXPECT_EQ(r["encoder_registers"], 1);
+  EXPECT_EQ(r["decoder_registers"], 0);
+  EXPECT_DOUBLE_EQ(r["pipelined_area_per_sm_um2"].get<double>(), 32 * 50.0);
+  EXPECT_DOUBLE_EQ(r["pipelined_share_of_die"].get<double>(), 32 * 50.0 * 128 * 1e-6 / 500);
   // Without a published die area there is no area share, but the power share stays.
   EXPECT_TRUE(j["rows"][1]["share_of_die"].is_null());
   EXPECT_FALSE(j["rows"][1]["share_of_power_budget"].is_null());
@@ -111,6 +122,30 @@ TEST(SynthShare, ReadersNameTheFileAndTheField) {
                ConfigError);
   EXPECT_EQ(read_configurable_area(write("area.json", R"({"configurable_vs_fixed":{"configurable_um2":165.6}})")), 165.6);
   EXPECT_FALSE(read_configurable_area(write("noarea.json", "{}")).has_value());
+
+  // Depth rows: only pipe rows that met their period become netlists.
+  const auto netlists = read_pipelined_netlists(write(
+      "depth.json",
+      R"({"pipeline_depth":[)"
+      R"({"library":"asap7","unit":"pipe","format":"E4M3 FPn->FP32","measured_registers":1,)"
+      R"("netlist":{"pipe_regs":1,"area_um2":12.5,"sta_min_period_ps":480}},)"
+      R"({"library":"asap7","unit":"pipe","format":"e5m2 FP32->FPn","measured_registers":null,)"
+      R"("netlist":{"pipe_regs":6,"area_um2":99,"sta_min_period_ps":900}},)"
+      R"({"library":"asap7","unit":"multi","format":"all","registers":1}]})"));
+  ASSERT_EQ(netlists.size(), 1u);
+  EXPECT_EQ(netlists[0].format, "e4m3fn");
+  EXPECT_TRUE(netlists[0].decode);
+  EXPECT_EQ(netlists[0].registers, 1);
+  EXPECT_DOUBLE_EQ(netlists[0].area_um2, 12.5);
+  EXPECT_DOUBLE_EQ(netlists[0].min_period_ps, 480);
+  try {
+    read_pipelined_netlists(write("depth_bad.json", R"({"pipeline_depth":[{"library":"asap7","unit":"pipe",)"
+                                                    R"("format":"E4M3 sideways","measured_registers":1,"netlist":{}}]})"));
+    ADD_FAILURE();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("depth_bad.json: /pipeline_depth/0/format: 'E4M3 sideways'"), std::string::npos)
+        << e.what();
+  }
   fs::remove_all(dir);
 }
 

@@ -14,6 +14,9 @@
 //                         upper bound on it, so the share of one SM is at least the share of the die
 //   per die             = area: per SM x the full die's SMs (every SM carries the units, enabled
 //                         or not); power: per SM x the SMs in use, all converting at full rate
+//   pipelined area      = the same lanes of the cheapest retimed vapr_cast_pipe netlist in the
+//                         sweep's depth table (fewest registers, then least area) whose OpenSTA
+//                         period fits the device's SM clock, flops included (area_latency.json)
 // The libraries are not the dies' processes (stated per row), so shares are an order of
 // magnitude. The configurable unit's power was not measured; it is compared on area only.
 #pragma once
@@ -45,9 +48,20 @@ struct ShareUnit {
   double store_values_per_cycle = 0, load_values_per_cycle = 0;  ///< sustained (pack, unpack)
 };
 
+/// A pipelined converter netlist from the sweep's depth table (area_latency.json).
+struct PipelinedNetlist {
+  std::string library;
+  std::string format;   ///< canonical format name
+  bool decode = false;  ///< FPn -> FP32
+  int registers = 0;    ///< NumPipeRegs (0: the unpipelined unit met the period)
+  double area_um2 = 0;  ///< flops included
+  double min_period_ps = 0;  ///< OpenSTA's shortest period, every path register to register
+};
+
 struct ShareInputs {
   std::vector<ShareDevice> devices;
   std::vector<ShareUnit> units;
+  std::vector<PipelinedNetlist> pipelined;      ///< read_pipelined_netlists(); may be empty
   std::vector<PowerPoint> power;                ///< read_power_points()
   std::optional<double> configurable_area_um2;  ///< vapr_cast_multi on ASAP7
   std::string power_file, area_file, timing_file, power_provenance, command;
@@ -56,6 +70,11 @@ struct ShareInputs {
 /// The points of a power.json (schema vapr.power/1); throws vapr::ConfigError naming the file
 /// and the field when it is not one.
 std::vector<PowerPoint> read_power_points(const std::filesystem::path& file, std::string* provenance = nullptr);
+
+/// The depth table's netlists that met their period (pipeline_depth rows with a
+/// measured_registers figure) from an area_latency.json; throws vapr::ConfigError naming the
+/// file and the field when a row lacks one.
+std::vector<PipelinedNetlist> read_pipelined_netlists(const std::filesystem::path& file);
 
 /// vapr_cast_multi's ASAP7 area from an area_latency.json; nullopt when it holds none.
 std::optional<double> read_configurable_area(const std::filesystem::path& file);
