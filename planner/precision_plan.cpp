@@ -24,6 +24,24 @@ TensorCodec codec_for(const core::FpFormat& format, StorageMode mode, core::Tens
                                 core::tensor_name(tensor), core::format_name(format)));
 }
 
+TensorCodec codec_for(const core::PrecisionConfig& config, StorageMode mode, core::Tensor tensor) {
+  const std::optional<core::BlockFormat>& block = config.block(tensor);
+  if (!block) return codec_for(config.format(tensor), mode, tensor);
+  const std::string name = core::block_format_name(*block);
+  if (mode == StorageMode::kNative)
+    throw ConfigError(fmt::format("tensor {}: {} is a block-scaled format; the planner stores it by fake "
+                                  "quantisation only (no native block storage)",
+                                  core::tensor_name(tensor), name));
+  if (block->has_tensor_scale())
+    throw ConfigError(fmt::format("tensor {}: {} needs a scale over the whole tensor before its block pass, which "
+                                  "the planner does not compute yet; the OCP MX formats (mxfp8e4m3, mxfp8e5m2, "
+                                  "mxfp6e2m3, mxfp6e3m2, mxfp4) run",
+                                  core::tensor_name(tensor), name));
+  TensorCodec codec = codec_for(block->element, mode, tensor);
+  codec.block_size = static_cast<uint8_t>(block->block_size);
+  return codec;
+}
+
 uint64_t tensor_capacity_bytes(int batch, int horizon, int spheres) {
   return static_cast<uint64_t>(batch) * horizon * spheres * 16 + kAlign * kMaxSlices;
 }
@@ -31,7 +49,6 @@ uint64_t tensor_capacity_bytes(int batch, int horizon, int spheres) {
 PrecisionPlan make_precision_plan(const std::vector<SliceConfig>& slices, int batch, int horizon, int spheres,
                                   uint64_t seed) {
   if (slices.empty()) throw ConfigError("precision plan: no configuration given");
-  for (const SliceConfig& slice : slices) core::require_element_formats(slice.config, "precision plan");
   if (slices.size() > static_cast<size_t>(kMaxSlices))
     throw ConfigError(fmt::format("precision plan: {} configurations, at most {} per launch", slices.size(), kMaxSlices));
   if (batch < static_cast<int>(slices.size()))
@@ -48,7 +65,7 @@ PrecisionPlan make_precision_plan(const std::vector<SliceConfig>& slices, int ba
     uint64_t offset = 0;
     for (int k = 0; k < plan.slice_count; ++k) {
       const core::Tensor tensor = static_cast<core::Tensor>(t);
-      plan.codec[k][t] = codec_for(slices[k].config.format(tensor), slices[k].mode, tensor);
+      plan.codec[k][t] = codec_for(slices[k].config, slices[k].mode, tensor);
       plan.offset[k][t] = offset;
       const int first = k * plan.batch_per_slice;
       const int count = std::min(batch, first + plan.batch_per_slice) - first;

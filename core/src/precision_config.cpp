@@ -180,13 +180,4 @@ std::string PrecisionConfig::format_name_of(Tensor t) const {
   return format_name(format(t));
 }
 
-void require_element_formats(const PrecisionConfig& config, std::string_view who) {
-  for (size_t i = 0; i < kTensorCount; ++i)
-    if (config.blocks[i])
-      throw ConfigError(fmt::format(
-          "{}: configuration '{}' stores {} as {}, a block-scaled format; only the traffic model prices block "
-          "formats so far (vapr simulate); the planner converts value by value and cannot apply a block's scale",
-          who, config.name, kTensorNames[i], block_format_name(*config.blocks[i])));
-}
-
 }  // namespace vapr::core

@@ -11,6 +11,18 @@ namespace vapr::planner::cpu {
 
 using core::Tensor;
 
+namespace {
+
+// The block pass of tensor `t` once its producer has written it (storage.h); nothing for a
+// value-by-value codec.
+void block_pass(const KernelContext& ctx, Tensor t) {
+  for (int k = 0; k < ctx.plan.slice_count; ++k)
+    for (uint64_t i = 0, n = slice_block_count(ctx.plan, t, ctx.batch, k); i < n; ++i)
+      block_round_trip(ctx.plan, t, ctx.tensors[t], ctx.batch, k, i);
+}
+
+}  // namespace
+
 void forward_kinematics(const KernelContext& ctx, const float* q, Transform* poses) {
   const KinematicModel& m = *ctx.model.ptr;
   const int slots = m.dof + 1;
@@ -25,6 +37,7 @@ void forward_kinematics(const KernelContext& ctx, const float* q, Transform* pos
       store_row(ctx.plan, Tensor::kOutSpheres, ctx.tensors[Tensor::kOutSpheres], b, h * m.spheres + s,
                 fk_sphere_row(m, frames, s), ctx.step);
   }
+  block_pass(ctx, Tensor::kOutSpheres);
 }
 
 void world_collision(const KernelContext& ctx, WorldView world, const CollisionParams& p) {
@@ -36,6 +49,7 @@ void world_collision(const KernelContext& ctx, WorldView world, const CollisionP
       store_row(ctx.plan, Tensor::kClosestPt, ctx.tensors[Tensor::kClosestPt], b, r,
                 world_collision_row(m, world.boxes, world.count, p, r % m.spheres, sphere), ctx.step);
     }
+  block_pass(ctx, Tensor::kClosestPt);
 }
 
 void swept_collision(const KernelContext& ctx, WorldView world, const CollisionParams& p) {
@@ -51,6 +65,7 @@ void swept_collision(const KernelContext& ctx, WorldView world, const CollisionP
         store_row(ctx.plan, Tensor::kClosestPtSwept, ctx.tensors[Tensor::kClosestPtSwept], b, h * S + s,
                   swept_collision_row(m, world.boxes, world.count, p, s, h, H, prev, cur, next), ctx.step);
       }
+  block_pass(ctx, Tensor::kClosestPtSwept);
 }
 
 void self_collision(const KernelContext& ctx, const SelfCollisionParams& p) {
@@ -65,6 +80,7 @@ void self_collision(const KernelContext& ctx, const SelfCollisionParams& p) {
       store_row(ctx.plan, Tensor::kOutVec, ctx.tensors[Tensor::kOutVec], b, h * S + s,
                 self_collision_row(m, p, spheres, s), ctx.step);
   }
+  block_pass(ctx, Tensor::kOutVec);
 }
 
 void gradient_sum(const KernelContext& ctx, Tensor world, float* sphere_cost) {
@@ -83,6 +99,7 @@ void gradient_sum(const KernelContext& ctx, Tensor world, float* sphere_cost) {
     }
     if (sphere_cost != nullptr) sphere_cost[item] = cost;
   }
+  block_pass(ctx, Tensor::kGradOutSpheres);
 }
 
 void pose_cost(const KernelContext& ctx, const Transform* poses, const PoseParams& p, float* cost, float* grad) {

@@ -229,6 +229,24 @@ LaunchShape item_shape(const KernelContext& ctx) {
 }
 LaunchShape threads_shape(int64_t threads, int block) { return {grid_for(threads, block), static_cast<unsigned>(block)}; }
 
+// The block pass (storage.h): one thread per block of 32 values, one launch per batch slice
+// whose codec of `t` is block-scaled, queued behind the producer on its stream. Its time
+// counts in the producer's (the trace times the launcher call).
+__global__ void block_pass_kernel(PrecisionPlan plan, Tensor t, void* base, int batch, int k, uint64_t blocks) {
+  const uint64_t i = static_cast<uint64_t>(blockIdx.x) * blockDim.x + threadIdx.x;
+  if (i < blocks) block_round_trip(plan, t, base, batch, k, i);
+}
+
+void block_pass(const KernelContext& ctx, Tensor t, Stream stream) {
+  for (int k = 0; k < ctx.plan.slice_count; ++k) {
+    const uint64_t blocks = slice_block_count(ctx.plan, t, ctx.batch, k);
+    if (blocks == 0) continue;
+    block_pass_kernel<<<grid_for(static_cast<int64_t>(blocks), 128), 128, 0, stream>>>(ctx.plan, t, ctx.tensors[t],
+                                                                                      ctx.batch, k, blocks);
+    VAPR_CUDA_CHECK(cudaGetLastError(), "block_pass_kernel");
+  }
+}
+
 }  // namespace
 
 LaunchShape forward_kinematics(const KernelContext& ctx, const float* q, Transform* poses, Stream stream) {
@@ -236,6 +254,7 @@ LaunchShape forward_kinematics(const KernelContext& ctx, const float* q, Transfo
   const LaunchShape shape = item_shape(ctx);
   fk_kernel<<<shape.grid, shape.block, 0, stream>>>(ctx, q, poses);
   VAPR_CUDA_CHECK(cudaGetLastError(), "fk_kernel");
+  block_pass(ctx, Tensor::kOutSpheres, stream);
   return shape;
 }
 
@@ -245,6 +264,7 @@ LaunchShape world_collision(const KernelContext& ctx, WorldView world, const Col
   const LaunchShape shape = threads_shape(rows, kRowThreads);
   world_kernel<<<shape.grid, shape.block, 0, stream>>>(ctx, world, p);
   VAPR_CUDA_CHECK(cudaGetLastError(), "world_kernel");
+  block_pass(ctx, Tensor::kClosestPt, stream);
   return shape;
 }
 
@@ -254,6 +274,7 @@ LaunchShape swept_collision(const KernelContext& ctx, WorldView world, const Col
   const LaunchShape shape = threads_shape(rows, kRowThreads);
   swept_kernel<<<shape.grid, shape.block, 0, stream>>>(ctx, world, p);
   VAPR_CUDA_CHECK(cudaGetLastError(), "swept_kernel");
+  block_pass(ctx, Tensor::kClosestPtSwept, stream);
   return shape;
 }
 
@@ -262,6 +283,7 @@ LaunchShape self_collision(const KernelContext& ctx, const SelfCollisionParams& 
   const LaunchShape shape = item_shape(ctx);
   self_kernel<<<shape.grid, shape.block, 0, stream>>>(ctx, p);
   VAPR_CUDA_CHECK(cudaGetLastError(), "self_kernel");
+  block_pass(ctx, Tensor::kOutVec, stream);
   return shape;
 }
 
@@ -270,6 +292,7 @@ LaunchShape gradient_sum(const KernelContext& ctx, Tensor world, float* sphere_c
   const LaunchShape shape = item_shape(ctx);
   gradient_sum_kernel<<<shape.grid, shape.block, 0, stream>>>(ctx, world, sphere_cost);
   VAPR_CUDA_CHECK(cudaGetLastError(), "gradient_sum_kernel");
+  block_pass(ctx, Tensor::kGradOutSpheres, stream);
   return shape;
 }
 

@@ -11,6 +11,13 @@
 //   - Storage::kFp8E4M3 / kFp8E5M2: real FP8 storage, packed with the hardware conversion
 //     (__nv_cvt_float2_to_fp8x2, __NV_SATFINITE) and read back through half2; 4 bytes a row.
 //     Fake-quant twins: `e4m3fn`, `e5m2` (both saturate).
+//   - Storage::kFp32 with block_size 32: OCP MX block fake quantisation (mxfp8e4m3 ... mxfp4,
+//     an E8M0 scale per 32 values). A block's scale depends on all its values, so the producer
+//     stores FP32 unrounded and a block pass after it (block_round_trip, one call per block)
+//     replaces every block by core::mx_encode_block / mx_decode_block of it. Blocks run along
+//     the tensor's flattened [B, H, S, 4] order from the first value of each batch slice; a
+//     slice's last block may be short (the MX rule over its values). Readers between the
+//     producer and its block pass do not exist: each producer is a kernel of its own.
 // On the host the native paths use the format library's encode/decode for the same formats,
 // which is bit-exact with CUDA's conversions for every non-NaN input (DESIGN.md), so a buffer
 // written by one backend reads the same on the other. Lane order: value 0 of a row in the
@@ -20,6 +27,7 @@
 #include <cstdint>
 
 #include "planner/kernels/rng.h"
+#include "vapr/core/block_convert.h"
 #include "vapr/core/catalog.h"
 #include "vapr/core/convert.h"
 #include "vapr/core/tensors.h"
@@ -58,6 +66,8 @@ VAPR_HD constexpr core::FpFormat native_format(Storage storage) {
 struct TensorCodec {
   Storage storage = Storage::kFp32;
   core::FpFormat format = core::kFp32;  ///< fake-quant format (kFp32) or native_format(storage)
+  /// 0: value by value; 32: OCP MX blocks of `format` elements with an E8M0 scale (kFp32 only)
+  uint8_t block_size = 0;
 };
 
 struct alignas(16) Row4 {
@@ -158,7 +168,7 @@ VAPR_HD inline void store_row(const PrecisionPlan& plan, core::Tensor t, void* b
   char* p = row_address(plan, t, base, b, row, &codec);
   switch (codec.storage) {
     case Storage::kFp32: {
-      if (!codec.format.is_fp32()) {
+      if (!codec.format.is_fp32() && codec.block_size == 0) {  // blocks: rounded by the block pass
         uint32_t r[4] = {0u, 0u, 0u, 0u};
         if (codec.format.rounding == core::Rounding::kStochastic) {
           const uint32_t index =
@@ -222,6 +232,34 @@ VAPR_HD inline Row4 load_row(const PrecisionPlan& plan, core::Tensor t, const vo
     }
   }
   return v;
+}
+
+/// Values of tensor `t` in batch slice `k` when the kernels ran over `batch` indices (the
+/// last slice takes every index from its first on, as slice_of does).
+VAPR_HD inline uint64_t slice_values(const PrecisionPlan& plan, core::Tensor t, int batch, int k) {
+  const int first = k * plan.batch_per_slice;
+  int last = k + 1 == plan.slice_count ? batch : first + plan.batch_per_slice;
+  if (last > batch) last = batch;
+  return last > first ? static_cast<uint64_t>(last - first) * plan.rows_per_batch[static_cast<int>(t)] * 4u : 0u;
+}
+
+/// Blocks of tensor `t` in batch slice `k` (0 for a value-by-value codec).
+VAPR_HD inline uint64_t slice_block_count(const PrecisionPlan& plan, core::Tensor t, int batch, int k) {
+  const int size = plan.codec[k][static_cast<int>(t)].block_size;
+  return size == 0 ? 0u : (slice_values(plan, t, batch, k) + size - 1) / size;
+}
+
+/// The block pass for block `block` of slice `k` of tensor `t` (storage.h's file comment).
+VAPR_HD inline void block_round_trip(const PrecisionPlan& plan, core::Tensor t, void* base, int batch, int k,
+                                     uint64_t block) {
+  const int ti = static_cast<int>(t);
+  const TensorCodec& codec = plan.codec[k][ti];
+  const uint64_t start = block * codec.block_size, values = slice_values(plan, t, batch, k);
+  const int n = static_cast<int>(values - start < codec.block_size ? values - start : codec.block_size);
+  float* v = reinterpret_cast<float*>(static_cast<char*>(base) + plan.offset[k][ti]) + start;
+  uint32_t codes[core::kMaxBlockSize];
+  const uint32_t scale = core::mx_encode_block(v, n, codec.format, codes);
+  core::mx_decode_block(scale, codes, n, codec.format, v);
 }
 
 }  // namespace vapr::planner

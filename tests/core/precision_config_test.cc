@@ -55,16 +55,6 @@ TEST(PrecisionConfig, BlockFormatsCarryTheirScalesInTheBytes) {
   const PrecisionConfig back = parse_precision_config(json, ConfigSyntax::kJson, "back.json");
   EXPECT_EQ(back.blocks, c.blocks);
   EXPECT_EQ(back.formats, c.formats);
-  // Value-by-value converters refuse them, naming the tensor.
-  try {
-    require_element_formats(c, "planner");
-    ADD_FAILURE();
-  } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("planner: configuration 'mx' stores out_spheres as mxfp8e4m3"),
-              std::string::npos)
-        << e.what();
-  }
-  EXPECT_NO_THROW(require_element_formats(PrecisionConfig{}, "planner"));
 }
 
 TEST(PrecisionConfig, LoadsFilesByExtension) {

@@ -3,11 +3,13 @@
 // number of inputs per format of the fake-quant check; the script uses 2^28).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <random>
 #include <thread>
 
 #include "planner/kernels/quant_check.h"
+#include "vapr/core/block_convert.h"
 #include "planner/precision_plan.h"
 #include "planner/workspace.h"
 #include "tests/planner/test_support.h"
@@ -146,6 +148,50 @@ TEST(CudaBackend, NativeStorageEqualsFakeQuantThroughThePipeline) {
 uint64_t env_count(const char* name, uint64_t fallback) {
   const char* v = std::getenv(name);
   return v != nullptr && *v != '\0' ? std::strtoull(v, nullptr, 0) : fallback;
+}
+
+// Block formats on every tensor: the GPU's blocks are MX blocks (re-quantising one changes no
+// bit, which an FP32 block almost never survives) and agree with the CPU's but where the two
+// backends' FP32 inputs differ (sinf/cosf, FMA) near a rounding boundary.
+TEST(CudaBackend, BlockFormatsRoundEveryBlockAsTheCpuDoes) {
+  VAPR_REQUIRE_GPU();
+  auto cpu = make_cpu_backend();
+  auto gpu = make_cuda_backend();
+  const core::BlockFormat formats[kTensors] = {core::kMxfp8E4M3, core::kMxfp6E3M2, core::kMxfp6E2M3, core::kMxfp8E5M2,
+                                               core::kMxfp4};
+  core::PrecisionConfig config;
+  config.name = "mx";
+  for (int t = 0; t < kTensors; ++t) {
+    config.formats[t] = formats[t].element;
+    config.blocks[t] = formats[t];
+  }
+  constexpr int kBatch = 16, kHorizon = 8;
+  const PrecisionPlan plan =
+      make_precision_plan(config, StorageMode::kFakeQuant, kBatch, kHorizon, test::panda().spheres());
+  const PipelineRun a = run(*cpu, kBatch, kHorizon, plan, true);
+  const PipelineRun b = run(*gpu, kBatch, kHorizon, plan, true);
+  for (int t = 0; t < kTensors; ++t) {
+    std::vector<float> values;
+    for (const Row4& r : b.tensors[t]) values.insert(values.end(), {r.x, r.y, r.z, r.w});
+    size_t same = 0, total = 0;
+    for (size_t i = 0; i < values.size(); i += 32) {
+      const int n = static_cast<int>(std::min<size_t>(32, values.size() - i));
+      std::vector<float> again(values.begin() + i, values.begin() + i + n);
+      uint32_t codes[32];
+      const uint32_t scale = core::mx_encode_block(again.data(), n, formats[t].element, codes);
+      core::mx_decode_block(scale, codes, n, formats[t].element, again.data());
+      for (int j = 0; j < n; ++j)
+        ASSERT_EQ(core::detail::bits_from_float(again[j]), core::detail::bits_from_float(values[i + j]))
+            << core::kTensorNames[t] << " value " << i + j;
+    }
+    for (size_t i = 0; i < a.tensors[t].size(); ++i) {
+      const Row4 &x = a.tensors[t][i], &y = b.tensors[t][i];
+      same += (x.x == y.x) + (x.y == y.y) + (x.z == y.z) + (x.w == y.w);
+      total += 4;
+    }
+    EXPECT_GT(double(same) / double(total), 0.99) << core::kTensorNames[t];
+    RecordProperty("same_as_cpu_" + std::string(core::kTensorNames[t]), std::to_string(double(same) / double(total)));
+  }
 }
 
 TEST(CudaBackend, FakeQuantEqualsFormatLibrary) {

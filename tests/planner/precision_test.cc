@@ -3,6 +3,8 @@
 // in one launch, plans reject what they cannot store, and the counter-based generator.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <optional>
 #include <random>
 
 #include "planner/kernels/kinematics.h"
@@ -10,6 +12,7 @@
 #include "planner/precision_plan.h"
 #include "planner/workspace.h"
 #include "tests/planner/test_support.h"
+#include "vapr/core/block_convert.h"
 #include "vapr/core/error.h"
 #include "vapr/core/format_name.h"
 
@@ -109,6 +112,64 @@ TEST(Precision, SeveralConfigurationsInOneLaunch) {
   }
 }
 
+TEST(Precision, BlockFormatsRoundEveryBlockOfASliceAfterItsProducer) {
+  const Robot& robot = test::panda();
+  const int S = robot.spheres();
+  core::PrecisionConfig mxfp4, mxfp8;
+  mxfp4.name = "mxfp4";
+  mxfp4.format(Tensor::kOutSpheres) = core::kMxfp4.element;
+  mxfp4.blocks[static_cast<int>(Tensor::kOutSpheres)] = core::kMxfp4;
+  mxfp8.name = "mxfp8";
+  mxfp8.format(Tensor::kOutSpheres) = core::kMxfp8E4M3.element;
+  mxfp8.blocks[static_cast<int>(Tensor::kOutSpheres)] = core::kMxfp8E4M3;
+  // Slices of 3, 3 and 1 batch indices: 3 x 59 rows x 4 = 708 values, 22 whole blocks and a
+  // short one of 4, so blocks cross batch indices and the last one of a slice is partial.
+  const std::vector<SliceConfig> slices = {{mxfp4, StorageMode::kFakeQuant},
+                                           {core::PrecisionConfig{}, StorageMode::kFakeQuant},
+                                           {mxfp8, StorageMode::kFakeQuant}};
+  constexpr int kBatch = 7;
+  const PrecisionPlan plan = make_precision_plan(slices, kBatch, 1, S);
+  EXPECT_EQ(plan.codec[0][0].block_size, 32);
+  EXPECT_EQ(plan.codec[1][0].block_size, 0);
+  EXPECT_EQ(slice_block_count(plan, Tensor::kOutSpheres, kBatch, 0), 23u);
+  EXPECT_EQ(slice_block_count(plan, Tensor::kOutSpheres, kBatch, 1), 0u);
+  EXPECT_EQ(slice_block_count(plan, Tensor::kOutSpheres, kBatch, 2), 8u);  // 236 values
+  auto backend = make_cpu_backend();
+  Workspace ws(*backend, robot.model, kBatch, 1);
+  ws.set_shape(kBatch, 1, plan);
+  ws.upload_q(test::random_q(kBatch, 5));
+  ws.evaluate({}, false);
+  const std::vector<Row4> rows = ws.download_rows(Tensor::kOutSpheres);
+  const std::vector<Transform> poses = ws.download_poses();
+  for (int k = 0; k < 3; ++k) {
+    const int first = 3 * k, last = std::min(kBatch, first + 3);
+    std::vector<float> exact, got;
+    for (int b = first; b < last; ++b)
+      for (int s = 0; s < S; ++s) {
+        const Row4 e = fk_sphere_row(robot.model, &poses[b * 8], s), g = rows[b * S + s];
+        exact.insert(exact.end(), {e.x, e.y, e.z, e.w});
+        got.insert(got.end(), {g.x, g.y, g.z, g.w});
+      }
+    const std::optional<core::BlockFormat>& block = slices[k].config.block(Tensor::kOutSpheres);
+    int changed = 0;
+    for (size_t i = 0; i < exact.size(); i += 32) {
+      const int n = static_cast<int>(std::min<size_t>(32, exact.size() - i));
+      std::vector<float> want(exact.begin() + i, exact.begin() + i + n);
+      if (block) {
+        uint32_t codes[32];
+        const uint32_t scale = core::mx_encode_block(want.data(), n, block->element, codes);
+        core::mx_decode_block(scale, codes, n, block->element, want.data());
+      }
+      for (int j = 0; j < n; ++j) {
+        ASSERT_TRUE(same_bits(got[i + j], want[j])) << "slice " << k << " value " << i + j;
+        changed += got[i + j] != exact[i + j];
+      }
+    }
+    if (block) EXPECT_GT(changed, 100) << "slice " << k;  // the pass ran
+    else EXPECT_EQ(changed, 0);
+  }
+}
+
 TEST(Precision, StochasticRoundingIsReproducibleAndMovesWithTheStep) {
   const core::FpFormat sr = core::parse_format("e4m3fn:sr");
   const PrecisionPlan plan = single_tensor_plan({Storage::kFp32, sr}, 256);
@@ -142,15 +203,27 @@ TEST(Precision, PlanErrorsNameTheTensor) {
   EXPECT_THROW(make_precision_plan(cfg, StorageMode::kNative, 4, 1, 59), ConfigError);
   EXPECT_THROW(make_precision_plan(std::vector<SliceConfig>(17), 100, 1, 59), ConfigError);
   EXPECT_THROW(make_precision_plan(std::vector<SliceConfig>(4), 3, 1, 59), ConfigError);
-  // A block-scaled tensor: fake quantisation converts value by value and would drop the scale.
+  // Block formats: the MX ones by fake quantisation only; NVFP4's tensor-wide scale not yet.
   core::PrecisionConfig block;
   block.format(Tensor::kOutSpheres) = core::kE2M1Fn;
   block.blocks[static_cast<int>(Tensor::kOutSpheres)] = core::kMxfp4;
+  EXPECT_NO_THROW(make_precision_plan(block, StorageMode::kFakeQuant, 4, 1, 59));
+  try {
+    make_precision_plan(block, StorageMode::kNative, 4, 1, 59);
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("tensor out_spheres: mxfp4 is a block-scaled format; the planner stores it by "
+                                         "fake quantisation only"),
+              std::string::npos)
+        << e.what();
+  }
+  block.blocks[static_cast<int>(Tensor::kOutSpheres)] = core::kNvfp4;
   try {
     make_precision_plan(block, StorageMode::kFakeQuant, 4, 1, 59);
     FAIL() << "no error";
   } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("stores out_spheres as mxfp4, a block-scaled format"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("tensor out_spheres: nvfp4 needs a scale over the whole tensor"),
+              std::string::npos)
         << e.what();
   }
 }

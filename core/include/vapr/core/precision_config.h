@@ -57,11 +57,6 @@ struct PrecisionConfig {
   std::string format_name_of(Tensor t) const;
 };
 
-/// Throws vapr::ConfigError when `config` stores a tensor block-scaled: for the code paths that
-/// convert value by value (the planner's fake quantisation, today's storage paths), which would
-/// otherwise drop the scale silently. `who` names the caller in the message.
-void require_element_formats(const PrecisionConfig& config, std::string_view who);
-
 /// Every tensor in `format` (the FP16 / FP8 storage paths, fake:<format>).
 inline PrecisionConfig uniform_precision(const FpFormat& format, std::string name) {
   static_assert(kTensorCount == 5, "one format per tensor below");
