@@ -32,13 +32,9 @@ TensorCodec codec_for(const core::PrecisionConfig& config, StorageMode mode, cor
     throw ConfigError(fmt::format("tensor {}: {} is a block-scaled format; the planner stores it by fake "
                                   "quantisation only (no native block storage)",
                                   core::tensor_name(tensor), name));
-  if (block->has_tensor_scale())
-    throw ConfigError(fmt::format("tensor {}: {} needs a scale over the whole tensor before its block pass, which "
-                                  "the planner does not compute yet; the OCP MX formats (mxfp8e4m3, mxfp8e5m2, "
-                                  "mxfp6e2m3, mxfp6e3m2, mxfp4) run",
-                                  core::tensor_name(tensor), name));
   TensorCodec codec = codec_for(block->element, mode, tensor);
   codec.block_size = static_cast<uint8_t>(block->block_size);
+  codec.tensor_scale = block->has_tensor_scale();
   return codec;
 }
 

@@ -2,7 +2,7 @@
 // slice) to the PrecisionPlan the kernels read, with the byte layout of every tensor.
 //
 // StorageMode::kFakeQuant stores FP32 rounded through each tensor's format (any element format,
-// and the OCP MX block formats through a block pass after each producer: storage.h).
+// and the OCP MX and NVFP4 block formats through a block pass after each producer: storage.h).
 // StorageMode::kNative stores fp16 as packed half2, e4m3fn / e5m2 as packed FP8 and fp32 as
 // FP32; any other format is an error (its bytes have no native type).
 #pragma once
@@ -36,8 +36,8 @@ uint64_t tensor_capacity_bytes(int batch, int horizon, int spheres);
 
 /// The codec a tensor gets under `mode` for `format`; throws ConfigError naming the tensor.
 TensorCodec codec_for(const core::FpFormat& format, StorageMode mode, core::Tensor tensor);
-/// The codec of tensor `tensor` of `config`, block formats included; NVFP4 (its tensor-wide
-/// scale) and native block storage are errors naming the tensor.
+/// The codec of tensor `tensor` of `config`, block formats included (OCP MX and NVFP4); native
+/// block storage is an error naming the tensor.
 TensorCodec codec_for(const core::PrecisionConfig& config, StorageMode mode, core::Tensor tensor);
 
 }  // namespace vapr::planner

@@ -24,6 +24,7 @@ Workspace::Workspace(KernelBackend& backend, const KinematicModel& model, int ma
   limit_cost_ = static_cast<float*>(backend_.allocate(items * sizeof(float)));
   sphere_cost_ = static_cast<float*>(backend_.allocate(items * sizeof(float)));
   status_ = static_cast<uint32_t*>(backend_.allocate(sizeof(uint32_t)));
+  block_amax_ = static_cast<uint32_t*>(backend_.allocate(sizeof(uint32_t) * kMaxSlices * kTensors));
   tensor_capacity_ = tensor_capacity_bytes(max_batch, max_horizon, model.spheres);
   for (void*& t : tensors_.data) t = backend_.allocate(tensor_capacity_);
 }
@@ -33,7 +34,7 @@ Workspace::~Workspace() {
   for (void* p : {static_cast<void*>(model_), static_cast<void*>(boxes_), static_cast<void*>(q_),
                   static_cast<void*>(grad_q_), static_cast<void*>(poses_), static_cast<void*>(pose_cost_),
                   static_cast<void*>(pose_grad_), static_cast<void*>(limit_cost_), static_cast<void*>(sphere_cost_),
-                  static_cast<void*>(status_)})
+                  static_cast<void*>(status_), static_cast<void*>(block_amax_)})
     backend_.release(p);
 }
 
@@ -72,6 +73,7 @@ KernelContext Workspace::context() const {
   ctx.tensors = tensors_;
   ctx.step = step_;
   ctx.status = status_;
+  ctx.block_amax = block_amax_;
   return ctx;
 }
 

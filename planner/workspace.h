@@ -73,6 +73,7 @@ class Workspace {
   Transform* poses_ = nullptr;
   float *pose_cost_ = nullptr, *pose_grad_ = nullptr, *limit_cost_ = nullptr, *sphere_cost_ = nullptr;
   uint32_t* status_ = nullptr;
+  uint32_t* block_amax_ = nullptr;  ///< KernelContext::block_amax
   TensorBuffers tensors_;
   uint64_t tensor_capacity_ = 0;
 };

@@ -16,9 +16,15 @@ namespace {
 // The block pass of tensor `t` once its producer has written it (storage.h); nothing for a
 // value-by-value codec.
 void block_pass(const KernelContext& ctx, Tensor t) {
-  for (int k = 0; k < ctx.plan.slice_count; ++k)
-    for (uint64_t i = 0, n = slice_block_count(ctx.plan, t, ctx.batch, k); i < n; ++i)
-      block_round_trip(ctx.plan, t, ctx.tensors[t], ctx.batch, k, i);
+  for (int k = 0; k < ctx.plan.slice_count; ++k) {
+    const uint64_t blocks = slice_block_count(ctx.plan, t, ctx.batch, k);
+    if (blocks == 0) continue;
+    const float tensor_scale =
+        ctx.plan.codec[k][static_cast<int>(t)].tensor_scale
+            ? core::nvfp4_tensor_scale(slice_data(ctx.plan, t, ctx.tensors[t], k), slice_values(ctx.plan, t, ctx.batch, k))
+            : 1.0f;
+    for (uint64_t i = 0; i < blocks; ++i) block_round_trip(ctx.plan, t, ctx.tensors[t], ctx.batch, k, i, tensor_scale);
+  }
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 // CUDA launchers of the planner kernels (declared in cuda_kernels.h). The kernels here only
 // stage data and index threads; every computation is a body from planner/kernels/.
+#include <algorithm>
+
 #include "planner/cuda/cuda_check.h"
 #include "planner/cuda/cuda_kernels.h"
 #include "planner/kernels/collision.h"
@@ -229,20 +231,48 @@ LaunchShape item_shape(const KernelContext& ctx) {
 }
 LaunchShape threads_shape(int64_t threads, int block) { return {grid_for(threads, block), static_cast<unsigned>(block)}; }
 
-// The block pass (storage.h): one thread per block of 32 values, one launch per batch slice
-// whose codec of `t` is block-scaled, queued behind the producer on its stream. Its time
-// counts in the producer's (the trace times the launcher call).
-__global__ void block_pass_kernel(PrecisionPlan plan, Tensor t, void* base, int batch, int k, uint64_t blocks) {
+// The block pass (storage.h): one thread per block, one launch per batch slice whose codec of
+// `t` is block-scaled, queued behind the producer on its stream; NVFP4 first reduces the
+// slice's largest finite magnitude into ctx.block_amax (a magnitude's FP32 bits order like the
+// magnitude, so an integer max). Its time counts in the producer's (the trace times the
+// launcher call).
+constexpr int kAmaxBlocks = 256;
+
+__global__ void slice_amax_kernel(PrecisionPlan plan, Tensor t, void* base, int batch, int k, uint32_t* amax) {
+  const uint64_t count = slice_values(plan, t, batch, k);
+  const float* v = slice_data(plan, t, base, k);
+  uint32_t m = 0;
+  for (uint64_t i = static_cast<uint64_t>(blockIdx.x) * blockDim.x + threadIdx.x; i < count;
+       i += static_cast<uint64_t>(gridDim.x) * blockDim.x) {
+    const uint32_t magnitude = __float_as_uint(v[i]) & 0x7FFFFFFFu;
+    if (magnitude < 0x7F800000u && magnitude > m) m = magnitude;
+  }
+  m = __reduce_max_sync(0xFFFFFFFFu, m);
+  if ((threadIdx.x & 31) == 0) atomicMax(amax, m);
+}
+
+__global__ void block_pass_kernel(PrecisionPlan plan, Tensor t, void* base, int batch, int k, uint64_t blocks,
+                                  const uint32_t* amax) {
   const uint64_t i = static_cast<uint64_t>(blockIdx.x) * blockDim.x + threadIdx.x;
-  if (i < blocks) block_round_trip(plan, t, base, batch, k, i);
+  const float tensor_scale = amax != nullptr ? core::nvfp4_tensor_scale_from_amax(__uint_as_float(*amax)) : 1.0f;
+  if (i < blocks) block_round_trip(plan, t, base, batch, k, i, tensor_scale);
 }
 
 void block_pass(const KernelContext& ctx, Tensor t, Stream stream) {
   for (int k = 0; k < ctx.plan.slice_count; ++k) {
     const uint64_t blocks = slice_block_count(ctx.plan, t, ctx.batch, k);
     if (blocks == 0) continue;
+    uint32_t* amax = nullptr;
+    if (ctx.plan.codec[k][static_cast<int>(t)].tensor_scale) {
+      amax = ctx.block_amax + k * kTensors + static_cast<int>(t);
+      VAPR_CUDA_CHECK(cudaMemsetAsync(amax, 0, sizeof(uint32_t), stream), "cudaMemsetAsync");
+      const uint64_t values = slice_values(ctx.plan, t, ctx.batch, k);
+      const unsigned grid = std::min<unsigned>(kAmaxBlocks, grid_for(static_cast<int64_t>(values), 256));
+      slice_amax_kernel<<<grid, 256, 0, stream>>>(ctx.plan, t, ctx.tensors[t], ctx.batch, k, amax);
+      VAPR_CUDA_CHECK(cudaGetLastError(), "slice_amax_kernel");
+    }
     block_pass_kernel<<<grid_for(static_cast<int64_t>(blocks), 128), 128, 0, stream>>>(ctx.plan, t, ctx.tensors[t],
-                                                                                      ctx.batch, k, blocks);
+                                                                                      ctx.batch, k, blocks, amax);
     VAPR_CUDA_CHECK(cudaGetLastError(), "block_pass_kernel");
   }
 }

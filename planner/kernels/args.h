@@ -42,6 +42,8 @@ struct KernelContext {
   TensorBuffers tensors;
   uint32_t step = 0;           ///< invocation counter (stochastic rounding stream)
   uint32_t* status = nullptr;  ///< optional KernelStatus word in the backend's memory
+  /// kMaxSlices x kTensors words of the backend's memory: the CUDA block pass's NVFP4 amax
+  uint32_t* block_amax = nullptr;
 
   VAPR_HD int items() const { return batch * horizon; }
 };

@@ -18,6 +18,9 @@
 //     the tensor's flattened [B, H, S, 4] order from the first value of each batch slice; a
 //     slice's last block may be short (the MX rule over its values). Readers between the
 //     producer and its block pass do not exist: each producer is a kernel of its own.
+//   - Storage::kFp32 with block_size 16 and tensor_scale: NVFP4 the same way, its FP32 tensor
+//     scale (core::nvfp4_tensor_scale) taken over the batch slice's values of the tensor, the
+//     tensor one configuration stores, before the slice's blocks are rounded.
 // On the host the native paths use the format library's encode/decode for the same formats,
 // which is bit-exact with CUDA's conversions for every non-NaN input (DESIGN.md), so a buffer
 // written by one backend reads the same on the other. Lane order: value 0 of a row in the
@@ -66,8 +69,10 @@ VAPR_HD constexpr core::FpFormat native_format(Storage storage) {
 struct TensorCodec {
   Storage storage = Storage::kFp32;
   core::FpFormat format = core::kFp32;  ///< fake-quant format (kFp32) or native_format(storage)
-  /// 0: value by value; 32: OCP MX blocks of `format` elements with an E8M0 scale (kFp32 only)
+  /// 0: value by value; 32: OCP MX blocks of `format` elements with an E8M0 scale; 16 with
+  /// tensor_scale: NVFP4 (kFp32 storage only)
   uint8_t block_size = 0;
+  bool tensor_scale = false;
 };
 
 struct alignas(16) Row4 {
@@ -249,17 +254,27 @@ VAPR_HD inline uint64_t slice_block_count(const PrecisionPlan& plan, core::Tenso
   return size == 0 ? 0u : (slice_values(plan, t, batch, k) + size - 1) / size;
 }
 
-/// The block pass for block `block` of slice `k` of tensor `t` (storage.h's file comment).
+/// The first value of slice `k` of tensor `t` (FP32 storage).
+VAPR_HD inline float* slice_data(const PrecisionPlan& plan, core::Tensor t, void* base, int k) {
+  return reinterpret_cast<float*>(static_cast<char*>(base) + plan.offset[k][static_cast<int>(t)]);
+}
+
+/// The block pass for block `block` of slice `k` of tensor `t` (storage.h's file comment);
+/// `tensor_scale` is NVFP4's, ignored by the MX formats.
 VAPR_HD inline void block_round_trip(const PrecisionPlan& plan, core::Tensor t, void* base, int batch, int k,
-                                     uint64_t block) {
-  const int ti = static_cast<int>(t);
-  const TensorCodec& codec = plan.codec[k][ti];
+                                     uint64_t block, float tensor_scale) {
+  const TensorCodec& codec = plan.codec[k][static_cast<int>(t)];
   const uint64_t start = block * codec.block_size, values = slice_values(plan, t, batch, k);
   const int n = static_cast<int>(values - start < codec.block_size ? values - start : codec.block_size);
-  float* v = reinterpret_cast<float*>(static_cast<char*>(base) + plan.offset[k][ti]) + start;
+  float* v = slice_data(plan, t, base, k) + start;
   uint32_t codes[core::kMaxBlockSize];
-  const uint32_t scale = core::mx_encode_block(v, n, codec.format, codes);
-  core::mx_decode_block(scale, codes, n, codec.format, v);
+  if (codec.tensor_scale) {
+    const uint32_t scale = core::nvfp4_encode_block(v, n, tensor_scale, codes);
+    core::nvfp4_decode_block(scale, codes, n, tensor_scale, v);
+  } else {
+    const uint32_t scale = core::mx_encode_block(v, n, codec.format, codes);
+    core::mx_decode_block(scale, codes, n, codec.format, v);
+  }
 }
 
 }  // namespace vapr::planner

@@ -150,15 +150,16 @@ uint64_t env_count(const char* name, uint64_t fallback) {
   return v != nullptr && *v != '\0' ? std::strtoull(v, nullptr, 0) : fallback;
 }
 
-// Block formats on every tensor: the GPU's blocks are MX blocks (re-quantising one changes no
-// bit, which an FP32 block almost never survives) and agree with the CPU's but where the two
-// backends' FP32 inputs differ (sinf/cosf, FMA) near a rounding boundary.
+// Block formats on every tensor: the GPU's MX blocks are MX blocks (re-quantising one changes
+// no bit, which an FP32 block almost never survives), and every tensor, NVFP4's included,
+// agrees with the CPU's but where the two backends' FP32 inputs differ (sinf/cosf, FMA) near a
+// rounding boundary.
 TEST(CudaBackend, BlockFormatsRoundEveryBlockAsTheCpuDoes) {
   VAPR_REQUIRE_GPU();
   auto cpu = make_cpu_backend();
   auto gpu = make_cuda_backend();
-  const core::BlockFormat formats[kTensors] = {core::kMxfp8E4M3, core::kMxfp6E3M2, core::kMxfp6E2M3, core::kMxfp8E5M2,
-                                               core::kMxfp4};
+  const core::BlockFormat formats[kTensors] = {core::kMxfp8E4M3, core::kMxfp6E3M2, core::kMxfp6E2M3, core::kMxfp4,
+                                               core::kNvfp4};
   core::PrecisionConfig config;
   config.name = "mx";
   for (int t = 0; t < kTensors; ++t) {
@@ -174,7 +175,7 @@ TEST(CudaBackend, BlockFormatsRoundEveryBlockAsTheCpuDoes) {
     std::vector<float> values;
     for (const Row4& r : b.tensors[t]) values.insert(values.end(), {r.x, r.y, r.z, r.w});
     size_t same = 0, total = 0;
-    for (size_t i = 0; i < values.size(); i += 32) {
+    for (size_t i = 0; i < values.size() && !formats[t].has_tensor_scale(); i += 32) {
       const int n = static_cast<int>(std::min<size_t>(32, values.size() - i));
       std::vector<float> again(values.begin() + i, values.begin() + i + n);
       uint32_t codes[32];

@@ -115,25 +115,31 @@ TEST(Precision, SeveralConfigurationsInOneLaunch) {
 TEST(Precision, BlockFormatsRoundEveryBlockOfASliceAfterItsProducer) {
   const Robot& robot = test::panda();
   const int S = robot.spheres();
-  core::PrecisionConfig mxfp4, mxfp8;
+  core::PrecisionConfig mxfp4, mxfp8, nvfp4;
   mxfp4.name = "mxfp4";
   mxfp4.format(Tensor::kOutSpheres) = core::kMxfp4.element;
   mxfp4.blocks[static_cast<int>(Tensor::kOutSpheres)] = core::kMxfp4;
   mxfp8.name = "mxfp8";
   mxfp8.format(Tensor::kOutSpheres) = core::kMxfp8E4M3.element;
   mxfp8.blocks[static_cast<int>(Tensor::kOutSpheres)] = core::kMxfp8E4M3;
-  // Slices of 3, 3 and 1 batch indices: 3 x 59 rows x 4 = 708 values, 22 whole blocks and a
-  // short one of 4, so blocks cross batch indices and the last one of a slice is partial.
+  nvfp4.name = "nvfp4";
+  nvfp4.format(Tensor::kOutSpheres) = core::kNvfp4.element;
+  nvfp4.blocks[static_cast<int>(Tensor::kOutSpheres)] = core::kNvfp4;
+  // Slices of 3, 3, 3 and 1 batch indices: 3 x 59 rows x 4 = 708 values, 22 whole blocks of 32
+  // and a short one of 4, so blocks cross batch indices and the last one of a slice is partial.
   const std::vector<SliceConfig> slices = {{mxfp4, StorageMode::kFakeQuant},
                                            {core::PrecisionConfig{}, StorageMode::kFakeQuant},
+                                           {nvfp4, StorageMode::kFakeQuant},
                                            {mxfp8, StorageMode::kFakeQuant}};
-  constexpr int kBatch = 7;
+  constexpr int kBatch = 10;
   const PrecisionPlan plan = make_precision_plan(slices, kBatch, 1, S);
   EXPECT_EQ(plan.codec[0][0].block_size, 32);
   EXPECT_EQ(plan.codec[1][0].block_size, 0);
   EXPECT_EQ(slice_block_count(plan, Tensor::kOutSpheres, kBatch, 0), 23u);
   EXPECT_EQ(slice_block_count(plan, Tensor::kOutSpheres, kBatch, 1), 0u);
-  EXPECT_EQ(slice_block_count(plan, Tensor::kOutSpheres, kBatch, 2), 8u);  // 236 values
+  EXPECT_EQ(slice_block_count(plan, Tensor::kOutSpheres, kBatch, 2), 45u);  // 708 / 16
+  EXPECT_TRUE(plan.codec[2][0].tensor_scale);
+  EXPECT_EQ(slice_block_count(plan, Tensor::kOutSpheres, kBatch, 3), 8u);  // 236 values
   auto backend = make_cpu_backend();
   Workspace ws(*backend, robot.model, kBatch, 1);
   ws.set_shape(kBatch, 1, plan);
@@ -141,7 +147,7 @@ TEST(Precision, BlockFormatsRoundEveryBlockOfASliceAfterItsProducer) {
   ws.evaluate({}, false);
   const std::vector<Row4> rows = ws.download_rows(Tensor::kOutSpheres);
   const std::vector<Transform> poses = ws.download_poses();
-  for (int k = 0; k < 3; ++k) {
+  for (int k = 0; k < 4; ++k) {
     const int first = 3 * k, last = std::min(kBatch, first + 3);
     std::vector<float> exact, got;
     for (int b = first; b < last; ++b)
@@ -152,13 +158,16 @@ TEST(Precision, BlockFormatsRoundEveryBlockOfASliceAfterItsProducer) {
       }
     const std::optional<core::BlockFormat>& block = slices[k].config.block(Tensor::kOutSpheres);
     int changed = 0;
-    for (size_t i = 0; i < exact.size(); i += 32) {
-      const int n = static_cast<int>(std::min<size_t>(32, exact.size() - i));
+    const size_t size = block ? static_cast<size_t>(block->block_size) : 32;
+    // NVFP4's tensor scale: over the slice's exact values.
+    const float tensor_scale = core::nvfp4_tensor_scale(exact.data(), exact.size());
+    for (size_t i = 0; i < exact.size(); i += size) {
+      const int n = static_cast<int>(std::min<size_t>(size, exact.size() - i));
       std::vector<float> want(exact.begin() + i, exact.begin() + i + n);
       if (block) {
         uint32_t codes[32];
-        const uint32_t scale = core::mx_encode_block(want.data(), n, block->element, codes);
-        core::mx_decode_block(scale, codes, n, block->element, want.data());
+        const uint32_t scale = core::encode_block(want.data(), n, *block, tensor_scale, codes);
+        core::decode_block(scale, codes, n, *block, tensor_scale, want.data());
       }
       for (int j = 0; j < n; ++j) {
         ASSERT_TRUE(same_bits(got[i + j], want[j])) << "slice " << k << " value " << i + j;
@@ -203,7 +212,7 @@ TEST(Precision, PlanErrorsNameTheTensor) {
   EXPECT_THROW(make_precision_plan(cfg, StorageMode::kNative, 4, 1, 59), ConfigError);
   EXPECT_THROW(make_precision_plan(std::vector<SliceConfig>(17), 100, 1, 59), ConfigError);
   EXPECT_THROW(make_precision_plan(std::vector<SliceConfig>(4), 3, 1, 59), ConfigError);
-  // Block formats: the MX ones by fake quantisation only; NVFP4's tensor-wide scale not yet.
+  // Block formats by fake quantisation only.
   core::PrecisionConfig block;
   block.format(Tensor::kOutSpheres) = core::kE2M1Fn;
   block.blocks[static_cast<int>(Tensor::kOutSpheres)] = core::kMxfp4;
@@ -218,14 +227,7 @@ TEST(Precision, PlanErrorsNameTheTensor) {
         << e.what();
   }
   block.blocks[static_cast<int>(Tensor::kOutSpheres)] = core::kNvfp4;
-  try {
-    make_precision_plan(block, StorageMode::kFakeQuant, 4, 1, 59);
-    FAIL() << "no error";
-  } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("tensor out_spheres: nvfp4 needs a scale over the whole tensor"),
-              std::string::npos)
-        << e.what();
-  }
+  EXPECT_NO_THROW(make_precision_plan(block, StorageMode::kFakeQuant, 4, 1, 59));
 }
 
 TEST(Rng, PhiloxKnownAnswers) {
