@@ -48,7 +48,7 @@ struct SearchArgs {
   std::string ik_seeds = "0", to_seeds = "0", ik_iterations, to_iterations, attempts, planner_seed = "1",
               sphere_buffer = "0";
   std::string checks = "quantized", max_extra_work = "0.02", work_weights;
-  bool scan = false, quiet = false, no_geometric = false;
+  bool scan = false, quiet = false, no_geometric = false, no_blocks = false;
 };
 
 // What every rank's evaluations depend on; the ranks compare it before any work.
@@ -131,6 +131,8 @@ void add_search_command(CLI::App& app) {
                   "folder of FP32 traces <env>_<seeds>_fp32.trace.json[.gz] that weigh the calls (default traces/h100)")
       ->type_name("DIR");
   cmd->add_flag("--scan-widths", a->scan, "phase 1 probes every width instead of a binary search");
+  cmd->add_flag("--no-block-candidates", a->no_blocks,
+                "phase 1 leaves out the block formats (mxfp8e4m3 ... nvfp4), 30 evaluations per environment");
   cmd->add_flag("--no-geometric", a->no_geometric, "no graph seeding");
   cmd->add_flag("--quiet", a->quiet, "no progress lines on stderr");
   cmd->callback([a] {
@@ -162,6 +164,7 @@ void add_search_command(CLI::App& app) {
     o.max_extra_work = parse_finite("--max-extra-work", a->max_extra_work, -1, 100);
     o.work_weights_dir = a->work_weights;  // empty: the library's default, traces/h100 beside data/
     o.scan_widths = a->scan;
+    o.block_candidates = !a->no_blocks;
     o.progress = !a->quiet;
     o.out_dir = a->out;
     o.config_dir = a->config_out;

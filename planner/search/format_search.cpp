@@ -146,7 +146,7 @@ json search_settings(const SearchOptions& o) {
 }
 
 EnvSearch search_environment(CachedEvaluator& ev, const NsgaOptions& nsga, bool scan_widths,
-                             const TensorTraffic& traffic, double max_extra_work) {
+                             const TensorTraffic& traffic, double max_extra_work, bool block_candidates) {
   const auto t0 = Clock::now();
   EnvSearch out;
   out.env = ev.env();
@@ -165,7 +165,7 @@ EnvSearch search_environment(CachedEvaluator& ev, const NsgaOptions& nsga, bool 
                                   std::max(0.0, max_extra_work)};
     ev.note(fmt::format("phase 1: {} over widths per tensor, baseline {}/{}", scan_widths ? "scan" : "binary search",
                         out.baseline.successes, out.baseline.problems));
-    out.phase1 = search_widths(ev, out.requirement, scan_widths);
+    out.phase1 = search_widths(ev, out.requirement, scan_widths, block_candidates);
     std::vector<std::string> widths;
     for (const TensorWidth& tw : out.phase1.tensors)
       widths.push_back(fmt::format("{} {}", core::tensor_name(tw.tensor), format_label(tw.format)));
@@ -193,8 +193,11 @@ EnvSearch search_environment(CachedEvaluator& ev, const NsgaOptions& nsga, bool 
   // The answer: fewest bits with no drop and within the work constraint, over everything
   // evaluated (FP32 qualifies).
   std::pair<Genome, Evaluation> best{fp32_genome(), out.baseline};
+  // Block formats are phase-1 candidates (width_search.h), reported there; answers and the front
+  // are of catalog formats, the genes NSGA-II searches.
   for (const auto& entry : out.evaluations)
-    if (out.requirement.kept(entry.second) && better_answer(entry, best, traffic)) best = entry;
+    if (!has_block_format(entry.first) && out.requirement.kept(entry.second) && better_answer(entry, best, traffic))
+      best = entry;
   out.best = best.first;
   out.best_evaluation = best.second;
 
@@ -202,7 +205,7 @@ EnvSearch search_environment(CachedEvaluator& ev, const NsgaOptions& nsga, bool 
   // smaller drop than every narrower one.
   std::vector<std::pair<Genome, Evaluation>> sorted;
   for (const auto& entry : out.evaluations)
-    if (out.requirement.work_ok(entry.second)) sorted.push_back(entry);
+    if (!has_block_format(entry.first) && out.requirement.work_ok(entry.second)) sorted.push_back(entry);
   std::sort(sorted.begin(), sorted.end(), [&](const auto& a, const auto& b) {
     const int da = success_drop(a.second, out.baseline), db = success_drop(b.second, out.baseline);
     if (total_bits(a.first) != total_bits(b.first)) return total_bits(a.first) < total_bits(b.first);
@@ -364,7 +367,8 @@ SearchReport run_search(const SearchOptions& o, parallel::Communicator* ranks) {
     CachedEvaluator ev(distributed ? static_cast<ConfigEvaluator&>(*spread) : planner_evaluator, cache, env, stop,
                        progress);
     EnvSearch result =
-        search_environment(ev, o.nsga, o.scan_widths, tensor_traffic(eo.planner, robot.spheres()), o.max_extra_work);
+        search_environment(ev, o.nsga, o.scan_widths, tensor_traffic(eo.planner, robot.spheres()), o.max_extra_work,
+                           o.block_candidates);
     if (result.complete && o.confirm_problems > 0) {
       PlannerEvaluator confirm_evaluator(robot, validator, motion::environment_problems(all, env, o.confirm_problems), eo);
       const std::string key = fidelity_key(env, confirm_evaluator.problems());
@@ -448,6 +452,25 @@ std::string environment_markdown(const EnvSearch& e, const SearchReport& report,
     md << fmt::format("| {} | {} | {} | {}/{} | {} | {} |\n", core::tensor_name(tw.tensor), tw.width,
                       format_label(tw.format), passed_successes, n, fmt::join(probes, "; "),
                       tw.non_monotonic.empty() ? std::string("-") : fmt::format("{}", fmt::join(tw.non_monotonic, " ")));
+  }
+  if (std::any_of(e.phase1.tensors.begin(), e.phase1.tensors.end(), [](const TensorWidth& tw) { return !tw.blocks.empty(); })) {
+    md << "\n#### Block formats per tensor (the other four FP32)\n\n";
+    md << "Each block format alone on the tensor, bits per value with its scale; *beats plain*: the block format "
+          "with the fewest bits that keeps the successes (and the work constraint) when those bits are fewer than the "
+          "narrowest plain width's. Block formats are not NSGA-II genes.\n\n";
+    md << "| tensor | narrowest plain | block formats (bits: successes) | beats plain |\n|---|---|---|---|\n";
+    for (const TensorWidth& tw : e.phase1.tensors) {
+      std::vector<std::string> cells;
+      for (const BlockProbe& b : tw.blocks)
+        cells.push_back(fmt::format("{} ({:g}): {}/{}{}", format_label(b.format), b.bits, b.evaluation.successes,
+                                    b.evaluation.problems, b.passed ? " pass" : ""));
+      md << fmt::format("| {} | {} {} bits | {} | {} |\n", core::tensor_name(tw.tensor), format_label(tw.format),
+                        tw.width, fmt::join(cells, "; "),
+                        tw.block_beats_plain < 0
+                            ? std::string("no")
+                            : fmt::format("yes: {} at {:g} bits", format_label(tw.block_beats_plain),
+                                          format_bits(tw.block_beats_plain)));
+    }
   }
   md << "\n### Phase 2: NSGA-II over the cut catalog\n\n";
   std::vector<std::string> sizes;
@@ -576,6 +599,14 @@ void write_search_outputs(const SearchReport& report, const SearchOptions& o) {
         for (const auto& [f, ev] : p.splits) pj["splits"][format_label(f)] = ev.successes;
         t["probes"].push_back(pj);
       }
+      if (!tw.blocks.empty()) {
+        t["blocks"] = json::array();
+        for (const BlockProbe& b : tw.blocks)
+          t["blocks"].push_back({{"format", format_label(b.format)}, {"bits", b.bits},
+                                 {"successes", b.evaluation.successes}, {"problems", b.evaluation.problems},
+                                 {"passed", b.passed}});
+        t["block_beats_plain"] = tw.block_beats_plain < 0 ? json(nullptr) : json(format_label(tw.block_beats_plain));
+      }
       j["phase1"].push_back(t);
     }
     j["phase2"]["space_before"] = e.phase2.space_before;
@@ -621,7 +652,7 @@ void write_search_outputs(const SearchReport& report, const SearchOptions& o) {
           std::any_of(e.pareto.begin(), e.pareto.end(), [&](const auto& p) { return p.first == genome; });
       csv << "\"" << genome_key(g) << "\"";
       for (int f : g) csv << "," << format_label(f);
-      csv << fmt::format(",{},{},{},{},{:.4f},{:.3f},{}\n", total_bits(g), ev.successes, ev.problems,
+      csv << fmt::format(",{:g},{},{},{},{:.4f},{:.3f},{}\n", true_bits(g), ev.successes, ev.problems,
                          success_drop(ev, e.baseline), traffic_reduction(g, e.traffic), ev.seconds, int(on_front));
     }
     write_file_atomically(base + ".csv", csv.str());
@@ -631,7 +662,7 @@ void write_search_outputs(const SearchReport& report, const SearchOptions& o) {
     std::ostringstream dat, gp;
     dat << "# bits drop_percent config\n";
     for (const auto& [g, ev] : e.evaluations)
-      dat << fmt::format("{} {:.3f} {}\n", total_bits(g), 100.0 * success_drop(ev, e.baseline) / ev.problems, genome_key(g));
+      dat << fmt::format("{:g} {:.3f} {}\n", true_bits(g), 100.0 * success_drop(ev, e.baseline) / ev.problems, genome_key(g));
     dat << "\n\n# Pareto front\n";
     for (const auto& [g, ev] : e.pareto)
       dat << fmt::format("{} {:.3f} {}\n", total_bits(g), 100.0 * success_drop(ev, e.baseline) / ev.problems, genome_key(g));

@@ -32,6 +32,7 @@ struct SearchOptions {
   PlannerEvaluatorOptions evaluator;       ///< backend, workers, planner options, sphere buffer
   NsgaOptions nsga;
   bool scan_widths = false;                ///< phase 1 probes every width instead of bisecting
+  bool block_candidates = true;            ///< phase 1 also tries every block format per tensor
   std::filesystem::path state;             ///< empty: no state file (nothing resumable)
   std::filesystem::path out_dir;           ///< empty: no files
   std::filesystem::path config_dir;        ///< best configurations' YAML; empty: out_dir
@@ -100,9 +101,10 @@ void check_search_options(const SearchOptions& options);
 /// What an evaluation depends on (the state file's settings).
 nlohmann::json search_settings(const SearchOptions& options);
 /// The search of one environment with any evaluator; throws SearchStopped (state saved) when
-/// the evaluator's stop request cut it short.
+/// the evaluator's stop request cut it short. `block_candidates`: phase 1 also tries every
+/// block format per tensor (width_search.h).
 EnvSearch search_environment(CachedEvaluator& evaluator, const NsgaOptions& nsga, bool scan_widths,
-                             const TensorTraffic& traffic, double max_extra_work = 0.02);
+                             const TensorTraffic& traffic, double max_extra_work = 0.02, bool block_candidates = true);
 /// The multi-fidelity rule on a complete search: evaluates the baseline and every front
 /// configuration through `confirm` (more problems), and makes the fewest-bits configuration that
 /// keeps the confirmed baseline's successes and the work constraint the answer (FP32 when none).

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "vapr/core/error.h"
+#include "vapr/core/format_name.h"
 #include "vapr/core/pack.h"
 
 namespace vapr::planner::search {
@@ -35,9 +36,41 @@ int fp32_index() {
   return index;
 }
 
-int format_width(int index) { return core::kCatalog.at(static_cast<size_t>(index)).format.width(); }
+int block_index_base() { return static_cast<int>(core::kCatalog.size()); }
 
-std::string format_label(int index) { return std::string(core::kCatalog.at(static_cast<size_t>(index)).name); }
+std::vector<int> block_format_indices() {
+  std::vector<int> out;
+  for (size_t i = 0; i < core::kBlockFormats.size(); ++i) out.push_back(block_index_base() + static_cast<int>(i));
+  return out;
+}
+
+bool is_block_format(int index) {
+  return index >= block_index_base() && index < block_index_base() + static_cast<int>(core::kBlockFormats.size());
+}
+
+bool has_block_format(const Genome& genome) {
+  return std::any_of(genome.begin(), genome.end(), [](int index) { return is_block_format(index); });
+}
+
+namespace {
+const core::BlockFormat& block_of(int index) {
+  return core::kBlockFormats.at(static_cast<size_t>(index - block_index_base())).format;
+}
+}  // namespace
+
+int format_width(int index) {
+  if (is_block_format(index)) return block_of(index).element.width();
+  return core::kCatalog.at(static_cast<size_t>(index)).format.width();
+}
+
+double format_bits(int index) {
+  return is_block_format(index) ? block_of(index).bits_per_value() : static_cast<double>(format_width(index));
+}
+
+std::string format_label(int index) {
+  if (is_block_format(index)) return std::string(core::kBlockFormats[static_cast<size_t>(index - block_index_base())].name);
+  return std::string(core::kCatalog.at(static_cast<size_t>(index)).name);
+}
 
 int find_format(const std::string& name) {
   auto lower = [](std::string s) {
@@ -46,6 +79,8 @@ int find_format(const std::string& name) {
   };
   for (int i = 0; i < static_cast<int>(core::kCatalog.size()); ++i)
     if (lower(std::string(core::kCatalog[i].name)) == lower(name)) return i;
+  for (int i : block_format_indices())
+    if (lower(format_label(i)) == lower(name)) return i;
   return -1;
 }
 
@@ -64,6 +99,12 @@ Genome single_tensor_genome(core::Tensor tensor, int index) {
 int total_bits(const Genome& genome) {
   int bits = 0;
   for (int index : genome) bits += format_width(index);
+  return bits;
+}
+
+double true_bits(const Genome& genome) {
+  double bits = 0;
+  for (int index : genome) bits += format_bits(index);
   return bits;
 }
 
@@ -86,7 +127,7 @@ Genome parse_genome_key(const std::string& key, const std::string& where) {
       throw ConfigError(fmt::format("{}: configuration \"{}\" has more than {} formats", where, key, g.size()));
     const int index = find_format(part);
     if (index < 0)
-      throw ConfigError(fmt::format("{}: configuration \"{}\": \"{}\" is not a catalog format", where, key, part));
+      throw ConfigError(fmt::format("{}: configuration \"{}\": \"{}\" is not a catalog or block format", where, key, part));
     g[t++] = index;
   }
   if (t != g.size())
@@ -97,7 +138,14 @@ Genome parse_genome_key(const std::string& key, const std::string& where) {
 core::PrecisionConfig genome_config(const Genome& genome, const std::string& name) {
   core::PrecisionConfig config;
   config.name = name;
-  for (size_t t = 0; t < genome.size(); ++t) config.formats[t] = core::kCatalog[static_cast<size_t>(genome[t])].format;
+  for (size_t t = 0; t < genome.size(); ++t) {
+    if (is_block_format(genome[t])) {
+      config.blocks[t] = block_of(genome[t]);
+      config.formats[t] = config.blocks[t]->element;
+    } else {
+      config.formats[t] = core::kCatalog[static_cast<size_t>(genome[t])].format;
+    }
+  }
   return config;
 }
 
@@ -121,10 +169,11 @@ TensorTraffic tensor_traffic(const motion::PlannerOptions& o, int spheres) {
 
 double traffic_bytes(const Genome& genome, const TensorTraffic& tt) {
   double bytes = 0;
+  const core::PrecisionConfig config = genome_config(genome, "traffic");
   for (size_t t = 0; t < genome.size(); ++t) {
-    const core::FpFormat& f = core::kCatalog[static_cast<size_t>(genome[t])].format;
-    bytes += static_cast<double>(core::packed_bytes(tt.ik_values[t], f)) * tt.ik_iterations;
-    bytes += static_cast<double>(core::packed_bytes(tt.to_values[t], f)) * tt.to_iterations;
+    const core::Tensor tensor = static_cast<core::Tensor>(t);
+    bytes += static_cast<double>(config.storage_bytes(tensor, tt.ik_values[t])) * tt.ik_iterations;
+    bytes += static_cast<double>(config.storage_bytes(tensor, tt.to_values[t])) * tt.to_iterations;
   }
   return bytes;
 }

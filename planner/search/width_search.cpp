@@ -16,7 +16,7 @@ struct Bisection {
 
 }  // namespace
 
-WidthSearchResult search_widths(CachedEvaluator& evaluator, const Requirement& baseline, bool scan) {
+WidthSearchResult search_widths(CachedEvaluator& evaluator, const Requirement& baseline, bool scan, bool blocks) {
   const std::vector<int>& widths = catalog_widths();
   const int fp32_width = static_cast<int>(widths.size()) - 1;  // 32: FP32, passes by definition
   WidthSearchResult result;
@@ -87,6 +87,23 @@ WidthSearchResult search_widths(CachedEvaluator& evaluator, const Requirement& b
       best_narrower = std::max(best_narrower, p.best_successes);
     }
   }
+  if (!blocks) return result;
+
+  // Every block format on every tensor, one batch.
+  std::vector<Genome> batch;
+  for (size_t t = 0; t < core::kTensorCount; ++t)
+    for (int f : block_format_indices()) batch.push_back(single_tensor_genome(static_cast<core::Tensor>(t), f));
+  const std::vector<Evaluation> results = evaluator.evaluate(batch);
+  size_t next = 0;
+  for (TensorWidth& tw : result.tensors)
+    for (int f : block_format_indices()) {
+      BlockProbe probe{f, format_bits(f), results[next++], false};
+      probe.passed = baseline.work_ok(probe.evaluation) && probe.evaluation.successes >= baseline.successes;
+      if (probe.passed && probe.bits < tw.width &&
+          (tw.block_beats_plain < 0 || probe.bits < format_bits(tw.block_beats_plain)))
+        tw.block_beats_plain = f;
+      tw.blocks.push_back(probe);
+    }
   return result;
 }
 

@@ -9,6 +9,12 @@
 // every width instead (more evaluations, and the true narrowest width when success is not
 // monotonic).
 //
+// Block formats (`blocks`): after the widths, every block format of core::kBlockFormats is
+// tried on each tensor in one more batch (the other four FP32), and counted as passing by the
+// same rule. A tensor's block format "beats" its plain answer when it passes with fewer true
+// bits per value (scales included) than the plain narrowest width; the narrowest such block
+// format is reported. Block formats are candidates of this phase only.
+//
 // Non-monotonic widths: among the probed widths of a tensor, a width w is reported when a
 // narrower probed width did better (more successes at its best split) — so passing at a
 // width does not imply passing at every wider one, and the binary search's answer may be
@@ -30,12 +36,23 @@ struct WidthProbe {
   bool passed = false;                             ///< best_successes >= the baseline's
 };
 
+struct BlockProbe {
+  int format = -1;       ///< block format index (search_space.h)
+  double bits = 0;       ///< bits per value, the scale included
+  Evaluation evaluation;
+  bool passed = false;   ///< keeps the baseline's successes within the work constraint
+};
+
 struct TensorWidth {
   core::Tensor tensor = core::Tensor::kOutSpheres;
   int width = 32;                    ///< narrowest passing width found
   int format = -1;                   ///< the split that passed at `width` (best successes, first in catalog order)
   std::vector<WidthProbe> probes;    ///< probed widths, narrowest first
   std::vector<int> non_monotonic;    ///< probed widths that did worse than a narrower probed width
+  std::vector<BlockProbe> blocks;    ///< every block format, core::kBlockFormats order (empty: not tried)
+  /// The passing block format with the fewest bits when those are fewer than `width`; -1: none
+  /// beat the plain answer.
+  int block_beats_plain = -1;
 };
 
 struct WidthSearchResult {
@@ -43,6 +60,7 @@ struct WidthSearchResult {
 };
 
 /// `baseline` successes must be kept; evaluations go through `evaluator` (cache, batches).
-WidthSearchResult search_widths(CachedEvaluator& evaluator, const Requirement& baseline, bool scan = false);
+WidthSearchResult search_widths(CachedEvaluator& evaluator, const Requirement& baseline, bool scan = false,
+                                bool blocks = true);
 
 }  // namespace vapr::planner::search

@@ -8,6 +8,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 
 #include "planner/motion/plan_bench.h"
@@ -142,7 +143,15 @@ TEST(Search, TinyCpuSearchEndToEndAndResume) {
     const auto it = std::find_if(e.evaluations.begin(), e.evaluations.end(), [&](const auto& x) { return x.first == alone; });
     ASSERT_NE(it, e.evaluations.end());
     EXPECT_GE(it->second.successes, e.baseline.successes);
+    // Every block format was planned on the tensor, and a block format beats the plain answer
+    // only when it passes with fewer bits.
+    EXPECT_EQ(tw.blocks.size(), core::kBlockFormats.size());
+    for (const BlockProbe& b : tw.blocks) EXPECT_EQ(b.evaluation.problems, 1);
+    if (tw.block_beats_plain >= 0) EXPECT_LT(format_bits(tw.block_beats_plain), tw.width);
   }
+  // Answers and the front are catalog formats.
+  EXPECT_FALSE(has_block_format(e.best));
+  for (const auto& entry : e.pareto) EXPECT_FALSE(has_block_format(entry.first));
   // The answer has no drop and the fewest bits among the evaluated configurations without one.
   EXPECT_EQ(success_drop(e.best_evaluation, e.baseline), 0);
   for (const auto& [g, ev] : e.evaluations)
@@ -154,6 +163,12 @@ TEST(Search, TinyCpuSearchEndToEndAndResume) {
   for (const char* suffix : {".md", ".json", ".csv", "_pareto.dat", "_pareto.gp"})
     EXPECT_TRUE(std::filesystem::exists(dir / (std::string("bookshelf_small_panda") + suffix))) << suffix;
   EXPECT_TRUE(std::filesystem::exists(dir / "search.md"));
+  {
+    std::ifstream md(dir / "bookshelf_small_panda.md");
+    const std::string text((std::istreambuf_iterator<char>(md)), std::istreambuf_iterator<char>());
+    EXPECT_NE(text.find("#### Block formats per tensor"), std::string::npos);
+    EXPECT_NE(text.find("mxfp4 (4.25): "), std::string::npos);
+  }
   const core::PrecisionConfig best = core::load_precision_config(dir / "configs" / "bookshelf_small_panda.yaml");
   EXPECT_EQ(best.formats, genome_config(e.best, "").formats);
 

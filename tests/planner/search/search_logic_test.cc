@@ -4,6 +4,7 @@
 // loses nothing, bad files named with their field), the YAML answer and the traffic model.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -107,6 +108,58 @@ TEST(WidthSearch, AWidthPassesWhenAnyOfItsSplitsKeepsTheRate) {
                                            [](const WidthProbe& p) { return p.width == 8; });
   EXPECT_TRUE(probe8.passed);
   EXPECT_EQ(probe8.splits.size(), 5u);  // every split of the width is evaluated
+}
+
+TEST(WidthSearch, ABlockFormatBeatsThePlainAnswerOnlyWithFewerBitsAtEqualSuccess) {
+  // Plain formats: out_spheres needs 8 bits, the rest 4. Block formats pass everywhere but on
+  // closest_pt, where only mxfp8e4m3 (8.25 bits) does.
+  FunctionEvaluator f(10, [](const Genome& g) {
+    for (size_t t = 0; t < 5; ++t) {
+      if (is_block_format(g[t])) {
+        if (t == static_cast<size_t>(Tensor::kClosestPt) && format_label(g[t]) != "mxfp8e4m3") return 6;
+      } else if (format_width(g[t]) < (t == 0 ? 8 : 4)) {
+        return 5;
+      }
+    }
+    return 10;
+  });
+  EvaluationCache cache({}, {});
+  CachedEvaluator ev(f, cache, "synthetic");
+  const WidthSearchResult r = search_widths(ev, Requirement{10});
+  const TensorWidth& spheres = r.tensors[static_cast<int>(Tensor::kOutSpheres)];
+  ASSERT_EQ(spheres.blocks.size(), core::kBlockFormats.size());
+  EXPECT_EQ(spheres.width, 8);
+  // mxfp4 (4.25 bits) is the fewest-bits passing block format and beats plain 8 bits.
+  EXPECT_EQ(spheres.block_beats_plain, find_format("mxfp4"));
+  EXPECT_DOUBLE_EQ(format_bits(find_format("mxfp4")), 4.25);
+  EXPECT_DOUBLE_EQ(format_bits(find_format("nvfp4")), 4.5);
+  // Plain 4 bits: no block format has fewer bits.
+  EXPECT_EQ(r.tensors[static_cast<int>(Tensor::kGradOutSpheres)].block_beats_plain, -1);
+  // closest_pt: the one passing block format has more bits than plain 4.
+  const TensorWidth& closest = r.tensors[static_cast<int>(Tensor::kClosestPt)];
+  EXPECT_EQ(closest.block_beats_plain, -1);
+  EXPECT_EQ(std::count_if(closest.blocks.begin(), closest.blocks.end(), [](const BlockProbe& b) { return b.passed; }), 1);
+  // Without block candidates nothing is tried.
+  FunctionEvaluator g(10, [](const Genome&) { return 10; });
+  EvaluationCache cache2({}, {});
+  CachedEvaluator ev2(g, cache2, "synthetic");
+  EXPECT_TRUE(search_widths(ev2, Requirement{10}, false, false).tensors[0].blocks.empty());
+}
+
+TEST(SearchSpace, BlockFormatsInGenomesConfigsAndTraffic) {
+  Genome g = single_tensor_genome(Tensor::kOutVec, find_format("MXFP4"));
+  EXPECT_TRUE(is_block_format(g[static_cast<int>(Tensor::kOutVec)]));
+  EXPECT_EQ(genome_key(g), "E8M23,E8M23,mxfp4,E8M23,E8M23");
+  EXPECT_EQ(parse_genome_key(genome_key(g), "test"), g);
+  const core::PrecisionConfig c = genome_config(g, "x");
+  ASSERT_TRUE(c.block(Tensor::kOutVec).has_value());
+  EXPECT_EQ(c.format(Tensor::kOutVec), core::kE2M1Fn);
+  const TensorTraffic tt = tensor_traffic(motion::PlannerOptions{}, 59);
+  const uint64_t v = tt.ik_values[static_cast<int>(Tensor::kOutVec)], w = tt.to_values[static_cast<int>(Tensor::kOutVec)];
+  const double fp32 = traffic_bytes(fp32_genome(), tt);
+  EXPECT_DOUBLE_EQ(fp32 - traffic_bytes(g, tt),
+                   double(4 * v - core::kMxfp4.packed_bytes(v)) * tt.ik_iterations +
+                       double(4 * w - core::kMxfp4.packed_bytes(w)) * tt.to_iterations);
 }
 
 TEST(WidthSearch, ReportsNonMonotonicSuccess) {
