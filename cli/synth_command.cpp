@@ -190,7 +190,7 @@ void run(const SynthArgs& a) {
   if (!a.power.empty()) {
     const synth::Stimulus st = stimulus_named(a.power);
     const synth::UnitInput input = synth::unit_input(spec.kind, spec.format, st.words);
-    const synth::PowerResult p = synth::measure_power(r, job, input.port, input.activity, a.clock_ghz, opt.flow);
+    const synth::PowerResult p = synth::measure_power(r, job, input, a.clock_ghz, opt.flow);
     fmt::print("  power           {:.4g} mW dynamic ({:.4g} internal + {:.4g} switching), {:.4g} uW leakage at {} GHz, "
                "stimulus {} ({} values)\n",
                p.dynamic_w() * 1e3, p.internal_w * 1e3, p.switching_w * 1e3, p.leakage_w * 1e6, a.clock_ghz, st.name,

@@ -11,6 +11,7 @@
 
 #include "tool_io.h"
 #include "vapr/core/atomic_file.h"
+#include "vapr/core/block_convert.h"
 #include "vapr/core/convert.h"
 #include "vapr/core/document.h"
 #include "vapr/core/error.h"
@@ -47,10 +48,58 @@ std::vector<uint32_t> codes_of(const std::vector<uint32_t>& words, const core::F
   return out;
 }
 
+std::vector<BitActivity> lane_activity(const std::vector<uint32_t>& words, int lanes, int bits) {
+  if (lanes < 1 || bits < 1 || bits > 32) throw ConfigError(fmt::format("lane_activity: {} lanes of {} bits", lanes, bits));
+  const size_t cycles = words.size() / static_cast<size_t>(lanes);
+  if (cycles < 2)
+    throw ConfigError(fmt::format("lane_activity: {} words fill fewer than two cycles of {} lanes", words.size(), lanes));
+  std::vector<BitActivity> out;
+  out.reserve(static_cast<size_t>(lanes) * bits);
+  std::vector<uint32_t> lane_words(cycles);
+  for (int lane = 0; lane < lanes; ++lane) {
+    for (size_t c = 0; c < cycles; ++c) lane_words[c] = words[c * lanes + lane];
+    const std::vector<BitActivity> a = bit_activity(lane_words, bits);
+    out.insert(out.end(), a.begin(), a.end());
+  }
+  return out;
+}
+
+double UnitInput::mean_data_activity() const {
+  double sum = 0;
+  size_t n = 0;
+  for (const PortActivity& p : ports)
+    if (p.bus)
+      for (const BitActivity& a : p.activity) sum += a.activity, ++n;
+  return n ? sum / static_cast<double>(n) : 0.0;
+}
+
 UnitInput unit_input(UnitKind kind, const core::FpFormat& format, const std::vector<uint32_t>& words) {
-  if (kind == UnitKind::kEncode) return {"fp32_i", bit_activity(words, 32)};
-  if (kind == UnitKind::kDecode) return {"code_i", bit_activity(codes_of(words, format), format.width())};
-  throw ConfigError(fmt::format("power: unit '{}' has no measured stimulus mapping; use encode or decode", unit_name(kind)));
+  if (kind == UnitKind::kEncode) return {{{"fp32_i", bit_activity(words, 32)}}, 1};
+  if (kind == UnitKind::kDecode) return {{{"code_i", bit_activity(codes_of(words, format), format.width())}}, 1};
+  if (kind == UnitKind::kBlockQuant || kind == UnitKind::kBlockDequant) {
+    const std::vector<PortActivity> stream = {{"in_valid_i", {{0.0, 1.0}}, false},
+                                              {"out_ready_i", {{0.0, 1.0}}, false},
+                                              {"rst_ni", {{0.0, 1.0}}, false},
+                                              {"flush_i", {{0.0, 0.0}}, false}};
+    UnitInput in{stream, kSynthBlockSize};
+    if (kind == UnitKind::kBlockQuant) {
+      in.ports.push_back({"values_i", lane_activity(words, kSynthBlockSize, 32)});
+      return in;
+    }
+    const size_t blocks = words.size() / kSynthBlockSize;
+    std::vector<uint32_t> codes(blocks * kSynthBlockSize), scales(blocks);
+    for (size_t b = 0; b < blocks; ++b) {
+      float values[kSynthBlockSize];
+      for (int i = 0; i < kSynthBlockSize; ++i) values[i] = std::bit_cast<float>(words[b * kSynthBlockSize + i]);
+      scales[b] = core::mx_encode_block(values, kSynthBlockSize, format, &codes[b * kSynthBlockSize]);
+    }
+    in.ports.push_back({"codes_i", lane_activity(codes, kSynthBlockSize, format.width())});
+    in.ports.push_back({"scale_i", lane_activity(scales, 1, 8)});
+    return in;
+  }
+  throw ConfigError(fmt::format(
+      "power: unit '{}' has no measured stimulus mapping; use encode, decode, block-quant or block-dequant",
+      unit_name(kind)));
 }
 
 std::vector<uint32_t> read_stimulus(const fs::path& file) {
@@ -88,13 +137,20 @@ PowerResult parse_power_report(std::string_view text, std::string_view source) {
 
 PowerResult measure_power(const SynthResult& run, const SynthJob& job, const std::string& port,
                           const std::vector<BitActivity>& activity, double clock_ghz, const FlowSettings& settings) {
+  return measure_power(run, job, UnitInput{{{port, activity}}, 1}, clock_ghz, settings);
+}
+
+PowerResult measure_power(const SynthResult& run, const SynthJob& job, const UnitInput& input, double clock_ghz,
+                          const FlowSettings& settings) {
   if (!(clock_ghz > 0) || !std::isfinite(clock_ghz))
     throw ConfigError(fmt::format("power: clock {} GHz, expected a positive finite frequency", clock_ghz));
   const fs::path tcl_template = settings.script_dir / "power.tcl.in";
   std::string lines;
-  for (size_t b = 0; b < activity.size(); ++b)
-    lines += fmt::format("set_power_activity -input_ports [get_ports {}_{}_] -activity {} -duty {}\n", port, b,
-                         num(activity[b].activity), num(activity[b].duty));
+  for (const PortActivity& p : input.ports)
+    for (size_t b = 0; b < p.activity.size(); ++b)
+      lines += fmt::format("set_power_activity -input_ports [get_ports {}] -activity {} -duty {}\n",
+                           p.bus ? fmt::format("{}_{}_", p.port, b) : p.port, num(p.activity[b].activity),
+                           num(p.activity[b].duty));
   const CellLibrary& lib = job.library;
   std::string read_libs = "read_liberty " + lib.comb_lib.string();
   if (lib.seq_lib != lib.comb_lib) read_libs += "\nread_liberty " + lib.seq_lib.string();
@@ -108,6 +164,7 @@ PowerResult measure_power(const SynthResult& run, const SynthJob& job, const std
   const fs::path cached = run.run_dir / ("power-" + hash + ".json");
   PowerResult r;
   r.clock_ghz = clock_ghz;
+  r.values_per_cycle = input.values_per_cycle;
   if (fs::exists(cached)) {
     const nlohmann::json j = nlohmann::json::parse(read_text(cached));
     r.internal_w = j.at("internal_w");
@@ -160,12 +217,11 @@ PowerSweep run_power_sweep(const SweepOptions& options, const std::vector<Stimul
         const SynthResult run = run_synthesis(job, options.flow);
         for (const Stimulus& st : stimuli) {
           const UnitInput input = unit_input(kind, spec.format, st.words);
-          double mean = 0;
-          for (const BitActivity& a : input.activity) mean += a.activity / static_cast<double>(input.activity.size());
+          const double mean = input.mean_data_activity();
           for (const ClockTarget& clock : kClockTargets) {
             PowerPoint p{lib.name, std::string(unit_name(kind)), name, st.name, clock.ghz, run.area_um2,
                          run.sta_min_period_ps, mean, {}, run.run_dir.string()};
-            p.power = measure_power(run, job, input.port, input.activity, clock.ghz, options.flow);
+            p.power = measure_power(run, job, input, clock.ghz, options.flow);
             if (options.progress)
               options.progress(fmt::format("{:<10} {:<7} {:<6} {:<8} {:5.3f} GHz  {:9.4g} W  {:8.4g} pJ/value", lib.name,
                                            p.unit, name, st.name, clock.ghz, p.power.total_w, p.power.pj_per_value()));

@@ -214,6 +214,42 @@ TEST(SynthPower, ActivityIsCountedOnTheStimulus) {
   EXPECT_EQ(codes_of({0x3F800000u}, core::parse_format("e4m3fn")), std::vector<uint32_t>{0x38});
 }
 
+TEST(SynthPower, BlockUnitsTakeABlockOfValuesACycle) {
+  // Two lanes of 4 bits: lane 0 sees 1, 1, 0 (one toggle in two steps), lane 1 sees 2, 2, 2.
+  const std::vector<uint32_t> words = {1, 2, 1, 2, 0, 2, 7};  // the last word fills no cycle
+  const std::vector<BitActivity> a = lane_activity(words, 2, 4);
+  ASSERT_EQ(a.size(), 8u);
+  EXPECT_DOUBLE_EQ(a[0].activity, 0.5);   // lane 0, bit 0
+  EXPECT_DOUBLE_EQ(a[0].duty, 2.0 / 3);
+  EXPECT_DOUBLE_EQ(a[5].activity, 0.0);   // lane 1, bit 1: always 1
+  EXPECT_DOUBLE_EQ(a[5].duty, 1.0);
+  EXPECT_THROW(lane_activity({1, 2, 3}, 2, 4), ConfigError);  // one cycle only
+
+  const std::vector<uint32_t> values = random_stimulus(4 * kSynthBlockSize);
+  const UnitInput quant = unit_input(UnitKind::kBlockQuant, core::kE2M1Fn, values);
+  EXPECT_EQ(quant.values_per_cycle, kSynthBlockSize);
+  const auto port = [](const UnitInput& in, const std::string& name) {
+    for (const PortActivity& p : in.ports)
+      if (p.port == name) return p;
+    ADD_FAILURE() << "no port " << name;
+    return PortActivity{};
+  };
+  EXPECT_EQ(port(quant, "values_i").activity.size(), 32u * kSynthBlockSize);
+  EXPECT_FALSE(port(quant, "in_valid_i").bus);
+  EXPECT_DOUBLE_EQ(port(quant, "in_valid_i").activity[0].duty, 1.0);
+  EXPECT_DOUBLE_EQ(port(quant, "flush_i").activity[0].duty, 0.0);
+  const UnitInput dequant = unit_input(UnitKind::kBlockDequant, core::kE2M1Fn, values);
+  EXPECT_EQ(port(dequant, "codes_i").activity.size(), 4u * kSynthBlockSize);
+  EXPECT_EQ(port(dequant, "scale_i").activity.size(), 8u);
+  // A block unit's energy per value divides by the values it converts a cycle.
+  PowerResult p;
+  p.total_w = 0.032;
+  p.clock_ghz = 1.0;
+  p.values_per_cycle = 32;
+  EXPECT_DOUBLE_EQ(p.pj_per_value(), 1.0);
+  EXPECT_THROW(unit_input(UnitKind::kPipe, core::kE2M1Fn, values), ConfigError);
+}
+
 TEST(SynthPower, ReportAndStimulusParsing) {
   const std::string report =
       "Group                  Internal  Switching    Leakage      Total\n"

@@ -42,14 +42,32 @@ std::vector<BitActivity> bit_activity(const std::vector<uint32_t>& words, int bi
 /// even, the format's own overflow and specials).
 std::vector<uint32_t> codes_of(const std::vector<uint32_t>& words, const core::FpFormat& format);
 
-/// What a unit's input port sees of a stimulus: an encoder's FP32 bus (fp32_i) carries the words
-/// as they are, a decoder's code bus (code_i) their codes (codes_of).
-struct UnitInput {
+/// Activity on one input port: a bus (bits port_<k>_ in the netlist) or a single bit.
+struct PortActivity {
   std::string port;
   std::vector<BitActivity> activity;
+  bool bus = true;
 };
-/// Throws vapr::ConfigError for a unit other than an encoder or a decoder (no stimulus mapping).
+
+/// What a unit's input ports see of a stimulus: an encoder's FP32 bus (fp32_i) carries the
+/// words as they are, a decoder's code bus (code_i) their codes (codes_of). The block units take
+/// kSynthBlockSize consecutive words a cycle (the tail that fills no block is dropped): the
+/// quantiser's values_i the words themselves, the dequantiser's codes_i and scale_i their OCP MX
+/// encoding (core::mx_encode_block, the unit's element format); both hold in_valid_i,
+/// out_ready_i and rst_ni at 1 and flush_i at 0, a stream the unit never stalls on.
+struct UnitInput {
+  std::vector<PortActivity> ports;
+  int values_per_cycle = 1;
+  /// Mean toggles per cycle over the data bits (the handshake bits left out).
+  double mean_data_activity() const;
+};
+/// Throws vapr::ConfigError for a unit without a stimulus mapping (pack, unpack, pipe, multi).
 UnitInput unit_input(UnitKind kind, const core::FpFormat& format, const std::vector<uint32_t>& words);
+
+/// Activity of a bus of `lanes` x `bits` bits that takes `lanes` consecutive words a cycle
+/// (bit lane * bits + b is bit b of the lane's word); throws vapr::ConfigError for fewer than
+/// two cycles of words.
+std::vector<BitActivity> lane_activity(const std::vector<uint32_t>& words, int lanes, int bits);
 
 /// FP32 bit patterns of a little-endian .f32 file (a tensor dump's inputs.f32). Throws
 /// vapr::ConfigError naming the file when it is missing, empty or not a whole number of words.
@@ -62,9 +80,12 @@ std::vector<uint32_t> random_stimulus(size_t count, uint64_t seed = 0x5EEDF00Dul
 struct PowerResult {
   double internal_w = 0, switching_w = 0, leakage_w = 0, total_w = 0;
   double clock_ghz = 0;
+  int values_per_cycle = 1;  ///< values the unit converts a cycle (a block unit: its block)
   double dynamic_w() const { return internal_w + switching_w; }
-  /// Energy per converted value at one value a cycle, pJ.
-  double pj_per_value() const { return clock_ghz > 0 ? total_w / (clock_ghz * 1e9) * 1e12 : 0; }
+  /// Energy per converted value, pJ.
+  double pj_per_value() const {
+    return clock_ghz > 0 ? total_w / (clock_ghz * 1e9 * values_per_cycle) * 1e12 : 0;
+  }
 };
 
 /// The "Total" row of `report_power`; throws vapr::Error naming `source` when it is absent.
@@ -76,6 +97,9 @@ PowerResult parse_power_report(std::string_view text, std::string_view source);
 /// template and tool version. Throws vapr::Error naming the log on failure.
 PowerResult measure_power(const SynthResult& run, const SynthJob& job, const std::string& port,
                           const std::vector<BitActivity>& activity, double clock_ghz, const FlowSettings& settings);
+/// The same with activity on several ports, and `input`'s values per cycle in the result.
+PowerResult measure_power(const SynthResult& run, const SynthJob& job, const UnitInput& input, double clock_ghz,
+                          const FlowSettings& settings);
 
 /// A stimulus: FP32 bit patterns and where they came from.
 struct Stimulus {
