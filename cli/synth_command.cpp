@@ -159,6 +159,10 @@ void run(const SynthArgs& a) {
   spec.num_pipe_regs = a.pipe_regs;
   spec.decode = a.decode;
   spec.retimed = a.retime;
+  if (!a.power.empty() && spec.kind != synth::UnitKind::kEncode && spec.kind != synth::UnitKind::kDecode &&
+      spec.kind != synth::UnitKind::kBlockQuant && spec.kind != synth::UnitKind::kBlockDequant)
+    throw ConfigError(fmt::format("--power: --unit {} has no stimulus mapping; use encode, decode, block-quant or "
+                                  "block-dequant", a.unit));
   if (a.check_equivalence && !a.retime)
     throw ConfigError("--check-equivalence: only a --retime netlist is checked against its RTL");
   if (a.retime && spec.kind != synth::UnitKind::kPipe)
@@ -233,8 +237,9 @@ void add_synth_command(CLI::App& app) {
   cmd->add_option("--osu-lib", args->osu_lib, "osu018_stdcells.lib");
   add_path_option(cmd, "--report-dir", &args->report_dir, "--all: where area_latency.* go (default: build/reports/synth/)");
   cmd->add_option("--power", args->power,
-                  "Also report power (OpenSTA report_power, input activity measured on a stimulus): tensors (the "
-                  "committed tensor sample), random, or a .f32 file of FP32 values");
+                  "--unit encode, decode, block-quant or block-dequant: also report power (OpenSTA report_power, "
+                  "input activity measured on a stimulus): tensors (the committed tensor sample), random, or a .f32 "
+                  "file of FP32 values");
   cmd->add_flag("--power-report", args->power_report,
                 "Power and energy per value of every representative encoder and decoder, tensors and random "
                 "stimuli, at 1.3 / 1.545 / 1.98 GHz: power.{md,csv,json} in --report-dir");
