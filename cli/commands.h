@@ -23,6 +23,7 @@ void add_convert_command(CLI::App& app);
 void add_verify_formats_command(CLI::App& app);
 #if VAPR_WITH_RTL
 void add_rtl_verify_command(CLI::App& app);
+void add_rtl_verify_blocks_command(CLI::App& app);
 void add_rtl_replay_command(CLI::App& app);
 #endif
 void add_encode_file_command(CLI::App& app);

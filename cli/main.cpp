@@ -38,6 +38,7 @@ int main(int argc, char** argv) {
   vapr::cli::add_verify_formats_command(app);
 #if VAPR_WITH_RTL
   vapr::cli::add_rtl_verify_command(app);
+  vapr::cli::add_rtl_verify_blocks_command(app);
   vapr::cli::add_rtl_replay_command(app);
 #endif
   vapr::cli::add_encode_file_command(app);

@@ -26,6 +26,17 @@ if(VAPR_HAVE_VERILATOR)
   target_link_libraries(rtl_verify_command_test PRIVATE nlohmann_json::nlohmann_json)
   target_compile_definitions(rtl_verify_command_test PRIVATE VAPR_CLI_PATH="$<TARGET_FILE:vapr>")
   add_dependencies(rtl_verify_command_test vapr)
+  # rtl-verify-blocks: a quick run through the CLI, and its bad calls named.
+  add_test(NAME rtl_verify_blocks_quick
+    COMMAND vapr rtl-verify-blocks --format mxfp4 --scales 127,0 --limit 65535 --threads 2)
+  set_tests_properties(rtl_verify_blocks_quick PROPERTIES
+    PASS_REGULAR_EXPRESSION "mxfp4 +scale 127 \\(anchor 0x40ffffff\\): +131072 values, 0 mismatches.*mxfp4 +scale +0 .*131072 values, 0 mismatches")
+  add_test(NAME rtl_verify_blocks_bad_format COMMAND vapr rtl-verify-blocks --format nvfp4 --limit 1)
+  set_tests_properties(rtl_verify_blocks_bad_format PROPERTIES
+    PASS_REGULAR_EXPRESSION "--format nvfp4: the block RTL has mxfp8e4m3, mxfp8e5m2, mxfp6e2m3, mxfp6e3m2 and mxfp4")
+  add_test(NAME rtl_verify_blocks_bad_scale COMMAND vapr rtl-verify-blocks --format mxfp4 --scales 253 --limit 1)
+  set_tests_properties(rtl_verify_blocks_bad_scale PROPERTIES
+    PASS_REGULAR_EXPRESSION "scale 253: FP32 input gives mxfp4 scale codes 0..252")
   vapr_add_test(rtl_replay_command_test rtl_replay_command_test.cc)
   target_link_libraries(rtl_replay_command_test PRIVATE vapr::core nlohmann_json::nlohmann_json)
   target_compile_definitions(rtl_replay_command_test PRIVATE VAPR_CLI_PATH="$<TARGET_FILE:vapr>")

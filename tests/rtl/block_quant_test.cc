@@ -25,7 +25,9 @@
 #include <vector>
 
 #include "vapr/core/block_convert.h"
+#include "vapr/core/error.h"
 #include "vapr/core/convert.h"
+#include "vapr/rtl/block_exhaustive.h"
 #include "vapr/rtl/models.h"
 
 namespace vapr::rtl {
@@ -185,6 +187,24 @@ TEST_P(BlockRtl, EncodeAtFixedScalesMatchesCore) {
 
 // Below scale code 1 - emin_elem an FP32 subnormal can become a normal element (the RTL's
 // normalisation path); check every scale code up to two past that, on FP32 subnormals only.
+// The exhaustive command's engine (vapr rtl-verify-blocks) on a prefix of the magnitudes: every
+// value counted once, both signs, no mismatch, and its anchor the scale's largest magnitude.
+TEST_P(BlockRtl, ExhaustiveEncodeEngineChecksEveryValueUpToTheLimit) {
+  const int unit = GetParam();
+  const core::FpFormat element = BlockModel::units()[unit].format.element;
+  const uint32_t emax = static_cast<uint32_t>(core::largest_normal_exponent(element));
+  EXPECT_EQ(block_anchor(unit, 127), ((127u + emax) << 23) | 0x7FFFFFu);
+  EXPECT_EQ(block_anchor(unit, 0), (emax << 23) | 0x7FFFFFu);
+  EXPECT_THROW(block_anchor(unit, 255 - emax), ConfigError);
+  const BlockEncodeCheck r = check_block_encode_exhaustive(unit, 127, 2, {}, 0x1FFFFu);
+  EXPECT_EQ(r.values, 2u * 0x20000u);
+  EXPECT_EQ(r.mismatches, 0u);
+  EXPECT_TRUE(r.first_mismatches.empty());
+  // The smallest scale code, where FP32 subnormals are lifted into the element's range.
+  const BlockEncodeCheck top = check_block_encode_exhaustive(unit, 0, 1, {}, 0x1000u);
+  EXPECT_EQ(top.mismatches, 0u);
+}
+
 TEST_P(BlockRtl, LiftedSubnormalsAtEverySmallScaleMatchCore) {
   const int unit = GetParam();
   const core::FpFormat element = BlockModel::units()[unit].format.element;
