@@ -1,6 +1,6 @@
 // Runs Yosys + ABC and OpenSTA for one job, parses their reports, and caches the result.
 //
-// A run works in <work>/runs/<label>-<hash>.partial and is renamed to its final folder only
+// A run works in <work>/runs/<label>-<hash>.partial-<pid>-<n> and is renamed to its final folder only
 // when both tools succeeded and result.json is written, so an interrupted sweep never leaves a
 // result that looks complete. The hash covers every input that changes the figures.
 #include "vapr/synth/flow.h"
@@ -9,6 +9,7 @@
 
 #include <fmt/format.h>
 
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -19,6 +20,8 @@
 #include <regex>
 #include <set>
 #include <sstream>
+
+#include <unistd.h>
 
 #include "vapr/core/atomic_file.h"
 #include "vapr/core/error.h"
@@ -346,7 +349,11 @@ SynthResult run_synthesis(const SynthJob& job, const FlowSettings& settings) {
     return cached;
   }
 
-  const fs::path dir = final_dir.string() + ".partial";
+  // Each run works in a folder of its own process and call, so that two runs of one job (two
+  // tests, two sweeps sharing a work folder) never write into each other's; the first to finish
+  // provides the result.
+  static std::atomic<unsigned> serial{0};
+  const fs::path dir = fmt::format("{}.partial-{}-{}", final_dir.string(), static_cast<long>(::getpid()), serial++);
   fs::remove_all(dir);
   fs::create_directories(dir);
   const auto started = std::chrono::steady_clock::now();
@@ -466,8 +473,18 @@ SynthResult run_synthesis(const SynthJob& job, const FlowSettings& settings) {
 
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   write_file_atomically(dir / "result.json", result_to_json(r, job).dump(2) + "\n");
-  fs::remove_all(final_dir);
-  fs::rename(dir, final_dir);
+  std::error_code ec;
+  fs::rename(dir, final_dir, ec);
+  if (ec) {
+    if (fs::exists(final_dir / "result.json")) {  // another run of this job finished first
+      fs::remove_all(dir);
+      SynthResult other = result_from_json(json::parse(read_text(final_dir / "result.json")));
+      other.run_dir = final_dir;
+      return other;
+    }
+    fs::remove_all(final_dir);  // a folder left without a result
+    fs::rename(dir, final_dir);
+  }
   return r;
 }
 
