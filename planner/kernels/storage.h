@@ -267,14 +267,11 @@ VAPR_HD inline void block_round_trip(const PrecisionPlan& plan, core::Tensor t, 
   const uint64_t start = block * codec.block_size, values = slice_values(plan, t, batch, k);
   const int n = static_cast<int>(values - start < codec.block_size ? values - start : codec.block_size);
   float* v = slice_data(plan, t, base, k) + start;
+  const core::BlockFormat format{codec.format, codec.block_size,
+                                 codec.tensor_scale ? core::ScaleType::kE4M3 : core::ScaleType::kE8M0};
   uint32_t codes[core::kMaxBlockSize];
-  if (codec.tensor_scale) {
-    const uint32_t scale = core::nvfp4_encode_block(v, n, tensor_scale, codes);
-    core::nvfp4_decode_block(scale, codes, n, tensor_scale, v);
-  } else {
-    const uint32_t scale = core::mx_encode_block(v, n, codec.format, codes);
-    core::mx_decode_block(scale, codes, n, codec.format, v);
-  }
+  const uint32_t scale = core::encode_block(v, n, format, tensor_scale, codes);
+  core::decode_block(scale, codes, n, format, tensor_scale, v);
 }
 
 }  // namespace vapr::planner

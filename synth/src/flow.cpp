@@ -342,12 +342,13 @@ SynthResult run_synthesis(const SynthJob& job, const FlowSettings& settings) {
   r.hash = fmt::format("{:016x}", fnv1a64(key));
   const fs::path final_dir = settings.work_dir / "runs" / (job.label + "-" + r.hash);
   r.run_dir = final_dir;
-  if (fs::exists(final_dir / "result.json")) {
-    SynthResult cached = result_from_json(json::parse(read_text(final_dir / "result.json")));
-    cached.run_dir = final_dir;
-    cached.from_cache = true;
-    return cached;
-  }
+  const auto cached = [&] {
+    SynthResult c = result_from_json(json::parse(read_text(final_dir / "result.json")));
+    c.run_dir = final_dir;
+    c.from_cache = true;
+    return c;
+  };
+  if (fs::exists(final_dir / "result.json")) return cached();
 
   // Each run works in a folder of its own process and call, so that two runs of one job (two
   // tests, two sweeps sharing a work folder) never write into each other's; the first to finish
@@ -478,9 +479,7 @@ SynthResult run_synthesis(const SynthJob& job, const FlowSettings& settings) {
   if (ec) {
     if (fs::exists(final_dir / "result.json")) {  // another run of this job finished first
       fs::remove_all(dir);
-      SynthResult other = result_from_json(json::parse(read_text(final_dir / "result.json")));
-      other.run_dir = final_dir;
-      return other;
+      return cached();
     }
     fs::remove_all(final_dir);  // a folder left without a result
     fs::rename(dir, final_dir);

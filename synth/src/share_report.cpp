@@ -58,8 +58,9 @@ std::string canonical(const std::string& format) { return core::format_name(core
 const PipelinedNetlist* cheapest_pipelined(const ShareInputs& in, const std::string& lib, const std::string& format,
                                            bool decode, double period_ps) {
   const PipelinedNetlist* best = nullptr;
+  const std::string name = canonical(format);
   for (const PipelinedNetlist& n : in.pipelined)
-    if (n.library == lib && n.format == canonical(format) && n.decode == decode && n.min_period_ps <= period_ps &&
+    if (n.library == lib && n.format == name && n.decode == decode && n.min_period_ps <= period_ps &&
         (!best || n.registers < best->registers || (n.registers == best->registers && n.area_um2 < best->area_um2)))
       best = &n;
   return best;
