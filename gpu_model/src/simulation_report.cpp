@@ -26,6 +26,8 @@ namespace fs = std::filesystem;
 using Json = nlohmann::ordered_json;
 
 constexpr double kMiB = 1024.0 * 1024.0;
+/// Kernels named in each panel of kernels.png; the rest share one row.
+constexpr size_t kKernelPlotTop = 12;
 
 std::string_view phase_name(core::Phase p) { return core::kPhaseNames[static_cast<int>(p)]; }
 
@@ -189,20 +191,32 @@ void write_speedups(const SimulationResult& r, const SimulationReportOptions& o,
   }
   write_output(o, files, "speedups.dat", dat);
 
+  // Bars of the gain in percent (speedup - 1) from a zero line, so that no bar's length is set
+  // by where an axis happens to start; the axis spans the gains shown (and zero), padded.
+  double lo = 0, hi = 0;
+  for (const SpeedupRow& s : r.speedups) {
+    std::vector<double> values{s.speedup()};
+    for (core::Phase p : phases) values.push_back(s.phase_speedup(p));
+    for (double v : values)
+      if (v > 0 && std::isfinite(v)) lo = std::min(lo, 100 * (v - 1)), hi = std::max(hi, 100 * (v - 1));
+  }
+  const double pad = std::max(0.12 * (hi - lo), 0.01);
   const size_t n = r.inputs.configs.size();
   std::string gp = gp_header("speedups", 1100, static_cast<int>(420 * n));
   gp += fmt::format("set multiplot layout {},1\nset style data histograms\nset style histogram clustered gap 1\n"
-                    "set style fill solid 0.8 border -1\nset ylabel 'predicted speedup over FP32'\nset yrange [0:*]\n"
-                    "set grid ytics\nset key outside right top\nset xtics rotate by -25 scale 0\nset bmargin 6\n"
-                    "set arrow 1 from graph 0, first 1 to graph 1, first 1 nohead dt 2 lc rgb '#555555'\n",
-                    n);
+                    "set style fill solid 0.8 border -1\nset ylabel 'predicted gain over FP32 (%, speedup - 1)'\n"
+                    "set yrange [{:.6g}:{:.6g}]\nset grid ytics\nset key outside right top\n"
+                    "set xtics rotate by -25 scale 0\nset bmargin 6\n"
+                    "set arrow 1 from graph 0, first 0 to graph 1, first 0 nohead lc rgb '#333333'\n",
+                    n, lo - pad, hi + pad);
   for (size_t c = 0; c < n; ++c) {
-    gp += fmt::format("set title {}\n", gp_string(fmt::format("vapr simulate: {} ({} placement), speedup per device",
-                                                              config_name(r, c), r.inputs.options.placement ==
-                                                                      Placement::kLoadStoreUnit ? "lsu" : "sm")));
-    gp += fmt::format("plot 'speedups.dat' index {0} using 2:xtic(1) title 'whole run'", c);
+    gp += fmt::format("set title {}\n", gp_string(fmt::format("vapr simulate: {} ({} placement), predicted gain per "
+                                                              "device (speedups.csv)", config_name(r, c),
+                                                              placement_name(r.inputs.options.placement))));
+    gp += fmt::format("plot 'speedups.dat' index {0} using (100*($2-1)):xtic(1) title 'whole run'", c);
     for (size_t i = 0; i < phases.size(); ++i)
-      gp += fmt::format(", '' index {} using {} title {}", c, i + 3, gp_string(std::string(phase_name(phases[i]))));
+      gp += fmt::format(", '' index {} using (100*(${}-1)) title {}", c, i + 3,
+                        gp_string(std::string(phase_name(phases[i]))));
     gp += "\n";
   }
   gp += "unset multiplot\n";
@@ -310,43 +324,85 @@ void write_kernels(const SimulationResult& r, const SimulationReportOptions& o, 
   write_output(o, files, "kernels.csv", kcsv);
   write_output(o, files, "phases.csv", pcsv);
 
-  // Plot: one panel per device x seed setting, kernels summed over that setting's traces;
-  // bars FP32 and each configuration, in ms.
+  // Plot: one panel per device x seed setting, kernels summed over that setting's traces: the
+  // kKernelPlotTop kernels of most FP32 time, longest first, and the rest summed in one row, as
+  // horizontal bars (FP32 and each configuration) on a log time axis, each row labelled with
+  // the configurations' speedups, since at equal lengths the bars alone cannot show them.
   const std::vector<std::string> groups = groups_of(r);
-  const size_t n_config = r.inputs.configs.size();
-  std::string dat = "# kernel fp32_ms";
+  const size_t n_config = r.inputs.configs.size(), n_series = n_config + 1;
+  std::string dat = "# row kernel fp32_ms";
   for (size_t c = 0; c < n_config; ++c) dat += " " + config_name(r, c) + "_ms";
   dat += "\n";
-  std::vector<std::string> titles;
+  std::string gp = gp_header("kernels", static_cast<int>(760 * groups.size()),
+                             static_cast<int>(std::max<size_t>(1, r.inputs.devices.size()) * 460));
+  const double bar = 0.8 / static_cast<double>(n_series);
+  gp += fmt::format("set multiplot layout {},{}\nset style fill solid 0.8 border -1\nset logscale x\n"
+                    "set xlabel 'time (ms), all invocations (log scale)'\nset grid xtics\nset key below horizontal\n"
+                    "set rmargin 12\nset ytics scale 0 font ',8'\nbar = {:.6g}\n",
+                    r.inputs.devices.size(), groups.size(), bar);
+  size_t panel = 0;
   for (size_t d = 0; d < r.inputs.devices.size(); ++d)
     for (const std::string& g : groups) {
       std::vector<std::vector<KernelRow>> per_config(n_config);
       for (const SimulationRun& run : r.runs)
         if (run.device == d && r.group_of(r.inputs.traces[run.trace]) == g) add_kernels(run.prediction, per_config[run.config]);
+      // Row order: the kernels by FP32 time, longest first; every configuration has the same rows.
+      std::vector<size_t> order(per_config.empty() ? 0 : per_config[0].size());
+      for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+      std::stable_sort(order.begin(), order.end(), [&](size_t x, size_t y) {
+        return per_config[0][x].fp32_us > per_config[0][y].fp32_us;
+      });
+      struct PlotRow {
+        std::string label;
+        double fp32_ms = 0;
+        std::vector<double> ms;
+      };
+      std::vector<PlotRow> rows;
+      for (size_t k = 0; k < order.size(); ++k) {
+        const KernelRow& first = per_config[0][order[k]];
+        if (k == kKernelPlotTop) rows.push_back({fmt::format("{} other kernels", order.size() - k), 0,
+                                                 std::vector<double>(n_config, 0.0)});
+        if (k < kKernelPlotTop) rows.push_back({fmt::format("{}:{}", phase_name(first.phase), first.kernel), 0,
+                                                std::vector<double>(n_config, 0.0)});
+        rows.back().fp32_ms += first.fp32_us / 1e3;
+        for (size_t c = 0; c < n_config; ++c) rows.back().ms[c] += per_config[c][order[k]].us / 1e3;
+      }
+      double smallest = 0;
       dat += fmt::format("# {} seeds {}\n", r.inputs.devices[d].name, g);
-      for (size_t i = 0; i < per_config[0].size(); ++i) {
-        const KernelRow& k = per_config[0][i];
-        dat += fmt::format("\"{}:{}\" {}", phase_name(k.phase), k.kernel, dat_number(k.fp32_us / 1e3));
-        for (size_t c = 0; c < n_config; ++c) dat += fmt::format(" {}", dat_number(per_config[c][i].us / 1e3));
+      std::string ytics, labels;
+      for (size_t i = 0; i < rows.size(); ++i) {
+        dat += fmt::format("{} \"{}\" {}", i, rows[i].label, dat_number(rows[i].fp32_ms));
+        std::vector<std::string> gains;
+        for (size_t c = 0; c < n_config; ++c) {
+          dat += fmt::format(" {}", dat_number(rows[i].ms[c]));
+          gains.push_back(times(rows[i].ms[c] > 0 ? rows[i].fp32_ms / rows[i].ms[c] : 0.0));
+        }
         dat += "\n";
+        for (double v : rows[i].ms) smallest = v > 0 && (smallest == 0 || v < smallest) ? v : smallest;
+        if (rows[i].fp32_ms > 0 && (smallest == 0 || rows[i].fp32_ms < smallest)) smallest = rows[i].fp32_ms;
+        ytics += fmt::format("{}{} {}", ytics.empty() ? "" : ", ", gp_string(rows[i].label), i);
+        labels += fmt::format("set label {} {} at graph 1.01, first {} left font ',8'\n", i + 1,
+                              gp_string(fmt::format("{}", fmt::join(gains, " / "))), i);
       }
       dat += "\n\n";
-      titles.push_back(fmt::format("{}, seeds {}", r.inputs.devices[d].name, g));
+      // A decade below the shortest bar, so every bar has a visible length on the log axis.
+      const double floor_ms = smallest > 0 ? std::pow(10.0, std::floor(std::log10(smallest)) - 1) : 1e-3;
+      gp += fmt::format("unset label\nset title {}\nset ytics ({})\nset yrange [{}:-0.6]\nset xrange [{:.6g}:*]\n{}",
+                        gp_string(fmt::format("{}, seeds {}: top {} kernels (right: speedup of {})",
+                                              r.inputs.devices[d].name, g, kKernelPlotTop,
+                                              n_config == 1 ? config_name(r, 0) : std::string("each configuration"))),
+                        ytics.empty() ? "'' 0" : ytics, rows.size() > 0 ? rows.size() - 0.4 : 0.6, floor_ms, labels);
+      gp += fmt::format("base = {:.6g}\nplot 'kernels.dat' index {} using (base):($1-0.4+bar*0.5):(base):3:"
+                        "($1-0.4):($1-0.4+bar) with boxxyerror title 'FP32'",
+                        floor_ms, panel);
+      for (size_t c = 0; c < n_config; ++c)
+        gp += fmt::format(", '' index {0} using (base):($1-0.4+bar*{1}.5):(base):{2}:($1-0.4+bar*{1}):($1-0.4+bar*{3}) "
+                          "with boxxyerror title {4}",
+                          panel, c + 1, c + 4, c + 2, gp_string(config_name(r, c)));
+      gp += "\n";
+      ++panel;
     }
   write_output(o, files, "kernels.dat", dat);
-
-  std::string gp = gp_header("kernels", static_cast<int>(700 * groups.size()),
-                             static_cast<int>(380 * r.inputs.devices.size()));
-  gp += fmt::format("set multiplot layout {},{}\nset style data histograms\nset style histogram clustered gap 1\n"
-                    "set style fill solid 0.8 border -1\nset ylabel 'time (ms), all invocations'\nset yrange [0:*]\n"
-                    "set grid ytics\nset key top right\nset xtics rotate by -35 scale 0 font ',8'\n",
-                    r.inputs.devices.size(), groups.size());
-  for (size_t i = 0; i < titles.size(); ++i) {
-    gp += fmt::format("set title {}\nplot 'kernels.dat' index {} using 2:xtic(1) title 'FP32'", gp_string(titles[i]), i);
-    for (size_t c = 0; c < n_config; ++c)
-      gp += fmt::format(", '' index {} using {} title {}", i, c + 3, gp_string(config_name(r, c)));
-    gp += "\n";
-  }
   gp += "unset multiplot\n";
   write_plot(o, files, "kernels", gp);
 }
