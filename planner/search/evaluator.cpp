@@ -217,11 +217,22 @@ std::vector<Evaluation> CachedEvaluator::evaluate(const std::vector<Genome>& bat
           cache_.store(env_, misses[i], e);
           seen_[misses[i]] = e;
           ++new_;
-          const double wall = seconds_ + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-          if (progress_)
-            progress_(fmt::format("[{}] evaluation {} ({} new, {} cached): {} {}/{} in {:.1f} s, {:.3f} evaluations/s",
-                                  env_, new_ + cached_, new_, cached_, genome_key(misses[i]), e.successes, e.problems,
-                                  e.seconds, wall > 0 ? new_ / wall : 0.0));
+          const auto now = std::chrono::steady_clock::now();
+          const double wall = seconds_ + std::chrono::duration<double>(now - t0).count();
+          if (!progress_) return;
+          // k of at most N, elapsed, and the rest at this run's rate of new evaluations (an
+          // upper bound: configurations the state already holds come back at once).
+          const int done = new_ + cached_;
+          std::string of, left;
+          if (expected_ > 0) {
+            of = fmt::format(" of <= {}", std::max(expected_, done));
+            if (new_ > 0) left = fmt::format(", <= {:.0f} s left", std::max(0, expected_ - done) * wall / new_);
+          }
+          progress_(fmt::format("[{}] evaluation {}{} ({} new, {} cached): {} {}/{} in {:.1f} s; {:.0f} s elapsed{}, "
+                                "{:.3f} evaluations/s",
+                                env_, done, of, new_, cached_, genome_key(misses[i]), e.successes, e.problems,
+                                e.seconds, std::chrono::duration<double>(now - start_).count(), left,
+                                wall > 0 ? new_ / wall : 0.0));
         },
         stop_);
     seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -20,6 +20,7 @@
 // and the field), because its results would not be those of this run's planner.
 #pragma once
 
+#include <chrono>
 #include <filesystem>
 #include <functional>
 #include <map>
@@ -154,6 +155,9 @@ class CachedEvaluator {
   void note(const std::string& line) const {
     if (progress_) progress_("[" + env_ + "] " + line);
   }
+  /// The progress lines' N: this environment's distinct configurations will be at most `n`
+  /// (0: unknown, no N and no estimate printed).
+  void expect_at_most(int n) { expected_ = n; }
   int new_evaluations() const { return new_; }
   int cached_evaluations() const { return cached_; }
   /// Wall time spent waiting for the evaluator (s).
@@ -167,8 +171,9 @@ class CachedEvaluator {
   std::string env_;
   StopRequested stop_;
   std::function<void(const std::string&)> progress_;
-  int new_ = 0, cached_ = 0;
+  int new_ = 0, cached_ = 0, expected_ = 0;
   double seconds_ = 0;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
   std::map<Genome, Evaluation> seen_;
 };
 

@@ -159,6 +159,8 @@ EnvSearch search_environment(CachedEvaluator& ev, const NsgaOptions& nsga, bool 
     out.evaluations.assign(ev.seen().begin(), ev.seen().end());
   };
   try {
+    // Baseline, phase 1, the sanity check and NSGA-II's fitness evaluations (repeats served once).
+    ev.expect_at_most(2 + width_search_evaluations_at_most(scan_widths, block_candidates) + nsga.evaluations);
     ev.note("baseline: FP32");
     out.baseline = ev.evaluate(fp32_genome());
     out.requirement = Requirement{out.baseline.successes, max_extra_work < 0 ? 0.0 : out.baseline.work_us,
@@ -229,6 +231,7 @@ void confirm_front(EnvSearch& e, CachedEvaluator& confirm, double max_extra_work
   for (const auto& entry : e.pareto) batch.push_back(entry.first);
   confirm.note(fmt::format("confirming the baseline and {} front configuration(s) on {} problems", e.pareto.size(),
                            confirm.problems()));
+  confirm.expect_at_most(static_cast<int>(batch.size()));
   const std::vector<Evaluation> results = confirm.evaluate(batch);
   e.confirm_baseline = results[0];
   e.confirm_requirement = Requirement{e.confirm_baseline.successes, max_extra_work < 0 ? 0.0 : e.confirm_baseline.work_us,

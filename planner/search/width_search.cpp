@@ -2,6 +2,7 @@
 #include "planner/search/width_search.h"
 
 #include <algorithm>
+#include <functional>
 
 namespace vapr::planner::search {
 
@@ -15,6 +16,25 @@ struct Bisection {
 };
 
 }  // namespace
+
+int width_search_evaluations_at_most(bool scan, bool blocks) {
+  const std::vector<int>& widths = catalog_widths();
+  const int fp32_width = static_cast<int>(widths.size()) - 1;
+  auto splits = [&](int w) { return static_cast<int>(formats_of_width(widths[w]).size()); };
+  // The costliest bisection path over [lo, hi): the probe's splits, then the dearer side.
+  std::function<int(Bisection)> costliest = [&](Bisection b) {
+    if (b.done()) return 0;
+    const int p = b.probe();
+    return splits(p) + std::max(costliest({b.lo, p}), costliest({p + 1, b.hi}));
+  };
+  int per_tensor = 0;
+  if (scan)
+    for (int w = 0; w < fp32_width; ++w) per_tensor += splits(w);
+  else
+    per_tensor = costliest({0, fp32_width});
+  if (blocks) per_tensor += static_cast<int>(block_format_indices().size());
+  return per_tensor * static_cast<int>(core::kTensorCount);
+}
 
 WidthSearchResult search_widths(CachedEvaluator& evaluator, const Requirement& baseline, bool scan, bool blocks) {
   const std::vector<int>& widths = catalog_widths();

@@ -59,6 +59,10 @@ struct WidthSearchResult {
   std::array<TensorWidth, core::kTensorCount> tensors;
 };
 
+/// The most configurations search_widths can ask for: the bisection's costliest path (or the
+/// scan) over every split of each probed width, times the five tensors, plus the block batch.
+int width_search_evaluations_at_most(bool scan, bool blocks);
+
 /// `baseline` successes must be kept; evaluations go through `evaluator` (cache, batches).
 WidthSearchResult search_widths(CachedEvaluator& evaluator, const Requirement& baseline, bool scan = false,
                                 bool blocks = true);

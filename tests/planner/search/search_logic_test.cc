@@ -91,6 +91,24 @@ TEST(WidthSearch, BinarySearchFindsEachTensorsNarrowestWidth) {
   EXPECT_GT(g.calls(), f.calls());
 }
 
+TEST(WidthSearch, ItsBoundOnEvaluationsHoldsAndIsReached) {
+  // The progress lines' N: for every needed width the search asks for no more configurations
+  // than the bound, and the costliest needed width asks for exactly that many.
+  for (const bool scan : {false, true})
+    for (const bool blocks : {false, true}) {
+      int most = 0;
+      for (int need : catalog_widths()) {
+        FunctionEvaluator f(10, needs_widths({need, need, need, need, need}));
+        EvaluationCache cache({}, {});
+        CachedEvaluator ev(f, cache, "synthetic");
+        search_widths(ev, Requirement{10}, scan, blocks);
+        EXPECT_LE(ev.new_evaluations(), width_search_evaluations_at_most(scan, blocks)) << need;
+        most = std::max(most, ev.new_evaluations());
+      }
+      EXPECT_EQ(most, width_search_evaluations_at_most(scan, blocks)) << scan << blocks;
+    }
+}
+
 TEST(WidthSearch, AWidthPassesWhenAnyOfItsSplitsKeepsTheRate) {
   // At width 8 only E4M3 keeps the rate for out_spheres; narrower widths never do.
   FunctionEvaluator f(10, [](const Genome& g) {
