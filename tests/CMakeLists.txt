@@ -22,3 +22,11 @@ if(TARGET vapr_python)
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/vapr_module_test.py
                    $<TARGET_FILE_DIR:vapr_python> $<TARGET_FILE:vapr>)
 endif()
+
+# The repository stands alone: the data-reading commands never look into ../shared (strace).
+find_program(VAPR_STRACE strace)
+if(VAPR_STRACE AND NOT VAPR_SANITIZE)  # LeakSanitizer cannot run under ptrace
+  add_test(NAME no_shared_reads
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/standalone/no_shared_reads_test.sh $<TARGET_FILE:vapr>
+                   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/no_shared_reads_work)
+endif()
