@@ -418,7 +418,7 @@ std::string write_reports(const SweepResult& s, const ReportOptions& o) {
   json cals = json::array();
   for (const Calibration& c : s.calibrations)
     cals.push_back({{"library", c.library}, {"clk_to_q_ps", c.clk_to_q_ps}, {"setup_ps", c.setup_ps}});
-  const json doc{{"generator", "vapr synth --all"}, {"yosys", s.yosys_version}, {"opensta", s.sta_version},
+  const json doc{{"schema", "vapr.area-latency/1"}, {"generator", "vapr synth --all"}, {"yosys", s.yosys_version}, {"opensta", s.sta_version},
                  {"git_revision", s.git_revision}, {"timestamp", s.timestamp},
                  {"map_target_ps", s.map_target_ps}, {"converters_per_sm", o.converters_per_sm},
                  {"libraries", libs}, {"flop_overhead", cals}, {"runs", runs}, {"pipeline_depth", depths},
