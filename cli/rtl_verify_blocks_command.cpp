@@ -16,6 +16,7 @@
 #include "vapr/core/error.h"
 #include "vapr/core/format_name.h"
 #include "vapr/core/provenance.h"
+#include "vapr/core/progress.h"
 #include "vapr/rtl/block_exhaustive.h"
 #include "vapr/rtl/models.h"
 
@@ -57,9 +58,7 @@ void run(const Options& o) {
       const auto t0 = std::chrono::steady_clock::now();
       auto progress = [&](uint64_t done, uint64_t total) {
         const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        const double eta = done > 0 ? el * static_cast<double>(total - done) / static_cast<double>(done) : 0;
-        fmt::print(stderr, "\r{} scale {}: {} of {} values, {:.0f} s, about {:.0f} s left   ", name, s, done, total, el,
-                   eta);
+        fmt::print(stderr, "\r{} scale {}: {}   ", name, s, core::progress_text(done, total, el, "values"));
       };
       rtl::BlockEncodeCheck r = rtl::check_block_encode_exhaustive(u, s, o.threads, progress, o.limit);
       fmt::print(stderr, "\n");

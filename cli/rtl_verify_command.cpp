@@ -38,6 +38,7 @@
 #include "vapr/core/format_name.h"
 #include "vapr/core/number.h"
 #include "vapr/core/provenance.h"
+#include "vapr/core/progress.h"
 #include "vapr/rtl/models.h"
 #include "vapr/verify/checks.h"
 
@@ -540,9 +541,10 @@ void run(const Options& o) {
       std::unique_lock<std::mutex> lock(mutex);
       const bool finished = wake.wait_for(lock, std::chrono::seconds(2), [&] { return running.load() == 0; });
       const double elapsed = now_seconds() - start;
-      fmt::print(stderr, "\rrtl-verify: {:6.2f}% of shard work, {:.3g} conversions/s, {:.0f} s   ",
+      fmt::print(stderr, "\rrtl-verify: {:6.2f}% of shard work ({}), {:.3g} conversions/s   ",
                  todo ? 100.0 * static_cast<double>(pairs_done.load()) / static_cast<double>(todo) : 100.0,
-                 elapsed > 0 ? static_cast<double>(run_conversions) / elapsed : 0.0, elapsed);
+                 core::progress_text(pairs_done.load(), todo, elapsed, "chunks"),
+                 elapsed > 0 ? static_cast<double>(run_conversions) / elapsed : 0.0);
       if (!o.state.empty() && (finished || now_seconds() - last_save > 10)) {
         write_file_atomically(o.state, state_json(targets, other_entries, o.shard).dump() + "\n");
         last_save = now_seconds();

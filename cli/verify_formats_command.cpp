@@ -14,6 +14,7 @@
 #include "vapr/core/error.h"
 #include "vapr/core/format_name.h"
 #include "vapr/core/provenance.h"
+#include "vapr/core/progress.h"
 #include "vapr/verify/checks.h"
 
 namespace vapr::cli {
@@ -118,9 +119,12 @@ void run(VerifyOptions o) {
     for (const verify::Reference& ref : refs) encode_refs.push_back(&ref);
     for (const verify::Reference* ref : encode_refs) {
       if (o.exhaustive) {
+        const auto t0 = std::chrono::steady_clock::now();
         auto progress = [&](uint64_t done) {
-          fmt::print(stderr, "\r  {} encode vs {}: {:5.1f}%", t.label, ref ? ref->name : "oracle",
-                     100.0 * static_cast<double>(done) / 4294967296.0);
+          const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+          fmt::print(stderr, "\r  {} encode vs {}: {:5.1f}%, {}   ", t.label, ref ? ref->name : "oracle",
+                     100.0 * static_cast<double>(done) / 4294967296.0,
+                     core::progress_text(done, uint64_t{1} << 32, el, "inputs"));
         };
         verify::CheckResult r = verify::check_encode_exhaustive(t.format, ref, verify::core_encoder(t.format),
                                                                 o.threads, progress);

@@ -23,6 +23,7 @@
 #include "vapr/core/precision_config.h"
 #include "vapr/core/provenance.h"
 #include "vapr/core/trace.h"
+#include "vapr/core/progress.h"
 
 namespace vapr::planner::motion {
 
@@ -264,8 +265,7 @@ BenchReport run_plan_bench(const BenchOptions& o) {
   position = 0;
   auto progress_prefix = [&] {
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-    const double eta = done > 0 ? s / static_cast<double>(done) * static_cast<double>(total - done) : 0.0;
-    return fmt::format("[{}/{} {:.0f} s, ~{:.0f} s left]", done, total, s, eta);
+    return "[" + core::progress_text(done, total, s) + "]";
   };
   for (const BenchRun& run : o.runs) {
     const std::string label = run.precision_name + "/" + run.seeds;
