@@ -25,6 +25,7 @@
 #include "vapr/core/error.h"
 #include "vapr/core/format_name.h"
 #include "vapr/core/provenance.h"
+#include "planner/motion/tensor_dump.h"
 #include "vapr/rtl/models.h"
 
 namespace vapr::cli {
@@ -35,6 +36,12 @@ namespace fs = std::filesystem;
 std::vector<uint32_t> read_words(const fs::path& path, uint64_t expected) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(fmt::format("{}: cannot open", path.string()));
+  // The size first, so that a manifest's large "values" cannot ask for memory the file lacks.
+  std::error_code ec;
+  const uintmax_t bytes = fs::file_size(path, ec);
+  if (ec || bytes != expected * 4)
+    throw Error(fmt::format("{}: expected {} bytes ({} FP32 values, manifest \"values\"), found {}", path.string(),
+                            expected * 4, expected, ec ? "no size" : std::to_string(bytes)));
   std::vector<uint32_t> words(expected);
   in.read(reinterpret_cast<char*>(words.data()), static_cast<std::streamsize>(expected * 4));
   if (static_cast<uint64_t>(in.gcount()) != expected * 4 || in.peek() != std::char_traits<char>::eof())
@@ -75,45 +82,31 @@ DumpResult replay(const fs::path& dir, rtl::FixedModel& fixed, rtl::MultiModel& 
   const fs::path manifest_path = dir / "manifest.json";
   if (!fs::exists(manifest_path))
     throw Error(fmt::format("{}: cannot open (a dump from vapr plan-bench --dump-tensors)", manifest_path.string()));
-  const nlohmann::json m = vapr::read_json_file(manifest_path);
-  auto field = [&](const nlohmann::json& j, const char* key, const std::string& where) -> const nlohmann::json& {
-    if (!j.is_object() || !j.contains(key)) throw Error(fmt::format("{}: {} has no \"{}\"", manifest_path.string(), where, key));
-    return j[key];
-  };
-  if (field(m, "schema", "the manifest") != "vapr.tensor-dump/1")
-    throw Error(fmt::format("{}: schema {} is not vapr.tensor-dump/1", manifest_path.string(), m["schema"].dump()));
+  const planner::motion::TensorDumpManifest m =
+      planner::motion::parse_tensor_dump_manifest(vapr::read_json_file(manifest_path), manifest_path.string());
   DumpResult result;
   result.dir = dir.filename().string();
-  result.device = m.value("device", "");
-  const nlohmann::json& values = field(m, "values", "the manifest");
-  if (!values.is_number_unsigned() || values.get<uint64_t>() == 0)
-    throw Error(fmt::format("{}: \"values\" must be a positive integer", manifest_path.string()));
-  result.values = values.get<uint64_t>();
-  for (const auto& s : field(m, "segments", "the manifest"))
-    result.segments.push_back(fmt::format("{}/{} ({} values)", field(s, "phase", "a segment").get<std::string>(),
-                                          field(s, "tensor", "a segment").get<std::string>(),
-                                          field(s, "count", "a segment").dump()));
-  const std::vector<uint32_t> inputs = read_words(dir / field(m, "inputs", "the manifest").get<std::string>(), result.values);
+  result.device = m.device;
+  result.values = m.values;
+  for (const auto& s : m.segments) result.segments.push_back(fmt::format("{}/{} ({} values)", s.phase, s.tensor, s.count));
+  const std::vector<uint32_t> inputs = read_words(dir / m.inputs, result.values);
   const size_t n = inputs.size();
   // One fixed-model encode converts every input into every slot at once; each format then
   // decodes its own slot's codes (decode takes one code array for all slots).
   const size_t slots = fixed.slots().size();
   std::vector<uint32_t> all_codes(slots * n), all_back(slots * n);
   fixed.encode(inputs.data(), nullptr, n, all_codes.data(), n);
-  const nlohmann::json& formats = field(m, "formats", "the manifest");
-  if (!formats.is_array() || formats.empty())
-    throw Error(fmt::format("{}: \"formats\" must be a non-empty list (nothing would be compared)", manifest_path.string()));
-  for (const auto& f : formats) {
+  for (const auto& f : m.formats) {
     FormatResult fr;
-    fr.name = field(f, "name", "a format").get<std::string>();
-    fr.format = field(f, "format", "format " + fr.name).get<std::string>();
+    fr.name = f.name;
+    fr.format = f.format;
     core::FpFormat format;
     try {
       format = core::parse_format(fr.format);
     } catch (const Error& e) {
       throw Error(fmt::format("{}: format {}: {}", manifest_path.string(), fr.name, e.what()));
     }
-    const std::vector<uint32_t> gpu = read_words(dir / field(f, "file", "format " + fr.name).get<std::string>(), n);
+    const std::vector<uint32_t> gpu = read_words(dir / f.file, n);
     std::vector<uint32_t> codes(n), back(n);
     if (const int slot = fixed.slot_of(format); slot >= 0) {
       fr.has_fixed = true;

@@ -26,6 +26,15 @@ std::string JsonFields::string(const nlohmann::json& j, const std::string& point
   return v.get<std::string>();
 }
 
+uint64_t JsonFields::count(const nlohmann::json& j, const std::string& pointer, const std::string& key,
+                          uint64_t min) const {
+  const nlohmann::json& v = member(j, pointer, key);
+  if (!v.is_number_unsigned()) fail(pointer + "/" + key, fmt::format("expected a non-negative integer, found {}", v.dump()));
+  const uint64_t x = v.get<uint64_t>();
+  if (x < min) fail(pointer + "/" + key, fmt::format("{} is less than {}", x, min));
+  return x;
+}
+
 double JsonFields::number(const nlohmann::json& j, const std::string& pointer, const std::string& key,
                           double min) const {
   const nlohmann::json& v = member(j, pointer, key);

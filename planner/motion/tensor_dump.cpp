@@ -10,9 +10,44 @@
 #include "vapr/core/catalog.h"
 #include "vapr/core/error.h"
 #include "vapr/core/format_name.h"
+#include "vapr/core/json_fields.h"
 #include "vapr/core/provenance.h"
 
 namespace vapr::planner::motion {
+
+TensorDumpManifest parse_tensor_dump_manifest(const nlohmann::json& m, const std::string& file) {
+  const JsonFields f(file);
+  if (const std::string schema = f.string(m, "", "schema"); schema != kTensorDumpSchema)
+    f.fail("/schema", fmt::format("\"{}\" is not {}", schema, kTensorDumpSchema));
+  // The dump's files lie in its folder: a plain name, so a manifest cannot point elsewhere.
+  auto file_name = [&](const nlohmann::json& j, const std::string& pointer, const std::string& key) {
+    const std::string name = f.string(j, pointer, key);
+    if (name.empty() || name == "." || name == ".." || name.find('/') != std::string::npos ||
+        name.find('\0') != std::string::npos)
+      f.fail(pointer + "/" + key, fmt::format("\"{}\" is not a file name inside the dump's folder", name));
+    return name;
+  };
+  TensorDumpManifest out;
+  if (m.is_object() && m.contains("device")) out.device = f.string(m, "", "device");
+  out.values = f.count(m, "", "values", 1);
+  if (out.values > (uint64_t{1} << 32)) f.fail("/values", fmt::format("{} values is more than a dump holds (2^32)", out.values));
+  out.inputs = file_name(m, "", "inputs");
+  const nlohmann::json& segments = f.member(m, "", "segments");
+  if (!segments.is_array()) f.fail("/segments", "expected an array");
+  for (size_t i = 0; i < segments.size(); ++i) {
+    const std::string at = fmt::format("/segments/{}", i);
+    out.segments.push_back({f.string(segments[i], at, "phase"), f.string(segments[i], at, "tensor"),
+                            f.count(segments[i], at, "count", 0)});
+  }
+  const nlohmann::json& formats = f.member(m, "", "formats");
+  if (!formats.is_array() || formats.empty()) f.fail("/formats", "expected a non-empty array (nothing would be compared)");
+  for (size_t i = 0; i < formats.size(); ++i) {
+    const std::string at = fmt::format("/formats/{}", i);
+    out.formats.push_back({f.string(formats[i], at, "name"), f.string(formats[i], at, "format"),
+                           file_name(formats[i], at, "file")});
+  }
+  return out;
+}
 
 TensorDump::TensorDump(KernelBackend& backend, int values_per_sample) : backend_(backend), values_(values_per_sample) {
   if (values_per_sample < 1) throw ConfigError(fmt::format("tensor dump: {} values per sample", values_per_sample));

@@ -13,6 +13,7 @@
 #pragma once
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,27 @@
 namespace vapr::planner::motion {
 
 inline constexpr std::string_view kTensorDumpSchema = "vapr.tensor-dump/1";
+
+/// A manifest as rtl-replay reads it: every field checked, each file a plain name inside the
+/// dump's folder.
+struct TensorDumpManifest {
+  struct Segment {
+    std::string phase, tensor;
+    uint64_t count = 0;
+  };
+  struct Format {
+    std::string name, format, file;  ///< label, canonical format name, codes' file
+  };
+  std::string device;
+  uint64_t values = 0;  ///< FP32 values in `inputs` and in every format's file
+  std::string inputs;
+  std::vector<Segment> segments;
+  std::vector<Format> formats;  ///< not empty
+};
+
+/// Checks a parsed vapr.tensor-dump/1 manifest; throws ConfigError naming `file` and the field
+/// (JSON pointer). Format names are not parsed here (the reader of each decides).
+TensorDumpManifest parse_tensor_dump_manifest(const nlohmann::json& manifest, const std::string& file);
 
 class TensorDump {
  public:

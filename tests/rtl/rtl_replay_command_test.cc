@@ -97,6 +97,27 @@ TEST(RtlReplayCommand, TruncatedFilesAndBadManifestsAreClearErrors) {
   r = run_vapr("rtl-replay " + (dir / "nowhere").string());
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.out.find("not a dump folder"), std::string::npos) << r.out;
+  // Wrong types, a file outside the folder and a size no file has: each names its field.
+  const std::vector<std::pair<std::string, std::string>> manifests = {
+      {R"({"schema": "vapr.tensor-dump/1", "values": 1, "inputs": 5, "segments": [], "formats": []})",
+       "/inputs: expected a string"},
+      {R"({"schema": "vapr.tensor-dump/1", "values": 1, "inputs": "i.f32", "segments": [{"phase": 1}], "formats": []})",
+       "/segments/0/phase: expected a string"},
+      {R"({"schema": "vapr.tensor-dump/1", "values": -3, "inputs": "i.f32", "segments": [], "formats": []})",
+       "/values: expected a non-negative integer"},
+      {R"({"schema": "vapr.tensor-dump/1", "values": 1, "inputs": "../../etc/passwd", "segments": [], "formats": []})",
+       "/inputs: \"../../etc/passwd\" is not a file name inside the dump's folder"},
+      {R"({"schema": "vapr.tensor-dump/1", "values": 1, "inputs": "i.f32", "segments": [], "formats": []})",
+       "/formats: expected a non-empty array"},
+      {R"({"schema": "vapr.tensor-dump/1", "values": 4000000000, "inputs": "inputs.f32", "segments": [],
+          "formats": [{"name": "E2M1", "format": "e2m1", "file": "E2M1.f32"}]})",
+       "inputs.f32: expected 16000000000 bytes"}};
+  for (const auto& [text, error] : manifests) {
+    std::ofstream(dir / "manifest.json") << text;
+    r = run_vapr("rtl-replay " + dir.string());
+    EXPECT_EQ(r.exit_code, 2) << text;
+    EXPECT_NE(r.out.find(error), std::string::npos) << text << "\n" << r.out;
+  }
   fs::remove_all(dir.parent_path());
 }
 

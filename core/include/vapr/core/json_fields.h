@@ -18,6 +18,8 @@ class JsonFields {
   /// `j`[key]; `j` must be an object and hold the key.
   const nlohmann::json& member(const nlohmann::json& j, const std::string& pointer, const std::string& key) const;
   std::string string(const nlohmann::json& j, const std::string& pointer, const std::string& key) const;
+  /// A non-negative integer (no fraction, no sign, within 64 bits) >= `min`.
+  uint64_t count(const nlohmann::json& j, const std::string& pointer, const std::string& key, uint64_t min) const;
   /// A finite number >= `min`.
   double number(const nlohmann::json& j, const std::string& pointer, const std::string& key, double min) const;
 
