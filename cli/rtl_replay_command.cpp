@@ -207,8 +207,8 @@ void add_rtl_replay_command(CLI::App& app) {
       j["dumps"].push_back(jd);
     }
     if (!report->empty()) {
-      write_file_atomically(*report + ".md", md);
-      write_file_atomically(*report + ".json", j.dump(1) + "\n");
+      write_files_atomically({{*report + ".md", md},
+                              {*report + ".json", j.dump(1) + "\n"}});
     }
     std::fputs(md.c_str(), stdout);
     if (mismatches > 0) throw Error(fmt::format("rtl-replay: {} of {} comparisons differ", mismatches, checked));

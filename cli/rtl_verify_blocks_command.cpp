@@ -94,8 +94,8 @@ void run(const Options& o) {
                              {"mismatches", r.mismatches}, {"seconds", r.seconds}, {"first_mismatches", first}});
     }
     md += fmt::format("\n{} checks, {} mismatches, {:.1f} s wall.\n", results.size(), mismatches, seconds);
-    write_file_atomically(o.report + ".md", md);
-    write_file_atomically(o.report + ".json", j.dump(1) + "\n");
+    write_files_atomically({{o.report + ".md", md},
+                            {o.report + ".json", j.dump(1) + "\n"}});
     fmt::print("wrote {}.md and {}.json\n", o.report, o.report);
   }
   if (mismatches != 0) throw Error(fmt::format("{} mismatches between the block RTL and vapr::core", mismatches));

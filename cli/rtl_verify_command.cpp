@@ -567,10 +567,10 @@ void run(const Options& o) {
              targets.size(), mismatches, run_conversions, seconds,
              seconds > 0 ? static_cast<double>(run_conversions) / seconds : 0.0);
   if (!o.report.empty()) {
-    write_file_atomically(o.report + ".json",
-                          report_json(o, targets, seconds, run_conversions, seconds, shard_chunks, o.shard).dump(2) + "\n");
-    write_file_atomically(o.report + ".md",
-                          markdown(o, targets, seconds, run_conversions, seconds, shard_chunks, o.shard));
+    write_files_atomically(
+        {{o.report + ".json",
+          report_json(o, targets, seconds, run_conversions, seconds, shard_chunks, o.shard).dump(2) + "\n"},
+         {o.report + ".md", markdown(o, targets, seconds, run_conversions, seconds, shard_chunks, o.shard)}});
     fmt::print("wrote {}.md and {}.json\n", o.report, o.report);
   }
   (void)run_worker_seconds;

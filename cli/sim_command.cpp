@@ -93,8 +93,8 @@ void run_sweep(const SimOptions& o, const std::string& command) {
     return;
   }
   const std::string stem = fmt::format("{}/converter_timing_{}_{}", o.out, o.sweep, o.device);
-  write_file_atomically(stem + ".json", json);
-  write_file_atomically(stem + ".md", md);
+  write_files_atomically({{stem + ".json", json},
+                          {stem + ".md", md}});
   fmt::print("wrote {0}.json and {0}.md\n", stem);
 }
 

@@ -340,9 +340,9 @@ void add_validate_model_command(CLI::App& app) {
         }
       }
     }
-    write_file_atomically(out.string() + ".md", md);
-    write_file_atomically(out.string() + ".json", j.dump(1) + "\n");
-    write_file_atomically(out.string() + "_shapes.csv", csv);
+    write_files_atomically({{out.string() + ".md", md},
+                            {out.string() + ".json", j.dump(1) + "\n"},
+                            {out.string() + "_shapes.csv", csv}});
     std::fputs(md.c_str(), stdout);
   });
 }
@@ -373,8 +373,8 @@ void add_fit_launch_command(CLI::App& app) {
     const gpu_model::LaunchFit fit = gpu_model::fit_launch_costs(traces, gpu_model::ModelOptions{}.launch_us);
     const fs::path out = a->out.empty() ? default_output_dir("validation") / "launch" : fs::path(a->out);
     fs::create_directories(out);
-    write_file_atomically(out / "fit.json", gpu_model::launch_fit_json(fit, command_line()));
-    write_file_atomically(out / "fit.md", gpu_model::launch_fit_markdown(fit, command_line()));
+    write_files_atomically({{out / "fit.json", gpu_model::launch_fit_json(fit, command_line())},
+                            {out / "fit.md", gpu_model::launch_fit_markdown(fit, command_line())}});
     fmt::print("{} kernel classes fitted on {} traces, {} used: wrote {}/fit.{{json,md}}\n", fit.kernels.size(),
                fit.traces.size(), fit.launch_us().size(), out.string());
     for (const gpu_model::KernelLaunchFit& k : fit.kernels)

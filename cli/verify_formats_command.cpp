@@ -141,8 +141,8 @@ void run(VerifyOptions o) {
   const nlohmann::ordered_json j = json_report(o, results, labels, seconds);
   if (o.json) fmt::print("{}\n", j.dump(2));
   if (!o.report.empty()) {
-    write_file_atomically(o.report + ".json", j.dump(2) + "\n");
-    write_file_atomically(o.report + ".md", markdown_report(o, results, labels, seconds));
+    write_files_atomically({{o.report + ".json", j.dump(2) + "\n"},
+                            {o.report + ".md", markdown_report(o, results, labels, seconds)}});
     if (!o.json) fmt::print("wrote {}.md and {}.json\n", o.report, o.report);
   }
   if (!o.json)

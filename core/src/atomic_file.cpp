@@ -17,7 +17,10 @@
 
 namespace vapr {
 
-void write_file_atomically(const std::filesystem::path& path, std::string_view content) {
+namespace {
+
+// Writes `content` to `path`.tmp.<pid> and syncs it; returns that name. Throws vapr::Error.
+std::filesystem::path write_temporary(const std::filesystem::path& path, std::string_view content) {
   std::error_code ec;
   if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path(), ec);
   const std::filesystem::path temp = path.string() + fmt::format(".tmp.{}", ::getpid());
@@ -30,11 +33,33 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
     std::remove(temp.c_str());
     throw Error(fmt::format("{}: write failed", temp.string()));
   }
+  return temp;
+}
+
+void rename_into_place(const std::filesystem::path& temp, const std::filesystem::path& path) {
+  std::error_code ec;
   std::filesystem::rename(temp, path, ec);
   if (ec) {
     std::remove(temp.c_str());
     throw Error(fmt::format("{}: cannot rename into place: {}", path.string(), ec.message()));
   }
+}
+
+}  // namespace
+
+void write_file_atomically(const std::filesystem::path& path, std::string_view content) {
+  rename_into_place(write_temporary(path, content), path);
+}
+
+void write_files_atomically(const std::vector<std::pair<std::filesystem::path, std::string>>& files) {
+  std::vector<std::filesystem::path> temps;
+  try {
+    for (const auto& [path, content] : files) temps.push_back(write_temporary(path, content));
+  } catch (...) {
+    for (const auto& t : temps) std::remove(t.c_str());
+    throw;
+  }
+  for (size_t i = 0; i < files.size(); ++i) rename_into_place(temps[i], files[i].first);
 }
 
 int remove_stale_temporaries(const std::filesystem::path& path) {

@@ -212,11 +212,11 @@ void write_trade_report(const TradeReport& r, const fs::path& out, const std::st
       "set grid\nset key off\nset offsets 0.02, 0.06, 0, 0\n"
       "plot 'trade_pareto.dat' using 1:2 with points pt 7 ps 1.2, '' using 1:2:4 with labels offset 0,1 font ',8'\n",
       first, first);
-  write_file_atomically(out / "trade.md", md);
-  write_file_atomically(out / "trade.csv", csv);
-  write_file_atomically(out / "trade.json", j.dump(1) + "\n");
-  write_file_atomically(out / "trade_pareto.dat", dat);
-  write_file_atomically(out / "trade_pareto.gp", gp);
+  write_files_atomically({{out / "trade.md", md},
+                          {out / "trade.csv", csv},
+                          {out / "trade.json", j.dump(1) + "\n"},
+                          {out / "trade_pareto.dat", dat},
+                          {out / "trade_pareto.gp", gp}});
   const std::string gnuplot = gpu_model::find_gnuplot();
   if (!gnuplot.empty()) {
     const std::string cmd = fmt::format("cd '{}' && '{}' -e \"outfile='trade_pareto.png.tmp'\" trade_pareto.gp "

@@ -336,9 +336,9 @@ void write_power_report(const PowerSweep& s, const fs::path& dir) {
                            {"switching_w", p.power.switching_w}, {"leakage_w", p.power.leakage_w},
                            {"total_w", p.power.total_w}, {"pj_per_value", p.power.pj_per_value()}});
   }
-  write_file_atomically(dir / "power.md", md);
-  write_file_atomically(dir / "power.csv", csv);
-  write_file_atomically(dir / "power.json", j.dump(1) + "\n");
+  write_files_atomically({{dir / "power.md", md},
+                          {dir / "power.csv", csv},
+                          {dir / "power.json", j.dump(1) + "\n"}});
 }
 
 }  // namespace vapr::synth

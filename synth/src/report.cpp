@@ -347,10 +347,10 @@ std::string write_reports(const SweepResult& s, const ReportOptions& o) {
       const Measurement* d = find(s, "asap7", UnitKind::kDecode, name);
       fixed_dat += fmt::format("\"{}\" {:.4f} {:.4f}\n", name, e->result.area_um2, d->result.area_um2);
     }
-    write_file_atomically(o.plot_dir / "fixed_units.dat", "# format encode_um2 decode_um2\n" + fixed_dat);
-    write_file_atomically(o.plot_dir / "configurable.dat",
-                          fmt::format("# design area_um2\n\"fixed sum\" {:.4f}\n\"configurable\" {:.4f}\n",
-                                      fixed_sum, multi->result.area_um2));
+    write_files_atomically({{o.plot_dir / "fixed_units.dat", "# format encode_um2 decode_um2\n" + fixed_dat},
+                            {o.plot_dir / "configurable.dat",
+                             fmt::format("# design area_um2\n\"fixed sum\" {:.4f}\n\"configurable\" {:.4f}\n",
+                                         fixed_sum, multi->result.area_um2)}});
     run_gnuplot(o, "fixed_vs_configurable",
                 "set terminal svg size 800,500 dynamic font 'sans,11'\nset output 'fixed_vs_configurable.svg'\n"
                 "set title 'ASAP7: one configurable unit vs the fixed units it replaces'\nset ylabel 'area (um^2)'\n"
@@ -429,9 +429,9 @@ std::string write_reports(const SweepResult& s, const ReportOptions& o) {
                                                  {"all_fixed_units", fixed_all_count}}
                                           : json(nullptr)},
                  {"gpu_scale", gpu_rows}, {"notes", notes}};
-  write_file_atomically(o.report_dir / "area_latency.md", md);
-  write_file_atomically(o.report_dir / "area_latency.csv", csv);
-  write_file_atomically(o.report_dir / "area_latency.json", doc.dump(2) + "\n");
+  write_files_atomically({{o.report_dir / "area_latency.md", md},
+                          {o.report_dir / "area_latency.csv", csv},
+                          {o.report_dir / "area_latency.json", doc.dump(2) + "\n"}});
   return md;
 }
 

@@ -356,9 +356,9 @@ void write_share_report(const ShareInputs& in, const fs::path& dir, const fs::pa
                     "`share.json`.\n",
                     area_svg.empty() ? "-" : area_svg, power_svg.empty() ? "-" : power_svg, plot_dir.filename().string());
   fs::create_directories(dir);
-  write_file_atomically(dir / "share.md", md);
-  write_file_atomically(dir / "share.csv", csv);
-  write_file_atomically(dir / "share.json", j.dump(1) + "\n");
+  write_files_atomically({{dir / "share.md", md},
+                          {dir / "share.csv", csv},
+                          {dir / "share.json", j.dump(1) + "\n"}});
 }
 
 }  // namespace vapr::synth

@@ -47,6 +47,31 @@ TEST(AtomicFile, FailureKeepsTheEarlierResult) {
 // Two runs on one state file: the second lock is refused with the file named (issue 15: two
 // searches sharing one --state lost 49 of 50 evaluations). flock conflicts between two open
 // file descriptions even in one process, so one process can show it.
+TEST(AtomicFiles, AReportOfSeveralFilesLandsWholeOrNotAtAll) {
+  const auto dir = std::filesystem::temp_directory_path() / ("vapr_atomic_group_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  write_files_atomically({{dir / "r.md", "md 1"}, {dir / "r.json", "json 1"}});
+  EXPECT_EQ(read(dir / "r.md"), "md 1");
+  EXPECT_EQ(read(dir / "r.json"), "json 1");
+  // The third file cannot be written (its folder is a file): the first two keep run 1's content
+  // although theirs were written first, and no temporary is left behind.
+  std::ofstream(dir / "blocker") << "a file";
+  EXPECT_THROW(write_files_atomically({{dir / "r.md", "md 2"}, {dir / "r.json", "json 2"}, {dir / "blocker" / "x", "x"}}),
+               Error);
+  EXPECT_EQ(read(dir / "r.md"), "md 1");
+  EXPECT_EQ(read(dir / "r.json"), "json 1");
+  size_t files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    ++files;
+    EXPECT_EQ(entry.path().string().find(".tmp."), std::string::npos) << entry.path();
+  }
+  EXPECT_EQ(files, 3u);
+  write_files_atomically({{dir / "r.md", "md 3"}, {dir / "r.json", "json 3"}});
+  EXPECT_EQ(read(dir / "r.md"), "md 3");
+  EXPECT_EQ(read(dir / "r.json"), "json 3");
+  std::filesystem::remove_all(dir);
+}
+
 TEST(FileLock, SecondLockOnTheSameFileIsRefused) {
   const auto dir = std::filesystem::temp_directory_path() / ("vapr_lock_test_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);

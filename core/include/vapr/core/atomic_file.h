@@ -4,12 +4,21 @@
 
 #include <filesystem>
 #include <functional>
+#include <string>
 #include <string_view>
+#include <utility>
+#include <vector>
 
 namespace vapr {
 
 /// Writes `content` to `path` atomically (creating parent folders); throws vapr::Error.
 void write_file_atomically(const std::filesystem::path& path, std::string_view content);
+
+/// Writes a report of several files that share a folder with others (`prefix.md`, `.json`,
+/// `.csv`): every file is written and synced under its temporary name first, and only when all
+/// of them are complete are they renamed into place, one after another. A failure or a kill
+/// while writing leaves every earlier file as it was; only the renames (no writing) follow.
+void write_files_atomically(const std::vector<std::pair<std::filesystem::path, std::string>>& files);
 
 /// Deletes the temporaries `path.tmp.<pid>` (files or folders) that a killed run left beside
 /// `path` (those whose process no longer exists); returns how many. A live run's are left alone.
