@@ -12,6 +12,7 @@ endif()
 
 include(GNUInstallDirs)
 include(cmake/VaprOptions.cmake)
+include(cmake/SourceHash.cmake)
 
 # Folders in dependency order (a folder may use only those before it).
 add_subdirectory(core)

@@ -24,6 +24,13 @@ endif()
 if(VAPR_HAVE_VERILATOR)
   target_sources(vapr PRIVATE rtl_verify_command.cpp rtl_verify_blocks_command.cpp rtl_replay_command.cpp)
   target_link_libraries(vapr PRIVATE vapr::rtl_model)
+  # The rtl-verify state's key: the sources of the units it checks (the fixed-format top and
+  # the configurable unit's), so that changed RTL restarts their exhaustive progress.
+  vapr_source_hash(vapr rtl_verify_units kRtlVerifyUnitsHash
+    ${PROJECT_SOURCE_DIR}/rtl/vapr_pkg.sv ${PROJECT_SOURCE_DIR}/rtl/vapr_encode.sv
+    ${PROJECT_SOURCE_DIR}/rtl/vapr_decode.sv ${PROJECT_SOURCE_DIR}/rtl/vapr_pack.sv
+    ${PROJECT_SOURCE_DIR}/rtl/vapr_unpack.sv ${PROJECT_SOURCE_DIR}/rtl/vapr_cast_multi.sv
+    ${PROJECT_SOURCE_DIR}/rtl/verif/vapr_verif_fixed_top.sv ${PROJECT_SOURCE_DIR}/rtl/verif/vapr_verif_multi_top.sv)
   target_compile_definitions(vapr PRIVATE VAPR_WITH_RTL=1)
 endif()
 if(TARGET vapr::planner_motion)

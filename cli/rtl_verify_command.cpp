@@ -37,8 +37,9 @@
 #include "vapr/core/error.h"
 #include "vapr/core/format_name.h"
 #include "vapr/core/number.h"
-#include "vapr/core/provenance.h"
 #include "vapr/core/progress.h"
+#include "vapr/core/provenance.h"
+#include "vapr/generated/rtl_verify_units_hash.h"
 #include "vapr/rtl/models.h"
 #include "vapr/verify/checks.h"
 
@@ -128,6 +129,7 @@ nlohmann::json state_json(const std::vector<Target>& targets, const nlohmann::js
   for (const Target& t : targets) {
     nlohmann::json e;
     e["key"] = key_of(t);
+    e["rtl_sources"] = generated::kRtlVerifyUnitsHash;
     e["done_chunks"] = ranges_of(t.done);
     e["inputs"] = t.inputs;
     e["mismatches"] = t.mismatches;
@@ -162,6 +164,13 @@ nlohmann::json load_state(const std::string& path, std::vector<Target>& targets,
         if (key_of(t) == key) target = &t;
       if (target == nullptr) {
         others.push_back(e);
+        continue;
+      }
+      // Progress made on other RTL does not hold for this build's: start that entry again.
+      if (const std::string made_with = e.value("rtl_sources", std::string("(not recorded)"));
+          made_with != generated::kRtlVerifyUnitsHash) {
+        fmt::print(stderr, "rtl-verify: {}: entry '{}' was checked on RTL sources {}, this build's are {}: its "
+                   "progress does not apply, starting it again\n", path, key, made_with, generated::kRtlVerifyUnitsHash);
         continue;
       }
       Target& t = *target;

@@ -19,6 +19,7 @@
 #include "vapr/core/error.h"
 #include "vapr/core/format_name.h"
 #include "vapr/core/provenance.h"
+#include "vapr/generated/planner_hash.h"
 #include "vapr/gpu_model/converter_timing.h"
 #include "vapr/gpu_model/launch_fit.h"
 #include "vapr/gpu_model/simulation.h"
@@ -126,6 +127,9 @@ json search_settings(const SearchOptions& o) {
   const motion::PlannerOptions& p = o.evaluator.planner;
   return {{"dataset", o.dataset.filename().string()},
           {"dataset_hash", content_hash(o.dataset)},
+          // The planner, format library and robot sources (planner/search/CMakeLists.txt): a
+          // state made by other planner code is refused rather than served from its cache.
+          {"planner_sources", vapr::generated::kPlannerHash},
           {"problems", o.problems},
           {"backend", o.evaluator.backend},
           {"sphere_buffer", o.evaluator.sphere_buffer},

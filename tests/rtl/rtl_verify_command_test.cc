@@ -136,6 +136,22 @@ TEST(RtlVerifyCommand, StateOfOtherFormatsIsKeptAndBadFieldsAreRefused) {
   EXPECT_EQ(r.exit_code, 2) << r.out;
   EXPECT_NE(r.out.find("not a valid state file (entry '"), std::string::npos) << r.out;
 
+  // An entry made on other RTL (or with its sources unrecorded) starts again; the other stays.
+  bad = j;
+  bad["entries"][0]["rtl_sources"] = "sha256:0000000000000000";
+  bad["entries"][0]["done_chunks"] = nlohmann::json::array({nlohmann::json::array({0, 4096})});
+  bad["entries"][0]["inputs"] = 4294967296.0;
+  std::ofstream(state) << bad.dump();
+  r = run_vapr("rtl-verify --format e2m1fn --format e3m2fn" + shard);
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find("was checked on RTL sources sha256:0000000000000000"), std::string::npos) << r.out;
+  std::ifstream(state) >> j;
+  ASSERT_EQ(j.at("entries").size(), 2u) << j.dump();
+  for (const nlohmann::json& e : j.at("entries")) {
+    EXPECT_EQ(e.at("inputs").get<uint64_t>(), uint64_t{1} << 20) << e.dump();  // only this run's shard
+    EXPECT_NE(e.at("rtl_sources").get<std::string>(), "sha256:0000000000000000");
+  }
+
   r = run_vapr("rtl-verify --format e2m1fn --time-limit nan" + shard);
   EXPECT_EQ(r.exit_code, 2) << r.out;
   EXPECT_NE(r.out.find("--time-limit nan: expected a finite number"), std::string::npos) << r.out;
