@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# The repository stands alone: the commands that read data (the main job, the planner with the
-# robot and the MotionBenchMaker problems, synthesis with a liberty file) never look into the
-# team's ../shared folder, not even to find it missing. Each runs under strace, and every path
+# The repository stands alone: the set-up's CMake configure and the commands that read data (the
+# main job, the planner with the robot and the MotionBenchMaker problems, synthesis with a
+# liberty file) never look into the team's ../shared folder, not even to find it missing. Each runs under strace, and every path
 # it opens, stats or executes is checked; a self-check first shows that the check sees a read
 # of ../shared. Usage: no_shared_reads_test.sh VAPR SOURCE_DIR WORK_DIR
 set -euo pipefail
@@ -25,10 +25,11 @@ if [[ -z $(shared_paths "$work/self.strace") ]]; then
   echo "FAIL: the check did not see cat open ../shared/README.md"; exit 1
 fi
 
+traced configure cmake -S "$src" -B "$work/configure" -G Ninja
 traced simulate "$vapr" simulate --out "$work/simulate" --quiet
 traced plan_bench "$vapr" plan-bench --dataset data/mbm/mb_set.json --backend cpu --envs box_panda --problems 1 --ik-seeds 20 --to-seeds 2 \
   --attempts 1 --ik-iterations 20 --to-iterations 5 --quiet --formats json --out "$work/plan_bench"
-ran="simulate plan_bench"
+ran="configure simulate plan_bench"
 if "$vapr" synth --help > /dev/null 2>&1; then
   traced synth "$vapr" synth --unit encode --format e5m2 --library asap7 --work-dir "$work/synth" --quiet
   ran+=" synth"
