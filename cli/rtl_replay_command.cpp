@@ -1,4 +1,4 @@
-// `vapr rtl-replay`: the GPU's emulation against the RTL on real planner data (issue 8).
+// `vapr rtl-replay`: the GPU's emulation against the RTL on real planner data.
 //
 // Reads tensor dumps (planner/motion/tensor_dump.h: FP32 samples of the five tensors from a
 // planner run and the GPU's fake-quant output for every catalog format), converts every

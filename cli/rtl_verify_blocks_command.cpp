@@ -1,5 +1,5 @@
 // `vapr rtl-verify-blocks`: the OCP MX block quantiser's element encode over every finite FP32
-// value at a few scales (issue 21, item 2; rtl/harness/include/vapr/rtl/block_exhaustive.h
+// value at a few scales (rtl/harness/include/vapr/rtl/block_exhaustive.h
 // says how a scale is held). A long command whose results are committed, not a CI step.
 #include <fmt/format.h>
 

@@ -1,5 +1,5 @@
-// `vapr validate-model`: the memory-traffic model against real GPU runs (issue 8's validation;
-// gpu_model/validation.h).
+// `vapr validate-model`: the memory-traffic model against real GPU runs
+// (gpu_model/validation.h).
 //
 //   native paths  every <env>_<seeds>_fp32.trace.json under --traces (default traces/h100 and the
 //                 folders of traces/h100_sweep) with its _fp16 / _fp8 siblings: predicted
@@ -9,7 +9,7 @@
 //   proxy         traces/h100_proxy (bench/traffic_proxy.cu): predicted against measured per
 //                 tensor size and width.
 // Writes PREFIX.md, PREFIX.json and PREFIX_shapes.csv (default reports/validation/model) and
-// prints the summary. Aims (issue 8): speedup errors within 2 points, kernel time errors < 10 %.
+// prints the summary. Aims: speedup errors within 2 points, kernel time errors < 10 %.
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>

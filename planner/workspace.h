@@ -1,5 +1,5 @@
 // Buffers for one batch shape, allocated once on a backend, and the kernel sequence of one
-// cost-and-gradient evaluation over them. The optimisers (part 2) call evaluate() per
+// cost-and-gradient evaluation over them. The optimisers (planner/motion) call evaluate() per
 // iteration; tests and benchmarks use it to run the same sequence on both backends.
 #pragma once
 

@@ -5,7 +5,8 @@
 # of the tool's own summary lines in reports/validation/proxy_sweep/README.md.
 #   scripts/validate_proxy_sweep.sh [VAPR]
 # Note: each point's prediction is calibrated on the FP32 run of the same size and slice, so this
-# scores the narrow-format part of the model only; it is not the held-out validation of issue 19.
+# scores the narrow-format part of the model only; it is not the model's held-out validation
+# (a split fixed before fitting).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 vapr=${1:-build/cli/vapr}
@@ -29,7 +30,7 @@ done
   echo "\`scripts/gpu/run_baseline_measurements.sh\`). Each slice's \`model.md\` holds every point; below are the"
   echo "summary lines \`vapr validate-model\` computed. Each point's prediction is calibrated on the FP32 run of"
   echo "the same size on the same slice: this scores the narrow-format part of the model, not the held-out"
-  echo "validation issue 19 asks for."
+  echo "held-out validation asks for."
   echo
   cat "$table"
 } > "$out/README.md.tmp"

@@ -1,4 +1,4 @@
-// The memory half of a KernelBackend on plain host memory, shared by part 1's CPU backend and
+// The memory half of a KernelBackend on plain host memory, shared by the plain CPU backend and
 // the motion planner's CPU backend so that both hand out buffers the same way.
 #pragma once
 

@@ -1,4 +1,4 @@
-// The memory half of a KernelBackend on device memory and one CUDA stream, shared by part 1's
+// The memory half of a KernelBackend on device memory and one CUDA stream, shared by the plain
 // CUDA backend and the motion planner's CUDA backend: every copy and fill is ordered on the
 // backend's stream, uploads and downloads wait for it.
 #pragma once

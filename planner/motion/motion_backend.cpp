@@ -1,5 +1,5 @@
-// Profiler and the CPU motion backend (motion_backend.h): part 1's CPU launchers and the CPU
-// motion launchers on host memory, timed with steady_clock.
+// Profiler and the CPU motion backend (motion_backend.h): the cost kernels' CPU launchers and
+// the CPU motion launchers on host memory, timed with steady_clock.
 #include "planner/motion/motion_backend.h"
 
 #include <algorithm>

@@ -1,8 +1,8 @@
-// The backend the motion planner runs on: part 1's KernelBackend (the cost kernels) plus the
+// The backend the motion planner runs on: the KernelBackend (the cost kernels) plus the
 // motion kernels (L-BFGS, line search, smoothness), all on one stream, with a profiler that
 // times every kernel call per phase.
 //
-// The CUDA variant owns its stream and calls part 1's CUDA launchers (planner/cuda/
+// The CUDA variant owns its stream and calls the cost kernels' CUDA launchers (planner/cuda/
 // cuda_kernels.h) and the motion launchers on it, so the optimiser's kernels and the cost
 // kernels are ordered without host synchronisation. Timing: CUDA events around each call on
 // the GPU, steady_clock on the CPU; events are resolved only when the profile is taken.

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Open MPI's runtime for the GPU machine, which may not have it (issue 22, item 4): Debian's
+# Open MPI's runtime for the GPU machine, which may not have it: Debian's
 # Open MPI relocated under one prefix (mpirun, orted, the MCA plugins, help files, config) plus
 # every non-libc shared library it and the bundled vapr need, packed as .gpu_carry/openmpi.tar.xz
 # (about 12 MB). Carry .gpu_carry with the call; on the GPU machine:

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Several MPI ranks on one GPU (issue 22, item 4): needs .gpu_bundle (an MPI-enabled vapr) and
+# Several MPI ranks on one GPU: needs .gpu_bundle (an MPI-enabled vapr) and
 # .gpu_openmpi (scripts/gpu/bundle_openmpi.sh) unpacked in the repository root. In order, each
 # step skipped once BUDGET seconds (default 420) have passed:
 #   1. plan-bench, FP32, PROBLEMS problems (default 4) of every environment, one process and under

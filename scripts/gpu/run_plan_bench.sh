@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The motion planner's benchmark on the GPU machine (issue 5): `vapr plan-bench --backend cuda`
+# The motion planner's benchmark on the GPU machine: `vapr plan-bench --backend cuda`
 # on the MotionBenchMaker set at FP32 and FP16 storage, default seeds and the large setting
 # (2000 / 100), inside one device call (PLAN_BENCH_BUDGET seconds, default 540).
 #

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The VaPr search (issue 9) on the GPU machine, resumed from the committed state: plans only
+# The VaPr search on the GPU machine, resumed from the committed state: plans only
 # what reports/<gpu>/search_state.json does not hold yet, stops cleanly before SEARCH_BUDGET
 # seconds (default 540), and returns search.tar.gz (reports, state, configs, logs) in $OUT.
 # SEARCH_EVALS is one NSGA-II budget or several run in turn ("200 500"): all share the state

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Held-out check of the search's answers (issue 9): each environment's best configuration
+# Held-out check of the search's answers: each environment's best configuration
 # (CONFIG_DIR/<env>.yaml, found on the first 20 problems) planned on all 100 problems of its
 # environment beside FP32, in one plan-bench run per environment on this GPU (planner seed 1,
 # default seeds: the search's settings, so problems 0-19 repeat the search's evaluation).

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Trace capture on the GPU machine (issue 8), one device call (about 5 minutes):
+# Trace capture on the GPU machine, one device call (about 5 minutes):
 #   1. traces: default seeds, all eight environments, FP32 / FP16 / FP8 (E4M3) native storage,
 #      TRACE_PROBLEMS problems each (default 6), with tensor dumps of the FP32 runs;
 #   2. traces: the large setting (2000 / 100) for box_panda and table_pick_panda, 3 problems;
@@ -55,7 +55,7 @@ if command -v ncu > /dev/null; then
 else
   echo "ncu: not found" >> "$summary"
 fi
-# 6. The VaPr search (issue 9) in the time left, resumed from the committed state.
+# 6. The VaPr search in the time left, resumed from the committed state.
 search_budget=$(( ${CALL_BUDGET:-560} - $(elapsed) - 25 ))
 mkdir -p "$work/search"
 [[ -f reports/search/$tag/search_state.json ]] && cp reports/search/$tag/search_state.json "$work/search/"

@@ -96,7 +96,7 @@ INSTANTIATE_TEST_SUITE_P(
                       BadCall{"convert --format e4m3fn", "values is required"},
                       BadCall{"verify-formats --format e4m3fn:sr", "stochastic rounding is verified"},
                       BadCall{"verify-formats --threads 0 --format e2m1fn", "--threads 0: expected a whole number in [1, 1024]"},
-                      // Issue 15: each of these crashed, hung or ran on a silently wrong setting.
+                      // Each of these once crashed, hung or ran on a silently wrong setting.
                       BadCall{"verify-formats --exhaustive --threads 1000000000 --format e2m1fn",
                               "--threads 1000000000: expected a whole number in [1, 1024]"},
                       BadCall{"verify-formats --threads 1.5 --format e2m1fn", "--threads 1.5: expected a whole number"},
@@ -150,7 +150,7 @@ INSTANTIATE_TEST_SUITE_P(
                               "--confirm-problems 3: must be more than --problems 5"}));
 #endif
 
-// Issue 15: with M = 0 the kept bit is the hidden bit; 3 is a tie between 2 (code 2) and 4.
+// With M = 0 the kept bit is the hidden bit; 3 is a tie between 2 (code 2) and 4.
 TEST(Cli, ConvertRoundsNoMantissaTiesToTheEvenCode) {
   const CommandResult r = run("convert --format E2M0 --json 3");
   ASSERT_EQ(r.exit_code, 0) << r.out;

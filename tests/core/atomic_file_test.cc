@@ -44,7 +44,7 @@ TEST(AtomicFile, FailureKeepsTheEarlierResult) {
   EXPECT_EQ(read(dir / "out.txt"), "kept");
 }
 
-// Two runs on one state file: the second lock is refused with the file named (issue 15: two
+// Two runs on one state file: the second lock is refused with the file named (two
 // searches sharing one --state lost 49 of 50 evaluations). flock conflicts between two open
 // file descriptions even in one process, so one process can show it.
 TEST(AtomicFiles, AReportOfSeveralFilesLandsWholeOrNotAtAll) {
@@ -108,7 +108,7 @@ TEST(FileLock, RemovesTheTemporariesOfDeadRunsOnly) {
 }
 
 // A report folder is replaced whole: a failing writer leaves the earlier folder as it was, and
-// a killed run's temporary folder is removed by the next run (issue 15: simulate --out mixed
+// a killed run's temporary folder is removed by the next run (simulate --out once mixed
 // new and old files after a kill -9).
 TEST(AtomicDirectory, ReplacesWholeOrNotAtAll) {
   const auto base = std::filesystem::temp_directory_path() / ("vapr_dir_test_" + std::to_string(::getpid()));

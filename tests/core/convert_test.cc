@@ -110,7 +110,7 @@ TEST(Encode, TowardZeroTruncates) {
 }
 
 // With M = 0 the kept bit is the hidden bit, so "even" is the exponent field's parity. Every
-// tie between two adjacent finite codes goes to the even one (issue 15: E2M0 rounded 3 to 4).
+// tie between two adjacent finite codes goes to the even one (E2M0 once rounded 3 to 4).
 TEST(Encode, NoMantissaFormatsBreakTiesToTheEvenCode) {
   EXPECT_EQ(enc(3.0f, "E2M0"), 0x2u);  // 3 lies between 2 (code 2) and 4 (code 3)
   EXPECT_EQ(enc(6.0f, "E3M0"), 0x6u);  // between 4 (code 5) and 8 (code 6)

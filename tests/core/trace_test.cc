@@ -65,7 +65,7 @@ TEST(Trace, FoldingAveragesTheNonzeroFraction) {
 }
 
 // Two records of 2^32 - 1 calls each cannot fold into one 32-bit repeat: they stay apart
-// (issue 15: they folded to 4294967294).
+// (they once folded to 4294967294).
 TEST(Trace, FoldingNeverOverflowsTheRepeatCount) {
   Trace t;
   for (int i = 0; i < 2; ++i) {

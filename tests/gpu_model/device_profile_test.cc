@@ -112,7 +112,7 @@ TEST_F(BadProfile, NonPositiveAndNonFinite) {
   expect_error(replace(good(), "{value: 68,", "{value: .nan,"), "key 'sms.value': .nan is not");
   expect_error(replace(good(), "{value: 68,", "{value: many,"), "key 'sms.value': 'many' is not a number");
 }
-// Issue 15: values that loaded and gave "inf ms" or a simulation that never ended.
+// Values that once loaded and gave "inf ms" or a simulation that never ended.
 TEST_F(BadProfile, ImplausibleValues) {
   expect_error(replace(good(), "{value: 68,", "{value: 0.5,"), "key 'sms.value': 0.5 is not a finite whole number in [1, 1024]");
   const std::string text = good();

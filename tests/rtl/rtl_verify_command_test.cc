@@ -107,7 +107,7 @@ TEST(RtlVerifyCommand, ExhaustiveShardRunsAndResumes) {
   std::filesystem::remove(report.string() + ".md");
 }
 
-// Issue 15: a run on another format kept only its own entries and deleted the first format's
+// A run on another format once kept only its own entries and deleted the first format's
 // progress; a hostile state file was read as 1.8e19 inputs, or crashed on wrong JSON types.
 TEST(RtlVerifyCommand, StateOfOtherFormatsIsKeptAndBadFieldsAreRefused) {
   const std::filesystem::path state = temp_path("merge_state.json");

@@ -1,5 +1,6 @@
-// The CUDA motion backend (motion_backend.h): device memory on its own stream, part 1's CUDA
-// launchers and the motion launchers on that stream, timed with CUDA events from a pool.
+// The CUDA motion backend (motion_backend.h): device memory on its own stream, the cost
+// kernels' CUDA launchers and the motion launchers on that stream, timed with CUDA events
+// from a pool.
 #include <cuda_runtime_api.h>
 
 #include "planner/cuda/cuda_check.h"

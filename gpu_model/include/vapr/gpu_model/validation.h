@@ -1,4 +1,4 @@
-// The model's validation against real GPU runs (issue 8, `vapr validate-model`).
+// The model's validation against real GPU runs (`vapr validate-model`).
 //
 // Native storage paths: the model, calibrated on an FP32 trace, predicts every kernel under
 // FP16 (or FP8) storage of all five tensors with the conversion in SM instructions (today's

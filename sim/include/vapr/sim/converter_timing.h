@@ -1,6 +1,6 @@
 // Converter timing tables: per converter configuration, what the SystemC model measured
 // (latency, sustained throughput, stall cycles, bytes moved versus FP32), written as JSON of
-// schema vapr.converter-timing/1 for gpu_model/ (issue 8). sim/README.md documents the schema.
+// schema vapr.converter-timing/1 for gpu_model/. sim/README.md documents the schema.
 #pragma once
 
 #include <string>

@@ -1,5 +1,5 @@
 // Configuration and results of the SystemC cycle-level model of converter units in one SM's
-// memory path (issue 6), as plain C++: no SystemC header is included here, so C++20 clients
+// memory path, as plain C++: no SystemC header is included here, so C++20 clients
 // (the CLI, gpu_model/) use the model without seeing SystemC.
 //
 // Each run elaborates a fresh SystemC model in a child process (SystemC allows one
@@ -39,7 +39,7 @@ struct ConverterConfig {
 };
 
 /// The synthetic stream driver: a tensor of `elements` FP32 values walked sequentially,
-/// split into contiguous chunks, one per warp. (Trace-driven runs, issue 8, plug in as
+/// split into contiguous chunks, one per warp. (Trace-driven runs plug in as
 /// another driver of the same warp programs.)
 struct StreamConfig {
   uint64_t elements = 1u << 18;

@@ -1,4 +1,4 @@
-// What the converters cost an SM, a die and a power budget (issue 20, item 3): the measured
+// What the converters cost an SM, a die and a power budget: the measured
 // area and power of the fixed units (power.json, schema vapr.power/1) and the configurable
 // unit (area_latency.json), times the converters one SM needs to keep up with its load/store
 // path (the SystemC model's unit lanes and sustained values per cycle), against each device

@@ -1,4 +1,4 @@
-// The full area/latency sweep of issue 7 and the figures derived from it: which units,
+// The full area/latency sweep and the figures derived from it: which units,
 // formats and libraries are synthesised, the pipeline depth each target clock needs, the
 // configurable unit beside the fixed ones, and the cost at GPU scale.
 #pragma once
@@ -39,7 +39,7 @@ inline constexpr std::array<GpuDie, 2> kGpuDies = {{
     {"TU102 (RTX 2080 Ti)", "TSMC 12 nm FFN", 12, 754, 72},
     {"GH100 (H100)", "TSMC 4N", 5, 814, 144}}};
 
-/// The representative formats of issue 7.
+/// The representative formats: the OCP FP4/FP6/FP8 elements, E5M4 and the FP16/BF16 splits.
 inline constexpr std::array<const char*, 7> kRepresentative = {"E2M1", "E3M2", "E4M3", "E5M2",
                                                                "E5M4", "E5M10", "E8M7"};
 
