@@ -14,6 +14,7 @@
 #include "Vvapr_verif_wave_top.h"
 #include "verilated.h"
 #include "verilated_fst_c.h"
+#include "vapr/core/block_convert.h"
 #include "vapr/core/error.h"
 #include "vapr/core/format_name.h"
 
@@ -386,27 +387,21 @@ BlockModel::QuantOutputs BlockModel::quant_outputs(int unit) {
   o.in_ready = (top.quant_ready_o >> unit) & 1;
   o.out_valid = (top.quant_out_valid_o >> unit) & 1;
   o.busy = (top.quant_busy_o >> unit) & 1;
-  uint32_t words[8];
-  for (int w = 0; w < 8; ++w) words[w] = top.codes_o[8 * unit + w];
-  const int width = units()[unit].format.element.width();
-  for (int i = 0; i < kBlockSize; ++i) o.codes[i] = bits_of(words, width * i, width);
-  for (int b = 0; b < 32; ++b) o.packed[b] = static_cast<uint8_t>(words[b / 4] >> (8 * (b % 4)));
+  // The unit's packed element stream, little-endian words; core reads the codes out of it.
+  for (int b = 0; b < 32; ++b) o.packed[b] = static_cast<uint8_t>(top.codes_o[8 * unit + b / 4] >> (8 * (b % 4)));
+  core::unpack_block_elements(o.packed.data(), kBlockSize, 0, units()[unit].format.element, o.codes.data());
   o.scale = static_cast<uint32_t>((top.scales_o >> (8 * unit)) & 0xFFu);
   return o;
 }
 
 void BlockModel::set_dequant_inputs(int unit, const DequantInputs& in) {
   Vvapr_verif_block_top& top = *impl_->top;
-  const int width = units()[unit].format.element.width();
-  uint32_t words[8] = {};
-  for (int i = 0; i < kBlockSize; ++i) {
-    const uint64_t code = in.codes[i] & ((1u << width) - 1u);
-    const int lsb = width * i;
-    const uint64_t shifted = code << (lsb % 32);
-    words[lsb / 32] |= static_cast<uint32_t>(shifted);
-    if ((lsb % 32) + width > 32) words[lsb / 32 + 1] |= static_cast<uint32_t>(shifted >> 32);
-  }
-  for (int w = 0; w < 8; ++w) top.codes_i[w] = words[w];
+  // Packed by core as the tensor stores them (codes masked to the element's width).
+  uint8_t bytes[32] = {};
+  core::pack_block_elements(in.codes.data(), kBlockSize, 0, units()[unit].format.element, bytes);
+  for (int w = 0; w < 8; ++w)
+    top.codes_i[w] = static_cast<uint32_t>(bytes[4 * w]) | static_cast<uint32_t>(bytes[4 * w + 1]) << 8 |
+                     static_cast<uint32_t>(bytes[4 * w + 2]) << 16 | static_cast<uint32_t>(bytes[4 * w + 3]) << 24;
   top.scale_i = static_cast<uint8_t>(in.scale);
   top.dequant_valid_i = with_bit(top.dequant_valid_i, unit, in.in_valid);
   top.dequant_out_ready_i = with_bit(top.dequant_out_ready_i, unit, in.out_ready);
