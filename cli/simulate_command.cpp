@@ -25,6 +25,7 @@
 #include "cli/commands.h"
 #include "cli/model_options.h"
 #include "cli/options.h"
+#include "vapr/core/plot.h"
 #include "vapr/core/atomic_file.h"
 #include "vapr/core/error.h"
 #include "vapr/core/precision_config.h"
@@ -261,7 +262,7 @@ void run_simulate(const SimulateArgs& a, const std::string& command) {
   const gpu_model::SimulationResult result = gpu_model::simulate(std::move(in), progress);
   gpu_model::SimulationReportOptions ro;
   const fs::path out_dir = a.out.empty() ? default_output_dir("simulate") : fs::path(a.out);
-  ro.gnuplot = gpu_model::find_gnuplot();
+  ro.gnuplot = find_gnuplot();
   ro.command = command;
   ro.path_base = root;
   // The folder is written whole or not at all: a killed run leaves the earlier report intact.

@@ -15,6 +15,7 @@ add_library(vapr_core STATIC
   src/document.cpp
   src/json_fields.cpp
   src/number.cpp
+  src/plot.cpp
   src/provenance.cpp
   src/trace.cpp)
 add_library(vapr::core ALIAS vapr_core)

@@ -16,6 +16,7 @@
 #include "vapr/core/atomic_file.h"
 #include "vapr/core/error.h"
 #include "vapr/core/format_name.h"
+#include "vapr/core/plot.h"
 #include "vapr/core/pack.h"
 #include "vapr/core/provenance.h"
 
@@ -108,28 +109,14 @@ double bytes_in(double elements, const core::PrecisionConfig& config, core::Tens
 
 // ---- gnuplot ---------------------------------------------------------------------------------
 
-// Runs `name`.gp in the output folder; the script writes `outfile` (default name.png), which
-// is given a temporary name here and renamed, so a PNG is never half-written either.
+// Runs `name`.gp in the output folder into `name`.png (core/plot.h: never half-written).
 void run_gnuplot(const SimulationReportOptions& o, const std::string& name, SimulationReportFiles& files) {
   if (o.gnuplot.empty()) return;
-  const fs::path png = o.out_dir / (name + ".png");
-  const fs::path tmp = o.out_dir / (name + ".png.tmp");
-  const fs::path log = o.out_dir / (name + ".gnuplot.log");
-  const std::string cmd = fmt::format("cd '{}' && '{}' -e \"outfile='{}'\" '{}.gp' > '{}' 2>&1", o.out_dir.string(),
-                                      o.gnuplot, tmp.filename().string(), name, log.filename().string());
-  std::error_code ec;
-  if (std::system(cmd.c_str()) != 0 || !fs::exists(tmp)) {
-    files.notes.push_back(fmt::format("gnuplot failed on {}.gp; see {} in the report folder", name, log.filename().string()));
-    fs::remove(tmp, ec);
+  if (!vapr::run_gnuplot(o.out_dir, o.gnuplot, name, "png")) {
+    files.notes.push_back(fmt::format("gnuplot failed on {}.gp; see {}.gnuplot.log in the report folder", name, name));
     return;
   }
-  fs::rename(tmp, png, ec);
-  if (ec) {
-    files.notes.push_back(fmt::format("cannot rename {} to {}: {}", tmp.string(), png.string(), ec.message()));
-    return;
-  }
-  fs::remove(log, ec);
-  files.written.push_back(png);
+  files.written.push_back(o.out_dir / (name + ".png"));
 }
 
 // Writes out_dir/name atomically and lists it among the written files.
@@ -150,9 +137,8 @@ std::string gp_header(const std::string& name, int width, int height) {
   return fmt::format(
       "# gnuplot {0}.gp -> {0}.png (written by vapr simulate; `gnuplot -e \"outfile='x.png'\" {0}.gp` "
       "names another output)\n"
-      "if (!exists(\"outfile\")) outfile = '{0}.png'\n"
-      "set terminal pngcairo size {1},{2} noenhanced font ',10'\nset output outfile\n",
-      name, width, height);
+      "set terminal pngcairo size {1},{2} noenhanced font ',10'\n{3}",
+      name, width, height, vapr::gnuplot_output(name + ".png"));
 }
 
 // ---- speedups --------------------------------------------------------------------------------
@@ -814,21 +800,6 @@ Json result_json(const SimulationResult& r, const SimulationReportOptions& o, co
 }
 
 }  // namespace
-
-std::string find_gnuplot() {
-  const char* path = std::getenv("PATH");
-  if (!path) return "";
-  std::string_view rest(path);
-  while (!rest.empty()) {
-    const size_t colon = rest.find(':');
-    const std::string_view dir = rest.substr(0, colon);
-    rest = colon == std::string_view::npos ? std::string_view() : rest.substr(colon + 1);
-    if (dir.empty()) continue;
-    const fs::path candidate = fs::path(dir) / "gnuplot";
-    if (::access(candidate.c_str(), X_OK) == 0) return candidate.string();
-  }
-  return "";
-}
 
 SimulationReportFiles write_simulation_report(const SimulationResult& r, const SimulationReportOptions& o) {
   SimulationReportFiles files;

@@ -20,6 +20,7 @@
 #include "vapr/core/atomic_file.h"
 #include "vapr/core/data_dir.h"
 #include "vapr/core/error.h"
+#include "vapr/core/plot.h"
 #include "vapr/core/precision_config.h"
 #include "vapr/core/provenance.h"
 #include "vapr/core/trace.h"
@@ -598,7 +599,7 @@ void write_bench_outputs(const BenchReport& report, const BenchOptions& o) {
   write_file_atomically(pre + "_times.dat", dat.str());
   const std::string base = o.out_prefix.filename().string();
   gp << "# gnuplot " << base << "_times.gp  ->  " << base << "_times.png\n"
-     << "set terminal pngcairo size 900,600\nset output '" << base << "_times.png'\n"
+     << "set terminal pngcairo size 900,600\n" << gnuplot_output(base + "_times.png")
      << "set logscale x\nset xlabel 'planning time (ms)'\nset ylabel 'fraction of problems'\nset key bottom right\n"
      << "set title 'plan-bench: " << report.device << "'\nplot ";
   for (size_t i = 0; i < runs.size(); ++i)

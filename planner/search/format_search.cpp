@@ -18,6 +18,7 @@
 #include "vapr/core/data_dir.h"
 #include "vapr/core/error.h"
 #include "vapr/core/format_name.h"
+#include "vapr/core/plot.h"
 #include "vapr/core/provenance.h"
 #include "vapr/generated/planner_hash.h"
 #include "vapr/gpu_model/converter_timing.h"
@@ -675,16 +676,15 @@ void write_search_outputs(const SearchReport& report, const SearchOptions& o) {
       dat << fmt::format("{} {:.3f} {}\n", total_bits(g), 100.0 * success_drop(ev, e.baseline) / ev.problems, genome_key(g));
     write_file_atomically(base + "_pareto.dat", dat.str());
     gp << "# gnuplot " << e.env << "_pareto.gp  ->  " << e.env << "_pareto.png\n"
-       << "set terminal pngcairo size 900,600\nset output '" << e.env << "_pareto.png'\n"
+       << "set terminal pngcairo size 900,600\n" << gnuplot_output(e.env + "_pareto.png")
        << "set xlabel 'total bits of the five tensors'\nset ylabel 'success drop below FP32 (% of problems)'\n"
        << "set key top right\nset grid\nset title 'vapr search: " << e.env << " (" << report.device << ")' noenhanced\n"
        << "plot '" << e.env << "_pareto.dat' index 0 using 1:2 with points pt 7 ps 0.6 title 'evaluated', '" << e.env
        << "_pareto.dat' index 1 using 1:2 with linespoints lw 2 pt 5 title 'Pareto front'\n";
     write_file_atomically(base + "_pareto.gp", gp.str());
-    if (std::system("command -v gnuplot >/dev/null 2>&1") == 0) {
-      const std::string cmd = fmt::format("cd '{}' && gnuplot '{}_pareto.gp' 2>/dev/null", o.out_dir.string(), e.env);
-      if (std::system(cmd.c_str()) != 0 && o.progress) std::cerr << "[" << e.env << "] gnuplot failed; .gp and .dat kept\n";
-    }
+    if (const std::string gnuplot = find_gnuplot();
+        !gnuplot.empty() && !run_gnuplot(o.out_dir, gnuplot, e.env + "_pareto", "png") && o.progress)
+      std::cerr << "[" << e.env << "] gnuplot failed; .gp, .dat and .gnuplot.log kept\n";
     write_file_atomically(config_dir / (e.env + ".yaml"),
                           precision_yaml(e.best, "search-" + e.env,
                                          fmt::format("vapr search: {}, fewest bits with no success drop ({}/{} as FP32, "

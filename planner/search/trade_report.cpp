@@ -10,6 +10,7 @@
 #include "planner/search/search_space.h"
 #include "vapr/core/atomic_file.h"
 #include "vapr/core/error.h"
+#include "vapr/core/plot.h"
 #include "vapr/core/provenance.h"
 #include "vapr/core/document.h"
 #include "vapr/core/trace.h"
@@ -217,13 +218,9 @@ void write_trade_report(const TradeReport& r, const fs::path& out, const std::st
                           {out / "trade.json", j.dump(1) + "\n"},
                           {out / "trade_pareto.dat", dat},
                           {out / "trade_pareto.gp", gp}});
-  const std::string gnuplot = gpu_model::find_gnuplot();
-  if (!gnuplot.empty()) {
-    const std::string cmd = fmt::format("cd '{}' && '{}' -e \"outfile='trade_pareto.png.tmp'\" trade_pareto.gp "
-                                        "> /dev/null 2>&1 && mv trade_pareto.png.tmp trade_pareto.png",
-                                        out.string(), gnuplot);
-    if (std::system(cmd.c_str()) != 0) fmt::print(stderr, "vapr trade: gnuplot failed; trade_pareto.gp and .dat kept\n");
-  }
+  const std::string gnuplot = find_gnuplot();
+  if (!gnuplot.empty() && !run_gnuplot(out, gnuplot, "trade_pareto", "png"))
+    fmt::print(stderr, "vapr trade: gnuplot failed; trade_pareto.gp, .dat and .gnuplot.log kept\n");
 }
 
 }  // namespace vapr::planner::search

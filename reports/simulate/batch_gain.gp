@@ -1,6 +1,6 @@
 # gnuplot batch_gain.gp -> batch_gain.png (written by vapr simulate; `gnuplot -e "outfile='x.png'" batch_gain.gp` names another output)
-if (!exists("outfile")) outfile = 'batch_gain.png'
 set terminal pngcairo size 1100,480 noenhanced font ',10'
+if (!exists("outfile")) outfile = 'batch_gain.png'
 set output outfile
 set multiplot layout 1,1
 set logscale x

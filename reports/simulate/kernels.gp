@@ -1,6 +1,6 @@
 # gnuplot kernels.gp -> kernels.png (written by vapr simulate; `gnuplot -e "outfile='x.png'" kernels.gp` names another output)
-if (!exists("outfile")) outfile = 'kernels.png'
 set terminal pngcairo size 1520,2300 noenhanced font ',10'
+if (!exists("outfile")) outfile = 'kernels.png'
 set output outfile
 set multiplot layout 5,2
 set style fill solid 0.8 border -1

@@ -1,6 +1,6 @@
 # gnuplot speedups.gp -> speedups.png (written by vapr simulate; `gnuplot -e "outfile='x.png'" speedups.gp` names another output)
-if (!exists("outfile")) outfile = 'speedups.png'
 set terminal pngcairo size 1100,420 noenhanced font ',10'
+if (!exists("outfile")) outfile = 'speedups.png'
 set output outfile
 set multiplot layout 1,1
 set style data histograms

@@ -1,6 +1,6 @@
 # gnuplot tensor_sizes.gp -> tensor_sizes.png (written by vapr simulate; `gnuplot -e "outfile='x.png'" tensor_sizes.gp` names another output)
-if (!exists("outfile")) outfile = 'tensor_sizes.png'
 set terminal pngcairo size 1200,800 noenhanced font ',10'
+if (!exists("outfile")) outfile = 'tensor_sizes.png'
 set output outfile
 set logscale xy
 set xlabel 'seeds of the phase (IK: ik_seeds, trajopt: to_seeds)'

@@ -1,5 +1,6 @@
 set terminal svg size 800,500 dynamic font 'sans,11'
-set output 'fixed_vs_configurable.svg'
+if (!exists("outfile")) outfile = 'fixed_vs_configurable.svg'
+set output outfile
 set title 'ASAP7: one configurable unit vs the fixed units it replaces'
 set ylabel 'area (um^2)'
 set style data histograms

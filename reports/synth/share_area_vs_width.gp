@@ -1,5 +1,6 @@
 set terminal svg size 900,520 dynamic font 'sans,11'
-set output 'share_area_vs_width.svg'
+if (!exists("outfile")) outfile = 'share_area_vs_width.svg'
+set output outfile
 set title 'ASAP7 converters (encoder + decoder per lane) as a share of the die'
 set termoption noenhanced
 set ylabel '% of die area'

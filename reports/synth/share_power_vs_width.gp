@@ -1,5 +1,6 @@
 set terminal svg size 900,520 dynamic font 'sans,11'
-set output 'share_power_vs_width.svg'
+if (!exists("outfile")) outfile = 'share_power_vs_width.svg'
+set output outfile
 set title 'ASAP7 encoders at full store rate as a share of the power budget'
 set termoption noenhanced
 set ylabel '% of board / module power'

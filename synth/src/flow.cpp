@@ -25,6 +25,7 @@
 
 #include "vapr/core/atomic_file.h"
 #include "vapr/core/error.h"
+#include "vapr/core/plot.h"
 
 #ifndef VAPR_YOSYS_PROGRAM
 #define VAPR_YOSYS_PROGRAM "yosys"
@@ -185,11 +186,7 @@ std::string section(const std::string& log, const std::string& name) {
 bool run_gnuplot(const fs::path& dir, const std::string& gnuplot, const std::string& name,
                  const std::string& script) {
   write_file_atomically(dir / (name + ".gp"), script);
-  const std::string cmd =
-      fmt::format("cd {} && {} '{}.gp' > '{}.gnuplot.log' 2>&1", quote(dir), quote(gnuplot), name, name);
-  if (std::system(cmd.c_str()) != 0) return false;
-  fs::remove(dir / (name + ".gnuplot.log"));
-  return true;
+  return vapr::run_gnuplot(dir, gnuplot, name, "svg");
 }
 
 }  // namespace detail

@@ -15,6 +15,7 @@
 #include "vapr/core/atomic_file.h"
 #include "vapr/core/error.h"
 #include "vapr/core/format_name.h"
+#include "vapr/core/plot.h"
 
 namespace vapr::synth {
 namespace fs = std::filesystem;
@@ -331,12 +332,12 @@ std::string write_reports(const SweepResult& s, const ReportOptions& o) {
     const std::string common = "set terminal svg size 800,500 dynamic font 'sans,11'\nset grid\nset key top left\n"
                                "set xlabel 'code width (bits)'\n";
     run_gnuplot(o, "area_vs_width",
-                common + "set output 'area_vs_width.svg'\nset title 'ASAP7 converter area vs width (Yosys+ABC)'\n"
+                common + vapr::gnuplot_output("area_vs_width.svg") + "set title 'ASAP7 converter area vs width (Yosys+ABC)'\n"
                          "set ylabel 'area (um^2)'\nplot 'asap7_units.dat' using ($1==0?$2:1/0):3 with points pt 7 "
                          "title 'encode FP32->FPn', '' using ($1==1?$2:1/0):3 with points pt 5 title 'decode FPn->FP32'\n",
                 notes);
     run_gnuplot(o, "delay_vs_width",
-                common + "set output 'delay_vs_width.svg'\nset title 'ASAP7 converter delay vs width (OpenSTA)'\n"
+                common + vapr::gnuplot_output("delay_vs_width.svg") + "set title 'ASAP7 converter delay vs width (OpenSTA)'\n"
                          "set ylabel 'critical path (ps)'\nplot 'asap7_units.dat' using ($1==0?$2:1/0):4 with points "
                          "pt 7 title 'encode', '' using ($1==1?$2:1/0):4 with points pt 5 title 'decode'\n",
                 notes);
@@ -352,7 +353,7 @@ std::string write_reports(const SweepResult& s, const ReportOptions& o) {
                              fmt::format("# design area_um2\n\"fixed sum\" {:.4f}\n\"configurable\" {:.4f}\n",
                                          fixed_sum, multi->result.area_um2)}});
     run_gnuplot(o, "fixed_vs_configurable",
-                "set terminal svg size 800,500 dynamic font 'sans,11'\nset output 'fixed_vs_configurable.svg'\n"
+                "set terminal svg size 800,500 dynamic font 'sans,11'\n" + vapr::gnuplot_output("fixed_vs_configurable.svg") +
                 "set title 'ASAP7: one configurable unit vs the fixed units it replaces'\nset ylabel 'area (um^2)'\n"
                 "set style data histograms\nset style histogram rowstacked\nset style fill solid 0.7 border -1\n"
                 "set boxwidth 0.6\nset key top left\nset grid y\n"

@@ -15,6 +15,7 @@
 #include "vapr/core/error.h"
 #include "vapr/core/format_name.h"
 #include "vapr/core/json_fields.h"
+#include "vapr/core/plot.h"
 #include "vapr/core/provenance.h"
 #include "vapr/synth/sweep.h"
 
@@ -332,10 +333,10 @@ void write_share_report(const ShareInputs& in, const fs::path& dir, const fs::pa
       return std::string();
     write_file_atomically(plot_dir / (name + ".dat"), data(devices, area));
     std::string script = fmt::format(
-        "set terminal svg size 900,520 dynamic font 'sans,11'\nset output '{0}.svg'\nset title '{1}'\n"
+        "set terminal svg size 900,520 dynamic font 'sans,11'\n{3}set title '{1}'\n"
         "set termoption noenhanced\nset ylabel '{2}'\nset xlabel 'format (bits)'\nset logscale y\nset grid\nset key outside right\n"
         "set xtics rotate by -30\nplot ",
-        name, title, ylabel);
+        name, title, ylabel, vapr::gnuplot_output(name + ".svg"));
     int column = 2;
     for (const ShareDevice* d : devices)
       script += fmt::format("'{}.dat' using 0:{}:xtic(1) with linespoints title '{}', ", name, column++, d->name);

@@ -13,6 +13,7 @@
 
 #include "vapr/core/error.h"
 #include "vapr/core/format_name.h"
+#include "vapr/core/plot.h"
 #include "vapr/gpu_model/simulation_report.h"
 
 namespace vapr::gpu_model {
@@ -341,7 +342,7 @@ TEST(Simulation, PlotsFollowWhetherGnuplotIsInstalled) {
   const SimulationResult r = simulate(inputs({all("fp16_all", "fp16")}));
   SimulationReportOptions o;
   o.out_dir = temp_dir() / "simulate_report_gnuplot";
-  o.gnuplot = find_gnuplot();
+  o.gnuplot = vapr::find_gnuplot();
   const SimulationReportFiles files = write_simulation_report(r, o);
   for (const char* png : {"speedups.png", "kernels.png", "tensor_sizes.png"}) {
     EXPECT_EQ(fs::exists(o.out_dir / png), !o.gnuplot.empty()) << png;

@@ -142,10 +142,10 @@ TEST(Mpi, PlanBenchOnTwoRanksWritesTheReportOfOneProcess) {
 
   // One table on stdout and progress lines of rank 0's share only (positions 0, 2, 4 of six).
   EXPECT_EQ(count(two.out, "# plan-bench:"), 1u) << two.out;
-  EXPECT_EQ(count(two.out, "/3 "), 3u) << two.out;
-  EXPECT_EQ(count(two.out, "/6 "), 0u) << two.out;
+  EXPECT_EQ(count(two.out, " of 3, "), 3u) << two.out;
+  EXPECT_EQ(count(two.out, " of 6, "), 0u) << two.out;
   EXPECT_NE(two.out.find("Planned by 2 MPI ranks"), std::string::npos) << two.out;
-  EXPECT_EQ(count(alone.out, "/6 "), 6u) << alone.out;
+  EXPECT_EQ(count(alone.out, " of 6, "), 6u) << alone.out;
   fs::remove_all(dir);
 }
 

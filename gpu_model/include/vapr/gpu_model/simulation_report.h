@@ -48,7 +48,4 @@ SimulationReportFiles write_simulation_report(const SimulationResult& result, co
 /// seed setting, whole run and per phase.
 std::string simulation_summary(const SimulationResult& result);
 
-/// The gnuplot executable on PATH, or "" when there is none.
-std::string find_gnuplot();
-
 }  // namespace vapr::gpu_model
