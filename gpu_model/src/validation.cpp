@@ -7,12 +7,14 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <tuple>
 
 #include "vapr/core/catalog.h"
 #include "vapr/core/document.h"
-#include "vapr/core/number.h"
 #include "vapr/core/error.h"
+#include "vapr/core/kernels.h"
+#include "vapr/core/number.h"
 #include "vapr/gpu_model/simulation.h"
 
 namespace vapr::gpu_model {
@@ -199,16 +201,8 @@ std::vector<std::string> csv_fields(const std::string& line) {
 std::string trace_kernel_name(const std::string& ncu_name) {
   std::string id = ncu_name.substr(0, ncu_name.find('('));
   if (const size_t colon = id.rfind("::"); colon != std::string::npos) id = id.substr(colon + 2);
-  static const std::map<std::string, std::string> names = {
-      {"fk_kernel", "forward_kinematics"},   {"world_kernel", "world_collision"},
-      {"swept_kernel", "swept_collision"},   {"self_kernel", "self_collision"},
-      {"gradient_sum_kernel", "gradient_sum"}, {"pose_kernel", "pose_cost"},
-      {"limit_kernel", "limit_cost"},        {"backward_kernel", "backward_kinematics"},
-      {"direction_kernel", "lbfgs_direction"}, {"candidates_kernel", "lbfgs_candidates"},
-      {"smoothness_kernel", "smoothness"},   {"reduce_kernel", "candidate_reduce"},
-      {"select_kernel", "line_search_select"}};
-  const auto it = names.find(id);
-  return it == names.end() ? id : it->second;
+  const std::optional<core::Kernel> kernel = core::kernel_of_cuda_function(id);
+  return kernel ? core::kernel_name(*kernel) : id;
 }
 
 }  // namespace

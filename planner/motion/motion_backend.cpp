@@ -9,6 +9,7 @@
 #include "planner/cpu/cpu_kernels.h"
 #include "planner/cpu/host_memory.h"
 #include "vapr/core/error.h"
+#include "vapr/core/kernels.h"
 
 namespace vapr::planner::motion {
 
@@ -62,13 +63,13 @@ struct TensorUse {
 std::vector<TensorUse> tensor_uses(std::string_view kernel, core::Tensor world) {
   using core::Access;
   using T = core::Tensor;
-  if (kernel == "forward_kinematics") return {{T::kOutSpheres, Access::kWrite}};
-  if (kernel == "world_collision") return {{T::kOutSpheres, Access::kRead}, {T::kClosestPt, Access::kWrite}};
-  if (kernel == "swept_collision") return {{T::kOutSpheres, Access::kRead}, {T::kClosestPtSwept, Access::kWrite}};
-  if (kernel == "self_collision") return {{T::kOutSpheres, Access::kRead}, {T::kOutVec, Access::kWrite}};
-  if (kernel == "gradient_sum")
+  if (kernel == core::kernel_name(core::Kernel::kForwardKinematics)) return {{T::kOutSpheres, Access::kWrite}};
+  if (kernel == core::kernel_name(core::Kernel::kWorldCollision)) return {{T::kOutSpheres, Access::kRead}, {T::kClosestPt, Access::kWrite}};
+  if (kernel == core::kernel_name(core::Kernel::kSweptCollision)) return {{T::kOutSpheres, Access::kRead}, {T::kClosestPtSwept, Access::kWrite}};
+  if (kernel == core::kernel_name(core::Kernel::kSelfCollision)) return {{T::kOutSpheres, Access::kRead}, {T::kOutVec, Access::kWrite}};
+  if (kernel == core::kernel_name(core::Kernel::kGradientSum))
     return {{world, Access::kRead}, {T::kOutVec, Access::kRead}, {T::kGradOutSpheres, Access::kWrite}};
-  if (kernel == "backward_kinematics") return {{T::kGradOutSpheres, Access::kRead}};
+  if (kernel == core::kernel_name(core::Kernel::kBackwardKinematics)) return {{T::kGradOutSpheres, Access::kRead}};
   return {};
 }
 
@@ -95,18 +96,18 @@ core::KernelInvocation Profiler::describe(const char* kernel, const KernelCall& 
   const uint64_t dof = static_cast<uint64_t>(ctx.model.dof);
   const uint64_t frames = items * (dof + 1) * sizeof(Transform);
   const std::string_view name(kernel);
-  if (name == "forward_kinematics") {
+  if (name == core::kernel_name(core::Kernel::kForwardKinematics)) {
     k.other_read_bytes = items * dof * 4;
     k.other_write_bytes = frames;
-  } else if (name == "gradient_sum") {
+  } else if (name == core::kernel_name(core::Kernel::kGradientSum)) {
     k.other_write_bytes = items * 4;
-  } else if (name == "pose_cost") {
+  } else if (name == core::kernel_name(core::Kernel::kPoseCost)) {
     k.other_read_bytes = items * sizeof(Transform);
     k.other_write_bytes = items * (1 + 6) * 4;
-  } else if (name == "limit_cost") {
+  } else if (name == core::kernel_name(core::Kernel::kLimitCost)) {
     k.other_read_bytes = items * dof * 4;
     k.other_write_bytes = items * (1 + dof) * 4;
-  } else if (name == "backward_kinematics") {
+  } else if (name == core::kernel_name(core::Kernel::kBackwardKinematics)) {
     k.other_read_bytes = frames + (call.pose_grad ? items * 6 * 4 : 0) + (call.accumulate ? items * dof * 4 : 0);
     k.other_write_bytes = items * dof * 4;
   }
@@ -189,60 +190,60 @@ class CpuMotionBackend final : public planner::cpu::HostMemory<MotionBackend> {
   std::string name() const override { return "cpu"; }
 
   void forward_kinematics(const KernelContext& ctx, const float* q, Transform* poses) override {
-    KernelScope t(profiler_, "forward_kinematics", KernelCall::cost(ctx));
+    KernelScope t(profiler_, core::kernel_name(core::Kernel::kForwardKinematics), KernelCall::cost(ctx));
     planner::cpu::forward_kinematics(ctx, q, poses);
   }
   void world_collision(const KernelContext& ctx, WorldView world, const CollisionParams& p) override {
-    KernelScope t(profiler_, "world_collision", KernelCall::cost(ctx));
+    KernelScope t(profiler_, core::kernel_name(core::Kernel::kWorldCollision), KernelCall::cost(ctx));
     planner::cpu::world_collision(ctx, world, p);
   }
   void swept_collision(const KernelContext& ctx, WorldView world, const CollisionParams& p) override {
-    KernelScope t(profiler_, "swept_collision", KernelCall::cost(ctx));
+    KernelScope t(profiler_, core::kernel_name(core::Kernel::kSweptCollision), KernelCall::cost(ctx));
     planner::cpu::swept_collision(ctx, world, p);
   }
   void self_collision(const KernelContext& ctx, const SelfCollisionParams& p) override {
-    KernelScope t(profiler_, "self_collision", KernelCall::cost(ctx));
+    KernelScope t(profiler_, core::kernel_name(core::Kernel::kSelfCollision), KernelCall::cost(ctx));
     planner::cpu::self_collision(ctx, p);
   }
   void gradient_sum(const KernelContext& ctx, core::Tensor world, float* sphere_cost) override {
-    KernelScope t(profiler_, "gradient_sum", KernelCall::cost(ctx, world));
+    KernelScope t(profiler_, core::kernel_name(core::Kernel::kGradientSum), KernelCall::cost(ctx, world));
     planner::cpu::gradient_sum(ctx, world, sphere_cost);
   }
   void pose_cost(const KernelContext& ctx, const Transform* poses, const PoseParams& p, float* cost,
                  float* grad) override {
-    KernelScope t(profiler_, "pose_cost", KernelCall::cost(ctx));
+    KernelScope t(profiler_, core::kernel_name(core::Kernel::kPoseCost), KernelCall::cost(ctx));
     planner::cpu::pose_cost(ctx, poses, p, cost, grad);
   }
   void limit_cost(const KernelContext& ctx, const float* q, const LimitParams& p, float* cost,
                   float* grad_q) override {
-    KernelScope t(profiler_, "limit_cost", KernelCall::cost(ctx));
+    KernelScope t(profiler_, core::kernel_name(core::Kernel::kLimitCost), KernelCall::cost(ctx));
     planner::cpu::limit_cost(ctx, q, p, cost, grad_q);
   }
   void backward_kinematics(const KernelContext& ctx, const Transform* poses, const float* pose_grad, float* grad_q,
                            bool accumulate) override {
-    KernelScope t(profiler_, "backward_kinematics", KernelCall::cost(ctx, core::Tensor::kClosestPt, pose_grad != nullptr, accumulate));
+    KernelScope t(profiler_, core::kernel_name(core::Kernel::kBackwardKinematics), KernelCall::cost(ctx, core::Tensor::kClosestPt, pose_grad != nullptr, accumulate));
     planner::cpu::backward_kinematics(ctx, poses, pose_grad, grad_q, accumulate);
   }
 
   void lbfgs_direction(const LbfgsView& v, const LineSearch& ls) override {
-    KernelScope t(profiler_, "lbfgs_direction");
+    KernelScope t(profiler_, core::kernel_name(core::Kernel::kLbfgsDirection));
     cpu::lbfgs_direction(v, ls);
   }
   void lbfgs_candidates(const LbfgsView& v, const LineSearch& ls, float* q) override {
-    KernelScope t(profiler_, "lbfgs_candidates");
+    KernelScope t(profiler_, core::kernel_name(core::Kernel::kLbfgsCandidates));
     cpu::lbfgs_candidates(v, ls, q);
   }
   void smoothness(const SmoothnessParams& sp, int candidates, const float* q, float* grad, float* cost) override {
-    KernelScope t(profiler_, "smoothness");
+    KernelScope t(profiler_, core::kernel_name(core::Kernel::kSmoothness));
     cpu::smoothness(sp, candidates, q, grad, cost);
   }
   void candidate_reduce(const LbfgsView& v, const LineSearch& ls, const CandidateView& cv,
                         const ReduceInputs& in) override {
-    KernelScope t(profiler_, "candidate_reduce");
+    KernelScope t(profiler_, core::kernel_name(core::Kernel::kCandidateReduce));
     cpu::candidate_reduce(v, ls, cv, in);
   }
   void line_search_select(const LbfgsView& v, const LineSearch& ls, const CandidateView& cv, bool first) override {
-    KernelScope t(profiler_, "line_search_select");
+    KernelScope t(profiler_, core::kernel_name(core::Kernel::kLineSearchSelect));
     cpu::line_search_select(v, ls, cv, first);
   }
   Profiler& profiler() override { return profiler_; }

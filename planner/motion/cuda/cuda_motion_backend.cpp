@@ -7,6 +7,7 @@
 #include "planner/cuda/cuda_kernels.h"
 #include "planner/cuda/stream_memory.h"
 #include "planner/motion/motion_backend.h"
+#include "vapr/core/kernels.h"
 
 namespace vapr::planner::motion {
 namespace {
@@ -55,60 +56,60 @@ class CudaMotionBackend final : public planner::cuda::StreamMemory<MotionBackend
   int multiprocessors() const override { return multiprocessors_; }
 
   void forward_kinematics(const KernelContext& ctx, const float* q, Transform* poses) override {
-    KernelScope t(profiler_, "forward_kinematics", KernelCall::cost(ctx));
+    KernelScope t(profiler_, core::kernel_name(core::Kernel::kForwardKinematics), KernelCall::cost(ctx));
     t.launched(planner::cuda::forward_kinematics(ctx, q, poses, stream_));
   }
   void world_collision(const KernelContext& ctx, WorldView world, const CollisionParams& p) override {
-    KernelScope t(profiler_, "world_collision", KernelCall::cost(ctx));
+    KernelScope t(profiler_, core::kernel_name(core::Kernel::kWorldCollision), KernelCall::cost(ctx));
     t.launched(planner::cuda::world_collision(ctx, world, p, stream_));
   }
   void swept_collision(const KernelContext& ctx, WorldView world, const CollisionParams& p) override {
-    KernelScope t(profiler_, "swept_collision", KernelCall::cost(ctx));
+    KernelScope t(profiler_, core::kernel_name(core::Kernel::kSweptCollision), KernelCall::cost(ctx));
     t.launched(planner::cuda::swept_collision(ctx, world, p, stream_));
   }
   void self_collision(const KernelContext& ctx, const SelfCollisionParams& p) override {
-    KernelScope t(profiler_, "self_collision", KernelCall::cost(ctx));
+    KernelScope t(profiler_, core::kernel_name(core::Kernel::kSelfCollision), KernelCall::cost(ctx));
     t.launched(planner::cuda::self_collision(ctx, p, stream_));
   }
   void gradient_sum(const KernelContext& ctx, core::Tensor world, float* sphere_cost) override {
-    KernelScope t(profiler_, "gradient_sum", KernelCall::cost(ctx, world));
+    KernelScope t(profiler_, core::kernel_name(core::Kernel::kGradientSum), KernelCall::cost(ctx, world));
     t.launched(planner::cuda::gradient_sum(ctx, world, sphere_cost, stream_));
   }
   void pose_cost(const KernelContext& ctx, const Transform* poses, const PoseParams& p, float* cost,
                  float* grad) override {
-    KernelScope t(profiler_, "pose_cost", KernelCall::cost(ctx));
+    KernelScope t(profiler_, core::kernel_name(core::Kernel::kPoseCost), KernelCall::cost(ctx));
     t.launched(planner::cuda::pose_cost(ctx, poses, p, cost, grad, stream_));
   }
   void limit_cost(const KernelContext& ctx, const float* q, const LimitParams& p, float* cost,
                   float* grad_q) override {
-    KernelScope t(profiler_, "limit_cost", KernelCall::cost(ctx));
+    KernelScope t(profiler_, core::kernel_name(core::Kernel::kLimitCost), KernelCall::cost(ctx));
     t.launched(planner::cuda::limit_cost(ctx, q, p, cost, grad_q, stream_));
   }
   void backward_kinematics(const KernelContext& ctx, const Transform* poses, const float* pose_grad, float* grad_q,
                            bool accumulate) override {
-    KernelScope t(profiler_, "backward_kinematics", KernelCall::cost(ctx, core::Tensor::kClosestPt, pose_grad != nullptr, accumulate));
+    KernelScope t(profiler_, core::kernel_name(core::Kernel::kBackwardKinematics), KernelCall::cost(ctx, core::Tensor::kClosestPt, pose_grad != nullptr, accumulate));
     t.launched(planner::cuda::backward_kinematics(ctx, poses, pose_grad, grad_q, accumulate, stream_));
   }
 
   void lbfgs_direction(const LbfgsView& v, const LineSearch& ls) override {
-    KernelScope t(profiler_, "lbfgs_direction");
+    KernelScope t(profiler_, core::kernel_name(core::Kernel::kLbfgsDirection));
     t.launched(cuda::lbfgs_direction(v, ls, stream_));
   }
   void lbfgs_candidates(const LbfgsView& v, const LineSearch& ls, float* q) override {
-    KernelScope t(profiler_, "lbfgs_candidates");
+    KernelScope t(profiler_, core::kernel_name(core::Kernel::kLbfgsCandidates));
     t.launched(cuda::lbfgs_candidates(v, ls, q, stream_));
   }
   void smoothness(const SmoothnessParams& sp, int candidates, const float* q, float* grad, float* cost) override {
-    KernelScope t(profiler_, "smoothness");
+    KernelScope t(profiler_, core::kernel_name(core::Kernel::kSmoothness));
     t.launched(cuda::smoothness(sp, candidates, q, grad, cost, stream_));
   }
   void candidate_reduce(const LbfgsView& v, const LineSearch& ls, const CandidateView& cv,
                         const ReduceInputs& in) override {
-    KernelScope t(profiler_, "candidate_reduce");
+    KernelScope t(profiler_, core::kernel_name(core::Kernel::kCandidateReduce));
     t.launched(cuda::candidate_reduce(v, ls, cv, in, stream_));
   }
   void line_search_select(const LbfgsView& v, const LineSearch& ls, const CandidateView& cv, bool first) override {
-    KernelScope t(profiler_, "line_search_select");
+    KernelScope t(profiler_, core::kernel_name(core::Kernel::kLineSearchSelect));
     t.launched(cuda::line_search_select(v, ls, cv, first, stream_));
   }
   Profiler& profiler() override { return profiler_; }

@@ -57,6 +57,7 @@
 #include <string_view>
 #include <vector>
 
+#include "vapr/core/kernels.h"
 #include "vapr/core/precision_config.h"
 #include "vapr/core/trace.h"
 #include "vapr/gpu_model/device_profile.h"
@@ -67,8 +68,9 @@ enum class Placement { kLoadStoreUnit, kSmInstructions };
 
 /// The planner's four tensor kernels, which the reports break out: the two collision checks
 /// and forward and backward kinematics.
-inline constexpr std::array<const char*, 4> kTensorKernels = {"world_collision", "self_collision",
-                                                              "forward_kinematics", "backward_kinematics"};
+inline constexpr std::array<const char*, 4> kTensorKernels = {
+    core::kernel_name(core::kTensorKernelIds[0]), core::kernel_name(core::kTensorKernelIds[1]),
+    core::kernel_name(core::kTensorKernelIds[2]), core::kernel_name(core::kTensorKernelIds[3])};
 
 /// What converting one value costs (from the SystemC model's measurements, or stated).
 struct ConverterCost {
