@@ -27,8 +27,9 @@ add_library(vapr_sim STATIC
 add_library(vapr::sim ALIAS vapr_sim)
 target_include_directories(vapr_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+# vapr::rtl_model: the runtime format table is read from the Verilated configurable unit.
 target_link_libraries(vapr_sim PUBLIC vapr::core vapr::gpu_model
-  PRIVATE PkgConfig::SYSTEMC nlohmann_json::nlohmann_json fmt::fmt)
+  PRIVATE vapr::rtl_model PkgConfig::SYSTEMC nlohmann_json::nlohmann_json fmt::fmt)
 target_compile_definitions(vapr_sim PRIVATE SC_CPLUSPLUS=201703L
 )
 set_source_files_properties(

@@ -4,12 +4,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "json_io.h"
 #include "slice.h"
 #include "vapr/core/catalog.h"
 #include "vapr/core/error.h"
 #include "vapr/core/format_name.h"
+#include "vapr/rtl/models.h"
 
 namespace vapr::sim {
 
@@ -63,29 +65,13 @@ Direction parse_direction(const std::string& text) {
 namespace detail {
 
 uint32_t rtl_format_index(const core::FpFormat& f) {
-  auto same = [&](const core::FpFormat& g) {
-    return f.exp_bits == g.exp_bits && f.man_bits == g.man_bits && f.specials == g.specials &&
-           f.overflow == g.overflow;
-  };
-  uint32_t index = 0;
-  for (const core::NamedFormat& e : core::kCatalog) {
-    if (same(e.format)) return index;
-    ++index;
-  }
-  for (const core::NamedFormat& e : core::kPresets) {
-    if (same(e.format)) return index;
-    ++index;
-  }
-  core::FpFormat nosat = core::kE4M3Fn;
-  nosat.overflow = core::Overflow::kInfOrNan;
-  if (same(nosat)) return index;
-  nosat = core::kE5M2;
-  nosat.overflow = core::Overflow::kInfOrNan;
-  if (same(nosat)) return index + 1;
-  throw ConfigError(fmt::format(
-      "format '{}': the RTL's runtime format table (rtl/vapr_pkg.sv) has only the catalog, the "
-      "presets and e4m3fn:nosat / e5m2:nosat",
-      core::format_name(f)));
+  // The index in the RTL's own runtime table (vapr_pkg::FORMATS), read from a Verilated
+  // vapr_cast_multi by the harness, so the simulator cannot order the table differently.
+  static const rtl::MultiModel unit;
+  if (const std::optional<rtl::MultiModel::Select> select = unit.select_for(f))
+    return static_cast<uint32_t>(select->fmt_sel);
+  throw ConfigError(fmt::format("format '{}': the RTL's runtime format table (rtl/vapr_pkg.sv) does not hold it",
+                                core::format_name(f)));
 }
 
 // Thread instructions per value when the SM converts in registers. Assumption, not a
