@@ -12,6 +12,8 @@ namespace vapr::cli {
 /// The command line vapr was started with ("vapr plan-bench --dataset ..."), for the
 /// provenance of what a command writes. Set once by main().
 const std::string& command_line();
+/// `word` as a POSIX shell reads it back: unchanged when plain, else single-quoted.
+std::string shell_word(const std::string& word);
 
 /// Where the repository's data (traces/, configs/, reports/) is read from by default: the
 /// current directory when it is a vapr checkout (it has traces/ or configs/precision/), else the

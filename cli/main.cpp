@@ -16,6 +16,15 @@ std::string g_command_line;
 }
 const std::string& command_line() { return g_command_line; }
 
+std::string shell_word(const std::string& word) {
+  const bool plain = !word.empty() && word.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                                              "0123456789_-+=/.,:@%") == std::string::npos;
+  if (plain) return word;
+  std::string out = "'";
+  for (char c : word) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
 std::filesystem::path repo_root() {
   const std::filesystem::path cwd = std::filesystem::current_path();
   if (std::filesystem::is_directory(cwd / "traces") || std::filesystem::is_directory(cwd / "configs" / "precision"))
@@ -26,8 +35,10 @@ std::filesystem::path default_output_dir(const std::string& name) { return repo_
 }  // namespace vapr::cli
 
 int main(int argc, char** argv) {
+  // The one record of what was run, for every report: argv, each word quoted for a POSIX
+  // shell where it needs it, so the line can be pasted back.
   vapr::cli::g_command_line = "vapr";
-  for (int i = 1; i < argc; ++i) vapr::cli::g_command_line += std::string(" ") + argv[i];
+  for (int i = 1; i < argc; ++i) vapr::cli::g_command_line += " " + vapr::cli::shell_word(argv[i]);
   CLI::App app{
       "vapr: what would hardware FP32<->FPn converters (FP4..FP10) buy a GPU motion planner, "
       "and what would they cost?"};

@@ -116,12 +116,7 @@ void add_rtl_verify_blocks_command(CLI::App& app) {
   cmd->add_option("--report", o->report, "Write PREFIX.md and PREFIX.json (atomically)");
   cmd->callback([o] {
     Options copy = *o;
-    copy.command_line = "vapr rtl-verify-blocks";
-    for (const std::string& f : copy.formats) copy.command_line += " --format " + f;
-    copy.command_line += " --scales " + fmt::format("{}", fmt::join(copy.scales, ","));
-    copy.command_line += fmt::format(" --threads {}", copy.threads);
-    if (copy.limit != 0xFFFFFFFFu) copy.command_line += fmt::format(" --limit {}", copy.limit);
-    if (!copy.report.empty()) copy.command_line += " --report " + copy.report;
+    copy.command_line = command_line();
     run(copy);
   });
 }

@@ -618,15 +618,7 @@ void add_rtl_verify_command(CLI::App& app) {
       ->capture_default_str();
   cmd->callback([o] {
     Options copy = *o;
-    copy.command_line = "vapr rtl-verify";
-    if (copy.exhaustive) copy.command_line += " --exhaustive";
-    copy.command_line += " --unit " + copy.unit;
-    for (const std::string& f : copy.formats) copy.command_line += " --format " + f;
-    copy.command_line += fmt::format(" --threads {} --shard {}", copy.threads, copy.shard);
-    if (!copy.state.empty()) copy.command_line += " --state " + copy.state;
-    if (copy.time_limit > 0) copy.command_line += fmt::format(" --time-limit {}", copy.time_limit);
-    if (!copy.report.empty()) copy.command_line += " --report " + copy.report;
-    if (!copy.wave.empty()) copy.command_line += fmt::format(" --wave {} --wave-values {}", copy.wave, copy.wave_values);
+    copy.command_line = command_line();
     run(copy);
   });
 }

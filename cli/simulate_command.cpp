@@ -186,17 +186,6 @@ double checked(const char* option, double value, double lo, double hi) {
   return value;
 }
 
-std::string command_line(const CLI::App& cmd) {
-  std::string line = "vapr simulate";
-  for (const CLI::Option* opt : cmd.get_options()) {
-    if (opt->count() == 0 || opt->get_name() == "--help") continue;
-    line += " " + opt->get_name();
-    if (opt->get_items_expected_max() != 0)  // flags take no value
-      for (const std::string& r : opt->results()) line += " " + r;
-  }
-  return line;
-}
-
 void run_simulate(const SimulateArgs& a, const std::string& command) {
   const fs::path root = repo_root();
   auto progress = [&a](const std::string& line) {
@@ -330,7 +319,7 @@ void add_simulate_command(CLI::App& app) {
                   "present; none: 1 for every kernel)");
   cmd->add_flag("--peak-bandwidth", args->peak_bandwidth, "use peak DRAM bandwidth, not the measured copy bandwidth");
   cmd->add_flag("--quiet", args->quiet, "no progress lines on stderr");
-  cmd->callback([args, cmd] { run_simulate(*args, command_line(*cmd)); });
+  cmd->callback([args] { run_simulate(*args, command_line()); });
 }
 
 }  // namespace vapr::cli

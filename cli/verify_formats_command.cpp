@@ -166,14 +166,9 @@ void add_verify_formats_command(CLI::App& app) {
   add_threads_option(cmd, &o->threads, "Worker threads for --exhaustive");
   cmd->add_option("--report", o->report, "Write PREFIX.md and PREFIX.json (atomically)");
   cmd->add_flag("--json", o->json, "Print the JSON report on stdout instead of the table");
-  cmd->callback([o, cmd] {
+  cmd->callback([o] {
     VerifyOptions copy = *o;
-    const std::vector<std::string> args = cmd->remaining();
-    copy.command_line = "vapr verify-formats";
-    if (copy.exhaustive) copy.command_line += " --exhaustive";
-    for (const std::string& f : copy.formats) copy.command_line += " --format " + f;
-    copy.command_line += fmt::format(" --threads {}", copy.threads);
-    if (!copy.report.empty()) copy.command_line += " --report " + copy.report;
+    copy.command_line = command_line();
     run(copy);
   });
 }
