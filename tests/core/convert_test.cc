@@ -116,7 +116,9 @@ TEST(Encode, NoMantissaFormatsBreakTiesToTheEvenCode) {
   EXPECT_EQ(enc(6.0f, "E3M0"), 0x6u);  // between 4 (code 5) and 8 (code 6)
   EXPECT_EQ(enc(0.5f, "E2M0"), 0x0u);  // between 0 (code 0) and 1 (code 1)
   for (int e = 2; e <= 7; ++e) {
-    const FpFormat f = parse_format("E" + std::to_string(e) + "M0");
+    // Built char by char: "E" + std::to_string(e) trips a GCC 12 -Wrestrict false positive.
+    const std::string name = std::string("E") + static_cast<char>('0' + e) + "M0";
+    const FpFormat f = parse_format(name);
     for (uint32_t lo = 0; lo < f.max_finite_magnitude(); ++lo) {
       const double a = decode(lo, f), b = decode(lo + 1, f);
       const float mid = static_cast<float>((a + b) / 2);

@@ -301,7 +301,9 @@ TEST(Simulation, NamesTheBatchSizeThatFirstGains) {
        TrafficModel(in.traces[0].measured_on, in.devices[0], ModelOptions{}).predict(in.traces[0].trace, in.configs[0].config).kernels)
     if (k.kernel == "forward_kinematics") fk_fp32 += k.fp32_us;
   for (const BatchGainPoint& b : r.batch_gain)
-    if (b.trace == 1 && b.device == 0 && b.item == "forward_kinematics") EXPECT_NEAR(b.fp32_us, fk_fp32, 1e-9);
+    if (b.trace == 1 && b.device == 0 && b.item == "forward_kinematics") {
+      EXPECT_NEAR(b.fp32_us, fk_fp32, 1e-9);
+    }
 
   SimulationReportOptions o;
   o.out_dir = temp_dir() / "simulate_report_batch";

@@ -147,7 +147,9 @@ TEST(Search, TinyCpuSearchEndToEndAndResume) {
     // only when it passes with fewer bits.
     EXPECT_EQ(tw.blocks.size(), core::kBlockFormats.size());
     for (const BlockProbe& b : tw.blocks) EXPECT_EQ(b.evaluation.problems, 1);
-    if (tw.block_beats_plain >= 0) EXPECT_LT(format_bits(tw.block_beats_plain), tw.width);
+    if (tw.block_beats_plain >= 0) {
+      EXPECT_LT(format_bits(tw.block_beats_plain), tw.width);
+    }
   }
   // Answers and the front are catalog formats.
   EXPECT_FALSE(has_block_format(e.best));
