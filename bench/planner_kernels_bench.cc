@@ -73,7 +73,8 @@ uint64_t bytes_moved(Kernel k, const PrecisionPlan& plan, uint64_t items) {
     case Kernel::kWorld: return tb(Tensor::kOutSpheres) + tb(Tensor::kClosestPt);
     case Kernel::kSwept: return tb(Tensor::kOutSpheres) + tb(Tensor::kClosestPtSwept);
     case Kernel::kSelf: return tb(Tensor::kOutSpheres) + tb(Tensor::kOutVec);
-    case Kernel::kGradSum: return tb(Tensor::kClosestPt) + tb(Tensor::kOutVec) + tb(Tensor::kGradOutSpheres) + items * 4;
+    case Kernel::kGradSum:
+      return tb(Tensor::kClosestPt) + tb(Tensor::kOutVec) + tb(Tensor::kGradOutSpheres) + items * 4;
     case Kernel::kBackward: return tb(Tensor::kGradOutSpheres) + poses + items * 6 * 4 + 2 * q;
     case Kernel::kPose: return items * sizeof(Transform) + items * 7 * 4;
     case Kernel::kLimit: return 2 * q + items * 4;
@@ -121,8 +122,8 @@ void run_kernel(benchmark::State& state, Kernel kernel, int batch, int horizon, 
   }
   const uint64_t bytes = bytes_moved(kernel, ws.plan(), uint64_t(batch) * horizon);
   state.counters["bytes"] = double(bytes);
-  state.counters["bandwidth"] = benchmark::Counter(double(bytes), benchmark::Counter::kIsIterationInvariantRate,
-                                                   benchmark::Counter::kIs1000);
+  state.counters["bandwidth"] =
+      benchmark::Counter(double(bytes), benchmark::Counter::kIsIterationInvariantRate, benchmark::Counter::kIs1000);
   state.counters["batch"] = batch;
   state.counters["horizon"] = horizon;
   state.SetLabel(be.name());
@@ -141,8 +142,8 @@ void copy_bandwidth(benchmark::State& state) {
   }
   // A copy reads and writes every byte.
   state.counters["bytes"] = double(2 * bytes);
-  state.counters["bandwidth"] = benchmark::Counter(double(2 * bytes), benchmark::Counter::kIsIterationInvariantRate,
-                                                   benchmark::Counter::kIs1000);
+  state.counters["bandwidth"] =
+      benchmark::Counter(double(2 * bytes), benchmark::Counter::kIsIterationInvariantRate, benchmark::Counter::kIs1000);
   state.SetLabel(be.name());
   be.release(a);
   be.release(b);
@@ -160,13 +161,17 @@ void register_all() {
         benchmark::RegisterBenchmark(
             (std::string("ik/") + kernel_name(k) + "/" + prec.name + "/B" + std::to_string(b)).c_str(),
             [k, b, prec](benchmark::State& st) { run_kernel(st, k, b, 1, prec); })
-            ->UseManualTime()->MinTime(0.05)->Unit(benchmark::kMicrosecond);
+            ->UseManualTime()
+            ->MinTime(0.05)
+            ->Unit(benchmark::kMicrosecond);
     for (Kernel k : {Kernel::kFk, Kernel::kSwept, Kernel::kSelf, Kernel::kGradSum, Kernel::kBackward})
       for (int b : to)
         benchmark::RegisterBenchmark(
             (std::string("to/") + kernel_name(k) + "/" + prec.name + "/B" + std::to_string(b) + "xH32").c_str(),
             [k, b, prec](benchmark::State& st) { run_kernel(st, k, b, kHorizon, prec); })
-            ->UseManualTime()->MinTime(0.05)->Unit(benchmark::kMicrosecond);
+            ->UseManualTime()
+            ->MinTime(0.05)
+            ->Unit(benchmark::kMicrosecond);
   }
 }
 

@@ -37,13 +37,13 @@
 
 namespace {
 
-#define PROXY_CHECK(call)                                                                       \
-  do {                                                                                          \
-    const cudaError_t err_ = (call);                                                            \
-    if (err_ != cudaSuccess) {                                                                  \
-      std::fprintf(stderr, "traffic_proxy: %s: %s\n", #call, cudaGetErrorString(err_));         \
-      std::exit(1);                                                                             \
-    }                                                                                           \
+#define PROXY_CHECK(call)                                                               \
+  do {                                                                                  \
+    const cudaError_t err_ = (call);                                                    \
+    if (err_ != cudaSuccess) {                                                          \
+      std::fprintf(stderr, "traffic_proxy: %s: %s\n", #call, cudaGetErrorString(err_)); \
+      std::exit(1);                                                                     \
+    }                                                                                   \
   } while (0)
 
 enum class Path { kPacked, kNativeFp16, kNativeFp8 };
@@ -67,7 +67,9 @@ __device__ __forceinline__ uint32_t convert_work(uint32_t code, int alu) {
   return code;
 }
 
-__device__ __forceinline__ uint64_t grid_start() { return blockIdx.x * static_cast<uint64_t>(blockDim.x) + threadIdx.x; }
+__device__ __forceinline__ uint64_t grid_start() {
+  return blockIdx.x * static_cast<uint64_t>(blockDim.x) + threadIdx.x;
+}
 __device__ __forceinline__ uint64_t grid_stride() { return static_cast<uint64_t>(gridDim.x) * blockDim.x; }
 
 __global__ void produce_fp32(float* out, uint64_t n, float seed) {
@@ -145,7 +147,8 @@ __global__ void consume_fp8(const uint32_t* in, uint64_t words, float* result) {
   for (uint64_t w = grid_start(); w < words; w += grid_stride()) {
     const uint32_t word = in[w];
     for (int half = 0; half < 2; ++half) {
-      const __half2_raw raw = __nv_cvt_fp8x2_to_halfraw2(static_cast<__nv_fp8x2_storage_t>(word >> (16 * half)), __NV_E4M3);
+      const __half2_raw raw =
+          __nv_cvt_fp8x2_to_halfraw2(static_cast<__nv_fp8x2_storage_t>(word >> (16 * half)), __NV_E4M3);
       const float2 f = __half22float2(__half2(raw));
       sum += f.x + f.y;
     }
@@ -182,8 +185,11 @@ void launch_produce(const Point& p, uint64_t n, int alu, const Launch& l, void* 
     case Path::kNativeFp16: produce_fp16<<<l.grid, l.block>>>(static_cast<__half2*>(buffer), words, seed); break;
     case Path::kNativeFp8: produce_fp8<<<l.grid, l.block>>>(static_cast<uint32_t*>(buffer), words, seed); break;
     case Path::kPacked:
-      if (p.width == 32) produce_fp32<<<l.grid, l.block>>>(static_cast<float*>(buffer), n, seed);
-      else produce_packed<<<l.grid, l.block>>>(static_cast<uint32_t*>(buffer), words, p.width, values_per_word(p), alu, seed);
+      if (p.width == 32)
+        produce_fp32<<<l.grid, l.block>>>(static_cast<float*>(buffer), n, seed);
+      else
+        produce_packed<<<l.grid, l.block>>>(static_cast<uint32_t*>(buffer), words, p.width, values_per_word(p), alu,
+                                            seed);
       break;
   }
 }
@@ -191,11 +197,16 @@ void launch_produce(const Point& p, uint64_t n, int alu, const Launch& l, void* 
 void launch_consume(const Point& p, uint64_t n, int alu, const Launch& l, const void* buffer, float* result) {
   const uint64_t words = (n + values_per_word(p) - 1) / values_per_word(p);
   switch (p.path) {
-    case Path::kNativeFp16: consume_fp16<<<l.grid, l.block>>>(static_cast<const __half2*>(buffer), words, result); break;
+    case Path::kNativeFp16:
+      consume_fp16<<<l.grid, l.block>>>(static_cast<const __half2*>(buffer), words, result);
+      break;
     case Path::kNativeFp8: consume_fp8<<<l.grid, l.block>>>(static_cast<const uint32_t*>(buffer), words, result); break;
     case Path::kPacked:
-      if (p.width == 32) consume_fp32<<<l.grid, l.block>>>(static_cast<const float*>(buffer), n, result);
-      else consume_packed<<<l.grid, l.block>>>(static_cast<const uint32_t*>(buffer), words, p.width, values_per_word(p), alu, result);
+      if (p.width == 32)
+        consume_fp32<<<l.grid, l.block>>>(static_cast<const float*>(buffer), n, result);
+      else
+        consume_packed<<<l.grid, l.block>>>(static_cast<const uint32_t*>(buffer), words, p.width, values_per_word(p),
+                                            alu, result);
       break;
   }
 }
@@ -283,10 +294,14 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     const bool has_value = i + 1 < argc;
-    if (a == "--out" && has_value) out = argv[++i];
-    else if (a == "--repeats" && has_value) repeats = static_cast<int>(parse_int("--repeats", argv[++i], 1, 10000));
-    else if (a == "--alu" && has_value) alu = static_cast<int>(parse_int("--alu", argv[++i], 0, 64));
-    else if (a == "--trials" && has_value) trials = static_cast<int>(parse_int("--trials", argv[++i], 1, 50));
+    if (a == "--out" && has_value)
+      out = argv[++i];
+    else if (a == "--repeats" && has_value)
+      repeats = static_cast<int>(parse_int("--repeats", argv[++i], 1, 10000));
+    else if (a == "--alu" && has_value)
+      alu = static_cast<int>(parse_int("--alu", argv[++i], 0, 64));
+    else if (a == "--trials" && has_value)
+      trials = static_cast<int>(parse_int("--trials", argv[++i], 1, 50));
     else if (a == "--log2-sizes" && has_value) {
       const std::string v = argv[++i];
       const size_t colon = v.find(':');
@@ -335,8 +350,8 @@ int main(int argc, char** argv) {
   j["date"] = vapr::utc_timestamp();
   j["runs"] = nlohmann::ordered_json::array();
   std::printf("# %s, %d SMs, MPS active threads %s%%\n", gpu.c_str(), prop.multiProcessorCount, mps ? mps : "100");
-  std::printf("%10s %7s %6s %11s %11s %11s %9s\n", "values", "path", "width", "produce us", "consume us",
-              "spread %", "vs fp32");
+  std::printf("%10s %7s %6s %11s %11s %11s %9s\n", "values", "path", "width", "produce us", "consume us", "spread %",
+              "vs fp32");
   for (uint64_t n : sizes) {
     Trial fp32;
     for (const Point& p : points) {

@@ -38,8 +38,10 @@ uint32_t parse_value(const std::string& text) {
   errno = 0;
   const float value = std::strtof(text.c_str(), &end);
   if (text.empty() || *end != '\0')
-    throw ConfigError(fmt::format("value '{}': not a number (expected a decimal such as 1.5e-3, "
-                                  "inf, nan, or FP32 bits such as 0x3fc00000)", text));
+    throw ConfigError(
+        fmt::format("value '{}': not a number (expected a decimal such as 1.5e-3, "
+                    "inf, nan, or FP32 bits such as 0x3fc00000)",
+                    text));
   if (std::isinf(value) && errno == ERANGE)
     throw ConfigError(fmt::format("value '{}': outside the FP32 range (|x| <= 3.4028235e38)", text));
   return core::detail::bits_from_float(value);
@@ -71,8 +73,8 @@ void run(const ConvertOptions& o) {
   const uint32_t random = parse_random(o.random);
   const std::string name = core::format_name(format);
   if (!o.json)
-    fmt::print("format {} (E{} M{} bias {}, {} rounding)\n", name, format.exp_bits, format.man_bits,
-               format.bias(), core::to_string(format.rounding));
+    fmt::print("format {} (E{} M{} bias {}, {} rounding)\n", name, format.exp_bits, format.man_bits, format.bias(),
+               core::to_string(format.rounding));
   for (const std::string& text : o.values) {
     const uint32_t in_bits = parse_value(text);
     const uint32_t code = core::fp32_to_fpn(in_bits, format, random);
@@ -112,12 +114,10 @@ void add_convert_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("-r,--rounding", o->rounding, "Override the rounding: rne, rtz or sr")
       ->check(CLI::IsMember({"rne", "rtz", "sr"}, CLI::ignore_case));
-  cmd->add_option("--random", o->random,
-                  "Random word for stochastic rounding, added to the 32 bits below the kept LSB")
+  cmd->add_option("--random", o->random, "Random word for stochastic rounding, added to the 32 bits below the kept LSB")
       ->capture_default_str();
   cmd->add_flag("--json", o->json, "One JSON object per value (keys input_bits, code, decoded_bits, ...)");
-  cmd->add_option("values", o->values, "Decimal values (1.5, -3e-5, inf, nan) or FP32 bits (0x3fc00000)")
-      ->required();
+  cmd->add_option("values", o->values, "Decimal values (1.5, -3e-5, inf, nan) or FP32 bits (0x3fc00000)")->required();
   cmd->callback([o] { run(*o); });
 }
 

@@ -54,8 +54,8 @@ void run(const EncodeFileOptions& o) {
     const uint32_t width_mask = format.width() == 32 ? 0xFFFFFFFFu : (1u << format.width()) - 1u;
     for (size_t i = 0; i < in.size(); ++i) {
       if ((in[i] & ~width_mask) != 0)
-        throw ConfigError(fmt::format("{}: word {} is 0x{:x}, not a {}-bit code of {}", o.input, i, in[i],
-                                      format.width(), o.format));
+        throw ConfigError(
+            fmt::format("{}: word {} is 0x{:x}, not a {}-bit code of {}", o.input, i, in[i], format.width(), o.format));
       out[i] = core::fpn_to_fp32(in[i], format);
     }
   } else {
@@ -84,8 +84,8 @@ void run(const EncodeFileOptions& o) {
 
 void add_encode_file_command(CLI::App& app) {
   auto o = std::make_shared<EncodeFileOptions>();
-  auto* cmd = app.add_subcommand(
-      "encode-file", "Encode a raw little-endian FP32 file into codes (uint32 each, or --packed words)");
+  auto* cmd = app.add_subcommand("encode-file",
+                                 "Encode a raw little-endian FP32 file into codes (uint32 each, or --packed words)");
   cmd->add_option("-f,--format", o->format, "Target format, e.g. e4m3fn or E3M2:rtz")->required();
   cmd->add_option("input", o->input, "Raw FP32 values (little-endian), or codes with --decode")->required();
   cmd->add_option("output", o->output, "Output file, written atomically")->required();

@@ -16,8 +16,7 @@ struct Properties {
 };
 
 Properties properties_of(const core::FpFormat& f) {
-  return {core::decode(f.max_finite_magnitude(), f),
-          core::decode(1u << f.man_bits, f),
+  return {core::decode(f.max_finite_magnitude(), f), core::decode(1u << f.man_bits, f),
           f.man_bits > 0 ? core::decode(1u, f) : core::decode(1u << f.man_bits, f)};
 }
 
@@ -44,15 +43,14 @@ nlohmann::ordered_json to_json(std::string_view group, std::string_view name, co
 
 void print_table(std::string_view title, const auto& entries) {
   fmt::print("{}\n", title);
-  fmt::print("  {:<7} {:>5} {:>2} {:>2} {:>4} {:>13} {:>13} {:>13} {:<8} {:<10} {:>8}\n", "name",
-             "width", "E", "M", "bias", "max finite", "min normal", "min subnorm", "specials",
-             "overflow", "per word");
+  fmt::print("  {:<7} {:>5} {:>2} {:>2} {:>4} {:>13} {:>13} {:>13} {:<8} {:<10} {:>8}\n", "name", "width", "E", "M",
+             "bias", "max finite", "min normal", "min subnorm", "specials", "overflow", "per word");
   for (const core::NamedFormat& n : entries) {
     const Properties p = properties_of(n.format);
-    fmt::print("  {:<7} {:>5} {:>2} {:>2} {:>4} {:>13.6g} {:>13.6g} {:>13.6g} {:<8} {:<10} {:>8}\n",
-               n.name, n.format.width(), n.format.exp_bits, n.format.man_bits, n.format.bias(),
-               p.max_finite, p.min_normal, p.min_subnormal, core::to_string(n.format.specials),
-               core::to_string(n.format.overflow), n.format.values_per_word());
+    fmt::print("  {:<7} {:>5} {:>2} {:>2} {:>4} {:>13.6g} {:>13.6g} {:>13.6g} {:<8} {:<10} {:>8}\n", n.name,
+               n.format.width(), n.format.exp_bits, n.format.man_bits, n.format.bias(), p.max_finite, p.min_normal,
+               p.min_subnormal, core::to_string(n.format.specials), core::to_string(n.format.overflow),
+               n.format.values_per_word());
   }
 }
 

@@ -32,8 +32,8 @@ BenchRun parse_precision(const std::string& text) {
   run.precision_name = text;
   if (text == "fp32") return run;
   if (text == "fp16" || text == "e4m3" || text == "e5m2") {
-    run.precision =
-        core::uniform_precision(core::parse_format(text == "fp16" ? "fp16" : (text == "e4m3" ? "e4m3fn" : "e5m2")), text);
+    run.precision = core::uniform_precision(
+        core::parse_format(text == "fp16" ? "fp16" : (text == "e4m3" ? "e4m3fn" : "e5m2")), text);
     run.storage = planner::StorageMode::kNative;
     return run;
   }
@@ -46,8 +46,8 @@ BenchRun parse_precision(const std::string& text) {
     run.precision_name = std::filesystem::path(text).stem().string();
     return run;
   }
-  throw ConfigError(fmt::format("--precision {}: expected fp32, fp16, e4m3, e5m2, fake:<format> or a precision file",
-                                text));
+  throw ConfigError(
+      fmt::format("--precision {}: expected fp32, fp16, e4m3, e5m2, fake:<format> or a precision file", text));
 }
 
 // What every rank's share depends on; the ranks compare it before planning.
@@ -67,8 +67,9 @@ parallel::Inputs bench_inputs(const BenchOptions& o, const std::vector<std::stri
 // rank, naming the rank.
 void plan_bench_on_ranks(BenchOptions& o, const std::vector<std::string>& precisions, parallel::Communicator& ranks) {
   if (!o.trace_dir.empty())
-    throw ConfigError("plan-bench: --trace-dir captures one trace per run and environment in one process; run it "
-                      "without mpirun");
+    throw ConfigError(
+        "plan-bench: --trace-dir captures one trace per run and environment in one process; run it "
+        "without mpirun");
   parallel::require_same_inputs(ranks, [&] { return bench_inputs(o, precisions); });
   o.shard_index = ranks.rank();
   o.shard_count = ranks.size();
@@ -83,7 +84,8 @@ void plan_bench_on_ranks(BenchOptions& o, const std::vector<std::string>& precis
   const std::vector<std::string> shards = ranks.all_gather(mine);
   for (size_t r = 0; r < shards.size(); ++r)
     if (shards[r].empty() || shards[r][0] != 'R')
-      throw vapr::Error(fmt::format("rank {}: {}", r, shards[r].empty() ? std::string("no report") : shards[r].substr(1)));
+      throw vapr::Error(
+          fmt::format("rank {}: {}", r, shards[r].empty() ? std::string("no report") : shards[r].substr(1)));
   if (ranks.rank() != 0) return;
   std::vector<planner::motion::BenchReport> reports;
   for (const std::string& shard : shards) reports.push_back(planner::motion::decode_bench_shard(shard.substr(1)));
@@ -128,16 +130,19 @@ void add_plan_bench_command(CLI::App& app) {
                     "IK's sphere buffer in its collision cost (m, default 0.002)");
   add_finite_option(cmd, "--limit-margin", &opts->planner.limit_margin, 0, 0.2,
                     "margin inside the joint limits that the limit cost keeps (rad, default 0.01)");
-  add_finite_option(cmd, "--time-limit", &opts->time_limit_s, 0, 1e9, "seconds; plan no new problem after this (0: none)");
+  add_finite_option(cmd, "--time-limit", &opts->time_limit_s, 0, 1e9,
+                    "seconds; plan no new problem after this (0: none)");
   cmd->add_option("--formats", opts->formats, "files to write: json csv md plot (default all)")
       ->delimiter(',')
       ->check(CLI::IsMember({"json", "csv", "md", "plot"}));
   cmd->add_flag("--skip-marked", opts->skip_marked,
                 "skip problems marked by a negative collision_buffer_ik, as CuRobo's benchmark does (default: plan "
                 "them; the validator judges)");
-  cmd->add_flag("--no-geometric", [opts](int64_t) { opts->planner.geometric = false; }, "no graph seeding");
-  cmd->add_flag("--no-kernel-timing", [opts](int64_t) { opts->planner.kernel_timing = false; },
-                "time phases only (no events around every kernel)");
+  cmd->add_flag(
+      "--no-geometric", [opts](int64_t) { opts->planner.geometric = false; }, "no graph seeding");
+  cmd->add_flag(
+      "--no-kernel-timing", [opts](int64_t) { opts->planner.kernel_timing = false; },
+      "time phases only (no events around every kernel)");
   cmd->add_option("--trace-dir", opts->trace_dir,
                   "capture traces: time and record every kernel call, write DIR/<env>_<seeds>_<storage>.trace.json "
                   "per run and environment (planning times become instrumented)");
@@ -145,8 +150,10 @@ void add_plan_bench_command(CLI::App& app) {
                   "with --trace-dir: tensor samples of each FP32 run's first problem per environment and the "
                   "backend's fake-quant outputs for every catalog format, in DIR/<env>_<seeds>_fp32/ "
                   "(for vapr rtl-verify --replay)");
-  add_whole_option(cmd, "--dump-values", &opts->dump_values, 1, 1 << 24, "values per (phase, tensor) sample of --dump-tensors");
-  cmd->add_flag("--quiet", [opts](int64_t) { opts->progress = false; }, "no per-problem lines on stderr");
+  add_whole_option(cmd, "--dump-values", &opts->dump_values, 1, 1 << 24,
+                   "values per (phase, tensor) sample of --dump-tensors");
+  cmd->add_flag(
+      "--quiet", [opts](int64_t) { opts->progress = false; }, "no per-problem lines on stderr");
   cmd->callback([opts, precisions, seeds, out, dataset] {
     opts->dataset = *dataset;
     opts->out_prefix = *out;

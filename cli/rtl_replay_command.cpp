@@ -45,8 +45,8 @@ std::vector<uint32_t> read_words(const fs::path& path, uint64_t expected) {
   std::vector<uint32_t> words(expected);
   in.read(reinterpret_cast<char*>(words.data()), static_cast<std::streamsize>(expected * 4));
   if (static_cast<uint64_t>(in.gcount()) != expected * 4 || in.peek() != std::char_traits<char>::eof())
-    throw Error(fmt::format("{}: expected {} bytes ({} FP32 values, manifest \"values\")", path.string(),
-                            expected * 4, expected));
+    throw Error(fmt::format("{}: expected {} bytes ({} FP32 values, manifest \"values\")", path.string(), expected * 4,
+                            expected));
   return words;
 }
 
@@ -88,7 +88,8 @@ DumpResult replay(const fs::path& dir, rtl::FixedModel& fixed, rtl::MultiModel& 
   result.dir = dir.filename().string();
   result.device = m.device;
   result.values = m.values;
-  for (const auto& s : m.segments) result.segments.push_back(fmt::format("{}/{} ({} values)", s.phase, s.tensor, s.count));
+  for (const auto& s : m.segments)
+    result.segments.push_back(fmt::format("{}/{} ({} values)", s.phase, s.tensor, s.count));
   const std::vector<uint32_t> inputs = read_words(dir / m.inputs, result.values);
   const size_t n = inputs.size();
   // One fixed-model encode converts every input into every slot at once; each format then
@@ -130,7 +131,8 @@ DumpResult replay(const fs::path& dir, rtl::FixedModel& fixed, rtl::MultiModel& 
 
 std::string unit_cell(bool has, const UnitResult& r) {
   if (!has) return "-";
-  return r.mismatches == 0 ? fmt::format("{} ok", r.checked) : fmt::format("**{} of {} differ**", r.mismatches, r.checked);
+  return r.mismatches == 0 ? fmt::format("{} ok", r.checked)
+                           : fmt::format("**{} of {} differ**", r.mismatches, r.checked);
 }
 
 }  // namespace
@@ -185,12 +187,15 @@ void add_rtl_replay_command(CLI::App& app) {
     j["comparisons"] = checked;
     j["mismatches"] = mismatches;
     for (const DumpResult& r : results) {
-      md += fmt::format("\n## {} ({} values from {})\n\nSamples: {}\n\n| format | fixed unit | configurable unit |\n"
-                        "|---|---|---|\n",
-                        r.dir, r.values, r.device, fmt::join(r.segments, ", "));
-      nlohmann::ordered_json jd = {{"dump", r.dir}, {"device", r.device}, {"values", r.values}, {"segments", r.segments}};
+      md += fmt::format(
+          "\n## {} ({} values from {})\n\nSamples: {}\n\n| format | fixed unit | configurable unit |\n"
+          "|---|---|---|\n",
+          r.dir, r.values, r.device, fmt::join(r.segments, ", "));
+      nlohmann::ordered_json jd = {
+          {"dump", r.dir}, {"device", r.device}, {"values", r.values}, {"segments", r.segments}};
       for (const FormatResult& f : r.formats) {
-        md += fmt::format("| {} | {} | {} |\n", f.name, unit_cell(f.has_fixed, f.fixed), unit_cell(f.has_multi, f.multi));
+        md +=
+            fmt::format("| {} | {} | {} |\n", f.name, unit_cell(f.has_fixed, f.fixed), unit_cell(f.has_multi, f.multi));
         auto unit_json = [](bool has, const UnitResult& u) {
           nlohmann::ordered_json x = has ? nlohmann::ordered_json{{"checked", u.checked}, {"mismatches", u.mismatches}}
                                          : nlohmann::ordered_json(nullptr);
@@ -201,14 +206,15 @@ void add_rtl_replay_command(CLI::App& app) {
                                                {"gpu", fmt::format("0x{:08x}", m[2])}});
           return x;
         };
-        jd["formats"].push_back({{"name", f.name}, {"format", f.format}, {"fixed", unit_json(f.has_fixed, f.fixed)},
+        jd["formats"].push_back({{"name", f.name},
+                                 {"format", f.format},
+                                 {"fixed", unit_json(f.has_fixed, f.fixed)},
                                  {"multi", unit_json(f.has_multi, f.multi)}});
       }
       j["dumps"].push_back(jd);
     }
     if (!report->empty()) {
-      write_files_atomically({{*report + ".md", md},
-                              {*report + ".json", j.dump(1) + "\n"}});
+      write_files_atomically({{*report + ".md", md}, {*report + ".json", j.dump(1) + "\n"}});
     }
     std::fputs(md.c_str(), stdout);
     if (mismatches > 0) throw Error(fmt::format("rtl-replay: {} of {} comparisons differ", mismatches, checked));

@@ -24,7 +24,7 @@ namespace vapr::cli {
 namespace {
 
 struct Options {
-  std::vector<std::string> formats;   // empty: every BlockModel unit
+  std::vector<std::string> formats;  // empty: every BlockModel unit
   std::vector<uint32_t> scales = {127};
   int threads = 1;
   uint32_t limit = 0xFFFFFFFFu;
@@ -37,8 +37,8 @@ int unit_of(const std::string& name) {
     if (core::block_format_name(rtl::BlockModel::units()[static_cast<size_t>(u)].format) ==
         core::block_format_name(core::parse_block_format(name)))
       return u;
-  throw ConfigError(fmt::format("--format {}: the block RTL has mxfp8e4m3, mxfp8e5m2, mxfp6e2m3, mxfp6e3m2 and mxfp4",
-                                name));
+  throw ConfigError(
+      fmt::format("--format {}: the block RTL has mxfp8e4m3, mxfp8e5m2, mxfp6e2m3, mxfp6e3m2 and mxfp4", name));
 }
 
 void run(const Options& o) {
@@ -71,8 +71,11 @@ void run(const Options& o) {
   if (!o.report.empty()) {
     nlohmann::json j;
     j["schema"] = "vapr.rtl-verify-blocks/1";
-    j["provenance"] = {{"command", o.command_line}, {"revision", git_revision()}, {"time", utc_timestamp()},
-                       {"machine", cpu_description()}, {"threads", o.threads}};
+    j["provenance"] = {{"command", o.command_line},
+                       {"revision", git_revision()},
+                       {"time", utc_timestamp()},
+                       {"machine", cpu_description()},
+                       {"threads", o.threads}};
     j["seconds"] = seconds;
     j["checks"] = nlohmann::json::array();
     std::string md = fmt::format(
@@ -90,12 +93,16 @@ void run(const Options& o) {
       for (uint32_t v : r.first_mismatches) first.push_back(fmt::format("0x{:08x}", v));
       md += fmt::format("| {} | {} | 0x{:08x} | {} | {} | {:.1f} | {} |\n", name, r.scale, r.anchor, r.values,
                         r.mismatches, r.seconds, first.empty() ? "-" : fmt::format("{}", fmt::join(first, " ")));
-      j["checks"].push_back({{"format", name}, {"scale", r.scale}, {"anchor", r.anchor}, {"values", r.values},
-                             {"mismatches", r.mismatches}, {"seconds", r.seconds}, {"first_mismatches", first}});
+      j["checks"].push_back({{"format", name},
+                             {"scale", r.scale},
+                             {"anchor", r.anchor},
+                             {"values", r.values},
+                             {"mismatches", r.mismatches},
+                             {"seconds", r.seconds},
+                             {"first_mismatches", first}});
     }
     md += fmt::format("\n{} checks, {} mismatches, {:.1f} s wall.\n", results.size(), mismatches, seconds);
-    write_files_atomically({{o.report + ".md", md},
-                            {o.report + ".json", j.dump(1) + "\n"}});
+    write_files_atomically({{o.report + ".md", md}, {o.report + ".json", j.dump(1) + "\n"}});
     fmt::print("wrote {}.md and {}.json\n", o.report, o.report);
   }
   if (mismatches != 0) throw Error(fmt::format("{} mismatches between the block RTL and vapr::core", mismatches));

@@ -77,12 +77,12 @@ struct Target {
   std::string unit;   // "fixed" or "multi"
   std::string label;  // every name the format is known by
   core::FpFormat format;
-  int slot = -1;                             // fixed: slot in the fixed model
-  rtl::MultiModel::Select select;            // multi: how to select it
-  std::vector<uint8_t> done;                 // exhaustive: per chunk
+  int slot = -1;                   // fixed: slot in the fixed model
+  rtl::MultiModel::Select select;  // multi: how to select it
+  std::vector<uint8_t> done;       // exhaustive: per chunk
   uint64_t inputs = 0;
   uint64_t mismatches = 0;
-  double seconds = 0;                        // worker time spent on this target
+  double seconds = 0;  // worker time spent on this target
   std::vector<verify::Mismatch> examples;
 };
 
@@ -152,11 +152,13 @@ nlohmann::json load_state(const std::string& path, std::vector<Target>& targets,
   try {
     const nlohmann::json j = vapr::read_json_file(path);
     if (j.value("schema", "") != "vapr.rtl-verify-state/1" || j.value("chunk_bits", 0u) != kChunkBits)
-      throw ConfigError(fmt::format("{}: field 'schema'/'chunk_bits': not a vapr.rtl-verify-state/1 file "
-                                    "with {}-bit chunks", path, kChunkBits));
+      throw ConfigError(
+          fmt::format("{}: field 'schema'/'chunk_bits': not a vapr.rtl-verify-state/1 file "
+                      "with {}-bit chunks",
+                      path, kChunkBits));
     if (j.value("shard", "") != shard)
-      throw ConfigError(fmt::format("{}: field 'shard' is '{}' but this run is --shard {}", path,
-                                    j.value("shard", ""), shard));
+      throw ConfigError(
+          fmt::format("{}: field 'shard' is '{}' but this run is --shard {}", path, j.value("shard", ""), shard));
     for (const nlohmann::json& e : j.at("entries")) {
       key = e.at("key").get<std::string>();
       Target* target = nullptr;
@@ -169,8 +171,10 @@ nlohmann::json load_state(const std::string& path, std::vector<Target>& targets,
       // Progress made on other RTL does not hold for this build's: start that entry again.
       if (const std::string made_with = e.value("rtl_sources", std::string("(not recorded)"));
           made_with != generated::kRtlVerifyUnitsHash) {
-        fmt::print(stderr, "rtl-verify: {}: entry '{}' was checked on RTL sources {}, this build's are {}: its "
-                   "progress does not apply, starting it again\n", path, key, made_with, generated::kRtlVerifyUnitsHash);
+        fmt::print(stderr,
+                   "rtl-verify: {}: entry '{}' was checked on RTL sources {}, this build's are {}: its "
+                   "progress does not apply, starting it again\n",
+                   path, key, made_with, generated::kRtlVerifyUnitsHash);
         continue;
       }
       Target& t = *target;
@@ -178,7 +182,8 @@ nlohmann::json load_state(const std::string& path, std::vector<Target>& targets,
       for (const nlohmann::json& r : e.at("done_chunks")) {
         const uint32_t a = r.at(0).get<uint32_t>(), b = r.at(1).get<uint32_t>();
         if (a > b || b > kChunks)
-          throw ConfigError(fmt::format("{}: entry '{}': chunk range [{}, {}) outside 0..{}", path, key, a, b, kChunks));
+          throw ConfigError(
+              fmt::format("{}: entry '{}': chunk range [{}, {}) outside 0..{}", path, key, a, b, kChunks));
         for (uint32_t c = a; c < b; ++c) done_chunks += t.done[c] ? 0 : 1, t.done[c] = 1;
       }
       const double inputs = e.at("inputs").get<double>();
@@ -186,9 +191,9 @@ nlohmann::json load_state(const std::string& path, std::vector<Target>& targets,
         throw ConfigError(fmt::format("{}: entry '{}': field 'inputs' is {} but its done_chunks hold {} inputs", path,
                                       key, inputs, done_chunks * kChunk));
       t.inputs = done_chunks * kChunk;
-      t.mismatches = static_cast<uint64_t>(check_whole(fmt::format("{}: entry '{}': field 'mismatches'", path, key),
-                                                       e.at("mismatches").get<double>(), 0,
-                                                       static_cast<int64_t>(t.inputs)));
+      t.mismatches =
+          static_cast<uint64_t>(check_whole(fmt::format("{}: entry '{}': field 'mismatches'", path, key),
+                                            e.at("mismatches").get<double>(), 0, static_cast<int64_t>(t.inputs)));
       t.seconds = check_finite(fmt::format("{}: entry '{}': field 'seconds'", path, key), e.at("seconds").get<double>(),
                                0, 1e12);
       for (const nlohmann::json& m : e.at("examples"))
@@ -208,8 +213,7 @@ double now_seconds() {
 // accumulated into `local` (one Target copy per target, merged by the caller).
 class Checker {
  public:
-  Checker(const std::vector<Target>& targets, bool need_fixed, bool need_multi)
-      : targets_(targets) {
+  Checker(const std::vector<Target>& targets, bool need_fixed, bool need_multi) : targets_(targets) {
     if (need_fixed) fixed_.emplace();
     if (need_multi) multi_.emplace();
     if (fixed_) buffer_.resize(fixed_->slots().size() * kBlock);
@@ -279,9 +283,9 @@ class Checker {
   std::optional<rtl::FixedModel> fixed_;
   std::optional<rtl::MultiModel> multi_;
   std::vector<uint32_t> buffer_, multi_out_;
-  std::vector<size_t> group_;                  // first target with the same format
+  std::vector<size_t> group_;                    // first target with the same format
   std::vector<std::vector<uint32_t>> expected_;  // per group: core's codes for the block
-  std::vector<size_t> expected_block_;         // block serial the codes belong to
+  std::vector<size_t> expected_block_;           // block serial the codes belong to
   size_t block_serial_ = 0;
 };
 
@@ -302,9 +306,8 @@ std::vector<Target> zero_copies(const std::vector<Target>& targets) {
   return out;
 }
 
-std::string markdown(const Options& o, const std::vector<Target>& targets, double seconds,
-                     uint64_t run_conversions, double run_seconds, uint32_t shard_chunks,
-                     const std::string& shard) {
+std::string markdown(const Options& o, const std::vector<Target>& targets, double seconds, uint64_t run_conversions,
+                     double run_seconds, uint32_t shard_chunks, const std::string& shard) {
   std::string md = fmt::format(
       "# RTL verification against vapr::core ({})\n\n"
       "- command: `{}`\n- git revision: {}\n- CPU: {}\n- threads: {}\n- shard: {} ({} of {} chunks of 2^{} inputs)\n"
@@ -317,8 +320,8 @@ std::string markdown(const Options& o, const std::vector<Target>& targets, doubl
       "is worker time (model + comparison) spent on the row; the fixed model's pass is shared "
       "among the fixed rows.\n\n"
       "| unit | format | canonical | inputs | complete | mismatches | seconds |\n|---|---|---|---:|---:|---:|---:|\n",
-      o.exhaustive ? "exhaustive" : "sampled", o.command_line, git_revision(), cpu_description(),
-      o.threads, shard, shard_chunks, kChunks, kChunkBits, utc_timestamp(), seconds, run_conversions,
+      o.exhaustive ? "exhaustive" : "sampled", o.command_line, git_revision(), cpu_description(), o.threads, shard,
+      shard_chunks, kChunks, kChunkBits, utc_timestamp(), seconds, run_conversions,
       run_seconds > 0 ? static_cast<double>(run_conversions) / run_seconds : 0.0);
   for (const Target& t : targets) {
     std::string complete;
@@ -328,16 +331,16 @@ std::string markdown(const Options& o, const std::vector<Target>& targets, doubl
     } else {
       complete = "sample";
     }
-    md += fmt::format("| {} | {} | {} | {} | {} | {} | {:.1f} |\n", t.unit, t.label,
-                      core::format_name(t.format), t.inputs, complete, t.mismatches, t.seconds);
+    md += fmt::format("| {} | {} | {} | {} | {} | {} | {:.1f} |\n", t.unit, t.label, core::format_name(t.format),
+                      t.inputs, complete, t.mismatches, t.seconds);
   }
   bool any = false;
   for (const Target& t : targets)
     for (const verify::Mismatch& m : t.examples) {
       if (!any) md += "\n## Mismatch examples\n\n| unit | format | input | got | expected |\n|---|---|---|---|---|\n";
       any = true;
-      md += fmt::format("| {} | {} | 0x{:08x} | 0x{:x} | 0x{:x} |\n", t.unit, core::format_name(t.format),
-                        m.input, m.got, m.expected);
+      md += fmt::format("| {} | {} | 0x{:08x} | 0x{:x} | 0x{:x} |\n", t.unit, core::format_name(t.format), m.input,
+                        m.got, m.expected);
     }
   return md;
 }
@@ -397,7 +400,8 @@ void write_wave(const Options& o, const std::vector<Target>& targets, const std:
       seen.push_back(name);
       const auto select = wave.select_for(t.format);
       if (!select) {
-        fmt::print(stderr, "rtl-verify: --wave: '{}' is not in vapr_cast_multi's table; not in the waveform\n", t.label);
+        fmt::print(stderr, "rtl-verify: --wave: '{}' is not in vapr_cast_multi's table; not in the waveform\n",
+                   t.label);
         continue;
       }
       std::vector<uint32_t> inputs;
@@ -412,7 +416,8 @@ void write_wave(const Options& o, const std::vector<Target>& targets, const std:
         ++replayed;
         if (code != core::encode(std::bit_cast<float>(in), t.format)) ++differing;
       }
-      formats += (formats.empty() ? "" : ", ") + fmt::format("{} (fmt_sel {}, {} inputs)", name, select->fmt_sel, inputs.size());
+      formats += (formats.empty() ? "" : ", ") +
+                 fmt::format("{} (fmt_sel {}, {} inputs)", name, select->fmt_sel, inputs.size());
     }
   }
   std::error_code ec;
@@ -445,8 +450,10 @@ void run(const Options& o) {
     if (o.unit != "both" && o.unit != unit) continue;
     for (const verify::VerifiedFormat& v : formats) {
       if (v.format.rounding == core::Rounding::kStochastic)
-        throw ConfigError(fmt::format("format '{}': stochastic rounding needs random words; the test "
-                                      "suite checks it (rtl_test), this command does not", v.label));
+        throw ConfigError(
+            fmt::format("format '{}': stochastic rounding needs random words; the test "
+                        "suite checks it (rtl_test), this command does not",
+                        v.label));
       Target t;
       t.unit = unit;
       t.label = v.label;
@@ -454,8 +461,7 @@ void run(const Options& o) {
       t.done.assign(kChunks, 0);
       if (t.unit == "fixed") {
         t.slot = probe_fixed.slot_of(v.format);
-        if (t.slot < 0)
-          throw ConfigError(fmt::format("format '{}': vapr_verif_fixed_top has no unit for it", v.label));
+        if (t.slot < 0) throw ConfigError(fmt::format("format '{}': vapr_verif_fixed_top has no unit for it", v.label));
       } else {
         const auto select = probe_multi.select_for(v.format);
         if (!select) throw ConfigError(fmt::format("format '{}': vapr_cast_multi's table cannot express it", v.label));
@@ -568,8 +574,8 @@ void run(const Options& o) {
   uint64_t mismatches = 0;
   for (const Target& t : targets) {
     mismatches += t.mismatches;
-    fmt::print("  {:<5} {:<34} {:>11} inputs {:>6} mismatches {:>9.1f} s\n", t.unit, t.label, t.inputs,
-               t.mismatches, t.seconds);
+    fmt::print("  {:<5} {:<34} {:>11} inputs {:>6} mismatches {:>9.1f} s\n", t.unit, t.label, t.inputs, t.mismatches,
+               t.seconds);
   }
   const uint32_t shard_chunks = last_chunk - first_chunk;
   fmt::print("{} targets, {} mismatches; this run: {} conversions in {:.1f} s wall = {:.3g} conversions/s\n",
@@ -597,10 +603,10 @@ void run(const Options& o) {
 
 void add_rtl_verify_command(CLI::App& app) {
   auto o = std::make_shared<Options>();
-  auto* cmd = app.add_subcommand(
-      "rtl-verify",
-      "Check the Verilated RTL converter units (fixed-format and configurable) against vapr::core, "
-      "on the boundary set or all 2^32 FP32 inputs; exits non-zero on any mismatch");
+  auto* cmd =
+      app.add_subcommand("rtl-verify",
+                         "Check the Verilated RTL converter units (fixed-format and configurable) against vapr::core, "
+                         "on the boundary set or all 2^32 FP32 inputs; exits non-zero on any mismatch");
   cmd->add_flag("--exhaustive", o->exhaustive, "All 2^32 FP32 inputs per format (resumable with --state)");
   cmd->add_option("--unit", o->unit, "fixed, multi or both")->capture_default_str();
   cmd->add_option("-f,--format", o->formats, "Only these formats (repeatable); default: presets, catalog, variants");

@@ -96,22 +96,29 @@ void add_search_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "search", "Narrowest format per tensor that keeps the planner's success rate (binary search, then NSGA-II)");
   cmd->add_option("--env", a->envs, "environments (MotionBenchMaker sets) to search; default all")->type_name("ENV");
-  cmd->add_option("--dataset", a->dataset, "MotionBenchMaker problem file (default: data/mbm/mb_set.json)")->type_name("FILE");
+  cmd->add_option("--dataset", a->dataset, "MotionBenchMaker problem file (default: data/mbm/mb_set.json)")
+      ->type_name("FILE");
   cmd->add_option("--problems", a->problems, "first N problems per environment (default 20)")->type_name("N");
   cmd->add_option("--confirm-problems", a->confirm_problems,
                   "multi-fidelity rule: plan the FP32 baseline and the screening front again on the first N problems "
                   "(more than --problems) and choose the answer there (default 0: off)")
       ->type_name("N");
   cmd->add_option("--evals", a->evals, "NSGA-II fitness evaluations per environment (default 200)")->type_name("N");
-  cmd->add_option("--population", a->population, "NSGA-II population, a multiple of 4 >= 8 (default 20)")->type_name("N");
+  cmd->add_option("--population", a->population, "NSGA-II population, a multiple of 4 >= 8 (default 20)")
+      ->type_name("N");
   cmd->add_option("--seed", a->seed, "NSGA-II seed (default 1)")->type_name("S");
   cmd->add_option("--backend", a->backend, "cpu | cuda")->check(CLI::IsMember({"cpu", "cuda"}));
-  cmd->add_option("--workers", a->workers, "concurrent evaluation workers, each with its own backend (default 1 on "
-                                           "cpu, 8 on cuda)")->type_name("K");
-  cmd->add_option("--state", a->state, "state file of every finished evaluation (default OUT/search_state.json)")->type_name("FILE");
+  cmd->add_option("--workers", a->workers,
+                  "concurrent evaluation workers, each with its own backend (default 1 on "
+                  "cpu, 8 on cuda)")
+      ->type_name("K");
+  cmd->add_option("--state", a->state, "state file of every finished evaluation (default OUT/search_state.json)")
+      ->type_name("FILE");
   cmd->add_option("--out", a->out, "folder of the reports (ENV.md .json .csv _pareto.*, search.md)")->type_name("DIR");
-  cmd->add_option("--config-out", a->config_out, "folder of the best configurations ENV.yaml (default --out)")->type_name("DIR");
-  cmd->add_option("--time-limit", a->time_limit, "seconds; start no evaluation after this, state saved (0: none)")->type_name("SECONDS");
+  cmd->add_option("--config-out", a->config_out, "folder of the best configurations ENV.yaml (default --out)")
+      ->type_name("DIR");
+  cmd->add_option("--time-limit", a->time_limit, "seconds; start no evaluation after this, state saved (0: none)")
+      ->type_name("SECONDS");
   cmd->add_option("--seeds", a->seeds, "plan-bench seed setting: default | large");
   cmd->add_option("--ik-seeds", a->ik_seeds, "override the seed setting's IK seeds")->type_name("N");
   cmd->add_option("--to-seeds", a->to_seeds, "override the seed setting's TO seeds")->type_name("N");
@@ -119,7 +126,8 @@ void add_search_command(CLI::App& app) {
   cmd->add_option("--to-iterations", a->to_iterations, "L-BFGS iterations of trajectory optimisation")->type_name("N");
   cmd->add_option("--attempts", a->attempts, "planner attempts with fresh seeds")->type_name("N");
   cmd->add_option("--planner-seed", a->planner_seed, "random key of the planner's seeds (default 1)")->type_name("S");
-  cmd->add_option("--sphere-buffer", a->sphere_buffer, "sphere buffer of the validator and the checks (m)")->type_name("M");
+  cmd->add_option("--sphere-buffer", a->sphere_buffer, "sphere buffer of the validator and the checks (m)")
+      ->type_name("M");
   cmd->add_option("--checks", a->checks,
                   "planner feasibility checks: quantized (default: the configuration applies to every read) or fp32")
       ->check(CLI::IsMember({"quantized", "fp32"}));
@@ -168,8 +176,9 @@ void add_search_command(CLI::App& app) {
     o.progress = !a->quiet;
     o.out_dir = a->out;
     o.config_dir = a->config_out;
-    o.state = !a->state.empty() ? std::filesystem::path(a->state)
-                                : (a->out.empty() ? std::filesystem::path() : std::filesystem::path(a->out) / "search_state.json");
+    o.state = !a->state.empty()
+                  ? std::filesystem::path(a->state)
+                  : (a->out.empty() ? std::filesystem::path() : std::filesystem::path(a->out) / "search_state.json");
     // Started by mpirun with several ranks: rank 0 searches, every rank plans (one process: as ever).
     parallel::Communicator& ranks = parallel::world();
     const planner::search::SearchReport report =
@@ -178,9 +187,10 @@ void add_search_command(CLI::App& app) {
     planner::search::write_search_outputs(report, o);
     std::fputs(planner::search::search_markdown(report, o).c_str(), stdout);
     if (!report.complete())
-      std::cerr << fmt::format("vapr search: stopped by --time-limit; {} holds every finished evaluation, rerun the "
-                               "same command to continue\n",
-                               o.state.empty() ? std::string("nothing (no --state)") : o.state.string());
+      std::cerr << fmt::format(
+          "vapr search: stopped by --time-limit; {} holds every finished evaluation, rerun the "
+          "same command to continue\n",
+          o.state.empty() ? std::string("nothing (no --state)") : o.state.string());
   });
 }
 
@@ -192,9 +202,11 @@ void add_trade_command(CLI::App& app) {
   };
   auto a = std::make_shared<TradeArgs>();
   CLI::App* cmd = app.add_subcommand(
-      "trade", "The search's answers and Pareto fronts as a trade: bits, traffic, success, planner work and the "
-               "predicted speedup on every device (trade.md/.csv/.json and a plot)");
-  cmd->add_option("search_dir", a->search_dir, "folder of a search's results (ENV.json, e.g. reports/search/h100_quantized)")
+      "trade",
+      "The search's answers and Pareto fronts as a trade: bits, traffic, success, planner work and the "
+      "predicted speedup on every device (trade.md/.csv/.json and a plot)");
+  cmd->add_option("search_dir", a->search_dir,
+                  "folder of a search's results (ENV.json, e.g. reports/search/h100_quantized)")
       ->required();
   cmd->add_option("--traces", a->traces, "FP32 traces <env>_<seeds>_fp32.trace.json[.gz] (default: traces/h100)");
   cmd->add_option("--device", a->devices, "device profiles: shipped names or YAML files (default: all shipped)");

@@ -36,27 +36,26 @@ struct SimOptions {
 
 void print_result(const sim::SimResult& r) {
   const auto& c = r.config;
-  fmt::print("vapr sim: {} on {}, placement {}, {} elements\n", r.format_name, c.device,
-             sim::to_string(c.placement), c.stream.elements);
+  fmt::print("vapr sim: {} on {}, placement {}, {} elements\n", r.format_name, c.device, sim::to_string(c.placement),
+             c.stream.elements);
   if (c.placement == sim::Placement::kLsu)
-    fmt::print("converter: {} lanes/cycle requested, {} slices x {} values = {} lanes; {} pipeline "
-               "registers; {} unit(s) per SM\n"
-               "unit alone (unpack): latency {} cycles, {:.2f} values/cycle sustained\n",
-               c.converter.lanes_per_cycle, r.unit.slices, r.unit.values_per_word, r.unit.lanes,
-               c.converter.pipe_regs, c.converter.units_per_sm, r.unit.latency_cycles,
-               r.unit.values_per_cycle);
-  fmt::print("{:<7} {:>10} {:>10} {:>11} {:>9} {:>10} {:>10} {:>10} {:>9}\n", "phase", "cycles",
-             "values/cyc", "DRAM bytes", "vs FP32", "cvt instr", "issue stl", "conv stall",
-             "ld lat");
+    fmt::print(
+        "converter: {} lanes/cycle requested, {} slices x {} values = {} lanes; {} pipeline "
+        "registers; {} unit(s) per SM\n"
+        "unit alone (unpack): latency {} cycles, {:.2f} values/cycle sustained\n",
+        c.converter.lanes_per_cycle, r.unit.slices, r.unit.values_per_word, r.unit.lanes, c.converter.pipe_regs,
+        c.converter.units_per_sm, r.unit.latency_cycles, r.unit.values_per_cycle);
+  fmt::print("{:<7} {:>10} {:>10} {:>11} {:>9} {:>10} {:>10} {:>10} {:>9}\n", "phase", "cycles", "values/cyc",
+             "DRAM bytes", "vs FP32", "cvt instr", "issue stl", "conv stall", "ld lat");
   for (const auto& p : r.phases)
-    fmt::print("{:<7} {:>10} {:>10.3f} {:>11} {:>9.3f} {:>10} {:>10} {:>10} {:>9.1f}\n", p.direction,
-               p.cycles, p.values_per_cycle, p.dram_bytes, p.bytes_vs_fp32, p.cvt_instructions,
-               p.issue_stall_cycles, p.converter_stall_cycles, p.mean_load_latency_cycles);
+    fmt::print("{:<7} {:>10} {:>10.3f} {:>11} {:>9.3f} {:>10} {:>10} {:>10} {:>9.1f}\n", p.direction, p.cycles,
+               p.values_per_cycle, p.dram_bytes, p.bytes_vs_fp32, p.cvt_instructions, p.issue_stall_cycles,
+               p.converter_stall_cycles, p.mean_load_latency_cycles);
   if (r.values_checked)
-    fmt::print("data check: {} values and words compared with the library, {} mismatches\n",
-               r.values_checked, r.mismatches);
-  fmt::print("simulation speed: {} cycles in {:.3f} s = {:.0f} cycles/s, {:.0f} values/s\n",
-             r.simulated_cycles, r.wall_seconds, r.cycles_per_second, r.values_per_second);
+    fmt::print("data check: {} values and words compared with the library, {} mismatches\n", r.values_checked,
+               r.mismatches);
+  fmt::print("simulation speed: {} cycles in {:.3f} s = {:.0f} cycles/s, {:.0f} values/s\n", r.simulated_cycles,
+             r.wall_seconds, r.cycles_per_second, r.values_per_second);
 }
 
 void progress(const sim::TimingRecord& r, void*) {
@@ -93,8 +92,7 @@ void run_sweep(const SimOptions& o, const std::string& command) {
     return;
   }
   const std::string stem = fmt::format("{}/converter_timing_{}_{}", o.out, o.sweep, o.device);
-  write_files_atomically({{stem + ".json", json},
-                          {stem + ".md", md}});
+  write_files_atomically({{stem + ".json", json}, {stem + ".md", md}});
   fmt::print("wrote {0}.json and {0}.md\n", stem);
 }
 
@@ -102,15 +100,14 @@ void run_sweep(const SimOptions& o, const std::string& command) {
 
 void add_sim_command(CLI::App& app) {
   auto opts = std::make_shared<SimOptions>();
-  CLI::App* cmd = app.add_subcommand(
-      "sim",
-      "Cycle-level SystemC model (Verilated RTL converters in one SM's load/store path, L2 "
-      "slice, DRAM channel): run one configuration, or --sweep to write converter timing JSON");
+  CLI::App* cmd =
+      app.add_subcommand("sim",
+                         "Cycle-level SystemC model (Verilated RTL converters in one SM's load/store path, L2 "
+                         "slice, DRAM channel): run one configuration, or --sweep to write converter timing JSON");
   cmd->add_option("--device", opts->device, "device profile name or YAML path")->capture_default_str();
   cmd->add_option("--placement", opts->placement, "none (FP32), lsu (converter units), sm (SM instructions)")
       ->capture_default_str();
-  cmd->add_option("--direction", opts->direction, "load, store or store-load (data check)")
-      ->capture_default_str();
+  cmd->add_option("--direction", opts->direction, "load, store or store-load (data check)")->capture_default_str();
   cmd->add_option("--format", opts->format, "storage format (vapr format name)")->capture_default_str();
   add_whole_option(cmd, "--lanes", &opts->lanes, 1, 1024, "FP32 values per cycle per converter unit (default 32)");
   add_whole_option(cmd, "--pipe-regs", &opts->pipe_regs, 0, 16, "pipeline registers per slice (default 1)");
@@ -118,8 +115,9 @@ void add_sim_command(CLI::App& app) {
   add_whole_option(cmd, "--elements", &opts->elements, 1, int64_t{1} << 32, "tensor elements (default 2^18)");
   add_whole_option(cmd, "--warps", &opts->warps, 0, 64, "resident warps (0: device maximum)");
   add_whole_option(cmd, "--loads-in-flight", &opts->loads_in_flight, 1, 64, "independent loads per warp (default 4)");
-  add_finite_option(cmd, "--sm-ops-per-value", &opts->sm_ops_per_value, 0, 1000,
-                    "placement sm: thread instructions per converted value, in [0, 1000] (default: 1 native, 8 emulated)");
+  add_finite_option(
+      cmd, "--sm-ops-per-value", &opts->sm_ops_per_value, 0, 1000,
+      "placement sm: thread instructions per converted value, in [0, 1000] (default: 1 native, 8 emulated)");
   cmd->add_flag("--measured-bandwidth", opts->measured_bandwidth,
                 "use the profile's measured copy bandwidth instead of the published peak");
   cmd->add_flag("--l2-resident", opts->l2_resident, "the tensor is already in L2");
@@ -162,8 +160,8 @@ void add_sim_command(CLI::App& app) {
     } else {
       print_result(r);
       if (!o.wave.empty())
-        fmt::print("waveform: {} (first {} cycles of the converter slices; gtkwave {})\n", o.wave,
-                   o.wave_cycles, o.wave);
+        fmt::print("waveform: {} (first {} cycles of the converter slices; gtkwave {})\n", o.wave, o.wave_cycles,
+                   o.wave);
     }
   });
 }

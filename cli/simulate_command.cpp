@@ -91,8 +91,10 @@ std::vector<gpu_model::SimulationTrace> batch_traces(const std::vector<std::stri
       const std::string name = entry.path().filename().string();
       if (!entry.is_directory()) continue;
       if (name.ends_with("_sweep")) sweeps.push_back(entry.path());
-      if (name.ends_with("_model") && fs::is_directory(entry.path() / "sweep")) sweeps.push_back(entry.path() / "sweep");
-      if (fs::exists(traces / (name + "_sweep"))) singles.push_back(entry.path());  // traces/h100 beside traces/h100_sweep
+      if (name.ends_with("_model") && fs::is_directory(entry.path() / "sweep"))
+        sweeps.push_back(entry.path() / "sweep");
+      if (fs::exists(traces / (name + "_sweep")))
+        singles.push_back(entry.path());  // traces/h100 beside traces/h100_sweep
     }
     std::sort(sweeps.begin(), sweeps.end());
     for (const fs::path& d : sweeps)
@@ -106,7 +108,8 @@ std::vector<gpu_model::SimulationTrace> batch_traces(const std::vector<std::stri
     for (const std::string& a : args) {
       if (fs::is_directory(a)) {
         const std::vector<fs::path> found = fp32_traces_under(a);
-        if (found.empty()) throw ConfigError(fmt::format("--batch-traces {}: no FP32 traces (*fp32*.trace.json[.gz]) under it", a));
+        if (found.empty())
+          throw ConfigError(fmt::format("--batch-traces {}: no FP32 traces (*fp32*.trace.json[.gz]) under it", a));
         files.insert(files.end(), found.begin(), found.end());
       } else if (fs::exists(a)) {
         files.emplace_back(a);
@@ -130,8 +133,10 @@ std::vector<gpu_model::SimulationTrace> batch_traces(const std::vector<std::stri
     if (env.empty()) env = t.env;
     if (t.env != env) {
       if (defaulted) continue;
-      throw ConfigError(fmt::format("--batch-traces {}: environment '{}', but the first trace's is '{}'; give one "
-                                    "environment's traces", f.string(), t.env, env));
+      throw ConfigError(
+          fmt::format("--batch-traces {}: environment '{}', but the first trace's is '{}'; give one "
+                      "environment's traces",
+                      f.string(), t.env, env));
     }
     if (seen.insert({t.ik_seeds, t.to_seeds}).second) out.push_back(std::move(t));
   }
@@ -141,7 +146,8 @@ std::vector<gpu_model::SimulationTrace> batch_traces(const std::vector<std::stri
 // --trace arguments: files as they are, folders expanded to their *fp32*.trace.json files.
 std::vector<fs::path> trace_files(const std::vector<std::string>& args, const fs::path& root) {
   const bool defaulted = args.empty();
-  const std::vector<std::string> given = defaulted ? std::vector<std::string>{(root / "traces" / "h100").string()} : args;
+  const std::vector<std::string> given =
+      defaulted ? std::vector<std::string>{(root / "traces" / "h100").string()} : args;
   std::vector<fs::path> files;
   for (const std::string& a : given) {
     if (fs::is_directory(a)) {
@@ -150,16 +156,18 @@ std::vector<fs::path> trace_files(const std::vector<std::string>& args, const fs
         if (entry.is_regular_file() && is_fp32_trace_name(entry.path())) found.push_back(entry.path());
       std::sort(found.begin(), found.end());
       if (found.empty())
-        throw ConfigError(fmt::format("{}: no FP32 traces (*fp32*.trace.json[.gz]) in this folder; expected {}. Point "
-                                      "--trace at trace files or a folder of them",
-                                      a, kTraceLayout));
+        throw ConfigError(
+            fmt::format("{}: no FP32 traces (*fp32*.trace.json[.gz]) in this folder; expected {}. Point "
+                        "--trace at trace files or a folder of them",
+                        a, kTraceLayout));
       files.insert(files.end(), found.begin(), found.end());
     } else if (fs::exists(a)) {
       files.emplace_back(a);
     } else if (defaulted) {
-      throw ConfigError(fmt::format("no traces: {} does not exist. Expected {}; until they are committed, pass "
-                                    "--trace FILE|DIR (a trace of `vapr trace` schema vapr.trace/1)",
-                                    a, kTraceLayout));
+      throw ConfigError(
+          fmt::format("no traces: {} does not exist. Expected {}; until they are committed, pass "
+                      "--trace FILE|DIR (a trace of `vapr trace` schema vapr.trace/1)",
+                      a, kTraceLayout));
     } else {
       throw ConfigError(fmt::format("--trace {}: no such file or folder", a));
     }
@@ -228,8 +236,7 @@ void run_simulate(const SimulateArgs& a, const std::string& command) {
     c.converter = timing.cost_for(c.config);
     in.configs.push_back(std::move(c));
   }
-  for (const fs::path& f : trace_paths)
-    in.traces.push_back(gpu_model::load_simulation_trace(f, a.trace_device));
+  for (const fs::path& f : trace_paths) in.traces.push_back(gpu_model::load_simulation_trace(f, a.trace_device));
   in.batch_traces = batch_traces(a.batch_traces, root, a.trace_device, in.traces);
   // --emulated: the configurations' own runs, priced with the FP32 traces' per-call times.
   std::vector<gpu_model::EmulatedEstimate> emulated;
@@ -274,9 +281,9 @@ void run_simulate(const SimulateArgs& a, const std::string& command) {
     fmt::print("{:<34} {:<22} {:<18} {:>7} {:>9} {:>10} {:>9}\n", "run", "config", "device", "work", "speedup",
                "bytes-only", "measured");
     for (const gpu_model::EmulatedEstimate& e : emulated)
-      fmt::print("{:<34} {:<22} {:<18} {:>7.3f} {:>8.3f}x {:>9.3f}x {:>9}\n", e.env + "/" + e.seeds + " " + e.sequence_backend,
-                 e.config, e.device, e.work_ratio, e.speedup, e.bytes_only_speedup,
-                 e.measured_speedup > 0 ? fmt::format("{:.3f}x", e.measured_speedup) : "-");
+      fmt::print("{:<34} {:<22} {:<18} {:>7.3f} {:>8.3f}x {:>9.3f}x {:>9}\n",
+                 e.env + "/" + e.seeds + " " + e.sequence_backend, e.config, e.device, e.work_ratio, e.speedup,
+                 e.bytes_only_speedup, e.measured_speedup > 0 ? fmt::format("{:.3f}x", e.measured_speedup) : "-");
   }
 }
 
@@ -290,15 +297,17 @@ void add_simulate_command(CLI::App& app) {
                   "FP32 trace files or folders of *fp32*.trace.json (default: traces/h100/ of the repository)");
   cmd->add_option("--precision", args->precisions,
                   "vapr.precision/1 files or shipped names from configs/precision/ (default: vapr_default)");
-  cmd->add_option("--batch-traces", args->batch_traces,
-                  "FP32 traces (files or folders) of one environment at several IK / TO seed counts, for the batch size "
-                  "at which each configuration first gains 5% (default: traces/<gpu>_sweep/ and traces/<gpu>_model/sweep/ "
-                  "with that environment's traces of traces/<gpu>/; 'none' skips the section)");
+  cmd->add_option(
+      "--batch-traces", args->batch_traces,
+      "FP32 traces (files or folders) of one environment at several IK / TO seed counts, for the batch size "
+      "at which each configuration first gains 5% (default: traces/<gpu>_sweep/ and traces/<gpu>_model/sweep/ "
+      "with that environment's traces of traces/<gpu>/; 'none' skips the section)");
   cmd->add_option("--device", args->devices, "device profiles: shipped names or YAML files (default: all shipped)");
   cmd->add_option("--trace-device", args->trace_device,
                   "profile of the GPU the traces were measured on (default: from the traces' source.gpu)");
-  cmd->add_option("--converter", args->converter,
-                  "converter timing, vapr.converter-timing/1 (default: reports/sim/converter_timing_catalog_h100_sxm5_80gb.json)");
+  cmd->add_option(
+      "--converter", args->converter,
+      "converter timing, vapr.converter-timing/1 (default: reports/sim/converter_timing_catalog_h100_sxm5_80gb.json)");
   cmd->add_option("--placement", args->placement, "where conversion happens: lsu (proposed unit) or sm (instructions)")
       ->check(CLI::IsMember({"lsu", "sm"}));
   add_path_option(cmd, "--out", &args->out, "output folder (default: build/reports/simulate/ of the repository)");

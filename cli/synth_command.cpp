@@ -41,13 +41,14 @@ struct SynthArgs {
   std::string power;  // a .f32 stimulus, "random" or "tensors"; "" = no power
   bool power_report = false;
   bool share_report = false;
-  std::string share_inputs;             // folder with power.json, area_latency.json, sim/; "" = reports/
-  std::vector<std::string> devices;     // --share-report: profiles; empty = every shipped one
+  std::string share_inputs;          // folder with power.json, area_latency.json, sim/; "" = reports/
+  std::vector<std::string> devices;  // --share-report: profiles; empty = every shipped one
 };
 
 // --share-report: the committed figures against each device profile's die and power budget.
 void write_share(const SynthArgs& a) {
-  const std::filesystem::path inputs = a.share_inputs.empty() ? repo_root() / "reports" : std::filesystem::path(a.share_inputs);
+  const std::filesystem::path inputs =
+      a.share_inputs.empty() ? repo_root() / "reports" : std::filesystem::path(a.share_inputs);
   const std::filesystem::path timing_file = gpu_model::committed_converter_timing(inputs);
   synth::ShareInputs in;
   in.power_file = path_for_report(inputs / "power.json", repo_root());
@@ -82,18 +83,22 @@ void write_share(const SynthArgs& a) {
     if (p.board_power_w) d.board_power_w = p.board_power_w->value;
     in.devices.push_back(std::move(d));
   }
-  const std::filesystem::path dir = a.report_dir.empty() ? default_output_dir("synth") : std::filesystem::path(a.report_dir);
+  const std::filesystem::path dir =
+      a.report_dir.empty() ? default_output_dir("synth") : std::filesystem::path(a.report_dir);
   in.command = "vapr synth --share-report" + (a.report_dir.empty() ? "" : " --report-dir " + a.report_dir);
   synth::write_share_report(in, dir, dir / "synth");
-  fmt::print("wrote {0}/share.{{md,csv,json}} and {0}/synth/share_*.svg ({1} devices x {2} formats x {3} power points read)\n",
-             dir.string(), in.devices.size(), in.units.size(), in.power.size());
+  fmt::print(
+      "wrote {0}/share.{{md,csv,json}} and {0}/synth/share_*.svg ({1} devices x {2} formats x {3} power points read)\n",
+      dir.string(), in.devices.size(), in.units.size(), in.power.size());
 }
 
 // --power: the committed tensor sample, uniform random words, or a .f32 file of FP32 values.
 synth::Stimulus stimulus_named(const std::string& name) {
-  if (name == "random") return {"random", "65536 uniform random FP32 words (mt19937_64, seed 0x5EEDF00D)", synth::random_stimulus(65536)};
-  const std::filesystem::path file =
-      name == "tensors" ? repo_root() / "synth" / "stimulus" / "box_panda_default_fp32.f32" : std::filesystem::path(name);
+  if (name == "random")
+    return {"random", "65536 uniform random FP32 words (mt19937_64, seed 0x5EEDF00D)", synth::random_stimulus(65536)};
+  const std::filesystem::path file = name == "tensors"
+                                         ? repo_root() / "synth" / "stimulus" / "box_panda_default_fp32.f32"
+                                         : std::filesystem::path(name);
   return {name == "tensors" ? "tensors" : file.stem().string(),
           name == "tensors" ? "synth/stimulus/box_panda_default_fp32.f32: 8192 values of the five tensors, dumped by "
                               "the CPU backend (synth/stimulus/README.md)"
@@ -133,7 +138,8 @@ void run(const SynthArgs& a) {
     opt.only_libraries = a.libraries;
     synth::PowerSweep sweep = synth::run_power_sweep(opt, {stimulus_named("tensors"), stimulus_named("random")});
     sweep.command = "vapr synth --power-report" + (a.report_dir.empty() ? "" : " --report-dir " + a.report_dir);
-    const std::filesystem::path dir = a.report_dir.empty() ? default_output_dir("synth") : std::filesystem::path(a.report_dir);
+    const std::filesystem::path dir =
+        a.report_dir.empty() ? default_output_dir("synth") : std::filesystem::path(a.report_dir);
     synth::write_power_report(sweep, dir);
     fmt::print("wrote {}/power.{{md,csv,json}} ({} figures)\n", dir.string(), sweep.points.size());
     return;
@@ -147,8 +153,8 @@ void run(const SynthArgs& a) {
     ro.plot_dir = ro.report_dir / "synth";
     ro.converters_per_sm = a.per_sm;
     synth::write_reports(sweep, ro);
-    fmt::print("wrote {}/area_latency.{{md,csv,json}} and {}/*.svg ({} runs, {} cached)\n",
-               ro.report_dir.string(), ro.plot_dir.string(), sweep.runs, sweep.cached_runs);
+    fmt::print("wrote {}/area_latency.{{md,csv,json}} and {}/*.svg ({} runs, {} cached)\n", ro.report_dir.string(),
+               ro.plot_dir.string(), sweep.runs, sweep.cached_runs);
     return;
   }
   const synth::CellLibrary lib =
@@ -161,8 +167,10 @@ void run(const SynthArgs& a) {
   spec.retimed = a.retime;
   if (!a.power.empty() && spec.kind != synth::UnitKind::kEncode && spec.kind != synth::UnitKind::kDecode &&
       spec.kind != synth::UnitKind::kBlockQuant && spec.kind != synth::UnitKind::kBlockDequant)
-    throw ConfigError(fmt::format("--power: --unit {} has no stimulus mapping; use encode, decode, block-quant or "
-                                  "block-dequant", a.unit));
+    throw ConfigError(
+        fmt::format("--power: --unit {} has no stimulus mapping; use encode, decode, block-quant or "
+                    "block-dequant",
+                    a.unit));
   if (a.check_equivalence && !a.retime)
     throw ConfigError("--check-equivalence: only a --retime netlist is checked against its RTL");
   if (a.retime && spec.kind != synth::UnitKind::kPipe)
@@ -185,20 +193,22 @@ void run(const SynthArgs& a) {
   fmt::print("  run folder      {}\n", r.run_dir.string());
   if (a.check_equivalence) {
     const synth::EquivalenceResult eq = synth::check_retimed_equivalence(job, r, opt.flow);
-    fmt::print("  equivalence     {} to the RTL over {} cycles from reset, outputs compared from cycle {} (bounded "
-               "SAT proof{}){}\n",
-               eq.equivalent ? "equivalent" : "NOT equivalent", eq.cycles, eq.compared_from,
-               eq.from_cache ? ", cached" : "", eq.equivalent ? "" : "; counterexample in " + eq.log.string());
+    fmt::print(
+        "  equivalence     {} to the RTL over {} cycles from reset, outputs compared from cycle {} (bounded "
+        "SAT proof{}){}\n",
+        eq.equivalent ? "equivalent" : "NOT equivalent", eq.cycles, eq.compared_from, eq.from_cache ? ", cached" : "",
+        eq.equivalent ? "" : "; counterexample in " + eq.log.string());
     if (!eq.equivalent) throw Error(fmt::format("{}: the retimed netlist differs from the RTL", job.label));
   }
   if (!a.power.empty()) {
     const synth::Stimulus st = stimulus_named(a.power);
     const synth::UnitInput input = synth::unit_input(spec.kind, spec.format, st.words);
     const synth::PowerResult p = synth::measure_power(r, job, input, a.clock_ghz, opt.flow);
-    fmt::print("  power           {:.4g} mW dynamic ({:.4g} internal + {:.4g} switching), {:.4g} uW leakage at {} GHz, "
-               "stimulus {} ({} values)\n",
-               p.dynamic_w() * 1e3, p.internal_w * 1e3, p.switching_w * 1e3, p.leakage_w * 1e6, a.clock_ghz, st.name,
-               st.words.size());
+    fmt::print(
+        "  power           {:.4g} mW dynamic ({:.4g} internal + {:.4g} switching), {:.4g} uW leakage at {} GHz, "
+        "stimulus {} ({} values)\n",
+        p.dynamic_w() * 1e3, p.internal_w * 1e3, p.switching_w * 1e3, p.leakage_w * 1e6, a.clock_ghz, st.name,
+        st.words.size());
     fmt::print("  energy          {:.4g} pJ per converted value\n", p.pj_per_value());
   }
 }
@@ -209,7 +219,8 @@ void add_synth_command(CLI::App& app) {
   auto args = std::make_shared<SynthArgs>();
   CLI::App* cmd = app.add_subcommand(
       "synth", "Synthesise converter units with Yosys+ABC and time them with OpenSTA (area/latency reports)");
-  cmd->add_flag("--all", args->all, "Run the full sweep and write area_latency.{md,csv,json} and plots to --report-dir");
+  cmd->add_flag("--all", args->all,
+                "Run the full sweep and write area_latency.{md,csv,json} and plots to --report-dir");
   cmd->add_option("--unit", args->unit,
                   "encode, decode, pack, unpack, pipe, multi (ignores --format), block-quant or block-dequant "
                   "(OCP MX, 32 elements)")
@@ -235,7 +246,8 @@ void add_synth_command(CLI::App& app) {
   cmd->add_option("--rtl-dir", args->rtl_dir, "Folder with the vapr_*.sv units");
   cmd->add_option("--liberty-dir", args->liberty_dir, "Folder with the ASAP7 and Nangate45 .lib.gz files");
   cmd->add_option("--osu-lib", args->osu_lib, "osu018_stdcells.lib");
-  add_path_option(cmd, "--report-dir", &args->report_dir, "--all: where area_latency.* go (default: build/reports/synth/)");
+  add_path_option(cmd, "--report-dir", &args->report_dir,
+                  "--all: where area_latency.* go (default: build/reports/synth/)");
   cmd->add_option("--power", args->power,
                   "--unit encode, decode, block-quant or block-dequant: also report power (OpenSTA report_power, "
                   "input activity measured on a stimulus): tensors (the committed tensor sample), random, or a .f32 "
@@ -247,7 +259,8 @@ void add_synth_command(CLI::App& app) {
                 "What the converters cost an SM, a die and a power budget, per device profile: share.{md,csv,json} "
                 "in --report-dir and plots in its synth/ (reads power.json, area_latency.json and "
                 "sim/converter_timing_catalog_h100_sxm5_80gb.json from --share-inputs; runs no tool)");
-  add_path_option(cmd, "--share-inputs", &args->share_inputs, "--share-report: folder of its inputs (default: reports/)");
+  add_path_option(cmd, "--share-inputs", &args->share_inputs,
+                  "--share-report: folder of its inputs (default: reports/)");
   cmd->add_option("--devices", args->devices, "--share-report: device profiles (default: every shipped one)");
   cmd->add_flag("--quiet", args->quiet, "No progress lines");
   cmd->callback([args] { run(*args); });

@@ -32,8 +32,7 @@ void print_summary(const std::string& path, const core::Trace& trace) {
   }
   fmt::print("{}: {} records, {} invocations, {:.1f} us in kernels (gpu: {}, storage: {})\n", path,
              trace.invocations.size(), calls, total_us, trace.source_field("gpu"), trace.source_field("storage"));
-  fmt::print("  {:<9} {:<24} {:>9} {:>12} {:>7} {:>14}\n", "phase", "kernel", "calls", "time us", "share",
-             "tensor MB");
+  fmt::print("  {:<9} {:<24} {:>9} {:>12} {:>7} {:>14}\n", "phase", "kernel", "calls", "time us", "share", "tensor MB");
   for (const auto& [key, row] : rows)
     fmt::print("  {:<9} {:<24} {:>9} {:>12.1f} {:>6.1f}% {:>14.3f}\n", core::kPhaseNames[key.first], key.second,
                row.calls, row.time_us, total_us > 0 ? 100.0 * row.time_us / total_us : 0.0,
@@ -47,7 +46,8 @@ void add_trace_command(CLI::App& app) {
   cmd->require_subcommand(1);
 
   auto files = std::make_shared<std::vector<std::string>>();
-  auto* validate = cmd->add_subcommand("validate", "Check trace files against the schema; exit non-zero on the first bad one");
+  auto* validate =
+      cmd->add_subcommand("validate", "Check trace files against the schema; exit non-zero on the first bad one");
   validate->add_option("files", *files, "Trace files")->required()->check(CLI::ExistingFile);
   validate->callback([files] {
     for (const std::string& f : *files) {
@@ -65,7 +65,9 @@ void add_trace_command(CLI::App& app) {
     std::string in, out;
   };
   auto fold_args = std::make_shared<InOut>();
-  auto* fold = cmd->add_subcommand("fold", "Fold repeated invocations and identical planner iterations into repeat and loop records (lossless for the model)");
+  auto* fold = cmd->add_subcommand("fold",
+                                   "Fold repeated invocations and identical planner iterations into repeat and loop "
+                                   "records (lossless for the model)");
   fold->add_option("input", fold_args->in, "Trace file")->required()->check(CLI::ExistingFile);
   fold->add_option("output", fold_args->out, "Folded trace, written atomically")->required();
   fold->callback([fold_args] {
@@ -77,8 +79,9 @@ void add_trace_command(CLI::App& app) {
 
   auto compare_args = std::make_shared<InOut>();
   auto* compare = cmd->add_subcommand(
-      "compare", "Check that two traces issue the same kernels on the same sizes in the same order (times, launch "
-                 "shapes and stored bytes aside), e.g. a CPU-backend run against a GPU run; exit 1 where they differ");
+      "compare",
+      "Check that two traces issue the same kernels on the same sizes in the same order (times, launch "
+      "shapes and stored bytes aside), e.g. a CPU-backend run against a GPU run; exit 1 where they differ");
   compare->add_option("a", compare_args->in, "Trace file")->required()->check(CLI::ExistingFile);
   compare->add_option("b", compare_args->out, "Trace file")->required()->check(CLI::ExistingFile);
   compare->callback([compare_args] {

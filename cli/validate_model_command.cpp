@@ -74,8 +74,9 @@ void add_validate_model_command(CLI::App& app) {
   cmd->add_option("--traces", a->traces, "folders of captured traces (default traces/h100 traces/h100_sweep)");
   add_model_term_options(cmd, &a->model_terms);
   cmd->add_option("--proxy", a->proxy, "traffic proxy results (default traces/h100_proxy; 'none' to skip)");
-  cmd->add_option("--ncu", a->ncu,
-                  "ncu CSVs ncu_<fp32|fp16>_*.csv of box_panda at default seeds (default traces/h100_ncu; 'none' to skip)");
+  cmd->add_option(
+      "--ncu", a->ncu,
+      "ncu CSVs ncu_<fp32|fp16>_*.csv of box_panda at default seeds (default traces/h100_ncu; 'none' to skip)");
   cmd->add_option("--converter", a->converter,
                   "converter timing table (default reports/sim/converter_timing_catalog_h100_sxm5_80gb.json)");
   add_path_option(cmd, "--out", &a->out, "output prefix (default build/reports/validation/model)");
@@ -88,7 +89,8 @@ void add_validate_model_command(CLI::App& app) {
     if (dirs.empty())
       for (const char* d : {"traces/h100", "traces/h100_sweep"})
         if (fs::is_directory(root / d)) dirs.push_back(root / d);
-    if (dirs.empty()) throw ConfigError(fmt::format("no trace folders: {}/traces/h100 does not exist; pass --traces", root.string()));
+    if (dirs.empty())
+      throw ConfigError(fmt::format("no trace folders: {}/traces/h100 does not exist; pass --traces", root.string()));
     const gpu_model::ConverterTiming timing = gpu_model::load_converter_timing(
         a->converter.empty() ? gpu_model::committed_converter_timing(root / "reports") : fs::path(a->converter));
     const fs::path out = a->out.empty() ? default_output_dir("validation") / "model" : fs::path(a->out);
@@ -117,7 +119,8 @@ void add_validate_model_command(CLI::App& app) {
         const std::string label =
             fmt::format("{} {} ik{}/to{} {}", where, fp32.env, fp32.ik_seeds, fp32.to_seeds, p.label);
         std::fprintf(stderr, "validate-model: %s\n", label.c_str());
-        results.push_back(gpu_model::compare_native_path(fp32.trace, core::read_trace(narrow_file), p.config, model, label));
+        results.push_back(
+            gpu_model::compare_native_path(fp32.trace, core::read_trace(narrow_file), p.config, model, label));
       }
     }
     if (results.empty()) throw ConfigError("no FP32 trace with an _fp16 or _fp8 sibling in the trace folders");
@@ -125,18 +128,21 @@ void add_validate_model_command(CLI::App& app) {
     std::string md = fmt::format(
         "# The memory-traffic model against measured GPU runs\n\n<!-- {} | {} | git {} -->\n\n"
         "Traces measured on {}; the model calibrates on each FP32 trace and predicts the same run with all five "
-        "tensors in FP16 or FP8 (E4M3) storage, converted in SM instructions (converter table {}; memory part bounded by `{}`; fixed time per call {}). Measured: the "
+        "tensors in FP16 or FP8 (E4M3) storage, converted in SM instructions (converter table {}; memory part bounded "
+        "by `{}`; fixed time per call {}). Measured: the "
         "FP16 / FP8 trace of the same problems and seeds. Kernels are compared per call shape; phase and run times "
-        "weight each shape by its FP32 call count. Aims: speedup error within 2 points, kernel time error under 10%.\n\n"
+        "weight each shape by its FP32 call count. Aims: speedup error within 2 points, kernel time error under "
+        "10%.\n\n"
         "## Native storage paths\n\n"
         "| run | shapes (unmatched) | kernels within 10% | IK measured / predicted | TO measured / predicted | "
         "run measured / predicted | speedup error | run time error | tensor kernels measured / predicted | "
         "tensor kernels speedup error |\n|---|---|---|---|---|---|---|---|---|---|\n",
         command_line(), utc_timestamp(), git_revision(), device_name, path_for_report(timing.file, root),
         gpu_model::memory_terms_name(base_options.memory_terms),
-        launch_fit.empty() ? fmt::format("{} us for every kernel", base_options.launch_us)
-                           : fmt::format("fitted per kernel in `{}` ({} kernels; others {} us)", path_for_report(launch_fit, root),
-                                         base_options.fixed_us_by_kernel.size(), base_options.launch_us));
+        launch_fit.empty()
+            ? fmt::format("{} us for every kernel", base_options.launch_us)
+            : fmt::format("fitted per kernel in `{}` ({} kernels; others {} us)", path_for_report(launch_fit, root),
+                          base_options.fixed_us_by_kernel.size(), base_options.launch_us));
     nlohmann::ordered_json j;
     j["schema"] = "vapr.model-validation/1";
     j["command"] = command_line();
@@ -161,7 +167,8 @@ void add_validate_model_command(CLI::App& app) {
       const auto& to = r.phases[static_cast<int>(core::Phase::kTrajopt)];
       const gpu_model::TimeTotals& tk = r.tensor_kernels;
       md += fmt::format(
-          "| {} | {} ({}) | {} | {:.3f} / {:.3f} | {:.3f} / {:.3f} | {:.3f} / {:.3f} | {:+.1f} pp | {} | {:.3f} / {:.3f} | "
+          "| {} | {} ({}) | {} | {:.3f} / {:.3f} | {:.3f} / {:.3f} | {:.3f} / {:.3f} | {:+.1f} pp | {} | {:.3f} / "
+          "{:.3f} | "
           "{:+.1f} pp |\n",
           r.label, r.shapes.size(), r.unmatched_shapes, r.kernels_within_10pct, ik.measured_speedup(),
           ik.predicted_speedup(), to.measured_speedup(), to.predicted_speedup(), r.total.measured_speedup(),
@@ -191,11 +198,12 @@ void add_validate_model_command(CLI::App& app) {
                                    {"predicted_speedup", r.total.predicted_speedup()},
                                    {"speedup_error_pp", r.total.speedup_error_pp()},
                                    {"time_error", r.total.time_error()},
-                                   {"tensor_kernels", {{"measured_speedup", tk.measured_speedup()},
-                                                       {"predicted_speedup", tk.predicted_speedup()},
-                                                       {"speedup_error_pp", tk.speedup_error_pp()},
-                                                       {"byte_ratio_speedup", r.byte_ratio_speedup()},
-                                                       {"byte_ratio_error_pp", r.byte_ratio_error_pp()}}}};
+                                   {"tensor_kernels",
+                                    {{"measured_speedup", tk.measured_speedup()},
+                                     {"predicted_speedup", tk.predicted_speedup()},
+                                     {"speedup_error_pp", tk.speedup_error_pp()},
+                                     {"byte_ratio_speedup", r.byte_ratio_speedup()},
+                                     {"byte_ratio_error_pp", r.byte_ratio_error_pp()}}}};
       for (size_t p = 0; p < core::kPhaseNames.size(); ++p)
         if (r.phases[p].fp32_us > 0)
           jr["phases"][std::string(core::kPhaseNames[p])] = {{"measured_speedup", r.phases[p].measured_speedup()},
@@ -210,31 +218,38 @@ void add_validate_model_command(CLI::App& app) {
     }
     const double mean_pp = sum_abs_pp / static_cast<double>(results.size());
     const double mean_tensor_pp = sum_abs_tensor_pp / static_cast<double>(results.size());
-    md += fmt::format("\nOver {} runs: mean |speedup error| {:.1f} pp, largest {:.1f} pp (tensor kernels only: mean {:.1f} "
-                      "pp, largest {:.1f} pp); {} of {} call shapes ({:.0f}%) have a kernel time error under 10%. "
-                      "Per-shape figures: `{}`.\n",
-                      results.size(), mean_pp, max_abs_pp, mean_tensor_pp, max_abs_tensor_pp, within, shapes,
-                      shapes ? 100.0 * static_cast<double>(within) / static_cast<double>(shapes) : 0.0,
-                      out.filename().string() + "_shapes.csv");
+    md += fmt::format(
+        "\nOver {} runs: mean |speedup error| {:.1f} pp, largest {:.1f} pp (tensor kernels only: mean {:.1f} "
+        "pp, largest {:.1f} pp); {} of {} call shapes ({:.0f}%) have a kernel time error under 10%. "
+        "Per-shape figures: `{}`.\n",
+        results.size(), mean_pp, max_abs_pp, mean_tensor_pp, max_abs_tensor_pp, within, shapes,
+        shapes ? 100.0 * static_cast<double>(within) / static_cast<double>(shapes) : 0.0,
+        out.filename().string() + "_shapes.csv");
     const double n_runs = static_cast<double>(results.size());
-    md += fmt::format("The no-change predictor on the same runs: mean {:.1f} pp, largest {:.1f} pp (tensor kernels: mean "
-                      "{:.1f} pp, largest {:.1f} pp); {} of {} call shapes within 10%.\n",
-                      none_sum_pp / n_runs, none_max_pp, none_sum_tensor_pp / n_runs, none_max_tensor_pp, none_within,
-                      shapes);
-    md += fmt::format("The byte-ratio predictor (tensor kernels sped up by FP32 bytes / narrow bytes) on the tensor "
-                      "kernels: mean {:.1f} pp, largest {:.1f} pp.\n",
-                      bytes_sum_tensor_pp / n_runs, bytes_max_tensor_pp);
-    j["summary"] = {{"runs", results.size()}, {"mean_abs_speedup_error_pp", mean_pp},
+    md += fmt::format(
+        "The no-change predictor on the same runs: mean {:.1f} pp, largest {:.1f} pp (tensor kernels: mean "
+        "{:.1f} pp, largest {:.1f} pp); {} of {} call shapes within 10%.\n",
+        none_sum_pp / n_runs, none_max_pp, none_sum_tensor_pp / n_runs, none_max_tensor_pp, none_within, shapes);
+    md += fmt::format(
+        "The byte-ratio predictor (tensor kernels sped up by FP32 bytes / narrow bytes) on the tensor "
+        "kernels: mean {:.1f} pp, largest {:.1f} pp.\n",
+        bytes_sum_tensor_pp / n_runs, bytes_max_tensor_pp);
+    j["summary"] = {{"runs", results.size()},
+                    {"mean_abs_speedup_error_pp", mean_pp},
                     {"mean_abs_tensor_kernel_speedup_error_pp", mean_tensor_pp},
                     {"max_abs_tensor_kernel_speedup_error_pp", max_abs_tensor_pp},
-                    {"max_abs_speedup_error_pp", max_abs_pp}, {"shapes", shapes}, {"shapes_within_10pct", within},
-                    {"no_change", {{"mean_abs_speedup_error_pp", none_sum_pp / n_runs},
-                                   {"max_abs_speedup_error_pp", none_max_pp},
-                                   {"mean_abs_tensor_kernel_speedup_error_pp", none_sum_tensor_pp / n_runs},
-                                   {"max_abs_tensor_kernel_speedup_error_pp", none_max_tensor_pp},
-                                   {"shapes_within_10pct", none_within}}},
-                    {"byte_ratio", {{"mean_abs_tensor_kernel_speedup_error_pp", bytes_sum_tensor_pp / n_runs},
-                                    {"max_abs_tensor_kernel_speedup_error_pp", bytes_max_tensor_pp}}}};
+                    {"max_abs_speedup_error_pp", max_abs_pp},
+                    {"shapes", shapes},
+                    {"shapes_within_10pct", within},
+                    {"no_change",
+                     {{"mean_abs_speedup_error_pp", none_sum_pp / n_runs},
+                      {"max_abs_speedup_error_pp", none_max_pp},
+                      {"mean_abs_tensor_kernel_speedup_error_pp", none_sum_tensor_pp / n_runs},
+                      {"max_abs_tensor_kernel_speedup_error_pp", none_max_tensor_pp},
+                      {"shapes_within_10pct", none_within}}},
+                    {"byte_ratio",
+                     {{"mean_abs_tensor_kernel_speedup_error_pp", bytes_sum_tensor_pp / n_runs},
+                      {"max_abs_tensor_kernel_speedup_error_pp", bytes_max_tensor_pp}}}};
 
     // A folder the user named must be there; the defaults may be missing (a checkout without
     // those measurements), and the report says that the section was skipped.
@@ -242,19 +257,21 @@ void add_validate_model_command(CLI::App& app) {
     if (!a->proxy.empty() && a->proxy != "none" && !fs::exists(proxy_dir / "proxy_measured.json"))
       throw ConfigError(fmt::format("--proxy {}: no proxy_measured.json there", a->proxy));
     if (a->proxy.empty() && !fs::exists(proxy_dir / "proxy_measured.json"))
-      md += fmt::format("\n## Traffic proxy\n\nSkipped: {} does not exist.\n", (proxy_dir / "proxy_measured.json").string());
+      md += fmt::format("\n## Traffic proxy\n\nSkipped: {} does not exist.\n",
+                        (proxy_dir / "proxy_measured.json").string());
     if (a->proxy != "none" && fs::exists(proxy_dir / "proxy_measured.json")) {
       const gpu_model::ProxyValidation pv = gpu_model::compare_proxy(proxy_dir, base_options);
       const std::vector<gpu_model::ProxyComparison>& proxy = pv.runs;
-      md += fmt::format("\n## Traffic proxy ({}, {} SMs{}; SM placement, {:.0f} thread instructions a value)\n\n"
-                        "Beside the model stand two baselines: no change (speedup 1.00) and the byte ratio (FP32 "
-                        "bytes over packed bytes).\n\n"
-                        "| values | width | FP32 us | measured us | predicted us | measured speedup | predicted speedup | "
-                        "error | no-change error | byte-ratio error |\n|---|---|---|---|---|---|---|---|---|---|\n",
-                        pv.device, pv.sms,
-                        pv.mps_active_thread_percentage.empty() ? ""
-                                                                : ", MPS active threads " + pv.mps_active_thread_percentage + "%",
-                        pv.instructions_per_value);
+      md += fmt::format(
+          "\n## Traffic proxy ({}, {} SMs{}; SM placement, {:.0f} thread instructions a value)\n\n"
+          "Beside the model stand two baselines: no change (speedup 1.00) and the byte ratio (FP32 "
+          "bytes over packed bytes).\n\n"
+          "| values | width | FP32 us | measured us | predicted us | measured speedup | predicted speedup | "
+          "error | no-change error | byte-ratio error |\n|---|---|---|---|---|---|---|---|---|---|\n",
+          pv.device, pv.sms,
+          pv.mps_active_thread_percentage.empty() ? ""
+                                                  : ", MPS active threads " + pv.mps_active_thread_percentage + "%",
+          pv.instructions_per_value);
       // Mean and worst |error| of each predictor, over all points and over the points where
       // the measured speedup moved by 5% or more (where a predictor has something to get right).
       struct Score {
@@ -265,9 +282,10 @@ void add_validate_model_command(CLI::App& app) {
       };
       Score model_all, none_all, bytes_all, model_moved, none_moved, bytes_moved;
       for (const gpu_model::ProxyComparison& c : proxy) {
-        md += fmt::format("| {} | {} | {:.2f} | {:.2f} | {:.2f} | {:.3f} | {:.3f} | {:+.1f} pp | {:+.1f} pp | {:+.1f} pp |\n",
-                          c.values, c.width, c.fp32_us, c.measured_us, c.predicted_us, c.measured_speedup(),
-                          c.predicted_speedup(), c.speedup_error_pp(), c.no_change_error_pp(), c.byte_ratio_error_pp());
+        md += fmt::format(
+            "| {} | {} | {:.2f} | {:.2f} | {:.2f} | {:.3f} | {:.3f} | {:+.1f} pp | {:+.1f} pp | {:+.1f} pp |\n",
+            c.values, c.width, c.fp32_us, c.measured_us, c.predicted_us, c.measured_speedup(), c.predicted_speedup(),
+            c.speedup_error_pp(), c.no_change_error_pp(), c.byte_ratio_error_pp());
         model_all.add(c.speedup_error_pp());
         none_all.add(c.no_change_error_pp());
         bytes_all.add(c.byte_ratio_error_pp());
@@ -276,48 +294,62 @@ void add_validate_model_command(CLI::App& app) {
           none_moved.add(c.no_change_error_pp());
           bytes_moved.add(c.byte_ratio_error_pp());
         }
-        j["proxy"].push_back({{"values", c.values}, {"width", c.width}, {"fp32_us", c.fp32_us},
-                              {"measured_us", c.measured_us}, {"predicted_us", c.predicted_us},
-                              {"measured_speedup", c.measured_speedup()}, {"predicted_speedup", c.predicted_speedup()},
-                              {"speedup_error_pp", c.speedup_error_pp()}, {"no_change_error_pp", c.no_change_error_pp()},
+        j["proxy"].push_back({{"values", c.values},
+                              {"width", c.width},
+                              {"fp32_us", c.fp32_us},
+                              {"measured_us", c.measured_us},
+                              {"predicted_us", c.predicted_us},
+                              {"measured_speedup", c.measured_speedup()},
+                              {"predicted_speedup", c.predicted_speedup()},
+                              {"speedup_error_pp", c.speedup_error_pp()},
+                              {"no_change_error_pp", c.no_change_error_pp()},
                               {"byte_ratio_error_pp", c.byte_ratio_error_pp()}});
       }
       if (!proxy.empty()) {
-        md += fmt::format("\nMean / worst |speedup error| over {} proxy points: model {}, no change {}, byte ratio {}.\n",
-                          proxy.size(), model_all.text(), none_all.text(), bytes_all.text());
-        md += fmt::format("Over the {} points whose measured speedup moved by 5% or more: model {}, no change {}, "
-                          "byte ratio {}.\n",
-                          model_moved.n, model_moved.text(), none_moved.text(), bytes_moved.text());
-        j["proxy_summary"] = {{"device", pv.device}, {"sms", pv.sms}, {"points", proxy.size()},
-                              {"moved_points", model_moved.n},
-                              {"mean_abs_error_pp", {{"model", model_all.sum / model_all.n},
-                                                     {"no_change", none_all.sum / none_all.n},
-                                                     {"byte_ratio", bytes_all.sum / bytes_all.n}}},
-                              {"worst_abs_error_pp", {{"model", model_all.worst}, {"no_change", none_all.worst},
-                                                      {"byte_ratio", bytes_all.worst}}}};
+        md +=
+            fmt::format("\nMean / worst |speedup error| over {} proxy points: model {}, no change {}, byte ratio {}.\n",
+                        proxy.size(), model_all.text(), none_all.text(), bytes_all.text());
+        md += fmt::format(
+            "Over the {} points whose measured speedup moved by 5% or more: model {}, no change {}, "
+            "byte ratio {}.\n",
+            model_moved.n, model_moved.text(), none_moved.text(), bytes_moved.text());
+        j["proxy_summary"] = {
+            {"device", pv.device},
+            {"sms", pv.sms},
+            {"points", proxy.size()},
+            {"moved_points", model_moved.n},
+            {"mean_abs_error_pp",
+             {{"model", model_all.sum / model_all.n},
+              {"no_change", none_all.sum / none_all.n},
+              {"byte_ratio", bytes_all.sum / bytes_all.n}}},
+            {"worst_abs_error_pp",
+             {{"model", model_all.worst}, {"no_change", none_all.worst}, {"byte_ratio", bytes_all.worst}}}};
       }
     }
     const fs::path ncu_dir = a->ncu.empty() ? root / "traces" / "h100_ncu" : fs::path(a->ncu);
     if (!a->ncu.empty() && a->ncu != "none" && !fs::is_directory(ncu_dir))
       throw ConfigError(fmt::format("--ncu {}: not a folder", a->ncu));
     if (a->ncu.empty() && !fs::is_directory(ncu_dir))
-      md += fmt::format("\n## DRAM bytes: model against Nsight Compute\n\nSkipped: {} does not exist.\n", ncu_dir.string());
+      md += fmt::format("\n## DRAM bytes: model against Nsight Compute\n\nSkipped: {} does not exist.\n",
+                        ncu_dir.string());
     if (a->ncu != "none" && fs::is_directory(ncu_dir)) {
-      md += "\n## DRAM bytes: model against Nsight Compute\n\n"
-            "ncu sampled the first 400 kernel launches from launch 0 and from launch 1150 of one box_panda problem\n"
-            "(default seeds), with L2 not flushed between kernels (`--cache-control none`). The model's DRAM bytes\n"
-            "per launch come from the same shapes in `box_panda_default_fp32`'s trace (FP32 or FP16 storage).\n"
-            "The L2 hit rate is `lts__t_sector_hit_rate.pct` as ncu reports it. At these batch sizes every tensor\n"
-            "stays in L2 (the model agrees: 0 tensor bytes from DRAM); the model's assumption that the other\n"
-            "buffers (joint angles, frames, costs) always go to DRAM over-estimates their DRAM bytes.\n\n"
-            "| file | kernel | grid | launches | ncu DRAM bytes | ncu L2 hit | model DRAM bytes | model / ncu |\n"
-            "|---|---|---|---|---|---|---|---|\n";
+      md +=
+          "\n## DRAM bytes: model against Nsight Compute\n\n"
+          "ncu sampled the first 400 kernel launches from launch 0 and from launch 1150 of one box_panda problem\n"
+          "(default seeds), with L2 not flushed between kernels (`--cache-control none`). The model's DRAM bytes\n"
+          "per launch come from the same shapes in `box_panda_default_fp32`'s trace (FP32 or FP16 storage).\n"
+          "The L2 hit rate is `lts__t_sector_hit_rate.pct` as ncu reports it. At these batch sizes every tensor\n"
+          "stays in L2 (the model agrees: 0 tensor bytes from DRAM); the model's assumption that the other\n"
+          "buffers (joint angles, frames, costs) always go to DRAM over-estimates their DRAM bytes.\n\n"
+          "| file | kernel | grid | launches | ncu DRAM bytes | ncu L2 hit | model DRAM bytes | model / ncu |\n"
+          "|---|---|---|---|---|---|---|---|\n";
       std::vector<fs::path> files;
       for (const auto& e : fs::directory_iterator(ncu_dir))
         if (e.path().extension() == ".csv") files.push_back(e.path());
       std::sort(files.begin(), files.end());
       const fs::path fp32_file = root / "traces" / "h100" / "box_panda_default_fp32.trace.json";
-      if (!files.empty() && !fs::exists(fp32_file)) throw ConfigError(fmt::format("{}: needed for the ncu comparison", fp32_file.string()));
+      if (!files.empty() && !fs::exists(fp32_file))
+        throw ConfigError(fmt::format("{}: needed for the ncu comparison", fp32_file.string()));
       const gpu_model::SimulationTrace fp32 =
           files.empty() ? gpu_model::SimulationTrace{} : gpu_model::load_simulation_trace(fp32_file);
       for (const fs::path& f : files) {
@@ -325,7 +357,8 @@ void add_validate_model_command(CLI::App& app) {
         const bool fp16 = name.find("fp16") != std::string::npos;
         gpu_model::ModelOptions o = base_options;
         o.placement = gpu_model::Placement::kSmInstructions;
-        const core::PrecisionConfig config = fp16 ? core::uniform_precision(core::kFp16, "fp16 storage") : core::PrecisionConfig{};
+        const core::PrecisionConfig config =
+            fp16 ? core::uniform_precision(core::kFp16, "fp16 storage") : core::PrecisionConfig{};
         o.converter = timing.cost_for(config);
         const gpu_model::TrafficModel model(fp32.measured_on, fp32.measured_on, o);
         for (const gpu_model::DramComparison& c :
@@ -333,16 +366,19 @@ void add_validate_model_command(CLI::App& app) {
           md += fmt::format("| {} | {} | {} | {} | {:.0f} | {:.1f}% | {:.0f} | {:.2f} |\n", name, c.measured.kernel,
                             c.measured.grid, c.measured.launches, c.measured.dram_bytes, c.measured.l2_hit_pct,
                             c.predicted_bytes, c.ratio());
-          j["ncu"].push_back({{"file", name}, {"kernel", c.measured.kernel}, {"grid", c.measured.grid},
-                              {"launches", c.measured.launches}, {"ncu_dram_bytes", c.measured.dram_bytes},
-                              {"ncu_l2_hit_pct", c.measured.l2_hit_pct}, {"ncu_time_us", c.measured.time_us},
+          j["ncu"].push_back({{"file", name},
+                              {"kernel", c.measured.kernel},
+                              {"grid", c.measured.grid},
+                              {"launches", c.measured.launches},
+                              {"ncu_dram_bytes", c.measured.dram_bytes},
+                              {"ncu_l2_hit_pct", c.measured.l2_hit_pct},
+                              {"ncu_time_us", c.measured.time_us},
                               {"model_dram_bytes", c.predicted_bytes}});
         }
       }
     }
-    write_files_atomically({{out.string() + ".md", md},
-                            {out.string() + ".json", j.dump(1) + "\n"},
-                            {out.string() + "_shapes.csv", csv}});
+    write_files_atomically(
+        {{out.string() + ".md", md}, {out.string() + ".json", j.dump(1) + "\n"}, {out.string() + "_shapes.csv", csv}});
     std::fputs(md.c_str(), stdout);
   });
 }
@@ -353,9 +389,10 @@ void add_fit_launch_command(CLI::App& app) {
     std::string out;
   };
   auto a = std::make_shared<FitArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "fit-launch", "Fit each kernel class's fixed time per call on measured FP32 traces at several batch sizes "
-                    "(fit.json, fit.md; vapr simulate and validate-model read a committed fit)");
+  CLI::App* cmd =
+      app.add_subcommand("fit-launch",
+                         "Fit each kernel class's fixed time per call on measured FP32 traces at several batch sizes "
+                         "(fit.json, fit.md; vapr simulate and validate-model read a committed fit)");
   cmd->add_option("--traces", a->traces, "folders of FP32 traces (default traces/h100 traces/h100_sweep)");
   add_path_option(cmd, "--out", &a->out, "output folder (default: build/reports/validation/launch/)");
   cmd->callback([a] {

@@ -30,7 +30,6 @@ struct VerifyOptions {
   std::string revision;  ///< taken when the run starts, so it names the code that ran
 };
 
-
 std::string markdown_report(const VerifyOptions& o, const std::vector<verify::CheckResult>& results,
                             const std::vector<std::string>& labels, double seconds) {
   std::string md = fmt::format(
@@ -42,13 +41,12 @@ std::string markdown_report(const VerifyOptions& o, const std::vector<verify::Ch
       "host conversion functions compiled with g++; `gcc:_Float16` is GCC's conversion. NaN "
       "results count as equal when both are NaN codes.\n\n"
       "| format | check | reference | inputs | mismatches | seconds |\n|---|---|---|---:|---:|---:|\n",
-      o.exhaustive ? "exhaustive" : "sampled", o.command_line, o.revision, cpu_description(),
-      o.threads, utc_timestamp(), seconds,
-      o.exhaustive ? "all 2^32 FP32 inputs" : "the 2^22-input boundary set");
+      o.exhaustive ? "exhaustive" : "sampled", o.command_line, o.revision, cpu_description(), o.threads,
+      utc_timestamp(), seconds, o.exhaustive ? "all 2^32 FP32 inputs" : "the 2^22-input boundary set");
   for (size_t i = 0; i < results.size(); ++i) {
     const verify::CheckResult& r = results[i];
-    md += fmt::format("| {} | {} | {} | {} | {} | {:.2f} |\n", labels[i], r.check, r.reference,
-                      r.inputs, r.mismatches, r.seconds);
+    md += fmt::format("| {} | {} | {} | {} | {} | {:.2f} |\n", labels[i], r.check, r.reference, r.inputs, r.mismatches,
+                      r.seconds);
   }
   return md;
 }
@@ -96,16 +94,18 @@ void run(VerifyOptions o) {
   }
   for (const verify::VerifiedFormat& t : targets)
     if (t.format.rounding == core::Rounding::kStochastic)
-      throw ConfigError(fmt::format("format '{}': stochastic rounding is verified by the test suite "
-                                    "(exact bits and statistics), not by this command", t.label));
+      throw ConfigError(
+          fmt::format("format '{}': stochastic rounding is verified by the test suite "
+                      "(exact bits and statistics), not by this command",
+                      t.label));
   const auto start = std::chrono::steady_clock::now();
   const std::vector<uint32_t> sample = o.exhaustive ? std::vector<uint32_t>{} : verify::boundary_inputs();
   std::vector<verify::CheckResult> results;
   std::vector<std::string> labels;
   auto record = [&](const std::string& label, verify::CheckResult r) {
     if (!o.json)
-      fmt::print("  {:<28} {:<6} {:<52} {:>11} inputs {:>6} mismatches {:>8.2f} s\n", label, r.check,
-                 r.reference, r.inputs, r.mismatches, r.seconds);
+      fmt::print("  {:<28} {:<6} {:<52} {:>11} inputs {:>6} mismatches {:>8.2f} s\n", label, r.check, r.reference,
+                 r.inputs, r.mismatches, r.seconds);
     std::fflush(stdout);
     labels.push_back(label);
     results.push_back(std::move(r));
@@ -126,8 +126,8 @@ void run(VerifyOptions o) {
                      100.0 * static_cast<double>(done) / 4294967296.0,
                      core::progress_text(done, uint64_t{1} << 32, el, "inputs"));
         };
-        verify::CheckResult r = verify::check_encode_exhaustive(t.format, ref, verify::core_encoder(t.format),
-                                                                o.threads, progress);
+        verify::CheckResult r =
+            verify::check_encode_exhaustive(t.format, ref, verify::core_encoder(t.format), o.threads, progress);
         fmt::print(stderr, "\r\033[K");
         record(t.label, std::move(r));
       } else {
@@ -141,15 +141,15 @@ void run(VerifyOptions o) {
   const nlohmann::ordered_json j = json_report(o, results, labels, seconds);
   if (o.json) fmt::print("{}\n", j.dump(2));
   if (!o.report.empty()) {
-    write_files_atomically({{o.report + ".json", j.dump(2) + "\n"},
-                            {o.report + ".md", markdown_report(o, results, labels, seconds)}});
+    write_files_atomically(
+        {{o.report + ".json", j.dump(2) + "\n"}, {o.report + ".md", markdown_report(o, results, labels, seconds)}});
     if (!o.json) fmt::print("wrote {}.md and {}.json\n", o.report, o.report);
   }
   if (!o.json)
-    fmt::print("{} checks, {} formats, {} mismatches, {:.1f} s ({})\n", results.size(), targets.size(),
-               mismatches, seconds, verify::have_cuda_host_references()
-                                        ? "CUDA host references included"
-                                        : "CUDA headers not found at build time: oracle and GCC only");
+    fmt::print("{} checks, {} formats, {} mismatches, {:.1f} s ({})\n", results.size(), targets.size(), mismatches,
+               seconds,
+               verify::have_cuda_host_references() ? "CUDA host references included"
+                                                   : "CUDA headers not found at build time: oracle and GCC only");
   if (mismatches != 0) throw Error(fmt::format("{} mismatches against the references", mismatches));
 }
 
@@ -157,10 +157,10 @@ void run(VerifyOptions o) {
 
 void add_verify_formats_command(CLI::App& app) {
   auto o = std::make_shared<VerifyOptions>();
-  auto* cmd = app.add_subcommand(
-      "verify-formats",
-      "Check encode/decode of every preset and catalog format against the independent oracle and "
-      "CUDA/GCC references; exits non-zero on any mismatch");
+  auto* cmd =
+      app.add_subcommand("verify-formats",
+                         "Check encode/decode of every preset and catalog format against the independent oracle and "
+                         "CUDA/GCC references; exits non-zero on any mismatch");
   cmd->add_flag("--exhaustive", o->exhaustive, "Encode all 2^32 FP32 inputs (minutes per format)");
   cmd->add_option("-f,--format", o->formats, "Only these formats (repeatable); default: all");
   add_threads_option(cmd, &o->threads, "Worker threads for --exhaustive");

@@ -66,9 +66,10 @@ void require_same_inputs(Communicator& comm, const std::function<Inputs()>& inpu
     }
   }
   if (!differences.empty())
-    throw ConfigError(fmt::format("the {} ranks disagree on their inputs: {} differ{}; every rank needs the same "
-                                  "vapr binary, command line and data files",
-                                  ranks.size(), fmt::join(differences, ", "), differences.size() == 1 ? "s" : ""));
+    throw ConfigError(
+        fmt::format("the {} ranks disagree on their inputs: {} differ{}; every rank needs the same "
+                    "vapr binary, command line and data files",
+                    ranks.size(), fmt::join(differences, ", "), differences.size() == 1 ? "s" : ""));
 }
 
 }  // namespace vapr::parallel

@@ -19,9 +19,10 @@ TensorCodec codec_for(const core::FpFormat& format, StorageMode mode, core::Tens
   if (mode == StorageMode::kFakeQuant) return {Storage::kFp32, format};
   for (Storage s : {Storage::kFp32, Storage::kFp16, Storage::kFp8E4M3, Storage::kFp8E5M2})
     if (native_format(s) == format) return {s, format};
-  throw ConfigError(fmt::format("tensor {}: native storage supports fp32, fp16, e4m3fn and e5m2 "
-                                "(round to nearest-even, their standard overflow), not {}",
-                                core::tensor_name(tensor), core::format_name(format)));
+  throw ConfigError(
+      fmt::format("tensor {}: native storage supports fp32, fp16, e4m3fn and e5m2 "
+                  "(round to nearest-even, their standard overflow), not {}",
+                  core::tensor_name(tensor), core::format_name(format)));
 }
 
 TensorCodec codec_for(const core::PrecisionConfig& config, StorageMode mode, core::Tensor tensor) {
@@ -29,9 +30,10 @@ TensorCodec codec_for(const core::PrecisionConfig& config, StorageMode mode, cor
   if (!block) return codec_for(config.format(tensor), mode, tensor);
   const std::string name = core::block_format_name(*block);
   if (mode == StorageMode::kNative)
-    throw ConfigError(fmt::format("tensor {}: {} is a block-scaled format; the planner stores it by fake "
-                                  "quantisation only (no native block storage)",
-                                  core::tensor_name(tensor), name));
+    throw ConfigError(
+        fmt::format("tensor {}: {} is a block-scaled format; the planner stores it by fake "
+                    "quantisation only (no native block storage)",
+                    core::tensor_name(tensor), name));
   TensorCodec codec = codec_for(block->element, mode, tensor);
   codec.block_size = static_cast<uint8_t>(block->block_size);
   codec.tensor_scale = block->has_tensor_scale();
@@ -46,9 +48,11 @@ PrecisionPlan make_precision_plan(const std::vector<SliceConfig>& slices, int ba
                                   uint64_t seed) {
   if (slices.empty()) throw ConfigError("precision plan: no configuration given");
   if (slices.size() > static_cast<size_t>(kMaxSlices))
-    throw ConfigError(fmt::format("precision plan: {} configurations, at most {} per launch", slices.size(), kMaxSlices));
+    throw ConfigError(
+        fmt::format("precision plan: {} configurations, at most {} per launch", slices.size(), kMaxSlices));
   if (batch < static_cast<int>(slices.size()))
-    throw ConfigError(fmt::format("precision plan: batch {} is smaller than the {} configurations", batch, slices.size()));
+    throw ConfigError(
+        fmt::format("precision plan: batch {} is smaller than the {} configurations", batch, slices.size()));
   if (horizon < 1 || spheres < 1) throw ConfigError("precision plan: horizon and spheres must be >= 1");
   PrecisionPlan plan;
   plan.seed = seed;
@@ -65,7 +69,8 @@ PrecisionPlan make_precision_plan(const std::vector<SliceConfig>& slices, int ba
       plan.offset[k][t] = offset;
       const int first = k * plan.batch_per_slice;
       const int count = std::min(batch, first + plan.batch_per_slice) - first;
-      offset = align_up(offset + static_cast<uint64_t>(count) * plan.rows_per_batch[t] * row_bytes(plan.codec[k][t].storage));
+      offset = align_up(offset +
+                        static_cast<uint64_t>(count) * plan.rows_per_batch[t] * row_bytes(plan.codec[k][t].storage));
     }
     plan.bytes[t] = offset;
   }

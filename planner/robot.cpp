@@ -18,7 +18,6 @@
 #include "planner/xml_reader.h"
 #include "vapr/core/error.h"
 
-
 namespace vapr::planner {
 namespace {
 
@@ -43,9 +42,15 @@ DTransform from_xyz_rpy(const double* xyz, const double* rpy) {
   const double cp = std::cos(rpy[1]), sp = std::sin(rpy[1]);
   const double cy = std::cos(rpy[2]), sy = std::sin(rpy[2]);
   DTransform o;
-  o.r = {cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr,
-         sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr,
-         -sp,     cp * sr,                cp * cr};
+  o.r = {cy * cp,
+         cy * sp * sr - sy * cr,
+         cy * sp * cr + sy * sr,
+         sy * cp,
+         sy * sp * sr + cy * cr,
+         sy * sp * cr - cy * sr,
+         -sp,
+         cp * sr,
+         cp * cr};
   o.t = {xyz[0], xyz[1], xyz[2]};
   return o;
 }
@@ -73,12 +78,12 @@ void parse_triple(const XmlElement& e, std::string_view key, double* out, const 
   std::istringstream ss(*v);
   for (int i = 0; i < 3; ++i)
     if (!(ss >> out[i]))
-      throw ConfigError(fmt::format("{}:{}: joint {}: <{} {}=\"{}\">: expected three numbers", src, e.line, joint,
-                                    e.name, key, *v));
+      throw ConfigError(
+          fmt::format("{}:{}: joint {}: <{} {}=\"{}\">: expected three numbers", src, e.line, joint, e.name, key, *v));
   std::string rest;
   if (ss >> rest)
-    throw ConfigError(fmt::format("{}:{}: joint {}: <{} {}=\"{}\">: expected three numbers", src, e.line, joint,
-                                  e.name, key, *v));
+    throw ConfigError(
+        fmt::format("{}:{}: joint {}: <{} {}=\"{}\">: expected three numbers", src, e.line, joint, e.name, key, *v));
 }
 
 double parse_number(const XmlElement& e, std::string_view key, const std::string& src, std::string_view joint) {
@@ -91,8 +96,8 @@ double parse_number(const XmlElement& e, std::string_view key, const std::string
     if (used != v->size()) throw std::invalid_argument("trailing text");
     return d;
   } catch (const std::exception&) {
-    throw ConfigError(fmt::format("{}:{}: joint {}: <{} {}=\"{}\">: expected a number", src, e.line, joint, e.name,
-                                  key, *v));
+    throw ConfigError(
+        fmt::format("{}:{}: joint {}: <{} {}=\"{}\">: expected a number", src, e.line, joint, e.name, key, *v));
   }
 }
 
@@ -100,7 +105,8 @@ std::vector<UrdfJoint> parse_urdf(const std::filesystem::path& path, std::string
                                   std::set<std::string>* links) {
   const std::string src = path.string();
   const XmlElement root = parse_xml(read_text(path, "URDF file"), src);
-  if (root.name != "robot") throw ConfigError(fmt::format("{}:{}: root element is <{}>, expected <robot>", src, root.line, root.name));
+  if (root.name != "robot")
+    throw ConfigError(fmt::format("{}:{}: root element is <{}>, expected <robot>", src, root.line, root.name));
   if (const std::string* n = root.attribute("name")) *robot_name = *n;
   std::vector<UrdfJoint> joints;
   for (const XmlElement& e : root.children) {
@@ -119,8 +125,9 @@ std::vector<UrdfJoint> parse_urdf(const std::filesystem::path& path, std::string
     if (t == nullptr) throw ConfigError(fmt::format("{}:{}: joint {} has no type", src, e.line, j.name));
     j.type = *t;
     if (j.type != "revolute" && j.type != "continuous" && j.type != "prismatic" && j.type != "fixed")
-      throw ConfigError(fmt::format("{}:{}: joint {}: type \"{}\" not supported (revolute, continuous, prismatic, fixed)",
-                                    src, e.line, j.name, j.type));
+      throw ConfigError(
+          fmt::format("{}:{}: joint {}: type \"{}\" not supported (revolute, continuous, prismatic, fixed)", src,
+                      e.line, j.name, j.type));
     const XmlElement* parent = e.child("parent");
     const XmlElement* child = e.child("child");
     if (parent == nullptr || parent->attribute("link") == nullptr)
@@ -141,12 +148,14 @@ std::vector<UrdfJoint> parse_urdf(const std::filesystem::path& path, std::string
     }
     if (j.type == "revolute" || j.type == "prismatic") {
       const XmlElement* lim = e.child("limit");
-      if (lim == nullptr) throw ConfigError(fmt::format("{}:{}: joint {} ({}) has no <limit>", src, e.line, j.name, j.type));
+      if (lim == nullptr)
+        throw ConfigError(fmt::format("{}:{}: joint {} ({}) has no <limit>", src, e.line, j.name, j.type));
       j.lower = parse_number(*lim, "lower", src, j.name);
       j.upper = parse_number(*lim, "upper", src, j.name);
       j.velocity = parse_number(*lim, "velocity", src, j.name);
       if (!(j.lower <= j.upper))
-        throw ConfigError(fmt::format("{}:{}: joint {}: lower limit {} above upper {}", src, lim->line, j.name, j.lower, j.upper));
+        throw ConfigError(
+            fmt::format("{}:{}: joint {}: lower limit {} above upper {}", src, lim->line, j.name, j.lower, j.upper));
     } else if (j.type == "continuous") {
       j.lower = -1e9;
       j.upper = 1e9;
@@ -175,8 +184,7 @@ std::vector<double> yaml_numbers(const YAML::Node& n, const std::string& src, st
 double yaml_number(const YAML::Node& v, const std::string& src, std::string_view key) {
   try {
     if (v.IsScalar()) return v.as<double>();
-  } catch (const YAML::Exception&) {
-  }
+  } catch (const YAML::Exception&) {}
   throw ConfigError(fmt::format("{}:{}: {}: \"{}\" is not a number", src, v.Mark().line + 1, key,
                                 v.IsScalar() ? v.Scalar() : std::string("(not a scalar)")));
 }
@@ -192,9 +200,10 @@ int Robot::self_pair_count() const {
 
 void require_data_file(const std::filesystem::path& path, std::string_view what) {
   if (!std::filesystem::exists(path))
-    throw ConfigError(fmt::format("{} not found: {} (vapr reads the repository's data/, "
-                                  "or the folder $VAPR_DATA_DIR names)",
-                                  what, path.string()));
+    throw ConfigError(
+        fmt::format("{} not found: {} (vapr reads the repository's data/, "
+                    "or the folder $VAPR_DATA_DIR names)",
+                    what, path.string()));
 }
 
 Robot load_default_robot(const RobotOptions& options) {
@@ -213,8 +222,10 @@ Robot load_robot(const std::filesystem::path& urdf, const std::filesystem::path&
   std::map<std::string, const UrdfJoint*> parent_of;
   std::map<std::string, std::vector<const UrdfJoint*>> children_of;
   for (const UrdfJoint& j : robot.urdf_joints) {
-    if (!links.count(j.parent)) throw ConfigError(fmt::format("{}: joint {}: parent link {} is not defined", usrc, j.name, j.parent));
-    if (!links.count(j.child)) throw ConfigError(fmt::format("{}: joint {}: child link {} is not defined", usrc, j.name, j.child));
+    if (!links.count(j.parent))
+      throw ConfigError(fmt::format("{}: joint {}: parent link {} is not defined", usrc, j.name, j.parent));
+    if (!links.count(j.child))
+      throw ConfigError(fmt::format("{}: joint {}: child link {} is not defined", usrc, j.name, j.child));
     if (!parent_of.emplace(j.child, &j).second)
       throw ConfigError(fmt::format("{}: link {} has two parent joints", usrc, j.child));
     children_of[j.parent].push_back(&j);
@@ -244,15 +255,18 @@ Robot load_robot(const std::filesystem::path& urdf, const std::filesystem::path&
   }
   if (!doc.IsMap()) throw ConfigError(fmt::format("{}: expected a mapping at the top level", ssrc));
   static const std::set<std::string> kKeys = {"collision_spheres", "self_collision_ignore", "retract_config",
-                                              "finger_positions", "acceleration_limits", "jerk_limit"};
+                                              "finger_positions",  "acceleration_limits",   "jerk_limit"};
   for (const auto& kv : doc) {
     const std::string key = kv.first.as<std::string>();
-    if (!kKeys.count(key)) throw ConfigError(fmt::format("{}:{}: unknown key \"{}\"", ssrc, kv.first.Mark().line + 1, key));
+    if (!kKeys.count(key))
+      throw ConfigError(fmt::format("{}:{}: unknown key \"{}\"", ssrc, kv.first.Mark().line + 1, key));
   }
   int prismatic = 0;
   for (const UrdfJoint& j : robot.urdf_joints) prismatic += j.type == "prismatic";
-  if (doc["finger_positions"]) robot.finger_positions = yaml_numbers(doc["finger_positions"], ssrc, "finger_positions", prismatic);
-  else robot.finger_positions.assign(prismatic, 0.0);
+  if (doc["finger_positions"])
+    robot.finger_positions = yaml_numbers(doc["finger_positions"], ssrc, "finger_positions", prismatic);
+  else
+    robot.finger_positions.assign(prismatic, 0.0);
 
   // Fold the tree from the base: anchor = nearest actuated joint above, T = anchor frame -> link.
   struct LinkPlace {
@@ -319,15 +333,19 @@ Robot load_robot(const std::filesystem::path& urdf, const std::filesystem::path&
     const std::string link = kv.first.as<std::string>();
     const int line = kv.first.Mark().line + 1;
     if (!place.count(link))
-      throw ConfigError(fmt::format("{}:{}: collision_spheres: link {} is not in {} below {}", ssrc, line, link, usrc, base));
-    if (!kv.second.IsSequence()) throw ConfigError(fmt::format("{}:{}: collision_spheres.{}: expected a list", ssrc, line, link));
+      throw ConfigError(
+          fmt::format("{}:{}: collision_spheres: link {} is not in {} below {}", ssrc, line, link, usrc, base));
+    if (!kv.second.IsSequence())
+      throw ConfigError(fmt::format("{}:{}: collision_spheres.{}: expected a list", ssrc, line, link));
     for (const YAML::Node& s : kv.second) {
       const std::string key = fmt::format("collision_spheres.{}[{}]", link, robot.sphere_links.size());
       if (!s.IsMap() || !s["center"] || !s["radius"])
-        throw ConfigError(fmt::format("{}:{}: {}: expected {{center: [x, y, z], radius: r}}", ssrc, s.Mark().line + 1, key));
+        throw ConfigError(
+            fmt::format("{}:{}: {}: expected {{center: [x, y, z], radius: r}}", ssrc, s.Mark().line + 1, key));
       const std::vector<double> c = yaml_numbers(s["center"], ssrc, key + ".center", 3);
       const double r = yaml_number(s["radius"], ssrc, key + ".radius");
-      if (!(r >= 0)) throw ConfigError(fmt::format("{}:{}: {}.radius: {} is negative", ssrc, s.Mark().line + 1, key, r));
+      if (!(r >= 0))
+        throw ConfigError(fmt::format("{}:{}: {}.radius: {} is negative", ssrc, s.Mark().line + 1, key, r));
       if (m.spheres >= kMaxSpheres) throw ConfigError(fmt::format("{}: more than {} spheres", ssrc, kMaxSpheres));
       const LinkPlace& lp = place[link];
       DTransform local;
@@ -348,13 +366,16 @@ Robot load_robot(const std::filesystem::path& urdf, const std::filesystem::path&
     for (const auto& kv : ig) {
       const std::string a = kv.first.as<std::string>();
       if (!links.count(a))
-        throw ConfigError(fmt::format("{}:{}: self_collision_ignore: unknown link {}", ssrc, kv.first.Mark().line + 1, a));
+        throw ConfigError(
+            fmt::format("{}:{}: self_collision_ignore: unknown link {}", ssrc, kv.first.Mark().line + 1, a));
       if (!kv.second.IsSequence())
-        throw ConfigError(fmt::format("{}:{}: self_collision_ignore.{}: expected a list of links", ssrc, kv.first.Mark().line + 1, a));
+        throw ConfigError(fmt::format("{}:{}: self_collision_ignore.{}: expected a list of links", ssrc,
+                                      kv.first.Mark().line + 1, a));
       for (const YAML::Node& bn : kv.second) {
         const std::string b = bn.as<std::string>();
         if (!links.count(b))
-          throw ConfigError(fmt::format("{}:{}: self_collision_ignore.{}: unknown link {}", ssrc, bn.Mark().line + 1, a, b));
+          throw ConfigError(
+              fmt::format("{}:{}: self_collision_ignore.{}: unknown link {}", ssrc, bn.Mark().line + 1, a, b));
         ignore.insert({a, b});
         ignore.insert({b, a});
         robot.ignore_pairs.push_back({a, b});
@@ -373,13 +394,16 @@ Robot load_robot(const std::filesystem::path& urdf, const std::filesystem::path&
   }
 
   const size_t dof = static_cast<size_t>(m.dof);
-  if (doc["retract_config"]) robot.retract = yaml_numbers(doc["retract_config"], ssrc, "retract_config", dof);
-  else robot.retract.assign(dof, 0.0);
+  if (doc["retract_config"])
+    robot.retract = yaml_numbers(doc["retract_config"], ssrc, "retract_config", dof);
+  else
+    robot.retract.assign(dof, 0.0);
   for (size_t d = 0; d < dof; ++d)
     if (robot.retract[d] < robot.lower[d] || robot.retract[d] > robot.upper[d])
       throw ConfigError(fmt::format("{}: retract_config[{}] = {} is outside the limits of {} [{}, {}]", ssrc, d,
                                     robot.retract[d], robot.joint_names[d], robot.lower[d], robot.upper[d]));
-  if (doc["acceleration_limits"]) robot.acceleration = yaml_numbers(doc["acceleration_limits"], ssrc, "acceleration_limits", dof);
+  if (doc["acceleration_limits"])
+    robot.acceleration = yaml_numbers(doc["acceleration_limits"], ssrc, "acceleration_limits", dof);
   if (doc["jerk_limit"]) robot.jerk = yaml_number(doc["jerk_limit"], ssrc, "jerk_limit");
   return robot;
 }

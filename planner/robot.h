@@ -27,20 +27,20 @@ struct UrdfJoint {
 };
 
 struct RobotOptions {
-  std::string base_link;                  ///< empty: the URDF's root link
-  std::string ee_link = "panda_hand";     ///< the frame the goal pose is given for
-  bool exclude_base_spheres = true;       ///< spheres on links no joint moves skip world collision
+  std::string base_link;               ///< empty: the URDF's root link
+  std::string ee_link = "panda_hand";  ///< the frame the goal pose is given for
+  bool exclude_base_spheres = true;    ///< spheres on links no joint moves skip world collision
 };
 
 struct Robot {
   std::string name;
-  std::vector<UrdfJoint> urdf_joints;       ///< every joint in file order
-  std::vector<std::string> joint_names;     ///< actuated joints, kinematic order
+  std::vector<UrdfJoint> urdf_joints;    ///< every joint in file order
+  std::vector<std::string> joint_names;  ///< actuated joints, kinematic order
   std::vector<double> lower, upper, velocity, acceleration;
   double jerk = 0;
   std::vector<double> retract;
   std::vector<double> finger_positions;
-  std::vector<std::string> sphere_links;    ///< link of each sphere, file order
+  std::vector<std::string> sphere_links;  ///< link of each sphere, file order
   std::vector<std::pair<std::string, std::string>> ignore_pairs;
   std::string base_link, ee_link;
   KinematicModel model;

@@ -47,8 +47,8 @@ void Workspace::set_world(const std::vector<Obb>& boxes) {
 
 void Workspace::set_shape(int batch, int horizon, const PrecisionPlan& plan) {
   if (batch < 1 || horizon < 1 || batch > max_batch_ || horizon > max_horizon_)
-    throw ConfigError(fmt::format("workspace shape {} x {} outside the allocated {} x {}", batch, horizon, max_batch_,
-                                  max_horizon_));
+    throw ConfigError(
+        fmt::format("workspace shape {} x {} outside the allocated {} x {}", batch, horizon, max_batch_, max_horizon_));
   for (int t = 0; t < kTensors; ++t)
     if (plan.bytes[t] > tensor_capacity_ || plan.rows_per_batch[t] != horizon * host_model_.spheres)
       throw ConfigError("workspace: precision plan built for another shape");
@@ -59,8 +59,8 @@ void Workspace::set_shape(int batch, int horizon, const PrecisionPlan& plan) {
 
 void Workspace::upload_q(const std::vector<float>& q) {
   if (q.size() != static_cast<size_t>(batch_) * horizon_ * host_model_.dof)
-    throw ConfigError(fmt::format("workspace: {} joint values for {} x {} x {}", q.size(), batch_, horizon_,
-                                  host_model_.dof));
+    throw ConfigError(
+        fmt::format("workspace: {} joint values for {} x {} x {}", q.size(), batch_, horizon_, host_model_.dof));
   backend_.upload(q_, q.data(), q.size() * sizeof(float));
 }
 
@@ -81,8 +81,10 @@ void Workspace::evaluate(const CostParams& params, bool swept) {
   const KernelContext ctx = context();
   const bool use_swept = swept && horizon_ > 1;
   backend_.forward_kinematics(ctx, q_, poses_);
-  if (use_swept) backend_.swept_collision(ctx, world(), params.collision);
-  else backend_.world_collision(ctx, world(), params.collision);
+  if (use_swept)
+    backend_.swept_collision(ctx, world(), params.collision);
+  else
+    backend_.world_collision(ctx, world(), params.collision);
   backend_.self_collision(ctx, params.self);
   backend_.gradient_sum(ctx, use_swept ? core::Tensor::kClosestPtSwept : core::Tensor::kClosestPt, sphere_cost_);
   backend_.pose_cost(ctx, poses_, params.pose, pose_cost_, pose_grad_);

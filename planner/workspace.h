@@ -48,7 +48,7 @@ class Workspace {
 
   /// Host copies (synchronising).
   std::vector<float> download(const float* device_ptr, size_t count);
-  std::vector<Row4> download_rows(core::Tensor t);  ///< decoded to FP32, [B, H, S]
+  std::vector<Row4> download_rows(core::Tensor t);      ///< decoded to FP32, [B, H, S]
   std::vector<uint8_t> download_bytes(core::Tensor t);  ///< as stored
   std::vector<Transform> download_poses();
   uint32_t status();

@@ -63,8 +63,8 @@ MbmProblem parse_problem(const json& p, const std::string& set, int index, std::
     out.goal_ik.push_back(numbers(goal_ik[i], w, fmt::format("goal_ik[{}]", i), 7));
   const json& goal = required(p, "goal_pose", w, "goal_pose");
   if (!goal.is_object()) w.fail("goal_pose", "expected an object");
-  const std::vector<double> pos = numbers(required(goal, "position_xyz", w, "goal_pose.position_xyz"), w,
-                                          "goal_pose.position_xyz", 3);
+  const std::vector<double> pos =
+      numbers(required(goal, "position_xyz", w, "goal_pose.position_xyz"), w, "goal_pose.position_xyz", 3);
   out.goal_position = {pos[0], pos[1], pos[2]};
   out.goal_quaternion = unit_quaternion(
       numbers(required(goal, "quaternion_wxyz", w, "goal_pose.quaternion_wxyz"), w, "goal_pose.quaternion_wxyz", 4), w,
@@ -119,7 +119,8 @@ std::vector<MbmProblem> parse_mbm(std::string_view text, std::string_view source
   std::vector<MbmProblem> out;
   for (const auto& [set, problems] : doc.items()) {
     if (!problems.is_array()) throw ConfigError(fmt::format("{}: set {}: expected a list of problems", source, set));
-    for (size_t i = 0; i < problems.size(); ++i) out.push_back(parse_problem(problems[i], set, static_cast<int>(i), source));
+    for (size_t i = 0; i < problems.size(); ++i)
+      out.push_back(parse_problem(problems[i], set, static_cast<int>(i), source));
   }
   return out;
 }
@@ -169,12 +170,13 @@ std::vector<Obb> world_boxes(const MbmProblem& problem, bool exclude_grasp_targe
     const std::array<double, 9> r = rotation_from_quaternion({o.pose[3], o.pose[4], o.pose[5], o.pose[6]});
     for (int k = 0; k < 9; ++k) box.pose.r[k] = static_cast<float>(r[k]);
     for (int k = 0; k < 3; ++k) box.pose.t[k] = static_cast<float>(o.pose[k]);
-    box.half = {static_cast<float>(o.dims[0] / 2), static_cast<float>(o.dims[1] / 2), static_cast<float>(o.dims[2] / 2)};
+    box.half = {static_cast<float>(o.dims[0] / 2), static_cast<float>(o.dims[1] / 2),
+                static_cast<float>(o.dims[2] / 2)};
     out.push_back(box);
   }
   if (out.size() > static_cast<size_t>(kMaxObstacles))
-    throw ConfigError(fmt::format("problem {}: {} obstacles, the kernels take at most {}", problem.id(), out.size(),
-                                  kMaxObstacles));
+    throw ConfigError(
+        fmt::format("problem {}: {} obstacles, the kernels take at most {}", problem.id(), out.size(), kMaxObstacles));
   return out;
 }
 

@@ -25,9 +25,9 @@ namespace vapr::planner {
 
 struct Obstacle {
   std::string name;
-  std::string kind;                ///< "cuboid" or "cylinder"
-  std::array<double, 3> dims{};    ///< full extents of the box that stands for it (m)
-  std::array<double, 7> pose{};    ///< x y z qw qx qy qz in the world frame (panda_link0)
+  std::string kind;              ///< "cuboid" or "cylinder"
+  std::array<double, 3> dims{};  ///< full extents of the box that stands for it (m)
+  std::array<double, 7> pose{};  ///< x y z qw qx qy qz in the world frame (panda_link0)
 };
 
 struct MbmProblem {
@@ -64,8 +64,7 @@ struct GraspRule {
 int grasp_target(const MbmProblem& problem, const GraspRule& rule = {});
 
 /// The oriented boxes of a problem, without the grasp target when exclude_grasp_target.
-std::vector<Obb> world_boxes(const MbmProblem& problem, bool exclude_grasp_target = false,
-                             const GraspRule& rule = {});
+std::vector<Obb> world_boxes(const MbmProblem& problem, bool exclude_grasp_target = false, const GraspRule& rule = {});
 
 /// World pose of the goal (rotation from the quaternion).
 Transform goal_transform(const MbmProblem& problem);

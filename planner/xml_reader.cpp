@@ -56,10 +56,14 @@ class Parser {
   void skip_misc() {
     for (;;) {
       skip_space();
-      if (starts("<!--")) skip_until("-->", "comment");
-      else if (starts("<?")) skip_until("?>", "processing instruction");
-      else if (starts("<!")) skip_until(">", "declaration");
-      else return;
+      if (starts("<!--"))
+        skip_until("-->", "comment");
+      else if (starts("<?"))
+        skip_until("?>", "processing instruction");
+      else if (starts("<!"))
+        skip_until(">", "declaration");
+      else
+        return;
     }
   }
   static bool name_char(char c) {
@@ -82,12 +86,18 @@ class Parser {
       const size_t semi = raw.find(';', i);
       if (semi == std::string_view::npos) fail("unterminated entity");
       const std::string_view ent = raw.substr(i + 1, semi - i - 1);
-      if (ent == "amp") out += '&';
-      else if (ent == "lt") out += '<';
-      else if (ent == "gt") out += '>';
-      else if (ent == "quot") out += '"';
-      else if (ent == "apos") out += '\'';
-      else fail(fmt::format("unknown entity &{};", ent));
+      if (ent == "amp")
+        out += '&';
+      else if (ent == "lt")
+        out += '<';
+      else if (ent == "gt")
+        out += '>';
+      else if (ent == "quot")
+        out += '"';
+      else if (ent == "apos")
+        out += '\'';
+      else
+        fail(fmt::format("unknown entity &{};", ent));
       i = semi;
     }
     return out;
@@ -121,16 +131,18 @@ class Parser {
       if (end == std::string_view::npos) fail(fmt::format("unterminated value of attribute {}", key));
       const std::string value = unescape(text_.substr(pos_, end - pos_));
       advance(end + 1 - pos_);
-      if (!e.attributes.emplace(key, value).second)
-        fail(fmt::format("attribute {} repeated in <{}>", key, e.name));
+      if (!e.attributes.emplace(key, value).second) fail(fmt::format("attribute {} repeated in <{}>", key, e.name));
     }
     for (;;) {  // content
       const size_t lt = text_.find('<', pos_);
       if (lt == std::string_view::npos) fail(fmt::format("element <{}> (line {}) is not closed", e.name, e.line));
       advance(lt - pos_);
-      if (starts("<!--")) skip_until("-->", "comment");
-      else if (starts("<![CDATA[")) skip_until("]]>", "CDATA section");
-      else if (starts("<?")) skip_until("?>", "processing instruction");
+      if (starts("<!--"))
+        skip_until("-->", "comment");
+      else if (starts("<![CDATA["))
+        skip_until("]]>", "CDATA section");
+      else if (starts("<?"))
+        skip_until("?>", "processing instruction");
       else if (starts("</")) {
         advance(2);
         const std::string closing = name();

@@ -54,7 +54,8 @@ using Floats = py::array_t<float, py::array::c_style | py::array::forcecast>;
 using Words = py::array_t<uint32_t, py::array::c_style | py::array::forcecast>;
 
 // An array of `count` codes of `format` in its narrowest unsigned dtype, shaped like `shape`.
-py::array code_array(const std::vector<py::ssize_t>& shape, const FpFormat& format, const std::vector<uint32_t>& codes) {
+py::array code_array(const std::vector<py::ssize_t>& shape, const FpFormat& format,
+                     const std::vector<uint32_t>& codes) {
   auto fill = [&](auto tag) {
     using T = decltype(tag);
     py::array_t<T> out = new_array<T>(shape);
@@ -83,7 +84,8 @@ void with_format(const FpFormat& format, Body&& body) {
   if constexpr (I == kAll) {
     body([format] { return format; });
   } else {
-    constexpr FpFormat known = I < kPresets ? vapr::core::kPresets[I].format : vapr::core::kCatalog[I - kPresets].format;
+    constexpr FpFormat known =
+        I < kPresets ? vapr::core::kPresets[I].format : vapr::core::kCatalog[I - kPresets].format;
     if (format == known)
       body(Fixed<known>{});
     else
@@ -95,7 +97,8 @@ void check_random(const FpFormat& format, const std::optional<Words>& random, si
   if (format.rounding == vapr::core::Rounding::kStochastic) {
     if (!random) throw py::value_error("stochastic rounding needs random= (a uint32 array, one word per value)");
     if (static_cast<size_t>(random->size()) != n)
-      throw py::value_error("random= has " + std::to_string(random->size()) + " words for " + std::to_string(n) + " values");
+      throw py::value_error("random= has " + std::to_string(random->size()) + " words for " + std::to_string(n) +
+                            " values");
   } else if (random) {
     throw py::value_error("random= is only used with rounding=\"sr\"");
   }
@@ -159,8 +162,8 @@ py::array_t<float> quantize_values(const Floats& x, const FpFormat& format, cons
   const uint32_t* r = random ? random->data() : nullptr;
   float* o = out.mutable_data();
   py::gil_scoped_release release;
-  const bool fast = format.rounding == vapr::core::Rounding::kNearestEven && format.man_bits < 23 && format.man_bits > 0 &&
-                    format.exp_bits >= 2;  // E1: its only exponent field is the subnormal one
+  const bool fast = format.rounding == vapr::core::Rounding::kNearestEven && format.man_bits < 23 &&
+                    format.man_bits > 0 && format.exp_bits >= 2;  // E1: its only exponent field is the subnormal one
   with_format(format, [&](auto get) {
     if (fast) {
       const NormalRange range(get());
@@ -211,63 +214,73 @@ py::array_t<float> decode_codes(const std::vector<uint32_t>& codes, const std::v
 
 PYBIND11_MODULE(vapr, m) {
   m.doc() = "vapr: bit-exact FP32 <-> narrow float formats (FP4..FP16 and any EkMj), as the vapr library";
-  m.def("formats", [] {
+  m.def(
+      "formats",
+      [] {
         std::vector<std::string> names;
         for (const auto& p : vapr::core::kPresets) names.emplace_back(p.name);
         for (const auto& c : vapr::core::kCatalog) names.emplace_back(c.name);
         return names;
       },
       "Preset and search-catalog format names (any EkMj[:options] name is accepted too).");
-  m.def("width", [](const std::string& format) { return format_of(format, "").width(); }, py::arg("format"),
-        "Bits of one code of the format.");
-  m.def("encode",
-        [](const Floats& x, const std::string& format, const std::string& rounding, std::optional<Words> random) {
-          const FpFormat f = format_of(format, rounding);
-          return code_array(shape_of(x), f, encode_values(x, f, random));
-        },
-        py::arg("x"), py::arg("format"), py::arg("rounding") = "", py::arg("random") = py::none(),
-        "FP32 values -> codes (uint8/uint16/uint32 by width). rounding: rne (default), rtz or sr; sr takes random=.");
-  m.def("decode",
-        [](const py::array& codes, const std::string& format) {
-          const FpFormat f = format_of(format, "");
-          return decode_codes(codes_of(codes, f), shape_of(codes), f);
-        },
-        py::arg("codes"), py::arg("format"), "Codes (or an ml_dtypes array) -> FP32 values, exactly.");
-  m.def("quantize",
-        [](const Floats& x, const std::string& format, const std::string& rounding, std::optional<Words> random) {
-          return quantize_values(x, format_of(format, rounding), random);
-        },
-        py::arg("x"), py::arg("format"), py::arg("rounding") = "", py::arg("random") = py::none(),
-        "FP32 values -> the FP32 values they become when stored in the format (fake quantisation).");
+  m.def(
+      "width", [](const std::string& format) { return format_of(format, "").width(); }, py::arg("format"),
+      "Bits of one code of the format.");
+  m.def(
+      "encode",
+      [](const Floats& x, const std::string& format, const std::string& rounding, std::optional<Words> random) {
+        const FpFormat f = format_of(format, rounding);
+        return code_array(shape_of(x), f, encode_values(x, f, random));
+      },
+      py::arg("x"), py::arg("format"), py::arg("rounding") = "", py::arg("random") = py::none(),
+      "FP32 values -> codes (uint8/uint16/uint32 by width). rounding: rne (default), rtz or sr; sr takes random=.");
+  m.def(
+      "decode",
+      [](const py::array& codes, const std::string& format) {
+        const FpFormat f = format_of(format, "");
+        return decode_codes(codes_of(codes, f), shape_of(codes), f);
+      },
+      py::arg("codes"), py::arg("format"), "Codes (or an ml_dtypes array) -> FP32 values, exactly.");
+  m.def(
+      "quantize",
+      [](const Floats& x, const std::string& format, const std::string& rounding, std::optional<Words> random) {
+        return quantize_values(x, format_of(format, rounding), random);
+      },
+      py::arg("x"), py::arg("format"), py::arg("rounding") = "", py::arg("random") = py::none(),
+      "FP32 values -> the FP32 values they become when stored in the format (fake quantisation).");
   m.attr("dequantize") = m.attr("decode");
-  m.def("pack",
-        [](const py::array& codes, const std::string& format) {
-          const FpFormat f = format_of(format, "");
-          const std::vector<uint32_t> c = codes_of(codes, f);
-          py::array_t<uint32_t> words =
-              new_array<uint32_t>({static_cast<py::ssize_t>(vapr::core::packed_word_count(c.size(), f))});
-          vapr::core::pack_codes(c.data(), c.size(), f, words.mutable_data());
-          return words;
-        },
-        py::arg("codes"), py::arg("format"), "Codes -> packed 32-bit words (floor(32 / width) codes a word, core/pack.h).");
-  m.def("unpack",
-        [](const Words& words, const std::string& format, size_t count) {
-          const FpFormat f = format_of(format, "");
-          if (static_cast<size_t>(words.size()) < vapr::core::packed_word_count(count, f))
-            throw py::value_error(std::to_string(count) + " codes need " +
-                                  std::to_string(vapr::core::packed_word_count(count, f)) + " words, got " +
-                                  std::to_string(words.size()));
-          std::vector<uint32_t> codes(count);
-          vapr::core::unpack_codes(words.data(), count, f, codes.data());
-          return code_array({static_cast<py::ssize_t>(count)}, f, codes);
-        },
-        py::arg("words"), py::arg("format"), py::arg("count"), "Packed words -> `count` codes.");
-  m.def("boundary_inputs",
-        [] {
-          const std::vector<uint32_t> bits = vapr::verify::boundary_inputs();
-          py::array_t<uint32_t> out = new_array<uint32_t>({static_cast<py::ssize_t>(bits.size())});
-          std::memcpy(out.mutable_data(), bits.data(), bits.size() * 4);
-          return out;
-        },
-        "The 2^22 FP32 bit patterns of the sampled verification (every rounding boundary, tie, subnormal, overflow).");
+  m.def(
+      "pack",
+      [](const py::array& codes, const std::string& format) {
+        const FpFormat f = format_of(format, "");
+        const std::vector<uint32_t> c = codes_of(codes, f);
+        py::array_t<uint32_t> words =
+            new_array<uint32_t>({static_cast<py::ssize_t>(vapr::core::packed_word_count(c.size(), f))});
+        vapr::core::pack_codes(c.data(), c.size(), f, words.mutable_data());
+        return words;
+      },
+      py::arg("codes"), py::arg("format"),
+      "Codes -> packed 32-bit words (floor(32 / width) codes a word, core/pack.h).");
+  m.def(
+      "unpack",
+      [](const Words& words, const std::string& format, size_t count) {
+        const FpFormat f = format_of(format, "");
+        if (static_cast<size_t>(words.size()) < vapr::core::packed_word_count(count, f))
+          throw py::value_error(std::to_string(count) + " codes need " +
+                                std::to_string(vapr::core::packed_word_count(count, f)) + " words, got " +
+                                std::to_string(words.size()));
+        std::vector<uint32_t> codes(count);
+        vapr::core::unpack_codes(words.data(), count, f, codes.data());
+        return code_array({static_cast<py::ssize_t>(count)}, f, codes);
+      },
+      py::arg("words"), py::arg("format"), py::arg("count"), "Packed words -> `count` codes.");
+  m.def(
+      "boundary_inputs",
+      [] {
+        const std::vector<uint32_t> bits = vapr::verify::boundary_inputs();
+        py::array_t<uint32_t> out = new_array<uint32_t>({static_cast<py::ssize_t>(bits.size())});
+        std::memcpy(out.mutable_data(), bits.data(), bits.size() * 4);
+        return out;
+      },
+      "The 2^22 FP32 bit patterns of the sampled verification (every rounding boundary, tie, subnormal, overflow).");
 }

@@ -127,8 +127,10 @@ FileLock::FileLock(const std::filesystem::path& path) {
     ::close(fd_);
     fd_ = -1;
     if (err == EWOULDBLOCK)
-      throw ConfigError(fmt::format("{}: another vapr run is using this state file (lock {} is held); wait for it "
-                                    "or give this run its own file", path.string(), lock_path));
+      throw ConfigError(
+          fmt::format("{}: another vapr run is using this state file (lock {} is held); wait for it "
+                      "or give this run its own file",
+                      path.string(), lock_path));
     throw ConfigError(fmt::format("{}: cannot lock: {}", lock_path, std::strerror(err)));
   }
   remove_stale_temporaries(path);

@@ -23,12 +23,12 @@ void check_unique_yaml_keys(const YAML::Node& node, std::string_view source) {
     std::set<std::string> seen;
     for (const auto& item : node) {
       if (!item.first.IsScalar())
-        throw ConfigError(fmt::format("{}: line {}: a mapping key must be a plain string", source,
-                                      item.first.Mark().line + 1));
+        throw ConfigError(
+            fmt::format("{}: line {}: a mapping key must be a plain string", source, item.first.Mark().line + 1));
       const std::string key = item.first.Scalar();
       if (!seen.insert(key).second)
-        throw ConfigError(fmt::format("{}: line {}: key '{}' appears twice in one mapping", source,
-                                      item.first.Mark().line + 1, key));
+        throw ConfigError(
+            fmt::format("{}: line {}: key '{}' appears twice in one mapping", source, item.first.Mark().line + 1, key));
       check_unique_yaml_keys(item.second, source);
     }
   } else if (node.IsSequence()) {
@@ -57,7 +57,8 @@ std::string read_gzip_file(const std::filesystem::path& path) {
 
 std::string read_text_file(const std::filesystem::path& path) {
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw ConfigError(fmt::format("{}: is a folder, expected a file", path.string()));
+  if (std::filesystem::is_directory(path, ec))
+    throw ConfigError(fmt::format("{}: is a folder, expected a file", path.string()));
   if (path.extension() == ".gz") return read_gzip_file(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ConfigError(fmt::format("{}: cannot open", path.string()));
@@ -93,15 +94,17 @@ nlohmann::json parse_json(std::string_view text, std::string_view source) {
   return j;
 }
 
-nlohmann::json read_json_file(const std::filesystem::path& path) { return parse_json(read_text_file(path), path.string()); }
+nlohmann::json read_json_file(const std::filesystem::path& path) {
+  return parse_json(read_text_file(path), path.string());
+}
 
 YAML::Node parse_yaml(std::string_view text, std::string_view source) {
   YAML::Node root;
   try {
     root = YAML::Load(std::string(text));
   } catch (const YAML::Exception& e) {
-    throw ConfigError(fmt::format("{}: malformed YAML at line {}, column {}: {}", source, e.mark.line + 1,
-                                  e.mark.column + 1, e.msg));
+    throw ConfigError(
+        fmt::format("{}: malformed YAML at line {}, column {}: {}", source, e.mark.line + 1, e.mark.column + 1, e.msg));
   }
   check_unique_yaml_keys(root, source);
   return root;

@@ -45,8 +45,9 @@ bool parse_small_int(std::string_view text, int& value) {
 
 FpFormat parse_base(std::string_view text, const std::string& base) {
   if (base == "e8m0")  // would read as E8M0 below, which no specials choice makes valid
-    fail(text, "e8m0 is OCP MX's unsigned power-of-two scale type, outside the signed EkMj "
-               "grammar (it is a block format's scale, e.g. of mxfp4)");
+    fail(text,
+         "e8m0 is OCP MX's unsigned power-of-two scale type, outside the signed EkMj "
+         "grammar (it is a block format's scale, e.g. of mxfp4)");
   for (const NamedFormat& preset : kPresets)
     if (base == preset.name) return preset.format;
   // EkMj
@@ -54,8 +55,7 @@ FpFormat parse_base(std::string_view text, const std::string& base) {
     const size_t m_pos = base.find('m', 1);
     int e = 0;
     int m = 0;
-    if (m_pos != std::string::npos &&
-        parse_small_int(std::string_view(base).substr(1, m_pos - 1), e) &&
+    if (m_pos != std::string::npos && parse_small_int(std::string_view(base).substr(1, m_pos - 1), e) &&
         parse_small_int(std::string_view(base).substr(m_pos + 1), m)) {
       if (e < 1 || e > 8) fail(text, fmt::format("exponent bits E = {} is outside 1..8", e));
       if (m < 0 || m > 23) fail(text, fmt::format("mantissa bits M = {} is outside 0..23", m));
@@ -64,7 +64,8 @@ FpFormat parse_base(std::string_view text, const std::string& base) {
   }
   if (base.rfind("mxfp", 0) == 0 || base == "nvfp4")
     fail(text, fmt::format("unknown format name '{}' (a block-scaled format: block formats are "
-                           "read where a block format is expected)", base));
+                           "read where a block format is expected)",
+                           base));
   fail(text, fmt::format("unknown format name '{}'", base));
 }
 
@@ -83,16 +84,26 @@ FpFormat parse_format(std::string_view text) {
   FpFormat format = parse_base(text, std::string(parts[0]));
   for (size_t i = 1; i < parts.size(); ++i) {
     const std::string_view option = parts[i];
-    if (option == "sat") format.overflow = Overflow::kSaturate;
-    else if (option == "nosat") format.overflow = Overflow::kInfOrNan;
-    else if (option == "rne") format.rounding = Rounding::kNearestEven;
-    else if (option == "rtz") format.rounding = Rounding::kTowardZero;
-    else if (option == "sr") format.rounding = Rounding::kStochastic;
-    else if (option == "ftz") format.subnormals = Subnormals::kFlush;
-    else if (option == "ieee") format.specials = Specials::kIeee;
-    else if (option == "nanonly") format.specials = Specials::kNanOnly;
-    else if (option == "finite") format.specials = Specials::kFinite;
-    else fail(text, fmt::format("unknown option '{}'", option));
+    if (option == "sat")
+      format.overflow = Overflow::kSaturate;
+    else if (option == "nosat")
+      format.overflow = Overflow::kInfOrNan;
+    else if (option == "rne")
+      format.rounding = Rounding::kNearestEven;
+    else if (option == "rtz")
+      format.rounding = Rounding::kTowardZero;
+    else if (option == "sr")
+      format.rounding = Rounding::kStochastic;
+    else if (option == "ftz")
+      format.subnormals = Subnormals::kFlush;
+    else if (option == "ieee")
+      format.specials = Specials::kIeee;
+    else if (option == "nanonly")
+      format.specials = Specials::kNanOnly;
+    else if (option == "finite")
+      format.specials = Specials::kFinite;
+    else
+      fail(text, fmt::format("unknown option '{}'", option));
   }
   if (const char* reason = format.invalid_reason()) fail(text, reason);
   return format;
@@ -109,8 +120,10 @@ BlockFormat parse_block_format(std::string_view text) {
   for (const NamedBlockFormat& entry : kBlockFormats)
     if (lowered == entry.name) return entry.format;
   std::string what = "unknown name";
-  if (lowered.find(':') != std::string::npos) what += " (block formats take no options)";
-  else if (lowered == "e8m0") what += " (e8m0 is the scale type of the MX formats, not a block format)";
+  if (lowered.find(':') != std::string::npos)
+    what += " (block formats take no options)";
+  else if (lowered == "e8m0")
+    what += " (e8m0 is the scale type of the MX formats, not a block format)";
   throw ConfigError(fmt::format("block format '{}': {}. {}", text, what, block_format_grammar_help()));
 }
 
@@ -132,9 +145,7 @@ ScaleType parse_scale_type(std::string_view text) {
   throw ConfigError(fmt::format("scale type '{}': unknown; valid: e8m0 (OCP MX), e4m3fn (NVFP4)", text));
 }
 
-std::string_view to_string(ScaleType scale) {
-  return scale == ScaleType::kE8M0 ? "e8m0" : "e4m3fn";
-}
+std::string_view to_string(ScaleType scale) { return scale == ScaleType::kE8M0 ? "e8m0" : "e4m3fn"; }
 
 std::string format_name(const FpFormat& format) {
   for (const NamedFormat& preset : kPresets)
@@ -142,8 +153,7 @@ std::string format_name(const FpFormat& format) {
   const FpFormat base = default_format_for(format.exp_bits, format.man_bits);
   std::string name = fmt::format("E{}M{}", format.exp_bits, format.man_bits);
   if (format.specials != base.specials) name += fmt::format(":{}", to_string(format.specials));
-  if (format.overflow != base.overflow)
-    name += format.overflow == Overflow::kSaturate ? ":sat" : ":nosat";
+  if (format.overflow != base.overflow) name += format.overflow == Overflow::kSaturate ? ":sat" : ":nosat";
   if (format.rounding == Rounding::kTowardZero) name += ":rtz";
   if (format.rounding == Rounding::kStochastic) name += ":sr";
   if (format.subnormals == Subnormals::kFlush) name += ":ftz";
@@ -158,9 +168,7 @@ std::string_view to_string(Specials specials) {
   }
   return "?";
 }
-std::string_view to_string(Overflow overflow) {
-  return overflow == Overflow::kSaturate ? "saturate" : "inf-or-nan";
-}
+std::string_view to_string(Overflow overflow) { return overflow == Overflow::kSaturate ? "saturate" : "inf-or-nan"; }
 std::string_view to_string(Rounding rounding) {
   switch (rounding) {
     case Rounding::kNearestEven: return "nearest-even";
@@ -169,8 +177,6 @@ std::string_view to_string(Rounding rounding) {
   }
   return "?";
 }
-std::string_view to_string(Subnormals subnormals) {
-  return subnormals == Subnormals::kKeep ? "keep" : "flush";
-}
+std::string_view to_string(Subnormals subnormals) { return subnormals == Subnormals::kKeep ? "keep" : "flush"; }
 
 }  // namespace vapr::core

@@ -27,9 +27,10 @@ std::string JsonFields::string(const nlohmann::json& j, const std::string& point
 }
 
 uint64_t JsonFields::count(const nlohmann::json& j, const std::string& pointer, const std::string& key,
-                          uint64_t min) const {
+                           uint64_t min) const {
   const nlohmann::json& v = member(j, pointer, key);
-  if (!v.is_number_unsigned()) fail(pointer + "/" + key, fmt::format("expected a non-negative integer, found {}", v.dump()));
+  if (!v.is_number_unsigned())
+    fail(pointer + "/" + key, fmt::format("expected a non-negative integer, found {}", v.dump()));
   const uint64_t x = v.get<uint64_t>();
   if (x < min) fail(pointer + "/" + key, fmt::format("{} is less than {}", x, min));
   return x;
@@ -40,7 +41,8 @@ double JsonFields::number(const nlohmann::json& j, const std::string& pointer, c
   const nlohmann::json& v = member(j, pointer, key);
   if (!v.is_number()) fail(pointer + "/" + key, fmt::format("expected a number, found {}", v.dump()));
   const double x = v.get<double>();
-  if (!std::isfinite(x) || x < min) fail(pointer + "/" + key, fmt::format("{} is not a finite number >= {}", v.dump(), min));
+  if (!std::isfinite(x) || x < min)
+    fail(pointer + "/" + key, fmt::format("{} is not a finite number >= {}", v.dump(), min));
   return x;
 }
 

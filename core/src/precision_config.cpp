@@ -35,15 +35,13 @@ class ConfigBuilder {
 
   void set_schema(const std::string& value, const std::string& where) {
     if (value != kPrecisionSchema)
-      fail(where, fmt::format("schema '{}' is not supported (expected '{}')", value,
-                              kPrecisionSchema));
+      fail(where, fmt::format("schema '{}' is not supported (expected '{}')", value, kPrecisionSchema));
     has_schema_ = true;
   }
   void set_name(const std::string& value) { config_.name = value; }
   void set_tensor(const std::string& tensor, const std::string& format, const std::string& where) {
     const int index = tensor_index(tensor);
-    if (index < 0)
-      fail(where, fmt::format("unknown tensor '{}' (expected one of: {})", tensor, tensor_list()));
+    if (index < 0) fail(where, fmt::format("unknown tensor '{}' (expected one of: {})", tensor, tensor_list()));
     try {
       if (is_block_format_name(format)) {
         config_.blocks[index] = parse_block_format(format);
@@ -101,8 +99,7 @@ PrecisionConfig parse_yaml(std::string_view text, std::string_view source) {
       }
       has_tensors = true;
     } else {
-      builder.fail(yaml_where(item.first, key),
-                   fmt::format("unknown key '{}' (expected schema, name, tensors)", key));
+      builder.fail(yaml_where(item.first, key), fmt::format("unknown key '{}' (expected schema, name, tensors)", key));
     }
   }
   return builder.finish(has_tensors);
@@ -138,17 +135,19 @@ PrecisionConfig parse_json(std::string_view text, std::string_view source) {
 
 }  // namespace
 
-PrecisionConfig parse_precision_config(std::string_view text, ConfigSyntax syntax,
-                                       std::string_view source) {
+PrecisionConfig parse_precision_config(std::string_view text, ConfigSyntax syntax, std::string_view source) {
   return syntax == ConfigSyntax::kJson ? parse_json(text, source) : parse_yaml(text, source);
 }
 
 PrecisionConfig load_precision_config(const std::filesystem::path& path) {
   const std::string ext = path.extension().string();
   ConfigSyntax syntax;
-  if (ext == ".json") syntax = ConfigSyntax::kJson;
-  else if (ext == ".yaml" || ext == ".yml") syntax = ConfigSyntax::kYaml;
-  else throw ConfigError(fmt::format("{}: unknown extension '{}' (expected .yaml, .yml or .json)", path.string(), ext));
+  if (ext == ".json")
+    syntax = ConfigSyntax::kJson;
+  else if (ext == ".yaml" || ext == ".yml")
+    syntax = ConfigSyntax::kYaml;
+  else
+    throw ConfigError(fmt::format("{}: unknown extension '{}' (expected .yaml, .yml or .json)", path.string(), ext));
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ConfigError(fmt::format("{}: cannot open file", path.string()));
   std::stringstream buffer;

@@ -80,10 +80,12 @@ TensorAccess read_tensor(const Json& j, const std::string& where, const Reader& 
   const auto it = std::find(kTensorNames.begin(), kTensorNames.end(), name);
   if (it == kTensorNames.end())
     r.fail(where + "/name", fmt::format("unknown tensor '{}' (expected out_spheres, grad_out_spheres, "
-                                        "out_vec, closest_pt or closest_pt_swept)", name));
+                                        "out_vec, closest_pt or closest_pt_swept)",
+                                        name));
   t.tensor = static_cast<Tensor>(it - kTensorNames.begin());
   const std::string access = r.string(r.required(j, where, "access"), where + "/access");
-  if (access != "read" && access != "write") r.fail(where + "/access", fmt::format("'{}' is not read or write", access));
+  if (access != "read" && access != "write")
+    r.fail(where + "/access", fmt::format("'{}' is not read or write", access));
   t.access = access == "read" ? Access::kRead : Access::kWrite;
   // 2^40 values (4 TiB at FP32) is past any GPU's memory; the bound keeps elements x 4 exact.
   t.elements = r.unsigned_int(r.required(j, where, "elements"), where + "/elements");
@@ -103,15 +105,16 @@ std::array<uint32_t, 3> read_shape(const Json& j, const std::string& where, cons
 
 KernelInvocation read_invocation(const Json& j, const std::string& where, const Reader& r) {
   if (!j.is_object()) r.fail(where, "expected an object");
-  r.only_keys(j, where,
-              {"kernel", "phase", "attempt", "iteration", "repeat", "grid", "block", "time_us", "time_us_min",
-               "time_us_max", "start_us", "other_read_bytes", "other_write_bytes", "dram_bytes", "l2_hit_rate",
-               "tensors", "loop"});
+  r.only_keys(
+      j, where,
+      {"kernel", "phase", "attempt", "iteration", "repeat", "grid", "block", "time_us", "time_us_min", "time_us_max",
+       "start_us", "other_read_bytes", "other_write_bytes", "dram_bytes", "l2_hit_rate", "tensors", "loop"});
   KernelInvocation k;
   k.kernel = r.string(r.required(j, where, "kernel"), where + "/kernel");
   const std::string phase = r.string(r.required(j, where, "phase"), where + "/phase");
   const std::optional<Phase> known = phase_from_name(phase);
-  if (!known) r.fail(where + "/phase", fmt::format("unknown phase '{}' (expected ik, geometric, trajopt or other)", phase));
+  if (!known)
+    r.fail(where + "/phase", fmt::format("unknown phase '{}' (expected ik, geometric, trajopt or other)", phase));
   k.phase = *known;
   k.attempt = r.unsigned_32(r.required(j, where, "attempt"), where + "/attempt");
   k.iteration = r.unsigned_32(r.required(j, where, "iteration"), where + "/iteration");
@@ -132,8 +135,10 @@ KernelInvocation read_invocation(const Json& j, const std::string& where, const 
   if (j.contains("time_us_min")) k.time_us_min = r.number(j["time_us_min"], where + "/time_us_min", 0.0, k.time_us);
   if (j.contains("time_us_max")) k.time_us_max = r.number(j["time_us_max"], where + "/time_us_max", k.time_us, kHuge);
   if (j.contains("start_us")) k.start_us = r.number(j["start_us"], where + "/start_us", 0.0, kHuge);
-  if (j.contains("other_read_bytes")) k.other_read_bytes = r.unsigned_int(j["other_read_bytes"], where + "/other_read_bytes");
-  if (j.contains("other_write_bytes")) k.other_write_bytes = r.unsigned_int(j["other_write_bytes"], where + "/other_write_bytes");
+  if (j.contains("other_read_bytes"))
+    k.other_read_bytes = r.unsigned_int(j["other_read_bytes"], where + "/other_read_bytes");
+  if (j.contains("other_write_bytes"))
+    k.other_write_bytes = r.unsigned_int(j["other_write_bytes"], where + "/other_write_bytes");
   if (j.contains("dram_bytes")) k.dram_bytes = r.unsigned_int(j["dram_bytes"], where + "/dram_bytes");
   if (j.contains("l2_hit_rate")) k.l2_hit_rate = r.number(j["l2_hit_rate"], where + "/l2_hit_rate", 0.0, 1.0);
   if (j.contains("tensors")) {
@@ -182,8 +187,8 @@ OrderedJson invocation_json(const KernelInvocation& k) {
 // Same kernel, launch shape and bytes: only iteration and timing may differ. Records with
 // measured DRAM bytes stay apart (each measurement is its own sample).
 bool same_kernel_work(const KernelInvocation& a, const KernelInvocation& b) {
-  if (a.kernel != b.kernel || a.phase != b.phase || a.attempt != b.attempt || a.grid != b.grid ||
-      a.block != b.block || a.other_read_bytes != b.other_read_bytes || a.other_write_bytes != b.other_write_bytes ||
+  if (a.kernel != b.kernel || a.phase != b.phase || a.attempt != b.attempt || a.grid != b.grid || a.block != b.block ||
+      a.other_read_bytes != b.other_read_bytes || a.other_write_bytes != b.other_write_bytes ||
       a.tensors.size() != b.tensors.size() || a.dram_bytes || b.dram_bytes)
     return false;
   for (size_t i = 0; i < a.tensors.size(); ++i) {
@@ -261,10 +266,11 @@ Trace parse_trace(std::string_view text, std::string_view source) {
     if (previous && previous->loop_id != 0 && previous->loop_id != k.loop_id) finished_loops.insert(previous->loop_id);
     if (k.loop_id != 0) {
       if (finished_loops.count(k.loop_id))
-        r.fail(where + "/loop", fmt::format("loop {} resumes after other records (a loop is one contiguous run)", k.loop_id));
+        r.fail(where + "/loop",
+               fmt::format("loop {} resumes after other records (a loop is one contiguous run)", k.loop_id));
       if (previous && previous->loop_id == k.loop_id && previous->loop_count != k.loop_count)
-        r.fail(where + "/loop", fmt::format("loop {} has count {} here and {} before", k.loop_id, k.loop_count,
-                                            previous->loop_count));
+        r.fail(where + "/loop",
+               fmt::format("loop {} has count {} here and {} before", k.loop_id, k.loop_count, previous->loop_count));
     }
     trace.invocations.push_back(std::move(k));
   }
@@ -287,9 +293,10 @@ bool is_trace_file_name(const std::filesystem::path& path) {
 }
 
 std::string trace_to_json(const Trace& trace) {
-  std::string out = fmt::format("{{\n\"schema\": \"{}\",\n\"source\": {},\n", kTraceSchema,
-                                Json::parse(trace.source_json).dump());
-  if (!trace.precision_json.empty()) out += fmt::format("\"precision\": {},\n", Json::parse(trace.precision_json).dump());
+  std::string out =
+      fmt::format("{{\n\"schema\": \"{}\",\n\"source\": {},\n", kTraceSchema, Json::parse(trace.source_json).dump());
+  if (!trace.precision_json.empty())
+    out += fmt::format("\"precision\": {},\n", Json::parse(trace.precision_json).dump());
   out += "\"invocations\": [\n";
   for (size_t i = 0; i < trace.invocations.size(); ++i)
     out += invocation_json(trace.invocations[i]).dump() + (i + 1 < trace.invocations.size() ? ",\n" : "\n");
@@ -305,8 +312,7 @@ Trace fold_repeats(const Trace& trace) {
     if (!out.invocations.empty()) {
       KernelInvocation& last = out.invocations.back();
       // A folded count must fit `repeat` (32 bits): past that, a new record starts (lossless).
-      if (last.loop_id == k.loop_id && same_kernel_work(last, k) &&
-          uint64_t{last.repeat} + k.repeat <= 0xFFFFFFFFull) {
+      if (last.loop_id == k.loop_id && same_kernel_work(last, k) && uint64_t{last.repeat} + k.repeat <= 0xFFFFFFFFull) {
         merge_timing(last, k, last.repeat, k.repeat);
         last.repeat += k.repeat;
         continue;
@@ -399,22 +405,27 @@ std::optional<std::string> first_work_difference(const Trace& a, const Trace& b)
   auto describe = [](const WorkStep& s) {
     uint64_t elements = 0;
     for (const WorkStep::Tensor& t : s.tensors) elements += t.elements;
-    return fmt::format("{} {} attempt {} x{} ({} tensor values, {} other bytes)", kPhaseNames[static_cast<int>(s.phase)],
-                       s.kernel, s.attempt, s.calls, elements, s.other_read_bytes + s.other_write_bytes);
+    return fmt::format("{} {} attempt {} x{} ({} tensor values, {} other bytes)",
+                       kPhaseNames[static_cast<int>(s.phase)], s.kernel, s.attempt, s.calls, elements,
+                       s.other_read_bytes + s.other_write_bytes);
   };
   const size_t n = std::min(x.size(), y.size());
   for (size_t i = 0; i < n; ++i)
     if (!x[i].same_work(y[i]) || x[i].calls != y[i].calls)
       return fmt::format("step {}: {} | {}", i, describe(x[i]), describe(y[i]));
   if (x.size() != y.size())
-    return fmt::format("step {}: {} | {}", n, n < x.size() ? describe(x[n]) : "(end)", n < y.size() ? describe(y[n]) : "(end)");
+    return fmt::format("step {}: {} | {}", n, n < x.size() ? describe(x[n]) : "(end)",
+                       n < y.size() ? describe(y[n]) : "(end)");
   return std::nullopt;
 }
 
 std::string trace_to_perfetto(const Trace& trace) {
   OrderedJson events = OrderedJson::array();
   for (size_t p = 0; p < kPhaseNames.size(); ++p)
-    events.push_back({{"name", "thread_name"}, {"ph", "M"}, {"pid", 1}, {"tid", p},
+    events.push_back({{"name", "thread_name"},
+                      {"ph", "M"},
+                      {"pid", 1},
+                      {"tid", p},
                       {"args", {{"name", std::string(kPhaseNames[p])}}}});
   // Loops are expanded pass by pass (each pass with the records' mean times) unless that would
   // exceed kMaxEvents; then each record becomes one event spanning all its passes.
@@ -426,13 +437,21 @@ std::string trace_to_perfetto(const Trace& trace) {
   auto emit = [&](const KernelInvocation& k, uint64_t passes, uint32_t pass) {
     const double start = (pass == 0 && k.start_us) ? *k.start_us : clock;
     const double duration = k.time_us * static_cast<double>(k.repeat * passes);
-    OrderedJson args = {{"attempt", k.attempt}, {"iteration", k.iteration + pass}, {"repeat", k.repeat},
-                        {"loop_count", k.loop_count}, {"tensor_bytes", k.tensor_bytes()}};
+    OrderedJson args = {{"attempt", k.attempt},
+                        {"iteration", k.iteration + pass},
+                        {"repeat", k.repeat},
+                        {"loop_count", k.loop_count},
+                        {"tensor_bytes", k.tensor_bytes()}};
     for (const TensorAccess& t : k.tensors)
       args[fmt::format("{}.{}", tensor_name(t.tensor), t.access == Access::kRead ? "read" : "write")] = t.bytes;
-    events.push_back({{"name", k.kernel}, {"cat", std::string(kPhaseNames[static_cast<int>(k.phase)])},
-                      {"ph", "X"}, {"ts", start}, {"dur", duration}, {"pid", 1},
-                      {"tid", static_cast<int>(k.phase)}, {"args", args}});
+    events.push_back({{"name", k.kernel},
+                      {"cat", std::string(kPhaseNames[static_cast<int>(k.phase)])},
+                      {"ph", "X"},
+                      {"ts", start},
+                      {"dur", duration},
+                      {"pid", 1},
+                      {"tid", static_cast<int>(k.phase)},
+                      {"args", args}});
     clock = start + duration;
   };
   const std::vector<KernelInvocation>& records = trace.invocations;

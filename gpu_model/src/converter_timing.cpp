@@ -21,9 +21,10 @@ using Json = nlohmann::json;
 ConverterTiming load_converter_timing(const std::filesystem::path& path) {
   const std::string file = path.string();
   if (!std::filesystem::exists(path))
-    throw ConfigError(fmt::format("{}: cannot read converter timing (write one with `vapr sim --sweep catalog "
-                                  "--out reports/sim`, or pass --converter FILE)",
-                                  file));
+    throw ConfigError(
+        fmt::format("{}: cannot read converter timing (write one with `vapr sim --sweep catalog "
+                    "--out reports/sim`, or pass --converter FILE)",
+                    file));
   return parse_converter_timing(vapr::read_text_file(path), file);
 }
 
@@ -66,8 +67,8 @@ ConverterTiming parse_converter_timing(std::string_view text, std::string_view s
     const Json& sm = r.member(rec, at, "sm");
     for (const char* direction : {"load", "store"}) {
       const Json& phase = r.member(sm, at + "/sm", direction);
-      e.sm_ops_per_value = std::max(
-          e.sm_ops_per_value, r.number(phase, fmt::format("{}/sm/{}", at, direction), "sm_ops_per_value", 0));
+      e.sm_ops_per_value =
+          std::max(e.sm_ops_per_value, r.number(phase, fmt::format("{}/sm/{}", at, direction), "sm_ops_per_value", 0));
     }
     timing.entries.push_back(std::move(e));
   }

@@ -54,8 +54,7 @@ constexpr OptionalFactField kOptional[] = {
     {"board_power_w", &DeviceProfile::board_power_w, 0.1, 10000, false},
 };
 
-[[noreturn]] void fail(const std::string& file, const YAML::Node& node, std::string_view key,
-                       const std::string& what) {
+[[noreturn]] void fail(const std::string& file, const YAML::Node& node, std::string_view key, const std::string& what) {
   const int line = node.Mark().line >= 0 ? node.Mark().line + 1 : 0;
   throw ConfigError(fmt::format("{}:{}: key '{}': {}", file, line, key, what));
 }
@@ -69,8 +68,7 @@ std::string read_string(const std::string& file, const YAML::Node& root, std::st
 
 DeviceFact read_fact(const std::string& file, const YAML::Node& node, std::string_view key, double lo, double hi,
                      bool whole) {
-  if (!node.IsMap())
-    fail(file, node, key, "expected a mapping {value: <positive number>, source: <text>}");
+  if (!node.IsMap()) fail(file, node, key, "expected a mapping {value: <positive number>, source: <text>}");
   for (const auto& item : node) {
     const std::string sub = item.first.as<std::string>();
     if (sub != "value" && sub != "source")
@@ -87,7 +85,8 @@ DeviceFact read_fact(const std::string& file, const YAML::Node& node, std::strin
     fail(file, value, fmt::format("{}.value", key),
          fmt::format("'{}' is not a number", value.IsScalar() ? value.Scalar() : "<non-scalar>"));
   }
-  if (!std::isfinite(fact.value) || fact.value < lo || fact.value > hi || (whole && fact.value != std::floor(fact.value)))
+  if (!std::isfinite(fact.value) || fact.value < lo || fact.value > hi ||
+      (whole && fact.value != std::floor(fact.value)))
     fail(file, value, fmt::format("{}.value", key),
          fmt::format("{} is not a finite {} in [{}, {}]", value.Scalar(), whole ? "whole number" : "number", lo, hi));
   if (!source.IsScalar() || source.Scalar().empty())
@@ -99,9 +98,8 @@ DeviceFact read_fact(const std::string& file, const YAML::Node& node, std::strin
 }  // namespace
 
 double DeviceProfile::dram_bytes_per_sm_cycle(bool measured) const {
-  const double gbps = measured && measured_copy_bandwidth_gbps
-                          ? measured_copy_bandwidth_gbps->value
-                          : dram_bandwidth_gbps.value;
+  const double gbps =
+      measured && measured_copy_bandwidth_gbps ? measured_copy_bandwidth_gbps->value : dram_bandwidth_gbps.value;
   return gbps * 1e9 / (sm_clock_mhz.value * 1e6 * sms.value);
 }
 
@@ -139,8 +137,8 @@ DeviceProfile parse_device_profile(std::string_view text, std::string_view sourc
       profile.*f.member = read_fact(file, node, f.key, f.lo, f.hi, f.whole);
   if (root["process"]) profile.process = read_string(file, root, "process");
   if (profile.die_sms && profile.die_sms->value < profile.sms.value)
-    fail(file, root["die_sms"], "die_sms", fmt::format("{} is fewer than the {} SMs in use (sms)",
-                                                        profile.die_sms->value, profile.sms.value));
+    fail(file, root["die_sms"], "die_sms",
+         fmt::format("{} is fewer than the {} SMs in use (sms)", profile.die_sms->value, profile.sms.value));
   return profile;
 }
 
@@ -161,8 +159,7 @@ DeviceProfile find_device_profile(std::string_view name_or_path) {
     return load_device_profile(std::filesystem::path(name_or_path));
   std::string names;
   for (const std::string& n : shipped_device_names()) names += (names.empty() ? "" : ", ") + n;
-  throw ConfigError(fmt::format("device '{}': no such profile (shipped: {}; or a YAML path)",
-                                name_or_path, names));
+  throw ConfigError(fmt::format("device '{}': no such profile (shipped: {}; or a YAML path)", name_or_path, names));
 }
 
 }  // namespace vapr::gpu_model

@@ -154,10 +154,11 @@ std::vector<EmulatedRun> load_emulated_runs(const std::filesystem::path& dir) {
     EmulatedRun r;
     r.file = file.string();
     r.trace = core::read_trace(file);
-    for (auto [field, key] : {std::pair{&r.env, "env"}, {&r.seeds, "seeds"}, {&r.storage, "storage"},
-                              {&r.problems, "problems"}}) {
+    for (auto [field, key] :
+         {std::pair{&r.env, "env"}, {&r.seeds, "seeds"}, {&r.storage, "storage"}, {&r.problems, "problems"}}) {
       *field = r.trace.source_text(key);
-      if (field->empty()) throw TraceError(fmt::format("{}: /source/{} is missing; it pairs a run with its FP32 run", r.file, key));
+      if (field->empty())
+        throw TraceError(fmt::format("{}: /source/{} is missing; it pairs a run with its FP32 run", r.file, key));
     }
     r.backend = r.trace.source_text("backend");
     r.gpu = r.trace.source_text("gpu");
@@ -168,10 +169,11 @@ std::vector<EmulatedRun> load_emulated_runs(const std::filesystem::path& dir) {
     if (r.storage == "fp32") {
       r.config = core::uniform_precision(core::kFp32, "fp32");
     } else if (r.trace.precision_json.empty()) {
-      throw TraceError(fmt::format("{}: storage '{}' but no /precision: which formats the run used is unknown", r.file,
-                                   r.storage));
+      throw TraceError(
+          fmt::format("{}: storage '{}' but no /precision: which formats the run used is unknown", r.file, r.storage));
     } else {
-      r.config = core::parse_precision_config(r.trace.precision_json, core::ConfigSyntax::kJson, r.file + " /precision");
+      r.config =
+          core::parse_precision_config(r.trace.precision_json, core::ConfigSyntax::kJson, r.file + " /precision");
     }
     runs.push_back(std::move(r));
   }
@@ -187,9 +189,10 @@ std::vector<EmulatedEstimate> estimate_emulated(const EmulatedInputs& in) {
     for (const EmulatedRun& r : in.runs)
       if (r.storage == "fp32" && same_problems(r, run)) fp32 = &r;
     if (fp32 == nullptr)
-      throw TraceError(fmt::format("{}: no FP32 run of the same problems and seeds (env {}, seeds {}, {} problems, "
-                                   "backend {}) beside it",
-                                   run.file, run.env, run.seeds, run.problems, run.backend));
+      throw TraceError(
+          fmt::format("{}: no FP32 run of the same problems and seeds (env {}, seeds {}, {} problems, "
+                      "backend {}) beside it",
+                      run.file, run.env, run.seeds, run.problems, run.backend));
     // Per-call times: the FP32 run itself when a GPU measured it, else a GPU FP32 trace of the
     // same environment and seeds.
     const core::Trace* measurement = nullptr;
@@ -198,7 +201,8 @@ std::vector<EmulatedEstimate> estimate_emulated(const EmulatedInputs& in) {
     if (fp32->backend == "cuda") {
       measurement = &fp32->trace;
       const std::string name = infer_trace_device(fp32->gpu, fp32->file);
-      if (name.empty()) throw ConfigError(fmt::format("{}: /source/gpu '{}' names no shipped device profile", fp32->file, fp32->gpu));
+      if (name.empty())
+        throw ConfigError(fmt::format("{}: /source/gpu '{}' names no shipped device profile", fp32->file, fp32->gpu));
       measured_on = find_device_profile(name);
     } else {
       for (const core::Trace& m : in.fp32_measurements)
@@ -248,10 +252,11 @@ std::vector<EmulatedEstimate> estimate_emulated(const EmulatedInputs& in) {
         e.tensor_kernel_speedup[i] = cfg_us > 0 ? base_us / cfg_us : 0.0;
         const uint64_t base_calls = kernel_calls(fp32->trace, kernel);
         e.tensor_kernel_call_ratio[i] =
-            base_calls > 0 ? static_cast<double>(kernel_calls(run.trace, kernel)) / static_cast<double>(base_calls) : 0.0;
+            base_calls > 0 ? static_cast<double>(kernel_calls(run.trace, kernel)) / static_cast<double>(base_calls)
+                           : 0.0;
       }
-      const bool measured_here = run.native && run.backend == "cuda" && fp32->backend == "cuda" &&
-                                 measured_on.name == device.name;
+      const bool measured_here =
+          run.native && run.backend == "cuda" && fp32->backend == "cuda" && measured_on.name == device.name;
       if (measured_here) e.measured_speedup = kernel_time(fp32->trace) / kernel_time(run.trace);
       out.push_back(std::move(e));
     }
@@ -261,7 +266,9 @@ std::vector<EmulatedEstimate> estimate_emulated(const EmulatedInputs& in) {
 
 namespace {
 
-std::string number(double x, const char* spec = "{:.4f}") { return x > 0 && std::isfinite(x) ? fmt::format(fmt::runtime(spec), x) : ""; }
+std::string number(double x, const char* spec = "{:.4f}") {
+  return x > 0 && std::isfinite(x) ? fmt::format(fmt::runtime(spec), x) : "";
+}
 const char* placement_name(Placement p) { return p == Placement::kSmInstructions ? "sm" : "lsu"; }
 size_t phase_index(core::Phase p) { return static_cast<size_t>(p); }
 
@@ -275,9 +282,10 @@ std::string emulated_csv(const std::vector<EmulatedEstimate>& estimates, const s
   for (const char* k : kTensorKernels) csv += fmt::format(",{0}_speedup,{0}_call_ratio", k);
   csv += ",exact_calls,interpolated_calls,fp32_trace,config_trace\n";
   for (const EmulatedEstimate& e : estimates) {
-    csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{}", e.env, e.seeds, e.config, e.storage, e.sequence_backend,
-                       e.device, placement_name(e.placement), e.fp32_calls, e.config_calls, number(e.work_ratio),
-                       number(e.speedup), number(e.bytes_only_speedup), number(e.measured_speedup));
+    csv +=
+        fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{}", e.env, e.seeds, e.config, e.storage, e.sequence_backend,
+                    e.device, placement_name(e.placement), e.fp32_calls, e.config_calls, number(e.work_ratio),
+                    number(e.speedup), number(e.bytes_only_speedup), number(e.measured_speedup));
     for (core::Phase p : {core::Phase::kIk, core::Phase::kTrajopt, core::Phase::kGeometric})
       csv += fmt::format(",{}", number(e.phase_speedup[phase_index(p)]));
     for (core::Phase p : {core::Phase::kIk, core::Phase::kTrajopt, core::Phase::kGeometric})
@@ -294,13 +302,22 @@ std::string emulated_json(const std::vector<EmulatedEstimate>& estimates, const 
                           const std::filesystem::path& base) {
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
   for (const EmulatedEstimate& e : estimates) {
-    nlohmann::ordered_json r = {{"env", e.env}, {"seeds", e.seeds}, {"config", e.config}, {"storage", e.storage},
-                                {"sequence_backend", e.sequence_backend}, {"device", e.device},
-                                {"placement", placement_name(e.placement)}, {"fp32_calls", e.fp32_calls},
-                                {"config_calls", e.config_calls}, {"exact_calls", e.exact_calls},
-                                {"interpolated_calls", e.interpolated_calls}, {"work_ratio", e.work_ratio},
-                                {"speedup", e.speedup}, {"bytes_only_speedup", e.bytes_only_speedup}};
-    r["measured_speedup"] = e.measured_speedup > 0 ? nlohmann::ordered_json(e.measured_speedup) : nlohmann::ordered_json();
+    nlohmann::ordered_json r = {{"env", e.env},
+                                {"seeds", e.seeds},
+                                {"config", e.config},
+                                {"storage", e.storage},
+                                {"sequence_backend", e.sequence_backend},
+                                {"device", e.device},
+                                {"placement", placement_name(e.placement)},
+                                {"fp32_calls", e.fp32_calls},
+                                {"config_calls", e.config_calls},
+                                {"exact_calls", e.exact_calls},
+                                {"interpolated_calls", e.interpolated_calls},
+                                {"work_ratio", e.work_ratio},
+                                {"speedup", e.speedup},
+                                {"bytes_only_speedup", e.bytes_only_speedup}};
+    r["measured_speedup"] =
+        e.measured_speedup > 0 ? nlohmann::ordered_json(e.measured_speedup) : nlohmann::ordered_json();
     for (size_t p = 0; p < core::kPhaseNames.size(); ++p)
       if (e.phase_speedup[p] > 0)
         r["phases"][std::string(core::kPhaseNames[p])] = {{"speedup", e.phase_speedup[p]},
@@ -320,21 +337,24 @@ std::string emulated_markdown(const std::vector<EmulatedEstimate>& estimates, co
                               const std::filesystem::path& base) {
   std::string md = "# Estimates from the emulated runs\n\n";
   md += fmt::format("Command: `{}`\n\n", command);
-  md += "Each configuration is priced on the kernel sequence of a run planned under it (its attempts, iterations, "
-        "trajectory optimisations and graph runs), every call at the FP32 per-call time a GPU measured for the same "
-        "work, then at the configuration's formats with converter costs; against the FP32 run of the same problems "
-        "and seeds. *work* is the FP32 time of the configuration's work over FP32's own (above 1: the narrow "
-        "configuration makes the planner do more); *bytes only* prices FP32's sequence at the narrow formats, the "
-        "estimate that ignores the extra work. *measured* is the GPU's own ratio of kernel time, for native runs on "
-        "the device they were measured on. Native runs convert with SM instructions (placement sm).\n\n";
-  md += "| env | config | device | calls (cfg / fp32) | work | speedup | bytes only | measured | ik | trajopt | "
-        "geometric | world coll. | self coll. | FK | BK |\n";
+  md +=
+      "Each configuration is priced on the kernel sequence of a run planned under it (its attempts, iterations, "
+      "trajectory optimisations and graph runs), every call at the FP32 per-call time a GPU measured for the same "
+      "work, then at the configuration's formats with converter costs; against the FP32 run of the same problems "
+      "and seeds. *work* is the FP32 time of the configuration's work over FP32's own (above 1: the narrow "
+      "configuration makes the planner do more); *bytes only* prices FP32's sequence at the narrow formats, the "
+      "estimate that ignores the extra work. *measured* is the GPU's own ratio of kernel time, for native runs on "
+      "the device they were measured on. Native runs convert with SM instructions (placement sm).\n\n";
+  md +=
+      "| env | config | device | calls (cfg / fp32) | work | speedup | bytes only | measured | ik | trajopt | "
+      "geometric | world coll. | self coll. | FK | BK |\n";
   md += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const EmulatedEstimate& e : estimates) {
-    md += fmt::format("| {}/{} | {} ({}) | {} | {} / {} | {} | {} | {} | {} |", e.env, e.seeds, e.config,
-                      placement_name(e.placement), e.device, e.config_calls, e.fp32_calls, number(e.work_ratio, "{:.3f}"),
-                      number(e.speedup, "{:.3f}x"), number(e.bytes_only_speedup, "{:.3f}x"),
-                      e.measured_speedup > 0 ? fmt::format("{:.3f}x", e.measured_speedup) : "-");
+    md +=
+        fmt::format("| {}/{} | {} ({}) | {} | {} / {} | {} | {} | {} | {} |", e.env, e.seeds, e.config,
+                    placement_name(e.placement), e.device, e.config_calls, e.fp32_calls, number(e.work_ratio, "{:.3f}"),
+                    number(e.speedup, "{:.3f}x"), number(e.bytes_only_speedup, "{:.3f}x"),
+                    e.measured_speedup > 0 ? fmt::format("{:.3f}x", e.measured_speedup) : "-");
     for (core::Phase p : {core::Phase::kIk, core::Phase::kTrajopt, core::Phase::kGeometric}) {
       const double s = e.phase_speedup[phase_index(p)];
       md += s > 0 ? fmt::format(" {:.3f}x |", s) : " - |";
@@ -343,8 +363,9 @@ std::string emulated_markdown(const std::vector<EmulatedEstimate>& estimates, co
       md += fmt::format(" {:.3f}x ({:.2f}) |", e.tensor_kernel_speedup[i], e.tensor_kernel_call_ratio[i]);
     md += "\n";
   }
-  md += "\nTensor-kernel cells: speedup (calls under the configuration / calls at FP32). Phases: speedup of the "
-        "phase's time (a phase FP32 never entered shows -).\n\nTraces:\n\n";
+  md +=
+      "\nTensor-kernel cells: speedup (calls under the configuration / calls at FP32). Phases: speedup of the "
+      "phase's time (a phase FP32 never entered shows -).\n\nTraces:\n\n";
   std::set<std::string> listed;
   for (const EmulatedEstimate& e : estimates)
     for (const std::string& f : {e.fp32_file, e.config_file})

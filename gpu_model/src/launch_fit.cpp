@@ -56,11 +56,13 @@ KernelLaunchFit fit_class(const std::string& kernel, const std::vector<Point>& p
   f.intercept_us = f.fixed_us;
   f.us_per_mb = slope * 1e6;
   f.r2 = sxx > 0 && syy > 0 ? (sxy * sxy) / (sxx * syy) : 0;
-  if (f.traces < 2) f.why = "points from one trace only";
+  if (f.traces < 2)
+    f.why = "points from one trace only";
   else if (!(f.min_bytes > 0) || f.max_bytes < kMinByteSpread * f.min_bytes)
-    f.why = fmt::format("bytes per call span {:.1f}x, less than {:g}x", f.min_bytes > 0 ? f.max_bytes / f.min_bytes : 0.0,
-                        kMinByteSpread);
-  else if (f.fixed_us < 0) f.why = "fitted fixed time below 0";
+    f.why = fmt::format("bytes per call span {:.1f}x, less than {:g}x",
+                        f.min_bytes > 0 ? f.max_bytes / f.min_bytes : 0.0, kMinByteSpread);
+  else if (f.fixed_us < 0)
+    f.why = "fitted fixed time below 0";
   f.used = f.why.empty();
   // No call can have a fixed part longer than the fastest call measured: the line overshoots
   // where time grows faster than linearly with the bytes at small sizes.
@@ -100,17 +102,26 @@ std::string launch_fit_json(const LaunchFit& fit, const std::string& command) {
   nlohmann::ordered_json j;
   j["schema"] = "vapr.launch-fit/1";
   j["provenance"] = {{"command", command}, {"revision", git_revision()}, {"time", utc_timestamp()}};
-  j["method"] = "per kernel class, weighted least squares of time per call against bytes per call over every "
-                "record of the FP32 traces; fixed_us is the intercept";
+  j["method"] =
+      "per kernel class, weighted least squares of time per call against bytes per call over every "
+      "record of the FP32 traces; fixed_us is the intercept";
   j["traces"] = fit.traces;
   j["fallback_us"] = fit.fallback_us;
   j["min_byte_spread"] = kMinByteSpread;
   for (const KernelLaunchFit& k : fit.kernels)
-    j["kernels"][k.kernel] = {{"used", k.used},        {"why", k.why},           {"fixed_us", k.fixed_us},
-                              {"intercept_us", k.intercept_us}, {"clamped_to_smallest_call", k.clamped},
-                              {"us_per_mb", k.us_per_mb}, {"r2", k.r2},           {"points", k.points},
-                              {"traces", k.traces},    {"calls", k.calls},       {"min_bytes", k.min_bytes},
-                              {"max_bytes", k.max_bytes}, {"min_us", k.min_us}};
+    j["kernels"][k.kernel] = {{"used", k.used},
+                              {"why", k.why},
+                              {"fixed_us", k.fixed_us},
+                              {"intercept_us", k.intercept_us},
+                              {"clamped_to_smallest_call", k.clamped},
+                              {"us_per_mb", k.us_per_mb},
+                              {"r2", k.r2},
+                              {"points", k.points},
+                              {"traces", k.traces},
+                              {"calls", k.calls},
+                              {"min_bytes", k.min_bytes},
+                              {"max_bytes", k.max_bytes},
+                              {"min_us", k.min_us}};
   return j.dump(1) + "\n";
 }
 
@@ -122,8 +133,10 @@ std::string launch_fit_markdown(const LaunchFit& fit, const std::string& command
       "buffers; weight: its calls). A class is used when its points come from at least two traces, span at least "
       "{:g}x in bytes per call and the intercept is not negative; its fixed time is the intercept, or the smallest "
       "measured call where the intercept is larger (no call's fixed part can exceed the fastest call). The others "
-      "keep the model's constant {:g} us. `vapr simulate` and `vapr validate-model` read `fit.json` when it is committed.\n\n"
-      "| kernel | used | fixed us | intercept us | us per MB | R^2 | points | traces | bytes per call | smallest call us | why not |\n"
+      "keep the model's constant {:g} us. `vapr simulate` and `vapr validate-model` read `fit.json` when it is "
+      "committed.\n\n"
+      "| kernel | used | fixed us | intercept us | us per MB | R^2 | points | traces | bytes per call | smallest call "
+      "us | why not |\n"
       "|---|---|---|---|---|---|---|---|---|---|---|\n",
       command, utc_timestamp(), git_revision(), fit.traces.size(), kMinByteSpread, fit.fallback_us);
   for (const KernelLaunchFit& k : fit.kernels)
@@ -137,7 +150,8 @@ std::string launch_fit_markdown(const LaunchFit& fit, const std::string& command
 
 std::map<std::string, double> read_launch_fit(const std::filesystem::path& file) {
   const nlohmann::json j = read_json_file(file);
-  if (!j.is_object() || j.value("schema", "") != "vapr.launch-fit/1" || !j.contains("kernels") || !j["kernels"].is_object())
+  if (!j.is_object() || j.value("schema", "") != "vapr.launch-fit/1" || !j.contains("kernels") ||
+      !j["kernels"].is_object())
     throw ConfigError(fmt::format("{}: expected schema vapr.launch-fit/1 with a kernels object", file.string()));
   std::map<std::string, double> out;
   for (const auto& [kernel, k] : j["kernels"].items()) {

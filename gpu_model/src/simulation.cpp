@@ -57,9 +57,10 @@ SimulationTrace load_simulation_trace(const std::filesystem::path& path, const s
   if (t.trace.invocations.empty()) throw TraceError(fmt::format("{}: the trace has no invocations", t.file));
   const std::string storage = t.trace.source_text("storage");
   if (!storage.empty() && storage != "fp32")
-    throw TraceError(fmt::format("{}: /source/storage: '{}': simulate calibrates on FP32 traces "
-                                 "(traces/h100/<env>_<seeds>_fp32.trace.json)",
-                                 t.file, storage));
+    throw TraceError(
+        fmt::format("{}: /source/storage: '{}': simulate calibrates on FP32 traces "
+                    "(traces/h100/<env>_<seeds>_fp32.trace.json)",
+                    t.file, storage));
   t.env = t.trace.source_text("env");
   t.seeds = t.trace.source_text("seeds");
   t.gpu = t.trace.source_text("gpu");
@@ -74,9 +75,10 @@ SimulationTrace load_simulation_trace(const std::filesystem::path& path, const s
   }
   const std::string device = trace_device.empty() ? infer_trace_device(t.gpu, path) : trace_device;
   if (device.empty())
-    throw ConfigError(fmt::format("{}: /source/gpu '{}' names no shipped device profile; pass --trace-device "
-                                  "PROFILE for the GPU it was measured on",
-                                  t.file, t.gpu));
+    throw ConfigError(
+        fmt::format("{}: /source/gpu '{}' names no shipped device profile; pass --trace-device "
+                    "PROFILE for the GPU it was measured on",
+                    t.file, t.gpu));
   t.measured_on = find_device_profile(device);
   return t;
 }
@@ -157,8 +159,7 @@ SimulationResult simulate(SimulationInputs inputs, const std::function<void(cons
     for (const auto& [key, values] : per_seed)
       result.sweep.push_back({static_cast<core::Phase>(key.first), static_cast<core::Tensor>(key.second), seeds,
                               std::ceil(values * seeds)});
-  if (per_seed.empty())
-    say("simulate: the traces carry no ik_seeds/to_seeds source fields: no tensor-size sweep");
+  if (per_seed.empty()) say("simulate: the traces carry no ik_seeds/to_seeds source fields: no tensor-size sweep");
 
   // Speedups per device x config x seed setting.
   std::vector<std::string> groups;
@@ -199,7 +200,8 @@ SimulationResult simulate(SimulationInputs inputs, const std::function<void(cons
         for (size_t d = 0; d < in.devices.size(); ++d) {
           Prediction p;
           try {
-            p = TrafficModel(batch[t].measured_on, in.devices[d], options).predict(batch[t].trace, in.configs[c].config);
+            p = TrafficModel(batch[t].measured_on, in.devices[d], options)
+                    .predict(batch[t].trace, in.configs[c].config);
           } catch (const TraceError& e) {
             throw TraceError(fmt::format("{}: {}", batch[t].file, e.what()));
           }

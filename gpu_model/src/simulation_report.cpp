@@ -50,8 +50,8 @@ struct KernelRow {
 
 void add_kernels(const Prediction& p, std::vector<KernelRow>& rows) {
   for (const KernelPrediction& k : p.kernels) {
-    KernelRow r{k.phase, k.kernel, k.invocations, k.measured_us, k.fp32_us, k.predicted_us, k.dram_bytes_fp32,
-                k.dram_bytes, k.tensor_bytes_fp32, k.tensor_bytes, k.convert_us};
+    KernelRow r{k.phase,           k.kernel,     k.invocations,       k.measured_us,  k.fp32_us,   k.predicted_us,
+                k.dram_bytes_fp32, k.dram_bytes, k.tensor_bytes_fp32, k.tensor_bytes, k.convert_us};
     auto it = std::find_if(rows.begin(), rows.end(),
                            [&](const KernelRow& x) { return x.phase == k.phase && x.kernel == k.kernel; });
     if (it == rows.end())
@@ -189,16 +189,18 @@ void write_speedups(const SimulationResult& r, const SimulationReportOptions& o,
   const double pad = std::max(0.12 * (hi - lo), 0.01);
   const size_t n = r.inputs.configs.size();
   std::string gp = gp_header("speedups", 1100, static_cast<int>(420 * n));
-  gp += fmt::format("set multiplot layout {},1\nset style data histograms\nset style histogram clustered gap 1\n"
-                    "set style fill solid 0.8 border -1\nset ylabel 'predicted gain over FP32 (%, speedup - 1)'\n"
-                    "set yrange [{:.6g}:{:.6g}]\nset grid ytics\nset key outside right top\n"
-                    "set xtics rotate by -25 scale 0\nset bmargin 6\n"
-                    "set arrow 1 from graph 0, first 0 to graph 1, first 0 nohead lc rgb '#333333'\n",
-                    n, lo - pad, hi + pad);
+  gp += fmt::format(
+      "set multiplot layout {},1\nset style data histograms\nset style histogram clustered gap 1\n"
+      "set style fill solid 0.8 border -1\nset ylabel 'predicted gain over FP32 (%, speedup - 1)'\n"
+      "set yrange [{:.6g}:{:.6g}]\nset grid ytics\nset key outside right top\n"
+      "set xtics rotate by -25 scale 0\nset bmargin 6\n"
+      "set arrow 1 from graph 0, first 0 to graph 1, first 0 nohead lc rgb '#333333'\n",
+      n, lo - pad, hi + pad);
   for (size_t c = 0; c < n; ++c) {
-    gp += fmt::format("set title {}\n", gp_string(fmt::format("vapr simulate: {} ({} placement), predicted gain per "
-                                                              "device (speedups.csv)", config_name(r, c),
-                                                              placement_name(r.inputs.options.placement))));
+    gp += fmt::format("set title {}\n",
+                      gp_string(fmt::format("vapr simulate: {} ({} placement), predicted gain per "
+                                            "device (speedups.csv)",
+                                            config_name(r, c), placement_name(r.inputs.options.placement))));
     gp += fmt::format("plot 'speedups.dat' index {0} using (100*($2-1)):xtic(1) title 'whole run'", c);
     for (size_t i = 0; i < phases.size(); ++i)
       gp += fmt::format(", '' index {} using (100*(${}-1)) title {}", c, i + 3,
@@ -218,11 +220,13 @@ struct FirstGain {
   int trace = -1;
   double speedup_there = 0, speedup_at_largest = 0;
 };
-FirstGain first_gain(const SimulationResult& r, size_t device, size_t config, Placement placement, const std::string& item) {
+FirstGain first_gain(const SimulationResult& r, size_t device, size_t config, Placement placement,
+                     const std::string& item) {
   FirstGain g;
   for (const BatchGainPoint& b : r.batch_gain) {
     if (b.device != device || b.config != config || b.placement != placement || b.item != item) continue;
-    if (g.trace < 0 && b.speedup() >= kFirstGainSpeedup) g.trace = static_cast<int>(b.trace), g.speedup_there = b.speedup();
+    if (g.trace < 0 && b.speedup() >= kFirstGainSpeedup)
+      g.trace = static_cast<int>(b.trace), g.speedup_there = b.speedup();
     g.speedup_at_largest = b.speedup();  // points come in batch order
   }
   return g;
@@ -250,11 +254,12 @@ void write_batch_gain(const SimulationResult& r, const SimulationReportOptions& 
   // One block per configuration x device x placement: IK seeds, TO seeds, whole-run speedup.
   std::string dat = "# ik_seeds to_seeds run_speedup\n";
   std::string gp = gp_header("batch_gain", 1100, static_cast<int>(480 * in.configs.size()));
-  gp += fmt::format("set multiplot layout {},1\nset logscale x\nset xlabel 'IK seeds of the trace (batch_gain.csv "
-                    "lists its TO seeds)'\nset ylabel 'predicted whole-run speedup over FP32'\nset grid\n"
-                    "set yrange [*<0.99:1.06<*]\n"
-                    "set key outside right top\n",
-                    in.configs.size());
+  gp += fmt::format(
+      "set multiplot layout {},1\nset logscale x\nset xlabel 'IK seeds of the trace (batch_gain.csv "
+      "lists its TO seeds)'\nset ylabel 'predicted whole-run speedup over FP32'\nset grid\n"
+      "set yrange [*<0.99:1.06<*]\n"
+      "set key outside right top\n",
+      in.configs.size());
   gp += fmt::format("set arrow 1 from graph 0, first {0} to graph 1, first {0} nohead dt 2 lc rgb '#aa0000'\n",
                     kFirstGainSpeedup);
   int block = 0;
@@ -268,16 +273,17 @@ void write_batch_gain(const SimulationResult& r, const SimulationReportOptions& 
             dat += fmt::format("{} {} {}\n", in.batch_traces[b.trace].ik_seeds, in.batch_traces[b.trace].to_seeds,
                                dat_number(b.speedup()));
         dat += "\n\n";
-        plot += fmt::format("{}'batch_gain.dat' index {} using 1:3 with linespoints lc {} dt {} title {}",
-                            plot.empty() ? "plot " : ", ", block++, d + 1,
-                            placement == Placement::kLoadStoreUnit ? 1 : 2,
-                            gp_string(fmt::format("{} {}", in.devices[d].name, placement_name(placement))));
+        plot +=
+            fmt::format("{}'batch_gain.dat' index {} using 1:3 with linespoints lc {} dt {} title {}",
+                        plot.empty() ? "plot " : ", ", block++, d + 1, placement == Placement::kLoadStoreUnit ? 1 : 2,
+                        gp_string(fmt::format("{} {}", in.devices[d].name, placement_name(placement))));
       }
-    gp += fmt::format("set title {}\n{}\n", gp_string(fmt::format("vapr simulate: {} against batch size ({}; dashed "
-                                                                 "line: {:.0f}% gain)", config_name(r, c),
-                                                                 in.batch_traces.front().env,
-                                                                 100 * (kFirstGainSpeedup - 1))),
-                      plot);
+    gp += fmt::format(
+        "set title {}\n{}\n",
+        gp_string(fmt::format("vapr simulate: {} against batch size ({}; dashed "
+                              "line: {:.0f}% gain)",
+                              config_name(r, c), in.batch_traces.front().env, 100 * (kFirstGainSpeedup - 1))),
+        plot);
   }
   gp += "unset multiplot\n";
   write_output(o, files, "batch_gain.dat", dat);
@@ -322,22 +328,23 @@ void write_kernels(const SimulationResult& r, const SimulationReportOptions& o, 
   std::string gp = gp_header("kernels", static_cast<int>(760 * groups.size()),
                              static_cast<int>(std::max<size_t>(1, r.inputs.devices.size()) * 460));
   const double bar = 0.8 / static_cast<double>(n_series);
-  gp += fmt::format("set multiplot layout {},{}\nset style fill solid 0.8 border -1\nset logscale x\n"
-                    "set xlabel 'time (ms), all invocations (log scale)'\nset grid xtics\nset key below horizontal\n"
-                    "set rmargin 12\nset ytics scale 0 font ',8'\nbar = {:.6g}\n",
-                    r.inputs.devices.size(), groups.size(), bar);
+  gp += fmt::format(
+      "set multiplot layout {},{}\nset style fill solid 0.8 border -1\nset logscale x\n"
+      "set xlabel 'time (ms), all invocations (log scale)'\nset grid xtics\nset key below horizontal\n"
+      "set rmargin 12\nset ytics scale 0 font ',8'\nbar = {:.6g}\n",
+      r.inputs.devices.size(), groups.size(), bar);
   size_t panel = 0;
   for (size_t d = 0; d < r.inputs.devices.size(); ++d)
     for (const std::string& g : groups) {
       std::vector<std::vector<KernelRow>> per_config(n_config);
       for (const SimulationRun& run : r.runs)
-        if (run.device == d && r.group_of(r.inputs.traces[run.trace]) == g) add_kernels(run.prediction, per_config[run.config]);
+        if (run.device == d && r.group_of(r.inputs.traces[run.trace]) == g)
+          add_kernels(run.prediction, per_config[run.config]);
       // Row order: the kernels by FP32 time, longest first; every configuration has the same rows.
       std::vector<size_t> order(per_config.empty() ? 0 : per_config[0].size());
       for (size_t i = 0; i < order.size(); ++i) order[i] = i;
-      std::stable_sort(order.begin(), order.end(), [&](size_t x, size_t y) {
-        return per_config[0][x].fp32_us > per_config[0][y].fp32_us;
-      });
+      std::stable_sort(order.begin(), order.end(),
+                       [&](size_t x, size_t y) { return per_config[0][x].fp32_us > per_config[0][y].fp32_us; });
       struct PlotRow {
         std::string label;
         double fp32_ms = 0;
@@ -346,10 +353,11 @@ void write_kernels(const SimulationResult& r, const SimulationReportOptions& o, 
       std::vector<PlotRow> rows;
       for (size_t k = 0; k < order.size(); ++k) {
         const KernelRow& first = per_config[0][order[k]];
-        if (k == kKernelPlotTop) rows.push_back({fmt::format("{} other kernels", order.size() - k), 0,
-                                                 std::vector<double>(n_config, 0.0)});
-        if (k < kKernelPlotTop) rows.push_back({fmt::format("{}:{}", phase_name(first.phase), first.kernel), 0,
-                                                std::vector<double>(n_config, 0.0)});
+        if (k == kKernelPlotTop)
+          rows.push_back({fmt::format("{} other kernels", order.size() - k), 0, std::vector<double>(n_config, 0.0)});
+        if (k < kKernelPlotTop)
+          rows.push_back(
+              {fmt::format("{}:{}", phase_name(first.phase), first.kernel), 0, std::vector<double>(n_config, 0.0)});
         rows.back().fp32_ms += first.fp32_us / 1e3;
         for (size_t c = 0; c < n_config; ++c) rows.back().ms[c] += per_config[c][order[k]].us / 1e3;
       }
@@ -373,18 +381,20 @@ void write_kernels(const SimulationResult& r, const SimulationReportOptions& o, 
       dat += "\n\n";
       // A decade below the shortest bar, so every bar has a visible length on the log axis.
       const double floor_ms = smallest > 0 ? std::pow(10.0, std::floor(std::log10(smallest)) - 1) : 1e-3;
-      gp += fmt::format("unset label\nset title {}\nset ytics ({})\nset yrange [{}:-0.6]\nset xrange [{:.6g}:*]\n{}",
-                        gp_string(fmt::format("{}, seeds {}: top {} kernels (right: speedup of {})",
-                                              r.inputs.devices[d].name, g, kKernelPlotTop,
-                                              n_config == 1 ? config_name(r, 0) : std::string("each configuration"))),
-                        ytics.empty() ? "'' 0" : ytics, rows.size() > 0 ? rows.size() - 0.4 : 0.6, floor_ms, labels);
-      gp += fmt::format("base = {:.6g}\nplot 'kernels.dat' index {} using (base):($1-0.4+bar*0.5):(base):3:"
-                        "($1-0.4):($1-0.4+bar) with boxxyerror title 'FP32'",
-                        floor_ms, panel);
+      gp += fmt::format(
+          "unset label\nset title {}\nset ytics ({})\nset yrange [{}:-0.6]\nset xrange [{:.6g}:*]\n{}",
+          gp_string(fmt::format("{}, seeds {}: top {} kernels (right: speedup of {})", r.inputs.devices[d].name, g,
+                                kKernelPlotTop, n_config == 1 ? config_name(r, 0) : std::string("each configuration"))),
+          ytics.empty() ? "'' 0" : ytics, rows.size() > 0 ? rows.size() - 0.4 : 0.6, floor_ms, labels);
+      gp += fmt::format(
+          "base = {:.6g}\nplot 'kernels.dat' index {} using (base):($1-0.4+bar*0.5):(base):3:"
+          "($1-0.4):($1-0.4+bar) with boxxyerror title 'FP32'",
+          floor_ms, panel);
       for (size_t c = 0; c < n_config; ++c)
-        gp += fmt::format(", '' index {0} using (base):($1-0.4+bar*{1}.5):(base):{2}:($1-0.4+bar*{1}):($1-0.4+bar*{3}) "
-                          "with boxxyerror title {4}",
-                          panel, c + 1, c + 4, c + 2, gp_string(config_name(r, c)));
+        gp += fmt::format(
+            ", '' index {0} using (base):($1-0.4+bar*{1}.5):(base):{2}:($1-0.4+bar*{1}):($1-0.4+bar*{3}) "
+            "with boxxyerror title {4}",
+            panel, c + 1, c + 4, c + 2, gp_string(config_name(r, c)));
       gp += "\n";
       ++panel;
     }
@@ -411,7 +421,8 @@ void write_tensor_sizes(const SimulationResult& r, const SimulationReportOptions
   for (const SweepPoint& s : r.sweep) {
     sweep += fmt::format("{},{},{},{},{}", phase_name(s.phase), core::tensor_name(s.tensor), s.seeds, s.elements,
                          bytes_in(s.elements, core::kFp32));
-    for (const SimulationConfig& c : r.inputs.configs) sweep += fmt::format(",{}", bytes_in(s.elements, c.config, s.tensor));
+    for (const SimulationConfig& c : r.inputs.configs)
+      sweep += fmt::format(",{}", bytes_in(s.elements, c.config, s.tensor));
     sweep += "\n";
   }
   write_output(o, files, "tensor_sizes_sweep.csv", sweep);
@@ -428,8 +439,8 @@ void write_tensor_sizes(const SimulationResult& r, const SimulationReportOptions
       if (static_cast<int>(s.phase) == phase && static_cast<int>(s.tensor) == tensor)
         dat += fmt::format("{} {:.6g}\n", s.seeds, bytes_in(s.elements, core::kFp32) / kMiB);
     dat += "\n\n";
-    blocks.push_back({fmt::format("{} {} (FP32)", core::kPhaseNames[phase], core::kTensorNames[tensor]),
-                      "with lines dt 3 lw 1"});
+    blocks.push_back(
+        {fmt::format("{} {} (FP32)", core::kPhaseNames[phase], core::kTensorNames[tensor]), "with lines dt 3 lw 1"});
   }
   std::set<int> phases;
   for (const auto& key : keys) phases.insert(key.first);
@@ -438,7 +449,8 @@ void write_tensor_sizes(const SimulationResult& r, const SimulationReportOptions
       std::map<int, double> total;
       for (const SweepPoint& s : r.sweep)
         if (static_cast<int>(s.phase) == phase)
-          total[s.seeds] += c < 0 ? bytes_in(s.elements, core::kFp32) : bytes_in(s.elements, r.inputs.configs[c].config, s.tensor);
+          total[s.seeds] +=
+              c < 0 ? bytes_in(s.elements, core::kFp32) : bytes_in(s.elements, r.inputs.configs[c].config, s.tensor);
       const std::string which = c < 0 ? "FP32" : config_name(r, static_cast<size_t>(c));
       dat += fmt::format("# {} five tensors, {}: seeds MiB\n", core::kPhaseNames[phase], which);
       for (const auto& [seeds, bytes] : total) dat += fmt::format("{} {:.6g}\n", seeds, bytes / kMiB);
@@ -448,7 +460,8 @@ void write_tensor_sizes(const SimulationResult& r, const SimulationReportOptions
   }
   std::map<std::pair<int, int>, double> trace_totals;  // (trace, phase) -> FP32 bytes
   for (const TensorFootprint& f : r.footprints)
-    if (f.seeds > 0) trace_totals[{static_cast<int>(f.trace), static_cast<int>(f.phase)}] += bytes_in(f.elements, core::kFp32);
+    if (f.seeds > 0)
+      trace_totals[{static_cast<int>(f.trace), static_cast<int>(f.phase)}] += bytes_in(f.elements, core::kFp32);
   if (!trace_totals.empty()) {
     dat += "# traces: seeds MiB (FP32, five tensors of the phase)\n";
     for (const auto& [key, bytes] : trace_totals) {
@@ -462,9 +475,10 @@ void write_tensor_sizes(const SimulationResult& r, const SimulationReportOptions
   write_output(o, files, "tensor_sizes.dat", dat);
 
   std::string gp = gp_header("tensor_sizes", 1200, 800);
-  gp += "set logscale xy\nset xlabel 'seeds of the phase (IK: ik_seeds, trajopt: to_seeds)'\n"
-        "set ylabel 'bytes (MiB)'\nset grid\nset key outside right top font ',8'\n"
-        "set title 'vapr simulate: tensor sizes against seeds, L2 of each device marked'\n";
+  gp +=
+      "set logscale xy\nset xlabel 'seeds of the phase (IK: ik_seeds, trajopt: to_seeds)'\n"
+      "set ylabel 'bytes (MiB)'\nset grid\nset key outside right top font ',8'\n"
+      "set title 'vapr simulate: tensor sizes against seeds, L2 of each device marked'\n";
   std::map<double, std::string> l2_lines;  // one line per L2 size, naming every device that has it
   for (const DeviceProfile& d : r.inputs.devices) {
     std::string& names = l2_lines[d.l2_size_mib.value];
@@ -482,8 +496,9 @@ void write_tensor_sizes(const SimulationResult& r, const SimulationReportOptions
     ++arrow;
   }
   if (blocks.empty()) {
-    gp += "set label 100 'no seed counts in the traces (source ik_seeds/to_seeds): nothing to plot' at graph 0.5, "
-          "graph 0.5 center\nset xrange [1:10000]\nset yrange [0.1:1000]\nplot NaN notitle\n";
+    gp +=
+        "set label 100 'no seed counts in the traces (source ik_seeds/to_seeds): nothing to plot' at graph 0.5, "
+        "graph 0.5 center\nset xrange [1:10000]\nset yrange [0.1:1000]\nplot NaN notitle\n";
   } else {
     gp += "plot ";
     for (size_t i = 0; i < blocks.size(); ++i)
@@ -496,7 +511,6 @@ void write_tensor_sizes(const SimulationResult& r, const SimulationReportOptions
 
 // ---- markdown --------------------------------------------------------------------------------
 
-
 std::string markdown(const SimulationResult& r, const SimulationReportOptions& o, const SimulationReportFiles& files,
                      const std::string& revision, const std::string& time) {
   const SimulationInputs& in = r.inputs;
@@ -504,7 +518,9 @@ std::string markdown(const SimulationResult& r, const SimulationReportOptions& o
   const std::vector<core::Phase> phases = active_phases(r);
   const std::vector<std::string> groups = groups_of(r);
   std::string md;
-  auto out = [&]<typename... T>(fmt::format_string<T...> f, T&&... args) { md += fmt::format(f, std::forward<T>(args)...); };
+  auto out = [&]<typename... T>(fmt::format_string<T...> f, T&&... args) {
+    md += fmt::format(f, std::forward<T>(args)...);
+  };
 
   out("# vapr simulate: predicted speedups of narrow tensor storage\n\n");
   out("Generated by `{}` on {} (revision {}, {}). The memory-traffic model "
@@ -523,11 +539,10 @@ std::string markdown(const SimulationResult& r, const SimulationReportOptions& o
     out("SM scaling: linear (the compute part scales with SMs x clock).\n\n");
   else
     out("SM scaling: by clock and occupied SMs, with each kernel's issue demand {} (`traffic_model.h`).\n\n",
-        in.issue_demand_file.empty()
-            ? fmt::format("{} for every kernel (no fit given)", mo.default_issue_demand)
-            : fmt::format("fitted on CUDA MPS slices in `{}` ({} kernels; others {})",
-                          path_for_report(in.issue_demand_file, o.path_base), mo.issue_demand.size(),
-                          mo.default_issue_demand));
+        in.issue_demand_file.empty() ? fmt::format("{} for every kernel (no fit given)", mo.default_issue_demand)
+                                     : fmt::format("fitted on CUDA MPS slices in `{}` ({} kernels; others {})",
+                                                   path_for_report(in.issue_demand_file, o.path_base),
+                                                   mo.issue_demand.size(), mo.default_issue_demand));
 
   out("Fixed time per kernel call: {}.\n\n",
       in.launch_fit_file.empty()
@@ -556,8 +571,8 @@ std::string markdown(const SimulationResult& r, const SimulationReportOptions& o
   for (const SimulationTrace& t : in.traces) {
     double measured = 0;
     for (const core::KernelInvocation& k : t.trace.invocations) measured += k.time_us * static_cast<double>(k.count());
-    out("| {} | {} | {} | {} | {} | {} | {} | {:.3f} |\n", t.label, path_for_report(t.file, o.path_base), t.gpu.empty() ? "-" : t.gpu,
-        t.measured_on.name, t.ik_seeds ? std::to_string(t.ik_seeds) : "-",
+    out("| {} | {} | {} | {} | {} | {} | {} | {:.3f} |\n", t.label, path_for_report(t.file, o.path_base),
+        t.gpu.empty() ? "-" : t.gpu, t.measured_on.name, t.ik_seeds ? std::to_string(t.ik_seeds) : "-",
         t.to_seeds ? std::to_string(t.to_seeds) : "-", t.trace.invocations.size(), measured / 1e3);
   }
 
@@ -606,7 +621,8 @@ std::string markdown(const SimulationResult& r, const SimulationReportOptions& o
       for (const std::string& g : groups) {
         std::vector<KernelRow> rows;
         for (const SimulationRun& run : r.runs)
-          if (run.config == c && run.device == d && r.group_of(in.traces[run.trace]) == g) add_kernels(run.prediction, rows);
+          if (run.config == c && run.device == d && r.group_of(in.traces[run.trace]) == g)
+            add_kernels(run.prediction, rows);
         out("\n### {} on {}, seeds {}\n\n"
             "| phase | kernel | calls | measured (ms) | FP32 (ms) | {} (ms) | speedup | DRAM FP32 -> cfg (MB) | "
             "converter (us) |\n|---|---|---|---|---|---|---|---|---|\n",
@@ -622,11 +638,13 @@ std::string markdown(const SimulationResult& r, const SimulationReportOptions& o
         "FP32 traces of {} at {} batch sizes (IK / TO seeds: ",
         100 * (kFirstGainSpeedup - 1), in.batch_traces.front().env, in.batch_traces.size());
     for (size_t t = 0; t < in.batch_traces.size(); ++t)
-      out("{}{} (`{}`)", t ? ", " : "", batch_label(in.batch_traces[t]), path_for_report(in.batch_traces[t].file, o.path_base));
+      out("{}{} (`{}`)", t ? ", " : "", batch_label(in.batch_traces[t]),
+          path_for_report(in.batch_traces[t].file, o.path_base));
     out("), each predicted under both placements: `lsu` (the proposed converter in the load/store path) and `sm` "
         "(conversion in SM instructions, today's paths). Each row names the first measured batch size whose "
         "predicted speedup reaches {:.2f}x (with the speedup there), or `none` when no measured batch size does; "
-        "the speedup in parentheses after it is the prediction at the largest measured batch, {}. Kernel columns add the kernel's calls in every phase. Data: "
+        "the speedup in parentheses after it is the prediction at the largest measured batch, {}. Kernel columns add "
+        "the kernel's calls in every phase. Data: "
         "`batch_gain.csv`; plot (whole run): `batch_gain.png`. These are predictions from measured FP32 traces, "
         "not measured narrow runs.\n",
         kFirstGainSpeedup, batch_label(in.batch_traces.back()));
@@ -666,8 +684,9 @@ std::string markdown(const SimulationResult& r, const SimulationReportOptions& o
   for (size_t c = 0; c < in.configs.size(); ++c) out("---|");
   out("\n");
   for (const TensorFootprint& f : r.footprints) {
-    out("| {} | {} | {} | {} | {} | {:.3f} |", in.traces[f.trace].label, phase_name(f.phase), core::tensor_name(f.tensor),
-        f.seeds ? std::to_string(f.seeds) : "-", f.elements, bytes_in(static_cast<double>(f.elements), core::kFp32) / kMiB);
+    out("| {} | {} | {} | {} | {} | {:.3f} |", in.traces[f.trace].label, phase_name(f.phase),
+        core::tensor_name(f.tensor), f.seeds ? std::to_string(f.seeds) : "-", f.elements,
+        bytes_in(static_cast<double>(f.elements), core::kFp32) / kMiB);
     for (const SimulationConfig& c : in.configs)
       out(" {:.3f} |", bytes_in(static_cast<double>(f.elements), c.config, f.tensor) / kMiB);
     out("\n");
@@ -714,38 +733,52 @@ Json result_json(const SimulationResult& r, const SimulationReportOptions& o, co
   Json j;
   j["schema"] = kSimulateSchema;
   j["provenance"] = {{"command", o.command}, {"revision", revision}, {"time", time}, {"machine", cpu_description()}};
-  j["model"] = {{"placement", placement_name(in.options.placement)},
-                {"l2_usable_fraction", in.options.l2_usable_fraction},
-                {"overlap", in.options.overlap},
-                {"launch_us", in.options.launch_us},
-                {"measured_bandwidth", in.options.measured_bandwidth},
-                {"memory_terms", memory_terms_name(in.options.memory_terms)},
-                {"sm_scaling", in.options.sm_scaling == SmScaling::kLinear ? "linear" : "occupancy"},
-                {"issue_demand", in.options.issue_demand},
-                {"issue_demand_file", in.issue_demand_file.empty() ? "" : path_for_report(in.issue_demand_file, o.path_base)},
-                {"fixed_us_by_kernel", in.options.fixed_us_by_kernel},
-                {"launch_fit_file", in.launch_fit_file.empty() ? "" : path_for_report(in.launch_fit_file, o.path_base)},
-                {"converter_timing", path_for_report(in.converter_file, o.path_base)}};
+  j["model"] = {
+      {"placement", placement_name(in.options.placement)},
+      {"l2_usable_fraction", in.options.l2_usable_fraction},
+      {"overlap", in.options.overlap},
+      {"launch_us", in.options.launch_us},
+      {"measured_bandwidth", in.options.measured_bandwidth},
+      {"memory_terms", memory_terms_name(in.options.memory_terms)},
+      {"sm_scaling", in.options.sm_scaling == SmScaling::kLinear ? "linear" : "occupancy"},
+      {"issue_demand", in.options.issue_demand},
+      {"issue_demand_file", in.issue_demand_file.empty() ? "" : path_for_report(in.issue_demand_file, o.path_base)},
+      {"fixed_us_by_kernel", in.options.fixed_us_by_kernel},
+      {"launch_fit_file", in.launch_fit_file.empty() ? "" : path_for_report(in.launch_fit_file, o.path_base)},
+      {"converter_timing", path_for_report(in.converter_file, o.path_base)}};
   for (const SimulationConfig& c : in.configs) {
     Json cj;
     cj["name"] = c.config.name;
     cj["file"] = path_for_report(c.file, o.path_base);
-    for (size_t t = 0; t < core::kTensorCount; ++t) cj["tensors"][std::string(core::kTensorNames[t])] = c.config.format_name_of(static_cast<core::Tensor>(t));
+    for (size_t t = 0; t < core::kTensorCount; ++t)
+      cj["tensors"][std::string(core::kTensorNames[t])] = c.config.format_name_of(static_cast<core::Tensor>(t));
     cj["converter"] = {{"latency_cycles", c.converter.latency_cycles},
                        {"values_per_cycle_per_sm", c.converter.values_per_cycle_per_sm},
                        {"sm_issue_slots_per_value", c.converter.sm_issue_slots_per_value}};
     j["configs"].push_back(cj);
   }
   for (const DeviceProfile& d : in.devices)
-    j["devices"].push_back({{"name", d.name}, {"file", path_for_report(d.file, o.path_base)}, {"l2_mib", d.l2_size_mib.value}, {"sms", d.sms.value},
-                            {"sm_clock_mhz", d.sm_clock_mhz.value}, {"dram_gbps", d.dram_bandwidth_gbps.value}});
+    j["devices"].push_back({{"name", d.name},
+                            {"file", path_for_report(d.file, o.path_base)},
+                            {"l2_mib", d.l2_size_mib.value},
+                            {"sms", d.sms.value},
+                            {"sm_clock_mhz", d.sm_clock_mhz.value},
+                            {"dram_gbps", d.dram_bandwidth_gbps.value}});
   for (const SimulationTrace& t : in.traces)
-    j["traces"].push_back({{"label", t.label}, {"file", path_for_report(t.file, o.path_base)}, {"env", t.env}, {"seeds", t.seeds}, {"gpu", t.gpu},
-                           {"ik_seeds", t.ik_seeds}, {"to_seeds", t.to_seeds}, {"calibrated_on", t.measured_on.name},
+    j["traces"].push_back({{"label", t.label},
+                           {"file", path_for_report(t.file, o.path_base)},
+                           {"env", t.env},
+                           {"seeds", t.seeds},
+                           {"gpu", t.gpu},
+                           {"ik_seeds", t.ik_seeds},
+                           {"to_seeds", t.to_seeds},
+                           {"calibrated_on", t.measured_on.name},
                            {"records", t.trace.invocations.size()}});
   j["speedups"] = Json::array();
   for (const SpeedupRow& s : r.speedups) {
-    Json sj = {{"device", in.devices[s.device].name}, {"config", config_name(r, s.config)}, {"seeds", s.group},
+    Json sj = {{"device", in.devices[s.device].name},
+               {"config", config_name(r, s.config)},
+               {"seeds", s.group},
                {"traces", s.traces}};
     sj["whole"] = phase_json(s.fp32_us, s.us);
     for (size_t p = 0; p < core::kPhaseNames.size(); ++p)
@@ -755,7 +788,8 @@ Json result_json(const SimulationResult& r, const SimulationReportOptions& o, co
   }
   j["runs"] = Json::array();
   for (const SimulationRun& run : r.runs) {
-    Json rj = {{"trace", in.traces[run.trace].label}, {"device", in.devices[run.device].name},
+    Json rj = {{"trace", in.traces[run.trace].label},
+               {"device", in.devices[run.device].name},
                {"config", config_name(r, run.config)}};
     rj["whole"] = phase_json(run.prediction.total_fp32_us(), run.prediction.total_us());
     for (core::Phase p : active_phases(r)) {
@@ -764,35 +798,54 @@ Json result_json(const SimulationResult& r, const SimulationReportOptions& o, co
     }
     rj["kernels"] = Json::array();
     for (const KernelRow& k : kernels_of(run.prediction))
-      rj["kernels"].push_back({{"phase", phase_name(k.phase)}, {"kernel", k.kernel}, {"invocations", k.invocations},
-                               {"measured_us", k.measured_us}, {"fp32_us", k.fp32_us}, {"predicted_us", k.us},
-                               {"dram_bytes_fp32", k.dram_fp32}, {"dram_bytes", k.dram},
-                               {"tensor_bytes_fp32", k.tensor_fp32}, {"tensor_bytes", k.tensor},
+      rj["kernels"].push_back({{"phase", phase_name(k.phase)},
+                               {"kernel", k.kernel},
+                               {"invocations", k.invocations},
+                               {"measured_us", k.measured_us},
+                               {"fp32_us", k.fp32_us},
+                               {"predicted_us", k.us},
+                               {"dram_bytes_fp32", k.dram_fp32},
+                               {"dram_bytes", k.dram},
+                               {"tensor_bytes_fp32", k.tensor_fp32},
+                               {"tensor_bytes", k.tensor},
                                {"convert_us", k.convert_us}});
     j["runs"].push_back(rj);
   }
   j["tensor_sizes"] = Json::array();
   for (const TensorFootprint& f : r.footprints) {
-    Json fj = {{"trace", in.traces[f.trace].label}, {"phase", phase_name(f.phase)}, {"tensor", core::tensor_name(f.tensor)},
-               {"seeds", f.seeds}, {"elements", f.elements}, {"fp32_bytes", bytes_in(static_cast<double>(f.elements), core::kFp32)}};
+    Json fj = {{"trace", in.traces[f.trace].label},
+               {"phase", phase_name(f.phase)},
+               {"tensor", core::tensor_name(f.tensor)},
+               {"seeds", f.seeds},
+               {"elements", f.elements},
+               {"fp32_bytes", bytes_in(static_cast<double>(f.elements), core::kFp32)}};
     for (const SimulationConfig& c : in.configs)
       fj["bytes"][c.config.name] = bytes_in(static_cast<double>(f.elements), c.config, f.tensor);
     j["tensor_sizes"].push_back(fj);
   }
   j["tensor_size_sweep"] = Json::array();
   for (const SweepPoint& s : r.sweep) {
-    Json sj = {{"phase", phase_name(s.phase)}, {"tensor", core::tensor_name(s.tensor)}, {"seeds", s.seeds},
-               {"elements", s.elements}, {"fp32_bytes", bytes_in(s.elements, core::kFp32)}};
+    Json sj = {{"phase", phase_name(s.phase)},
+               {"tensor", core::tensor_name(s.tensor)},
+               {"seeds", s.seeds},
+               {"elements", s.elements},
+               {"fp32_bytes", bytes_in(s.elements, core::kFp32)}};
     for (const SimulationConfig& c : in.configs) sj["bytes"][c.config.name] = bytes_in(s.elements, c.config, s.tensor);
     j["tensor_size_sweep"].push_back(sj);
   }
   j["batch_gain"] = Json::array();
   for (const BatchGainPoint& b : r.batch_gain) {
     const SimulationTrace& t = in.batch_traces[b.trace];
-    j["batch_gain"].push_back({{"device", in.devices[b.device].name}, {"config", config_name(r, b.config)},
-                               {"placement", placement_name(b.placement)}, {"trace", path_for_report(t.file, o.path_base)},
-                               {"ik_seeds", t.ik_seeds}, {"to_seeds", t.to_seeds}, {"item", b.item},
-                               {"fp32_us", b.fp32_us}, {"predicted_us", b.us}, {"speedup", b.speedup()}});
+    j["batch_gain"].push_back({{"device", in.devices[b.device].name},
+                               {"config", config_name(r, b.config)},
+                               {"placement", placement_name(b.placement)},
+                               {"trace", path_for_report(t.file, o.path_base)},
+                               {"ik_seeds", t.ik_seeds},
+                               {"to_seeds", t.to_seeds},
+                               {"item", b.item},
+                               {"fp32_us", b.fp32_us},
+                               {"predicted_us", b.us},
+                               {"speedup", b.speedup()}});
   }
   j["first_gain_speedup"] = kFirstGainSpeedup;
   j["notes"] = files.notes;
@@ -807,8 +860,9 @@ SimulationReportFiles write_simulation_report(const SimulationResult& r, const S
   fs::create_directories(o.out_dir, ec);
   if (ec) throw Error(fmt::format("{}: cannot create the output folder: {}", o.out_dir.string(), ec.message()));
   if (o.gnuplot.empty())
-    files.notes.push_back("gnuplot not found on PATH: wrote the .gp and .dat files, no PNGs (install gnuplot and "
-                          "run `gnuplot NAME.gp` in this folder)");
+    files.notes.push_back(
+        "gnuplot not found on PATH: wrote the .gp and .dat files, no PNGs (install gnuplot and "
+        "run `gnuplot NAME.gp` in this folder)");
   write_speedups(r, o, files);
   write_kernels(r, o, files);
   write_tensor_sizes(r, o, files);
@@ -832,8 +886,8 @@ std::string simulation_summary(const SimulationResult& r) {
   for (core::Phase p : phases) out += fmt::format("  {:>9}", phase_name(p));
   out += "\n";
   for (const SpeedupRow& s : r.speedups) {
-    out += fmt::format("{:<{}}  {:<{}}  {:<{}}  {:>6}  {:>10.3f}  {:>10.3f}  {:>8}", r.inputs.devices[s.device].name, dw,
-                       config_name(r, s.config), cw, s.group, gw, s.traces, s.fp32_us / 1e3, s.us / 1e3,
+    out += fmt::format("{:<{}}  {:<{}}  {:<{}}  {:>6}  {:>10.3f}  {:>10.3f}  {:>8}", r.inputs.devices[s.device].name,
+                       dw, config_name(r, s.config), cw, s.group, gw, s.traces, s.fp32_us / 1e3, s.us / 1e3,
                        times(s.speedup()));
     for (core::Phase p : phases) out += fmt::format("  {:>9}", times(s.phase_speedup(p)));
     out += "\n";

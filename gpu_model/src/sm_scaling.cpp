@@ -60,9 +60,9 @@ DeviceProfile slice_of(const DeviceProfile& whole, int sms) {
 
 // Per-call FP32 and configured predictions per kernel class of `calibration` on a slice.
 std::map<std::string, std::pair<double, double>> predict_per_call(const core::Trace& calibration,
-                                                                   const DeviceProfile& whole, int sms,
-                                                                   const core::PrecisionConfig& config,
-                                                                   const ModelOptions& options) {
+                                                                  const DeviceProfile& whole, int sms,
+                                                                  const core::PrecisionConfig& config,
+                                                                  const ModelOptions& options) {
   const TrafficModel model(whole, slice_of(whole, sms), options);
   const Prediction p = model.predict(calibration, config);
   std::map<std::string, std::tuple<double, double, double>> sums;
@@ -93,8 +93,8 @@ std::vector<SliceRun> load_slice_runs(const fs::path& dir) {
   }
   std::sort(files.begin(), files.end());
   if (files.empty())
-    throw ConfigError(fmt::format("{}: no mps<P>/trial<k>/*.trace.json[.gz] (scripts/gpu/run_model_measurements.sh)",
-                                  dir.string()));
+    throw ConfigError(
+        fmt::format("{}: no mps<P>/trial<k>/*.trace.json[.gz] (scripts/gpu/run_model_measurements.sh)", dir.string()));
   std::vector<SliceRun> runs;
   for (const fs::path& f : files) {
     SliceRun r;
@@ -106,9 +106,10 @@ std::vector<SliceRun> load_slice_runs(const fs::path& dir) {
     }
     const std::string sms = r.trace.source_text("sms");
     if (sms.empty() || sms.find_first_not_of("0123456789") != std::string::npos || sms.size() > 6 || std::stoi(sms) < 1)
-      throw TraceError(fmt::format("{}: /source/sms '{}': the SMs the run had are needed (traces captured before "
-                                   "they were recorded cannot be used)",
-                                   r.file, sms));
+      throw TraceError(
+          fmt::format("{}: /source/sms '{}': the SMs the run had are needed (traces captured before "
+                      "they were recorded cannot be used)",
+                      r.file, sms));
     r.sms = std::stoi(sms);
     r.trial = std::stoi(f.parent_path().filename().string().substr(5));
     runs.push_back(std::move(r));
@@ -116,9 +117,8 @@ std::vector<SliceRun> load_slice_runs(const fs::path& dir) {
   return runs;
 }
 
-SliceValidation validate_slices(const std::vector<SliceRun>& runs, const DeviceProfile& device,
-                                const SliceSplit& split, const ModelOptions& base_options,
-                                const ConverterTiming& timing) {
+SliceValidation validate_slices(const std::vector<SliceRun>& runs, const DeviceProfile& device, const SliceSplit& split,
+                                const ModelOptions& base_options, const ConverterTiming& timing) {
   SliceValidation v;
   v.split = split;
   v.device = device.name;
@@ -129,8 +129,8 @@ SliceValidation validate_slices(const std::vector<SliceRun>& runs, const DeviceP
   auto calibration = [&](const std::string& env, const std::string& seeds) -> const SliceRun& {
     const auto it = groups.find({env, seeds, "fp32", v.whole_gpu_sms});
     if (it == groups.end())
-      throw TraceError(fmt::format("no FP32 trace of {}/{} on the whole GPU ({} SMs) to calibrate on", env, seeds,
-                                   v.whole_gpu_sms));
+      throw TraceError(
+          fmt::format("no FP32 trace of {}/{} on the whole GPU ({} SMs) to calibrate on", env, seeds, v.whole_gpu_sms));
     return **std::min_element(it->second.begin(), it->second.end(),
                               [](const SliceRun* a, const SliceRun* b) { return a->trial < b->trial; });
   };
@@ -244,15 +244,17 @@ SliceValidation validate_slices(const std::vector<SliceRun>& runs, const DeviceP
 std::string slice_fit_json(const SliceValidation& v, const std::string& command) {
   nlohmann::ordered_json kernels = nlohmann::ordered_json::object();
   for (const auto& [kernel, u] : v.fit.issue_demand)
-    kernels[kernel] = {{"u", u}, {"training_points", v.fit.training_points.at(kernel)},
+    kernels[kernel] = {{"u", u},
+                       {"training_points", v.fit.training_points.at(kernel)},
                        {"training_rms_log_error", v.fit.training_error.at(kernel)}};
   nlohmann::ordered_json j = {
       {"schema", "vapr.sm-scaling/1"},
       {"command", command},
       {"device", v.device},
       {"whole_gpu_sms", v.whole_gpu_sms},
-      {"source", "fitted: FP32 per-call times of the training points (SM counts and environments outside the "
-                 "held-out split) of CUDA MPS slices, against the model's prediction from the whole GPU's trace"},
+      {"source",
+       "fitted: FP32 per-call times of the training points (SM counts and environments outside the "
+       "held-out split) of CUDA MPS slices, against the model's prediction from the whole GPU's trace"},
       {"held_out_sms", v.split.test_sms},
       {"held_out_envs", v.split.test_envs},
       {"issue_demand", kernels}};
@@ -325,8 +327,10 @@ std::string slice_report_markdown(const SliceValidation& v, const std::string& c
 
   std::vector<const SlicePoint*> test_fp32, test_narrow, train_fp32;
   for (const SlicePoint& p : v.points) {
-    if (p.storage == "fp32") (p.test ? test_fp32 : train_fp32).push_back(&p);
-    else if (p.test) test_narrow.push_back(&p);
+    if (p.storage == "fp32")
+      (p.test ? test_fp32 : train_fp32).push_back(&p);
+    else if (p.test)
+      test_narrow.push_back(&p);
   }
   auto within = [](const std::vector<const SlicePoint*>& pts, bool model) {
     int n = 0;
@@ -346,11 +350,13 @@ std::string slice_report_markdown(const SliceValidation& v, const std::string& c
   md += "## Speedup of narrow storage per kernel class (test points, native FP16 / FP8)\n\n";
   const Scores s = speedup_scores(test_narrow);
   md += "| predictor | points | mean abs error (pp) | worst (pp) |\n|---|---|---|---|\n";
-  md += fmt::format("| model | {} | {:.2f} | {:.2f} |\n| no change (1.00) | {} | {:.2f} | {:.2f} |\n| byte ratio | {} | "
-                    "{:.2f} | {:.2f} |\n\n",
-                    s.points, s.model_mean, s.model_worst, s.points, s.none_mean, s.none_worst, s.points, s.bytes_mean,
-                    s.bytes_worst);
-  md += "Per SM count:\n\n| SMs | points | model mean / worst (pp) | no change mean / worst (pp) |\n|---|---|---|---|\n";
+  md += fmt::format(
+      "| model | {} | {:.2f} | {:.2f} |\n| no change (1.00) | {} | {:.2f} | {:.2f} |\n| byte ratio | {} | "
+      "{:.2f} | {:.2f} |\n\n",
+      s.points, s.model_mean, s.model_worst, s.points, s.none_mean, s.none_worst, s.points, s.bytes_mean,
+      s.bytes_worst);
+  md +=
+      "Per SM count:\n\n| SMs | points | model mean / worst (pp) | no change mean / worst (pp) |\n|---|---|---|---|\n";
   std::set<int> counts;
   for (const SlicePoint* p : test_narrow) counts.insert(p->sms);
   for (int c : counts) {

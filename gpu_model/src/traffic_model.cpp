@@ -115,8 +115,8 @@ std::vector<double> dram_bytes(const core::Trace& trace, double capacity, const 
 }
 
 double bandwidth_bytes_per_us(const DeviceProfile& d, bool measured) {
-  const double gbps = measured && d.measured_copy_bandwidth_gbps ? d.measured_copy_bandwidth_gbps->value
-                                                                 : d.dram_bandwidth_gbps.value;
+  const double gbps =
+      measured && d.measured_copy_bandwidth_gbps ? d.measured_copy_bandwidth_gbps->value : d.dram_bandwidth_gbps.value;
   return gbps * 1e3;  // 1e9 B/s = 1e3 B/us
 }
 
@@ -161,8 +161,8 @@ double compute_factor(const KernelInvocation& k, const DeviceProfile& from, cons
 
 // What one invocation moves through L2 and the load/store units under `formats`.
 struct Accesses {
-  double l2_bytes = 0;   ///< every byte loaded or stored
-  double lsu_ops = 0;    ///< load/store thread instructions
+  double l2_bytes = 0;  ///< every byte loaded or stored
+  double lsu_ops = 0;   ///< load/store thread instructions
 };
 Accesses accesses(const KernelInvocation& k, const core::PrecisionConfig& config, Placement placement) {
   Accesses a;
@@ -183,25 +183,37 @@ double memory_time(double dram_bytes, const Accesses& a, double invocations, con
                    const DeviceProfile& d, double dram_bytes_per_us, const MemoryTerms& terms) {
   double t = dram_bytes / dram_bytes_per_us;
   const double occupied_cycles_per_us = occupied_sms(k, d) * d.sm_clock_mhz.value;
-  if (terms.l2) t = std::max(t, invocations * a.l2_bytes / (d.l2_bytes_per_cycle_per_sm.value * occupied_cycles_per_us));
+  if (terms.l2)
+    t = std::max(t, invocations * a.l2_bytes / (d.l2_bytes_per_cycle_per_sm.value * occupied_cycles_per_us));
   if (terms.lsu) t = std::max(t, invocations * a.lsu_ops / (d.lsu_lanes_per_sm.value * occupied_cycles_per_us));
   return t;
 }
 
 void check_options(const ModelOptions& o) {
   auto in = [](double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; };
-  if (!in(o.l2_usable_fraction, 0.0, 1.0)) throw ConfigError(fmt::format("model option l2_usable_fraction = {} is outside [0, 1]", o.l2_usable_fraction));
-  if (!in(o.overlap, 0.0, 1.0)) throw ConfigError(fmt::format("model option overlap = {} is outside [0, 1]", o.overlap));
-  if (!in(o.launch_us, 0.0, 1e6)) throw ConfigError(fmt::format("model option launch_us = {} must be finite and >= 0", o.launch_us));
+  if (!in(o.l2_usable_fraction, 0.0, 1.0))
+    throw ConfigError(fmt::format("model option l2_usable_fraction = {} is outside [0, 1]", o.l2_usable_fraction));
+  if (!in(o.overlap, 0.0, 1.0))
+    throw ConfigError(fmt::format("model option overlap = {} is outside [0, 1]", o.overlap));
+  if (!in(o.launch_us, 0.0, 1e6))
+    throw ConfigError(fmt::format("model option launch_us = {} must be finite and >= 0", o.launch_us));
   const ConverterCost& c = o.converter;
-  if (!in(c.latency_cycles, 0.0, 1e6)) throw ConfigError(fmt::format("converter latency_cycles = {} must be finite and >= 0", c.latency_cycles));
-  if (!in(c.values_per_cycle_per_sm, 1e-9, 1e6)) throw ConfigError(fmt::format("converter values_per_cycle_per_sm = {} must be finite and > 0", c.values_per_cycle_per_sm));
-  if (!in(c.sm_issue_slots_per_value, 0.0, 1e6)) throw ConfigError(fmt::format("converter sm_issue_slots_per_value = {} must be finite and >= 0", c.sm_issue_slots_per_value));
-  if (!in(o.default_issue_demand, 0.0, 1.0)) throw ConfigError(fmt::format("model option default_issue_demand = {} is outside [0, 1]", o.default_issue_demand));
+  if (!in(c.latency_cycles, 0.0, 1e6))
+    throw ConfigError(fmt::format("converter latency_cycles = {} must be finite and >= 0", c.latency_cycles));
+  if (!in(c.values_per_cycle_per_sm, 1e-9, 1e6))
+    throw ConfigError(
+        fmt::format("converter values_per_cycle_per_sm = {} must be finite and > 0", c.values_per_cycle_per_sm));
+  if (!in(c.sm_issue_slots_per_value, 0.0, 1e6))
+    throw ConfigError(
+        fmt::format("converter sm_issue_slots_per_value = {} must be finite and >= 0", c.sm_issue_slots_per_value));
+  if (!in(o.default_issue_demand, 0.0, 1.0))
+    throw ConfigError(fmt::format("model option default_issue_demand = {} is outside [0, 1]", o.default_issue_demand));
   for (const auto& [kernel, us] : o.fixed_us_by_kernel)
-    if (!in(us, 0.0, 1e6)) throw ConfigError(fmt::format("model option fixed_us of {} = {} must be finite and >= 0", kernel, us));
+    if (!in(us, 0.0, 1e6))
+      throw ConfigError(fmt::format("model option fixed_us of {} = {} must be finite and >= 0", kernel, us));
   for (const auto& [kernel, u] : o.issue_demand)
-    if (!in(u, 0.0, 1.0)) throw ConfigError(fmt::format("model option issue_demand of {} = {} is outside [0, 1]", kernel, u));
+    if (!in(u, 0.0, 1.0))
+      throw ConfigError(fmt::format("model option issue_demand of {} = {} is outside [0, 1]", kernel, u));
 }
 
 // t = launch + max(c, m) + (1 - o) * min(c, m)
@@ -283,10 +295,10 @@ Prediction TrafficModel::predict(const core::Trace& trace, const core::Precision
     const double launch = options_.launch_us * n;
     // A fitted fixed time per call: its part above the launch is latency the bytes do not move.
     const auto fitted = options_.fixed_us_by_kernel.find(k.kernel);
-    const double fixed = fitted != options_.fixed_us_by_kernel.end()
-                             ? std::min(std::max(fitted->second - options_.launch_us, 0.0) * n,
-                                        std::max(kp.measured_us - launch, 0.0))
-                             : 0.0;
+    const double fixed =
+        fitted != options_.fixed_us_by_kernel.end()
+            ? std::min(std::max(fitted->second - options_.launch_us, 0.0) * n, std::max(kp.measured_us - launch, 0.0))
+            : 0.0;
     const double fixed_target = fixed * trace_device_.sm_clock_mhz.value / target_.sm_clock_mhz.value;
     const double busy = std::max(kp.measured_us - launch - fixed, 0.0);
     const Accesses at_fp32 = accesses(k, fp32, options_.placement);

@@ -93,8 +93,7 @@ PathComparison compare_native_path(const core::Trace& fp32, const core::Trace& n
     if (c.elements > 0) {
       add(&out.tensor_kernels);
       const auto moved = bytes.find(key);
-      if (moved != bytes.end())
-        out.tensor_bytes_fp32 += moved->second.first, out.tensor_bytes += moved->second.second;
+      if (moved != bytes.end()) out.tensor_bytes_fp32 += moved->second.first, out.tensor_bytes += moved->second.second;
     }
     out.shapes.push_back(c);
   }
@@ -103,7 +102,8 @@ PathComparison compare_native_path(const core::Trace& fp32, const core::Trace& n
 
 ProxyValidation compare_proxy(const std::filesystem::path& dir, const ModelOptions& options) {
   const std::filesystem::path file = dir / "proxy_measured.json";
-  if (!std::filesystem::exists(file)) throw Error(fmt::format("{}: cannot open (written by bench/traffic_proxy)", file.string()));
+  if (!std::filesystem::exists(file))
+    throw Error(fmt::format("{}: cannot open (written by bench/traffic_proxy)", file.string()));
   nlohmann::json j;
   try {
     j = vapr::read_json_file(file);
@@ -115,7 +115,8 @@ ProxyValidation compare_proxy(const std::filesystem::path& dir, const ModelOptio
   }
   ProxyValidation out;
   const std::string profile = infer_trace_device(j.value("gpu", ""), file);
-  if (profile.empty()) throw Error(fmt::format("{}: no device profile for GPU \"{}\"", file.string(), j.value("gpu", "")));
+  if (profile.empty())
+    throw Error(fmt::format("{}: no device profile for GPU \"{}\"", file.string(), j.value("gpu", "")));
   DeviceProfile device = find_device_profile(profile);
   out.device = device.name;
   out.sms = static_cast<int>(device.sms.value);
@@ -138,7 +139,8 @@ ProxyValidation compare_proxy(const std::filesystem::path& dir, const ModelOptio
   // Schema /2 adds native FP16/FP8 rows; the SM-instruction model prices the packed rows only.
   const auto packed = [](const nlohmann::json& r) { return r.value("path", "packed") == "packed"; };
   for (const auto& r : j.at("runs"))
-    if (packed(r) && r.at("width") == 32) fp32_time[r.at("values").get<uint64_t>()] = r.at("produce_us").get<double>() + r.at("consume_us").get<double>();
+    if (packed(r) && r.at("width") == 32)
+      fp32_time[r.at("values").get<uint64_t>()] = r.at("produce_us").get<double>() + r.at("consume_us").get<double>();
   for (const auto& r : j.at("runs")) {
     if (!packed(r)) continue;
     ProxyComparison c;
@@ -149,7 +151,8 @@ ProxyValidation compare_proxy(const std::filesystem::path& dir, const ModelOptio
     c.measured_us = r.at("produce_us").get<double>() + r.at("consume_us").get<double>();
     auto trace_it = traces.find(c.values);  // every width of a size predicts from the same FP32 trace
     if (trace_it == traces.end())
-      trace_it = traces.emplace(c.values, core::read_trace(dir / fmt::format("proxy_{}_fp32.trace.json", c.values))).first;
+      trace_it =
+          traces.emplace(c.values, core::read_trace(dir / fmt::format("proxy_{}_fp32.trace.json", c.values))).first;
     const core::Trace& trace = trace_it->second;
     core::PrecisionConfig config;
     config.name = fmt::format("{}-bit", c.width);
@@ -176,7 +179,6 @@ ProxyValidation compare_proxy(const std::filesystem::path& dir, const ModelOptio
   return out;
 }
 
-
 namespace {
 
 // Splits one CSV line of quoted fields ("a","b,c",...).
@@ -185,7 +187,8 @@ std::vector<std::string> csv_fields(const std::string& line) {
   std::string cur;
   bool quoted = false;
   for (char ch : line) {
-    if (ch == '"') quoted = !quoted;
+    if (ch == '"')
+      quoted = !quoted;
     else if (ch == ',' && !quoted) {
       out.push_back(cur);
       cur.clear();
@@ -240,16 +243,26 @@ std::vector<NcuShape> read_ncu_csv(const std::filesystem::path& file) {
       throw Error(fmt::format("{}:{}: metric value '{}' is not a number", file.string(), line_no, f[14]));
     }
     const std::string& unit = f[13];
-    const double scale = unit == "byte" ? 1 : unit == "Kbyte" ? 1e3 : unit == "Mbyte" ? 1e6 : unit == "Gbyte" ? 1e9
-                         : unit == "ns" ? 1 : unit == "us" ? 1e3 : unit == "ms" ? 1e6 : 1;
+    const double scale = unit == "byte"    ? 1
+                         : unit == "Kbyte" ? 1e3
+                         : unit == "Mbyte" ? 1e6
+                         : unit == "Gbyte" ? 1e9
+                         : unit == "ns"    ? 1
+                         : unit == "us"    ? 1e3
+                         : unit == "ms"    ? 1e6
+                                           : 1;
     if (!launches.count(f[0])) order.push_back(f[0]);
     Launch& l = launches[f[0]];
     l.kernel = trace_kernel_name(f[4]);
     l.grid = static_cast<uint32_t>(std::strtoul(f[8].c_str() + (f[8].empty() ? 0 : 1), nullptr, 10));  // "(125, 1, 1)"
-    if (f[12] == "dram__bytes_read.sum") l.read = value * scale;
-    else if (f[12] == "dram__bytes_write.sum") l.write = value * scale;
-    else if (f[12] == "lts__t_sector_hit_rate.pct") l.hit = value;
-    else if (f[12] == "gpu__time_duration.sum") l.ns = value * scale;
+    if (f[12] == "dram__bytes_read.sum")
+      l.read = value * scale;
+    else if (f[12] == "dram__bytes_write.sum")
+      l.write = value * scale;
+    else if (f[12] == "lts__t_sector_hit_rate.pct")
+      l.hit = value;
+    else if (f[12] == "gpu__time_duration.sum")
+      l.ns = value * scale;
   }
   if (!header) throw Error(fmt::format("{}: no ncu CSV table", file.string()));
   std::map<std::pair<std::string, uint32_t>, NcuShape> shapes;

@@ -27,8 +27,7 @@ class CpuBackend final : public cpu::HostMemory<KernelBackend> {
                  float* grad) override {
     cpu::pose_cost(ctx, poses, p, cost, grad);
   }
-  void limit_cost(const KernelContext& ctx, const float* q, const LimitParams& p, float* cost,
-                  float* grad_q) override {
+  void limit_cost(const KernelContext& ctx, const float* q, const LimitParams& p, float* cost, float* grad_q) override {
     cpu::limit_cost(ctx, q, p, cost, grad_q);
   }
   void backward_kinematics(const KernelContext& ctx, const Transform* poses, const float* pose_grad, float* grad_q,

@@ -19,10 +19,10 @@ void block_pass(const KernelContext& ctx, Tensor t) {
   for (int k = 0; k < ctx.plan.slice_count; ++k) {
     const uint64_t blocks = slice_block_count(ctx.plan, t, ctx.batch, k);
     if (blocks == 0) continue;
-    const float tensor_scale =
-        ctx.plan.codec[k][static_cast<int>(t)].tensor_scale
-            ? core::nvfp4_tensor_scale(slice_data(ctx.plan, t, ctx.tensors[t], k), slice_values(ctx.plan, t, ctx.batch, k))
-            : 1.0f;
+    const float tensor_scale = ctx.plan.codec[k][static_cast<int>(t)].tensor_scale
+                                   ? core::nvfp4_tensor_scale(slice_data(ctx.plan, t, ctx.tensors[t], k),
+                                                              slice_values(ctx.plan, t, ctx.batch, k))
+                                   : 1.0f;
     for (uint64_t i = 0; i < blocks; ++i) block_round_trip(ctx.plan, t, ctx.tensors[t], ctx.batch, k, i, tensor_scale);
   }
 }
@@ -98,8 +98,8 @@ void gradient_sum(const KernelContext& ctx, Tensor world, float* sphere_cost) {
       const int r = h * S + s;
       const Row4 w = load_row(ctx.plan, world, ctx.tensors[world], b, r);
       const Row4 v = load_row(ctx.plan, Tensor::kOutVec, ctx.tensors[Tensor::kOutVec], b, r);
-      store_row(ctx.plan, Tensor::kGradOutSpheres, ctx.tensors[Tensor::kGradOutSpheres], b, r,
-                gradient_sum_row(w, v), ctx.step);
+      store_row(ctx.plan, Tensor::kGradOutSpheres, ctx.tensors[Tensor::kGradOutSpheres], b, r, gradient_sum_row(w, v),
+                ctx.step);
       cost += w.w;
       cost += v.w;
     }

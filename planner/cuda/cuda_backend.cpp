@@ -38,8 +38,7 @@ class CudaBackend final : public cuda::StreamMemory<KernelBackend> {
                  float* grad) override {
     cuda::pose_cost(ctx, poses, p, cost, grad, stream_);
   }
-  void limit_cost(const KernelContext& ctx, const float* q, const LimitParams& p, float* cost,
-                  float* grad_q) override {
+  void limit_cost(const KernelContext& ctx, const float* q, const LimitParams& p, float* cost, float* grad_q) override {
     cuda::limit_cost(ctx, q, p, cost, grad_q, stream_);
   }
   void backward_kinematics(const KernelContext& ctx, const Transform* poses, const float* pose_grad, float* grad_q,

@@ -26,8 +26,8 @@ constexpr int kItemThreads = kItemsPerBlock * kSphereSlots;
 
 int item_blocks(const KernelContext& ctx) { return (ctx.items() + kItemsPerBlock - 1) / kItemsPerBlock; }
 
-__global__ void __launch_bounds__(kItemThreads) fk_kernel(KernelContext ctx, const float* __restrict__ q,
-                                                          Transform* __restrict__ poses) {
+__global__ void __launch_bounds__(kItemThreads)
+    fk_kernel(KernelContext ctx, const float* __restrict__ q, Transform* __restrict__ poses) {
   __shared__ SharedArray<Transform, kItemsPerBlock * kMaxPoseSlots> frames;
   const KinematicModel& m = *ctx.model.ptr;
   const int local = threadIdx.x / kSphereSlots, s = threadIdx.x % kSphereSlots;
@@ -103,8 +103,8 @@ __global__ void __launch_bounds__(kItemThreads) self_kernel(KernelContext ctx, S
               self_collision_row(*ctx.model.ptr, p, &spheres[local * kSphereSlots], s), ctx.step);
 }
 
-__global__ void __launch_bounds__(kItemThreads) gradient_sum_kernel(KernelContext ctx, Tensor world,
-                                                                    float* __restrict__ sphere_cost) {
+__global__ void __launch_bounds__(kItemThreads)
+    gradient_sum_kernel(KernelContext ctx, Tensor world, float* __restrict__ sphere_cost) {
   __shared__ float world_cost[kItemsPerBlock * kSphereSlots];
   __shared__ float self_cost[kItemsPerBlock * kSphereSlots];
   const int local = threadIdx.x / kSphereSlots, s = threadIdx.x % kSphereSlots;
@@ -115,8 +115,8 @@ __global__ void __launch_bounds__(kItemThreads) gradient_sum_kernel(KernelContex
     const int b = item / ctx.horizon, row = (item % ctx.horizon) * S + s;
     const Row4 w = load_row(ctx.plan, world, ctx.tensors[world], b, row);
     const Row4 v = load_row(ctx.plan, Tensor::kOutVec, ctx.tensors[Tensor::kOutVec], b, row);
-    store_row(ctx.plan, Tensor::kGradOutSpheres, ctx.tensors[Tensor::kGradOutSpheres], b, row,
-              gradient_sum_row(w, v), ctx.step);
+    store_row(ctx.plan, Tensor::kGradOutSpheres, ctx.tensors[Tensor::kGradOutSpheres], b, row, gradient_sum_row(w, v),
+              ctx.step);
     world_cost[threadIdx.x] = w.w;
     self_cost[threadIdx.x] = v.w;
   }
@@ -159,9 +159,9 @@ __global__ void limit_kernel(KernelContext ctx, const float* __restrict__ q, Lim
   cost[item] = c;
 }
 
-__global__ void __launch_bounds__(kItemThreads) backward_kernel(KernelContext ctx, const Transform* __restrict__ poses,
-                                                                const float* __restrict__ pose_grad,
-                                                                float* __restrict__ grad_q, bool accumulate) {
+__global__ void __launch_bounds__(kItemThreads)
+    backward_kernel(KernelContext ctx, const Transform* __restrict__ poses, const float* __restrict__ pose_grad,
+                    float* __restrict__ grad_q, bool accumulate) {
   __shared__ SharedArray<Transform, kItemsPerBlock * kMaxPoseSlots> frames;
   __shared__ float terms[kItemsPerBlock * kSphereSlots][6];
   __shared__ uint8_t active[kItemsPerBlock * kSphereSlots];
@@ -181,8 +181,8 @@ __global__ void __launch_bounds__(kItemThreads) backward_kernel(KernelContext ct
   const bool valid = item < ctx.items();
   active[threadIdx.x] = 0;
   if (valid && s < S) {
-    const Row4 g = load_row(ctx.plan, Tensor::kGradOutSpheres, ctx.tensors[Tensor::kGradOutSpheres],
-                            item / ctx.horizon, (item % ctx.horizon) * S + s);
+    const Row4 g = load_row(ctx.plan, Tensor::kGradOutSpheres, ctx.tensors[Tensor::kGradOutSpheres], item / ctx.horizon,
+                            (item % ctx.horizon) * S + s);
     active[threadIdx.x] = bk_sphere_terms(m, &frames[local * kMaxPoseSlots], s, g, terms[threadIdx.x]) ? 1 : 0;
   }
   __syncthreads();
@@ -229,7 +229,9 @@ unsigned grid_for(int64_t threads, int block) { return static_cast<unsigned>((th
 LaunchShape item_shape(const KernelContext& ctx) {
   return {static_cast<unsigned>(item_blocks(ctx)), static_cast<unsigned>(kItemThreads)};
 }
-LaunchShape threads_shape(int64_t threads, int block) { return {grid_for(threads, block), static_cast<unsigned>(block)}; }
+LaunchShape threads_shape(int64_t threads, int block) {
+  return {grid_for(threads, block), static_cast<unsigned>(block)};
+}
 
 // The block pass (storage.h): one thread per block, one launch per batch slice whose codec of
 // `t` is block-scaled, queued behind the producer on its stream; NVFP4 first reduces the
@@ -272,7 +274,7 @@ void block_pass(const KernelContext& ctx, Tensor t, Stream stream) {
       VAPR_CUDA_CHECK(cudaGetLastError(), "slice_amax_kernel");
     }
     block_pass_kernel<<<grid_for(static_cast<int64_t>(blocks), 128), 128, 0, stream>>>(ctx.plan, t, ctx.tensors[t],
-                                                                                      ctx.batch, k, blocks, amax);
+                                                                                       ctx.batch, k, blocks, amax);
     VAPR_CUDA_CHECK(cudaGetLastError(), "block_pass_kernel");
   }
 }
@@ -327,7 +329,7 @@ LaunchShape gradient_sum(const KernelContext& ctx, Tensor world, float* sphere_c
 }
 
 LaunchShape pose_cost(const KernelContext& ctx, const Transform* poses, const PoseParams& p, float* cost, float* grad,
-               Stream stream) {
+                      Stream stream) {
   if (ctx.items() == 0) return {};
   const LaunchShape shape = threads_shape(ctx.items(), 128);
   pose_kernel<<<shape.grid, shape.block, 0, stream>>>(ctx, poses, p, cost, grad);
@@ -336,7 +338,7 @@ LaunchShape pose_cost(const KernelContext& ctx, const Transform* poses, const Po
 }
 
 LaunchShape limit_cost(const KernelContext& ctx, const float* q, const LimitParams& p, float* cost, float* grad_q,
-                Stream stream) {
+                       Stream stream) {
   if (ctx.items() == 0) return {};
   const LaunchShape shape = threads_shape(ctx.items(), 128);
   limit_kernel<<<shape.grid, shape.block, 0, stream>>>(ctx, q, p, cost, grad_q);
@@ -345,7 +347,7 @@ LaunchShape limit_cost(const KernelContext& ctx, const float* q, const LimitPara
 }
 
 LaunchShape backward_kinematics(const KernelContext& ctx, const Transform* poses, const float* pose_grad, float* grad_q,
-                         bool accumulate, Stream stream) {
+                                bool accumulate, Stream stream) {
   if (ctx.items() == 0) return {};
   const LaunchShape shape = item_shape(ctx);
   backward_kernel<<<shape.grid, shape.block, 0, stream>>>(ctx, poses, pose_grad, grad_q, accumulate);

@@ -27,11 +27,11 @@ LaunchShape swept_collision(const KernelContext& ctx, WorldView world, const Col
 LaunchShape self_collision(const KernelContext& ctx, const SelfCollisionParams& p, Stream stream);
 LaunchShape gradient_sum(const KernelContext& ctx, core::Tensor world, float* sphere_cost, Stream stream);
 LaunchShape pose_cost(const KernelContext& ctx, const Transform* poses, const PoseParams& p, float* cost, float* grad,
-               Stream stream);
+                      Stream stream);
 LaunchShape limit_cost(const KernelContext& ctx, const float* q, const LimitParams& p, float* cost, float* grad_q,
-                Stream stream);
+                       Stream stream);
 LaunchShape backward_kinematics(const KernelContext& ctx, const Transform* poses, const float* pose_grad, float* grad_q,
-                         bool accumulate, Stream stream);
+                                bool accumulate, Stream stream);
 
 /// Fake quantisation of `count` FP32 bit patterns through `format` (the store path of every
 /// fake-quant tensor), for checking the GPU against the format library.

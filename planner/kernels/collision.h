@@ -80,8 +80,8 @@ VAPR_HD inline float sphere_world_cost(const Obb* boxes, int count, const Collis
 
 /// closest_pt row of sphere s at one step (IK): gradient and cost; zero for spheres left out of
 /// world collision (the fixed base).
-VAPR_HD inline Row4 world_collision_row(const KinematicModel& m, const Obb* boxes, int count,
-                                        const CollisionParams& p, int s, Row4 sphere) {
+VAPR_HD inline Row4 world_collision_row(const KinematicModel& m, const Obb* boxes, int count, const CollisionParams& p,
+                                        int s, Row4 sphere) {
   if (!((m.world_spheres >> s) & 1u)) return {};
   Vec3 g;
   const float cost = sphere_world_cost(boxes, count, p, {sphere.x, sphere.y, sphere.z}, sphere.w, &g);
@@ -90,9 +90,8 @@ VAPR_HD inline Row4 world_collision_row(const KinematicModel& m, const Obb* boxe
 
 /// closest_pt_swept row of sphere s at step h of `horizon`: prev/next are the sphere at h-1 and
 /// h+1 (ignored at the ends).
-VAPR_HD inline Row4 swept_collision_row(const KinematicModel& m, const Obb* boxes, int count,
-                                        const CollisionParams& p, int s, int h, int horizon, Row4 prev, Row4 cur,
-                                        Row4 next) {
+VAPR_HD inline Row4 swept_collision_row(const KinematicModel& m, const Obb* boxes, int count, const CollisionParams& p,
+                                        int s, int h, int horizon, Row4 prev, Row4 cur, Row4 next) {
   if (!((m.world_spheres >> s) & 1u)) return {};
   const Vec3 c{cur.x, cur.y, cur.z};
   const int k_steps = p.sweep_steps > 0 ? p.sweep_steps : 1;

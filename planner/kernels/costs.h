@@ -20,8 +20,8 @@ VAPR_HD inline float pose_cost(const PoseParams& p, const Transform& ee, float* 
   float mm[9];
   for (int i = 0; i < 3; ++i)
     for (int k = 0; k < 3; ++k)
-      mm[3 * i + k] = ee.r[3 * i] * p.goal.r[3 * k] + ee.r[3 * i + 1] * p.goal.r[3 * k + 1] +
-                      ee.r[3 * i + 2] * p.goal.r[3 * k + 2];
+      mm[3 * i + k] =
+          ee.r[3 * i] * p.goal.r[3 * k] + ee.r[3 * i + 1] * p.goal.r[3 * k + 1] + ee.r[3 * i + 2] * p.goal.r[3 * k + 2];
   trace = mm[0] + mm[4] + mm[8];
   grad[0] = 2.f * p.pos_weight * e.x;
   grad[1] = 2.f * p.pos_weight * e.y;

@@ -22,17 +22,17 @@ inline constexpr int kMaxPoseSlots = kMaxDof + 1;
 
 struct KinematicModel {
   int dof = 0;
-  int parent[kMaxDof] = {};           ///< parent actuated joint, -1 for the base
-  Transform fixed[kMaxDof] = {};      ///< parent joint frame (or base) -> this joint, before rotation
-  Vec3 axis[kMaxDof] = {};            ///< unit rotation axis in the joint frame
-  uint32_t descendants[kMaxDof] = {}; ///< bit k: joint k is joint j itself or below it
+  int parent[kMaxDof] = {};                        ///< parent actuated joint, -1 for the base
+  Transform fixed[kMaxDof] = {};                   ///< parent joint frame (or base) -> this joint, before rotation
+  Vec3 axis[kMaxDof] = {};                         ///< unit rotation axis in the joint frame
+  uint32_t descendants[kMaxDof] = {};              ///< bit k: joint k is joint j itself or below it
   float lower[kMaxDof] = {}, upper[kMaxDof] = {};  ///< position limits (rad)
 
-  int ee_parent = -1;                 ///< joint the end-effector frame hangs on
-  Transform ee_offset;                ///< that joint's frame -> end effector
+  int ee_parent = -1;   ///< joint the end-effector frame hangs on
+  Transform ee_offset;  ///< that joint's frame -> end effector
 
   int spheres = 0;
-  int sphere_anchor[kMaxSpheres] = {};  ///< joint the sphere moves with, -1 for the base
+  int sphere_anchor[kMaxSpheres] = {};      ///< joint the sphere moves with, -1 for the base
   float sphere_local[kMaxSpheres][4] = {};  ///< centre in the anchor frame (m), radius (m)
   uint64_t self_pairs[kMaxSpheres] = {};    ///< bit j: pair (i, j) is checked for self-collision
   uint64_t world_spheres = 0;               ///< bit i: sphere i is checked against the world
@@ -54,10 +54,10 @@ struct WorldView {
 /// x^2 / (2 activation) up to x = activation, then x - activation / 2 (C1), summed over boxes,
 /// times weight.
 struct CollisionParams {
-  float buffer = 0.f;       ///< added to every radius (m); may be negative
-  float activation = 0.02f; ///< eta (m), > 0
+  float buffer = 0.f;        ///< added to every radius (m); may be negative
+  float activation = 0.02f;  ///< eta (m), > 0
   float weight = 1.f;
-  int sweep_steps = 4;      ///< swept form: samples per segment between consecutive steps
+  int sweep_steps = 4;  ///< swept form: samples per segment between consecutive steps
 };
 
 /// Self-collision: pair penetration d = r_i + r_j + buffer - |c_i - c_j|, cost weight * d for

@@ -54,8 +54,8 @@ enum class RandomStream : uint32_t {
 
 /// One 32-bit word of stream `stream`, for element `index` at step `step`, under `seed`.
 VAPR_HD inline uint32_t random_word(uint64_t seed, RandomStream stream, uint32_t index, uint32_t step) {
-  const Philox4 out = philox4x32_10({{index, step, 0u, static_cast<uint32_t>(stream)}},
-                                    static_cast<uint32_t>(seed), static_cast<uint32_t>(seed >> 32));
+  const Philox4 out = philox4x32_10({{index, step, 0u, static_cast<uint32_t>(stream)}}, static_cast<uint32_t>(seed),
+                                    static_cast<uint32_t>(seed >> 32));
   return out.v[0];
 }
 

@@ -86,11 +86,11 @@ inline constexpr int kTensors = static_cast<int>(core::kTensorCount);
 /// by make_precision_plan(); kernels take it by value.
 struct PrecisionPlan {
   int slice_count = 1;
-  int batch_per_slice = 1;                        ///< batch indices b per slice (last one may be short)
-  uint64_t seed = 0;                              ///< key of the stochastic-rounding stream
-  int rows_per_batch[kTensors] = {};              ///< rows per batch index (H * S)
-  uint64_t bytes[kTensors] = {};                  ///< total bytes of each tensor
-  uint64_t offset[kMaxSlices][kTensors] = {};     ///< byte offset of each slice's first row
+  int batch_per_slice = 1;                     ///< batch indices b per slice (last one may be short)
+  uint64_t seed = 0;                           ///< key of the stochastic-rounding stream
+  int rows_per_batch[kTensors] = {};           ///< rows per batch index (H * S)
+  uint64_t bytes[kTensors] = {};               ///< total bytes of each tensor
+  uint64_t offset[kMaxSlices][kTensors] = {};  ///< byte offset of each slice's first row
   TensorCodec codec[kMaxSlices][kTensors] = {};
 
   VAPR_HD int slice_of(int b) const {
@@ -158,7 +158,7 @@ VAPR_HD VAPR_FORCEINLINE void unpack_fp8x2(uint32_t pair, Storage storage, float
 
 /// Address of row `row` of batch index `b` of tensor `t`, and its codec.
 VAPR_HD VAPR_FORCEINLINE char* row_address(const PrecisionPlan& plan, core::Tensor t, void* base, int b, int row,
-                                            TensorCodec* codec) {
+                                           TensorCodec* codec) {
   const int ti = static_cast<int>(t);
   const int k = plan.slice_of(b);
   *codec = plan.codec[k][ti];
@@ -179,8 +179,8 @@ VAPR_HD inline void store_row(const PrecisionPlan& plan, core::Tensor t, void* b
           const uint32_t index =
               static_cast<uint32_t>((static_cast<uint64_t>(b) * plan.rows_per_batch[static_cast<int>(t)] + row) * 4u);
           for (int lane = 0; lane < 4; ++lane)
-            r[lane] = random_word(plan.seed + static_cast<uint64_t>(t), RandomStream::kStochasticRounding,
-                                  index + lane, step);
+            r[lane] = random_word(plan.seed + static_cast<uint64_t>(t), RandomStream::kStochasticRounding, index + lane,
+                                  step);
         }
         v.x = fake_quantize(v.x, codec.format, r[0]);
         v.y = fake_quantize(v.y, codec.format, r[1]);

@@ -11,7 +11,7 @@
 namespace vapr::planner::motion {
 
 struct LbfgsOptions {
-  int history = 8;        ///< m, 1..kMaxHistory
+  int history = 8;  ///< m, 1..kMaxHistory
   LineSearch line_search;
 };
 

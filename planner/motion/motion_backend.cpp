@@ -64,9 +64,12 @@ std::vector<TensorUse> tensor_uses(std::string_view kernel, core::Tensor world) 
   using core::Access;
   using T = core::Tensor;
   if (kernel == core::kernel_name(core::Kernel::kForwardKinematics)) return {{T::kOutSpheres, Access::kWrite}};
-  if (kernel == core::kernel_name(core::Kernel::kWorldCollision)) return {{T::kOutSpheres, Access::kRead}, {T::kClosestPt, Access::kWrite}};
-  if (kernel == core::kernel_name(core::Kernel::kSweptCollision)) return {{T::kOutSpheres, Access::kRead}, {T::kClosestPtSwept, Access::kWrite}};
-  if (kernel == core::kernel_name(core::Kernel::kSelfCollision)) return {{T::kOutSpheres, Access::kRead}, {T::kOutVec, Access::kWrite}};
+  if (kernel == core::kernel_name(core::Kernel::kWorldCollision))
+    return {{T::kOutSpheres, Access::kRead}, {T::kClosestPt, Access::kWrite}};
+  if (kernel == core::kernel_name(core::Kernel::kSweptCollision))
+    return {{T::kOutSpheres, Access::kRead}, {T::kClosestPtSwept, Access::kWrite}};
+  if (kernel == core::kernel_name(core::Kernel::kSelfCollision))
+    return {{T::kOutSpheres, Access::kRead}, {T::kOutVec, Access::kWrite}};
   if (kernel == core::kernel_name(core::Kernel::kGradientSum))
     return {{world, Access::kRead}, {T::kOutVec, Access::kRead}, {T::kGradOutSpheres, Access::kWrite}};
   if (kernel == core::kernel_name(core::Kernel::kBackwardKinematics)) return {{T::kGradOutSpheres, Access::kRead}};
@@ -113,9 +116,9 @@ core::KernelInvocation Profiler::describe(const char* kernel, const KernelCall& 
   }
   for (const TensorUse& use : tensor_uses(name, call.world)) {
     const int t = static_cast<int>(use.tensor);
-    const uint64_t rows_per_b =
-        plan.rows_per_batch[t] > 0 ? static_cast<uint64_t>(plan.rows_per_batch[t])
-                                   : static_cast<uint64_t>(ctx.horizon) * static_cast<uint64_t>(ctx.model.spheres);
+    const uint64_t rows_per_b = plan.rows_per_batch[t] > 0
+                                    ? static_cast<uint64_t>(plan.rows_per_batch[t])
+                                    : static_cast<uint64_t>(ctx.horizon) * static_cast<uint64_t>(ctx.model.spheres);
     core::TensorAccess a;
     a.tensor = use.tensor;
     a.access = use.access;
@@ -214,14 +217,14 @@ class CpuMotionBackend final : public planner::cpu::HostMemory<MotionBackend> {
     KernelScope t(profiler_, core::kernel_name(core::Kernel::kPoseCost), KernelCall::cost(ctx));
     planner::cpu::pose_cost(ctx, poses, p, cost, grad);
   }
-  void limit_cost(const KernelContext& ctx, const float* q, const LimitParams& p, float* cost,
-                  float* grad_q) override {
+  void limit_cost(const KernelContext& ctx, const float* q, const LimitParams& p, float* cost, float* grad_q) override {
     KernelScope t(profiler_, core::kernel_name(core::Kernel::kLimitCost), KernelCall::cost(ctx));
     planner::cpu::limit_cost(ctx, q, p, cost, grad_q);
   }
   void backward_kinematics(const KernelContext& ctx, const Transform* poses, const float* pose_grad, float* grad_q,
                            bool accumulate) override {
-    KernelScope t(profiler_, core::kernel_name(core::Kernel::kBackwardKinematics), KernelCall::cost(ctx, core::Tensor::kClosestPt, pose_grad != nullptr, accumulate));
+    KernelScope t(profiler_, core::kernel_name(core::Kernel::kBackwardKinematics),
+                  KernelCall::cost(ctx, core::Tensor::kClosestPt, pose_grad != nullptr, accumulate));
     planner::cpu::backward_kinematics(ctx, poses, pose_grad, grad_q, accumulate);
   }
 

@@ -39,9 +39,9 @@ using Profile = std::map<std::string, PhaseStat>;
 struct KernelCall {
   const KernelContext* ctx = nullptr;
   core::Tensor world = core::Tensor::kClosestPt;  ///< gradient_sum: the collision tensor it reads
-  bool pose_grad = false;                          ///< backward_kinematics: reads a pose gradient
-  bool accumulate = false;                         ///< backward_kinematics: adds into grad_q
-  LaunchShape shape;                               ///< the CUDA backend sets it after the launch
+  bool pose_grad = false;                         ///< backward_kinematics: reads a pose gradient
+  bool accumulate = false;                        ///< backward_kinematics: adds into grad_q
+  LaunchShape shape;                              ///< the CUDA backend sets it after the launch
 
   /// A cost kernel's call on `ctx`.
   static KernelCall cost(const KernelContext& ctx, core::Tensor world = core::Tensor::kClosestPt,

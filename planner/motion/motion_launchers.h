@@ -31,15 +31,16 @@ void line_search_select(const LbfgsView& v, const LineSearch& ls, const Candidat
 
 namespace cuda {
 using Stream = CUstream_st*;
-inline constexpr int kLanes = 32;          ///< workers per seed: one warp
+inline constexpr int kLanes = 32;  ///< workers per seed: one warp
 inline constexpr int kWarpsPerBlock = 4;
 LaunchShape lbfgs_direction(const LbfgsView& v, const LineSearch& ls, Stream stream);
 LaunchShape lbfgs_candidates(const LbfgsView& v, const LineSearch& ls, float* q, Stream stream);
-LaunchShape smoothness(const SmoothnessParams& sp, int candidates, const float* q, float* grad, float* cost, Stream stream);
+LaunchShape smoothness(const SmoothnessParams& sp, int candidates, const float* q, float* grad, float* cost,
+                       Stream stream);
 LaunchShape candidate_reduce(const LbfgsView& v, const LineSearch& ls, const CandidateView& cv, const ReduceInputs& in,
-                      Stream stream);
+                             Stream stream);
 LaunchShape line_search_select(const LbfgsView& v, const LineSearch& ls, const CandidateView& cv, bool first,
-                        Stream stream);
+                               Stream stream);
 }  // namespace cuda
 
 }  // namespace vapr::planner::motion

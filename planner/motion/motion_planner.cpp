@@ -207,9 +207,9 @@ std::vector<std::vector<float>> MotionPlanner::solve_ik(const Transform& goal, c
   p.pose.rot_weight = options_.rot_weight;
   p.limits.margin = options_.limit_margin;
   p.limits.weight = options_.limit_weight;
-  impl_->ik_ws.set_shape(B * L, 1,
-                         plan_for(impl_->plans, options_.precision, options_.storage, B * L, 1, robot_.spheres(),
-                                  options_.seed));
+  impl_->ik_ws.set_shape(
+      B * L, 1,
+      plan_for(impl_->plans, options_.precision, options_.storage, B * L, 1, robot_.spheres(), options_.seed));
   IkObjective objective(impl_->ik_ws, p);
   impl_->ik_solver.reset(B, x0);
   impl_->ik_solver.run(objective, options_.ik_iterations);
@@ -226,8 +226,9 @@ std::vector<std::vector<float>> MotionPlanner::solve_ik(const Transform& goal, c
   }();
   for (int first = 0; first < B; first += kCheckChunk) {
     const int n = std::min(kCheckChunk, B - first);
-    ws.set_shape(n, 1, plan_for(impl_->check_plans, core::PrecisionConfig{}, StorageMode::kFakeQuant, n, 1,
-                                robot_.spheres(), 0));
+    ws.set_shape(
+        n, 1,
+        plan_for(impl_->check_plans, core::PrecisionConfig{}, StorageMode::kFakeQuant, n, 1, robot_.spheres(), 0));
     ws.upload_q(std::vector<float>(x.begin() + static_cast<size_t>(first) * dof,
                                    x.begin() + static_cast<size_t>(first + n) * dof));
     backend_.forward_kinematics(ws.context(), ws.q(), ws.poses());
@@ -241,7 +242,8 @@ std::vector<std::vector<float>> MotionPlanner::solve_ik(const Transform& goal, c
         for (int c = 0; c < 3; ++c) tr += rg[3 * r + c] * ee.r[3 * r + c];
       const double angle = std::acos(std::clamp((tr - 1) / 2, -1.0, 1.0));
       const double position_error = std::sqrt(e2);
-      const bool pose_ok = position_error <= 0.8 * options_.position_tolerance && angle <= 0.8 * options_.rotation_tolerance;
+      const bool pose_ok =
+          position_error <= 0.8 * options_.position_tolerance && angle <= 0.8 * options_.rotation_tolerance;
       IkDiagnosis& d = *diagnosis;
       ++d.candidates;
       d.free += free[b] ? 1 : 0;
@@ -283,7 +285,8 @@ std::vector<float> MotionPlanner::interpolate(const std::vector<float>& traj, in
     for (int k = 1; k <= pieces; ++k) {
       const double t = static_cast<double>(k) / pieces;
       for (int j = 0; j < dof; ++j)
-        out.push_back(static_cast<float>(traj[h * dof + j] + t * (double(traj[(h + 1) * dof + j]) - traj[h * dof + j])));
+        out.push_back(
+            static_cast<float>(traj[h * dof + j] + t * (double(traj[(h + 1) * dof + j]) - traj[h * dof + j])));
     }
   }
   return out;
@@ -326,9 +329,9 @@ std::vector<float> MotionPlanner::optimise_trajectories(const std::vector<float>
   sp.w_vel = options_.w_vel;
   sp.w_acc = options_.w_acc;
   sp.w_jerk = options_.w_jerk;
-  impl_->to_ws.set_shape(count * L, H,
-                         plan_for(impl_->plans, options_.precision, options_.storage, count * L, H, robot_.spheres(),
-                                  options_.seed));
+  impl_->to_ws.set_shape(
+      count * L, H,
+      plan_for(impl_->plans, options_.precision, options_.storage, count * L, H, robot_.spheres(), options_.seed));
   std::vector<float> mask(static_cast<size_t>(H) * dof, 1.f);
   for (int j = 0; j < dof; ++j) mask[j] = mask[(H - 1) * dof + j] = 0.f;
   TrajectoryObjective objective(backend_, impl_->to_ws, p, sp, impl_->to_extra);
@@ -381,7 +384,8 @@ std::vector<std::vector<float>> MotionPlanner::graph_path(const std::vector<floa
     for (int k = 1; k < pieces; ++k) {
       const double t = static_cast<double>(k) / pieces;
       for (int j = 0; j < dof; ++j)
-        configs.push_back(static_cast<float>(nodes[a * dof + j] + t * (double(nodes[b * dof + j]) - nodes[a * dof + j])));
+        configs.push_back(
+            static_cast<float>(nodes[a * dof + j] + t * (double(nodes[b * dof + j]) - nodes[a * dof + j])));
     }
     ranges.push_back({from, configs.size() / dof});
   }
@@ -419,7 +423,8 @@ std::vector<std::vector<float>> MotionPlanner::graph_path(const std::vector<floa
       }
   }
   std::vector<std::vector<float>> path;
-  for (int a = reached; a >= 0; a = prev[a]) path.push_back(std::vector<float>(nodes.begin() + a * dof, nodes.begin() + (a + 1) * dof));
+  for (int a = reached; a >= 0; a = prev[a])
+    path.push_back(std::vector<float>(nodes.begin() + a * dof, nodes.begin() + (a + 1) * dof));
   std::reverse(path.begin(), path.end());
   return path;
 }
@@ -442,7 +447,8 @@ std::vector<float> resample(const std::vector<std::vector<float>>& path, int H, 
     while (i + 1 < cum.size() && cum[i] < s) ++i;
     const double seg = cum[i] - cum[i - 1];
     const double t = seg > 0 ? std::clamp((s - cum[i - 1]) / seg, 0.0, 1.0) : 1.0;
-    for (int j = 0; j < dof; ++j) out.push_back(static_cast<float>(path[i - 1][j] + t * (double(path[i][j]) - path[i - 1][j])));
+    for (int j = 0; j < dof; ++j)
+      out.push_back(static_cast<float>(path[i - 1][j] + t * (double(path[i][j]) - path[i - 1][j])));
   }
   return out;
 }
@@ -461,7 +467,8 @@ PlanResult MotionPlanner::plan(const MbmProblem& problem) {
   impl_->to_ws.set_world(boxes);
   impl_->check_ws.set_world(boxes);
   if (problem.start.size() != static_cast<size_t>(dof))
-    throw ConfigError(fmt::format("problem {}: start has {} joints, the robot {}", problem.id(), problem.start.size(), dof));
+    throw ConfigError(
+        fmt::format("problem {}: start has {} joints, the robot {}", problem.id(), problem.start.size(), dof));
   const std::vector<float> start(problem.start.begin(), problem.start.end());
   const Transform goal = goal_transform(problem);
   const std::vector<float> retract(robot_.retract.begin(), robot_.retract.end());
@@ -523,9 +530,9 @@ PlanResult MotionPlanner::plan(const MbmProblem& problem) {
     std::vector<std::string> kinds;
     for (int b = 0; b < T; ++b) {
       const int kind = b % 2, g = (b / 2) % K;
-      const std::vector<std::vector<float>> path =
-          kind == 0 ? std::vector<std::vector<float>>{start, goals[g]}
-                    : std::vector<std::vector<float>>{start, retract, goals[g]};
+      const std::vector<std::vector<float>> path = kind == 0
+                                                       ? std::vector<std::vector<float>>{start, goals[g]}
+                                                       : std::vector<std::vector<float>>{start, retract, goals[g]};
       std::vector<float> t = resample(path, H, dof);
       if (b >= 2 * K) {
         for (int j = 0; j < dof; ++j) {

@@ -39,12 +39,12 @@ struct PlannerOptions {
   int to_iterations = 100;
   int max_attempts = 4;
   int horizon = 32;
-  int ik_solutions_for_to = 4;   ///< distinct IK goals the TO seeds are spread over
-  uint64_t seed = 1;             ///< key of the random streams (seeds of every attempt)
+  int ik_solutions_for_to = 4;  ///< distinct IK goals the TO seeds are spread over
+  uint64_t seed = 1;            ///< key of the random streams (seeds of every attempt)
   // Costs.
-  float opt_buffer = 0.01f;      ///< sphere buffer in the optimisers (m), a margin over check_buffer
-  float check_buffer = 0.0f;     ///< sphere buffer of the feasibility checks (m)
-  float activation = 0.02f;       ///< trajectory optimisation's collision activation distance (m)
+  float opt_buffer = 0.01f;                         ///< sphere buffer in the optimisers (m), a margin over check_buffer
+  float check_buffer = 0.0f;                        ///< sphere buffer of the feasibility checks (m)
+  float activation = 0.02f;                         ///< trajectory optimisation's collision activation distance (m)
   float ik_buffer = 0.002f, ik_activation = 0.01f;  ///< IK's: goals often sit close to obstacles
   float ik_collision_weight = 50.f, to_collision_weight = 50.f;
   float self_weight = 50.f;
@@ -61,13 +61,13 @@ struct PlannerOptions {
   bool geometric = true;
   int graph_samples = 400;
   int graph_neighbours = 8;
-  double edge_step = 0.05;           ///< rad between checked configurations on a graph edge
+  double edge_step = 0.05;  ///< rad between checked configurations on a graph edge
   // Precision.
   core::PrecisionConfig precision;
   StorageMode storage = StorageMode::kFakeQuant;
-  bool check_precision = true;       ///< apply the precision to the feasibility checks too (false: FP32 checks)
-  bool kernel_timing = true;         ///< events around every kernel call (off: phases only)
-  bool grasp_rule = true;            ///< leave the grasp target out of the planning world
+  bool check_precision = true;  ///< apply the precision to the feasibility checks too (false: FP32 checks)
+  bool kernel_timing = true;    ///< events around every kernel call (off: phases only)
+  bool grasp_rule = true;       ///< leave the grasp target out of the planning world
   GraspRule grasp;
 
   PlannerOptions();
@@ -77,27 +77,27 @@ struct PlannerOptions {
 /// problem (no candidate reaches the pose) from an acceptance problem (candidates reach it but
 /// collide or leave the limits).
 struct IkDiagnosis {
-  int candidates = 0;          ///< seeds optimised
-  int free = 0;                ///< passed the FP32 collision and limit check
-  int pose_ok = 0;             ///< within 0.8 x the pose tolerances (collision not considered)
-  int accepted = 0;            ///< both
+  int candidates = 0;  ///< seeds optimised
+  int free = 0;        ///< passed the FP32 collision and limit check
+  int pose_ok = 0;     ///< within 0.8 x the pose tolerances (collision not considered)
+  int accepted = 0;    ///< both
   double best_position_error = std::numeric_limits<double>::infinity();       ///< m, any candidate
   double best_rotation_error = std::numeric_limits<double>::infinity();       ///< rad, same candidate
   double best_free_position_error = std::numeric_limits<double>::infinity();  ///< m, free candidates only
 };
 
 struct PlanResult {
-  bool success = false;              ///< the planner's own checks passed
+  bool success = false;  ///< the planner's own checks passed
   int attempts = 0;
-  std::string seed_kind;             ///< "straight", "retract", "graph" or "" (none)
+  std::string seed_kind;                        ///< "straight", "retract", "graph" or "" (none)
   std::vector<std::vector<double>> trajectory;  ///< H waypoints (rad)
-  double dt = 0;                     ///< s per step
-  double motion_time = 0;            ///< (H - 1) dt
-  double path_length = 0;            ///< sum over steps of |q_{h+1} - q_h| (rad)
-  double planning_ms = 0;            ///< wall time of plan(), host clock, synchronised
-  int ik_solutions = 0;              ///< IK seeds accepted in the last attempt
-  IkDiagnosis ik;                    ///< over all attempts
-  Profile profile;                   ///< per phase: time, kernel times and call counts
+  double dt = 0;                                ///< s per step
+  double motion_time = 0;                       ///< (H - 1) dt
+  double path_length = 0;                       ///< sum over steps of |q_{h+1} - q_h| (rad)
+  double planning_ms = 0;                       ///< wall time of plan(), host clock, synchronised
+  int ik_solutions = 0;                         ///< IK seeds accepted in the last attempt
+  IkDiagnosis ik;                               ///< over all attempts
+  Profile profile;                              ///< per phase: time, kernel times and call counts
 };
 
 class MotionPlanner {

@@ -100,18 +100,18 @@ void write_env_trace(const BenchOptions& o, const BenchRun& run, const std::stri
   const std::string storage = storage_token(run);
   const std::string gpu = device.rfind("cuda:", 0) == 0 ? device.substr(5) : device;
   nlohmann::json source = {{"gpu", gpu},
-                                 {"backend", o.backend},
-                                 {"env", env},
-                                 {"seeds", run.seeds},
-                                 {"ik_seeds", std::to_string(po.ik_seeds)},
-                                 {"to_seeds", std::to_string(po.to_seeds)},
-                                 {"storage", storage},
-                                 {"checks", po.check_precision ? "quantized" : "fp32"},
-                                 {"problems", std::to_string(problems)},
-                                 {"dataset", o.dataset.filename().string()},
-                                 {"command", o.command},
-                                 {"git_revision", git_revision()},
-                                 {"date", utc_timestamp()}};
+                           {"backend", o.backend},
+                           {"env", env},
+                           {"seeds", run.seeds},
+                           {"ik_seeds", std::to_string(po.ik_seeds)},
+                           {"to_seeds", std::to_string(po.to_seeds)},
+                           {"storage", storage},
+                           {"checks", po.check_precision ? "quantized" : "fp32"},
+                           {"problems", std::to_string(problems)},
+                           {"dataset", o.dataset.filename().string()},
+                           {"command", o.command},
+                           {"git_revision", git_revision()},
+                           {"date", utc_timestamp()}};
   // The SMs the run had (a CUDA MPS slice reports its own count) and the MPS share, if any:
   // the model's SM-restricted validation reads them.
   if (sms > 0) source["sms"] = std::to_string(sms);
@@ -150,7 +150,8 @@ std::vector<std::string> select_environments(const std::vector<MbmProblem>& all,
   std::vector<std::string> chosen = envs.empty() ? sets : envs;
   for (const std::string& e : chosen)
     if (std::find(sets.begin(), sets.end(), e) == sets.end())
-      throw ConfigError(fmt::format("{}: no environment \"{}\" (sets: {})", dataset.string(), e, fmt::join(sets, ", ")));
+      throw ConfigError(
+          fmt::format("{}: no environment \"{}\" (sets: {})", dataset.string(), e, fmt::join(sets, ", ")));
   return chosen;
 }
 
@@ -238,8 +239,9 @@ BenchReport run_plan_bench(const BenchOptions& o) {
   if (o.shard_count < 1 || o.shard_index < 0 || o.shard_index >= o.shard_count)
     throw ConfigError(fmt::format("plan-bench: shard {} of {} does not exist", o.shard_index, o.shard_count));
   if (o.shard_count > 1 && !o.trace_dir.empty())
-    throw ConfigError("plan-bench: --trace-dir captures one trace per run and environment in one process; run it "
-                      "without MPI ranks");
+    throw ConfigError(
+        "plan-bench: --trace-dir captures one trace per run and environment in one process; run it "
+        "without MPI ranks");
   // The position of a problem in the benchmark's order decides which shard plans it.
   auto in_shard = [&](size_t position) {
     return position % static_cast<size_t>(o.shard_count) == static_cast<size_t>(o.shard_index);
@@ -285,7 +287,8 @@ BenchReport run_plan_bench(const BenchOptions& o) {
       std::vector<core::KernelInvocation> captured;
       int captured_problems = 0;
       std::unique_ptr<TensorDump> dump;
-      if (!o.dump_dir.empty() && storage_token(run) == "fp32") dump = std::make_unique<TensorDump>(*backend, o.dump_values);
+      if (!o.dump_dir.empty() && storage_token(run) == "fp32")
+        dump = std::make_unique<TensorDump>(*backend, o.dump_values);
       const std::vector<const MbmProblem*> problems = environment_problems(all, env, o.problems);
       // One-time warm-up (first launches, plan caches, allocator): timed and reported apart.
       // A shard warms up on its own first problem of the environment.
@@ -303,8 +306,8 @@ BenchReport run_plan_bench(const BenchOptions& o) {
           continue;
         }
         if (dump && captured_problems == 0)
-          backend->profiler().set_tensor_sampler(
-              [&dump](const core::KernelInvocation& k, const KernelContext& ctx, core::Tensor t) { dump->sample(k, ctx, t); });
+          backend->profiler().set_tensor_sampler([&dump](const core::KernelInvocation& k, const KernelContext& ctx,
+                                                         core::Tensor t) { dump->sample(k, ctx, t); });
         PlanResult res;
         ProblemRecord r = plan_and_validate(planner, validator, *p, o.sphere_buffer, &res, o.skip_marked);
         backend->profiler().set_tensor_sampler(nullptr);
@@ -334,7 +337,8 @@ BenchReport run_plan_bench(const BenchOptions& o) {
         if (captured_problems > 0)
           write_env_trace(o, run, env, po, report.device, backend->multiprocessors(), captured_problems,
                           std::move(captured));
-        if (dump && dump->segments() > 0) dump->write(o.dump_dir / fmt::format("{}_{}_fp32", env, run.seeds), report.device);
+        if (dump && dump->segments() > 0)
+          dump->write(o.dump_dir / fmt::format("{}_{}_fp32", env, run.seeds), report.device);
       }
     }
     report.profiles.push_back({label, run_profile});
@@ -356,7 +360,8 @@ BenchReport merge_bench_shards(std::vector<BenchReport> shards, const BenchOptio
         shard.positions.size() != shard.records.size())
       throw vapr::Error("plan-bench: the ranks' reports do not fit together (environments, runs or records)");
     out.not_run += shard.not_run;
-    for (size_t i = 0; i < shard.records.size(); ++i) records.emplace_back(shard.positions[i], std::move(shard.records[i]));
+    for (size_t i = 0; i < shard.records.size(); ++i)
+      records.emplace_back(shard.positions[i], std::move(shard.records[i]));
   }
   std::sort(records.begin(), records.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   for (size_t i = 0; i < records.size(); ++i) {
@@ -393,20 +398,31 @@ double from_bits(const nlohmann::json& j) { return std::bit_cast<double>(j.get<u
 
 std::string encode_bench_shard(const BenchReport& report) {
   using nlohmann::json;
-  json j{{"backend", report.backend}, {"device", report.device}, {"not_run", report.not_run}, {"envs", report.envs},
-         {"positions", report.positions}, {"records", json::array()}, {"warm_up", json::array()},
-         {"profiles", json::array()}};
+  json j{{"backend", report.backend}, {"device", report.device},       {"not_run", report.not_run},
+         {"envs", report.envs},       {"positions", report.positions}, {"records", json::array()},
+         {"warm_up", json::array()},  {"profiles", json::array()}};
   for (const ProblemRecord& r : report.records)
     j["records"].push_back(
-        {{"run", r.run}, {"set", r.set}, {"index", r.index}, {"skipped", r.skipped}, {"planned", r.planned},
-         {"success", r.success}, {"success_no_rule", r.success_no_rule}, {"reason", r.reason},
-         {"reason_no_rule", r.reason_no_rule}, {"attempts", r.attempts}, {"ik_seeds", r.ik_seeds},
-         {"to_seeds", r.to_seeds}, {"seed_kind", r.seed_kind},
+        {{"run", r.run},
+         {"set", r.set},
+         {"index", r.index},
+         {"skipped", r.skipped},
+         {"planned", r.planned},
+         {"success", r.success},
+         {"success_no_rule", r.success_no_rule},
+         {"reason", r.reason},
+         {"reason_no_rule", r.reason_no_rule},
+         {"attempts", r.attempts},
+         {"ik_seeds", r.ik_seeds},
+         {"to_seeds", r.to_seeds},
+         {"seed_kind", r.seed_kind},
          {"times", {bits_of(r.planning_ms), bits_of(r.ik_ms), bits_of(r.geometric_ms), bits_of(r.trajopt_ms)}},
-         {"path", {bits_of(r.path_length), bits_of(r.motion_time), bits_of(r.position_error), bits_of(r.rotation_error)}},
+         {"path",
+          {bits_of(r.path_length), bits_of(r.motion_time), bits_of(r.position_error), bits_of(r.rotation_error)}},
          {"ik", {r.ik.candidates, r.ik.free, r.ik.pose_ok, r.ik.accepted}},
-         {"ik_errors", {bits_of(r.ik.best_position_error), bits_of(r.ik.best_rotation_error),
-                        bits_of(r.ik.best_free_position_error)}}});
+         {"ik_errors",
+          {bits_of(r.ik.best_position_error), bits_of(r.ik.best_rotation_error),
+           bits_of(r.ik.best_free_position_error)}}});
   for (const auto& [k, ms] : report.warm_up_ms) j["warm_up"].push_back({k, bits_of(ms)});
   for (const auto& [run, prof] : report.profiles) {
     json phases = json::array();
@@ -473,7 +489,8 @@ BenchReport decode_bench_shard(const std::string& text) {
         PhaseStat& st = prof[ph.at(0).get<std::string>()];
         st.count = ph.at(1).get<long>();
         st.ms = from_bits(ph.at(2));
-        for (const json& k : ph.at(3)) st.kernels[k.at(0).get<std::string>()] = {k.at(1).get<long>(), from_bits(k.at(2))};
+        for (const json& k : ph.at(3))
+          st.kernels[k.at(0).get<std::string>()] = {k.at(1).get<long>(), from_bits(k.at(2))};
       }
       report.profiles.push_back({pr.at(0).get<std::string>(), prof});
     }
@@ -487,8 +504,7 @@ std::string bench_markdown(const BenchReport& report, const BenchOptions& o) {
   std::ostringstream md;
   md << fmt::format("# plan-bench: {} ({}), sphere buffer {} m, dataset {}\n\n", report.device, report.backend,
                     o.sphere_buffer, o.dataset.filename().string());
-  if (report.ranks > 1)
-    md << fmt::format("Planned by {} MPI ranks, problems dealt out in turn.\n\n", report.ranks);
+  if (report.ranks > 1) md << fmt::format("Planned by {} MPI ranks, problems dealt out in turn.\n\n", report.ranks);
   if (report.not_run > 0)
     md << fmt::format("**Time limit reached: {} problems not run (not counted below).**\n\n", report.not_run);
   md << "Success: validator with the grasp-target rule (rule) and without it (all obstacles). Planning time "
@@ -499,15 +515,17 @@ std::string bench_markdown(const BenchReport& report, const BenchOptions& o) {
   md << "| run | env | n | skip | success (rule) | success (no rule) | t50 | t75 | t98 | attempts 50/75/mean | "
         "path (rad) | motion (s) |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const BenchSummary& s : report.summaries)
-    md << fmt::format("| {} | {} | {} | {} | {:.1f}% | {:.1f}% | {:.1f} | {:.1f} | {:.1f} | {:.0f}/{:.0f}/{:.2f} | {:.2f} | {:.2f} |\n",
-                      s.run, s.set, s.problems, s.skipped, s.problems ? 100.0 * s.success / s.problems : 0.0,
-                      s.problems ? 100.0 * s.success_no_rule / s.problems : 0.0, s.time_median, s.time_p75,
-                      s.time_p98, s.attempts_median, s.attempts_p75, s.attempts_mean, s.path_length_mean,
-                      s.motion_time_mean);
+    md << fmt::format(
+        "| {} | {} | {} | {} | {:.1f}% | {:.1f}% | {:.1f} | {:.1f} | {:.1f} | {:.0f}/{:.0f}/{:.2f} | {:.2f} | {:.2f} "
+        "|\n",
+        s.run, s.set, s.problems, s.skipped, s.problems ? 100.0 * s.success / s.problems : 0.0,
+        s.problems ? 100.0 * s.success_no_rule / s.problems : 0.0, s.time_median, s.time_p75, s.time_p98,
+        s.attempts_median, s.attempts_p75, s.attempts_mean, s.path_length_mean, s.motion_time_mean);
   md << "\nWarm-up (ms, excluded from planning time): ";
   for (size_t i = 0; i < report.warm_up_ms.size(); ++i)
     md << (i ? ", " : "") << fmt::format("{} {:.1f}", report.warm_up_ms[i].first, report.warm_up_ms[i].second);
-  md << "\n\n## Phase and kernel time (summed over problems)\n\n| run | phase | kernel | calls | ms |\n|---|---|---|---|---|\n";
+  md << "\n\n## Phase and kernel time (summed over problems)\n\n| run | phase | kernel | calls | ms "
+        "|\n|---|---|---|---|---|\n";
   for (const auto& [run, prof] : report.profiles)
     for (const auto& [phase, st] : prof) {
       md << fmt::format("| {} | {} | (phase) | {} | {:.1f} |\n", run, phase, st.count, st.ms);
@@ -535,26 +553,38 @@ void write_bench_outputs(const BenchReport& report, const BenchOptions& o) {
                    {"base_link_spheres_in_world_collision", false},
                    {"joint_limit_tolerance_rad", ValidatorOptions{}.limit_tolerance},
                    {"feasibility_checks", o.planner.check_precision ? "quantized (the run's precision)" : "fp32"},
-                   {"grasp_rule", "obstacle with every extent <= 10 cm within 6 cm of the goal moved 10 cm along "
-                                  "the hand z axis is left out (planning world; 'success'); 'success_no_rule' keeps it"},
+                   {"grasp_rule",
+                    "obstacle with every extent <= 10 cm within 6 cm of the goal moved 10 cm along "
+                    "the hand z axis is left out (planning world; 'success'); 'success_no_rule' keeps it"},
                    {"position_tolerance_m", o.planner.position_tolerance},
                    {"rotation_tolerance_rad", o.planner.rotation_tolerance},
                    {"interpolation_step_rad", o.planner.interpolation_step},
                    {"planning_time", "host wall clock of plan(), synchronised; warm-up excluded"}};
-  j["planner"] = {{"horizon", o.planner.horizon}, {"ik_iterations", o.planner.ik_iterations},
-                  {"to_iterations", o.planner.to_iterations}, {"max_attempts", o.planner.max_attempts},
-                  {"ik_history", o.planner.ik_lbfgs.history}, {"to_history", o.planner.to_lbfgs.history},
-                  {"line_search_points", o.planner.ik_lbfgs.line_search.count}, {"geometric", o.planner.geometric},
-                  {"ik_buffer_m", o.planner.ik_buffer}, {"limit_margin_rad", o.planner.limit_margin},
+  j["planner"] = {{"horizon", o.planner.horizon},
+                  {"ik_iterations", o.planner.ik_iterations},
+                  {"to_iterations", o.planner.to_iterations},
+                  {"max_attempts", o.planner.max_attempts},
+                  {"ik_history", o.planner.ik_lbfgs.history},
+                  {"to_history", o.planner.to_lbfgs.history},
+                  {"line_search_points", o.planner.ik_lbfgs.line_search.count},
+                  {"geometric", o.planner.geometric},
+                  {"ik_buffer_m", o.planner.ik_buffer},
+                  {"limit_margin_rad", o.planner.limit_margin},
                   {"ik_activation_m", o.planner.ik_activation}};
   for (const BenchSummary& s : report.summaries)
-    j["summaries"].push_back({{"run", s.run}, {"env", s.set}, {"problems", s.problems}, {"skipped", s.skipped},
-                              {"success", s.success}, {"success_no_rule", s.success_no_rule},
-                              {"success_rate", s.problems ? double(s.success) / s.problems : 0.0},
-                              {"success_rate_no_rule", s.problems ? double(s.success_no_rule) / s.problems : 0.0},
-                              {"time_ms", {{"median", s.time_median}, {"p75", s.time_p75}, {"p98", s.time_p98}, {"mean", s.time_mean}}},
-                              {"attempts", {{"median", s.attempts_median}, {"p75", s.attempts_p75}, {"mean", s.attempts_mean}}},
-                              {"path_length_rad_mean", s.path_length_mean}, {"motion_time_s_mean", s.motion_time_mean}});
+    j["summaries"].push_back(
+        {{"run", s.run},
+         {"env", s.set},
+         {"problems", s.problems},
+         {"skipped", s.skipped},
+         {"success", s.success},
+         {"success_no_rule", s.success_no_rule},
+         {"success_rate", s.problems ? double(s.success) / s.problems : 0.0},
+         {"success_rate_no_rule", s.problems ? double(s.success_no_rule) / s.problems : 0.0},
+         {"time_ms", {{"median", s.time_median}, {"p75", s.time_p75}, {"p98", s.time_p98}, {"mean", s.time_mean}}},
+         {"attempts", {{"median", s.attempts_median}, {"p75", s.attempts_p75}, {"mean", s.attempts_mean}}},
+         {"path_length_rad_mean", s.path_length_mean},
+         {"motion_time_s_mean", s.motion_time_mean}});
   for (const auto& [k, v] : report.warm_up_ms) j["warm_up_ms"][k] = v;
   for (const auto& [run, prof] : report.profiles)
     for (const auto& [phase, st] : prof) {
@@ -572,13 +602,13 @@ void write_bench_outputs(const BenchReport& report, const BenchOptions& o) {
          "reason_no_rule,ik_candidates,ik_free,ik_pose_ok,ik_accepted,ik_best_position_error_m,"
          "ik_best_rotation_error_rad,ik_best_free_position_error_m\n";
   for (const ProblemRecord& r : report.records)
-    csv << fmt::format("{},{},{},{},{},{},{},{},{},{},{:.3f},{:.3f},{:.3f},{:.3f},{:.4f},{:.4f},{:.6f},{:.6f},{},\"{}\",\"{}\","
-                       "{},{},{},{},{:.6g},{:.6g},{:.6g}\n",
-                       r.run, r.set, r.index, int(r.skipped), int(r.planned), int(r.success), int(r.success_no_rule),
-                       r.attempts, r.ik_seeds, r.to_seeds, r.planning_ms, r.ik_ms, r.geometric_ms, r.trajopt_ms,
-                       r.path_length, r.motion_time, r.position_error, r.rotation_error, r.seed_kind, r.reason,
-                       r.reason_no_rule, r.ik.candidates, r.ik.free, r.ik.pose_ok, r.ik.accepted, r.ik.best_position_error,
-                       r.ik.best_rotation_error, r.ik.best_free_position_error);
+    csv << fmt::format(
+        "{},{},{},{},{},{},{},{},{},{},{:.3f},{:.3f},{:.3f},{:.3f},{:.4f},{:.4f},{:.6f},{:.6f},{},\"{}\",\"{}\","
+        "{},{},{},{},{:.6g},{:.6g},{:.6g}\n",
+        r.run, r.set, r.index, int(r.skipped), int(r.planned), int(r.success), int(r.success_no_rule), r.attempts,
+        r.ik_seeds, r.to_seeds, r.planning_ms, r.ik_ms, r.geometric_ms, r.trajopt_ms, r.path_length, r.motion_time,
+        r.position_error, r.rotation_error, r.seed_kind, r.reason, r.reason_no_rule, r.ik.candidates, r.ik.free,
+        r.ik.pose_ok, r.ik.accepted, r.ik.best_position_error, r.ik.best_rotation_error, r.ik.best_free_position_error);
   if (wanted("csv")) write_file_atomically(pre + ".csv", csv.str());
   if (wanted("md")) write_file_atomically(pre + ".md", bench_markdown(report, o));
   if (!wanted("plot")) return;
@@ -599,7 +629,8 @@ void write_bench_outputs(const BenchReport& report, const BenchOptions& o) {
   write_file_atomically(pre + "_times.dat", dat.str());
   const std::string base = o.out_prefix.filename().string();
   gp << "# gnuplot " << base << "_times.gp  ->  " << base << "_times.png\n"
-     << "set terminal pngcairo size 900,600\n" << gnuplot_output(base + "_times.png")
+     << "set terminal pngcairo size 900,600\n"
+     << gnuplot_output(base + "_times.png")
      << "set logscale x\nset xlabel 'planning time (ms)'\nset ylabel 'fraction of problems'\nset key bottom right\n"
      << "set title 'plan-bench: " << report.device << "'\nplot ";
   for (size_t i = 0; i < runs.size(); ++i)

@@ -17,25 +17,25 @@
 namespace vapr::planner::motion {
 
 struct BenchRun {
-  std::string precision_name = "fp32";   ///< label
+  std::string precision_name = "fp32";  ///< label
   core::PrecisionConfig precision;
   StorageMode storage = StorageMode::kFakeQuant;
-  std::string seeds = "default";         ///< default | large
+  std::string seeds = "default";  ///< default | large
 };
 
 struct BenchOptions {
   std::filesystem::path dataset;
-  std::vector<std::string> envs;         ///< empty: all sets in the file
-  int problems = 0;                      ///< per environment, 0: all
+  std::vector<std::string> envs;  ///< empty: all sets in the file
+  int problems = 0;               ///< per environment, 0: all
   std::vector<BenchRun> runs;
   std::string backend = "cpu";
-  std::filesystem::path out_prefix;      ///< empty: no files
-  PlannerOptions planner;                ///< seeds and precision are set per run
-  double sphere_buffer = 0.0;            ///< the validator's (and the planner checks') sphere buffer
-  bool progress = true;                  ///< one line per problem on stderr
-  bool skip_marked = false;              ///< skip problems with a negative collision_buffer_ik (world.h)
+  std::filesystem::path out_prefix;                  ///< empty: no files
+  PlannerOptions planner;                            ///< seeds and precision are set per run
+  double sphere_buffer = 0.0;                        ///< the validator's (and the planner checks') sphere buffer
+  bool progress = true;                              ///< one line per problem on stderr
+  bool skip_marked = false;                          ///< skip problems with a negative collision_buffer_ik (world.h)
   int ik_seeds_override = 0, to_seeds_override = 0;  ///< > 0: replace the seed setting's counts
-  double time_limit_s = 0;               ///< > 0: plan no new problem after this much wall time
+  double time_limit_s = 0;                           ///< > 0: plan no new problem after this much wall time
   std::vector<std::string> formats = {"json", "csv", "md", "plot"};  ///< files to write
   /// Non-empty: trace capture (traces/README.md). Every kernel call is timed and recorded, and
   /// each run writes one vapr.trace/1 file per environment, folded over repeated iterations:
@@ -46,32 +46,32 @@ struct BenchOptions {
   /// DIR/<env>_<seeds>_fp32/, dump_values values per (phase, tensor).
   std::filesystem::path dump_dir;
   int dump_values = 4096;
-  std::string command;                   ///< the command line, recorded in traces
+  std::string command;  ///< the command line, recorded in traces
   /// Sharding over processes (MPI ranks): of the benchmark's problems in its order (run,
   /// environment, problem), this process plans those at positions p with p % shard_count ==
   /// shard_index, and merge_bench_shards joins the shards' reports. Trace capture and tensor
   /// dumps need the whole benchmark in one process (shard_count 1).
   int shard_index = 0, shard_count = 1;
-  int host_rank = 0;                     ///< this process's rank on its host: the CUDA device (make_motion_backend)
+  int host_rank = 0;  ///< this process's rank on its host: the CUDA device (make_motion_backend)
 };
 
 struct ProblemRecord {
   std::string run, set;
   int index = 0;
   bool skipped = false;
-  bool planned = false;                  ///< the planner's own checks passed
-  bool success = false;                  ///< validator, with the grasp-target rule
-  bool success_no_rule = false;          ///< validator, every obstacle
+  bool planned = false;          ///< the planner's own checks passed
+  bool success = false;          ///< validator, with the grasp-target rule
+  bool success_no_rule = false;  ///< validator, every obstacle
   std::string reason, reason_no_rule;
   int attempts = 0, ik_seeds = 0, to_seeds = 0;
   double planning_ms = 0, ik_ms = 0, geometric_ms = 0, trajopt_ms = 0;
   double path_length = 0, motion_time = 0, position_error = 0, rotation_error = 0;
   std::string seed_kind;
-  IkDiagnosis ik;                        ///< IK's candidates over all attempts (motion_planner.h)
+  IkDiagnosis ik;  ///< IK's candidates over all attempts (motion_planner.h)
 };
 
 struct BenchSummary {
-  std::string run, set;                  ///< set "all" for the overall row
+  std::string run, set;  ///< set "all" for the overall row
   int problems = 0, skipped = 0, success = 0, success_no_rule = 0;
   double time_median = 0, time_p75 = 0, time_p98 = 0, time_mean = 0;
   double attempts_median = 0, attempts_p75 = 0, attempts_mean = 0;
@@ -84,12 +84,12 @@ struct BenchReport {
   std::vector<BenchSummary> summaries;
   std::vector<std::pair<std::string, double>> warm_up_ms;  ///< per run and environment
   std::vector<std::pair<std::string, Profile>> profiles;   ///< per run: phases and kernels summed
-  int not_run = 0;                       ///< problems left out by the time limit
-  std::vector<std::string> envs;         ///< the environments run, in order
+  int not_run = 0;                                         ///< problems left out by the time limit
+  std::vector<std::string> envs;                           ///< the environments run, in order
   /// Per record, its position in the benchmark's order (run, environment, problem), by which
   /// merge_bench_shards interleaves the shards.
   std::vector<size_t> positions;
-  int ranks = 1;                         ///< processes whose shards this report joins
+  int ranks = 1;  ///< processes whose shards this report joins
 };
 
 BenchReport run_plan_bench(const BenchOptions& options);

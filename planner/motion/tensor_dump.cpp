@@ -30,7 +30,8 @@ TensorDumpManifest parse_tensor_dump_manifest(const nlohmann::json& m, const std
   TensorDumpManifest out;
   if (m.is_object() && m.contains("device")) out.device = f.string(m, "", "device");
   out.values = f.count(m, "", "values", 1);
-  if (out.values > (uint64_t{1} << 32)) f.fail("/values", fmt::format("{} values is more than a dump holds (2^32)", out.values));
+  if (out.values > (uint64_t{1} << 32))
+    f.fail("/values", fmt::format("{} values is more than a dump holds (2^32)", out.values));
   out.inputs = file_name(m, "", "inputs");
   const nlohmann::json& segments = f.member(m, "", "segments");
   if (!segments.is_array()) f.fail("/segments", "expected an array");
@@ -40,11 +41,12 @@ TensorDumpManifest parse_tensor_dump_manifest(const nlohmann::json& m, const std
                             f.count(segments[i], at, "count", 0)});
   }
   const nlohmann::json& formats = f.member(m, "", "formats");
-  if (!formats.is_array() || formats.empty()) f.fail("/formats", "expected a non-empty array (nothing would be compared)");
+  if (!formats.is_array() || formats.empty())
+    f.fail("/formats", "expected a non-empty array (nothing would be compared)");
   for (size_t i = 0; i < formats.size(); ++i) {
     const std::string at = fmt::format("/formats/{}", i);
-    out.formats.push_back({f.string(formats[i], at, "name"), f.string(formats[i], at, "format"),
-                           file_name(formats[i], at, "file")});
+    out.formats.push_back(
+        {f.string(formats[i], at, "name"), f.string(formats[i], at, "format"), file_name(formats[i], at, "file")});
   }
   return out;
 }

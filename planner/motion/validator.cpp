@@ -36,10 +36,9 @@ Validator::Validator(const Robot& robot, const std::filesystem::path& sphere_fil
   for (const auto& kv : doc["collision_spheres"])
     for (const YAML::Node& s : kv.second) {
       const std::string link = kv.first.as<std::string>();
-      spheres_.push_back({link,
-                          Eigen::Vector3d(s["center"][0].as<double>(), s["center"][1].as<double>(),
-                                          s["center"][2].as<double>()),
-                          s["radius"].as<double>(), moving(link)});
+      spheres_.push_back(
+          {link, Eigen::Vector3d(s["center"][0].as<double>(), s["center"][1].as<double>(), s["center"][2].as<double>()),
+           s["radius"].as<double>(), moving(link)});
     }
   std::set<std::pair<std::string, std::string>> ignore;
   if (doc["self_collision_ignore"])
@@ -62,17 +61,18 @@ std::map<std::string, Eigen::Matrix4d> Validator::link_poses(const std::vector<d
   for (const UrdfJoint& j : robot_.urdf_joints) {
     parent_joint[j.child] = &j;
     Eigen::Matrix4d origin = Eigen::Matrix4d::Identity();
-    origin.topLeftCorner<3, 3>() = (Eigen::AngleAxisd(j.rpy[2], Eigen::Vector3d::UnitZ()) *
-                                    Eigen::AngleAxisd(j.rpy[1], Eigen::Vector3d::UnitY()) *
-                                    Eigen::AngleAxisd(j.rpy[0], Eigen::Vector3d::UnitX()))
-                                       .toRotationMatrix();
+    origin.topLeftCorner<3, 3>() =
+        (Eigen::AngleAxisd(j.rpy[2], Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(j.rpy[1], Eigen::Vector3d::UnitY()) *
+         Eigen::AngleAxisd(j.rpy[0], Eigen::Vector3d::UnitX()))
+            .toRotationMatrix();
     origin.topRightCorner<3, 1>() = Eigen::Vector3d(j.xyz[0], j.xyz[1], j.xyz[2]);
     Eigen::Matrix4d motion = Eigen::Matrix4d::Identity();
     const Eigen::Vector3d axis = Eigen::Vector3d(j.axis[0], j.axis[1], j.axis[2]).normalized();
     if (j.type == "revolute" || j.type == "continuous") {
       motion.topLeftCorner<3, 3>() = Eigen::AngleAxisd(q.at(revolute++), axis).toRotationMatrix();
     } else if (j.type == "prismatic") {
-      const double v = prismatic < static_cast<int>(robot_.finger_positions.size()) ? robot_.finger_positions[prismatic] : 0.0;
+      const double v =
+          prismatic < static_cast<int>(robot_.finger_positions.size()) ? robot_.finger_positions[prismatic] : 0.0;
       ++prismatic;
       motion.topRightCorner<3, 1>() = axis * v;
     }
@@ -82,7 +82,8 @@ std::map<std::string, Eigen::Matrix4d> Validator::link_poses(const std::vector<d
   std::function<Eigen::Matrix4d(const std::string&)> pose = [&](const std::string& link) -> Eigen::Matrix4d {
     if (auto it = out.find(link); it != out.end()) return it->second;
     Eigen::Matrix4d t = Eigen::Matrix4d::Identity();
-    if (auto pj = parent_joint.find(link); pj != parent_joint.end()) t = pose(pj->second->parent) * joint_motion.at(link);
+    if (auto pj = parent_joint.find(link); pj != parent_joint.end())
+      t = pose(pj->second->parent) * joint_motion.at(link);
     out[link] = t;
     return t;
   };
@@ -127,7 +128,8 @@ Verdict Validator::check(const MbmProblem& problem, const std::vector<std::vecto
   for (const auto& w : traj)
     if (w.size() != dof) return fail("waypoint of wrong size");
   for (size_t j = 0; j < dof; ++j)
-    if (std::fabs(traj[0][j] - problem.start.at(j)) > 1e-5) return fail(fmt::format("does not start at the start (joint {})", j));
+    if (std::fabs(traj[0][j] - problem.start.at(j)) > 1e-5)
+      return fail(fmt::format("does not start at the start (joint {})", j));
   for (size_t h = 0; h < traj.size(); ++h)
     for (size_t j = 0; j < dof; ++j)
       if (traj[h][j] < robot_.lower[j] - o.limit_tolerance || traj[h][j] > robot_.upper[j] + o.limit_tolerance)
@@ -143,7 +145,8 @@ Verdict Validator::check(const MbmProblem& problem, const std::vector<std::vecto
       const double jmax = robot_.jerk > 0 ? robot_.jerk : INFINITY;
       for (int k = 0; k + 1 <= H + 3; ++k) {
         const double vel = (P(k + 1, j) - P(k, j)) / dt;
-        if (std::fabs(vel) > robot_.velocity[j] * (1 + 1e-6)) return fail(fmt::format("velocity of joint {} {:.3f} rad/s", j, vel));
+        if (std::fabs(vel) > robot_.velocity[j] * (1 + 1e-6))
+          return fail(fmt::format("velocity of joint {} {:.3f} rad/s", j, vel));
         if (k + 2 <= H + 3) {
           const double acc = (P(k + 2, j) - 2 * P(k + 1, j) + P(k, j)) / (dt * dt);
           if (std::fabs(acc) > amax * (1 + 1e-6)) return fail(fmt::format("acceleration of joint {} {:.3f}", j, acc));
@@ -171,7 +174,8 @@ Verdict Validator::check(const MbmProblem& problem, const std::vector<std::vecto
     if (static_cast<int>(i) == target) continue;
     const Obstacle& ob = problem.obstacles[i];
     Eigen::Matrix4d w = Eigen::Matrix4d::Identity();
-    w.topLeftCorner<3, 3>() = Eigen::Quaterniond(ob.pose[3], ob.pose[4], ob.pose[5], ob.pose[6]).normalized().toRotationMatrix();
+    w.topLeftCorner<3, 3>() =
+        Eigen::Quaterniond(ob.pose[3], ob.pose[4], ob.pose[5], ob.pose[6]).normalized().toRotationMatrix();
     w.topRightCorner<3, 1>() = Eigen::Vector3d(ob.pose[0], ob.pose[1], ob.pose[2]);
     box_from_world.push_back(w.inverse());
     half.push_back(Eigen::Vector3d(ob.dims[0], ob.dims[1], ob.dims[2]) / 2);
@@ -185,7 +189,8 @@ Verdict Validator::check(const MbmProblem& problem, const std::vector<std::vecto
     for (int k = 0; k < pieces; ++k) {
       std::vector<double> q(dof);
       const double t = static_cast<double>(k) / pieces;
-      for (size_t j = 0; j < dof; ++j) q[j] = h + 1 < traj.size() ? traj[h][j] + t * (traj[h + 1][j] - traj[h][j]) : traj[h][j];
+      for (size_t j = 0; j < dof; ++j)
+        q[j] = h + 1 < traj.size() ? traj[h][j] + t * (traj[h + 1][j] - traj[h][j]) : traj[h][j];
       bool self = false;
       const double pen = penetration(q, box_from_world, half, o.sphere_buffer, &self);
       ++v.configurations;
@@ -201,7 +206,8 @@ Verdict Validator::check(const MbmProblem& problem, const std::vector<std::vecto
     }
   }
   v.min_clearance = -worst;
-  if (v.position_error > o.position_tolerance) return fail(fmt::format("position error {:.2f} mm", v.position_error * 1e3));
+  if (v.position_error > o.position_tolerance)
+    return fail(fmt::format("position error {:.2f} mm", v.position_error * 1e3));
   if (v.rotation_error > o.rotation_tolerance) return fail(fmt::format("rotation error {:.4f} rad", v.rotation_error));
   v.success = true;
   return v;

@@ -42,11 +42,11 @@ struct ValidatorOptions {
 
 struct Verdict {
   bool success = false;
-  std::string reason;             ///< first failed check ("" on success)
-  double position_error = 0;      ///< m, last waypoint
-  double rotation_error = 0;      ///< rad
-  double min_clearance = 0;       ///< m, smallest sphere-box distance minus radius (negative: penetration)
-  long configurations = 0;        ///< configurations checked along the path
+  std::string reason;         ///< first failed check ("" on success)
+  double position_error = 0;  ///< m, last waypoint
+  double rotation_error = 0;  ///< rad
+  double min_clearance = 0;   ///< m, smallest sphere-box distance minus radius (negative: penetration)
+  long configurations = 0;    ///< configurations checked along the path
 };
 
 class Validator {

@@ -115,9 +115,11 @@ void DistributedEvaluator::evaluate(const std::vector<Genome>& batch, const Eval
         throw vapr::Error(fmt::format("rank {}: {}", m.source, reply.at("error").get<std::string>()));
       const json& list = reply.at("outcomes");
       if (list.size() != chunk_size(c))
-        throw vapr::Error(fmt::format("internal: rank {} answered {} of {} plans", m.source, list.size(), chunk_size(c)));
+        throw vapr::Error(
+            fmt::format("internal: rank {} answered {} of {} plans", m.source, list.size(), chunk_size(c)));
       for (size_t i = 0; i < list.size(); ++i)
-        record(c * chunk + i, PlanOutcome{list[i].at(0).get<bool>(), from_bits(list[i].at(1)), from_bits(list[i].at(2))});
+        record(c * chunk + i,
+               PlanOutcome{list[i].at(0).get<bool>(), from_bits(list[i].at(1)), from_bits(list[i].at(2))});
       if (const std::optional<size_t> next = take()) send_chunk(m.source, *next);
     } catch (...) {
       fail(std::current_exception());  // the chunks still in flight are collected before it is rethrown
@@ -144,7 +146,8 @@ int serve_evaluations(parallel::Communicator& comm,
       const std::string env = work.at("env").get<std::string>();
       std::vector<PlanItem> items;
       for (const json& item : work.at("items"))
-        items.push_back(PlanItem{parse_genome_key(item.at(0).get<std::string>(), "rank 0's work"), item.at(1).get<int>()});
+        items.push_back(
+            PlanItem{parse_genome_key(item.at(0).get<std::string>(), "rank 0's work"), item.at(1).get<int>()});
       PlannerEvaluator& evaluator = evaluator_for(env);
       std::vector<std::optional<PlanOutcome>> outcomes(items.size());
       evaluator.plan(items, [&](size_t i, const PlanOutcome& o) { outcomes[i] = o; }, {});

@@ -36,7 +36,8 @@ double evaluations_per_second(const std::vector<RunRecord>& runs) {
 }
 
 nlohmann::json run_json(const RunRecord& r) {
-  nlohmann::json j{{"new", r.new_evaluations}, {"evaluation_s", r.evaluation_s}, {"device", r.device}, {"workers", r.workers}};
+  nlohmann::json j{
+      {"new", r.new_evaluations}, {"evaluation_s", r.evaluation_s}, {"device", r.device}, {"workers", r.workers}};
   if (r.ranks > 1) j["ranks"] = r.ranks;
   return j;
 }
@@ -54,8 +55,8 @@ const json& field(const json& object, const char* key, const std::string& where,
 int integer_field(const json& object, const char* key, const std::string& where, const std::string& file, int min) {
   const json& v = field(object, key, where, file);
   if (!v.is_number_integer() || v.get<long long>() < min || v.get<long long>() > 1'000'000'000)
-    throw ConfigError(fmt::format("state {}: field {}.{}: expected an integer >= {}, found {}", file, where, key, min,
-                                  v.dump()));
+    throw ConfigError(
+        fmt::format("state {}: field {}.{}: expected an integer >= {}, found {}", file, where, key, min, v.dump()));
   return v.get<int>();
 }
 
@@ -86,14 +87,16 @@ EvaluationCache::EvaluationCache(std::filesystem::path path, json settings)
   if (!j.is_object()) throw ConfigError(fmt::format("state {}: expected a JSON object", file));
   const json& schema = field(j, "schema", "", file);
   if (schema != kStateSchema)
-    throw ConfigError(fmt::format("state {}: field schema: expected \"{}\", found {}", file, kStateSchema, schema.dump()));
+    throw ConfigError(
+        fmt::format("state {}: field schema: expected \"{}\", found {}", file, kStateSchema, schema.dump()));
   const json& stored = field(j, "settings", "", file);
   if (!stored.is_object()) throw ConfigError(fmt::format("state {}: field settings: expected an object", file));
   for (const auto& [key, value] : settings_.items())
     if (!stored.contains(key) || stored.at(key) != value)
-      throw ConfigError(fmt::format("state {}: field settings.{}: stored {}, this run {} (another --state file, or "
-                                    "the same settings, is needed)",
-                                    file, key, stored.contains(key) ? stored.at(key).dump() : "nothing", value.dump()));
+      throw ConfigError(
+          fmt::format("state {}: field settings.{}: stored {}, this run {} (another --state file, or "
+                      "the same settings, is needed)",
+                      file, key, stored.contains(key) ? stored.at(key).dump() : "nothing", value.dump()));
   for (const auto& [key, value] : stored.items())
     if (!settings_.contains(key))
       throw ConfigError(fmt::format("state {}: field settings.{}: unknown setting {}", file, key, value.dump()));
@@ -106,8 +109,8 @@ EvaluationCache::EvaluationCache(std::filesystem::path path, json settings)
     for (size_t i = 0; i < list.size(); ++i) {
       const std::string where = fmt::format("environments.{}.evaluations[{}]", env, i);
       const json& e = list[i];
-      const Genome g =
-          parse_genome_key(string_field(e, "config", where, file), fmt::format("state {}: field {}.config", file, where));
+      const Genome g = parse_genome_key(string_field(e, "config", where, file),
+                                        fmt::format("state {}: field {}.config", file, where));
       Evaluation ev;
       ev.problems = integer_field(e, "problems", where, file, 1);
       ev.successes = integer_field(e, "successes", where, file, 0);
@@ -120,7 +123,8 @@ EvaluationCache::EvaluationCache(std::filesystem::path path, json settings)
     }
     if (!entry.contains("runs")) continue;
     const json& runs = entry.at("runs");
-    if (!runs.is_array()) throw ConfigError(fmt::format("state {}: field environments.{}.runs: expected an array", file, env));
+    if (!runs.is_array())
+      throw ConfigError(fmt::format("state {}: field environments.{}.runs: expected an array", file, env));
     for (size_t i = 0; i < runs.size(); ++i) {
       const std::string where = fmt::format("environments.{}.runs[{}]", env, i);
       RunRecord run;
@@ -228,11 +232,11 @@ std::vector<Evaluation> CachedEvaluator::evaluate(const std::vector<Genome>& bat
             of = fmt::format(" of <= {}", std::max(expected_, done));
             if (new_ > 0) left = fmt::format(", <= {:.0f} s left", std::max(0, expected_ - done) * wall / new_);
           }
-          progress_(fmt::format("[{}] evaluation {}{} ({} new, {} cached): {} {}/{} in {:.1f} s; {:.0f} s elapsed{}, "
-                                "{:.3f} evaluations/s",
-                                env_, done, of, new_, cached_, genome_key(misses[i]), e.successes, e.problems,
-                                e.seconds, std::chrono::duration<double>(now - start_).count(), left,
-                                wall > 0 ? new_ / wall : 0.0));
+          progress_(
+              fmt::format("[{}] evaluation {}{} ({} new, {} cached): {} {}/{} in {:.1f} s; {:.0f} s elapsed{}, "
+                          "{:.3f} evaluations/s",
+                          env_, done, of, new_, cached_, genome_key(misses[i]), e.successes, e.problems, e.seconds,
+                          std::chrono::duration<double>(now - start_).count(), left, wall > 0 ? new_ / wall : 0.0));
         },
         stop_);
     seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -248,8 +252,8 @@ std::vector<Evaluation> CachedEvaluator::evaluate(const std::vector<Genome>& bat
     out.push_back(it->second);
   }
   if (missing > 0)
-    throw SearchStopped(fmt::format("{}: stopped with {} of {} configurations of a batch not evaluated", env_, missing,
-                                    batch.size()));
+    throw SearchStopped(
+        fmt::format("{}: stopped with {} of {} configurations of a batch not evaluated", env_, missing, batch.size()));
   return out;
 }
 

@@ -49,7 +49,7 @@ struct Evaluation {
 /// measured, at most `max_extra_work` (a fraction) more planner work.
 struct Requirement {
   int successes = 0;
-  double work_us = 0;          ///< the baseline's; 0: no work constraint
+  double work_us = 0;  ///< the baseline's; 0: no work constraint
   double max_extra_work = 0.02;
   bool work_ok(const Evaluation& e) const { return work_us <= 0 || e.work_us <= work_us * (1 + max_extra_work); }
   /// Work over the baseline's (0 when not measured).

@@ -82,14 +82,17 @@ bool SearchReport::complete() const {
   return true;
 }
 
-int success_drop(const Evaluation& e, const Evaluation& baseline) { return std::max(0, baseline.successes - e.successes); }
+int success_drop(const Evaluation& e, const Evaluation& baseline) {
+  return std::max(0, baseline.successes - e.successes);
+}
 
 void check_search_options(const SearchOptions& o) {
   if (o.problems < 1) throw ConfigError(fmt::format("--problems {}: at least 1 is needed", o.problems));
   if (o.confirm_problems != 0 && o.confirm_problems <= o.problems)
     throw ConfigError(fmt::format("--confirm-problems {}: must be more than --problems {} (or 0: no confirmation)",
                                   o.confirm_problems, o.problems));
-  if (o.evaluator.workers < 1) throw ConfigError(fmt::format("--workers {}: at least 1 is needed", o.evaluator.workers));
+  if (o.evaluator.workers < 1)
+    throw ConfigError(fmt::format("--workers {}: at least 1 is needed", o.evaluator.workers));
   if (!std::isfinite(o.time_limit_s) || o.time_limit_s < 0)
     throw ConfigError(fmt::format("--time-limit {}: expected a number of seconds >= 0", o.time_limit_s));
   if (!std::isfinite(o.evaluator.sphere_buffer))
@@ -239,8 +242,9 @@ void confirm_front(EnvSearch& e, CachedEvaluator& confirm, double max_extra_work
   confirm.expect_at_most(static_cast<int>(batch.size()));
   const std::vector<Evaluation> results = confirm.evaluate(batch);
   e.confirm_baseline = results[0];
-  e.confirm_requirement = Requirement{e.confirm_baseline.successes, max_extra_work < 0 ? 0.0 : e.confirm_baseline.work_us,
-                                      std::max(0.0, max_extra_work)};
+  e.confirm_requirement =
+      Requirement{e.confirm_baseline.successes, max_extra_work < 0 ? 0.0 : e.confirm_baseline.work_us,
+                  std::max(0.0, max_extra_work)};
   e.screen_best = e.best;
   e.screen_best_evaluation = e.best_evaluation;
   std::pair<Genome, Evaluation> best{fp32_genome(), e.confirm_baseline};
@@ -272,9 +276,10 @@ std::filesystem::path work_weights_file(const SearchOptions& o, const std::strin
     const std::filesystem::path f = dir / (env + "_" + o.seeds + "_fp32" + suffix);
     if (std::filesystem::exists(f)) return f;
   }
-  throw ConfigError(fmt::format("work constraint: no FP32 trace {}_{}_fp32.trace.json[.gz] in {} to weigh the "
-                                "planner's kernel calls; pass --work-weights DIR, or --max-extra-work -1 for none",
-                                env, o.seeds, dir.string()));
+  throw ConfigError(
+      fmt::format("work constraint: no FP32 trace {}_{}_fp32.trace.json[.gz] in {} to weigh the "
+                  "planner's kernel calls; pass --work-weights DIR, or --max-extra-work -1 for none",
+                  env, o.seeds, dir.string()));
 }
 }  // namespace
 
@@ -366,19 +371,17 @@ SearchReport run_search(const SearchOptions& o, parallel::Communicator* ranks) {
     PlannerEvaluator planner_evaluator(robot, validator, motion::environment_problems(all, env, o.problems), eo);
     report.device = planner_evaluator.device();
     progress(fmt::format("[{}] {} problems, {} IK / {} TO seeds, {} on {} with {} worker(s){}; {} evaluations cached",
-                         env, planner_evaluator.problems(), eo.planner.ik_seeds, eo.planner.to_seeds, o.evaluator.backend,
-                         report.device, eo.workers,
-                         ranks_note(report.ranks),
-                         cache.size(env)));
+                         env, planner_evaluator.problems(), eo.planner.ik_seeds, eo.planner.to_seeds,
+                         o.evaluator.backend, report.device, eo.workers, ranks_note(report.ranks), cache.size(env)));
     std::optional<DistributedEvaluator> spread;
     if (distributed) spread.emplace(planner_evaluator, *ranks, env);
     CachedEvaluator ev(distributed ? static_cast<ConfigEvaluator&>(*spread) : planner_evaluator, cache, env, stop,
                        progress);
-    EnvSearch result =
-        search_environment(ev, o.nsga, o.scan_widths, tensor_traffic(eo.planner, robot.spheres()), o.max_extra_work,
-                           o.block_candidates);
+    EnvSearch result = search_environment(ev, o.nsga, o.scan_widths, tensor_traffic(eo.planner, robot.spheres()),
+                                          o.max_extra_work, o.block_candidates);
     if (result.complete && o.confirm_problems > 0) {
-      PlannerEvaluator confirm_evaluator(robot, validator, motion::environment_problems(all, env, o.confirm_problems), eo);
+      PlannerEvaluator confirm_evaluator(robot, validator, motion::environment_problems(all, env, o.confirm_problems),
+                                         eo);
       const std::string key = fidelity_key(env, confirm_evaluator.problems());
       std::optional<DistributedEvaluator> confirm_spread;
       if (distributed) confirm_spread.emplace(confirm_evaluator, *ranks, key);
@@ -397,7 +400,8 @@ SearchReport run_search(const SearchOptions& o, parallel::Communicator* ranks) {
     if (result.complete && o.max_extra_work >= 0)
       result.predicted_speedup = predicted_speedup(result.best, work_weights_file(o, env), &result.predicted_on);
     if (result.new_evaluations > 0)
-      cache.add_run(env, RunRecord{result.new_evaluations, result.evaluation_s, report.device, eo.workers, report.ranks});
+      cache.add_run(env,
+                    RunRecord{result.new_evaluations, result.evaluation_s, report.device, eo.workers, report.ranks});
     result.runs = cache.runs(env);
     progress(result.complete
                  ? fmt::format("[{}] done: best {} ({} bits, {}/{}), {} new + {} cached evaluations, {:.1f} s, "
@@ -408,7 +412,8 @@ SearchReport run_search(const SearchOptions& o, parallel::Communicator* ranks) {
                                result.evaluation_s > 0 ? result.new_evaluations / result.evaluation_s : 0.0)
                  : fmt::format("[{}] stopped by the time limit ({}); {} evaluations stored in {}; rerun the same "
                                "command to continue",
-                               env, result.stopped, cache.size(env), o.state.empty() ? "memory only (no --state)" : o.state.string()));
+                               env, result.stopped, cache.size(env),
+                               o.state.empty() ? "memory only (no --state)" : o.state.string()));
     report.envs.push_back(std::move(result));
   }
   report.wall_s = seconds_since(t0);
@@ -422,9 +427,8 @@ std::string precision_yaml(const Genome& genome, const std::string& name, const 
   y << "name: " << name << "\n";
   y << "tensors:\n";
   for (size_t t = 0; t < genome.size(); ++t)
-    y << "  " << tensor_label(t) << ": "
-      << core::format_name(core::kCatalog[static_cast<size_t>(genome[t])].format) << "   # " << format_label(genome[t])
-      << "\n";
+    y << "  " << tensor_label(t) << ": " << core::format_name(core::kCatalog[static_cast<size_t>(genome[t])].format)
+      << "   # " << format_label(genome[t]) << "\n";
   return y.str();
 }
 
@@ -440,8 +444,8 @@ std::string environment_markdown(const EnvSearch& e, const SearchReport& report,
   md << fmt::format("Baseline (FP32): {}/{} ({:.1f}%), validator with the grasp-target rule.\n\n", e.baseline.successes,
                     n, 100 * rate(e.baseline));
   const int sanity_drop = success_drop(e.sanity, e.baseline);
-  md << fmt::format("Sanity check, E2M1 for out_spheres (the rest FP32): {}/{}, drop {} — {}\n\n", e.sanity.successes, n,
-                    sanity_drop,
+  md << fmt::format("Sanity check, E2M1 for out_spheres (the rest FP32): {}/{}, drop {} — {}\n\n", e.sanity.successes,
+                    n, sanity_drop,
                     sanity_drop > 0 ? "a drop, as a destructive format must show."
                                     : "**NO DROP: this format should be destructive; check the evaluation.**");
   md << "### Phase 1: narrowest format per tensor (the other four FP32)\n\n";
@@ -453,15 +457,17 @@ std::string environment_markdown(const EnvSearch& e, const SearchReport& report,
     std::vector<std::string> probes;
     int passed_successes = e.baseline.successes;
     for (const WidthProbe& p : tw.probes) {
-      probes.push_back(fmt::format("{}: {} {}{}", p.width, format_label(p.best_split), p.best_successes,
-                                   p.passed ? " pass" : ""));
+      probes.push_back(
+          fmt::format("{}: {} {}{}", p.width, format_label(p.best_split), p.best_successes, p.passed ? " pass" : ""));
       if (p.width == tw.width) passed_successes = p.best_successes;
     }
-    md << fmt::format("| {} | {} | {} | {}/{} | {} | {} |\n", core::tensor_name(tw.tensor), tw.width,
-                      format_label(tw.format), passed_successes, n, fmt::join(probes, "; "),
-                      tw.non_monotonic.empty() ? std::string("-") : fmt::format("{}", fmt::join(tw.non_monotonic, " ")));
+    md << fmt::format(
+        "| {} | {} | {} | {}/{} | {} | {} |\n", core::tensor_name(tw.tensor), tw.width, format_label(tw.format),
+        passed_successes, n, fmt::join(probes, "; "),
+        tw.non_monotonic.empty() ? std::string("-") : fmt::format("{}", fmt::join(tw.non_monotonic, " ")));
   }
-  if (std::any_of(e.phase1.tensors.begin(), e.phase1.tensors.end(), [](const TensorWidth& tw) { return !tw.blocks.empty(); })) {
+  if (std::any_of(e.phase1.tensors.begin(), e.phase1.tensors.end(),
+                  [](const TensorWidth& tw) { return !tw.blocks.empty(); })) {
     md << "\n#### Block formats per tensor (the other four FP32)\n\n";
     md << "Each block format alone on the tensor, bits per value with its scale; *beats plain*: the block format "
           "with the fewest bits that keeps the successes (and the work constraint) when those bits are fewer than the "
@@ -483,47 +489,50 @@ std::string environment_markdown(const EnvSearch& e, const SearchReport& report,
   md << "\n### Phase 2: NSGA-II over the cut catalog\n\n";
   std::vector<std::string> sizes;
   for (size_t t = 0; t < e.phase2.allowed.size(); ++t) sizes.push_back(std::to_string(e.phase2.allowed[t].size()));
-  md << fmt::format("Space: {:.0f} configurations (21^5), cut to {:.0f} ({}) by the phase-1 widths. Population {}, "
-                    "{} generations, {} fitness evaluations, seed {}.\n\n",
-                    e.phase2.space_before, e.phase2.space_after, fmt::join(sizes, " x "), o.nsga.population,
-                    e.phase2.generations, e.phase2.fitness_evaluations, o.nsga.seed);
+  md << fmt::format(
+      "Space: {:.0f} configurations (21^5), cut to {:.0f} ({}) by the phase-1 widths. Population {}, "
+      "{} generations, {} fitness evaluations, seed {}.\n\n",
+      e.phase2.space_before, e.phase2.space_after, fmt::join(sizes, " x "), o.nsga.population, e.phase2.generations,
+      e.phase2.fitness_evaluations, o.nsga.seed);
   const Requirement& chosen = e.answer_requirement();
-  md << fmt::format("**Best (fewest bits, no drop{}{}):** {} — {} bits (FP32: 160), {}/{}, traffic reduction {:.1f}% "
-                    "(packed, weighted by tensor sizes){}.\n\n",
-                    chosen.work_us > 0
-                        ? fmt::format(", planner work at most {:.0f}% above FP32's", 100 * chosen.max_extra_work)
-                        : "",
-                    e.confirmed_answer() ? fmt::format(", confirmed on {} problems", e.confirm_baseline.problems) : "",
-                    genome_formats(e.best), total_bits(e.best), e.best_evaluation.successes, e.best_evaluation.problems,
-                    100 * traffic_reduction(e.best, e.traffic),
-                    chosen.work_us > 0
-                        ? fmt::format("; planner work {:.3f} x FP32's (kernel calls at a GPU's FP32 time per call)",
-                                      chosen.work_ratio(e.best_evaluation))
-                        : "");
+  md << fmt::format(
+      "**Best (fewest bits, no drop{}{}):** {} — {} bits (FP32: 160), {}/{}, traffic reduction {:.1f}% "
+      "(packed, weighted by tensor sizes){}.\n\n",
+      chosen.work_us > 0 ? fmt::format(", planner work at most {:.0f}% above FP32's", 100 * chosen.max_extra_work) : "",
+      e.confirmed_answer() ? fmt::format(", confirmed on {} problems", e.confirm_baseline.problems) : "",
+      genome_formats(e.best), total_bits(e.best), e.best_evaluation.successes, e.best_evaluation.problems,
+      100 * traffic_reduction(e.best, e.traffic),
+      chosen.work_us > 0 ? fmt::format("; planner work {:.3f} x FP32's (kernel calls at a GPU's FP32 time per call)",
+                                       chosen.work_ratio(e.best_evaluation))
+                         : "");
   if (e.confirmed_answer()) {
-    md << fmt::format("Multi-fidelity rule: the search screened on {} problems; the FP32 baseline ({}/{}) and every "
-                      "configuration of the screening front below were planned again on {} problems, and the answer is "
-                      "the fewest bits that keeps the baseline's successes there{}. On the screening problems alone the "
-                      "answer would have been {} ({} bits, {}/{}).\n\n",
-                      n, e.confirm_baseline.successes, e.confirm_baseline.problems, e.confirm_baseline.problems,
-                      e.confirm_requirement.work_us > 0 ? " and the work constraint" : "", genome_key(e.screen_best),
-                      total_bits(e.screen_best), e.screen_best_evaluation.successes, e.screen_best_evaluation.problems);
-    md << fmt::format("| bits | screening ({} problems) | confirmed ({} problems) | drop confirmed | work confirmed (x FP32) "
-                      "| kept | configuration |\n|---|---|---|---|---|---|---|\n",
-                      n, e.confirm_baseline.problems);
+    md << fmt::format(
+        "Multi-fidelity rule: the search screened on {} problems; the FP32 baseline ({}/{}) and every "
+        "configuration of the screening front below were planned again on {} problems, and the answer is "
+        "the fewest bits that keeps the baseline's successes there{}. On the screening problems alone the "
+        "answer would have been {} ({} bits, {}/{}).\n\n",
+        n, e.confirm_baseline.successes, e.confirm_baseline.problems, e.confirm_baseline.problems,
+        e.confirm_requirement.work_us > 0 ? " and the work constraint" : "", genome_key(e.screen_best),
+        total_bits(e.screen_best), e.screen_best_evaluation.successes, e.screen_best_evaluation.problems);
+    md << fmt::format(
+        "| bits | screening ({} problems) | confirmed ({} problems) | drop confirmed | work confirmed (x FP32) "
+        "| kept | configuration |\n|---|---|---|---|---|---|---|\n",
+        n, e.confirm_baseline.problems);
     for (size_t i = 0; i < e.confirmed.size(); ++i) {
       const auto& [g, ev] = e.confirmed[i];
-      md << fmt::format("| {} | {}/{} | {}/{} | {} | {} | {} | {} |\n", total_bits(g), e.pareto[i].second.successes,
-                        e.pareto[i].second.problems, ev.successes, ev.problems, success_drop(ev, e.confirm_baseline),
-                        e.confirm_requirement.work_us > 0 ? fmt::format("{:.3f}", e.confirm_requirement.work_ratio(ev)) : "-",
-                        e.confirm_requirement.kept(ev) ? "yes" : "no", genome_key(g));
+      md << fmt::format(
+          "| {} | {}/{} | {}/{} | {} | {} | {} | {} |\n", total_bits(g), e.pareto[i].second.successes,
+          e.pareto[i].second.problems, ev.successes, ev.problems, success_drop(ev, e.confirm_baseline),
+          e.confirm_requirement.work_us > 0 ? fmt::format("{:.3f}", e.confirm_requirement.work_ratio(ev)) : "-",
+          e.confirm_requirement.kept(ev) ? "yes" : "no", genome_key(g));
     }
     md << "\n";
   }
   if (e.predicted_speedup > 0)
-    md << fmt::format("Predicted whole-run speedup of the answer: {:.3f}x on {} (the traffic model, FP32's kernel "
-                      "sequence at the answer's formats; `vapr simulate --emulated` prices its own sequence).\n\n",
-                      e.predicted_speedup, e.predicted_on);
+    md << fmt::format(
+        "Predicted whole-run speedup of the answer: {:.3f}x on {} (the traffic model, FP32's kernel "
+        "sequence at the answer's formats; `vapr simulate --emulated` prices its own sequence).\n\n",
+        e.predicted_speedup, e.predicted_on);
   md << "Pareto front (bits, drop) over every configuration evaluated within the work constraint:\n\n| bits | "
         "successes | drop | traffic reduction | work (x FP32) | configuration |\n|---|---|---|---|---|---|\n";
   for (const auto& [g, ev] : e.pareto)
@@ -531,12 +540,14 @@ std::string environment_markdown(const EnvSearch& e, const SearchReport& report,
                       success_drop(ev, e.baseline), 100 * traffic_reduction(g, e.traffic),
                       e.requirement.work_us > 0 ? fmt::format("{:.3f}", e.requirement.work_ratio(ev)) : "-",
                       genome_key(g));
-  md << fmt::format("\nEvaluations: {} configurations, {} new, {} from the state file; this run's wall {:.1f} s ({} on "
-                    "{}, {} worker(s){}).\n\n",
-                    e.evaluations.size(), e.new_evaluations, e.cached_evaluations, e.wall_s, report.backend,
-                    report.device, report.workers, ranks_note(report.ranks));
+  md << fmt::format(
+      "\nEvaluations: {} configurations, {} new, {} from the state file; this run's wall {:.1f} s ({} on "
+      "{}, {} worker(s){}).\n\n",
+      e.evaluations.size(), e.new_evaluations, e.cached_evaluations, e.wall_s, report.backend, report.device,
+      report.workers, ranks_note(report.ranks));
   if (!e.runs.empty()) {
-    md << "Throughput of every run that evaluated (from the state file):\n\n| run | new evaluations | evaluation time (s) "
+    md << "Throughput of every run that evaluated (from the state file):\n\n| run | new evaluations | evaluation time "
+          "(s) "
           "| evaluations/s | device | workers |\n|---|---|---|---|---|---|\n";
     for (size_t i = 0; i < e.runs.size(); ++i) {
       const RunRecord& r = e.runs[i];
@@ -554,7 +565,8 @@ std::string search_markdown(const SearchReport& report, const SearchOptions& o) 
                     report.device, report.backend, report.workers, ranks_note(report.ranks), o.problems,
                     o.dataset.filename().string());
   md << "| env | baseline | best (out_spheres, grad_out_spheres, out_vec, closest_pt, closest_pt_swept) | bits | "
-        "successes | traffic reduction | evaluations (new) | wall (s) | evaluations/s (all runs) |\n|---|---|---|---|---|---|---|---|---|\n";
+        "successes | traffic reduction | evaluations (new) | wall (s) | evaluations/s (all runs) "
+        "|\n|---|---|---|---|---|---|---|---|---|\n";
   for (const EnvSearch& e : report.envs) {
     if (!e.complete) {
       md << fmt::format("| {} | incomplete | | | | | {} ({}) | {:.1f} | |\n", e.env,
@@ -568,8 +580,7 @@ std::string search_markdown(const SearchReport& report, const SearchOptions& o) 
                       evaluations_per_second(e.runs));
   }
   md << "\n";
-  if (!report.complete())
-    md << "**Stopped by the time limit: rerun the same command (same --state) to continue.**\n\n";
+  if (!report.complete()) md << "**Stopped by the time limit: rerun the same command (same --state) to continue.**\n\n";
   for (const EnvSearch& e : report.envs) md << environment_markdown(e, report, o);
   return md.str();
 }
@@ -588,8 +599,11 @@ void write_search_outputs(const SearchReport& report, const SearchOptions& o) {
     j["workers"] = report.workers;
     j["ranks"] = report.ranks;
     j["settings"] = search_settings(o);
-    j["nsga"] = {{"population", o.nsga.population}, {"evaluations", o.nsga.evaluations}, {"seed", o.nsga.seed},
-                 {"generations", e.phase2.generations}, {"fitness_evaluations", e.phase2.fitness_evaluations}};
+    j["nsga"] = {{"population", o.nsga.population},
+                 {"evaluations", o.nsga.evaluations},
+                 {"seed", o.nsga.seed},
+                 {"generations", e.phase2.generations},
+                 {"fitness_evaluations", e.phase2.fitness_evaluations}};
     j["provenance"] = {{"git", git_revision()}, {"cpu", cpu_description()}, {"time", utc_timestamp()}};
     j["baseline"] = evaluation_json(fp32_genome(), e.baseline, e.baseline, e.traffic);
     j["sanity_e2m1_out_spheres"] = evaluation_json(single_tensor_genome(core::Tensor::kOutSpheres, find_format("E2M1")),
@@ -602,16 +616,21 @@ void write_search_outputs(const SearchReport& report, const SearchOptions& o) {
              {"non_monotonic_widths", tw.non_monotonic},
              {"probes", json::array()}};
       for (const WidthProbe& p : tw.probes) {
-        json pj{{"width", p.width}, {"passed", p.passed}, {"best_split", format_label(p.best_split)},
-                {"best_successes", p.best_successes}, {"splits", json::object()}};
+        json pj{{"width", p.width},
+                {"passed", p.passed},
+                {"best_split", format_label(p.best_split)},
+                {"best_successes", p.best_successes},
+                {"splits", json::object()}};
         for (const auto& [f, ev] : p.splits) pj["splits"][format_label(f)] = ev.successes;
         t["probes"].push_back(pj);
       }
       if (!tw.blocks.empty()) {
         t["blocks"] = json::array();
         for (const BlockProbe& b : tw.blocks)
-          t["blocks"].push_back({{"format", format_label(b.format)}, {"bits", b.bits},
-                                 {"successes", b.evaluation.successes}, {"problems", b.evaluation.problems},
+          t["blocks"].push_back({{"format", format_label(b.format)},
+                                 {"bits", b.bits},
+                                 {"successes", b.evaluation.successes},
+                                 {"problems", b.evaluation.problems},
                                  {"passed", b.passed}});
         t["block_beats_plain"] = tw.block_beats_plain < 0 ? json(nullptr) : json(format_label(tw.block_beats_plain));
       }
@@ -622,7 +641,8 @@ void write_search_outputs(const SearchReport& report, const SearchOptions& o) {
     for (size_t t = 0; t < e.phase2.allowed.size(); ++t)
       for (int f : e.phase2.allowed[t]) j["phase2"]["allowed"][tensor_label(t)].push_back(format_label(f));
     j["best"] = evaluation_json(e.best, e.best_evaluation, e.baseline, e.traffic);
-    if (e.predicted_speedup > 0) j["best"]["predicted_speedup"] = {{"speedup", e.predicted_speedup}, {"on", e.predicted_on}};
+    if (e.predicted_speedup > 0)
+      j["best"]["predicted_speedup"] = {{"speedup", e.predicted_speedup}, {"on", e.predicted_on}};
     if (e.confirmed_answer()) {
       json c = {{"problems", e.confirm_baseline.problems},
                 {"baseline", {{"successes", e.confirm_baseline.successes}, {"work_us", e.confirm_baseline.work_us}}},
@@ -635,11 +655,15 @@ void write_search_outputs(const SearchReport& report, const SearchOptions& o) {
       }
       j["confirmation"] = c;
     }
-    j["traffic_model"] = "packed bytes of the five tensors (floor(32/width) codes per word) per IK and per "
-                         "trajectory-optimisation iteration at the planner's batch shapes, times the iteration counts";
+    j["traffic_model"] =
+        "packed bytes of the five tensors (floor(32/width) codes per word) per IK and per "
+        "trajectory-optimisation iteration at the planner's batch shapes, times the iteration counts";
     for (const auto& [g, ev] : e.pareto) j["pareto"].push_back(evaluation_json(g, ev, e.baseline, e.traffic));
-    j["evaluations"] = {{"configurations", e.evaluations.size()}, {"new", e.new_evaluations},
-                        {"cached", e.cached_evaluations}, {"wall_s", e.wall_s}, {"evaluation_s", e.evaluation_s},
+    j["evaluations"] = {{"configurations", e.evaluations.size()},
+                        {"new", e.new_evaluations},
+                        {"cached", e.cached_evaluations},
+                        {"wall_s", e.wall_s},
+                        {"evaluation_s", e.evaluation_s},
                         {"evaluations_per_s", e.evaluation_s > 0 ? e.new_evaluations / e.evaluation_s : 0.0},
                         {"evaluations_per_s_all_runs", evaluations_per_second(e.runs)}};
     j["runs"] = json::array();
@@ -670,13 +694,16 @@ void write_search_outputs(const SearchReport& report, const SearchOptions& o) {
     std::ostringstream dat, gp;
     dat << "# bits drop_percent config\n";
     for (const auto& [g, ev] : e.evaluations)
-      dat << fmt::format("{:g} {:.3f} {}\n", true_bits(g), 100.0 * success_drop(ev, e.baseline) / ev.problems, genome_key(g));
+      dat << fmt::format("{:g} {:.3f} {}\n", true_bits(g), 100.0 * success_drop(ev, e.baseline) / ev.problems,
+                         genome_key(g));
     dat << "\n\n# Pareto front\n";
     for (const auto& [g, ev] : e.pareto)
-      dat << fmt::format("{} {:.3f} {}\n", total_bits(g), 100.0 * success_drop(ev, e.baseline) / ev.problems, genome_key(g));
+      dat << fmt::format("{} {:.3f} {}\n", total_bits(g), 100.0 * success_drop(ev, e.baseline) / ev.problems,
+                         genome_key(g));
     write_file_atomically(base + "_pareto.dat", dat.str());
     gp << "# gnuplot " << e.env << "_pareto.gp  ->  " << e.env << "_pareto.png\n"
-       << "set terminal pngcairo size 900,600\n" << gnuplot_output(e.env + "_pareto.png")
+       << "set terminal pngcairo size 900,600\n"
+       << gnuplot_output(e.env + "_pareto.png")
        << "set xlabel 'total bits of the five tensors'\nset ylabel 'success drop below FP32 (% of problems)'\n"
        << "set key top right\nset grid\nset title 'vapr search: " << e.env << " (" << report.device << ")' noenhanced\n"
        << "plot '" << e.env << "_pareto.dat' index 0 using 1:2 with points pt 7 ps 0.6 title 'evaluated', '" << e.env
@@ -685,14 +712,15 @@ void write_search_outputs(const SearchReport& report, const SearchOptions& o) {
     if (const std::string gnuplot = find_gnuplot();
         !gnuplot.empty() && !run_gnuplot(o.out_dir, gnuplot, e.env + "_pareto", "png") && o.progress)
       std::cerr << "[" << e.env << "] gnuplot failed; .gp, .dat and .gnuplot.log kept\n";
-    write_file_atomically(config_dir / (e.env + ".yaml"),
-                          precision_yaml(e.best, "search-" + e.env,
-                                         fmt::format("vapr search: {}, fewest bits with no success drop ({}/{} as FP32, "
-                                                     "{} problems, {} on {}), {} bits, traffic reduction {:.1f}%",
-                                                     e.env, e.best_evaluation.successes,
-                                                     e.confirmed_answer() ? e.confirm_baseline.successes : e.baseline.successes,
-                                                     e.best_evaluation.problems, report.backend, report.device,
-                                                     total_bits(e.best), 100 * traffic_reduction(e.best, e.traffic))));
+    write_file_atomically(
+        config_dir / (e.env + ".yaml"),
+        precision_yaml(e.best, "search-" + e.env,
+                       fmt::format("vapr search: {}, fewest bits with no success drop ({}/{} as FP32, "
+                                   "{} problems, {} on {}), {} bits, traffic reduction {:.1f}%",
+                                   e.env, e.best_evaluation.successes,
+                                   e.confirmed_answer() ? e.confirm_baseline.successes : e.baseline.successes,
+                                   e.best_evaluation.problems, report.backend, report.device, total_bits(e.best),
+                                   100 * traffic_reduction(e.best, e.traffic))));
   }
   write_file_atomically(o.out_dir / "search.md", search_markdown(report, o));
 }

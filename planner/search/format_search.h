@@ -25,19 +25,19 @@ namespace vapr::planner::search {
 
 struct SearchOptions {
   std::filesystem::path dataset;
-  std::vector<std::string> envs;           ///< empty: every set of the dataset
-  int problems = 20;                       ///< first N problems per environment
-  std::string seeds = "default";           ///< plan-bench's seed setting per environment
+  std::vector<std::string> envs;  ///< empty: every set of the dataset
+  int problems = 20;              ///< first N problems per environment
+  std::string seeds = "default";  ///< plan-bench's seed setting per environment
   int ik_seeds_override = 0, to_seeds_override = 0;
-  PlannerEvaluatorOptions evaluator;       ///< backend, workers, planner options, sphere buffer
+  PlannerEvaluatorOptions evaluator;  ///< backend, workers, planner options, sphere buffer
   NsgaOptions nsga;
-  bool scan_widths = false;                ///< phase 1 probes every width instead of bisecting
-  bool block_candidates = true;            ///< phase 1 also tries every block format per tensor
-  std::filesystem::path state;             ///< empty: no state file (nothing resumable)
-  std::filesystem::path out_dir;           ///< empty: no files
-  std::filesystem::path config_dir;        ///< best configurations' YAML; empty: out_dir
-  double time_limit_s = 0;                 ///< > 0: start no evaluation after this many seconds
-  bool progress = true;                    ///< lines on stderr
+  bool scan_widths = false;          ///< phase 1 probes every width instead of bisecting
+  bool block_candidates = true;      ///< phase 1 also tries every block format per tensor
+  std::filesystem::path state;       ///< empty: no state file (nothing resumable)
+  std::filesystem::path out_dir;     ///< empty: no files
+  std::filesystem::path config_dir;  ///< best configurations' YAML; empty: out_dir
+  double time_limit_s = 0;           ///< > 0: start no evaluation after this many seconds
+  bool progress = true;              ///< lines on stderr
   /// The work constraint: a configuration may cost the planner at most this fraction more work
   /// than FP32 (kernel calls weighted by a GPU's FP32 time per call); < 0: no constraint.
   double max_extra_work = 0.02;
@@ -53,10 +53,10 @@ struct SearchOptions {
 struct EnvSearch {
   std::string env;
   bool complete = false;
-  std::string stopped;                     ///< why it stopped early ("" when complete)
+  std::string stopped;  ///< why it stopped early ("" when complete)
   TensorTraffic traffic;
-  Evaluation baseline, sanity;             ///< FP32; E2M1 for out_spheres, the rest FP32
-  Requirement requirement;                 ///< the baseline's successes and work (evaluator.h)
+  Evaluation baseline, sanity;  ///< FP32; E2M1 for out_spheres, the rest FP32
+  Requirement requirement;      ///< the baseline's successes and work (evaluator.h)
   WidthSearchResult phase1;
   NsgaResult phase2;
   Genome best{};
@@ -64,7 +64,7 @@ struct EnvSearch {
   /// The traffic model's whole-run speedup of `best` on the weights' FP32 trace and the GPU it
   /// was measured on (bytes only: FP32's kernel sequence; 0 when no trace was given).
   double predicted_speedup = 0;
-  std::string predicted_on;                ///< that GPU's profile and the trace
+  std::string predicted_on;                           ///< that GPU's profile and the trace
   std::vector<std::pair<Genome, Evaluation>> pareto;  ///< non-dominated (bits, drop), fewest bits first
   /// The multi-fidelity confirmation (SearchOptions::confirm_problems; empty when off): the
   /// baseline and the front on more problems. `best` is then the confirmed answer, and
@@ -78,9 +78,9 @@ struct EnvSearch {
   /// The requirement the answer was chosen under (confirmed or screening).
   const Requirement& answer_requirement() const { return confirmed_answer() ? confirm_requirement : requirement; }
   std::vector<std::pair<Genome, Evaluation>> evaluations;  ///< every configuration this run asked for
-  int new_evaluations = 0, cached_evaluations = 0;   ///< this run's
-  double wall_s = 0, evaluation_s = 0;               ///< this run's
-  std::vector<RunRecord> runs;                       ///< every run that evaluated (state file), this one included
+  int new_evaluations = 0, cached_evaluations = 0;         ///< this run's
+  double wall_s = 0, evaluation_s = 0;                     ///< this run's
+  std::vector<RunRecord> runs;                             ///< every run that evaluated (state file), this one included
 };
 
 /// The model's predicted whole-run speedup of `genome` on an FP32 trace (its GPU's profile,
@@ -89,9 +89,9 @@ double predicted_speedup(const Genome& genome, const std::filesystem::path& fp32
 
 struct SearchReport {
   std::string backend, device;
-  int workers = 1;                         ///< per rank
-  int ranks = 1;                           ///< MPI ranks that evaluated (1: one process)
-  std::vector<EnvSearch> envs;             ///< every selected environment (incomplete ones stopped by the time limit)
+  int workers = 1;              ///< per rank
+  int ranks = 1;                ///< MPI ranks that evaluated (1: one process)
+  std::vector<EnvSearch> envs;  ///< every selected environment (incomplete ones stopped by the time limit)
   double wall_s = 0;
   bool complete() const;
 };

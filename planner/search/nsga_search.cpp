@@ -89,8 +89,9 @@ void check_nsga_options(const NsgaOptions& o) {
     throw ConfigError(fmt::format("--evals {}: at least the population ({}) is needed", o.evaluations, o.population));
 }
 
-NsgaResult run_nsga(CachedEvaluator& evaluator, const Requirement& baseline, const std::array<int, core::kTensorCount>& min_width,
-                    const NsgaOptions& o, const std::vector<Genome>& seeded) {
+NsgaResult run_nsga(CachedEvaluator& evaluator, const Requirement& baseline,
+                    const std::array<int, core::kTensorCount>& min_width, const NsgaOptions& o,
+                    const std::vector<Genome>& seeded) {
   check_nsga_options(o);
   Context context;
   context.evaluator = &evaluator;
@@ -116,7 +117,8 @@ NsgaResult run_nsga(CachedEvaluator& evaluator, const Requirement& baseline, con
     for (size_t t = 0; t < core::kTensorCount; ++t) {
       const auto& a = context.allowed[t];
       const auto it = std::find(a.begin(), a.end(), g[t]);
-      if (it == a.end()) throw ConfigError("run_nsga: a seeded configuration lies outside the cut space: " + genome_key(g));
+      if (it == a.end())
+        throw ConfigError("run_nsga: a seeded configuration lies outside the cut space: " + genome_key(g));
       x.push_back(static_cast<double>(it - a.begin()));
     }
     seeds.push_back(x);

@@ -31,7 +31,7 @@ struct NsgaResult {
   std::array<std::vector<int>, core::kTensorCount> allowed;  ///< catalog indices per tensor, narrowest first
   double space_before = 0, space_after = 0;                  ///< configurations before / after the cut
   int generations = 0;
-  int fitness_evaluations = 0;                               ///< population + generations x population
+  int fitness_evaluations = 0;  ///< population + generations x population
   std::vector<Genome> final_population;
 };
 
@@ -44,7 +44,8 @@ void check_nsga_options(const NsgaOptions& options);
 /// random individuals of the initial population: the search passes phase 1's combination
 /// (each tensor at the split that passed), the corner of the space where the answer is
 /// most likely, which random initialisation over ~10^6 configurations would rarely hit.
-NsgaResult run_nsga(CachedEvaluator& evaluator, const Requirement& baseline, const std::array<int, core::kTensorCount>& min_width,
-                    const NsgaOptions& options, const std::vector<Genome>& seeded = {});
+NsgaResult run_nsga(CachedEvaluator& evaluator, const Requirement& baseline,
+                    const std::array<int, core::kTensorCount>& min_width, const NsgaOptions& options,
+                    const std::vector<Genome>& seeded = {});
 
 }  // namespace vapr::planner::search

@@ -81,8 +81,7 @@ class RecyclingBackend final : public motion::MotionBackend {
                  float* grad) override {
     inner_->pose_cost(ctx, poses, p, cost, grad);
   }
-  void limit_cost(const KernelContext& ctx, const float* q, const LimitParams& p, float* cost,
-                  float* grad_q) override {
+  void limit_cost(const KernelContext& ctx, const float* q, const LimitParams& p, float* cost, float* grad_q) override {
     inner_->limit_cost(ctx, q, p, cost, grad_q);
   }
   void backward_kinematics(const KernelContext& ctx, const Transform* poses, const float* pose_grad, float* grad_q,
@@ -156,8 +155,8 @@ void PlannerEvaluator::plan(const std::vector<PlanItem>& items,
                             const std::function<void(size_t, const PlanOutcome&)>& done, const StopRequested& stop) {
   for (const PlanItem& item : items)
     if (item.problem < 0 || item.problem >= problems())
-      throw ConfigError(fmt::format("search: problem {} of an evaluation is outside the {} of the subset", item.problem,
-                                    problems()));
+      throw ConfigError(
+          fmt::format("search: problem {} of an evaluation is outside the {} of the subset", item.problem, problems()));
   std::atomic<size_t> next{0};
   std::atomic<bool> failed{false};
   std::mutex report_mutex;

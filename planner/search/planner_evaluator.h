@@ -29,8 +29,8 @@ namespace vapr::planner::search {
 struct PlannerEvaluatorOptions {
   std::string backend = "cpu";
   int workers = 1;
-  motion::PlannerOptions planner;  ///< precision and storage are set per configuration
-  double sphere_buffer = 0.0;      ///< the validator's and the checks' sphere buffer (m)
+  motion::PlannerOptions planner;                   ///< precision and storage are set per configuration
+  double sphere_buffer = 0.0;                       ///< the validator's and the checks' sphere buffer (m)
   std::shared_ptr<const WorkWeights> work_weights;  ///< null: work not measured (Evaluation::work_us 0)
   int host_rank = 0;  ///< this process's rank on its host: the CUDA backend's device (make_motion_backend)
 };

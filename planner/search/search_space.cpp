@@ -68,7 +68,8 @@ double format_bits(int index) {
 }
 
 std::string format_label(int index) {
-  if (is_block_format(index)) return std::string(core::kBlockFormats[static_cast<size_t>(index - block_index_base())].name);
+  if (is_block_format(index))
+    return std::string(core::kBlockFormats[static_cast<size_t>(index - block_index_base())].name);
   return std::string(core::kCatalog.at(static_cast<size_t>(index)).name);
 }
 
@@ -127,7 +128,8 @@ Genome parse_genome_key(const std::string& key, const std::string& where) {
       throw ConfigError(fmt::format("{}: configuration \"{}\" has more than {} formats", where, key, g.size()));
     const int index = find_format(part);
     if (index < 0)
-      throw ConfigError(fmt::format("{}: configuration \"{}\": \"{}\" is not a catalog or block format", where, key, part));
+      throw ConfigError(
+          fmt::format("{}: configuration \"{}\": \"{}\" is not a catalog or block format", where, key, part));
     g[t++] = index;
   }
   if (t != g.size())

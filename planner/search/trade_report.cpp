@@ -65,12 +65,14 @@ TradeReport build_trade_report(const fs::path& search_dir, const fs::path& trace
   report.search_dir = search_dir;
   report.trace_dir = trace_dir;
   report.converter_timing = converter_timing;
-  report.model = fmt::format("memory part bounded by {}; fixed time per call {}", gpu_model::memory_terms_name(base.memory_terms),
-                             base.fixed_us_by_kernel.empty() ? fmt::format("{} us for every kernel", base.launch_us)
-                                                             : fmt::format("fitted for {} kernels (others {} us)",
-                                                                           base.fixed_us_by_kernel.size(), base.launch_us));
+  report.model = fmt::format(
+      "memory part bounded by {}; fixed time per call {}", gpu_model::memory_terms_name(base.memory_terms),
+      base.fixed_us_by_kernel.empty()
+          ? fmt::format("{} us for every kernel", base.launch_us)
+          : fmt::format("fitted for {} kernels (others {} us)", base.fixed_us_by_kernel.size(), base.launch_us));
   for (const gpu_model::DeviceProfile& d : devices) report.devices.push_back(d.name);
-  if (!fs::is_directory(search_dir)) throw ConfigError(fmt::format("{}: not a folder of search results", search_dir.string()));
+  if (!fs::is_directory(search_dir))
+    throw ConfigError(fmt::format("{}: not a folder of search results", search_dir.string()));
   const gpu_model::ConverterTiming timing = gpu_model::load_converter_timing(converter_timing);
   std::vector<fs::path> files;
   for (const auto& entry : fs::directory_iterator(search_dir))
@@ -91,7 +93,8 @@ TradeReport build_trade_report(const fs::path& search_dir, const fs::path& trace
     const int baseline = j["baseline"].value("successes", 0);
     std::vector<TradeRow> rows{row_of(j["best"], env, seeds, "answer", baseline, file.string())};
     for (const json& p : j.value("pareto", json::array()))
-      if (p.value("config", "") != rows[0].config) rows.push_back(row_of(p, env, seeds, "front", baseline, file.string()));
+      if (p.value("config", "") != rows[0].config)
+        rows.push_back(row_of(p, env, seeds, "front", baseline, file.string()));
     // The multi-fidelity rule's figures, where it ran (format_search.cpp's "confirmation").
     if (j.contains("confirmation")) {
       const json& c = j["confirmation"];
@@ -115,7 +118,8 @@ TradeReport build_trade_report(const fs::path& search_dir, const fs::path& trace
         options.placement = gpu_model::Placement::kLoadStoreUnit;
         options.converter = timing.cost_for(config);
         for (const gpu_model::DeviceProfile& d : devices)
-          r.predicted[d.name] = gpu_model::TrafficModel(trace.measured_on, d, options).predict(trace.trace, config).speedup();
+          r.predicted[d.name] =
+              gpu_model::TrafficModel(trace.measured_on, d, options).predict(trace.trace, config).speedup();
       }
     }
     report.rows.insert(report.rows.end(), rows.begin(), rows.end());
@@ -150,8 +154,9 @@ void write_trade_report(const TradeReport& r, const fs::path& out, const std::st
   md += "\n|---|---|---|---|---|---|---|---|";
   for (size_t i = 0; i < r.devices.size(); ++i) md += "---|";
   md += "\n";
-  std::string csv = "env,seeds,role,config,bits,traffic_reduction,successes,problems,baseline_successes,"
-                    "confirmed_successes,confirmed_problems,confirmed_baseline,work_ratio";
+  std::string csv =
+      "env,seeds,role,config,bits,traffic_reduction,successes,problems,baseline_successes,"
+      "confirmed_successes,confirmed_problems,confirmed_baseline,work_ratio";
   for (const std::string& d : r.devices) csv += ",predicted_" + d;
   csv += "\n";
   json j;
@@ -173,17 +178,25 @@ void write_trade_report(const TradeReport& r, const fs::path& out, const std::st
     }
     md += "\n";
     // The configuration key holds commas: quoted.
-    csv += fmt::format("{},{},{},\"{}\",{},{:.6g},{},{},{},{},{},{},{}", row.env, row.seeds, row.role, row.config, row.bits,
-                       row.traffic_reduction, row.successes, row.problems, row.baseline_successes,
+    csv += fmt::format("{},{},{},\"{}\",{},{:.6g},{},{},{},{},{},{},{}", row.env, row.seeds, row.role, row.config,
+                       row.bits, row.traffic_reduction, row.successes, row.problems, row.baseline_successes,
                        row.confirmed_successes ? std::to_string(*row.confirmed_successes) : "",
                        row.confirmed_problems ? std::to_string(*row.confirmed_problems) : "",
                        row.confirmed_baseline ? std::to_string(*row.confirmed_baseline) : "",
                        row.work_ratio ? fmt::format("{:.6g}", *row.work_ratio) : "");
-    json rj = {{"env", row.env}, {"seeds", row.seeds}, {"role", row.role}, {"config", row.config}, {"bits", row.bits},
-               {"traffic_reduction", row.traffic_reduction}, {"successes", row.successes}, {"problems", row.problems},
-               {"baseline_successes", row.baseline_successes}, {"predicted_speedup", row.predicted}};
+    json rj = {{"env", row.env},
+               {"seeds", row.seeds},
+               {"role", row.role},
+               {"config", row.config},
+               {"bits", row.bits},
+               {"traffic_reduction", row.traffic_reduction},
+               {"successes", row.successes},
+               {"problems", row.problems},
+               {"baseline_successes", row.baseline_successes},
+               {"predicted_speedup", row.predicted}};
     if (row.confirmed_successes)
-      rj["confirmed"] = {{"successes", *row.confirmed_successes}, {"problems", *row.confirmed_problems},
+      rj["confirmed"] = {{"successes", *row.confirmed_successes},
+                         {"problems", *row.confirmed_problems},
                          {"baseline_successes", *row.confirmed_baseline}};
     if (row.work_ratio) rj["work_ratio"] = *row.work_ratio;
     j["rows"].push_back(rj);
@@ -201,8 +214,9 @@ void write_trade_report(const TradeReport& r, const fs::path& out, const std::st
     for (const std::string& n : r.notes) md += "- " + n + "\n";
   }
   j["notes"] = r.notes;
-  md += "\nData: `trade.csv`, `trade.json`; plot: `trade_pareto.png` (predicted speedup on the first device against "
-        "success on the search problems, one point per configuration).\n";
+  md +=
+      "\nData: `trade.csv`, `trade.json`; plot: `trade_pareto.png` (predicted speedup on the first device against "
+      "success on the search problems, one point per configuration).\n";
   const std::string first = r.devices.empty() ? "?" : r.devices.front();
   const std::string gp = fmt::format(
       "# gnuplot trade_pareto.gp -> trade_pareto.png (written by vapr trade)\n"

@@ -31,8 +31,8 @@ struct TradeRow {
   double traffic_reduction = 0;
   int successes = 0, problems = 0, baseline_successes = 0;
   std::optional<int> confirmed_successes, confirmed_problems, confirmed_baseline;
-  std::optional<double> work_ratio;           ///< planner work over FP32's, when measured
-  std::map<std::string, double> predicted;    ///< device profile -> predicted whole-run speedup
+  std::optional<double> work_ratio;         ///< planner work over FP32's, when measured
+  std::map<std::string, double> predicted;  ///< device profile -> predicted whole-run speedup
 };
 
 struct TradeReport {

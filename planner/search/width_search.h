@@ -37,19 +37,19 @@ struct WidthProbe {
 };
 
 struct BlockProbe {
-  int format = -1;       ///< block format index (search_space.h)
-  double bits = 0;       ///< bits per value, the scale included
+  int format = -1;  ///< block format index (search_space.h)
+  double bits = 0;  ///< bits per value, the scale included
   Evaluation evaluation;
-  bool passed = false;   ///< keeps the baseline's successes within the work constraint
+  bool passed = false;  ///< keeps the baseline's successes within the work constraint
 };
 
 struct TensorWidth {
   core::Tensor tensor = core::Tensor::kOutSpheres;
-  int width = 32;                    ///< narrowest passing width found
-  int format = -1;                   ///< the split that passed at `width` (best successes, first in catalog order)
-  std::vector<WidthProbe> probes;    ///< probed widths, narrowest first
-  std::vector<int> non_monotonic;    ///< probed widths that did worse than a narrower probed width
-  std::vector<BlockProbe> blocks;    ///< every block format, core::kBlockFormats order (empty: not tried)
+  int width = 32;                  ///< narrowest passing width found
+  int format = -1;                 ///< the split that passed at `width` (best successes, first in catalog order)
+  std::vector<WidthProbe> probes;  ///< probed widths, narrowest first
+  std::vector<int> non_monotonic;  ///< probed widths that did worse than a narrower probed width
+  std::vector<BlockProbe> blocks;  ///< every block format, core::kBlockFormats order (empty: not tried)
   /// The passing block format with the fewest bits when those are fewer than `width`; -1: none
   /// beat the plain answer.
   int block_beats_plain = -1;

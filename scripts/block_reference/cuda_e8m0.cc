@@ -12,8 +12,7 @@ int main() {
   while (std::scanf("%x", &bits) == 1) {
     float x;
     std::memcpy(&x, &bits, sizeof x);
-    std::printf("%08x %02x %02x %02x %02x\n", bits,
-                unsigned(__nv_cvt_float_to_e8m0(x, __NV_NOSAT, cudaRoundZero)),
+    std::printf("%08x %02x %02x %02x %02x\n", bits, unsigned(__nv_cvt_float_to_e8m0(x, __NV_NOSAT, cudaRoundZero)),
                 unsigned(__nv_cvt_float_to_e8m0(x, __NV_SATFINITE, cudaRoundZero)),
                 unsigned(__nv_cvt_float_to_e8m0(x, __NV_NOSAT, cudaRoundPosInf)),
                 unsigned(__nv_cvt_float_to_e8m0(x, __NV_SATFINITE, cudaRoundPosInf)));

@@ -12,8 +12,8 @@
 namespace vapr::sim {
 namespace {
 
-SimResult run_one(const TimingSweep& s, const PathParams& path, Placement placement,
-                  const ConverterConfig& conv, Direction dir) {
+SimResult run_one(const TimingSweep& s, const PathParams& path, Placement placement, const ConverterConfig& conv,
+                  Direction dir) {
   SimConfig c;
   c.device = s.device;
   c.placement = placement;
@@ -34,8 +34,7 @@ nlohmann::json path_json(const SimResult& r, const SimResult& fp32) {
 
 }  // namespace
 
-TimingTable run_timing_sweep(const TimingSweep& s, void (*progress)(const TimingRecord&, void*),
-                             void* user) {
+TimingTable run_timing_sweep(const TimingSweep& s, void (*progress)(const TimingRecord&, void*), void* user) {
   TimingTable t;
   t.sweep = s;
   t.path = from_device(gpu_model::find_device_profile(s.device), s.measured_bandwidth);
@@ -57,9 +56,9 @@ TimingTable run_timing_sweep(const TimingSweep& s, void (*progress)(const Timing
           auto it = sm_cache.find(format);
           if (it == sm_cache.end()) {
             it = sm_cache
-                     .emplace(format, std::make_pair(
-                                          run_one(s, t.path, Placement::kSm, rec.converter, Direction::kLoad),
-                                          run_one(s, t.path, Placement::kSm, rec.converter, Direction::kStore)))
+                     .emplace(format,
+                              std::make_pair(run_one(s, t.path, Placement::kSm, rec.converter, Direction::kLoad),
+                                             run_one(s, t.path, Placement::kSm, rec.converter, Direction::kStore)))
                      .first;
           }
           rec.sm_load = it->second.first;
@@ -83,10 +82,8 @@ std::string timing_json(const TimingTable& t, const std::string& command) {
         {"pipe_regs", r.converter.pipe_regs},
         {"units_per_sm", r.converter.units_per_sm},
         {"unit", {{"pack", to_json(r.pack)}, {"unpack", to_json(r.unpack)}}},
-        {"lsu", {{"load", path_json(r.lsu_load, t.fp32_load)},
-                 {"store", path_json(r.lsu_store, t.fp32_store)}}},
-        {"sm", {{"load", path_json(r.sm_load, t.fp32_load)},
-                {"store", path_json(r.sm_store, t.fp32_store)}}},
+        {"lsu", {{"load", path_json(r.lsu_load, t.fp32_load)}, {"store", path_json(r.lsu_store, t.fp32_store)}}},
+        {"sm", {{"load", path_json(r.sm_load, t.fp32_load)}, {"store", path_json(r.sm_store, t.fp32_store)}}},
     });
   }
   SimConfig stream_cfg;
@@ -100,14 +97,11 @@ std::string timing_json(const TimingTable& t, const std::string& command) {
       {"units", {{"cycles", "SM clock cycles"}, {"bytes", "bytes"}, {"values", "FP32 elements"}}},
       {"stream", cfg["stream"]},
       {"path", cfg["path"]},
-      {"fp32_baseline", {{"load", path_json(t.fp32_load, t.fp32_load)},
-                         {"store", path_json(t.fp32_store, t.fp32_store)}}},
+      {"fp32_baseline",
+       {{"load", path_json(t.fp32_load, t.fp32_load)}, {"store", path_json(t.fp32_store, t.fp32_store)}}},
       {"records", records},
       {"provenance",
-       {{"machine", cpu_description()},
-        {"revision", git_revision()},
-        {"time", utc_timestamp()},
-        {"command", command}}},
+       {{"machine", cpu_description()}, {"revision", git_revision()}, {"time", utc_timestamp()}, {"command", command}}},
   };
   j["stream"].erase("direction");
   return j.dump(1) + "\n";
@@ -124,9 +118,8 @@ std::string timing_markdown(const TimingTable& t, const std::string& command) {
       "| format | bits | lanes | regs | units | pack lat | unpack lat | unpack val/cyc | "
       "lsu load cyc | lsu load x | lsu load stall | lsu store x | sm load x | sm store x | bytes/FP32 |\n"
       "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
-      t.sweep.device, cpu_description(), git_revision(), utc_timestamp(), command,
-      t.sweep.stream.elements, "8 (1 native)", t.fp32_load.phases.at(0).cycles,
-      t.fp32_store.phases.at(0).cycles);
+      t.sweep.device, cpu_description(), git_revision(), utc_timestamp(), command, t.sweep.stream.elements,
+      "8 (1 native)", t.fp32_load.phases.at(0).cycles, t.fp32_store.phases.at(0).cycles);
   for (const TimingRecord& r : t.records) {
     const auto& ll = r.lsu_load.phases.at(0);
     const auto& ls = r.lsu_store.phases.at(0);
@@ -134,12 +127,10 @@ std::string timing_markdown(const TimingTable& t, const std::string& command) {
     const double fs = double(t.fp32_store.phases.at(0).cycles);
     out += fmt::format(
         "| {} | {} | {} | {} | {} | {} | {} | {:.2f} | {} | {:.2f} | {} | {:.2f} | {:.2f} | {:.2f} | {:.3f} |\n",
-        core::format_name(core::parse_format(r.converter.format)), r.lsu_load.width_bits,
-        r.converter.lanes_per_cycle, r.converter.pipe_regs, r.converter.units_per_sm,
-        r.pack.latency_cycles, r.unpack.latency_cycles, r.unpack.values_per_cycle, ll.cycles,
-        fl / double(ll.cycles), ll.converter_stall_cycles, fs / double(ls.cycles),
-        fl / double(r.sm_load.phases.at(0).cycles), fs / double(r.sm_store.phases.at(0).cycles),
-        ll.bytes_vs_fp32);
+        core::format_name(core::parse_format(r.converter.format)), r.lsu_load.width_bits, r.converter.lanes_per_cycle,
+        r.converter.pipe_regs, r.converter.units_per_sm, r.pack.latency_cycles, r.unpack.latency_cycles,
+        r.unpack.values_per_cycle, ll.cycles, fl / double(ll.cycles), ll.converter_stall_cycles, fs / double(ls.cycles),
+        fl / double(r.sm_load.phases.at(0).cycles), fs / double(r.sm_store.phases.at(0).cycles), ll.bytes_vs_fp32);
   }
   return out;
 }

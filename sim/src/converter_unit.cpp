@@ -9,14 +9,10 @@
 
 namespace vapr::sim::detail {
 
-ConverterUnit::ConverterUnit(sc_core::sc_module_name name, int slices, int pipe_regs,
-                             SliceFormat format, sc_core::sc_clock& clock,
-                             sc_core::sc_signal<bool>& rst_n, size_t queue_depth,
+ConverterUnit::ConverterUnit(sc_core::sc_module_name name, int slices, int pipe_regs, SliceFormat format,
+                             sc_core::sc_clock& clock, sc_core::sc_signal<bool>& rst_n, size_t queue_depth,
                              size_t output_depth)
-    : sc_core::sc_module(name),
-      format_(format),
-      queue_depth_(queue_depth),
-      output_depth_(output_depth) {
+    : sc_core::sc_module(name), format_(format), queue_depth_(queue_depth), output_depth_(output_depth) {
   slices_.resize(static_cast<size_t>(slices));
   for (int i = 0; i < slices; ++i) {
     SliceState& s = slices_[static_cast<size_t>(i)];

@@ -44,9 +44,8 @@ struct SliceFormat {
 class ConverterUnit : public sc_core::sc_module {
  public:
   /// `pipe_regs` must be one of kSlicePipeRegs; `queue_depth` bounds the input queue.
-  ConverterUnit(sc_core::sc_module_name name, int slices, int pipe_regs, SliceFormat format,
-                sc_core::sc_clock& clock, sc_core::sc_signal<bool>& rst_n, size_t queue_depth,
-                size_t output_depth);
+  ConverterUnit(sc_core::sc_module_name name, int slices, int pipe_regs, SliceFormat format, sc_core::sc_clock& clock,
+                sc_core::sc_signal<bool>& rst_n, size_t queue_depth, size_t output_depth);
 
   /// Room for `n` more jobs?
   bool can_accept(size_t n = 1) const { return queue_.size() + n <= queue_depth_; }

@@ -46,8 +46,7 @@ struct Sector {
 /// sector by `latency` cycles; bounded by `capacity` sectors waiting.
 class BandwidthStage {
  public:
-  BandwidthStage(double rate, int latency, size_t capacity)
-      : rate_(rate), latency_(latency), capacity_(capacity) {}
+  BandwidthStage(double rate, int latency, size_t capacity) : rate_(rate), latency_(latency), capacity_(capacity) {}
   bool can_accept() const { return waiting_.size() < capacity_; }
   void push(const Sector& s) { waiting_.push_back(s); }
   /// Advances one cycle; sectors whose latency has elapsed are appended to `done`.
@@ -89,7 +88,7 @@ struct Instr {
   int warp = 0;
   uint64_t first = 0, count = 0;  ///< elements (kLsu/kNone) or stored words (kSm)
   int sectors_left = 0;
-  int words_left = 0;             ///< converter jobs outstanding
+  int words_left = 0;  ///< converter jobs outstanding
   uint64_t issue_edge = 0;
 };
 
@@ -106,8 +105,7 @@ class PathTop : public sc_core::sc_module {
  public:
   SC_HAS_PROCESS(PathTop);
 
-  PathTop(sc_core::sc_module_name name, const SimConfig& config, const core::FpFormat& format,
-          uint32_t fmt_sel)
+  PathTop(sc_core::sc_module_name name, const SimConfig& config, const core::FpFormat& format, uint32_t fmt_sel)
       : sc_core::sc_module(name),
         clock_("clock", sc_core::sc_time(1e3 / config.path.sm_clock_mhz, sc_core::SC_NS)),
         rst_n_("rst_n"),
@@ -132,9 +130,7 @@ class PathTop : public sc_core::sc_module {
             static_cast<size_t>(2 * slices), static_cast<size_t>(4 * slices)));
     }
     // kSm: thread instructions per value (assumption, see sim_config.cpp), k values per thread.
-    cvt_per_group_ = cfg_.placement == Placement::kSm
-                         ? static_cast<int>(std::ceil(p_.sm_ops_per_value * k_))
-                         : 0;
+    cvt_per_group_ = cfg_.placement == Placement::kSm ? static_cast<int>(std::ceil(p_.sm_ops_per_value * k_)) : 0;
     group_elems_ = cfg_.placement == Placement::kSm ? uint64_t(32) * k_ : 32;
     switch (cfg_.stream.direction) {
       case Direction::kLoad: phases_ = {InstrKind::kLoad}; break;
@@ -172,11 +168,9 @@ class PathTop : public sc_core::sc_module {
     const int warps = cfg_.stream.warps > 0 ? cfg_.stream.warps : p_.max_warps;
     // Groups are handed out in blocks whose elements fill whole words, so no stored word is
     // shared by two warps.
-    const uint64_t block = cfg_.placement == Placement::kLsu
-                               ? static_cast<uint64_t>(k_) / std::gcd<uint64_t>(32, k_)
-                               : 1;
-    const uint64_t total_groups =
-        cfg_.placement == Placement::kSm ? (words_ + 31) / 32 : (n_ + 31) / 32;
+    const uint64_t block =
+        cfg_.placement == Placement::kLsu ? static_cast<uint64_t>(k_) / std::gcd<uint64_t>(32, k_) : 1;
+    const uint64_t total_groups = cfg_.placement == Placement::kSm ? (words_ + 31) / 32 : (n_ + 31) / 32;
     const uint64_t blocks = (total_groups + block - 1) / block;
     warps_.assign(static_cast<size_t>(warps), Warp{});
     for (int w = 0; w < warps; ++w) {
@@ -211,8 +205,7 @@ class PathTop : public sc_core::sc_module {
   bool phase_done() const {
     for (const Warp& w : warps_)
       if (!w.done()) return false;
-    if (!issue_q_.empty() || !port_q_.empty() || !unpack_q_.empty() || !pack_q_.empty())
-      return false;
+    if (!issue_q_.empty() || !port_q_.empty() || !unpack_q_.empty() || !pack_q_.empty()) return false;
     for (const auto& u : units_)
       if (!u->idle()) return false;
     if (!l2_.idle() || !dram_.idle() || !to_dram_.empty()) return false;
@@ -224,16 +217,14 @@ class PathTop : public sc_core::sc_module {
     cur_.values_per_cycle = double(n_) / double(cur_.cycles);
     cur_.l2_bytes = l2_.bytes();
     cur_.dram_bytes = dram_.bytes();
-    cur_.bytes_vs_fp32 =
-        double(p_.l2_resident ? cur_.l2_bytes : cur_.dram_bytes) / double(cur_.fp32_bytes);
+    cur_.bytes_vs_fp32 = double(p_.l2_resident ? cur_.l2_bytes : cur_.dram_bytes) / double(cur_.fp32_bytes);
     uint64_t stall = 0, busy = 0;
     for (auto& u : units_) {
       stall += u->stall_cycles();
       busy += u->busy_cycles();
       if (u->latency_min() >= 0)
-        cur_.converter_latency_min = cur_.converter_latency_min < 0
-                                         ? u->latency_min()
-                                         : std::min(cur_.converter_latency_min, u->latency_min());
+        cur_.converter_latency_min =
+            cur_.converter_latency_min < 0 ? u->latency_min() : std::min(cur_.converter_latency_min, u->latency_min());
       cur_.converter_latency_max = std::max(cur_.converter_latency_max, u->latency_max());
     }
     cur_.converter_stall_cycles = stall - unit_stall0_;
@@ -272,15 +263,20 @@ class PathTop : public sc_core::sc_module {
     done_.clear();
     dram_.step(edge_, done_);
     for (const Sector& s : done_) {
-      if (s.write) ++sectors_written_;
-      else sector_arrived(s);
+      if (s.write)
+        ++sectors_written_;
+      else
+        sector_arrived(s);
     }
     done_.clear();
     l2_.step(edge_, done_);
     for (const Sector& s : done_) {
-      if (s.miss) to_dram_.push_back(s);
-      else if (s.write) ++sectors_written_;
-      else sector_arrived(s);
+      if (s.miss)
+        to_dram_.push_back(s);
+      else if (s.write)
+        ++sectors_written_;
+      else
+        sector_arrived(s);
     }
     while (!to_dram_.empty() && dram_.can_accept()) {
       dram_.push(to_dram_.front());
@@ -292,8 +288,10 @@ class PathTop : public sc_core::sc_module {
     --outstanding_sectors_;
     Instr& in = instrs_[s.instr];
     if (--in.sectors_left == 0) {
-      if (cfg_.placement == Placement::kLsu) unpack_q_.push_back(s.instr);
-      else port_q_.push_back(s.instr);
+      if (cfg_.placement == Placement::kLsu)
+        unpack_q_.push_back(s.instr);
+      else
+        port_q_.push_back(s.instr);
     }
   }
 
@@ -333,7 +331,10 @@ class PathTop : public sc_core::sc_module {
       bool stalled = false;
       while (unpack_next_ < w1 - w0) {
         ConverterUnit& u = *units_[next_unit_];
-        if (!u.can_accept()) { stalled = true; break; }
+        if (!u.can_accept()) {
+          stalled = true;
+          break;
+        }
         WordJob job;
         job.unpack = true;
         job.lanes[0] = out_.memory[w0 + unpack_next_];
@@ -368,8 +369,8 @@ class PathTop : public sc_core::sc_module {
     while (budget > 0 && !port_q_.empty()) {
       if (pack_q_.size() > 64) break;  // the converter input is full: the port waits
       Instr& in = instrs_[port_q_.front()];
-      const int values = in.kind == InstrKind::kLoad || cfg_.placement != Placement::kLsu
-                             ? 32 : static_cast<int>(in.count);
+      const int values =
+          in.kind == InstrKind::kLoad || cfg_.placement != Placement::kLsu ? 32 : static_cast<int>(in.count);
       const int take = std::min(budget, values - port_done_);
       budget -= take;
       port_done_ += take;
@@ -399,7 +400,10 @@ class PathTop : public sc_core::sc_module {
         if (outstanding_sectors_ + (s1 - s0) <= uint64_t(p_.max_outstanding_sectors)) {
           bool all = true;
           for (uint64_t s = s0 + addr_next_; s < s1; ++s) {
-            if (!l2_.can_accept()) { all = false; break; }
+            if (!l2_.can_accept()) {
+              all = false;
+              break;
+            }
             Sector sec;
             sec.sector = s;
             sec.instr = issue_q_.front();
@@ -532,8 +536,7 @@ class PathTop : public sc_core::sc_module {
           } else {
             ++wp.outstanding;
             ++wp.batch;
-            if (wp.batch >= cfg_.stream.loads_in_flight || wp.next_group >= wp.end_group)
-              wp.waiting = true;
+            if (wp.batch >= cfg_.stream.loads_in_flight || wp.next_group >= wp.end_group) wp.waiting = true;
           }
         }
         if (issued) rr_[size_t(sch)] = (idx + 1) % mine;
@@ -584,20 +587,32 @@ std::vector<uint32_t> synthetic_tensor(uint64_t count, uint64_t seed) {
     const uint32_t frac = static_cast<uint32_t>(r) & 0x7FFFFFu;
     const int kind = static_cast<int>((r >> 32) % 100);
     uint32_t exp;
-    if (kind < 70) exp = 127 - 20 + static_cast<uint32_t>((r >> 40) % 41);       // 2^-20..2^20
-    else if (kind < 82) exp = 127 - 40 + static_cast<uint32_t>((r >> 40) % 40);  // tiny
-    else if (kind < 88) exp = 127 + 20 + static_cast<uint32_t>((r >> 40) % 108); // huge
-    else if (kind < 92) exp = 0;                                                   // FP32 subnormal
-    else if (kind < 96) { bits[i] = sign; continue; }                              // +-0
-    else if (kind < 98) { bits[i] = sign | 0x7F800000u; continue; }               // +-Inf
-    else { bits[i] = sign | 0x7F800000u | (frac | 1u); continue; }                // NaN
+    if (kind < 70)
+      exp = 127 - 20 + static_cast<uint32_t>((r >> 40) % 41);  // 2^-20..2^20
+    else if (kind < 82)
+      exp = 127 - 40 + static_cast<uint32_t>((r >> 40) % 40);  // tiny
+    else if (kind < 88)
+      exp = 127 + 20 + static_cast<uint32_t>((r >> 40) % 108);  // huge
+    else if (kind < 92)
+      exp = 0;  // FP32 subnormal
+    else if (kind < 96) {
+      bits[i] = sign;
+      continue;
+    }  // +-0
+    else if (kind < 98) {
+      bits[i] = sign | 0x7F800000u;
+      continue;
+    }  // +-Inf
+    else {
+      bits[i] = sign | 0x7F800000u | (frac | 1u);
+      continue;
+    }  // NaN
     bits[i] = sign | (exp << 23) | frac;
   }
   return bits;
 }
 
-PathOutput run_path(const SimConfig& config, const core::FpFormat& format, uint32_t fmt_sel,
-                    const WaveRequest& wave) {
+PathOutput run_path(const SimConfig& config, const core::FpFormat& format, uint32_t fmt_sel, const WaveRequest& wave) {
   // Verilated models decide at construction whether they can ever trace.
   if (!wave.path.empty()) Verilated::traceEverOn(true);
   PathTop top("path", config, format, fmt_sel);

@@ -72,8 +72,7 @@ nlohmann::json run_isolated(const std::function<nlohmann::json()>& body) {
   close(fds[0]);
   int status = 0;
   waitpid(pid, &status, 0);
-  if (WIFSIGNALED(status))
-    throw Error(fmt::format("sim: the simulation process died (signal {})", WTERMSIG(status)));
+  if (WIFSIGNALED(status)) throw Error(fmt::format("sim: the simulation process died (signal {})", WTERMSIG(status)));
   if (text.empty()) throw Error("sim: the simulation process returned nothing");
   nlohmann::json j = nlohmann::json::parse(text);
   if (j.contains("error")) throw Error(fmt::format("sim: {}", j["error"].get<std::string>()));
@@ -84,8 +83,7 @@ nlohmann::json run_isolated(const std::function<nlohmann::json()>& body) {
 class UnitTop : public sc_core::sc_module {
  public:
   SC_HAS_PROCESS(UnitTop);
-  UnitTop(sc_core::sc_module_name name, const ConverterConfig& c, const core::FpFormat& f,
-          bool unpack, uint64_t words)
+  UnitTop(sc_core::sc_module_name name, const ConverterConfig& c, const core::FpFormat& f, bool unpack, uint64_t words)
       : sc_core::sc_module(name),
         clock_("clock", sc_core::sc_time(1, sc_core::SC_NS)),
         rst_n_("rst_n"),
@@ -93,11 +91,11 @@ class UnitTop : public sc_core::sc_module {
         words_(words),
         k_(f.values_per_word()) {
     slices_ = std::max(1, c.lanes_per_cycle / k_);
-    unit_ = std::make_unique<detail::ConverterUnit>(
-        "unit", slices_, c.pipe_regs,
-        detail::SliceFormat{detail::rtl_format_index(f), uint32_t(f.rounding),
-                            f.subnormals == core::Subnormals::kFlush},
-        clock_, rst_n_, size_t(2 * slices_), size_t(1) << 20);
+    unit_ =
+        std::make_unique<detail::ConverterUnit>("unit", slices_, c.pipe_regs,
+                                                detail::SliceFormat{detail::rtl_format_index(f), uint32_t(f.rounding),
+                                                                    f.subnormals == core::Subnormals::kFlush},
+                                                clock_, rst_n_, size_t(2 * slices_), size_t(1) << 20);
     input_ = detail::synthetic_tensor(words * uint64_t(k_), 7);
     rst_n_.write(false);
     SC_METHOD(tick);
@@ -153,8 +151,7 @@ class UnitTop : public sc_core::sc_module {
 class CastPipeTop : public sc_core::sc_module {
  public:
   SC_HAS_PROCESS(CastPipeTop);
-  CastPipeTop(sc_core::sc_module_name name, int regs, const std::vector<uint32_t>& inputs,
-              bool stalls)
+  CastPipeTop(sc_core::sc_module_name name, int regs, const std::vector<uint32_t>& inputs, bool stalls)
       : sc_core::sc_module(name),
         clock_("clock", sc_core::sc_time(1, sc_core::SC_NS)),
         rst_n_("rst_n"),
@@ -262,9 +259,7 @@ CastPipeRun run_cast_pipe(int num_pipe_regs, const std::vector<uint32_t>& inputs
   const nlohmann::json j = run_isolated([&] {
     CastPipeTop top("cast_pipe_top", num_pipe_regs, inputs, stalls);
     sc_core::sc_start();
-    return nlohmann::json{{"latencies", top.run.latencies},
-                          {"results", top.run.results},
-                          {"cycles", top.run.cycles}};
+    return nlohmann::json{{"latencies", top.run.latencies}, {"results", top.run.results}, {"cycles", top.run.cycles}};
   });
   CastPipeRun run;
   run.inputs = inputs;
@@ -286,13 +281,11 @@ SimResult simulate(const SimConfig& input, const WaveRequest& wave) {
       throw ConfigError(fmt::format("sim --wave-cycles: {} is outside [1, 100000000]", wave.cycles));
   }
   const core::FpFormat format = core::parse_format(config.converter.format);
-  if (config.path.sm_ops_per_value < 0)
-    config.path.sm_ops_per_value = detail::default_sm_ops_per_value(format);
+  if (config.path.sm_ops_per_value < 0) config.path.sm_ops_per_value = detail::default_sm_ops_per_value(format);
   const uint32_t fmt_sel = detail::rtl_format_index(format);
   nlohmann::json j;
   try {
-    j = run_isolated(
-        [&] { return run_in_child(config, format, fmt_sel, WaveRequest{wave_tmp, wave.cycles}); });
+    j = run_isolated([&] { return run_in_child(config, format, fmt_sel, WaveRequest{wave_tmp, wave.cycles}); });
   } catch (...) {
     if (!wave_tmp.empty()) std::filesystem::remove(wave_tmp);
     throw;

@@ -28,12 +28,8 @@ PathParams from_device(const gpu_model::DeviceProfile& d, bool measured_bandwidt
   return p;
 }
 
-std::vector<int> available_pipe_regs() {
-  return {detail::kSlicePipeRegs.begin(), detail::kSlicePipeRegs.end()};
-}
-std::vector<int> available_cast_pipe_regs() {
-  return {detail::kCastPipeRegs.begin(), detail::kCastPipeRegs.end()};
-}
+std::vector<int> available_pipe_regs() { return {detail::kSlicePipeRegs.begin(), detail::kSlicePipeRegs.end()}; }
+std::vector<int> available_cast_pipe_regs() { return {detail::kCastPipeRegs.begin(), detail::kCastPipeRegs.end()}; }
 
 std::string to_string(Placement placement) {
   switch (placement) {
@@ -96,13 +92,13 @@ void validate(const SimConfig& c) {
   if (std::find(regs.begin(), regs.end(), c.converter.pipe_regs) == regs.end()) {
     std::string list;
     for (int r : regs) list += (list.empty() ? "" : ", ") + std::to_string(r);
-    throw ConfigError(fmt::format("pipe-regs {}: the slice is built with NumPipeRegs in {{{}}} "
-                                  "(VAPR_SIM_PIPE_REGS in sim/CMakeLists.txt)",
-                                  c.converter.pipe_regs, list));
+    throw ConfigError(
+        fmt::format("pipe-regs {}: the slice is built with NumPipeRegs in {{{}}} "
+                    "(VAPR_SIM_PIPE_REGS in sim/CMakeLists.txt)",
+                    c.converter.pipe_regs, list));
   }
   auto positive = [](const char* what, double v, double max) {
-    if (!(v > 0) || v > max)
-      throw ConfigError(fmt::format("{} {}: expected 1..{}", what, v, max));
+    if (!(v > 0) || v > max) throw ConfigError(fmt::format("{} {}: expected 1..{}", what, v, max));
   };
   positive("lanes", c.converter.lanes_per_cycle, 256);
   positive("units", c.converter.units_per_sm, 64);
@@ -151,10 +147,14 @@ nlohmann::json to_json(const SimConfig& c) {
 }
 
 nlohmann::json to_json(const UnitTiming& u) {
-  return {{"values_per_word", u.values_per_word}, {"slices", u.slices},
-          {"lanes", u.lanes},                     {"latency_cycles", u.latency_cycles},
-          {"values_per_cycle", u.values_per_cycle}, {"words", u.words},
-          {"cycles", u.cycles},                   {"stall_cycles", u.stall_cycles}};
+  return {{"values_per_word", u.values_per_word},
+          {"slices", u.slices},
+          {"lanes", u.lanes},
+          {"latency_cycles", u.latency_cycles},
+          {"values_per_cycle", u.values_per_cycle},
+          {"words", u.words},
+          {"cycles", u.cycles},
+          {"stall_cycles", u.stall_cycles}};
 }
 
 UnitTiming unit_from_json(const nlohmann::json& j) {

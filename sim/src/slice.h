@@ -32,8 +32,7 @@ inline constexpr std::array<int, 4> kSlicePipeRegs = {0, 1, 2, 4};
 
 /// Creates the Verilated slice for `pipe_regs` and binds it to `io`; nullptr when that
 /// variant was not built.
-std::unique_ptr<sc_core::sc_module> make_slice(const char* name, int pipe_regs,
-                                               sc_core::sc_clock& clock,
+std::unique_ptr<sc_core::sc_module> make_slice(const char* name, int pipe_regs, sc_core::sc_clock& clock,
                                                sc_core::sc_signal<bool>& rst_n, SliceIo& io);
 
 /// Adds a model made by make_slice() to `file` (every signal, `levels` scopes deep). Call after
@@ -51,9 +50,7 @@ struct CastPipeIo {
 /// NumPipeRegs values with a Verilated vapr_cast_pipe model.
 inline constexpr std::array<int, 3> kCastPipeRegs = {0, 1, 3};
 
-std::unique_ptr<sc_core::sc_module> make_cast_pipe(const char* name, int pipe_regs,
-                                                   sc_core::sc_clock& clock,
-                                                   sc_core::sc_signal<bool>& rst_n,
-                                                   CastPipeIo& io);
+std::unique_ptr<sc_core::sc_module> make_cast_pipe(const char* name, int pipe_regs, sc_core::sc_clock& clock,
+                                                   sc_core::sc_signal<bool>& rst_n, CastPipeIo& io);
 
 }  // namespace vapr::sim::detail

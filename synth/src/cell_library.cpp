@@ -16,9 +16,7 @@
 namespace vapr::synth {
 namespace fs = std::filesystem;
 
-LibrarySettings default_library_settings() {
-  return LibrarySettings{VAPR_OSU018_LIB, vapr::data_dir() / "liberty"};
-}
+LibrarySettings default_library_settings() { return LibrarySettings{VAPR_OSU018_LIB, vapr::data_dir() / "liberty"}; }
 
 namespace {
 
@@ -27,21 +25,19 @@ namespace {
 // 0.00932 pF, Nangate INV_X1 1.70 fF, ASAP7 INVx1 0.620 fF), so ports see a realistic
 // neighbour rather than an ideal one.
 CellLibrary osu018(const LibrarySettings& s) {
-  return CellLibrary{"osu018",
-                     "OSU 0.18 um (qflow-tech-osu018, osu018_stdcells.lib, typical)",
-                     s.osu018_lib,
-                     s.osu018_lib,
-                     180,
-                     1000,
-                     "BUFX2",
-                     "Y",
-                     0.01865,
-                     "pF"};
+  return CellLibrary{"osu018",     "OSU 0.18 um (qflow-tech-osu018, osu018_stdcells.lib, typical)",
+                     s.osu018_lib, s.osu018_lib,
+                     180,          1000,
+                     "BUFX2",      "Y",
+                     0.01865,      "pF"};
 }
 CellLibrary nangate45(const LibrarySettings& s) {
   const fs::path lib = s.liberty_dir / "nangate45_typ.lib.gz";
   return CellLibrary{"nangate45", "Nangate FreePDK45 open cell library (nangate45_typ.lib, typical)",
-                     lib, lib, 45, 1000, "BUF_X1", "Z", 3.40, "fF"};
+                     lib,         lib,
+                     45,          1000,
+                     "BUF_X1",    "Z",
+                     3.40,        "fF"};
 }
 CellLibrary asap7(const LibrarySettings& s) {
   return CellLibrary{"asap7",
@@ -58,8 +54,7 @@ CellLibrary asap7(const LibrarySettings& s) {
 
 bool files_exist(const CellLibrary& lib) {
   std::error_code ec;
-  return !lib.comb_lib.empty() && fs::is_regular_file(lib.comb_lib, ec) &&
-         fs::is_regular_file(lib.seq_lib, ec);
+  return !lib.comb_lib.empty() && fs::is_regular_file(lib.comb_lib, ec) && fs::is_regular_file(lib.seq_lib, ec);
 }
 
 }  // namespace
@@ -75,13 +70,13 @@ CellLibrary find_library(const LibrarySettings& settings, const std::string& nam
   for (const CellLibrary& lib : {osu018(settings), nangate45(settings), asap7(settings)}) {
     if (lib.name != name) continue;
     if (!files_exist(lib))
-      throw ConfigError(fmt::format("library '{}': Liberty file {} or {} not found (set "
-                                    "--liberty-dir or --osu-lib)",
-                                    name, lib.comb_lib.string(), lib.seq_lib.string()));
+      throw ConfigError(
+          fmt::format("library '{}': Liberty file {} or {} not found (set "
+                      "--liberty-dir or --osu-lib)",
+                      name, lib.comb_lib.string(), lib.seq_lib.string()));
     return lib;
   }
-  throw ConfigError(
-      fmt::format("library '{}' is not known; expected osu018, nangate45 or asap7", name));
+  throw ConfigError(fmt::format("library '{}' is not known; expected osu018, nangate45 or asap7", name));
 }
 
 namespace {
@@ -90,8 +85,7 @@ fs::path unpacked(const fs::path& source, const fs::path& dir) {
   if (source.extension() != ".gz") return source;
   const fs::path target = dir / source.stem();
   std::error_code ec;
-  if (fs::exists(target, ec) && fs::last_write_time(target) >= fs::last_write_time(source))
-    return target;
+  if (fs::exists(target, ec) && fs::last_write_time(target) >= fs::last_write_time(source)) return target;
   fs::create_directories(dir);
   const fs::path tmp = target.string() + ".tmp";
   const std::string cmd = fmt::format("gzip -dc '{}' > '{}'", source.string(), tmp.string());

@@ -30,7 +30,8 @@ EquivalenceResult check_retimed_equivalence(const SynthJob& job, const SynthResu
                                             const FlowSettings& settings, int extra_cycles,
                                             const std::vector<std::pair<std::string, std::string>>& gold_parameters) {
   if (!job.retime_enable) throw ConfigError(fmt::format("{}: not a retimed run; nothing to check", job.label));
-  if (extra_cycles < 1) throw ConfigError(fmt::format("equivalence check: {} cycles; expected at least 1", extra_cycles));
+  if (extra_cycles < 1)
+    throw ConfigError(fmt::format("equivalence check: {} cycles; expected at least 1", extra_cycles));
   const fs::path dir = result.run_dir;
   const fs::path netlist = dir / "retimed.v";
   if (!fs::is_regular_file(netlist))
@@ -80,8 +81,11 @@ EquivalenceResult check_retimed_equivalence(const SynthJob& job, const SynthResu
     throw Error(fmt::format("{}: the equivalence check did not finish; see {}", job.label, r.log.string()));
   }
   if (!mutant)
-    write_file_atomically(cache, json{{"key", key}, {"equivalent", r.equivalent}, {"cycles", r.cycles},
-                                      {"compared_from", r.compared_from}}.dump(2) + "\n");
+    write_file_atomically(
+        cache,
+        json{{"key", key}, {"equivalent", r.equivalent}, {"cycles", r.cycles}, {"compared_from", r.compared_from}}.dump(
+            2) +
+            "\n");
   return r;
 }
 

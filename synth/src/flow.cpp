@@ -81,8 +81,7 @@ std::string content_hash(const fs::path& path) {
   return h;
 }
 
-std::string fill(std::string text, const std::map<std::string, std::string>& fields,
-                 const fs::path& source) {
+std::string fill(std::string text, const std::map<std::string, std::string>& fields, const fs::path& source) {
   for (const auto& [key, value] : fields) {
     const std::string tag = "{{" + key + "}}";
     for (size_t pos = text.find(tag); pos != std::string::npos; pos = text.find(tag, pos + value.size()))
@@ -92,8 +91,7 @@ std::string fill(std::string text, const std::map<std::string, std::string>& fie
   std::smatch m;
   std::string rest = text;
   // The NAME placeholder in each template's header comment is documentation, not a field.
-  for (size_t pos = rest.find("{{NAME}}"); pos != std::string::npos; pos = rest.find("{{NAME}}"))
-    rest.erase(pos, 8);
+  for (size_t pos = rest.find("{{NAME}}"); pos != std::string::npos; pos = rest.find("{{NAME}}")) rest.erase(pos, 8);
   if (std::regex_search(rest, m, unfilled))
     throw Error(fmt::format("{}: unfilled template field {}", source.string(), m.str()));
   return text;
@@ -166,8 +164,7 @@ json result_to_json(const SynthResult& r, const SynthJob& job) {
               {"sta_slack_ps", r.sta_slack_ps},
               {"sta_min_period_ps", r.sta_min_period_ps},
               {"sta_reg2reg_ps", r.sta_reg2reg_ps ? json(*r.sta_reg2reg_ps) : json(nullptr)},
-              {"sta_reg2reg_arrival_ps",
-               r.sta_reg2reg_arrival_ps ? json(*r.sta_reg2reg_arrival_ps) : json(nullptr)},
+              {"sta_reg2reg_arrival_ps", r.sta_reg2reg_arrival_ps ? json(*r.sta_reg2reg_arrival_ps) : json(nullptr)},
               {"sta_startpoint", r.sta_startpoint},
               {"sta_endpoint", r.sta_endpoint},
               {"seconds", r.seconds},
@@ -183,8 +180,7 @@ std::string section(const std::string& log, const std::string& name) {
   return log.substr(from, end == std::string::npos ? std::string::npos : end - from);
 }
 
-bool run_gnuplot(const fs::path& dir, const std::string& gnuplot, const std::string& name,
-                 const std::string& script) {
+bool run_gnuplot(const fs::path& dir, const std::string& gnuplot, const std::string& name, const std::string& script) {
   write_file_atomically(dir / (name + ".gp"), script);
   return vapr::run_gnuplot(dir, gnuplot, name, "svg");
 }
@@ -192,9 +188,7 @@ bool run_gnuplot(const fs::path& dir, const std::string& gnuplot, const std::str
 }  // namespace detail
 using namespace detail;
 
-std::string yosys_version(const FlowSettings& settings) {
-  return first_line_of(quote(settings.yosys) + " -V 2>&1");
-}
+std::string yosys_version(const FlowSettings& settings) { return first_line_of(quote(settings.yosys) + " -V 2>&1"); }
 
 std::string sta_version(const FlowSettings& settings) {
   const std::string line = first_line_of(quote(settings.sta) + " -version 2>&1");
@@ -237,8 +231,7 @@ std::optional<StaPath> parse_sta_path(std::string_view text, std::string_view so
   std::smatch m;
   StaPath p;
   auto need = [&](const std::regex& re, const char* what) {
-    if (!std::regex_search(s, m, re))
-      throw Error(fmt::format("{}: OpenSTA report has no {}", source, what));
+    if (!std::regex_search(s, m, re)) throw Error(fmt::format("{}: OpenSTA report has no {}", source, what));
     return m[1].str();
   };
   p.startpoint = need(start_re, "Startpoint");
@@ -331,8 +324,8 @@ SynthResult run_synthesis(const SynthJob& job, const FlowSettings& settings) {
   for (const fs::path& src : job.sources) key += content_hash(src) + " " + src.filename().string() + "\n";
   key += "top " + job.top + "\n";
   for (const auto& [k, v] : job.parameters) key += "param " + k + "=" + v + "\n";
-  key += fmt::format("lib {} {} {} {} {} {}\n", lib.name, content_hash(lib.comb_lib),
-                     content_hash(lib.seq_lib), lib.driving_cell, num(lib.output_load), num(lib.time_unit_ps));
+  key += fmt::format("lib {} {} {} {} {} {}\n", lib.name, content_hash(lib.comb_lib), content_hash(lib.seq_lib),
+                     lib.driving_cell, num(lib.output_load), num(lib.time_unit_ps));
   key += fmt::format("timing {} {} {} {}\n", num(job.target_ps), job.clock_port, num(job.input_delay_ps),
                      num(job.output_delay_ps));
   SynthResult r;
@@ -362,9 +355,9 @@ SynthResult run_synthesis(const SynthJob& job, const FlowSettings& settings) {
   std::string stat_libs = "-liberty " + lib.comb_lib.string();
   if (lib.seq_lib != lib.comb_lib) stat_libs += " -liberty " + lib.seq_lib.string();
   const std::string load = num(lib.output_load);
-  write_file_atomically(dir / "abc.constr",
-                        fill(read_text(constr_template),
-                             {{"DRIVING_CELL", lib.driving_cell}, {"OUTPUT_LOAD", load}}, constr_template));
+  write_file_atomically(
+      dir / "abc.constr",
+      fill(read_text(constr_template), {{"DRIVING_CELL", lib.driving_cell}, {"OUTPUT_LOAD", load}}, constr_template));
   const auto run_yosys = [&](int retime_mode) {
     write_file_atomically(dir / "synth.ys",
                           fill(read_text(ys_template),
@@ -379,9 +372,8 @@ SynthResult run_synthesis(const SynthJob& job, const FlowSettings& settings) {
                                 {"CLOCK_DOMAIN", job.clock_port + "," + job.retime_enable.value_or("")},
                                 {"RETIME_MODE", std::to_string(retime_mode)}},
                                ys_template));
-    const std::string yosys_cmd =
-        fmt::format("cd {} && timeout {} {} -q -l yosys.log -s synth.ys > yosys.stdout 2>&1", quote(dir),
-                    settings.timeout_s, quote(settings.yosys));
+    const std::string yosys_cmd = fmt::format("cd {} && timeout {} {} -q -l yosys.log -s synth.ys > yosys.stdout 2>&1",
+                                              quote(dir), settings.timeout_s, quote(settings.yosys));
     return std::system(yosys_cmd.c_str()) == 0;
   };
   // ABC's retiming mode 5 (min-area, then min-delay) leaves, for a few units, a network ABC
@@ -389,7 +381,8 @@ SynthResult run_synthesis(const SynthJob& job, const FlowSettings& settings) {
   // fallback, recorded in the result.
   r.retime_mode = job.retime_enable ? 5 : 0;
   bool ok = run_yosys(r.retime_mode);
-  if (!ok && job.retime_enable && read_text(dir / "yosys.log").find("Abc_ObjAddFanin: Assertion") != std::string::npos) {
+  if (!ok && job.retime_enable &&
+      read_text(dir / "yosys.log").find("Abc_ObjAddFanin: Assertion") != std::string::npos) {
     fs::rename(dir / "yosys.log", dir / "yosys_retime_mode5.log");
     r.retime_mode = 4;
     ok = run_yosys(r.retime_mode);
@@ -422,7 +415,8 @@ SynthResult run_synthesis(const SynthJob& job, const FlowSettings& settings) {
     // only the enable multiplexers and inverters dfflibmap adds).
     const std::string log = read_text(dir / "yosys.log");
     const auto datapath_end = job.retime_enable ? log.find("Executing DFFLIBMAP pass") : std::string::npos;
-    r.abc_delay_ps = r.cells == r.flops ? 0 : parse_abc_delay(log.substr(0, datapath_end), (dir / "yosys.log").string());
+    r.abc_delay_ps =
+        r.cells == r.flops ? 0 : parse_abc_delay(log.substr(0, datapath_end), (dir / "yosys.log").string());
   }
   write_file_atomically(dir / "netlist_sta.v",
                         split_concat_assigns(read_text(dir / "netlist.v"), (dir / "netlist.v").string()));
@@ -431,9 +425,8 @@ SynthResult run_synthesis(const SynthJob& job, const FlowSettings& settings) {
   if (lib.seq_lib != lib.comb_lib) read_libs += "\nread_liberty " + lib.seq_lib.string();
   const std::string period = num(job.target_ps / unit);
   const std::string clock =
-      job.clock_port.empty()
-          ? fmt::format("create_clock -name clk -period {}", period)
-          : fmt::format("create_clock -name clk -period {} [get_ports {}]", period, job.clock_port);
+      job.clock_port.empty() ? fmt::format("create_clock -name clk -period {}", period)
+                             : fmt::format("create_clock -name clk -period {} [get_ports {}]", period, job.clock_port);
   const std::string remove_clock =
       job.clock_port.empty()
           ? std::string()

@@ -49,10 +49,12 @@ std::vector<uint32_t> codes_of(const std::vector<uint32_t>& words, const core::F
 }
 
 std::vector<BitActivity> lane_activity(const std::vector<uint32_t>& words, int lanes, int bits) {
-  if (lanes < 1 || bits < 1 || bits > 32) throw ConfigError(fmt::format("lane_activity: {} lanes of {} bits", lanes, bits));
+  if (lanes < 1 || bits < 1 || bits > 32)
+    throw ConfigError(fmt::format("lane_activity: {} lanes of {} bits", lanes, bits));
   const size_t cycles = words.size() / static_cast<size_t>(lanes);
   if (cycles < 2)
-    throw ConfigError(fmt::format("lane_activity: {} words fill fewer than two cycles of {} lanes", words.size(), lanes));
+    throw ConfigError(
+        fmt::format("lane_activity: {} words fill fewer than two cycles of {} lanes", words.size(), lanes));
   std::vector<BitActivity> out;
   out.reserve(static_cast<size_t>(lanes) * bits);
   std::vector<uint32_t> lane_words(cycles);
@@ -97,15 +99,16 @@ UnitInput unit_input(UnitKind kind, const core::FpFormat& format, const std::vec
     in.ports.push_back({"scale_i", lane_activity(scales, 1, 8)});
     return in;
   }
-  throw ConfigError(fmt::format(
-      "power: unit '{}' has no measured stimulus mapping; use encode, decode, block-quant or block-dequant",
-      unit_name(kind)));
+  throw ConfigError(
+      fmt::format("power: unit '{}' has no measured stimulus mapping; use encode, decode, block-quant or block-dequant",
+                  unit_name(kind)));
 }
 
 std::vector<uint32_t> read_stimulus(const fs::path& file) {
   const std::string bytes = vapr::read_text_file(file);
   if (bytes.empty() || bytes.size() % 4 != 0)
-    throw ConfigError(fmt::format("{}: {} bytes is not a whole number of (non-zero) FP32 words", file.string(), bytes.size()));
+    throw ConfigError(
+        fmt::format("{}: {} bytes is not a whole number of (non-zero) FP32 words", file.string(), bytes.size()));
   std::vector<uint32_t> words(bytes.size() / 4);
   for (size_t i = 0; i < words.size(); ++i)
     words[i] = static_cast<uint32_t>(static_cast<unsigned char>(bytes[4 * i])) |
@@ -175,10 +178,11 @@ PowerResult measure_power(const SynthResult& run, const SynthJob& job, const Uni
   }
   const std::string tcl = "power-" + hash + ".tcl", log = "power-" + hash + ".log";
   write_file_atomically(run.run_dir / tcl, script);
-  const std::string cmd = fmt::format("cd {} && timeout {} {} -no_init -no_splash -exit {} > {} 2>&1", quote(run.run_dir),
-                                      settings.timeout_s, quote(settings.sta), tcl, log);
+  const std::string cmd = fmt::format("cd {} && timeout {} {} -no_init -no_splash -exit {} > {} 2>&1",
+                                      quote(run.run_dir), settings.timeout_s, quote(settings.sta), tcl, log);
   const std::string source = (run.run_dir / log).string();
-  if (std::system(cmd.c_str()) != 0) throw Error(fmt::format("{}: OpenSTA report_power failed; see {}", job.label, source));
+  if (std::system(cmd.c_str()) != 0)
+    throw Error(fmt::format("{}: OpenSTA report_power failed; see {}", job.label, source));
   const std::string text = read_text(run.run_dir / log);
   // A port name that is not in the netlist is only a warning to OpenSTA, and the bit would
   // silently keep activity 0.
@@ -194,7 +198,8 @@ PowerResult measure_power(const SynthResult& run, const SynthJob& job, const Uni
                                                {"leakage_w", r.leakage_w},
                                                {"total_w", r.total_w},
                                                {"clock_ghz", clock_ghz}}
-                                    .dump(1) + "\n");
+                                        .dump(1) +
+                                    "\n");
   return r;
 }
 
@@ -219,12 +224,13 @@ PowerSweep run_power_sweep(const SweepOptions& options, const std::vector<Stimul
           const UnitInput input = unit_input(kind, spec.format, st.words);
           const double mean = input.mean_data_activity();
           for (const ClockTarget& clock : kClockTargets) {
-            PowerPoint p{lib.name, std::string(unit_name(kind)), name, st.name, clock.ghz, run.area_um2,
-                         run.sta_min_period_ps, mean, {}, run.run_dir.string()};
+            PowerPoint p{lib.name,     std::string(unit_name(kind)), name, st.name, clock.ghz,
+                         run.area_um2, run.sta_min_period_ps,        mean, {},      run.run_dir.string()};
             p.power = measure_power(run, job, input, clock.ghz, options.flow);
             if (options.progress)
-              options.progress(fmt::format("{:<10} {:<7} {:<6} {:<8} {:5.3f} GHz  {:9.4g} W  {:8.4g} pJ/value", lib.name,
-                                           p.unit, name, st.name, clock.ghz, p.power.total_w, p.power.pj_per_value()));
+              options.progress(fmt::format("{:<10} {:<7} {:<6} {:<8} {:5.3f} GHz  {:9.4g} W  {:8.4g} pJ/value",
+                                           lib.name, p.unit, name, st.name, clock.ghz, p.power.total_w,
+                                           p.power.pj_per_value()));
             sweep.points.push_back(std::move(p));
           }
         }
@@ -237,13 +243,17 @@ constexpr int kLanesPerSm = 32;
 
 void write_power_report(const PowerSweep& s, const fs::path& dir) {
   fs::create_directories(dir);
-  std::string csv = "library,unit,format,stimulus,clock_ghz,area_um2,min_period_ps,mean_input_activity,internal_w,"
-                    "switching_w,leakage_w,total_w,pj_per_value\n";
+  std::string csv =
+      "library,unit,format,stimulus,clock_ghz,area_um2,min_period_ps,mean_input_activity,internal_w,"
+      "switching_w,leakage_w,total_w,pj_per_value\n";
   nlohmann::ordered_json j;
   using json = nlohmann::ordered_json;
   j["schema"] = "vapr.power/1";
-  j["provenance"] = {{"command", s.command}, {"revision", s.git_revision}, {"time", s.timestamp},
-                     {"yosys", s.yosys_version}, {"opensta", s.sta_version}};
+  j["provenance"] = {{"command", s.command},
+                     {"revision", s.git_revision},
+                     {"time", s.timestamp},
+                     {"yosys", s.yosys_version},
+                     {"opensta", s.sta_version}};
   j["map_target_ps"] = s.map_target_ps;
   j["activity_model"] = "input-port activity measured on the stimulus (one value a cycle), propagated by OpenSTA";
   for (const Stimulus& st : s.stimuli) j["stimuli"].push_back({{"name", st.name}, {"source", st.source}});
@@ -266,9 +276,10 @@ void write_power_report(const PowerSweep& s, const fs::path& dir) {
   for (const PowerPoint& p : s.points)
     if (std::find(libraries.begin(), libraries.end(), p.library) == libraries.end()) libraries.push_back(p.library);
   for (const std::string& lib : libraries) {
-    md += fmt::format("\n## {}\n\nEnergy per converted value in pJ at {} GHz (dynamic / leakage power in mW / uW "
-                      "at that clock); mean input toggle rate per bit in brackets.\n\n| unit | format | area um^2 |",
-                      lib, fmt::format("{}", kClockTargets.back().ghz));
+    md += fmt::format(
+        "\n## {}\n\nEnergy per converted value in pJ at {} GHz (dynamic / leakage power in mW / uW "
+        "at that clock); mean input toggle rate per bit in brackets.\n\n| unit | format | area um^2 |",
+        lib, fmt::format("{}", kClockTargets.back().ghz));
     for (const Stimulus& st : s.stimuli) md += fmt::format(" {} pJ | {} dynamic mW / leakage uW |", st.name, st.name);
     md += "\n|---|---|---|";
     for (size_t i = 0; i < s.stimuli.size(); ++i) md += "---|---|";
@@ -294,14 +305,16 @@ void write_power_report(const PowerSweep& s, const fs::path& dir) {
       if (std::string(d.chip).find(c.device) != std::string::npos) return c.ghz;
     return kClockTargets.back().ghz;
   };
-  md += fmt::format("\n## At GPU scale (a stated rule, not a measurement)\n\nRule: {} lanes per SM each convert one "
-                    "value a cycle, every value an encode (the dearer direction; tensors stimulus); per SM = lanes x "
-                    "the encoder's power at the die's clock; per die = per SM x the full die's SMs. The netlists are "
-                    "of the libraries here, not the dies' processes (ASAP7 is a 7 nm predictive kit; GH100 is TSMC "
-                    "4N, TU102 TSMC 12 nm): the figures are an order of magnitude, not a prediction of either chip.\n\n"
-                    "| library | format |",
-                    kLanesPerSm);
-  for (const GpuDie& d : kGpuDies) md += fmt::format(" {} per SM W at {} GHz | {} x {} SMs W |", d.chip, clock_of(d), d.chip, d.sms);
+  md += fmt::format(
+      "\n## At GPU scale (a stated rule, not a measurement)\n\nRule: {} lanes per SM each convert one "
+      "value a cycle, every value an encode (the dearer direction; tensors stimulus); per SM = lanes x "
+      "the encoder's power at the die's clock; per die = per SM x the full die's SMs. The netlists are "
+      "of the libraries here, not the dies' processes (ASAP7 is a 7 nm predictive kit; GH100 is TSMC "
+      "4N, TU102 TSMC 12 nm): the figures are an order of magnitude, not a prediction of either chip.\n\n"
+      "| library | format |",
+      kLanesPerSm);
+  for (const GpuDie& d : kGpuDies)
+    md += fmt::format(" {} per SM W at {} GHz | {} x {} SMs W |", d.chip, clock_of(d), d.chip, d.sms);
   md += "\n|---|---|";
   for (size_t i = 0; i < kGpuDies.size(); ++i) md += "---|---|";
   md += "\n";
@@ -317,7 +330,10 @@ void write_power_report(const PowerSweep& s, const fs::path& dir) {
               p.clock_ghz == clock_of(d)) {
             const double per_sm = kLanesPerSm * p.power.total_w;
             row_md += fmt::format(" {:.4g} | {:.4g} |", per_sm, per_sm * d.sms);
-            row["dies"].push_back({{"chip", d.chip}, {"clock_ghz", p.clock_ghz}, {"sms", d.sms}, {"per_sm_w", per_sm},
+            row["dies"].push_back({{"chip", d.chip},
+                                   {"clock_ghz", p.clock_ghz},
+                                   {"sms", d.sms},
+                                   {"per_sm_w", per_sm},
                                    {"die_w", per_sm * d.sms}});
             any = true;
           }
@@ -330,15 +346,21 @@ void write_power_report(const PowerSweep& s, const fs::path& dir) {
                        num(p.area_um2), num(p.min_period_ps), num(p.mean_input_activity), num(p.power.internal_w),
                        num(p.power.switching_w), num(p.power.leakage_w), num(p.power.total_w),
                        num(p.power.pj_per_value()));
-    j["points"].push_back({{"library", p.library}, {"unit", p.unit}, {"format", p.format}, {"stimulus", p.stimulus},
-                           {"clock_ghz", p.clock_ghz}, {"area_um2", p.area_um2}, {"min_period_ps", p.min_period_ps},
-                           {"mean_input_activity", p.mean_input_activity}, {"internal_w", p.power.internal_w},
-                           {"switching_w", p.power.switching_w}, {"leakage_w", p.power.leakage_w},
-                           {"total_w", p.power.total_w}, {"pj_per_value", p.power.pj_per_value()}});
+    j["points"].push_back({{"library", p.library},
+                           {"unit", p.unit},
+                           {"format", p.format},
+                           {"stimulus", p.stimulus},
+                           {"clock_ghz", p.clock_ghz},
+                           {"area_um2", p.area_um2},
+                           {"min_period_ps", p.min_period_ps},
+                           {"mean_input_activity", p.mean_input_activity},
+                           {"internal_w", p.power.internal_w},
+                           {"switching_w", p.power.switching_w},
+                           {"leakage_w", p.power.leakage_w},
+                           {"total_w", p.power.total_w},
+                           {"pj_per_value", p.power.pj_per_value()}});
   }
-  write_files_atomically({{dir / "power.md", md},
-                          {dir / "power.csv", csv},
-                          {dir / "power.json", j.dump(1) + "\n"}});
+  write_files_atomically({{dir / "power.md", md}, {dir / "power.csv", csv}, {dir / "power.json", j.dump(1) + "\n"}});
 }
 
 }  // namespace vapr::synth

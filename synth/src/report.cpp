@@ -37,8 +37,7 @@ const Measurement* find(const SweepResult& s, const std::string& lib, UnitKind u
 // Critical-path delay of a run as OpenSTA sees it: for combinational units the arrival at the
 // worst output (ports ideal), for registered ones the shortest period the netlist meets.
 double sta_delay(const Measurement& m) {
-  return m.result.sta_reg2reg_ps || m.unit == UnitKind::kPipe ? m.result.sta_min_period_ps
-             : m.result.sta_arrival_ps;
+  return m.result.sta_reg2reg_ps || m.unit == UnitKind::kPipe ? m.result.sta_min_period_ps : m.result.sta_arrival_ps;
 }
 
 std::string f1(double v) { return fmt::format("{:.1f}", v); }
@@ -92,7 +91,8 @@ std::string write_reports(const SweepResult& s, const ReportOptions& o) {
   out("The last two columns take the slowest representative encoder (STA, unpipelined) and add the "
       "overhead: the fastest clock that encoder reaches unpipelined, and the stages an ideally "
       "retimed version needs for 2 GHz.\n\n");
-  out("| library | clock-to-Q ps | setup ps | overhead ps | against a 2 GHz (500 ps) period | slowest encoder + overhead | "
+  out("| library | clock-to-Q ps | setup ps | overhead ps | against a 2 GHz (500 ps) period | slowest encoder + "
+      "overhead | "
       "stages for 2 GHz |\n|---|---|---|---|---|---|---|\n");
   for (const Calibration& c : s.calibrations) {
     const Measurement* slowest = nullptr;
@@ -128,8 +128,8 @@ std::string write_reports(const SweepResult& s, const ReportOptions& o) {
   }
 
   for (UnitKind kind : {UnitKind::kEncode, UnitKind::kDecode}) {
-    out("\n## ASAP7 {}, every catalog format and preset\n\n", kind == UnitKind::kEncode ? "encode (FP32 -> FPn)"
-                                                                                      : "decode (FPn -> FP32)");
+    out("\n## ASAP7 {}, every catalog format and preset\n\n",
+        kind == UnitKind::kEncode ? "encode (FP32 -> FPn)" : "decode (FPn -> FP32)");
     out("| format | same hardware as | bits | area um^2 | cells | ABC ps | STA ps | STA - ABC ps |\n"
         "|---|---|---|---|---|---|---|---|\n");
     for (const Measurement& m : s.measurements)
@@ -171,16 +171,17 @@ std::string write_reports(const SweepResult& s, const ReportOptions& o) {
         library = d.library;
         out("\n### {}\n\n", library);
         out("| unit | same hardware as | target | GHz | period ps | logic ps | rule | measured | area um^2 | flops "
-            "| STA period ps | slack ps | equivalent | mode |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+            "| STA period ps | slack ps | equivalent | mode "
+            "|\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
       }
-      const std::string measured =
-          d.measured_regs ? std::to_string(*d.measured_regs)
-          : d.unit != UnitKind::kPipe ? "-"
-          : d.regs ? fmt::format("not met with {}", d.deepest_tried)
-                   : "none: flop overhead exceeds the period";
+      const std::string measured = d.measured_regs             ? std::to_string(*d.measured_regs)
+                                   : d.unit != UnitKind::kPipe ? "-"
+                                   : d.regs                    ? fmt::format("not met with {}", d.deepest_tried)
+                                                               : "none: flop overhead exceeds the period";
       const std::string equivalent =
-          !d.equivalence ? std::string(d.measured_regs && d.at && d.at->retimed ? "not checked" : "-")
-                         : fmt::format("{} ({} cycles)", d.equivalence->equivalent ? "yes" : "NO", d.equivalence->cycles);
+          !d.equivalence
+              ? std::string(d.measured_regs && d.at && d.at->retimed ? "not checked" : "-")
+              : fmt::format("{} ({} cycles)", d.equivalence->equivalent ? "yes" : "NO", d.equivalence->cycles);
       out("| {} {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", unit_name(d.unit), d.format,
           d.at ? d.at->aliases : "", d.target.device, d.target.ghz, f1(d.target.period_ps()), f1(d.logic_ps),
           d.regs ? std::to_string(*d.regs) : "-", measured, d.at ? f3(d.at->result.area_um2) : "-",
@@ -200,8 +201,10 @@ std::string write_reports(const SweepResult& s, const ReportOptions& o) {
   for (const char* name : kRepresentative) {
     const Measurement* e = find(s, "asap7", UnitKind::kEncode, name);
     const Measurement* d = find(s, "asap7", UnitKind::kDecode, name);
-    if (e && d) fixed_sum += e->result.area_um2 + d->result.area_um2;
-    else fixed_complete = false;
+    if (e && d)
+      fixed_sum += e->result.area_um2 + d->result.area_um2;
+    else
+      fixed_complete = false;
   }
   for (const Measurement& m : s.measurements)
     if (m.library == "asap7" && (m.unit == UnitKind::kEncode || m.unit == UnitKind::kDecode))
@@ -215,14 +218,12 @@ std::string write_reports(const SweepResult& s, const ReportOptions& o) {
     out("| design | area um^2 | cells | ABC ps | STA ps |\n|---|---|---|---|---|\n");
     out("| vapr_cast_multi | {} | {} | {} | {} |\n", f3(multi->result.area_um2), multi->result.cells,
         f1(multi->result.abc_delay_ps), f1(sta_delay(*multi)));
-    out("| fixed encode + decode, the {} representative formats | {} | | | |\n", kRepresentative.size(),
-        f3(fixed_sum));
+    out("| fixed encode + decode, the {} representative formats | {} | | | |\n", kRepresentative.size(), f3(fixed_sum));
     out("| fixed units for every catalog format and preset ({} distinct encode/decode units) | {} | | | |\n",
         fixed_all_count, f3(fixed_all));
     out("\nConfigurable / representative fixed sum = {}; configurable / all fixed units = {}; configurable / "
         "one E5M10 pair = {}.\n",
-        f2(multi->result.area_um2 / fixed_sum), f2(multi->result.area_um2 / fixed_all),
-        [&] {
+        f2(multi->result.area_um2 / fixed_sum), f2(multi->result.area_um2 / fixed_all), [&] {
           const Measurement* e = find(s, "asap7", UnitKind::kEncode, "E5M10");
           const Measurement* d = find(s, "asap7", UnitKind::kDecode, "E5M10");
           return e && d ? f2(multi->result.area_um2 / (e->result.area_um2 + d->result.area_um2)) : std::string("-");
@@ -240,7 +241,8 @@ std::string write_reports(const SweepResult& s, const ReportOptions& o) {
       "(ideal quadratic shrink; 4N counted as 5 nm), which is a rough bound, not a foundry figure.\n\n",
       o.converters_per_sm);
   out("| converter | pair area um^2 | per SM um^2 |");
-  for (const GpuDie& g : kGpuDies) out(" {} per chip mm^2 (as is / scaled) | share of {} mm^2 (as is / scaled) |", g.chip, g.die_mm2);
+  for (const GpuDie& g : kGpuDies)
+    out(" {} per chip mm^2 (as is / scaled) | share of {} mm^2 (as is / scaled) |", g.chip, g.die_mm2);
   out("\n|---|---|---|");
   for (size_t i = 0; i < kGpuDies.size(); ++i) out("---|---|");
   out("\n");
@@ -254,7 +256,10 @@ std::string write_reports(const SweepResult& s, const ReportOptions& o) {
       const double scale = (g.node_nm / 7.0) * (g.node_nm / 7.0);
       out(" {:.4f} / {:.4f} | {:.4f}% / {:.4f}% |", chip_mm2, chip_mm2 * scale, 100 * chip_mm2 / g.die_mm2,
           100 * chip_mm2 * scale / g.die_mm2);
-      row["chips"].push_back({{"chip", g.chip}, {"sms", g.sms}, {"die_mm2", g.die_mm2}, {"chip_mm2", chip_mm2},
+      row["chips"].push_back({{"chip", g.chip},
+                              {"sms", g.sms},
+                              {"die_mm2", g.die_mm2},
+                              {"chip_mm2", chip_mm2},
                               {"scale_rule", fmt::format("(node {} nm / 7)^2 = {:.3f}", g.node_nm, scale)},
                               {"chip_mm2_scaled", chip_mm2 * scale}});
     }
@@ -302,7 +307,8 @@ std::string write_reports(const SweepResult& s, const ReportOptions& o) {
       "`WireLoad = \"none\"`. OpenSTA also counts the input driver cell's own delay from an ideal edge, "
       "which is most of the gap on the smallest (decode) netlists.\n");
   out("- ASAP7 areas are the Liberty cell areas, without placement utilisation or wiring.\n");
-  out("- The shared Liberty README quotes 4.96 um^2 / 216 ps for a small FP32->BF16 narrowing unit; vapr_encode "
+  out(
+      "- The shared Liberty README quotes 4.96 um^2 / 216 ps for a small FP32->BF16 narrowing unit; vapr_encode "
       "for bf16 (round-to-nearest-even, subnormals kept, overflow to Inf, NaN handling) measures {} / {} ps "
       "here on ASAP7.\n",
       [&] {
@@ -329,17 +335,20 @@ std::string write_reports(const SweepResult& s, const ReportOptions& o) {
   if (!area_dat.empty()) {
     write_file_atomically(o.plot_dir / "asap7_units.dat",
                           "# unit(0 encode, 1 decode) bits area_um2 sta_ps abc_ps format\n" + area_dat);
-    const std::string common = "set terminal svg size 800,500 dynamic font 'sans,11'\nset grid\nset key top left\n"
-                               "set xlabel 'code width (bits)'\n";
+    const std::string common =
+        "set terminal svg size 800,500 dynamic font 'sans,11'\nset grid\nset key top left\n"
+        "set xlabel 'code width (bits)'\n";
     run_gnuplot(o, "area_vs_width",
-                common + vapr::gnuplot_output("area_vs_width.svg") + "set title 'ASAP7 converter area vs width (Yosys+ABC)'\n"
-                         "set ylabel 'area (um^2)'\nplot 'asap7_units.dat' using ($1==0?$2:1/0):3 with points pt 7 "
-                         "title 'encode FP32->FPn', '' using ($1==1?$2:1/0):3 with points pt 5 title 'decode FPn->FP32'\n",
+                common + vapr::gnuplot_output("area_vs_width.svg") +
+                    "set title 'ASAP7 converter area vs width (Yosys+ABC)'\n"
+                    "set ylabel 'area (um^2)'\nplot 'asap7_units.dat' using ($1==0?$2:1/0):3 with points pt 7 "
+                    "title 'encode FP32->FPn', '' using ($1==1?$2:1/0):3 with points pt 5 title 'decode FPn->FP32'\n",
                 notes);
     run_gnuplot(o, "delay_vs_width",
-                common + vapr::gnuplot_output("delay_vs_width.svg") + "set title 'ASAP7 converter delay vs width (OpenSTA)'\n"
-                         "set ylabel 'critical path (ps)'\nplot 'asap7_units.dat' using ($1==0?$2:1/0):4 with points "
-                         "pt 7 title 'encode', '' using ($1==1?$2:1/0):4 with points pt 5 title 'decode'\n",
+                common + vapr::gnuplot_output("delay_vs_width.svg") +
+                    "set title 'ASAP7 converter delay vs width (OpenSTA)'\n"
+                    "set ylabel 'critical path (ps)'\nplot 'asap7_units.dat' using ($1==0?$2:1/0):4 with points "
+                    "pt 7 title 'encode', '' using ($1==1?$2:1/0):4 with points pt 5 title 'decode'\n",
                 notes);
   }
   if (multi && fixed_complete) {
@@ -352,21 +361,21 @@ std::string write_reports(const SweepResult& s, const ReportOptions& o) {
                             {o.plot_dir / "configurable.dat",
                              fmt::format("# design area_um2\n\"fixed sum\" {:.4f}\n\"configurable\" {:.4f}\n",
                                          fixed_sum, multi->result.area_um2)}});
-    run_gnuplot(o, "fixed_vs_configurable",
-                "set terminal svg size 800,500 dynamic font 'sans,11'\n" + vapr::gnuplot_output("fixed_vs_configurable.svg") +
-                "set title 'ASAP7: one configurable unit vs the fixed units it replaces'\nset ylabel 'area (um^2)'\n"
-                "set style data histograms\nset style histogram rowstacked\nset style fill solid 0.7 border -1\n"
-                "set boxwidth 0.6\nset key top left\nset grid y\n"
-                "plot 'fixed_units.dat' using 2:xtic(1) title 'fixed encode', '' using 3 title 'fixed decode', "
-                "newhistogram '', 'configurable.dat' using 2:xtic(1) title 'total'\n",
-                notes);
+    run_gnuplot(
+        o, "fixed_vs_configurable",
+        "set terminal svg size 800,500 dynamic font 'sans,11'\n" + vapr::gnuplot_output("fixed_vs_configurable.svg") +
+            "set title 'ASAP7: one configurable unit vs the fixed units it replaces'\nset ylabel 'area (um^2)'\n"
+            "set style data histograms\nset style histogram rowstacked\nset style fill solid 0.7 border -1\n"
+            "set boxwidth 0.6\nset key top left\nset grid y\n"
+            "plot 'fixed_units.dat' using 2:xtic(1) title 'fixed encode', '' using 3 title 'fixed decode', "
+            "newhistogram '', 'configurable.dat' using 2:xtic(1) title 'total'\n",
+        notes);
   }
   if (!notes.empty() && notes.size() != s.notes.size()) {
     out("\n## Plot problems\n\n");
     for (size_t i = s.notes.size(); i < notes.size(); ++i) out("- {}\n", notes[i]);
   }
-  out("\nPlots: reports/synth/area_vs_width.svg, delay_vs_width.svg{}.\n",
-      multi ? ", fixed_vs_configurable.svg" : "");
+  out("\nPlots: reports/synth/area_vs_width.svg, delay_vs_width.svg{}.\n", multi ? ", fixed_vs_configurable.svg" : "");
 
   // CSV and JSON.
   std::string csv =
@@ -376,24 +385,38 @@ std::string write_reports(const SweepResult& s, const ReportOptions& o) {
   auto add_run = [&](const Measurement& m) {
     csv += fmt::format("{},{},\"{}\",\"{}\",{},{},{:.2f},{:.4f},{},{},{:.2f},{:.2f},{:.2f},{},{}\n", m.library,
                        unit_name(m.unit), m.format, m.aliases, m.width, m.pipe_regs, m.target_ps, m.result.area_um2,
-                       m.result.cells, m.result.flops, m.result.abc_delay_ps, sta_delay(m),
-                       m.result.sta_min_period_ps, m.result.sta_reg2reg_ps ? f2(*m.result.sta_reg2reg_ps) : "",
-                       m.result.hash);
-    runs.push_back({{"library", m.library}, {"unit", unit_name(m.unit)}, {"format", m.format},
-                    {"aliases", m.aliases}, {"bits", m.width}, {"pipe_regs", m.pipe_regs}, {"retimed", m.retimed}, {"target_ps", m.target_ps},
-                    {"area_um2", m.result.area_um2}, {"cells", m.result.cells}, {"flops", m.result.flops},
-                    {"abc_delay_ps", m.result.abc_delay_ps}, {"sta_delay_ps", sta_delay(m)},
+                       m.result.cells, m.result.flops, m.result.abc_delay_ps, sta_delay(m), m.result.sta_min_period_ps,
+                       m.result.sta_reg2reg_ps ? f2(*m.result.sta_reg2reg_ps) : "", m.result.hash);
+    runs.push_back({{"library", m.library},
+                    {"unit", unit_name(m.unit)},
+                    {"format", m.format},
+                    {"aliases", m.aliases},
+                    {"bits", m.width},
+                    {"pipe_regs", m.pipe_regs},
+                    {"retimed", m.retimed},
+                    {"target_ps", m.target_ps},
+                    {"area_um2", m.result.area_um2},
+                    {"cells", m.result.cells},
+                    {"flops", m.result.flops},
+                    {"abc_delay_ps", m.result.abc_delay_ps},
+                    {"sta_delay_ps", sta_delay(m)},
                     {"sta_min_period_ps", m.result.sta_min_period_ps},
                     {"sta_reg2reg_ps", m.result.sta_reg2reg_ps ? json(*m.result.sta_reg2reg_ps) : json(nullptr)},
-                    {"sta_startpoint", m.result.sta_startpoint}, {"sta_endpoint", m.result.sta_endpoint},
+                    {"sta_startpoint", m.result.sta_startpoint},
+                    {"sta_endpoint", m.result.sta_endpoint},
                     {"hash", m.result.hash}});
   };
   for (const Measurement& m : s.measurements) add_run(m);
   json depths = json::array();
   for (const DepthResult& d : s.depths) {
     if (d.at) add_run(*d.at);
-    json row{{"library", d.library}, {"unit", unit_name(d.unit)}, {"format", d.format}, {"target", d.target.device},
-             {"ghz", d.target.ghz}, {"period_ps", d.target.period_ps()}, {"logic_ps", d.logic_ps},
+    json row{{"library", d.library},
+             {"unit", unit_name(d.unit)},
+             {"format", d.format},
+             {"target", d.target.device},
+             {"ghz", d.target.ghz},
+             {"period_ps", d.target.period_ps()},
+             {"logic_ps", d.logic_ps},
              {"registers", d.regs ? json(*d.regs) : json(nullptr)},
              {"measured_registers", d.measured_regs ? json(*d.measured_regs) : json(nullptr)},
              {"deepest_tried", d.deepest_tried}};
@@ -413,23 +436,35 @@ std::string write_reports(const SweepResult& s, const ReportOptions& o) {
   }
   json libs = json::array();
   for (const CellLibrary& l : s.libraries)
-    libs.push_back({{"name", l.name}, {"description", l.description}, {"comb_lib", l.comb_lib.filename().string()},
-                    {"seq_lib", l.seq_lib.filename().string()}, {"driving_cell", l.driving_cell},
-                    {"output_load", l.output_load}, {"load_unit", l.load_unit}});
+    libs.push_back({{"name", l.name},
+                    {"description", l.description},
+                    {"comb_lib", l.comb_lib.filename().string()},
+                    {"seq_lib", l.seq_lib.filename().string()},
+                    {"driving_cell", l.driving_cell},
+                    {"output_load", l.output_load},
+                    {"load_unit", l.load_unit}});
   json cals = json::array();
   for (const Calibration& c : s.calibrations)
     cals.push_back({{"library", c.library}, {"clk_to_q_ps", c.clk_to_q_ps}, {"setup_ps", c.setup_ps}});
-  const json doc{{"schema", "vapr.area-latency/1"}, {"generator", "vapr synth --all"}, {"yosys", s.yosys_version}, {"opensta", s.sta_version},
-                 {"git_revision", s.git_revision}, {"timestamp", s.timestamp},
-                 {"map_target_ps", s.map_target_ps}, {"converters_per_sm", o.converters_per_sm},
-                 {"libraries", libs}, {"flop_overhead", cals}, {"runs", runs}, {"pipeline_depth", depths},
-                 {"configurable_vs_fixed",
-                  multi && fixed_complete ? json{{"configurable_um2", multi->result.area_um2},
-                                                 {"representative_fixed_sum_um2", fixed_sum},
-                                                 {"all_fixed_sum_um2", fixed_all},
-                                                 {"all_fixed_units", fixed_all_count}}
-                                          : json(nullptr)},
-                 {"gpu_scale", gpu_rows}, {"notes", notes}};
+  const json doc{{"schema", "vapr.area-latency/1"},
+                 {"generator", "vapr synth --all"},
+                 {"yosys", s.yosys_version},
+                 {"opensta", s.sta_version},
+                 {"git_revision", s.git_revision},
+                 {"timestamp", s.timestamp},
+                 {"map_target_ps", s.map_target_ps},
+                 {"converters_per_sm", o.converters_per_sm},
+                 {"libraries", libs},
+                 {"flop_overhead", cals},
+                 {"runs", runs},
+                 {"pipeline_depth", depths},
+                 {"configurable_vs_fixed", multi && fixed_complete ? json{{"configurable_um2", multi->result.area_um2},
+                                                                          {"representative_fixed_sum_um2", fixed_sum},
+                                                                          {"all_fixed_sum_um2", fixed_all},
+                                                                          {"all_fixed_units", fixed_all_count}}
+                                                                   : json(nullptr)},
+                 {"gpu_scale", gpu_rows},
+                 {"notes", notes}};
   write_files_atomically({{o.report_dir / "area_latency.md", md},
                           {o.report_dir / "area_latency.csv", csv},
                           {o.report_dir / "area_latency.json", doc.dump(2) + "\n"}});

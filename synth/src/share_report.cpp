@@ -30,7 +30,8 @@ namespace {
 constexpr double kEnergyClockGhz = kClockTargets.back().ghz;
 constexpr const char* kStimulus = "tensors";
 
-const PowerPoint* find_point(const ShareInputs& in, const std::string& lib, const char* unit, const std::string& format) {
+const PowerPoint* find_point(const ShareInputs& in, const std::string& lib, const char* unit,
+                             const std::string& format) {
   for (const PowerPoint& p : in.power)
     if (p.library == lib && p.unit == unit && p.format == format && p.stimulus == kStimulus &&
         p.clock_ghz == kEnergyClockGhz)
@@ -149,7 +150,8 @@ std::vector<PipelinedNetlist> read_pipelined_netlists(const fs::path& file) {
   for (size_t i = 0; i < rows.size(); ++i) {
     const std::string at = fmt::format("/pipeline_depth/{}", i);
     const nlohmann::json& row = rows[i];
-    if (r.string(row, at, "unit") != "pipe" || !row.contains("measured_registers") || row.at("measured_registers").is_null())
+    if (r.string(row, at, "unit") != "pipe" || !row.contains("measured_registers") ||
+        row.at("measured_registers").is_null())
       continue;
     const nlohmann::json& netlist = r.member(row, at, "netlist");
     // "e4m3fn FP32->FPn" / "e4m3fn FPn->FP32"
@@ -173,10 +175,12 @@ std::vector<PipelinedNetlist> read_pipelined_netlists(const fs::path& file) {
 std::optional<double> read_configurable_area(const fs::path& file) {
   const nlohmann::json j = read_json_file(file);
   if (!j.contains("configurable_vs_fixed")) return std::nullopt;
-  return JsonFields(file.string()).number(j.at("configurable_vs_fixed"), "/configurable_vs_fixed", "configurable_um2", 0);
+  return JsonFields(file.string())
+      .number(j.at("configurable_vs_fixed"), "/configurable_vs_fixed", "configurable_um2", 0);
 }
 
-void write_share_report(const ShareInputs& in, const fs::path& dir, const fs::path& plot_dir, const std::string& gnuplot) {
+void write_share_report(const ShareInputs& in, const fs::path& dir, const fs::path& plot_dir,
+                        const std::string& gnuplot) {
   std::vector<std::string> libraries;
   for (const PowerPoint& p : in.power)
     if (std::find(libraries.begin(), libraries.end(), p.library) == libraries.end()) libraries.push_back(p.library);
@@ -190,15 +194,16 @@ void write_share_report(const ShareInputs& in, const fs::path& dir, const fs::pa
         const PowerPoint* enc = find_point(in, lib, "encode", u.format);
         const PowerPoint* dec = find_point(in, lib, "decode", u.format);
         if (!enc || !dec)
-          throw ConfigError(fmt::format("{}: no {} encode and decode power of {} at {} GHz ({} stimulus)", in.power_file,
-                                        lib, u.format, kEnergyClockGhz, kStimulus));
+          throw ConfigError(fmt::format("{}: no {} encode and decode power of {} at {} GHz ({} stimulus)",
+                                        in.power_file, lib, u.format, kEnergyClockGhz, kStimulus));
         rows.push_back(make_row(in, d, u, lib, *enc, *dec));
       }
   }
   const int configurable_lanes =
-      in.units.empty() ? 0 : std::max_element(in.units.begin(), in.units.end(), [](const ShareUnit& a, const ShareUnit& b) {
-                               return a.lanes < b.lanes;
-                             })->lanes;
+      in.units.empty() ? 0
+                       : std::max_element(in.units.begin(), in.units.end(), [](const ShareUnit& a, const ShareUnit& b) {
+                           return a.lanes < b.lanes;
+                         })->lanes;
 
   std::string md = fmt::format(
       "# What the converters cost an SM, a die and a power budget\n\n"
@@ -236,47 +241,57 @@ void write_share_report(const ShareInputs& in, const fs::path& dir, const fs::pa
         "pipelined of the die |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
         d.description, d.name, d.sms, d.die_sms ? std::to_string(*d.die_sms) : "?", d.sm_clock_ghz,
         d.die_area_mm2 ? fmt::format("{} mm^2", *d.die_area_mm2) : "area not published",
-        d.board_power_w ? fmt::format("{} W", *d.board_power_w) : "not given", d.process.empty() ? "not given" : d.process);
+        d.board_power_w ? fmt::format("{} W", *d.board_power_w) : "not given",
+        d.process.empty() ? "not given" : d.process);
     for (const Row& r : rows)
       if (r.device == d.name)
-        md += fmt::format("| {} | {} | {} | {} | {:.4g} | {} | {} | {:.3g} | {:.3g} | {} | {:.3g} | {} | {} | {} |\n",
-                          r.library, r.format, r.width, r.lanes, r.area_sm_um2, opt(r.die_mm2), pct(r.die_share),
-                          r.store_w_sm, *r.store_w_die, pct(r.board_share), r.load_w_die,
-                          opt(r.pipelined_sm_um2, "{:.4g}"),
-                          r.encode_regs ? fmt::format("{} / {}", *r.encode_regs, *r.decode_regs) : "-",
-                          pct(r.pipelined_die_share));
+        md += fmt::format(
+            "| {} | {} | {} | {} | {:.4g} | {} | {} | {:.3g} | {:.3g} | {} | {:.3g} | {} | {} | {} |\n", r.library,
+            r.format, r.width, r.lanes, r.area_sm_um2, opt(r.die_mm2), pct(r.die_share), r.store_w_sm, *r.store_w_die,
+            pct(r.board_share), r.load_w_die, opt(r.pipelined_sm_um2, "{:.4g}"),
+            r.encode_regs ? fmt::format("{} / {}", *r.encode_regs, *r.decode_regs) : "-", pct(r.pipelined_die_share));
     if (in.configurable_area_um2) {
       const double sm_um2 = configurable_lanes * *in.configurable_area_um2;
       std::optional<double> die_mm2, die_share;
       if (d.die_sms) die_mm2 = sm_um2 * *d.die_sms * 1e-6;
       if (die_mm2 && d.die_area_mm2) die_share = *die_mm2 / *d.die_area_mm2;
-      md += fmt::format("| asap7 | vapr_cast_multi (every format, one direction a cycle) | any | {} | {:.4g} | {} | {} | "
-                        "not measured | | | | | | |\n",
-                        configurable_lanes, sm_um2, opt(die_mm2), pct(die_share));
+      md += fmt::format(
+          "| asap7 | vapr_cast_multi (every format, one direction a cycle) | any | {} | {:.4g} | {} | {} | "
+          "not measured | | | | | | |\n",
+          configurable_lanes, sm_um2, opt(die_mm2), pct(die_share));
     }
   }
 
   // CSV and JSON carry every row; the plots show ASAP7, the library nearest the dies' nodes.
-  std::string csv = "device,library,format,width_bits,converters_per_sm,area_per_sm_um2,area_per_die_mm2,"
-                    "share_of_die,store_w_per_sm,store_w_per_die,share_of_power_budget,"
-                    "load_w_per_sm,load_w_per_die,pipelined_area_per_sm_um2,encoder_registers,decoder_registers,"
-                    "pipelined_share_of_die\n";
+  std::string csv =
+      "device,library,format,width_bits,converters_per_sm,area_per_sm_um2,area_per_die_mm2,"
+      "share_of_die,store_w_per_sm,store_w_per_die,share_of_power_budget,"
+      "load_w_per_sm,load_w_per_die,pipelined_area_per_sm_um2,encoder_registers,decoder_registers,"
+      "pipelined_share_of_die\n";
   auto cnum = [](const std::optional<double>& v) { return v ? fmt::format("{:.6g}", *v) : std::string(); };
   json j;
   j["schema"] = "vapr.converter-share/1";
-  j["provenance"] = {{"command", in.command}, {"revision", git_revision()}, {"time", utc_timestamp()},
-                     {"machine", cpu_description()}};
-  j["inputs"] = {{"power", in.power_file}, {"power_provenance", in.power_provenance}, {"area", in.area_file},
-                 {"converter_timing", in.timing_file}, {"stimulus", kStimulus}, {"energy_clock_ghz", kEnergyClockGhz}};
+  j["provenance"] = {
+      {"command", in.command}, {"revision", git_revision()}, {"time", utc_timestamp()}, {"machine", cpu_description()}};
+  j["inputs"] = {{"power", in.power_file}, {"power_provenance", in.power_provenance},
+                 {"area", in.area_file},   {"converter_timing", in.timing_file},
+                 {"stimulus", kStimulus},  {"energy_clock_ghz", kEnergyClockGhz}};
   j["devices"] = json::array();
   for (const ShareDevice& d : in.devices)
-    j["devices"].push_back({{"name", d.name}, {"description", d.description}, {"file", d.file}, {"sms", d.sms},
-                            {"die_sms", d.die_sms ? json(*d.die_sms) : json(nullptr)}, {"sm_clock_ghz", d.sm_clock_ghz},
-                            {"die_area_mm2", jopt(d.die_area_mm2)}, {"board_power_w", jopt(d.board_power_w)},
+    j["devices"].push_back({{"name", d.name},
+                            {"description", d.description},
+                            {"file", d.file},
+                            {"sms", d.sms},
+                            {"die_sms", d.die_sms ? json(*d.die_sms) : json(nullptr)},
+                            {"sm_clock_ghz", d.sm_clock_ghz},
+                            {"die_area_mm2", jopt(d.die_area_mm2)},
+                            {"board_power_w", jopt(d.board_power_w)},
                             {"process", d.process}});
   j["units"] = json::array();
   for (const ShareUnit& u : in.units)
-    j["units"].push_back({{"format", u.format}, {"lanes", u.lanes}, {"store_values_per_cycle", u.store_values_per_cycle},
+    j["units"].push_back({{"format", u.format},
+                          {"lanes", u.lanes},
+                          {"store_values_per_cycle", u.store_values_per_cycle},
                           {"load_values_per_cycle", u.load_values_per_cycle}});
   j["rows"] = json::array();
   for (const Row& r : rows) {
@@ -285,20 +300,29 @@ void write_share_report(const ShareInputs& in, const fs::path& dir, const fs::pa
                        r.format, r.width, r.lanes, r.area_sm_um2, cnum(r.die_mm2), cnum(r.die_share), r.store_w_sm,
                        *r.store_w_die, cnum(r.board_share), r.load_w_sm, r.load_w_die, cnum(r.pipelined_sm_um2),
                        cint(r.encode_regs), cint(r.decode_regs), cnum(r.pipelined_die_share));
-    j["rows"].push_back({{"device", r.device}, {"library", r.library}, {"format", r.format}, {"width_bits", r.width},
-                         {"converters_per_sm", r.lanes}, {"area_per_sm_um2", r.area_sm_um2},
+    j["rows"].push_back({{"device", r.device},
+                         {"library", r.library},
+                         {"format", r.format},
+                         {"width_bits", r.width},
+                         {"converters_per_sm", r.lanes},
+                         {"area_per_sm_um2", r.area_sm_um2},
                          {"area_per_die_mm2", jopt(r.die_mm2)},
-                         {"share_of_die", jopt(r.die_share)}, {"store_w_per_sm", r.store_w_sm},
-                         {"store_w_per_die", *r.store_w_die}, {"share_of_power_budget", jopt(r.board_share)},
-                         {"load_w_per_sm", r.load_w_sm}, {"load_w_per_die", r.load_w_die},
+                         {"share_of_die", jopt(r.die_share)},
+                         {"store_w_per_sm", r.store_w_sm},
+                         {"store_w_per_die", *r.store_w_die},
+                         {"share_of_power_budget", jopt(r.board_share)},
+                         {"load_w_per_sm", r.load_w_sm},
+                         {"load_w_per_die", r.load_w_die},
                          {"pipelined_area_per_sm_um2", jopt(r.pipelined_sm_um2)},
                          {"encoder_registers", r.encode_regs ? json(*r.encode_regs) : json(nullptr)},
                          {"decoder_registers", r.decode_regs ? json(*r.decode_regs) : json(nullptr)},
                          {"pipelined_share_of_die", jopt(r.pipelined_die_share)}});
   }
   if (in.configurable_area_um2)
-    j["configurable"] = {{"area_um2", *in.configurable_area_um2}, {"converters_per_sm", configurable_lanes},
-                         {"area_per_sm_um2", configurable_lanes * *in.configurable_area_um2}, {"power", nullptr}};
+    j["configurable"] = {{"area_um2", *in.configurable_area_um2},
+                         {"converters_per_sm", configurable_lanes},
+                         {"area_per_sm_um2", configurable_lanes * *in.configurable_area_um2},
+                         {"power", nullptr}};
 
   // Plots: share of the die (area) and of the power budget (store) against format width, ASAP7.
   fs::create_directories(plot_dir);
@@ -321,20 +345,22 @@ void write_share_report(const ShareInputs& in, const fs::path& dir, const fs::pa
             dat += fmt::format(" {:.6g}", 100 * (area ? *r.die_share : *r.board_share));
       if (area && in.configurable_area_um2)
         for (const ShareDevice* d : devices)
-          dat += fmt::format(" {:.6g}", 100 * configurable_lanes * *in.configurable_area_um2 * *d->die_sms * 1e-6 /
-                                            *d->die_area_mm2);
+          dat += fmt::format(
+              " {:.6g}", 100 * configurable_lanes * *in.configurable_area_um2 * *d->die_sms * 1e-6 / *d->die_area_mm2);
       dat += "\n";
     }
     return dat;
   };
   auto plot = [&](const std::string& name, const std::vector<const ShareDevice*>& devices, bool area,
                   const std::string& title, const std::string& ylabel) {
-    if (devices.empty() || std::none_of(libraries.begin(), libraries.end(), [](const std::string& l) { return l == "asap7"; }))
+    if (devices.empty() ||
+        std::none_of(libraries.begin(), libraries.end(), [](const std::string& l) { return l == "asap7"; }))
       return std::string();
     write_file_atomically(plot_dir / (name + ".dat"), data(devices, area));
     std::string script = fmt::format(
         "set terminal svg size 900,520 dynamic font 'sans,11'\n{3}set title '{1}'\n"
-        "set termoption noenhanced\nset ylabel '{2}'\nset xlabel 'format (bits)'\nset logscale y\nset grid\nset key outside right\n"
+        "set termoption noenhanced\nset ylabel '{2}'\nset xlabel 'format (bits)'\nset logscale y\nset grid\nset key "
+        "outside right\n"
         "set xtics rotate by -30\nplot ",
         name, title, ylabel, vapr::gnuplot_output(name + ".svg"));
     int column = 2;
@@ -342,24 +368,25 @@ void write_share_report(const ShareInputs& in, const fs::path& dir, const fs::pa
       script += fmt::format("'{}.dat' using 0:{}:xtic(1) with linespoints title '{}', ", name, column++, d->name);
     if (area && in.configurable_area_um2)
       for (const ShareDevice* d : devices)
-        script += fmt::format("'{}.dat' using 0:{} with lines dashtype 2 title '{} configurable', ", name, column++, d->name);
+        script +=
+            fmt::format("'{}.dat' using 0:{} with lines dashtype 2 title '{} configurable', ", name, column++, d->name);
     script.resize(script.size() - 2);
     script += "\n";
     return detail::run_gnuplot(plot_dir, gnuplot, name, script) ? name + ".svg"
-                                                                 : name + ".svg (gnuplot failed, see its .gnuplot.log)";
+                                                                : name + ".svg (gnuplot failed, see its .gnuplot.log)";
   };
-  const std::string area_svg = plot("share_area_vs_width", with_die, true,
-                                    "ASAP7 converters (encoder + decoder per lane) as a share of the die", "% of die area");
+  const std::string area_svg =
+      plot("share_area_vs_width", with_die, true, "ASAP7 converters (encoder + decoder per lane) as a share of the die",
+           "% of die area");
   const std::string power_svg =
-      plot("share_power_vs_width", with_budget, false, "ASAP7 encoders at full store rate as a share of the power budget",
-           "% of board / module power");
-  md += fmt::format("\nPlots (ASAP7): {}, {} in `{}`. Every row, Nangate45 and OSU 0.18 um included: `share.csv`, "
-                    "`share.json`.\n",
-                    area_svg.empty() ? "-" : area_svg, power_svg.empty() ? "-" : power_svg, plot_dir.filename().string());
+      plot("share_power_vs_width", with_budget, false,
+           "ASAP7 encoders at full store rate as a share of the power budget", "% of board / module power");
+  md += fmt::format(
+      "\nPlots (ASAP7): {}, {} in `{}`. Every row, Nangate45 and OSU 0.18 um included: `share.csv`, "
+      "`share.json`.\n",
+      area_svg.empty() ? "-" : area_svg, power_svg.empty() ? "-" : power_svg, plot_dir.filename().string());
   fs::create_directories(dir);
-  write_files_atomically({{dir / "share.md", md},
-                          {dir / "share.csv", csv},
-                          {dir / "share.json", j.dump(1) + "\n"}});
+  write_files_atomically({{dir / "share.md", md}, {dir / "share.csv", csv}, {dir / "share.json", j.dump(1) + "\n"}});
 }
 
 }  // namespace vapr::synth

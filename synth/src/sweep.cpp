@@ -54,8 +54,8 @@ Calibration calibrate(const CellLibrary& library, const FlowSettings& flow) {
   job.clock_port = "clk_i";
   const SynthResult r = run_synthesis(job, flow);
   if (!r.sta_reg2reg_ps || !r.sta_reg2reg_arrival_ps)
-    throw Error(fmt::format("{}: calibration found no register-to-register path; see {}", library.name,
-                            r.run_dir.string()));
+    throw Error(
+        fmt::format("{}: calibration found no register-to-register path; see {}", library.name, r.run_dir.string()));
   return Calibration{library.name, *r.sta_reg2reg_arrival_ps, *r.sta_reg2reg_ps - *r.sta_reg2reg_arrival_ps};
 }
 
@@ -71,8 +71,7 @@ struct Runner {
       return true;
     } catch (const ConfigError& e) {
       const std::string note = fmt::format("{} not synthesised: {}", unit_name(kind), e.what());
-      if (std::find(result.notes.begin(), result.notes.end(), note) == result.notes.end())
-        result.notes.push_back(note);
+      if (std::find(result.notes.begin(), result.notes.end(), note) == result.notes.end()) result.notes.push_back(note);
       return false;
     }
   }
@@ -84,18 +83,22 @@ struct Runner {
       job.input_delay_ps = cal->clk_to_q_ps;
       job.output_delay_ps = cal->setup_ps;
     }
-    Measurement m{lib.name,        spec.kind,          std::move(format),
-                  std::move(aliases), spec.kind == UnitKind::kMulti ? 0 : spec.format.width(),
-                  spec.num_pipe_regs, spec.retimed,       target_ps,
+    Measurement m{lib.name,
+                  spec.kind,
+                  std::move(format),
+                  std::move(aliases),
+                  spec.kind == UnitKind::kMulti ? 0 : spec.format.width(),
+                  spec.num_pipe_regs,
+                  spec.retimed,
+                  target_ps,
                   {}};
     m.result = run_synthesis(job, options.flow);
     ++result.runs;
     if (m.result.from_cache) ++result.cached_runs;
     if (options.progress)
       options.progress(fmt::format("[{:3}] {:<44} {:9.3f} um^2 {:5} cells  ABC {:7.1f} ps  STA {:7.1f} ps{}",
-                                   result.runs, job.label, m.result.area_um2, m.result.cells,
-                                   m.result.abc_delay_ps, m.result.sta_min_period_ps,
-                                   m.result.from_cache ? "  (cached)" : ""));
+                                   result.runs, job.label, m.result.area_um2, m.result.cells, m.result.abc_delay_ps,
+                                   m.result.sta_min_period_ps, m.result.from_cache ? "  (cached)" : ""));
     return m;
   }
 
@@ -109,8 +112,8 @@ struct Runner {
       spec.num_pipe_regs = 0;
       spec.retimed = false;
       const Measurement comb = run(spec, lib, period, &cal, format, aliases);
-      d.logic_ps = spec.kind == UnitKind::kPipe ? comb.result.sta_min_period_ps - cal.overhead_ps()
-                                                : comb.result.sta_arrival_ps;
+      d.logic_ps =
+          spec.kind == UnitKind::kPipe ? comb.result.sta_min_period_ps - cal.overhead_ps() : comb.result.sta_arrival_ps;
       const double budget = period - cal.overhead_ps();
       if (budget > 0) d.regs = std::max(1, static_cast<int>(std::ceil(d.logic_ps / budget - 1e-9))) - 1;
       if (spec.kind == UnitKind::kPipe && budget > 0) {
@@ -156,8 +159,8 @@ struct Runner {
 std::vector<CellLibrary> selected_libraries(const SweepOptions& options) {
   std::vector<CellLibrary> out;
   for (const CellLibrary& lib : available_libraries(options.libraries))
-    if (options.only_libraries.empty() ||
-        std::find(options.only_libraries.begin(), options.only_libraries.end(), lib.name) != options.only_libraries.end())
+    if (options.only_libraries.empty() || std::find(options.only_libraries.begin(), options.only_libraries.end(),
+                                                    lib.name) != options.only_libraries.end())
       out.push_back(unpack_library(lib, options.flow.work_dir));
   if (out.empty()) throw ConfigError("no cell library found (check --osu-lib and --liberty-dir)");
   return out;
@@ -186,8 +189,8 @@ SweepResult run_sweep(const SweepOptions& options) {
     result.calibrations.push_back(calibrate(lib, options.flow));
     const Calibration& cal = result.calibrations.back();
     if (options.progress)
-      options.progress(fmt::format("{}: flip-flop clock-to-Q {:.1f} ps + setup {:.1f} ps", lib.name,
-                                   cal.clk_to_q_ps, cal.setup_ps));
+      options.progress(
+          fmt::format("{}: flip-flop clock-to-Q {:.1f} ps + setup {:.1f} ps", lib.name, cal.clk_to_q_ps, cal.setup_ps));
     const bool full = lib.name == "asap7";
     for (UnitKind kind : {UnitKind::kEncode, UnitKind::kDecode}) {
       if (!runner.have_rtl(kind)) continue;

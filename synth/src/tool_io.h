@@ -12,7 +12,8 @@ std::string read_text(const std::filesystem::path& path);
 /// Hash of a file's contents (memoised by path, size and time).
 std::string content_hash(const std::filesystem::path& path);
 /// A script template with its {{KEY}} fields filled; throws vapr::Error on a field left over.
-std::string fill(std::string text, const std::map<std::string, std::string>& fields, const std::filesystem::path& source);
+std::string fill(std::string text, const std::map<std::string, std::string>& fields,
+                 const std::filesystem::path& source);
 /// First line a shell command prints (memoised).
 std::string first_line_of(const std::string& command);
 /// A path single-quoted for the shell.

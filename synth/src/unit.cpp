@@ -36,8 +36,7 @@ std::vector<std::string> files_of(UnitKind kind) {
     case UnitKind::kPipe:
       return {"vapr_pkg.sv", "vapr_encode.sv", "vapr_decode.sv", "vapr_pipe_stage.sv", "vapr_cast_pipe.sv"};
     case UnitKind::kMulti: return {"vapr_pkg.sv", "vapr_cast_multi.sv"};
-    case UnitKind::kBlockQuant:
-      return {"vapr_pkg.sv", "vapr_encode.sv", "vapr_pipe_stage.sv", "vapr_block_quant.sv"};
+    case UnitKind::kBlockQuant: return {"vapr_pkg.sv", "vapr_encode.sv", "vapr_pipe_stage.sv", "vapr_block_quant.sv"};
     case UnitKind::kBlockDequant:
       return {"vapr_pkg.sv", "vapr_decode.sv", "vapr_pipe_stage.sv", "vapr_block_dequant.sv"};
   }
@@ -76,10 +75,9 @@ std::string rounding_code(core::Rounding r) {
 }
 
 std::vector<std::pair<std::string, std::string>> format_params(const core::FpFormat& f, bool full) {
-  std::vector<std::pair<std::string, std::string>> p = {
-      {"ExpBits", std::to_string(f.exp_bits)},
-      {"ManBits", std::to_string(f.man_bits)},
-      {"Specials", specials_code(f.specials)}};
+  std::vector<std::pair<std::string, std::string>> p = {{"ExpBits", std::to_string(f.exp_bits)},
+                                                        {"ManBits", std::to_string(f.man_bits)},
+                                                        {"Specials", specials_code(f.specials)}};
   if (full) {
     p.emplace_back("Saturate", f.overflow == core::Overflow::kSaturate ? "1" : "0");
     p.emplace_back("Rounding", rounding_code(f.rounding));
@@ -106,8 +104,8 @@ SynthJob make_unit_job(const UnitSpec& spec, const CellLibrary& library, double 
     if (const char* why = spec.format.invalid_reason())
       throw ConfigError(fmt::format("format {}: {}", core::format_name(spec.format), why));
     if (spec.format.man_bits < 1)  // vapr_encode/vapr_decode: 1 <= ManBits <= 23
-      throw ConfigError(fmt::format("format {}: the RTL units need at least 1 mantissa bit",
-                                    core::format_name(spec.format)));
+      throw ConfigError(
+          fmt::format("format {}: the RTL units need at least 1 mantissa bit", core::format_name(spec.format)));
   }
   SynthJob job;
   job.top = top_of(spec.kind);
@@ -139,9 +137,10 @@ SynthJob make_unit_job(const UnitSpec& spec, const CellLibrary& library, double 
       // vapr_block_dequant's exactness condition (its header): the element's smallest value
       // times the smallest scale, 2^-127, must be an FP32 value.
       if (spec.kind == UnitKind::kBlockDequant && spec.format.bias() + spec.format.man_bits > 23)
-        throw ConfigError(fmt::format("format {}: its smallest value times 2^-127 is below FP32; the block "
-                                      "dequantiser does not round",
-                                      core::format_name(spec.format)));
+        throw ConfigError(
+            fmt::format("format {}: its smallest value times 2^-127 is below FP32; the block "
+                        "dequantiser does not round",
+                        core::format_name(spec.format)));
       job.parameters = format_params(spec.format, false);
       job.parameters.emplace_back("BlockSize", std::to_string(kSynthBlockSize));
       job.parameters.emplace_back("NumPipeRegs", std::to_string(spec.num_pipe_regs));

@@ -21,7 +21,9 @@ namespace {
 
 using vapr::test::CommandResult;
 
-CommandResult run(const std::string& args) { return vapr::test::run_command(std::string(VAPR_BINARY) + " " + args + " 2>&1"); }
+CommandResult run(const std::string& args) {
+  return vapr::test::run_command(std::string(VAPR_BINARY) + " " + args + " 2>&1");
+}
 
 TEST(Cli, FormatsListsPresetsAndCatalog) {
   const CommandResult r = run("formats");
@@ -85,29 +87,29 @@ TEST_P(CliBadInput, FailsCleanly) {
 
 INSTANTIATE_TEST_SUITE_P(
     Table, CliBadInput,
-    ::testing::Values(BadCall{"convert --format fp7 1.0", "unknown format name 'fp7'"},
-                      BadCall{"convert --format E9M2 1.0", "E = 9 is outside 1..8"},
-                      BadCall{"convert --format e4m3fn abc", "value 'abc': not a number"},
-                      BadCall{"convert --format e4m3fn 1e40", "outside the FP32 range"},
-                      BadCall{"convert --format e4m3fn 0x123456789", "expected a 32-bit pattern"},
-                      BadCall{"convert --format e4m3fn 0xZZ", "expected a 32-bit pattern"},
-                      BadCall{"convert --format e4m3fn --random -1 1.0", "--random"},
-                      BadCall{"convert --format e4m3fn --rounding up 1.0", "rounding"},
-                      BadCall{"convert --format e4m3fn", "values is required"},
-                      BadCall{"verify-formats --format e4m3fn:sr", "stochastic rounding is verified"},
-                      BadCall{"verify-formats --threads 0 --format e2m1fn", "--threads 0: expected a whole number in [1, 1024]"},
-                      // Each of these once crashed, hung or ran on a silently wrong setting.
-                      BadCall{"verify-formats --exhaustive --threads 1000000000 --format e2m1fn",
-                              "--threads 1000000000: expected a whole number in [1, 1024]"},
-                      BadCall{"verify-formats --threads 1.5 --format e2m1fn", "--threads 1.5: expected a whole number"},
-                      BadCall{"simulate --out ''", "--out: expected a path, got an empty string"},
-                      BadCall{"validate-model --proxy /nonexistent", "--proxy /nonexistent: no proxy_measured.json there"},
-                      BadCall{"validate-model --ncu /nonexistent", "--ncu /nonexistent: not a folder"},
-                      BadCall{"validate-model --memory-terms l2", "--memory-terms l2: expected dram"},
-                      BadCall{"simulate --memory-terms dram+sm", "--memory-terms dram+sm: expected dram"},
-                      BadCall{"simulate --batch-traces /nonexistent", "--batch-traces /nonexistent: no such file or folder"},
-                      BadCall{"simulate --launch-fit /nonexistent.json", "/nonexistent.json"},
-                      BadCall{"frobnicate", "subcommand"}));
+    ::testing::Values(
+        BadCall{"convert --format fp7 1.0", "unknown format name 'fp7'"},
+        BadCall{"convert --format E9M2 1.0", "E = 9 is outside 1..8"},
+        BadCall{"convert --format e4m3fn abc", "value 'abc': not a number"},
+        BadCall{"convert --format e4m3fn 1e40", "outside the FP32 range"},
+        BadCall{"convert --format e4m3fn 0x123456789", "expected a 32-bit pattern"},
+        BadCall{"convert --format e4m3fn 0xZZ", "expected a 32-bit pattern"},
+        BadCall{"convert --format e4m3fn --random -1 1.0", "--random"},
+        BadCall{"convert --format e4m3fn --rounding up 1.0", "rounding"},
+        BadCall{"convert --format e4m3fn", "values is required"},
+        BadCall{"verify-formats --format e4m3fn:sr", "stochastic rounding is verified"},
+        BadCall{"verify-formats --threads 0 --format e2m1fn", "--threads 0: expected a whole number in [1, 1024]"},
+        // Each of these once crashed, hung or ran on a silently wrong setting.
+        BadCall{"verify-formats --exhaustive --threads 1000000000 --format e2m1fn",
+                "--threads 1000000000: expected a whole number in [1, 1024]"},
+        BadCall{"verify-formats --threads 1.5 --format e2m1fn", "--threads 1.5: expected a whole number"},
+        BadCall{"simulate --out ''", "--out: expected a path, got an empty string"},
+        BadCall{"validate-model --proxy /nonexistent", "--proxy /nonexistent: no proxy_measured.json there"},
+        BadCall{"validate-model --ncu /nonexistent", "--ncu /nonexistent: not a folder"},
+        BadCall{"validate-model --memory-terms l2", "--memory-terms l2: expected dram"},
+        BadCall{"simulate --memory-terms dram+sm", "--memory-terms dram+sm: expected dram"},
+        BadCall{"simulate --batch-traces /nonexistent", "--batch-traces /nonexistent: no such file or folder"},
+        BadCall{"simulate --launch-fit /nonexistent.json", "/nonexistent.json"}, BadCall{"frobnicate", "subcommand"}));
 
 #if VAPR_WITH_SIM
 INSTANTIATE_TEST_SUITE_P(
@@ -130,7 +132,8 @@ INSTANTIATE_TEST_SUITE_P(
 #if VAPR_WITH_PLANNER
 INSTANTIATE_TEST_SUITE_P(
     PlanBench, CliBadInput,
-    ::testing::Values(BadCall{"plan-bench --dataset x.json --sphere-buffer nan", "--sphere-buffer nan: expected a finite number"},
+    ::testing::Values(BadCall{"plan-bench --dataset x.json --sphere-buffer nan",
+                              "--sphere-buffer nan: expected a finite number"},
                       BadCall{"plan-bench --dataset x.json --to-iterations -5",
                               "--to-iterations -5: expected a whole number in [1, 100000]"},
                       BadCall{"plan-bench --dataset x.json --ik-seeds 1e9", "--ik-seeds 1e9: expected a whole number"},
@@ -142,12 +145,12 @@ INSTANTIATE_TEST_SUITE_P(
 #if VAPR_WITH_SEARCH
 INSTANTIATE_TEST_SUITE_P(
     Search, CliBadInput,
-    ::testing::Values(BadCall{"search --problems 4294967297", "--problems 4294967297: expected a whole number in [1, 10000000]"},
-                      BadCall{"search --workers 1000000000", "--workers 1000000000: expected a whole number in [1, 256]"},
-                      BadCall{"search --seed 4294967296", "--seed 4294967296: expected a whole number in [0, 4294967295]"},
-                      BadCall{"search --evals 1e3", "--evals 1e3: expected a whole number"},
-                      BadCall{"search --problems 5 --confirm-problems 3",
-                              "--confirm-problems 3: must be more than --problems 5"}));
+    ::testing::Values(
+        BadCall{"search --problems 4294967297", "--problems 4294967297: expected a whole number in [1, 10000000]"},
+        BadCall{"search --workers 1000000000", "--workers 1000000000: expected a whole number in [1, 256]"},
+        BadCall{"search --seed 4294967296", "--seed 4294967296: expected a whole number in [0, 4294967295]"},
+        BadCall{"search --evals 1e3", "--evals 1e3: expected a whole number"},
+        BadCall{"search --problems 5 --confirm-problems 3", "--confirm-problems 3: must be more than --problems 5"}));
 #endif
 
 // With M = 0 the kept bit is the hidden bit; 3 is a tie between 2 (code 2) and 4.
@@ -179,7 +182,8 @@ TEST(Cli, DecodeRejectsCodesWiderThanTheFormat) {
 // traces are committed) from another plan, and a cut .gz is an error, not a short trace.
 TEST(Cli, TraceCompareTellsTheSameWorkFromOtherWork) {
   const std::string traces = std::string(VAPR_SOURCE_DIR) + "/traces/h100/";
-  const std::string box = traces + "box_panda_default_fp32.trace.json", gz = ::testing::TempDir() + "/box.trace.json.gz";
+  const std::string box = traces + "box_panda_default_fp32.trace.json",
+                    gz = ::testing::TempDir() + "/box.trace.json.gz";
   ASSERT_EQ(std::system(("gzip -c " + box + " > " + gz).c_str()), 0);
   const CommandResult same = run("trace compare " + box + " " + gz);
   EXPECT_EQ(same.exit_code, 0) << same.out;

@@ -26,7 +26,9 @@ using vapr::core::Tensor;
 
 using vapr::test::CommandResult;
 
-CommandResult run(const std::string& args, const std::string& env = "") { return vapr::test::run_command(env + " " + std::string(VAPR_BINARY) + " " + args + " 2>&1"); }
+CommandResult run(const std::string& args, const std::string& env = "") {
+  return vapr::test::run_command(env + " " + std::string(VAPR_BINARY) + " " + args + " 2>&1");
+}
 
 std::string read(const fs::path& p) {
   std::ifstream in(p);
@@ -41,8 +43,11 @@ const std::string kRepo = VAPR_SOURCE_DIR;
 
 // The source fields of the planner's captures (seed counts as strings, as JSON allows either).
 std::string fmt_source(const std::string& env, const std::string& seeds, int ik_seeds, int to_seeds) {
-  return nlohmann::json{{"gpu", "NVIDIA H100 80GB HBM3"}, {"env", env},           {"seeds", seeds},
-                        {"ik_seeds", std::to_string(ik_seeds)}, {"to_seeds", std::to_string(to_seeds)},
+  return nlohmann::json{{"gpu", "NVIDIA H100 80GB HBM3"},
+                        {"env", env},
+                        {"seeds", seeds},
+                        {"ik_seeds", std::to_string(ik_seeds)},
+                        {"to_seeds", std::to_string(to_seeds)},
                         {"storage", "fp32"}}
       .dump();
 }
@@ -71,7 +76,8 @@ std::string write_trace(const std::string& env, const std::string& seeds, int ik
       kernel("forward_kinematics", Phase::kTrajopt, 45 * to_scale, {access(Tensor::kOutSpheres, Access::kWrite, to)}),
       kernel("swept_collision", Phase::kTrajopt, 90 * to_scale,
              {access(Tensor::kOutSpheres, Access::kRead, to), access(Tensor::kClosestPtSwept, Access::kWrite, to)}),
-      kernel("backward_kinematics", Phase::kTrajopt, 45 * to_scale, {access(Tensor::kClosestPtSwept, Access::kRead, to)}),
+      kernel("backward_kinematics", Phase::kTrajopt, 45 * to_scale,
+             {access(Tensor::kClosestPtSwept, Access::kRead, to)}),
   };
   fs::create_directories(kTmp / "traces");
   const fs::path path = kTmp / "traces" / (env + "_" + seeds + "_fp32.trace.json");
@@ -103,8 +109,9 @@ TEST_F(SimulateCli, WritesReportsThatParseAndPrintsTheSummary) {
   EXPECT_NE(r.out.find("rtx_2080_ti"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("trajopt"), std::string::npos) << r.out;
   const fs::path out = kTmp / "out_default";
-  for (const char* name : {"simulate.md", "simulate.json", "speedups.csv", "phases.csv", "kernels.csv", "tensor_sizes.csv",
-                           "tensor_sizes_sweep.csv", "speedups.gp", "kernels.gp", "tensor_sizes.gp", "tensor_sizes.dat"})
+  for (const char* name :
+       {"simulate.md", "simulate.json", "speedups.csv", "phases.csv", "kernels.csv", "tensor_sizes.csv",
+        "tensor_sizes_sweep.csv", "speedups.gp", "kernels.gp", "tensor_sizes.gp", "tensor_sizes.dat"})
     EXPECT_TRUE(fs::exists(out / name)) << name;
   const auto j = nlohmann::json::parse(read(out / "simulate.json"));
   EXPECT_EQ(j["schema"], "vapr.simulate/1");
@@ -122,9 +129,8 @@ TEST_F(SimulateCli, WritesReportsThatParseAndPrintsTheSummary) {
 }
 
 TEST_F(SimulateCli, SpeedupMovesWithThePrecisionConfiguration) {
-  const CommandResult r =
-      run(args("out_configs", "--device h100_sxm5_80gb --precision fp16_all fp8_e4m3_all " + kRepo +
-                                  "/configs/precision/vapr_default.yaml"));
+  const CommandResult r = run(args("out_configs", "--device h100_sxm5_80gb --precision fp16_all fp8_e4m3_all " + kRepo +
+                                                      "/configs/precision/vapr_default.yaml"));
   ASSERT_EQ(r.exit_code, 0) << r.out;
   const auto j = nlohmann::json::parse(read(kTmp / "out_configs" / "simulate.json"));
   std::map<std::string, double> large;
@@ -153,9 +159,9 @@ TEST_F(SimulateCli, WithoutGnuplotWritesScriptsAndSaysSo) {
   EXPECT_FALSE(fs::exists(out / "speedups.png"));
   EXPECT_NE(read(out / "simulate.md").find("gnuplot not found on PATH"), std::string::npos);
   // Not quiet: the note reaches stderr too.
-  const CommandResult loud = run("simulate --trace " + (kTmp / "traces").string() + " --device h200 --out " +
-                                     (kTmp / "out_nognuplot2").string(),
-                                 "PATH=/nonexistent");
+  const CommandResult loud = run(
+      "simulate --trace " + (kTmp / "traces").string() + " --device h200 --out " + (kTmp / "out_nognuplot2").string(),
+      "PATH=/nonexistent");
   ASSERT_EQ(loud.exit_code, 0) << loud.out;
   EXPECT_NE(loud.out.find("note: gnuplot not found"), std::string::npos) << loud.out;
   EXPECT_NE(loud.out.find("simulate: box_panda/large"), std::string::npos) << loud.out;
@@ -167,7 +173,8 @@ TEST_F(SimulateCli, WithoutTracesSaysWhereTheyGoAndHowToPointAtOne) {
   fs::create_directories(root / "traces");
   const CommandResult r = run("simulate --out " + (root / "out").string(), "cd " + root.string() + " &&");
   EXPECT_EQ(r.exit_code, 2) << r.out;
-  EXPECT_NE(r.out.find("no traces: " + (root / "traces" / "h100").string() + " does not exist"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("no traces: " + (root / "traces" / "h100").string() + " does not exist"), std::string::npos)
+      << r.out;
   EXPECT_NE(r.out.find("traces/h100/<env>_<seeds>_fp32.trace.json"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("pass --trace FILE|DIR"), std::string::npos) << r.out;
 }
@@ -178,7 +185,8 @@ struct BadSimulate {
   std::string message_part;
 };
 std::string expand(std::string text) {
-  for (const auto& [token, path] : {std::pair<std::string, fs::path>{"{traces}", kTmp / "traces"}, {"{bad}", kTmp / "bad"}})
+  for (const auto& [token, path] :
+       {std::pair<std::string, fs::path>{"{traces}", kTmp / "traces"}, {"{bad}", kTmp / "bad"}})
     for (size_t at; (at = text.find(token)) != std::string::npos;) text.replace(at, token.size(), path.string());
   return text;
 }
@@ -187,7 +195,8 @@ class SimulateCliBadInput : public SimulateCli, public ::testing::WithParamInter
 
 TEST_P(SimulateCliBadInput, FailsWithAClearLine) {
   fs::create_directories(kTmp / "bad");
-  std::ofstream(kTmp / "bad" / "cut_fp32.trace.json") << read(kTmp / "traces" / "box_panda_large_fp32.trace.json").substr(0, 200);
+  std::ofstream(kTmp / "bad" / "cut_fp32.trace.json")
+      << read(kTmp / "traces" / "box_panda_large_fp32.trace.json").substr(0, 200);
   std::ofstream(kTmp / "bad" / "bad_precision.yaml") << "schema: vapr.precision/1\ntensors:\n  out_vecs: e5m2\n";
   fs::create_directories(kTmp / "bad" / "empty");
   const CommandResult r = run("simulate --quiet --out " + (kTmp / "bad_out").string() + " " + expand(GetParam().args));
@@ -205,7 +214,8 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         BadSimulate{kTraces + "--device no_such_gpu", "device 'no_such_gpu': no such profile (shipped: h100_sxm5_80gb"},
         BadSimulate{"--trace " + kBad + "/cut_fp32.trace.json", "cut_fp32.trace.json: malformed JSON at byte "},
-        BadSimulate{"--trace " + kBad + "/missing_fp32.trace.json", "--trace " + kBad + "/missing_fp32.trace.json: no such file"},
+        BadSimulate{"--trace " + kBad + "/missing_fp32.trace.json",
+                    "--trace " + kBad + "/missing_fp32.trace.json: no such file"},
         BadSimulate{"--trace " + kBad + "/empty", "no FP32 traces (*fp32*.trace.json[.gz]) in this folder"},
         BadSimulate{kTraces + "--precision " + kBad + "/bad_precision.yaml", "bad_precision.yaml: line 3"},
         BadSimulate{kTraces + "--precision no_such_config", "--precision no_such_config: no such file, nor a shipped"},

@@ -56,8 +56,9 @@ TEST(AtomicFiles, AReportOfSeveralFilesLandsWholeOrNotAtAll) {
   // The third file cannot be written (its folder is a file): the first two keep run 1's content
   // although theirs were written first, and no temporary is left behind.
   std::ofstream(dir / "blocker") << "a file";
-  EXPECT_THROW(write_files_atomically({{dir / "r.md", "md 2"}, {dir / "r.json", "json 2"}, {dir / "blocker" / "x", "x"}}),
-               Error);
+  EXPECT_THROW(
+      write_files_atomically({{dir / "r.md", "md 2"}, {dir / "r.json", "json 2"}, {dir / "blocker" / "x", "x"}}),
+      Error);
   EXPECT_EQ(read(dir / "r.md"), "md 1");
   EXPECT_EQ(read(dir / "r.json"), "json 1");
   size_t files = 0;

@@ -168,8 +168,8 @@ size_t nvfp4_block_mismatches() {
   for (const testing::BlockVector& v : testing::block_reference().nvfp4_blocks) {
     const std::vector<float> in = floats(v.inputs);
     std::vector<uint32_t> codes(in.size());
-    bad += nvfp4_encode_block<Tie>(in.data(), static_cast<int>(in.size()), as_float(v.tensor_scale),
-                                   codes.data()) != v.scale;
+    bad += nvfp4_encode_block<Tie>(in.data(), static_cast<int>(in.size()), as_float(v.tensor_scale), codes.data()) !=
+           v.scale;
     for (size_t i = 0; i < in.size(); ++i) bad += codes[i] != v.codes[i];
   }
   return bad;
@@ -330,8 +330,8 @@ TEST(MxBlock, ScaleClampsAtTheE8M0Minimum) {
   EXPECT_EQ(codes[0], 0x4u);
   // FP32 subnormals only: MXFP8 E5M2, 2^-140 / 2^-127 = 2^-13, an E5M2 normal: exact
   EXPECT_EQ(mx_encode({std::ldexp(1.0f, -140), -std::ldexp(3.0f, -149)}, kMxfp8E5M2, codes), 0u);
-  EXPECT_EQ(codes[0], 0x08u);   // 2^-13: exponent field 2
-  EXPECT_EQ(codes[1], 0x80u);   // 3 * 2^-22 is below half of E5M2's 2^-16: -0
+  EXPECT_EQ(codes[0], 0x08u);  // 2^-13: exponent field 2
+  EXPECT_EQ(codes[1], 0x80u);  // 3 * 2^-22 is below half of E5M2's 2^-16: -0
   // MXFP4 on subnormals: 2^-140 / 2^-127 = 2^-13 is below 0.25: zero
   EXPECT_EQ(mx_encode({std::ldexp(1.0f, -140)}, kMxfp4, codes), 0u);
   EXPECT_EQ(codes[0], 0u);

@@ -35,19 +35,19 @@ TEST(BlockFormat, BitsPerValueIncludeTheScale) {
 
 TEST(BlockFormat, PackedBytesCountElementsScalesAndPartialBlocks) {
   EXPECT_EQ(kMxfp4.packed_bytes(0), 0u);
-  EXPECT_EQ(kMxfp4.packed_bytes(32), 17u);   // 16 element bytes + 1 scale
-  EXPECT_EQ(kMxfp4.packed_bytes(33), 19u);   // 17 (132 bits, last byte half used) + 2 scales
+  EXPECT_EQ(kMxfp4.packed_bytes(32), 17u);  // 16 element bytes + 1 scale
+  EXPECT_EQ(kMxfp4.packed_bytes(33), 19u);  // 17 (132 bits, last byte half used) + 2 scales
   EXPECT_EQ(kMxfp4.packed_bytes(1), 2u);
-  EXPECT_EQ(kMxfp6E3M2.packed_bytes(32), 25u);  // 24 + 1
-  EXPECT_EQ(kMxfp6E3M2.packed_bytes(5), 5u);    // 30 bits -> 4 bytes + 1 scale
+  EXPECT_EQ(kMxfp6E3M2.packed_bytes(32), 25u);    // 24 + 1
+  EXPECT_EQ(kMxfp6E3M2.packed_bytes(5), 5u);      // 30 bits -> 4 bytes + 1 scale
   EXPECT_EQ(kMxfp8E4M3.packed_bytes(100), 104u);  // 100 + 4 scales
-  EXPECT_EQ(kNvfp4.packed_bytes(16), 13u);   // 8 + 1 scale + 4 (the FP32 tensor scale)
-  EXPECT_EQ(kNvfp4.packed_bytes(17), 15u);   // 9 + 2 + 4
+  EXPECT_EQ(kNvfp4.packed_bytes(16), 13u);        // 8 + 1 scale + 4 (the FP32 tensor scale)
+  EXPECT_EQ(kNvfp4.packed_bytes(17), 15u);        // 9 + 2 + 4
   // For whole blocks the bytes are bits_per_value * n / 8 (plus NVFP4's tensor scale).
   for (const NamedBlockFormat& n : kBlockFormats) {
     const size_t count = 64u * static_cast<size_t>(n.format.block_size);
-    const double want = n.format.bits_per_value() * static_cast<double>(count) / 8 +
-                        (n.format.has_tensor_scale() ? 4 : 0);
+    const double want =
+        n.format.bits_per_value() * static_cast<double>(count) / 8 + (n.format.has_tensor_scale() ? 4 : 0);
     EXPECT_EQ(static_cast<double>(n.format.packed_bytes(count)), want) << n.name;
   }
 }

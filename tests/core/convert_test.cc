@@ -33,16 +33,16 @@ TEST(Encode, E4M3FnKnownCodes) {
   EXPECT_EQ(enc(1.0f, "e4m3fn"), 0x38u);
   EXPECT_EQ(enc(-2.0f, "e4m3fn"), 0xC0u);
   EXPECT_EQ(enc(448.0f, "e4m3fn"), 0x7Eu);
-  EXPECT_EQ(enc(1e6f, "e4m3fn"), 0x7Eu);                 // saturates
-  EXPECT_EQ(enc(kInf, "e4m3fn"), 0x7Eu);                 // SATFINITE: Inf -> max
+  EXPECT_EQ(enc(1e6f, "e4m3fn"), 0x7Eu);  // saturates
+  EXPECT_EQ(enc(kInf, "e4m3fn"), 0x7Eu);  // SATFINITE: Inf -> max
   EXPECT_EQ(enc(-kInf, "e4m3fn"), 0xFEu);
-  EXPECT_EQ(enc(464.0f, "e4m3fn:nosat"), 0x7Eu);         // tie at the threshold: even (448)
-  EXPECT_EQ(enc(464.0001f, "e4m3fn:nosat"), 0x7Fu);      // beyond: NaN
-  EXPECT_EQ(enc(kInf, "e4m3fn:nosat"), 0x7Fu);           // no Inf: NaN
-  EXPECT_EQ(enc(0x1p-9f, "e4m3fn"), 0x01u);              // smallest subnormal
-  EXPECT_EQ(enc(0x1p-10f, "e4m3fn"), 0x00u);             // tie between 0 and 2^-9: even (0)
-  EXPECT_EQ(enc(0x1.8p-9f, "e4m3fn"), 0x02u);            // tie 1.5 * 2^-9 -> 2 (even)
-  EXPECT_EQ(enc(0x1.000002p-10f, "e4m3fn"), 0x01u);      // just above the tie
+  EXPECT_EQ(enc(464.0f, "e4m3fn:nosat"), 0x7Eu);     // tie at the threshold: even (448)
+  EXPECT_EQ(enc(464.0001f, "e4m3fn:nosat"), 0x7Fu);  // beyond: NaN
+  EXPECT_EQ(enc(kInf, "e4m3fn:nosat"), 0x7Fu);       // no Inf: NaN
+  EXPECT_EQ(enc(0x1p-9f, "e4m3fn"), 0x01u);          // smallest subnormal
+  EXPECT_EQ(enc(0x1p-10f, "e4m3fn"), 0x00u);         // tie between 0 and 2^-9: even (0)
+  EXPECT_EQ(enc(0x1.8p-9f, "e4m3fn"), 0x02u);        // tie 1.5 * 2^-9 -> 2 (even)
+  EXPECT_EQ(enc(0x1.000002p-10f, "e4m3fn"), 0x01u);  // just above the tie
 }
 
 TEST(Encode, Fp16KnownCodes) {
@@ -50,12 +50,12 @@ TEST(Encode, Fp16KnownCodes) {
   EXPECT_EQ(enc(65519.996f, "fp16"), 0x7BFFu);  // below max + half ulp
   EXPECT_EQ(enc(65520.0f, "fp16"), 0x7C00u);    // max + half ulp: tie, even is Inf
   EXPECT_EQ(enc(65520.0f, "fp16:sat"), 0x7BFFu);
-  EXPECT_EQ(enc(1e9f, "fp16:rtz"), 0x7BFFu);    // toward zero never overflows (IEEE 7.4)
-  EXPECT_EQ(enc(kInf, "fp16:rtz"), 0x7C00u);    // but Inf stays Inf
+  EXPECT_EQ(enc(1e9f, "fp16:rtz"), 0x7BFFu);  // toward zero never overflows (IEEE 7.4)
+  EXPECT_EQ(enc(kInf, "fp16:rtz"), 0x7C00u);  // but Inf stays Inf
   EXPECT_EQ(enc(0x1p-24f, "fp16"), 0x0001u);
   EXPECT_EQ(enc(0x1p-25f, "fp16"), 0x0000u);
-  EXPECT_EQ(enc(1.0f + 0x1p-11f, "fp16"), 0x3C00u);          // tie -> even
-  EXPECT_EQ(enc(1.0f + 3 * 0x1p-11f, "fp16"), 0x3C02u);      // tie -> even (up)
+  EXPECT_EQ(enc(1.0f + 0x1p-11f, "fp16"), 0x3C00u);      // tie -> even
+  EXPECT_EQ(enc(1.0f + 3 * 0x1p-11f, "fp16"), 0x3C02u);  // tie -> even (up)
 }
 
 TEST(Encode, FiniteFormatsSaturateAndMapNaNToPlusMax) {
@@ -71,9 +71,9 @@ TEST(Encode, IeeeNaNKeepsSignAndTopPayload) {
   const FpFormat f = kFp16;
   EXPECT_EQ(fp32_to_fpn(0x7FC00000u, f), 0x7E00u);
   EXPECT_EQ(fp32_to_fpn(0xFFC00000u, f), 0xFE00u);
-  EXPECT_EQ(fp32_to_fpn(0x7F800001u, f), 0x7E00u);         // signalling NaN is quieted
-  EXPECT_EQ(fp32_to_fpn(0x7FA00000u, f), 0x7F00u);         // top payload bit kept
-  EXPECT_EQ(fp32_to_fpn(0x7FA00001u, kFp32), 0x7FE00001u); // FP32: identity but quiet
+  EXPECT_EQ(fp32_to_fpn(0x7F800001u, f), 0x7E00u);          // signalling NaN is quieted
+  EXPECT_EQ(fp32_to_fpn(0x7FA00000u, f), 0x7F00u);          // top payload bit kept
+  EXPECT_EQ(fp32_to_fpn(0x7FA00001u, kFp32), 0x7FE00001u);  // FP32: identity but quiet
 }
 
 TEST(Encode, Fp32IsIdentityForNonNaN) {
@@ -88,17 +88,17 @@ TEST(Encode, Fp32IsIdentityForNonNaN) {
 
 TEST(Encode, Fp32SubnormalInputsAreExact) {
   const float tiny = std::numeric_limits<float>::denorm_min();
-  EXPECT_EQ(encode(tiny, kBf16), 0x0000u);          // 2^-149 < half of bf16's 2^-133
+  EXPECT_EQ(encode(tiny, kBf16), 0x0000u);  // 2^-149 < half of bf16's 2^-133
   EXPECT_EQ(encode(0x1p-133f, kBf16), 0x0001u);
-  EXPECT_EQ(encode(0x1p-134f, kBf16), 0x0000u);     // tie -> even (0)
+  EXPECT_EQ(encode(0x1p-134f, kBf16), 0x0000u);  // tie -> even (0)
   EXPECT_EQ(encode(0x1.8p-134f, kBf16), 0x0001u);
 }
 
 TEST(Encode, FlushSubnormalsAfterRounding) {
   // e4m3fn: min normal 2^-6, largest subnormal 7 * 2^-9. A value that rounds up to the min
   // normal survives the flush; one that stays subnormal becomes a signed zero.
-  EXPECT_EQ(enc(0x1.fp-7f, "e4m3fn:ftz"), 0x08u);   // 0.0151 rounds up to 2^-6
-  EXPECT_EQ(enc(0x1.cp-7f, "e4m3fn:ftz"), 0x00u);   // 7 * 2^-9 stays subnormal: flushed
+  EXPECT_EQ(enc(0x1.fp-7f, "e4m3fn:ftz"), 0x08u);  // 0.0151 rounds up to 2^-6
+  EXPECT_EQ(enc(0x1.cp-7f, "e4m3fn:ftz"), 0x00u);  // 7 * 2^-9 stays subnormal: flushed
   EXPECT_EQ(enc(-0x1p-8f, "e4m3fn:ftz"), 0x80u);
   EXPECT_EQ(enc(0x1p-6f, "e4m3fn:ftz"), 0x08u);
 }

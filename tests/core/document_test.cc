@@ -31,13 +31,16 @@ TEST(Document, JsonErrorsNameTheSourceAndPlace) {
 
 TEST(Document, YamlDuplicatesAreRejectedAtEveryDepth) {
   EXPECT_EQ(parse_yaml("a: 1\nb:\n  c: 2\n", "t.yaml")["b"]["c"].as<int>(), 2);
-  EXPECT_EQ(config_error_of([] { parse_yaml("a: 1\na: 2\n", "t.yaml"); }), "t.yaml: line 2: key 'a' appears twice in one mapping");
+  EXPECT_EQ(config_error_of([] { parse_yaml("a: 1\na: 2\n", "t.yaml"); }),
+            "t.yaml: line 2: key 'a' appears twice in one mapping");
   EXPECT_EQ(config_error_of([] { parse_yaml("t:\n  - {x: 1, x: 2}\n", "t.yaml"); }),
             "t.yaml: line 2: key 'x' appears twice in one mapping");
-  EXPECT_NE(config_error_of([] { parse_yaml("a: [1,\n", "t.yaml"); }).find("t.yaml: malformed YAML at line"), std::string::npos);
+  EXPECT_NE(config_error_of([] { parse_yaml("a: [1,\n", "t.yaml"); }).find("t.yaml: malformed YAML at line"),
+            std::string::npos);
   // A complex key ("? -", a sequence as key): found by fuzz_device_profile, where reading it
   // as a string threw inside yaml-cpp.
-  EXPECT_EQ(config_error_of([] { parse_yaml("?\n-\n#-", "t.yaml"); }), "t.yaml: line 2: a mapping key must be a plain string");
+  EXPECT_EQ(config_error_of([] { parse_yaml("?\n-\n#-", "t.yaml"); }),
+            "t.yaml: line 2: a mapping key must be a plain string");
 }
 
 TEST(Document, FilesThatCannotBeReadAreNamed) {

@@ -76,13 +76,13 @@ TEST(E8M0, ExponentsClampAndNanIsTheOnlySpecial) {
 
 TEST(E8M0, ZeroNegativeAndNonFiniteInputs) {
   for (E8M0Rounding r : {E8M0Rounding::kTowardZero, E8M0Rounding::kUp, E8M0Rounding::kNearestUp}) {
-    EXPECT_EQ(fp32_to_e8m0(0x00000000u, r), kE8M0Nan);   // no zero
-    EXPECT_EQ(fp32_to_e8m0(0x80000000u, r), kE8M0Nan);   // no sign
-    EXPECT_EQ(fp32_to_e8m0(0xBF800000u, r), kE8M0Nan);   // -1
+    EXPECT_EQ(fp32_to_e8m0(0x00000000u, r), kE8M0Nan);  // no zero
+    EXPECT_EQ(fp32_to_e8m0(0x80000000u, r), kE8M0Nan);  // no sign
+    EXPECT_EQ(fp32_to_e8m0(0xBF800000u, r), kE8M0Nan);  // -1
     EXPECT_EQ(fp32_to_e8m0(0x7FC00000u, r, true), kE8M0Nan);
     EXPECT_EQ(fp32_to_e8m0(0x7F800000u, r), kE8M0Nan);
     EXPECT_EQ(fp32_to_e8m0(0x7F800000u, r, true), 0xFEu);
-    EXPECT_EQ(fp32_to_e8m0(0x00000001u, r), 0u);         // 2^-149: below the range -> 2^-127
+    EXPECT_EQ(fp32_to_e8m0(0x00000001u, r), 0u);  // 2^-149: below the range -> 2^-127
   }
   EXPECT_EQ(fp32_to_e8m0(0x3FC00000u, E8M0Rounding::kNearestUp), 128u);  // 1.5: tie up
   EXPECT_EQ(fp32_to_e8m0(0x3FBFFFFFu, E8M0Rounding::kNearestUp), 127u);

@@ -31,8 +31,8 @@ TEST(FormatName, OptionsApplyInOrder) {
 }
 
 TEST(FormatName, NamesRoundTrip) {
-  const char* names[] = {"e4m3fn", "e4m3fn:nosat", "fp16:sat", "e2m5:rtz:ftz", "E5M2:sr",
-                         "bf16:ftz", "E3M3", "E1M0", "E8M3", "E3M3:ieee:nosat", "E6M2:nanonly:nosat"};
+  const char* names[] = {"e4m3fn", "e4m3fn:nosat", "fp16:sat", "e2m5:rtz:ftz",    "E5M2:sr",           "bf16:ftz",
+                         "E3M3",   "E1M0",         "E8M3",     "E3M3:ieee:nosat", "E6M2:nanonly:nosat"};
   for (const char* name : names) {
     const FpFormat f = parse_format(name);
     EXPECT_EQ(parse_format(format_name(f)), f) << name << " -> " << format_name(f);
@@ -64,25 +64,20 @@ TEST_P(BadFormatName, IsRejectedWithAClearMessage) {
 
 INSTANTIATE_TEST_SUITE_P(
     Table, BadFormatName,
-    ::testing::Values(BadName{"", "unknown format name ''"},
-                      BadName{"fp8", "unknown format name 'fp8'"},
-                      BadName{"E9M2", "exponent bits E = 9 is outside 1..8"},
-                      BadName{"E0M3", "exponent bits E = 0 is outside 1..8"},
-                      BadName{"E4M24", "mantissa bits M = 24 is outside 0..23"},
-                      BadName{"E4M", "unknown format name 'e4m'"},
-                      BadName{"E4M3x", "unknown format name 'e4m3x'"},
-                      BadName{"E-1M3", "exponent bits E = -1 is outside 1..8"},
-                      BadName{"E4M3:fast", "unknown option 'fast'"},
-                      BadName{"e4m3fn:", "unknown option ''"},
-                      BadName{"e2m1fn:nosat", "a finite format has no Inf or NaN"},
-                      BadName{"E8M3:finite", "E = 8 needs ieee specials"},
-                      BadName{"E1M3:ieee", "ieee specials need E >= 2 and M >= 1"},
-                      BadName{"E5M0:ieee", "ieee specials need E >= 2 and M >= 1"},
-                      BadName{"E1M0:nanonly", "nanonly specials need E + M >= 2"},
-                      BadName{"E123M1", "unknown format name 'e123m1'"},
-                      BadName{"e8m0", "e8m0 is OCP MX's unsigned power-of-two scale type"},
-                      BadName{"E8M0:ieee", "outside the signed EkMj grammar"},
-                      BadName{"mxfp4", "unknown format name 'mxfp4' (a block-scaled format"}));
+    ::testing::Values(
+        BadName{"", "unknown format name ''"}, BadName{"fp8", "unknown format name 'fp8'"},
+        BadName{"E9M2", "exponent bits E = 9 is outside 1..8"}, BadName{"E0M3", "exponent bits E = 0 is outside 1..8"},
+        BadName{"E4M24", "mantissa bits M = 24 is outside 0..23"}, BadName{"E4M", "unknown format name 'e4m'"},
+        BadName{"E4M3x", "unknown format name 'e4m3x'"}, BadName{"E-1M3", "exponent bits E = -1 is outside 1..8"},
+        BadName{"E4M3:fast", "unknown option 'fast'"}, BadName{"e4m3fn:", "unknown option ''"},
+        BadName{"e2m1fn:nosat", "a finite format has no Inf or NaN"},
+        BadName{"E8M3:finite", "E = 8 needs ieee specials"},
+        BadName{"E1M3:ieee", "ieee specials need E >= 2 and M >= 1"},
+        BadName{"E5M0:ieee", "ieee specials need E >= 2 and M >= 1"},
+        BadName{"E1M0:nanonly", "nanonly specials need E + M >= 2"}, BadName{"E123M1", "unknown format name 'e123m1'"},
+        BadName{"e8m0", "e8m0 is OCP MX's unsigned power-of-two scale type"},
+        BadName{"E8M0:ieee", "outside the signed EkMj grammar"},
+        BadName{"mxfp4", "unknown format name 'mxfp4' (a block-scaled format"}));
 
 TEST(FormatName, BlockFormatsParse) {
   for (const NamedBlockFormat& n : kBlockFormats) {

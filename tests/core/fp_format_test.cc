@@ -14,12 +14,12 @@ namespace {
 float max_finite(const FpFormat& f) { return decode(f.max_finite_magnitude(), f); }
 
 TEST(FpFormat, PresetMaxFiniteMatchesStandards) {
-  EXPECT_EQ(max_finite(kE4M3Fn), 448.0f);      // OCP FP8 E4M3
-  EXPECT_EQ(max_finite(kE5M2), 57344.0f);      // OCP FP8 E5M2
-  EXPECT_EQ(max_finite(kE3M2Fn), 28.0f);       // OCP MX FP6 E3M2
-  EXPECT_EQ(max_finite(kE2M3Fn), 7.5f);        // OCP MX FP6 E2M3
-  EXPECT_EQ(max_finite(kE2M1Fn), 6.0f);        // OCP MX FP4 E2M1
-  EXPECT_EQ(max_finite(kFp16), 65504.0f);      // IEEE binary16
+  EXPECT_EQ(max_finite(kE4M3Fn), 448.0f);  // OCP FP8 E4M3
+  EXPECT_EQ(max_finite(kE5M2), 57344.0f);  // OCP FP8 E5M2
+  EXPECT_EQ(max_finite(kE3M2Fn), 28.0f);   // OCP MX FP6 E3M2
+  EXPECT_EQ(max_finite(kE2M3Fn), 7.5f);    // OCP MX FP6 E2M3
+  EXPECT_EQ(max_finite(kE2M1Fn), 6.0f);    // OCP MX FP4 E2M1
+  EXPECT_EQ(max_finite(kFp16), 65504.0f);  // IEEE binary16
   EXPECT_EQ(max_finite(kBf16), 3.38953139e38f);
   EXPECT_EQ(max_finite(kFp32), std::numeric_limits<float>::max());
 }

@@ -27,7 +27,8 @@ TEST(Kernels, NamesAndCudaFunctionsAreUniqueAndFoundBack) {
 
 TEST(Kernels, EveryCudaFunctionIsAKernelOfThePlannerSources) {
   std::string sources;
-  for (const auto& e : std::filesystem::recursive_directory_iterator(std::filesystem::path(VAPR_SOURCE_DIR) / "planner")) {
+  for (const auto& e :
+       std::filesystem::recursive_directory_iterator(std::filesystem::path(VAPR_SOURCE_DIR) / "planner")) {
     const std::string ext = e.path().extension().string();
     if (ext != ".cu" && ext != ".cuh") continue;
     std::ifstream in(e.path());

@@ -25,8 +25,8 @@ TEST(Number, WholeNumbersReadExactlyIncludingSixtyFourBits) {
 }
 
 TEST(Number, BadWholeNumbersNameTheOptionAndRange) {
-  for (const char* text : {"", "abc", "1.5", "1e3", "0x10", "12abc", " 12", "nan", "4294967297", "-1",
-                           "99999999999999999999"})
+  for (const char* text :
+       {"", "abc", "1.5", "1e3", "0x10", "12abc", " 12", "nan", "4294967297", "-1", "99999999999999999999"})
     EXPECT_EQ(config_error_of([&] { parse_whole("--problems", text, 0, 4294967296 - 1); }),
               std::string("--problems ") + text + ": expected a whole number in [0, 4294967295]")
         << text;
@@ -36,8 +36,9 @@ TEST(Number, FiniteNumbersRejectNanInfAndOverflow) {
   EXPECT_DOUBLE_EQ(parse_finite("--x", "0.25", 0, 1), 0.25);
   EXPECT_DOUBLE_EQ(parse_finite("--x", "-1e-3", -1, 1), -1e-3);
   for (const char* text : {"nan", "inf", "-inf", "1e99999", "1e300", "-5", "", "1.0x", "0x1p3"})
-    EXPECT_NE(config_error_of([&] { parse_finite("--sm-ops-per-value", text, 0, 1000); })
-                  .find(std::string("--sm-ops-per-value ") + text + ": expected a finite number in [0, 1000]"),
+    EXPECT_NE(config_error_of([&] {
+                parse_finite("--sm-ops-per-value", text, 0, 1000);
+              }).find(std::string("--sm-ops-per-value ") + text + ": expected a finite number in [0, 1000]"),
               std::string::npos)
         << text;
 }
@@ -48,8 +49,9 @@ TEST(Number, FileValuesAreCheckedWithTheFieldNamed) {
             "f.json: inputs: -5 is not a whole number in [0, 4096]");
   EXPECT_EQ(config_error_of([] { check_whole("f.json: inputs", 2.5, 0, 4096); }),
             "f.json: inputs: 2.5 is not a whole number in [0, 4096]");
-  EXPECT_NE(config_error_of([] { check_finite("f.json: seconds", std::numeric_limits<double>::quiet_NaN(), 0, 1); })
-                .find("f.json: seconds: nan is not a finite number"),
+  EXPECT_NE(config_error_of([] {
+              check_finite("f.json: seconds", std::numeric_limits<double>::quiet_NaN(), 0, 1);
+            }).find("f.json: seconds: nan is not a finite number"),
             std::string::npos);
 }
 

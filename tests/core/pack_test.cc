@@ -59,8 +59,8 @@ TEST(Pack, BytesFollowTheTrafficRule) {
   // Widths 7..8, 9..10, 11..16 and 17..32 cost the same as 8, 10, 16 and 32.
   auto bytes = [](int e, int m) { return packed_bytes(1200, default_format_for(e, m)); };
   EXPECT_EQ(bytes(2, 1), 1200u / 8 * 4);
-  EXPECT_EQ(bytes(3, 3), bytes(4, 3));  // 7 bits as 8
-  EXPECT_EQ(bytes(4, 4), bytes(5, 4));  // 9 bits as 10
+  EXPECT_EQ(bytes(3, 3), bytes(4, 3));                // 7 bits as 8
+  EXPECT_EQ(bytes(4, 4), bytes(5, 4));                // 9 bits as 10
   EXPECT_EQ(bytes(5, 7), packed_bytes(1200, kFp16));  // 13 bits as 16
   EXPECT_EQ(bytes(8, 10), packed_bytes(1200, kFp32));
 }

@@ -108,8 +108,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadConfig{Y, "schema: vapr.precision/2\ntensors: {}\n", "schema 'vapr.precision/2' is not supported"},
         BadConfig{Y, "schema: vapr.precision/1\ntensors: {}\nextra: 1\n", "line 3, key 'extra': unknown key"},
         BadConfig{Y, "schema: vapr.precision/1\ntensors: {out_vec: E2M1\n", "malformed YAML"},
-        BadConfig{Y, "- a\n- b\n", "expected a mapping"},
-        BadConfig{Y, "", "expected a mapping"},
+        BadConfig{Y, "- a\n- b\n", "expected a mapping"}, BadConfig{Y, "", "expected a mapping"},
         BadConfig{Y, "schema: vapr.precision/1\ntensors: E2M1\n", "expected a mapping tensor: format"},
         BadConfig{J, R"({"schema": "vapr.precision/1", "tensors": {"out_vec": "E2M1")", "malformed JSON"},
         BadConfig{J, R"({"schema": "vapr.precision/1", "tensors": {"outvec": "E2M1"}})",
@@ -118,8 +117,7 @@ INSTANTIATE_TEST_SUITE_P(
                   "key 'tensors.out_vec': expected a string"},
         BadConfig{J, R"({"schema": "vapr.precision/1", "tensors": {"out_vec": "e2m1fn:nosat"}})",
                   "a finite format has no Inf or NaN"},
-        BadConfig{J, R"([1, 2])", "expected an object"},
-        BadConfig{J, "", "malformed JSON"},
+        BadConfig{J, R"([1, 2])", "expected an object"}, BadConfig{J, "", "malformed JSON"},
         // Found by fuzz_precision_config: a number beyond double's range threw out_of_range.
         BadConfig{J, "66e66666", "malformed JSON"}));
 

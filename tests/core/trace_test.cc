@@ -147,8 +147,9 @@ TEST(Trace, WorkSequenceIgnoresFoldingTimesAndShapes) {
   // One more call, or another size, is a difference that names the step.
   Trace longer = flat;
   longer.invocations.push_back(flat.invocations.back());
-  EXPECT_EQ(first_work_difference(flat, longer), "step 7: ik coll attempt 0 x1 (800 tensor values, 0 other bytes) | "
-                                                 "ik coll attempt 0 x2 (800 tensor values, 0 other bytes)");
+  EXPECT_EQ(first_work_difference(flat, longer),
+            "step 7: ik coll attempt 0 x1 (800 tensor values, 0 other bytes) | "
+            "ik coll attempt 0 x2 (800 tensor values, 0 other bytes)");
   Trace bigger = flat;
   bigger.invocations[2].tensors[0].elements = 404;
   EXPECT_EQ(first_work_difference(flat, bigger).value().rfind("step 2: ik fk attempt 0 x1 (400", 0), 0u);
@@ -189,37 +190,67 @@ TEST_P(MalformedTrace, IsRejectedWithThePosition) {
 INSTANTIATE_TEST_SUITE_P(
     Table, MalformedTrace,
     ::testing::Values(
-        BadTrace{R"({"schema": "vapr.trace/1", "invocations": [{"kernel": "fk", "phase": "ik")", "malformed JSON at byte"},
+        BadTrace{R"({"schema": "vapr.trace/1", "invocations": [{"kernel": "fk", "phase": "ik")",
+                 "malformed JSON at byte"},
         BadTrace{"", "malformed JSON at byte"},
-        BadTrace{R"({"schema": "vapr.trace/1", "schema": "vapr.trace/1", "invocations": []})", "key 'schema' appears twice"},
-        BadTrace{INV(R"({"kernel": "fk", "phase": "ik", "attempt": 0, "iteration": 0, "time_us": 1e99999})"), "malformed JSON"},
-        BadTrace{INV(R"({"kernel": "fk", "phase": "ik", "attempt": 0, "iteration": 0, "time_us": 1, "tensors": [{"name": "out_vec", "access": "read", "elements": 4611686018427387904, "bytes": 16}]})"), "/invocations/0/tensors/0/elements: 4611686018427387904 is more than 2^40 values"},
+        BadTrace{R"({"schema": "vapr.trace/1", "schema": "vapr.trace/1", "invocations": []})",
+                 "key 'schema' appears twice"},
+        BadTrace{INV(R"({"kernel": "fk", "phase": "ik", "attempt": 0, "iteration": 0, "time_us": 1e99999})"),
+                 "malformed JSON"},
+        BadTrace{
+            INV(R"({"kernel": "fk", "phase": "ik", "attempt": 0, "iteration": 0, "time_us": 1, "tensors": [{"name": "out_vec", "access": "read", "elements": 4611686018427387904, "bytes": 16}]})"),
+            "/invocations/0/tensors/0/elements: 4611686018427387904 is more than 2^40 values"},
         BadTrace{R"({"schema": "vapr.trace/2", "invocations": []})", "/schema: \"vapr.trace/2\" is not supported"},
         BadTrace{R"({"invocations": []})", "missing required key 'schema'"},
         BadTrace{R"({"schema": "vapr.trace/1"})", "missing required key 'invocations'"},
         BadTrace{R"({"schema": "vapr.trace/1", "invocations": [], "extra": 1})", "/extra: unknown key"},
-        BadTrace{INV(R"({"phase": "ik", "attempt": 0, "iteration": 0, "time_us": 1})"), "/invocations/0: missing required key 'kernel'"},
-        BadTrace{INV(R"({"kernel": "fk", "phase": "warmup", "attempt": 0, "iteration": 0, "time_us": 1})"), "/invocations/0/phase: unknown phase 'warmup'"},
-        BadTrace{INV(R"({"kernel": "fk", "phase": "ik", "attempt": -1, "iteration": 0, "time_us": 1})"), "/invocations/0/attempt: expected an integer >= 0"},
-        BadTrace{INV(R"({"kernel": "fk", "phase": "ik", "attempt": 0, "iteration": 0.5, "time_us": 1})"), "/invocations/0/iteration: expected an integer"},
-        BadTrace{INV(R"({"kernel": "fk", "phase": "ik", "attempt": 0, "iteration": 0, "time_us": -1})"), "/invocations/0/time_us: -1 is outside"},
-        BadTrace{INV(R"({"kernel": "fk", "phase": "ik", "attempt": 0, "iteration": 0, "time_us": "fast"})"), "/invocations/0/time_us: expected a number"},
-        BadTrace{INV(R"({"kernel": "fk", "phase": "ik", "attempt": 0, "iteration": 0, "time_us": 1, "repeat": 0})"), "/invocations/0/repeat: must be at least 1"},
-        BadTrace{INV(R"({"kernel": "fk", "phase": "ik", "attempt": 0, "iteration": 0, "time_us": 1, "time_us_min": 2})"), "/invocations/0/time_us_min: 2 is outside"},
-        BadTrace{INV(R"({"kernel": "fk", "phase": "ik", "attempt": 0, "iteration": 0, "time_us": 1, "grid": [1, 2]})"), "/invocations/0/grid: expected [x, y, z]"},
-        BadTrace{INV(R"({"kernel": "fk", "phase": "ik", "attempt": 0, "iteration": 0, "time_us": 1, "l2_hit_rate": 1.5})"), "/invocations/0/l2_hit_rate: 1.5 is outside"},
-        BadTrace{INV(R"({"kernel": "fk", "phase": "ik", "attempt": 0, "iteration": 0, "time_us": 1, "tensors": [{"name": "spheres", "access": "read", "elements": 4, "bytes": 16}]})"), "/invocations/0/tensors/0/name: unknown tensor 'spheres'"},
-        BadTrace{INV(R"({"kernel": "fk", "phase": "ik", "attempt": 0, "iteration": 0, "time_us": 1, "tensors": [{"name": "out_vec", "access": "modify", "elements": 4, "bytes": 16}]})"), "/invocations/0/tensors/0/access: 'modify' is not read or write"},
-        BadTrace{INV(R"({"kernel": "fk", "phase": "ik", "attempt": 0, "iteration": 0, "time_us": 1, "tensors": [{"name": "out_vec", "access": "read", "elements": 400, "bytes": 100}]})"), "/invocations/0/tensors/0/bytes: 100 bytes cannot hold 400 values"},
-        BadTrace{INV(R"({"kernel": "fk", "phase": "ik", "attempt": 0, "iteration": 0, "time_us": 1, "tensors": [{"name": "out_vec", "access": "read", "elements": 4, "bytes": 16}, {"name": "out_vec", "access": "read", "elements": 4, "bytes": 16}]})"), "/invocations/0/tensors/1: tensor 'out_vec' is listed twice"},
-        BadTrace{INV(R"({"kernel": "fk", "phase": "ik", "attempt": 0, "iteration": 0, "time_us": 1, "speed": 3})"), "/invocations/0/speed: unknown key"},
-        BadTrace{INV(R"({"kernel": "fk", "phase": "ik", "attempt": 0, "iteration": 0, "time_us": 1}, 7)"), "/invocations/1: expected an object"},
-        BadTrace{INV(R"({"kernel": "fk", "phase": "ik", "attempt": 0, "iteration": 0, "time_us": 1, "loop": [1, 0]})"), "/invocations/0/loop: id and count must be at least 1"},
+        BadTrace{INV(R"({"phase": "ik", "attempt": 0, "iteration": 0, "time_us": 1})"),
+                 "/invocations/0: missing required key 'kernel'"},
+        BadTrace{INV(R"({"kernel": "fk", "phase": "warmup", "attempt": 0, "iteration": 0, "time_us": 1})"),
+                 "/invocations/0/phase: unknown phase 'warmup'"},
+        BadTrace{INV(R"({"kernel": "fk", "phase": "ik", "attempt": -1, "iteration": 0, "time_us": 1})"),
+                 "/invocations/0/attempt: expected an integer >= 0"},
+        BadTrace{INV(R"({"kernel": "fk", "phase": "ik", "attempt": 0, "iteration": 0.5, "time_us": 1})"),
+                 "/invocations/0/iteration: expected an integer"},
+        BadTrace{INV(R"({"kernel": "fk", "phase": "ik", "attempt": 0, "iteration": 0, "time_us": -1})"),
+                 "/invocations/0/time_us: -1 is outside"},
+        BadTrace{INV(R"({"kernel": "fk", "phase": "ik", "attempt": 0, "iteration": 0, "time_us": "fast"})"),
+                 "/invocations/0/time_us: expected a number"},
+        BadTrace{INV(R"({"kernel": "fk", "phase": "ik", "attempt": 0, "iteration": 0, "time_us": 1, "repeat": 0})"),
+                 "/invocations/0/repeat: must be at least 1"},
+        BadTrace{
+            INV(R"({"kernel": "fk", "phase": "ik", "attempt": 0, "iteration": 0, "time_us": 1, "time_us_min": 2})"),
+            "/invocations/0/time_us_min: 2 is outside"},
+        BadTrace{INV(R"({"kernel": "fk", "phase": "ik", "attempt": 0, "iteration": 0, "time_us": 1, "grid": [1, 2]})"),
+                 "/invocations/0/grid: expected [x, y, z]"},
+        BadTrace{
+            INV(R"({"kernel": "fk", "phase": "ik", "attempt": 0, "iteration": 0, "time_us": 1, "l2_hit_rate": 1.5})"),
+            "/invocations/0/l2_hit_rate: 1.5 is outside"},
+        BadTrace{
+            INV(R"({"kernel": "fk", "phase": "ik", "attempt": 0, "iteration": 0, "time_us": 1, "tensors": [{"name": "spheres", "access": "read", "elements": 4, "bytes": 16}]})"),
+            "/invocations/0/tensors/0/name: unknown tensor 'spheres'"},
+        BadTrace{
+            INV(R"({"kernel": "fk", "phase": "ik", "attempt": 0, "iteration": 0, "time_us": 1, "tensors": [{"name": "out_vec", "access": "modify", "elements": 4, "bytes": 16}]})"),
+            "/invocations/0/tensors/0/access: 'modify' is not read or write"},
+        BadTrace{
+            INV(R"({"kernel": "fk", "phase": "ik", "attempt": 0, "iteration": 0, "time_us": 1, "tensors": [{"name": "out_vec", "access": "read", "elements": 400, "bytes": 100}]})"),
+            "/invocations/0/tensors/0/bytes: 100 bytes cannot hold 400 values"},
+        BadTrace{
+            INV(R"({"kernel": "fk", "phase": "ik", "attempt": 0, "iteration": 0, "time_us": 1, "tensors": [{"name": "out_vec", "access": "read", "elements": 4, "bytes": 16}, {"name": "out_vec", "access": "read", "elements": 4, "bytes": 16}]})"),
+            "/invocations/0/tensors/1: tensor 'out_vec' is listed twice"},
+        BadTrace{INV(R"({"kernel": "fk", "phase": "ik", "attempt": 0, "iteration": 0, "time_us": 1, "speed": 3})"),
+                 "/invocations/0/speed: unknown key"},
+        BadTrace{INV(R"({"kernel": "fk", "phase": "ik", "attempt": 0, "iteration": 0, "time_us": 1}, 7)"),
+                 "/invocations/1: expected an object"},
+        BadTrace{INV(R"({"kernel": "fk", "phase": "ik", "attempt": 0, "iteration": 0, "time_us": 1, "loop": [1, 0]})"),
+                 "/invocations/0/loop: id and count must be at least 1"},
         BadTrace{INV(R"({"kernel": "a", "phase": "ik", "attempt": 0, "iteration": 0, "time_us": 1, "loop": [1, 3]},
-                     {"kernel": "b", "phase": "ik", "attempt": 0, "iteration": 0, "time_us": 1, "loop": [1, 4]})"), "/invocations/1/loop: loop 1 has count 4 here and 3 before"},
+                     {"kernel": "b", "phase": "ik", "attempt": 0, "iteration": 0, "time_us": 1, "loop": [1, 4]})"),
+                 "/invocations/1/loop: loop 1 has count 4 here and 3 before"},
         BadTrace{INV(R"({"kernel": "a", "phase": "ik", "attempt": 0, "iteration": 0, "time_us": 1, "loop": [1, 3]},
                      {"kernel": "b", "phase": "ik", "attempt": 0, "iteration": 3, "time_us": 1},
-                     {"kernel": "a", "phase": "ik", "attempt": 0, "iteration": 4, "time_us": 1, "loop": [1, 3]})"), "/invocations/2/loop: loop 1 resumes after other records"}));
+                     {"kernel": "a", "phase": "ik", "attempt": 0, "iteration": 4, "time_us": 1, "loop": [1, 3]})"),
+                 "/invocations/2/loop: loop 1 resumes after other records"}));
 #undef INV
 
 }  // namespace

@@ -10,7 +10,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);
   try {
     (void)vapr::gpu_model::parse_converter_timing(text, "fuzz.json");
-  } catch (const vapr::ConfigError&) {
-  }
+  } catch (const vapr::ConfigError&) {}
   return 0;
 }

@@ -14,7 +14,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     if (!(p.sms.value >= 1) || !std::isfinite(p.sm_clock_mhz.value) || !(p.dram_bandwidth_gbps.value > 0))
       __builtin_trap();
     if (!std::isfinite(p.dram_bytes_per_sm_cycle(true))) __builtin_trap();
-  } catch (const vapr::ConfigError&) {
-  }
+  } catch (const vapr::ConfigError&) {}
   return 0;
 }

@@ -13,7 +13,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const vapr::core::FpFormat f = vapr::core::parse_format(text);
     if (!f.is_valid()) std::abort();
     if (!(vapr::core::parse_format(vapr::core::format_name(f)) == f)) std::abort();
-  } catch (const vapr::ConfigError&) {
-  }
+  } catch (const vapr::ConfigError&) {}
   return 0;
 }

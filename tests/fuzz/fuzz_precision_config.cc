@@ -15,7 +15,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const vapr::core::PrecisionConfig c = vapr::core::parse_precision_config(text, syntax, "fuzz");
     for (const auto& f : c.formats)
       if (!f.is_valid()) __builtin_trap();
-  } catch (const vapr::ConfigError&) {
-  }
+  } catch (const vapr::ConfigError&) {}
   return 0;
 }

@@ -16,7 +16,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       __builtin_trap();
     for (const auto& f : m.formats)
       if (f.file.empty() || f.file.find('/') != std::string::npos || f.file == "..") __builtin_trap();
-  } catch (const vapr::ConfigError&) {
-  }
+  } catch (const vapr::ConfigError&) {}
   return 0;
 }

@@ -14,7 +14,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const vapr::core::Trace folded = vapr::core::fold_repeats(t);
     if (folded.invocations.size() > t.invocations.size()) __builtin_trap();
     (void)vapr::core::trace_to_json(t);
-  } catch (const vapr::Error&) {
-  }
+  } catch (const vapr::Error&) {}
   return 0;
 }

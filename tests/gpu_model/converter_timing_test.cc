@@ -13,7 +13,8 @@
 namespace vapr::gpu_model {
 namespace {
 
-const std::string kCommitted = std::string(VAPR_SOURCE_DIR) + "/reports/sim/converter_timing_catalog_h100_sxm5_80gb.json";
+const std::string kCommitted =
+    std::string(VAPR_SOURCE_DIR) + "/reports/sim/converter_timing_catalog_h100_sxm5_80gb.json";
 
 std::string write_temp(const std::string& name, const std::string& text) {
   const std::string path = ::testing::TempDir() + "/" + name;
@@ -22,7 +23,8 @@ std::string write_temp(const std::string& name, const std::string& text) {
 }
 
 // A one-record table with the fields the reader needs; `unit` and `sm` are spliced in.
-std::string table(const std::string& format, const std::string& unit, const std::string& sm = R"({"load": {"sm_ops_per_value": 1}, "store": {"sm_ops_per_value": 2}})") {
+std::string table(const std::string& format, const std::string& unit,
+                  const std::string& sm = R"({"load": {"sm_ops_per_value": 1}, "store": {"sm_ops_per_value": 2}})") {
   return R"({"schema": "vapr.converter-timing/1", "device": "h100_sxm5_80gb", "records": [{"format": ")" + format +
          R"(", "width_bits": 8, "units_per_sm": 2, "unit": )" + unit + R"(, "sm": )" + sm + "}]}";
 }
@@ -74,8 +76,8 @@ TEST(ConverterTiming, MixedConfigurationGetsTheWorstCase) {
 }
 
 TEST(ConverterTiming, UnitsPerSmMultiplyThroughputAndLoadStoreTakeTheMax) {
-  const std::string path = write_temp(
-      "timing_ok.json", table("e4m3fn", R"({"pack": {"latency_cycles": 3, "values_per_cycle": 16},
+  const std::string path =
+      write_temp("timing_ok.json", table("e4m3fn", R"({"pack": {"latency_cycles": 3, "values_per_cycle": 16},
                                             "unpack": {"latency_cycles": 1, "values_per_cycle": 32}})"));
   core::PrecisionConfig c;
   c.format(core::Tensor::kClosestPt) = core::parse_format("e4m3fn");
@@ -94,21 +96,31 @@ TEST(ConverterTiming, UnitsPerSmMultiplyThroughputAndLoadStoreTakeTheMax) {
 }
 
 TEST(ConverterTiming, BadTablesNameTheFileAndField) {
-  const std::string unit = R"({"pack": {"latency_cycles": 1, "values_per_cycle": 32}, "unpack": {"latency_cycles": 1, "values_per_cycle": 32}})";
+  const std::string unit =
+      R"({"pack": {"latency_cycles": 1, "values_per_cycle": 32}, "unpack": {"latency_cycles": 1, "values_per_cycle": 32}})";
   EXPECT_NE(message_of("/nonexistent/timing.json").find("/nonexistent/timing.json: cannot read converter timing"),
             std::string::npos);
   EXPECT_NE(message_of(write_temp("t1.json", "{\"schema\": ")).find("malformed JSON"), std::string::npos);
   std::string wrong_schema = table("e4m3fn", unit);
   wrong_schema.replace(wrong_schema.find("converter-timing/1"), 18, "converter-timing/9");
-  EXPECT_NE(message_of(write_temp("t2.json", wrong_schema)).find("/schema: 'vapr.converter-timing/9'"), std::string::npos);
-  EXPECT_NE(message_of(write_temp("t3.json", table("e4m3fn", R"({"pack": {"latency_cycles": 1, "values_per_cycle": 32}})")))
-                .find("t3.json: /records/0/unit/unpack: missing"),
+  EXPECT_NE(message_of(write_temp("t2.json", wrong_schema)).find("/schema: 'vapr.converter-timing/9'"),
             std::string::npos);
-  EXPECT_NE(message_of(write_temp("t4.json", table("e4m3fn", R"({"pack": {"latency_cycles": -1, "values_per_cycle": 32}, "unpack": {"latency_cycles": 1, "values_per_cycle": 32}})")))
-                .find("/records/0/unit/pack/latency_cycles: -1 is not a finite number >= 0"),
-            std::string::npos);
+  EXPECT_NE(
+      message_of(write_temp("t3.json", table("e4m3fn", R"({"pack": {"latency_cycles": 1, "values_per_cycle": 32}})")))
+          .find("t3.json: /records/0/unit/unpack: missing"),
+      std::string::npos);
+  EXPECT_NE(
+      message_of(
+          write_temp(
+              "t4.json",
+              table(
+                  "e4m3fn",
+                  R"({"pack": {"latency_cycles": -1, "values_per_cycle": 32}, "unpack": {"latency_cycles": 1, "values_per_cycle": 32}})")))
+          .find("/records/0/unit/pack/latency_cycles: -1 is not a finite number >= 0"),
+      std::string::npos);
   EXPECT_NE(message_of(write_temp("t5.json", table("fp7", unit))).find("/records/0/format"), std::string::npos);
-  EXPECT_NE(message_of(write_temp("t6.json", table("e4m3fn", unit, R"({"load": {}})"))).find("/records/0/sm/load/sm_ops_per_value: missing"),
+  EXPECT_NE(message_of(write_temp("t6.json", table("e4m3fn", unit, R"({"load": {}})")))
+                .find("/records/0/sm/load/sm_ops_per_value: missing"),
             std::string::npos);
 }
 

@@ -91,8 +91,7 @@ TEST_F(BadProfile, UnknownKey) {
   expect_error(good() + "l3_size_mib: {value: 1, source: x}\n", ":21: key 'l3_size_mib': unknown key");
 }
 TEST_F(BadProfile, UnknownSubKey) {
-  expect_error(replace(good(), "sms: {value: 68,", "sms: {unit: SM, value: 68,"),
-               "key 'sms.unit': unknown key");
+  expect_error(replace(good(), "sms: {value: 68,", "sms: {unit: SM, value: 68,"), "key 'sms.unit': unknown key");
 }
 TEST_F(BadProfile, MissingField) {
   std::string text = good();
@@ -106,7 +105,8 @@ TEST_F(BadProfile, MissingSource) {
                "key 'sms.source': missing");
 }
 TEST_F(BadProfile, NonPositiveAndNonFinite) {
-  expect_error(replace(good(), "{value: 68,", "{value: 0,"), ":5: key 'sms.value': 0 is not a finite whole number in [1, 1024]");
+  expect_error(replace(good(), "{value: 68,", "{value: 0,"),
+               ":5: key 'sms.value': 0 is not a finite whole number in [1, 1024]");
   expect_error(replace(good(), "{value: 68,", "{value: -3,"), "key 'sms.value': -3 is not");
   expect_error(replace(good(), "{value: 68,", "{value: .inf,"), "key 'sms.value': .inf is not");
   expect_error(replace(good(), "{value: 68,", "{value: .nan,"), "key 'sms.value': .nan is not");
@@ -114,7 +114,8 @@ TEST_F(BadProfile, NonPositiveAndNonFinite) {
 }
 // Values that once loaded and gave "inf ms" or a simulation that never ended.
 TEST_F(BadProfile, ImplausibleValues) {
-  expect_error(replace(good(), "{value: 68,", "{value: 0.5,"), "key 'sms.value': 0.5 is not a finite whole number in [1, 1024]");
+  expect_error(replace(good(), "{value: 68,", "{value: 0.5,"),
+               "key 'sms.value': 0.5 is not a finite whole number in [1, 1024]");
   const std::string text = good();
   const size_t clock = text.find("sm_clock_mhz: {value: ");
   ASSERT_NE(clock, std::string::npos);
@@ -150,8 +151,7 @@ TEST(DeviceProfileLookup, UnknownName) {
     find_device_profile("a100");
     ADD_FAILURE();
   } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("device 'a100': no such profile (shipped: h100_sxm5_80gb"),
-              std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("device 'a100': no such profile (shipped: h100_sxm5_80gb"), std::string::npos)
         << e.what();
   }
 }

@@ -41,9 +41,9 @@ TEST(EmulatedRun, SequencesArePricedExactlyOrBySize) {
   core::Trace sequence;
   sequence.source_json = R"({"storage": "fake-x"})";
   sequence.invocations.push_back(call("forward_kinematics", core::Phase::kIk, 999.0, 1000, 3));  // exact
-  sequence.invocations.push_back(call("forward_kinematics", core::Phase::kIk, 999.0, 2000));     // between 1000 and 3000
-  sequence.invocations.push_back(call("forward_kinematics", core::Phase::kIk, 999.0, 500));      // below: the smallest
-  sequence.invocations.push_back(call("forward_kinematics", core::Phase::kIk, 999.0, 6000));     // above: in proportion
+  sequence.invocations.push_back(call("forward_kinematics", core::Phase::kIk, 999.0, 2000));  // between 1000 and 3000
+  sequence.invocations.push_back(call("forward_kinematics", core::Phase::kIk, 999.0, 500));   // below: the smallest
+  sequence.invocations.push_back(call("forward_kinematics", core::Phase::kIk, 999.0, 6000));  // above: in proportion
   sequence.invocations.push_back(call("world_collision", core::Phase::kGeometric, 999.0, 64000));  // other phase
   const PricedSequence p = price_sequence(fp32_gpu_trace(), sequence);
   ASSERT_EQ(p.trace.invocations.size(), 5u);
@@ -91,10 +91,10 @@ TEST(EmulatedRun, ExtraWorkIsPricedAndUnpairedRunsAreNamed) {
   ASSERT_EQ(e.size(), 1u);
   EXPECT_EQ(e[0].config_calls, 2 * e[0].fp32_calls);
   EXPECT_NEAR(e[0].work_ratio, 2.0, 1e-9);
-  EXPECT_LT(e[0].speedup, 0.6);                  // twice the work costs more than 4x fewer bytes save here
-  EXPECT_NEAR(e[0].bytes_only_speedup, 1.0, 0.01);  // the old estimate: tensors in L2, nothing changes
+  EXPECT_LT(e[0].speedup, 0.6);                             // twice the work costs more than 4x fewer bytes save here
+  EXPECT_NEAR(e[0].bytes_only_speedup, 1.0, 0.01);          // the old estimate: tensors in L2, nothing changes
   EXPECT_DOUBLE_EQ(e[0].tensor_kernel_call_ratio[0], 2.0);  // world_collision
-  EXPECT_EQ(e[0].measured_speedup, 0.0);         // fake-quant: the GPU's times are not the configuration's
+  EXPECT_EQ(e[0].measured_speedup, 0.0);                    // fake-quant: the GPU's times are not the configuration's
   EXPECT_NE(emulated_markdown(e, "vapr simulate --emulated d", dir).find("| e/default | narrow (lsu) |"),
             std::string::npos);
 

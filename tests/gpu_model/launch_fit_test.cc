@@ -44,13 +44,12 @@ SimulationTrace trace(std::vector<core::KernelInvocation> records, const char* f
 double line(uint64_t values) { return 5.0 + 1e-6 * static_cast<double>(values * 4); }
 
 TEST(LaunchFit, RecoversTheFixedTimeAndRefusesWhatTheDataCannotTell) {
-  const std::vector<SimulationTrace> traces = {
-      trace({call("fk", 1000, line(1000)), call("fk", 100000, line(100000)), call("one_size", 1000, 9.0),
-             call("fast_small", 1000, 2.0)},
-            "a"),
-      trace({call("fk", 1000000, line(1000000)), call("one_size", 1000, 9.5), call("fast_small", 1000000, 30.0),
-             call("alone", 1000, 3.0)},
-            "b")};
+  const std::vector<SimulationTrace> traces = {trace({call("fk", 1000, line(1000)), call("fk", 100000, line(100000)),
+                                                      call("one_size", 1000, 9.0), call("fast_small", 1000, 2.0)},
+                                                     "a"),
+                                               trace({call("fk", 1000000, line(1000000)), call("one_size", 1000, 9.5),
+                                                      call("fast_small", 1000000, 30.0), call("alone", 1000, 3.0)},
+                                                     "b")};
   const LaunchFit fit = fit_launch_costs(traces, 2.0);
   std::map<std::string, KernelLaunchFit> by;
   for (const KernelLaunchFit& k : fit.kernels) by[k.kernel] = k;
@@ -79,10 +78,9 @@ TEST(LaunchFit, RecoversTheFixedTimeAndRefusesWhatTheDataCannotTell) {
 }
 
 TEST(LaunchFit, FitFilesRoundTripAndBadOnesAreNamed) {
-  const LaunchFit fit = fit_launch_costs(
-      {trace({call("fk", 1000, line(1000)), call("fk", 100000, line(100000))}, "a"),
-       trace({call("fk", 1000000, line(1000000))}, "b")},
-      2.0);
+  const LaunchFit fit = fit_launch_costs({trace({call("fk", 1000, line(1000)), call("fk", 100000, line(100000))}, "a"),
+                                          trace({call("fk", 1000000, line(1000000))}, "b")},
+                                         2.0);
   const std::filesystem::path file =
       std::filesystem::temp_directory_path() / ("vapr_launch_fit_" + std::to_string(::getpid()) + ".json");
   std::ofstream(file) << launch_fit_json(fit, "test");

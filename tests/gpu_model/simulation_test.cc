@@ -47,11 +47,14 @@ core::Trace synthetic_trace(const std::string& source, int ik_seeds = 500, int t
   t.source_json = source;
   t.invocations = {
       kernel("forward_kinematics", Phase::kIk, 5, {fp32(Tensor::kOutSpheres, Access::kWrite, ik)}),
-      kernel("world_collision", Phase::kIk, 6, {fp32(Tensor::kOutSpheres, Access::kRead, ik), fp32(Tensor::kClosestPt, Access::kWrite, ik)}),
+      kernel("world_collision", Phase::kIk, 6,
+             {fp32(Tensor::kOutSpheres, Access::kRead, ik), fp32(Tensor::kClosestPt, Access::kWrite, ik)}),
       kernel("graph_plan", Phase::kGeometric, 200, {}),
       kernel("forward_kinematics", Phase::kTrajopt, 45, {fp32(Tensor::kOutSpheres, Access::kWrite, to)}),
-      kernel("swept_collision", Phase::kTrajopt, 90, {fp32(Tensor::kOutSpheres, Access::kRead, to), fp32(Tensor::kClosestPtSwept, Access::kWrite, to)}),
-      kernel("gradient_sum", Phase::kTrajopt, 90, {fp32(Tensor::kClosestPtSwept, Access::kRead, to), fp32(Tensor::kGradOutSpheres, Access::kWrite, to)}),
+      kernel("swept_collision", Phase::kTrajopt, 90,
+             {fp32(Tensor::kOutSpheres, Access::kRead, to), fp32(Tensor::kClosestPtSwept, Access::kWrite, to)}),
+      kernel("gradient_sum", Phase::kTrajopt, 90,
+             {fp32(Tensor::kClosestPtSwept, Access::kRead, to), fp32(Tensor::kGradOutSpheres, Access::kWrite, to)}),
       kernel("backward_kinematics", Phase::kTrajopt, 45, {fp32(Tensor::kGradOutSpheres, Access::kRead, to)}),
   };
   return t;
@@ -116,8 +119,8 @@ TEST(Simulation, ReadsTheTraceSourceFields) {
   EXPECT_EQ(t.to_seeds, 1000);  // a string in the file
   EXPECT_EQ(t.measured_on.name, "h100_sxm5_80gb");
   // Without env the label is the file name; --trace-device overrides the GPU.
-  const SimulationTrace bare =
-      load_simulation_trace(write_trace("bare_fp32.trace.json", synthetic_trace(R"({"gpu": "NVIDIA H200"})")), "rtx_2080_ti");
+  const SimulationTrace bare = load_simulation_trace(
+      write_trace("bare_fp32.trace.json", synthetic_trace(R"({"gpu": "NVIDIA H200"})")), "rtx_2080_ti");
   EXPECT_EQ(bare.label, "bare_fp32");
   EXPECT_EQ(bare.ik_seeds, 0);
   EXPECT_EQ(bare.measured_on.name, "rtx_2080_ti");
@@ -129,7 +132,8 @@ TEST(Simulation, InfersTheTraceDevice) {
   EXPECT_EQ(infer_trace_device("NVIDIA GeForce RTX 2080 Ti", "x.json"), "rtx_2080_ti");
   EXPECT_EQ(infer_trace_device("", "traces/h100/box_panda_default_fp32.trace.json"), "h100_sxm5_80gb");
   EXPECT_EQ(infer_trace_device("", "elsewhere/x.json"), "");
-  EXPECT_EQ(infer_trace_device("Orin (nvgpu)", "traces/h100/x.json"), "");  // a named GPU is never overridden by the folder
+  EXPECT_EQ(infer_trace_device("Orin (nvgpu)", "traces/h100/x.json"),
+            "");  // a named GPU is never overridden by the folder
 }
 
 TEST(Simulation, BadTracesNameTheFileAndField) {
@@ -142,13 +146,17 @@ TEST(Simulation, BadTracesNameTheFileAndField) {
     return "no error";
   };
   const std::string fp16 = write_trace("x_fp16.trace.json", synthetic_trace(R"({"gpu": "H100", "storage": "fp16"})"));
-  EXPECT_NE(message(fp16).find("x_fp16.trace.json: /source/storage: 'fp16': simulate calibrates on FP32"), std::string::npos)
+  EXPECT_NE(message(fp16).find("x_fp16.trace.json: /source/storage: 'fp16': simulate calibrates on FP32"),
+            std::string::npos)
       << message(fp16);
   const std::string a100 = write_trace("a100_fp32.trace.json", synthetic_trace(R"({"gpu": "NVIDIA A100"})"));
-  EXPECT_NE(message(a100).find("names no shipped device profile; pass --trace-device"), std::string::npos) << message(a100);
-  EXPECT_NE(message(a100, "nosuch").find("device 'nosuch': no such profile"), std::string::npos) << message(a100, "nosuch");
+  EXPECT_NE(message(a100).find("names no shipped device profile; pass --trace-device"), std::string::npos)
+      << message(a100);
+  EXPECT_NE(message(a100, "nosuch").find("device 'nosuch': no such profile"), std::string::npos)
+      << message(a100, "nosuch");
   const std::string seeds = write_trace("s_fp32.trace.json", synthetic_trace(R"({"gpu": "H100", "ik_seeds": "many"})"));
-  EXPECT_NE(message(seeds).find("/source/ik_seeds: 'many' is not a positive seed count"), std::string::npos) << message(seeds);
+  EXPECT_NE(message(seeds).find("/source/ik_seeds: 'many' is not a positive seed count"), std::string::npos)
+      << message(seeds);
   std::string text = core::trace_to_json(synthetic_trace(kSource));
   std::ofstream(temp_dir() / "cut_fp32.trace.json") << text.substr(0, text.size() / 2);
   EXPECT_NE(message((temp_dir() / "cut_fp32.trace.json").string()).find("malformed JSON at byte"), std::string::npos);
@@ -161,14 +169,15 @@ TEST(Simulation, BadTracesNameTheFileAndField) {
     simulate(in);
     FAIL() << "expected a TraceError";
   } catch (const TraceError& e) {
-    EXPECT_NE(std::string(e.what()).find("half_fp32.trace.json: /invocations/0: tensor 'out_spheres'"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("half_fp32.trace.json: /invocations/0: tensor 'out_spheres'"),
+              std::string::npos)
         << e.what();
   }
 }
 
 TEST(Simulation, SpeedupFollowsTheConfiguration) {
-  const SimulationResult r =
-      simulate(inputs({all("fp32", "fp32"), all("fp16_all", "fp16"), all("e4m3_all", "e4m3fn"), all("e2m1_all", "e2m1fn")}));
+  const SimulationResult r = simulate(
+      inputs({all("fp32", "fp32"), all("fp16_all", "fp16"), all("e4m3_all", "e4m3fn"), all("e2m1_all", "e2m1fn")}));
   ASSERT_EQ(r.runs.size(), 1u * 2 * 4);
   ASSERT_EQ(r.speedups.size(), 2u * 4);
   for (size_t d = 0; d < 2; ++d) {
@@ -183,7 +192,8 @@ TEST(Simulation, SpeedupFollowsTheConfiguration) {
   // On the trace's own device the model's FP32 reproduces the measured times.
   for (const SimulationRun& run : r.runs) {
     if (run.device != 0) continue;
-    for (const KernelPrediction& k : run.prediction.kernels) EXPECT_NEAR(k.fp32_us, k.measured_us, 1e-6 * k.measured_us);
+    for (const KernelPrediction& k : run.prediction.kernels)
+      EXPECT_NEAR(k.fp32_us, k.measured_us, 1e-6 * k.measured_us);
   }
   EXPECT_EQ(row(r, 0, 0).group, "large");
 }
@@ -237,9 +247,9 @@ TEST(Simulation, ReportFilesExistAndParse) {
   fs::remove_all(o.out_dir);
   o.command = "test";
   const SimulationReportFiles files = write_simulation_report(r, o);
-  for (const char* name : {"simulate.md", "simulate.json", "speedups.csv", "phases.csv", "kernels.csv", "tensor_sizes.csv",
-                           "tensor_sizes_sweep.csv", "speedups.gp", "speedups.dat", "kernels.gp", "kernels.dat",
-                           "tensor_sizes.gp", "tensor_sizes.dat"})
+  for (const char* name : {"simulate.md", "simulate.json", "speedups.csv", "phases.csv", "kernels.csv",
+                           "tensor_sizes.csv", "tensor_sizes_sweep.csv", "speedups.gp", "speedups.dat", "kernels.gp",
+                           "kernels.dat", "tensor_sizes.gp", "tensor_sizes.dat"})
     EXPECT_TRUE(fs::exists(o.out_dir / name)) << name;
   EXPECT_FALSE(fs::exists(o.out_dir / "speedups.png"));
   ASSERT_EQ(files.notes.size(), 1u);
@@ -297,8 +307,9 @@ TEST(Simulation, NamesTheBatchSizeThatFirstGains) {
   EXPECT_GT(speedup(1, Placement::kLoadStoreUnit, "trajopt"), speedup(1, Placement::kSmInstructions, "trajopt"));
   // A tensor kernel row adds its calls of every phase (forward_kinematics runs in IK and trajopt).
   double fk_fp32 = 0;
-  for (const KernelPrediction& k :
-       TrafficModel(in.traces[0].measured_on, in.devices[0], ModelOptions{}).predict(in.traces[0].trace, in.configs[0].config).kernels)
+  for (const KernelPrediction& k : TrafficModel(in.traces[0].measured_on, in.devices[0], ModelOptions{})
+                                       .predict(in.traces[0].trace, in.configs[0].config)
+                                       .kernels)
     if (k.kernel == "forward_kinematics") fk_fp32 += k.fp32_us;
   for (const BatchGainPoint& b : r.batch_gain)
     if (b.trace == 1 && b.device == 0 && b.item == "forward_kinematics") {
@@ -319,7 +330,8 @@ TEST(Simulation, NamesTheBatchSizeThatFirstGains) {
   EXPECT_NE(line.find("| 500/1000 ("), std::string::npos) << line;
   EXPECT_NE(line.find("| none ("), std::string::npos) << line;
   const std::string csv = read(o.out_dir / "batch_gain.csv");
-  EXPECT_EQ(csv.substr(0, csv.find('\n')), "device,config,placement,env,ik_seeds,to_seeds,item,fp32_us,predicted_us,speedup");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')),
+            "device,config,placement,env,ik_seeds,to_seeds,item,fp32_us,predicted_us,speedup");
   EXPECT_EQ(static_cast<size_t>(std::count(csv.begin(), csv.end(), '\n')), 1 + r.batch_gain.size());
   const auto j = nlohmann::json::parse(read(o.out_dir / "simulate.json"));
   EXPECT_EQ(j["batch_gain"].size(), r.batch_gain.size());

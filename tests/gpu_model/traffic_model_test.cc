@@ -39,8 +39,9 @@ core::Trace trace() {
   core::Trace t;
   t.source_json = R"({"storage": "fp32"})";
   t.invocations.push_back(kernel("fk", 15.0, {fp32(Tensor::kOutSpheres, Access::kWrite, n)}, 10));
-  t.invocations.push_back(kernel("collision", 28.0, {fp32(Tensor::kOutSpheres, Access::kRead, n),
-                                                     fp32(Tensor::kClosestPt, Access::kWrite, n)}, 10));
+  t.invocations.push_back(
+      kernel("collision", 28.0,
+             {fp32(Tensor::kOutSpheres, Access::kRead, n), fp32(Tensor::kClosestPt, Access::kWrite, n)}, 10));
   t.invocations.push_back(kernel("compute_heavy", 50.0, {fp32(Tensor::kOutVec, Access::kWrite, 1000)}, 10));
   return t;
 }

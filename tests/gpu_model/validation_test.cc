@@ -15,8 +15,8 @@
 namespace vapr::gpu_model {
 namespace {
 
-core::KernelInvocation call(const std::string& kernel, core::Phase phase, uint64_t elements, double us,
-                            uint32_t repeat, core::Access access) {
+core::KernelInvocation call(const std::string& kernel, core::Phase phase, uint64_t elements, double us, uint32_t repeat,
+                            core::Access access) {
   core::KernelInvocation k;
   k.kernel = kernel;
   k.phase = phase;
@@ -80,7 +80,8 @@ TEST(Validation, ProxyPredictsEveryWidthAndRejectsBadFiles) {
   }
   std::ofstream(dir / "proxy_67108864_fp32.trace.json") << core::trace_to_json(t);
   nlohmann::json j = {{"schema", "vapr.traffic-proxy/1"}, {"gpu", "NVIDIA H100 80GB HBM3"}, {"alu_ops_per_value", 4}};
-  for (int w : {32, 16, 8, 4}) j["runs"].push_back({{"values", n}, {"width", w}, {"produce_us", 90.0 * w / 32}, {"consume_us", 90.0 * w / 32}});
+  for (int w : {32, 16, 8, 4})
+    j["runs"].push_back({{"values", n}, {"width", w}, {"produce_us", 90.0 * w / 32}, {"consume_us", 90.0 * w / 32}});
   std::ofstream(dir / "proxy_measured.json") << j.dump();
   const ProxyValidation v = compare_proxy(dir, ModelOptions{});
   EXPECT_EQ(v.device, "h100_sxm5_80gb");

@@ -58,7 +58,8 @@ std::vector<std::vector<std::string>> read_csv(const fs::path& path) {
     std::string cell;
     bool quoted = false;
     for (char c : line) {
-      if (c == '"') quoted = !quoted;
+      if (c == '"')
+        quoted = !quoted;
       else if (c == ',' && !quoted) {
         cells.push_back(cell);
         cell.clear();
@@ -151,11 +152,12 @@ TEST(Mpi, PlanBenchOnTwoRanksWritesTheReportOfOneProcess) {
 
 TEST(Mpi, PlanBenchTraceCaptureNeedsOneProcess) {
   const fs::path dir = fresh_dir("plan_bench_trace");
-  const CommandResult r = run_command(mpirun(2) + kVapr + kBenchArgs + " --trace-dir " + (dir / "traces").string() +
-                                      " 2>&1");
+  const CommandResult r =
+      run_command(mpirun(2) + kVapr + kBenchArgs + " --trace-dir " + (dir / "traces").string() + " 2>&1");
   EXPECT_NE(r.exit_code, 0) << r.out;
-  EXPECT_EQ(count(r.out, "vapr: error: plan-bench: --trace-dir captures one trace per run and environment in one "
-                         "process; run it without mpirun"),
+  EXPECT_EQ(count(r.out,
+                  "vapr: error: plan-bench: --trace-dir captures one trace per run and environment in one "
+                  "process; run it without mpirun"),
             2u)
       << r.out;
   EXPECT_FALSE(fs::exists(dir / "traces"));
@@ -180,8 +182,7 @@ TEST(Mpi, RanksThatDisagreeOnTheDatasetStopWithAnError) {
                                         kVapr + command + "' 2>&1");
     EXPECT_NE(r.exit_code, 0) << r.out;
     // Every rank says so, and only the dataset differs.
-    EXPECT_EQ(count(r.out, "vapr: error: the 2 ranks disagree on their inputs: dataset mb.json (rank 0: fnv1a64:"),
-              2u)
+    EXPECT_EQ(count(r.out, "vapr: error: the 2 ranks disagree on their inputs: dataset mb.json (rank 0: fnv1a64:"), 2u)
         << command << "\n"
         << r.out;
     EXPECT_EQ(count(r.out, "; rank 1: fnv1a64:"), 2u) << r.out;
@@ -220,8 +221,11 @@ json evaluations_of(const fs::path& state) {
 // What the search found: baseline, phase 1, phase 2's count, the answer and the front.
 json answers_of(const fs::path& report) {
   const json j = read_json(report);
-  json out{{"baseline", j.at("baseline")}, {"phase1", j.at("phase1")}, {"best", j.at("best")},
-           {"pareto", j.at("pareto")}, {"fitness", j.at("nsga").at("fitness_evaluations")},
+  json out{{"baseline", j.at("baseline")},
+           {"phase1", j.at("phase1")},
+           {"best", j.at("best")},
+           {"pareto", j.at("pareto")},
+           {"fitness", j.at("nsga").at("fitness_evaluations")},
            {"configurations", j.at("evaluations").at("configurations")}};
   out["baseline"].erase("seconds");
   out["best"].erase("seconds");
@@ -239,8 +243,10 @@ TEST(Mpi, SearchOnTwoRanksFindsWhatOneProcessFinds) {
   const json reference = evaluations_of(dir / "one" / "search_state.json");
   EXPECT_GT(reference.size(), 20u);
   EXPECT_EQ(evaluations_of(dir / "two" / "search_state.json"), reference);
-  EXPECT_EQ(answers_of(dir / "two" / "bookshelf_small_panda.json"), answers_of(dir / "one" / "bookshelf_small_panda.json"));
-  std::ifstream one_yaml(dir / "one" / "bookshelf_small_panda.yaml"), two_yaml(dir / "two" / "bookshelf_small_panda.yaml");
+  EXPECT_EQ(answers_of(dir / "two" / "bookshelf_small_panda.json"),
+            answers_of(dir / "one" / "bookshelf_small_panda.json"));
+  std::ifstream one_yaml(dir / "one" / "bookshelf_small_panda.yaml"),
+      two_yaml(dir / "two" / "bookshelf_small_panda.yaml");
   std::stringstream a, b;
   a << one_yaml.rdbuf();
   b << two_yaml.rdbuf();
@@ -265,15 +271,16 @@ TEST(Mpi, SearchResumesAfterARankIsKilled) {
   const fs::path out = dir / "two", state = out / "search_state.json";
   const std::string ranks_cmd = mpirun(2) + "sh -c 'echo $$ > " + dir.string() + "/pid.$OMPI_COMM_WORLD_RANK && exec " +
                                 kVapr + search_args(out) + " --quiet'";
-  ASSERT_EQ(std::system(("(" + ranks_cmd + " > " + dir.string() + "/log 2>&1; echo $? > " + dir.string() + "/rc) &").c_str()), 0);
+  ASSERT_EQ(
+      std::system(("(" + ranks_cmd + " > " + dir.string() + "/log 2>&1; echo $? > " + dir.string() + "/rc) &").c_str()),
+      0);
   size_t before_kill = 0;
   for (int i = 0; i < 1200 && before_kill < 4; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
     if (fs::exists(state)) {
       try {
         before_kill = evaluations_of(state).size();
-      } catch (const std::exception&) {
-      }  // read while being replaced: try again
+      } catch (const std::exception&) {}  // read while being replaced: try again
     }
   }
   ASSERT_GE(before_kill, 4u) << "the distributed search stored no evaluations in 60 s";
@@ -290,11 +297,13 @@ TEST(Mpi, SearchResumesAfterARankIsKilled) {
   EXPECT_NE(rc, 0);
   const json kept = evaluations_of(state);
   ASSERT_GE(kept.size(), before_kill);
-  ASSERT_LT(kept.size(), evaluations_of(dir / "one" / "search_state.json").size()) << "killed too late to test a resume";
+  ASSERT_LT(kept.size(), evaluations_of(dir / "one" / "search_state.json").size())
+      << "killed too late to test a resume";
 
   const CommandResult resumed = run_command(mpirun(2) + kVapr + search_args(out) + " 2>&1");
   ASSERT_EQ(resumed.exit_code, 0) << resumed.out;
-  EXPECT_NE(resumed.out.find("; " + std::to_string(kept.size()) + " evaluations cached"), std::string::npos) << resumed.out;
+  EXPECT_NE(resumed.out.find("; " + std::to_string(kept.size()) + " evaluations cached"), std::string::npos)
+      << resumed.out;
   EXPECT_EQ(read_json(out / "bookshelf_small_panda.json").at("evaluations").at("cached"), kept.size());
   EXPECT_EQ(evaluations_of(state), evaluations_of(dir / "one" / "search_state.json"));
   EXPECT_EQ(answers_of(out / "bookshelf_small_panda.json"), answers_of(dir / "one" / "bookshelf_small_panda.json"));

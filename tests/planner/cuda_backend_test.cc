@@ -25,8 +25,8 @@ namespace {
 
 using core::Tensor;
 
-#define VAPR_REQUIRE_GPU()                                           \
-  do {                                                               \
+#define VAPR_REQUIRE_GPU()                                          \
+  do {                                                              \
     if (cuda_device_count() == 0) GTEST_SKIP() << "no CUDA device"; \
   } while (0)
 
@@ -84,7 +84,8 @@ TEST(CudaBackend, MatchesCpuBackendInFp32) {
     EXPECT_LT(d_sph, 2e-6) << "out_spheres";
     for (int t = 1; t < kTensors; ++t) {
       double scale = 1e-6;
-      for (const Row4& r : a.tensors[t]) scale = std::max({scale, double(std::abs(r.x)), double(std::abs(r.y)), double(std::abs(r.z))});
+      for (const Row4& r : a.tensors[t])
+        scale = std::max({scale, double(std::abs(r.x)), double(std::abs(r.y)), double(std::abs(r.z))});
       EXPECT_LT(max_abs_diff(a.tensors[t], b.tensors[t]), 1e-3 * scale) << core::kTensorNames[t];
     }
     double gscale = 1e-6, gdiff = 0;
@@ -93,8 +94,10 @@ TEST(CudaBackend, MatchesCpuBackendInFp32) {
       gdiff = std::max(gdiff, double(std::abs(a.grad_q[i] - b.grad_q[i])));
     }
     EXPECT_LT(gdiff, 1e-3 * gscale) << "grad_q";
-    RecordProperty("max_out_spheres_diff_m_B" + std::to_string(batch) + "_H" + std::to_string(horizon), std::to_string(d_sph));
-    RecordProperty("max_grad_q_rel_diff_B" + std::to_string(batch) + "_H" + std::to_string(horizon), std::to_string(gdiff / gscale));
+    RecordProperty("max_out_spheres_diff_m_B" + std::to_string(batch) + "_H" + std::to_string(horizon),
+                   std::to_string(d_sph));
+    RecordProperty("max_grad_q_rel_diff_B" + std::to_string(batch) + "_H" + std::to_string(horizon),
+                   std::to_string(gdiff / gscale));
   }
 }
 
@@ -106,7 +109,8 @@ TEST(CudaBackend, GradientSumIsBitExactWithCpu) {
   auto gpu = make_cuda_backend();
   const Robot& robot = test::panda();
   constexpr int kBatch = 300;
-  const PrecisionPlan plan = make_precision_plan(uniform_config(core::kFp16), StorageMode::kNative, kBatch, 1, robot.spheres());
+  const PrecisionPlan plan =
+      make_precision_plan(uniform_config(core::kFp16), StorageMode::kNative, kBatch, 1, robot.spheres());
   Workspace wc(*cpu, robot.model, kBatch, 1), wg(*gpu, robot.model, kBatch, 1);
   wc.set_world(world_boxes(test::problem("cage_panda", 3)));
   wc.set_shape(kBatch, 1, plan);
@@ -128,8 +132,12 @@ TEST(CudaBackend, NativeStorageEqualsFakeQuantThroughThePipeline) {
   const int spheres = test::panda().spheres();
   for (const core::FpFormat& f : {core::kFp16, core::kE4M3Fn, core::kE5M2}) {
     for (const auto& [batch, horizon, swept] : {std::tuple{400, 1, false}, std::tuple{6, 32, true}}) {
-      const PipelineRun native = run(*gpu, batch, horizon, make_precision_plan(uniform_config(f), StorageMode::kNative, batch, horizon, spheres), swept);
-      const PipelineRun fake = run(*gpu, batch, horizon, make_precision_plan(uniform_config(f), StorageMode::kFakeQuant, batch, horizon, spheres), swept);
+      const PipelineRun native =
+          run(*gpu, batch, horizon,
+              make_precision_plan(uniform_config(f), StorageMode::kNative, batch, horizon, spheres), swept);
+      const PipelineRun fake =
+          run(*gpu, batch, horizon,
+              make_precision_plan(uniform_config(f), StorageMode::kFakeQuant, batch, horizon, spheres), swept);
       for (int t = 0; t < kTensors; ++t) {
         ASSERT_EQ(native.tensors[t].size(), fake.tensors[t].size());
         for (size_t i = 0; i < native.tensors[t].size(); ++i) {
@@ -198,7 +206,11 @@ TEST(CudaBackend, BlockFormatsRoundEveryBlockAsTheCpuDoes) {
 TEST(CudaBackend, FakeQuantEqualsFormatLibrary) {
   VAPR_REQUIRE_GPU();
   const uint64_t count = env_count("VAPR_FAKEQUANT_INPUTS", uint64_t{1} << 22);
-  const int shift = count >= (uint64_t{1} << 32) ? 0 : 32 - [&] { int b = 0; while ((uint64_t{1} << b) < count) ++b; return b; }();
+  const int shift = count >= (uint64_t{1} << 32) ? 0 : 32 - [&] {
+    int b = 0;
+    while ((uint64_t{1} << b) < count) ++b;
+    return b;
+  }();
   constexpr uint64_t kChunk = 1 << 16;
   const uint64_t chunks = (count + kChunk - 1) / kChunk;
   uint64_t* dev = nullptr;

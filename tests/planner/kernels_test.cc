@@ -102,8 +102,9 @@ TEST_P(CostGradient, MatchesCentralDifferencesOfDoubleReference) {
   auto backend = make_cpu_backend();
   Workspace ws(*backend, robot.model, batch, c.horizon);
   ws.set_world(boxes);
-  ws.set_shape(batch, c.horizon, make_precision_plan(core::PrecisionConfig{}, StorageMode::kFakeQuant, batch,
-                                                     c.horizon, robot.spheres()));
+  ws.set_shape(
+      batch, c.horizon,
+      make_precision_plan(core::PrecisionConfig{}, StorageMode::kFakeQuant, batch, c.horizon, robot.spheres()));
   // IK: random seeds (limits exceeded on purpose for the limit cost); TO: smooth random paths.
   std::vector<float> q;
   if (c.horizon == 1) {
@@ -139,7 +140,8 @@ TEST_P(CostGradient, MatchesCentralDifferencesOfDoubleReference) {
     std::vector<double> traj(q.begin() + b * n, q.begin() + (b + 1) * n);
     const double cost0 = ref_cost(traj, c.horizon, boxes, p, c.terms, c.swept);
     double kernel_cost = 0;
-    for (int h = 0; h < c.horizon; ++h) kernel_cost += sc[b * c.horizon + h] + pc[b * c.horizon + h] + lc[b * c.horizon + h];
+    for (int h = 0; h < c.horizon; ++h)
+      kernel_cost += sc[b * c.horizon + h] + pc[b * c.horizon + h] + lc[b * c.horizon + h];
     EXPECT_NEAR(kernel_cost, cost0, 1e-4 * (1 + std::abs(cost0))) << "seed " << b;
     for (int i = 0; i < n; ++i) {
       constexpr double kStep = 1e-7;
@@ -147,7 +149,8 @@ TEST_P(CostGradient, MatchesCentralDifferencesOfDoubleReference) {
       plus[i] += kStep;
       minus[i] -= kStep;
       const double fd = (ref_cost(plus, c.horizon, boxes, p, c.terms, c.swept) -
-                         ref_cost(minus, c.horizon, boxes, p, c.terms, c.swept)) / (2 * kStep);
+                         ref_cost(minus, c.horizon, boxes, p, c.terms, c.swept)) /
+                        (2 * kStep);
       const double g = grad[b * n + i];
       scale = std::max(scale, std::abs(fd));
       worst = std::max(worst, std::abs(g - fd) / (1e-2 + std::abs(fd)));
@@ -189,7 +192,8 @@ TEST(GradientTensors, SparsityMeasuredAndConsistent) {
   constexpr int kBatch = 256;
   Workspace ws(*backend, robot.model, kBatch, 1);
   ws.set_world(world_boxes(prob));
-  ws.set_shape(kBatch, 1, make_precision_plan(core::PrecisionConfig{}, StorageMode::kFakeQuant, kBatch, 1, robot.spheres()));
+  ws.set_shape(kBatch, 1,
+               make_precision_plan(core::PrecisionConfig{}, StorageMode::kFakeQuant, kBatch, 1, robot.spheres()));
   ws.upload_q(test::random_q(kBatch, 5));
   CostParams p;
   p.pose.goal = goal_transform(prob);
@@ -198,8 +202,8 @@ TEST(GradientTensors, SparsityMeasuredAndConsistent) {
   const auto ov = ws.download_rows(core::Tensor::kOutVec);
   const auto grad = ws.download_rows(core::Tensor::kGradOutSpheres);
   for (size_t i = 0; i < grad.size(); ++i) {
-    const bool any = cp[i].x != 0.f || cp[i].y != 0.f || cp[i].z != 0.f || ov[i].x != 0.f || ov[i].y != 0.f ||
-                     ov[i].z != 0.f;
+    const bool any =
+        cp[i].x != 0.f || cp[i].y != 0.f || cp[i].z != 0.f || ov[i].x != 0.f || ov[i].y != 0.f || ov[i].z != 0.f;
     const bool g = grad[i].x != 0.f || grad[i].y != 0.f || grad[i].z != 0.f;
     EXPECT_EQ(g, any) << "row " << i;
     EXPECT_EQ(grad[i].x, cp[i].x + ov[i].x);
@@ -208,7 +212,8 @@ TEST(GradientTensors, SparsityMeasuredAndConsistent) {
   RecordProperty("ik_random_seeds_nonzero_closest_pt", std::to_string(f_cp));
   RecordProperty("ik_random_seeds_nonzero_out_vec", std::to_string(f_ov));
   RecordProperty("ik_random_seeds_nonzero_grad_out_spheres", std::to_string(f_grad));
-  std::printf("nonzero rows, IK random seeds: closest_pt %.4f out_vec %.4f grad_out_spheres %.4f\n", f_cp, f_ov, f_grad);
+  std::printf("nonzero rows, IK random seeds: closest_pt %.4f out_vec %.4f grad_out_spheres %.4f\n", f_cp, f_ov,
+              f_grad);
   EXPECT_GT(f_grad, 0.0);
   EXPECT_LT(f_grad, 0.5);
 

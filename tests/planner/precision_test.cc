@@ -27,7 +27,8 @@ std::vector<float> wide_values(int n, uint32_t seed) {
   for (int i = 0; i < n; ++i) {
     const uint32_t bits = gen();
     float f = core::detail::float_from_bits(bits);
-    if (!std::isfinite(f) || (i % 3)) f = std::ldexp(std::uniform_real_distribution<float>(-2.f, 2.f)(gen), int(gen() % 40) - 25);
+    if (!std::isfinite(f) || (i % 3))
+      f = std::ldexp(std::uniform_real_distribution<float>(-2.f, 2.f)(gen), int(gen() % 40) - 25);
     v.push_back(f);
   }
   return v;
@@ -52,12 +53,14 @@ TEST(Precision, FakeQuantStoreEqualsFormatLibrary) {
   for (const core::NamedFormat& f : formats) {
     const PrecisionPlan plan = single_tensor_plan({Storage::kFp32, f.format}, rows);
     std::vector<Row4> buf(rows);
-    for (int r = 0; r < rows; ++r) store_row(plan, Tensor::kOutSpheres, buf.data(), 0, r, {v[4 * r], v[4 * r + 1], v[4 * r + 2], v[4 * r + 3]}, 0);
+    for (int r = 0; r < rows; ++r)
+      store_row(plan, Tensor::kOutSpheres, buf.data(), 0, r, {v[4 * r], v[4 * r + 1], v[4 * r + 2], v[4 * r + 3]}, 0);
     for (int r = 0; r < rows; ++r) {
       const Row4 got = load_row(plan, Tensor::kOutSpheres, buf.data(), 0, r);
       const float vals[4] = {got.x, got.y, got.z, got.w};
       for (int k = 0; k < 4; ++k)
-        ASSERT_TRUE(same_bits(vals[k], core::round_trip(v[4 * r + k], f.format))) << f.name << " value " << v[4 * r + k];
+        ASSERT_TRUE(same_bits(vals[k], core::round_trip(v[4 * r + k], f.format)))
+            << f.name << " value " << v[4 * r + k];
     }
   }
 }
@@ -68,15 +71,18 @@ TEST(Precision, NativeStorageEqualsFakeQuantOnHost) {
   for (Storage s : {Storage::kFp16, Storage::kFp8E4M3, Storage::kFp8E5M2}) {
     const PrecisionPlan plan = single_tensor_plan({s, native_format(s)}, rows);
     std::vector<uint32_t> buf(rows * 4);
-    for (int r = 0; r < rows; ++r) store_row(plan, Tensor::kOutSpheres, buf.data(), 0, r, {v[4 * r], v[4 * r + 1], v[4 * r + 2], v[4 * r + 3]}, 0);
+    for (int r = 0; r < rows; ++r)
+      store_row(plan, Tensor::kOutSpheres, buf.data(), 0, r, {v[4 * r], v[4 * r + 1], v[4 * r + 2], v[4 * r + 3]}, 0);
     for (int r = 0; r < rows; ++r) {
       const Row4 got = load_row(plan, Tensor::kOutSpheres, buf.data(), 0, r);
       const float vals[4] = {got.x, got.y, got.z, got.w};
       for (int k = 0; k < 4; ++k) ASSERT_TRUE(same_bits(vals[k], core::round_trip(v[4 * r + k], native_format(s))));
     }
     // Lane order: value 0 in the low bits of the first word.
-    if (s == Storage::kFp16) EXPECT_EQ(buf[0] & 0xFFFFu, core::encode(v[0], core::kFp16));
-    else EXPECT_EQ(buf[0] & 0xFFu, core::encode(v[0], native_format(s)));
+    if (s == Storage::kFp16)
+      EXPECT_EQ(buf[0] & 0xFFFFu, core::encode(v[0], core::kFp16));
+    else
+      EXPECT_EQ(buf[0] & 0xFFu, core::encode(v[0], native_format(s)));
   }
 }
 
@@ -84,7 +90,8 @@ TEST(Precision, SeveralConfigurationsInOneLaunch) {
   const Robot& robot = test::panda();
   core::PrecisionConfig fp16 = {"fp16", {core::kFp16, core::kFp16, core::kFp16, core::kFp16, core::kFp16}};
   core::PrecisionConfig fp8 = {"e4m3", {core::kE4M3Fn, core::kE4M3Fn, core::kE4M3Fn, core::kE4M3Fn, core::kE4M3Fn}};
-  core::PrecisionConfig e3m2 = {"e3m2", {core::parse_format("E3M2"), core::kFp32, core::kFp32, core::kFp32, core::kFp32}};
+  core::PrecisionConfig e3m2 = {"e3m2",
+                                {core::parse_format("E3M2"), core::kFp32, core::kFp32, core::kFp32, core::kFp32}};
   const std::vector<SliceConfig> slices = {{core::PrecisionConfig{}, StorageMode::kFakeQuant},
                                            {fp16, StorageMode::kNative},
                                            {fp8, StorageMode::kNative},
@@ -174,8 +181,10 @@ TEST(Precision, BlockFormatsRoundEveryBlockOfASliceAfterItsProducer) {
         changed += got[i + j] != exact[i + j];
       }
     }
-    if (block) EXPECT_GT(changed, 100) << "slice " << k;  // the pass ran
-    else EXPECT_EQ(changed, 0);
+    if (block)
+      EXPECT_GT(changed, 100) << "slice " << k;  // the pass ran
+    else
+      EXPECT_EQ(changed, 0);
   }
 }
 

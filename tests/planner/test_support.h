@@ -28,7 +28,8 @@ inline std::vector<float> random_q(int count, uint32_t seed, double margin = 0.0
   std::vector<float> q;
   for (int i = 0; i < count; ++i)
     for (int j = 0; j < r.dof(); ++j)
-      q.push_back(static_cast<float>(std::uniform_real_distribution<double>(r.lower[j] + margin, r.upper[j] - margin)(gen)));
+      q.push_back(
+          static_cast<float>(std::uniform_real_distribution<double>(r.lower[j] + margin, r.upper[j] - margin)(gen)));
   return q;
 }
 
@@ -41,10 +42,10 @@ class Reference {
     const YAML::Node doc = YAML::LoadFile((vapr::data_dir() / "robots/franka/spheres.yaml").string());
     for (const auto& kv : doc["collision_spheres"])
       for (const YAML::Node& s : kv.second)
-        spheres_.push_back({kv.first.as<std::string>(),
-                            Eigen::Vector3d(s["center"][0].as<double>(), s["center"][1].as<double>(),
-                                            s["center"][2].as<double>()),
-                            s["radius"].as<double>()});
+        spheres_.push_back(
+            {kv.first.as<std::string>(),
+             Eigen::Vector3d(s["center"][0].as<double>(), s["center"][1].as<double>(), s["center"][2].as<double>()),
+             s["radius"].as<double>()});
     for (const auto& kv : doc["self_collision_ignore"])
       for (const YAML::Node& b : kv.second) {
         ignore_.insert({kv.first.as<std::string>(), b.as<std::string>()});
@@ -56,7 +57,8 @@ class Reference {
   /// World pose of `link` for joint values q (actuated joints in URDF file order).
   Eigen::Matrix4d link_pose(const std::vector<double>& q, const std::string& link) const {
     std::vector<const UrdfJoint*> chain;
-    for (std::string l = link; parent_joint_.count(l); l = parent_joint_.at(l)->parent) chain.push_back(parent_joint_.at(l));
+    for (std::string l = link; parent_joint_.count(l); l = parent_joint_.at(l)->parent)
+      chain.push_back(parent_joint_.at(l));
     Eigen::Matrix4d t = Eigen::Matrix4d::Identity();
     for (auto it = chain.rbegin(); it != chain.rend(); ++it) t = t * joint_matrix(**it, q);
     return t;
@@ -83,10 +85,10 @@ class Reference {
  private:
   Eigen::Matrix4d joint_matrix(const UrdfJoint& j, const std::vector<double>& q) const {
     Eigen::Matrix4d origin = Eigen::Matrix4d::Identity();
-    const Eigen::Matrix3d rot = (Eigen::AngleAxisd(j.rpy[2], Eigen::Vector3d::UnitZ()) *
-                                 Eigen::AngleAxisd(j.rpy[1], Eigen::Vector3d::UnitY()) *
-                                 Eigen::AngleAxisd(j.rpy[0], Eigen::Vector3d::UnitX()))
-                                    .toRotationMatrix();
+    const Eigen::Matrix3d rot =
+        (Eigen::AngleAxisd(j.rpy[2], Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(j.rpy[1], Eigen::Vector3d::UnitY()) *
+         Eigen::AngleAxisd(j.rpy[0], Eigen::Vector3d::UnitX()))
+            .toRotationMatrix();
     origin.topLeftCorner<3, 3>() = rot;
     origin.topRightCorner<3, 1>() = Eigen::Vector3d(j.xyz[0], j.xyz[1], j.xyz[2]);
     Eigen::Matrix4d motion = Eigen::Matrix4d::Identity();

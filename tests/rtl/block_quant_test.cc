@@ -79,14 +79,13 @@ size_t check_encode(BlockModel& model, int unit, const std::vector<uint32_t>& va
   size_t errors = 0;
   for (size_t b = 0; b < blocks; ++b) {
     if (scales[b] != want.scales[b] && ++errors <= 5)
-      ADD_FAILURE() << unit_name(unit) << " block " << b << ": scale " << scales[b] << ", core "
-                    << want.scales[b];
+      ADD_FAILURE() << unit_name(unit) << " block " << b << ": scale " << scales[b] << ", core " << want.scales[b];
     for (int i = 0; i < kB; ++i) {
       const size_t k = kB * b + i;
       if (codes[k] != want.codes[k] && ++errors <= 5)
-        ADD_FAILURE() << unit_name(unit) << " block " << b << " lane " << i << ": value 0x"
-                      << std::hex << values[k] << " (scale " << std::dec << want.scales[b]
-                      << ") code 0x" << std::hex << codes[k] << ", core 0x" << want.codes[k];
+        ADD_FAILURE() << unit_name(unit) << " block " << b << " lane " << i << ": value 0x" << std::hex << values[k]
+                      << " (scale " << std::dec << want.scales[b] << ") code 0x" << std::hex << codes[k] << ", core 0x"
+                      << want.codes[k];
     }
   }
   return errors;
@@ -114,11 +113,11 @@ TEST_P(BlockRtl, DecodeEveryScaleAndCodeMatchesCore) {
     const uint32_t want = core::mx_decode_element(codes[k], scales[k / kB], element);
     subnormal_products += (want & 0x7F800000u) == 0 && (want & 0x7FFFFFu) != 0;
     if (values[k] != want && ++errors <= 5)
-      ADD_FAILURE() << "scale " << scales[k / kB] << " code 0x" << std::hex << codes[k]
-                    << ": 0x" << values[k] << ", core 0x" << want;
+      ADD_FAILURE() << "scale " << scales[k / kB] << " code 0x" << std::hex << codes[k] << ": 0x" << values[k]
+                    << ", core 0x" << want;
   }
   EXPECT_EQ(errors, 0u);
-  EXPECT_GT(subnormal_products, 0u);  // the scales below 2^-126 shift into FP32's subnormals
+  EXPECT_GT(subnormal_products, 0u);                // the scales below 2^-126 shift into FP32's subnormals
   EXPECT_GE(codes.size(), 256u * codes_per_scale);  // FP4: each code twice per block
 }
 
@@ -137,8 +136,8 @@ std::vector<uint32_t> fixed_scale_blocks(const core::FpFormat& element, uint32_t
   const uint32_t max_mag = element.max_finite_magnitude();
   for (uint32_t k = 0; k <= max_mag; ++k) {
     const double g = core::decode(k, element);
-    const double next = k < max_mag ? core::decode(k + 1, element)
-                                    : std::ldexp(1.0, emax + 1);  // where saturation starts
+    const double next =
+        k < max_mag ? core::decode(k + 1, element) : std::ldexp(1.0, emax + 1);  // where saturation starts
     for (const double p : {g * x, 0.5 * (g + next) * x}) {
       const float f = static_cast<float>(p);
       if (static_cast<double>(f) != p) continue;
@@ -157,8 +156,10 @@ std::vector<uint32_t> fixed_scale_blocks(const core::FpFormat& element, uint32_t
   for (size_t block = 0; next < tests.size(); ++block) {
     const int anchor_lane = static_cast<int>(block % kB);
     for (int i = 0; i < kB; ++i) {
-      if (i == anchor_lane) values.push_back(anchor | ((block & 2) ? 0x80000000u : 0u));
-      else values.push_back(next < tests.size() ? tests[next++] : 0u);
+      if (i == anchor_lane)
+        values.push_back(anchor | ((block & 2) ? 0x80000000u : 0u));
+      else
+        values.push_back(next < tests.size() ? tests[next++] : 0u);
     }
   }
   return values;
@@ -226,9 +227,11 @@ TEST_P(BlockRtl, LiftedSubnormalsAtEverySmallScaleMatchCore) {
       // Every leading-one position, below it a tie, a tie +- 1, all ones or pseudo-random bits.
       const uint32_t lead = n % 23, below = (1u << lead) - 1u, pattern = (n / 23) % 5;
       const uint32_t half = lead > 0 ? 1u << (lead - 1) : 0u;
-      const uint32_t low = pattern == 0 ? half : pattern == 1 ? (half + 1) & below
-                         : pattern == 2 ? (half - 1) & below : pattern == 3 ? below
-                                        : (n * 2654435761u) & below;
+      const uint32_t low = pattern == 0   ? half
+                           : pattern == 1 ? (half + 1) & below
+                           : pattern == 2 ? (half - 1) & below
+                           : pattern == 3 ? below
+                                          : (n * 2654435761u) & below;
       values.push_back((1u << lead) | low | ((n & 1) ? 0x80000000u : 0u));
       ++n;
     }
@@ -240,7 +243,9 @@ TEST_P(BlockRtl, LiftedSubnormalsAtEverySmallScaleMatchCore) {
       if ((values[k] & 0x7F800000u) != 0 || (values[k] & 0x7FFFFFu) == 0) continue;
       const uint32_t magnitude = want.codes[k] & element.magnitude_mask();
       normal_results += (magnitude >> element.man_bits) != 0;
-      if (magnitude != 0) lowest_nonzero_lead = std::min(lowest_nonzero_lead, static_cast<int>(std::bit_width(values[k] & 0x7FFFFFu)) - 1);
+      if (magnitude != 0)
+        lowest_nonzero_lead =
+            std::min(lowest_nonzero_lead, static_cast<int>(std::bit_width(values[k] & 0x7FFFFFu)) - 1);
     }
   }
   EXPECT_GT(normal_results, 100u);  // subnormal inputs that became normal elements
@@ -259,8 +264,10 @@ std::vector<uint32_t> random_blocks(size_t blocks, uint32_t seed) {
     for (int i = 0; i < kB; ++i) {
       const uint32_t r = rng();
       uint32_t mag;
-      if (r % 16 == 0) mag = 0;
-      else if (r % 64 == 1) mag = rng() & 0x7FFFFFu;
+      if (r % 16 == 0)
+        mag = 0;
+      else if (r % 64 == 1)
+        mag = rng() & 0x7FFFFFu;
       else {
         const uint32_t drop = rng() % 41;
         mag = ((top > drop ? top - drop : 0u) << 23) | (rng() & 0x7FFFFFu);
@@ -297,8 +304,7 @@ TEST_P(BlockRtl, RandomBlocksMatchCorePackedAndDecoded) {
     for (int c = 0; c < regs; ++c) model.tick();  // every register now holds block b
     const BlockModel::QuantOutputs out = model.quant_outputs(unit);
     ASSERT_TRUE(out.out_valid);
-    if (std::memcmp(out.packed.data(), &elements[block_bytes * b], block_bytes) != 0 ||
-        out.scale != scales[b])
+    if (std::memcmp(out.packed.data(), &elements[block_bytes * b], block_bytes) != 0 || out.scale != scales[b])
       ++packed_errors;
   }
   in.in_valid = false;
@@ -315,15 +321,14 @@ TEST_P(BlockRtl, RandomBlocksMatchCorePackedAndDecoded) {
   size_t errors = 0;
   for (size_t k = 0; k < values.size(); ++k)
     if (decoded[k] != bits_of(want[k]) && ++errors <= 5)
-      ADD_FAILURE() << "value " << k << ": 0x" << std::hex << decoded[k] << ", core 0x"
-                    << bits_of(want[k]);
+      ADD_FAILURE() << "value " << k << ": 0x" << std::hex << decoded[k] << ", core 0x" << bits_of(want[k]);
   EXPECT_EQ(errors, 0u);
 }
 
 struct EdgeCase {
   std::string name;
   BlockModel::Block values;
-  uint32_t want_scale;  // from the specification
+  uint32_t want_scale;                                    // from the specification
   std::vector<std::pair<int, uint32_t>> want_codes = {};  // (lane, code), from the specification
 };
 
@@ -375,12 +380,13 @@ TEST_P(BlockRtl, ScaleEdgeCasesMatchCoreAndTheSpecification) {
     BlockModel::Block b = filled(0x00000001u);
     b[12] = 0x7F7FFFFFu;  // FLT_MAX
     b[13] = 0xFF7FFFFFu;
-    cases.push_back({"FLT_MAX amax", b, static_cast<uint32_t>(254 - emax),
-                     {{12, max_code}, {13, element.sign_mask() | max_code}}});
+    cases.push_back(
+        {"FLT_MAX amax", b, static_cast<uint32_t>(254 - emax), {{12, max_code}, {13, element.sign_mask() | max_code}}});
   }
   {
     BlockModel::Block b;
-    for (int i = 0; i < kB; ++i) b[i] = ((0x3F000000u + 0x00123457u * static_cast<uint32_t>(i)) & 0x3FFFFFFFu) | (i % 2 ? 0x80000000u : 0u);
+    for (int i = 0; i < kB; ++i)
+      b[i] = ((0x3F000000u + 0x00123457u * static_cast<uint32_t>(i)) & 0x3FFFFFFFu) | (i % 2 ? 0x80000000u : 0u);
     b[20] = 0xC2C80000u;  // -100: the largest magnitude is negative
     cases.push_back({"mixed signs, negative amax", b, static_cast<uint32_t>(127 + 6 - emax)});
   }
@@ -461,8 +467,8 @@ struct RunStats {
 
 // Drives unit `unit`'s quantiser (or dequantiser) for `cycles` cycles with random blocks;
 // p_valid / p_ready: probability that the source offers a block / the sink takes one.
-RunStats drive(BlockModel& model, int unit, bool dequant, uint64_t cycles, double p_valid,
-               double p_ready, uint32_t seed) {
+RunStats drive(BlockModel& model, int unit, bool dequant, uint64_t cycles, double p_valid, double p_ready,
+               uint32_t seed) {
   const core::FpFormat element = BlockModel::units()[unit].format.element;
   std::mt19937 rng(seed);
   std::bernoulli_distribution valid_dist(p_valid), ready_dist(p_ready);
@@ -599,8 +605,10 @@ TEST_P(BlockRtlHandshake, FlushEmptiesTheUnit) {
   BlockModel::Block ones;
   ones.fill(0x3F800000u);
   auto set = [&](bool valid) {
-    if (c.dequant) model.set_dequant_inputs(c.unit, {ones, 127, valid, false});
-    else model.set_quant_inputs(c.unit, {ones, valid, false});
+    if (c.dequant)
+      model.set_dequant_inputs(c.unit, {ones, 127, valid, false});
+    else
+      model.set_quant_inputs(c.unit, {ones, valid, false});
   };
   auto busy = [&] { return c.dequant ? model.dequant_outputs(c.unit).busy : model.quant_outputs(c.unit).busy; };
   auto out_valid = [&] {

@@ -43,8 +43,7 @@ struct RunStats {
 
 // Drives unit `unit` for `cycles` cycles; p_valid / p_ready: probability that the source
 // offers an operation / the sink takes one in a cycle.
-RunStats drive(PipeModel& model, int unit, uint64_t cycles, double p_valid, double p_ready,
-               uint32_t seed) {
+RunStats drive(PipeModel& model, int unit, uint64_t cycles, double p_valid, double p_ready, uint32_t seed) {
   const PipeModel::UnitConfig& cfg = PipeModel::units()[unit];
   std::mt19937 rng(seed);
   std::bernoulli_distribution valid_dist(p_valid), ready_dist(p_ready);

@@ -241,8 +241,7 @@ TEST(FixedRtl, PackUnpackRoundTripsMatchCorePack) {
         std::memcpy(&want_bits, &want_values[w * k + l], 4);
         bad_values += lanes[s * FixedModel::kPackLanes + l] != want_bits;
       }
-      for (size_t l = k; l < FixedModel::kPackLanes; ++l)
-        bad_values += lanes[s * FixedModel::kPackLanes + l] != 0;
+      for (size_t l = k; l < FixedModel::kPackLanes; ++l) bad_values += lanes[s * FixedModel::kPackLanes + l] != 0;
     }
     EXPECT_EQ(bad_words, 0u) << core::format_name(f) << " pack";
     EXPECT_EQ(bad_values, 0u) << core::format_name(f) << " unpack";
@@ -295,8 +294,8 @@ TEST(MultiRtl, FormatOutsideTheTableGivesZero) {
   uint32_t out = 123;
   multi.encode({31, 0, false}, &one, nullptr, &out, 1);
   EXPECT_EQ(out, 0u);
-  multi.encode({static_cast<int>(multi.select_for(core::parse_format("e4m3fn"))->fmt_sel), 0, false},
-               &one, nullptr, &out, 1);
+  multi.encode({static_cast<int>(multi.select_for(core::parse_format("e4m3fn"))->fmt_sel), 0, false}, &one, nullptr,
+               &out, 1);
   EXPECT_EQ(out, core::fp32_to_fpn(one, core::parse_format("e4m3fn")));
 }
 

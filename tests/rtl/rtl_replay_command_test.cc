@@ -46,9 +46,10 @@ fs::path make_dump(const std::string& name) {
     inputs.push_back(vapr::core::detail::bits_from_float(v));
   }
   write_words(dir / "inputs.f32", inputs);
-  nlohmann::json m = {{"schema", "vapr.tensor-dump/1"}, {"device", "test"}, {"inputs", "inputs.f32"},
-                      {"values", inputs.size()}};
-  m["segments"].push_back({{"phase", "ik"}, {"tensor", "out_spheres"}, {"kernel", "fk"}, {"offset", 0}, {"count", 300}});
+  nlohmann::json m = {
+      {"schema", "vapr.tensor-dump/1"}, {"device", "test"}, {"inputs", "inputs.f32"}, {"values", inputs.size()}};
+  m["segments"].push_back(
+      {{"phase", "ik"}, {"tensor", "out_spheres"}, {"kernel", "fk"}, {"offset", 0}, {"count", 300}});
   for (const auto& entry : vapr::core::kCatalog) {
     std::vector<uint32_t> out;
     for (uint32_t x : inputs)

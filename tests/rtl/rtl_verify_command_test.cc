@@ -24,8 +24,7 @@ Result run_vapr(const std::string& args) {
 }
 
 std::filesystem::path temp_path(const std::string& name) {
-  return std::filesystem::temp_directory_path() /
-         ("vapr_rtl_verify_" + std::to_string(::getpid()) + "_" + name);
+  return std::filesystem::temp_directory_path() / ("vapr_rtl_verify_" + std::to_string(::getpid()) + "_" + name);
 }
 
 TEST(RtlVerifyCommand, RejectsBadOptionsWithAClearMessage) {
@@ -58,8 +57,8 @@ uint64_t fst_end_time(const std::filesystem::path& file) {
 TEST(RtlVerifyCommand, WaveWritesAnFstOfTheFirstConversions) {
   const std::filesystem::path wave = temp_path("wave.fst");
   std::filesystem::remove(wave);
-  Result r = run_vapr("rtl-verify --unit multi --format e4m3fn --format e2m1fn --wave " + wave.string() +
-                      " --wave-values 8");
+  Result r =
+      run_vapr("rtl-verify --unit multi --format e4m3fn --format e2m1fn --wave " + wave.string() + " --wave-values 8");
   ASSERT_EQ(r.exit_code, 0) << r.out;
   EXPECT_NE(r.out.find("16 conversions"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("0 encodes differ from vapr::core"), std::string::npos) << r.out;
@@ -83,8 +82,8 @@ TEST(RtlVerifyCommand, ExhaustiveShardRunsAndResumes) {
   const std::filesystem::path state = temp_path("state.json");
   const std::filesystem::path report = temp_path("report");
   std::filesystem::remove(state);
-  const std::string args = "rtl-verify --exhaustive --format e5m2 --shard 4095/4096 --state " +
-                           state.string() + " --report " + report.string();
+  const std::string args = "rtl-verify --exhaustive --format e5m2 --shard 4095/4096 --state " + state.string() +
+                           " --report " + report.string();
   Result r = run_vapr(args);
   ASSERT_EQ(r.exit_code, 0) << r.out;
   std::ifstream in(report.string() + ".json");

@@ -31,3 +31,10 @@ if(Python3_Interpreter_FOUND)
     set_tests_properties(json_schemas PROPERTIES TIMEOUT 300)
   endif()
 endif()
+
+# Every tracked C++/CUDA file follows .clang-format (one suite is enough: the check reads sources).
+find_program(VAPR_CLANG_FORMAT NAMES clang-format clang-format-14)
+if(VAPR_CLANG_FORMAT AND NOT VAPR_SANITIZE)
+  add_test(NAME clang_format
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/clang_format_test.sh ${VAPR_CLANG_FORMAT} ${PROJECT_SOURCE_DIR})
+endif()

@@ -64,8 +64,7 @@ TEST(SynthParse, StaPath) {
 }
 
 TEST(SynthParse, SplitConcatAssigns) {
-  const char* netlist =
-      "module m(a, b, c);\n  assign { a, b, c } = { x_1_, 2'b01 };\n  assign d = e;\nendmodule\n";
+  const char* netlist = "module m(a, b, c);\n  assign { a, b, c } = { x_1_, 2'b01 };\n  assign d = e;\nendmodule\n";
   EXPECT_EQ(split_concat_assigns(netlist, "n.v"),
             "module m(a, b, c);\n  assign a = x_1_;\n  assign b = 1'b0;\n  assign c = 1'b1;\n"
             "  assign d = e;\nendmodule\n");
@@ -98,9 +97,9 @@ TEST(SynthUnit, NamesAndParameters) {
   const SynthJob job = make_unit_job(spec, lib, 2000, default_rtl_dir());
   EXPECT_EQ(job.top, "vapr_encode");
   EXPECT_EQ(job.label, "osu018-encode-bf16-2000ps");
-  const std::vector<std::pair<std::string, std::string>> want = {
-      {"ExpBits", "8"}, {"ManBits", "7"}, {"Specials", "0"}, {"Saturate", "0"}, {"Rounding", "0"},
-      {"FlushSubnormals", "0"}};
+  const std::vector<std::pair<std::string, std::string>> want = {{"ExpBits", "8"},  {"ManBits", "7"},
+                                                                 {"Specials", "0"}, {"Saturate", "0"},
+                                                                 {"Rounding", "0"}, {"FlushSubnormals", "0"}};
   EXPECT_EQ(job.parameters, want);
   spec.format = core::parse_format("E4M0");
   try {
@@ -219,9 +218,9 @@ TEST(SynthPower, BlockUnitsTakeABlockOfValuesACycle) {
   const std::vector<uint32_t> words = {1, 2, 1, 2, 0, 2, 7};  // the last word fills no cycle
   const std::vector<BitActivity> a = lane_activity(words, 2, 4);
   ASSERT_EQ(a.size(), 8u);
-  EXPECT_DOUBLE_EQ(a[0].activity, 0.5);   // lane 0, bit 0
+  EXPECT_DOUBLE_EQ(a[0].activity, 0.5);  // lane 0, bit 0
   EXPECT_DOUBLE_EQ(a[0].duty, 2.0 / 3);
-  EXPECT_DOUBLE_EQ(a[5].activity, 0.0);   // lane 1, bit 1: always 1
+  EXPECT_DOUBLE_EQ(a[5].activity, 0.0);  // lane 1, bit 1: always 1
   EXPECT_DOUBLE_EQ(a[5].duty, 1.0);
   EXPECT_THROW(lane_activity({1, 2, 3}, 2, 4), ConfigError);  // one cycle only
 
@@ -344,8 +343,9 @@ TEST_F(SynthOsu, RetimedPipeMovesItsRegistersAndStaysTheRtl) {
   const SynthJob job = make_unit_job(spec, lib_, 3000, default_rtl_dir());
   EXPECT_EQ(job.label, "osu018-pipe-e4m3fn-enc-rt-p2-3000ps");
   EXPECT_EQ(job.retime_enable, std::optional<std::string>("in_ready_o"));
-  EXPECT_NE(std::find(job.parameters.begin(), job.parameters.end(), std::pair<std::string, std::string>("PipeConfig", "3")),
-            job.parameters.end());
+  EXPECT_NE(
+      std::find(job.parameters.begin(), job.parameters.end(), std::pair<std::string, std::string>("PipeConfig", "3")),
+      job.parameters.end());
   const SynthResult r = run_synthesis(job, flow_);
   EXPECT_TRUE(r.retime_mode == 5 || r.retime_mode == 4) << r.retime_mode;
   // As written, two registers of operand, random word and tag (65 bits each) plus two valid
@@ -401,7 +401,8 @@ TEST_F(SynthOsu, PowerFollowsTheMeasuredActivity) {
   const PowerResult none = measure_power(run, job, "fp32_i", idle, 0.3, flow_);
   EXPECT_DOUBLE_EQ(none.dynamic_w(), 0.0);
   EXPECT_GT(none.leakage_w, 0.0);
-  const std::vector<uint32_t> tensors = read_stimulus(fs::path(VAPR_SOURCE_DIR) / "synth" / "stimulus" / "box_panda_default_fp32.f32");
+  const std::vector<uint32_t> tensors =
+      read_stimulus(fs::path(VAPR_SOURCE_DIR) / "synth" / "stimulus" / "box_panda_default_fp32.f32");
   ASSERT_EQ(tensors.size(), 8192u);
   const PowerResult real = measure_power(run, job, "fp32_i", bit_activity(tensors, 32), 0.3, flow_);
   const PowerResult random = measure_power(run, job, "fp32_i", bit_activity(random_stimulus(4096), 32), 0.3, flow_);

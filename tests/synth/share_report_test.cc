@@ -117,21 +117,22 @@ TEST(SynthShare, ReadersNameTheFileAndTheField) {
   }
   EXPECT_THROW(read_power_points(write("schema.json", R"({"schema":"vapr.area/1","points":[]})")), ConfigError);
   EXPECT_THROW(read_power_points(write("trunc.json", R"({"schema":"vapr.po)")), ConfigError);
-  EXPECT_THROW(read_power_points(write("neg.json", R"({"schema":"vapr.power/1","points":[)" +
-                                                       std::string(good_point).replace(good_point.find("27"), 2, "-1") + "]}")),
-               ConfigError);
-  EXPECT_EQ(read_configurable_area(write("area.json", R"({"configurable_vs_fixed":{"configurable_um2":165.6}})")), 165.6);
+  EXPECT_THROW(
+      read_power_points(write("neg.json", R"({"schema":"vapr.power/1","points":[)" +
+                                              std::string(good_point).replace(good_point.find("27"), 2, "-1") + "]}")),
+      ConfigError);
+  EXPECT_EQ(read_configurable_area(write("area.json", R"({"configurable_vs_fixed":{"configurable_um2":165.6}})")),
+            165.6);
   EXPECT_FALSE(read_configurable_area(write("noarea.json", "{}")).has_value());
 
   // Depth rows: only pipe rows that met their period become netlists.
-  const auto netlists = read_pipelined_netlists(write(
-      "depth.json",
-      R"({"pipeline_depth":[)"
-      R"({"library":"asap7","unit":"pipe","format":"E4M3 FPn->FP32","measured_registers":1,)"
-      R"("netlist":{"pipe_regs":1,"area_um2":12.5,"sta_min_period_ps":480}},)"
-      R"({"library":"asap7","unit":"pipe","format":"e5m2 FP32->FPn","measured_registers":null,)"
-      R"("netlist":{"pipe_regs":6,"area_um2":99,"sta_min_period_ps":900}},)"
-      R"({"library":"asap7","unit":"multi","format":"all","registers":1}]})"));
+  const auto netlists = read_pipelined_netlists(
+      write("depth.json", R"({"pipeline_depth":[)"
+                          R"({"library":"asap7","unit":"pipe","format":"E4M3 FPn->FP32","measured_registers":1,)"
+                          R"("netlist":{"pipe_regs":1,"area_um2":12.5,"sta_min_period_ps":480}},)"
+                          R"({"library":"asap7","unit":"pipe","format":"e5m2 FP32->FPn","measured_registers":null,)"
+                          R"("netlist":{"pipe_regs":6,"area_um2":99,"sta_min_period_ps":900}},)"
+                          R"({"library":"asap7","unit":"multi","format":"all","registers":1}]})"));
   ASSERT_EQ(netlists.size(), 1u);
   EXPECT_EQ(netlists[0].format, "e4m3fn");
   EXPECT_TRUE(netlists[0].decode);
@@ -139,11 +140,13 @@ TEST(SynthShare, ReadersNameTheFileAndTheField) {
   EXPECT_DOUBLE_EQ(netlists[0].area_um2, 12.5);
   EXPECT_DOUBLE_EQ(netlists[0].min_period_ps, 480);
   try {
-    read_pipelined_netlists(write("depth_bad.json", R"({"pipeline_depth":[{"library":"asap7","unit":"pipe",)"
-                                                    R"("format":"E4M3 sideways","measured_registers":1,"netlist":{}}]})"));
+    read_pipelined_netlists(write("depth_bad.json",
+                                  R"({"pipeline_depth":[{"library":"asap7","unit":"pipe",)"
+                                  R"("format":"E4M3 sideways","measured_registers":1,"netlist":{}}]})"));
     ADD_FAILURE();
   } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("depth_bad.json: /pipeline_depth/0/format: 'E4M3 sideways'"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("depth_bad.json: /pipeline_depth/0/format: 'E4M3 sideways'"),
+              std::string::npos)
         << e.what();
   }
   fs::remove_all(dir);

@@ -71,17 +71,16 @@ TEST(FormatSuiteCoverage, ReferencesExistWhereTheDesignNamesThem) {
   EXPECT_TRUE(have_compiler_float16());  // GCC on x86-64 always has it: don't lose it silently
 #endif
   if (!have_cuda_host_references()) return;
-  for (const char* name : {"e4m3fn", "e4m3fn:nosat", "e5m2", "e5m2:nosat", "e2m3fn", "e2m3fn:rtz",
-                           "e3m2fn", "e3m2fn:rtz", "e2m1fn", "e2m1fn:rtz", "bf16"})
+  for (const char* name : {"e4m3fn", "e4m3fn:nosat", "e5m2", "e5m2:nosat", "e2m3fn", "e2m3fn:rtz", "e3m2fn",
+                           "e3m2fn:rtz", "e2m1fn", "e2m1fn:rtz", "bf16"})
     EXPECT_EQ(external_references(core::parse_format(name)).size(), 1u) << name;
 }
 
 TEST(FormatSuiteCoverage, BoundarySetCoversSpecialInputs) {
   const std::vector<uint32_t>& in = inputs();
   auto has = [&](uint32_t bits) { return std::find(in.begin(), in.end(), bits) != in.end(); };
-  for (uint32_t bits : {0x00000000u, 0x80000000u, 0x7F800000u, 0xFF800000u, 0x7FC00000u,
-                        0x7F800001u, 0x00000001u, 0x807FFFFFu, 0x7F7FFFFFu, 0x43E80000u /*464*/,
-                        0x477FF000u /*65520*/})
+  for (uint32_t bits : {0x00000000u, 0x80000000u, 0x7F800000u, 0xFF800000u, 0x7FC00000u, 0x7F800001u, 0x00000001u,
+                        0x807FFFFFu, 0x7F7FFFFFu, 0x43E80000u /*464*/, 0x477FF000u /*65520*/})
     EXPECT_TRUE(has(bits)) << std::hex << bits;
 }
 

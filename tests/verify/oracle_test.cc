@@ -16,8 +16,8 @@ std::vector<core::FpFormat> oracle_formats() {
   std::vector<core::FpFormat> out;
   for (const auto& n : core::kCatalog)
     if (n.format.width() <= 10) out.push_back(n.format);
-  for (const char* name : {"e4m3fn:nosat", "e5m2:nosat", "e2m1fn:rtz", "E3M4:rtz", "e4m3fn:ftz",
-                           "E3M3:ieee:nosat", "E2M2:nanonly:nosat", "E1M0", "E1M2:nanonly"})
+  for (const char* name : {"e4m3fn:nosat", "e5m2:nosat", "e2m1fn:rtz", "E3M4:rtz", "e4m3fn:ftz", "E3M3:ieee:nosat",
+                           "E2M2:nanonly:nosat", "E1M0", "E1M2:nanonly"})
     out.push_back(core::parse_format(name));
   return out;
 }

@@ -51,9 +51,7 @@ struct Tally {
   }
 };
 
-std::string reference_name(const Reference* reference) {
-  return reference ? reference->name : "oracle";
-}
+std::string reference_name(const Reference* reference) { return reference ? reference->name : "oracle"; }
 
 }  // namespace
 
@@ -72,9 +70,14 @@ std::vector<uint32_t> boundary_inputs(uint64_t seed) {
       mantissas = {0, 1, 2, 0x7FFFFF, 0x7FFFFE, 0x400000, 0x3FFFFF, 0x400001, 0x200000};
       for (int d = 1; d <= 23; ++d) {  // d = number of discarded mantissa bits
         const uint32_t prefix_mask = (1u << (23 - d)) - 1;
-        const uint32_t prefixes[] = {prefix_mask, prefix_mask - 1, 0, 1,
-                                     static_cast<uint32_t>(rng()), static_cast<uint32_t>(rng()),
-                                     static_cast<uint32_t>(rng()), static_cast<uint32_t>(rng())};
+        const uint32_t prefixes[] = {prefix_mask,
+                                     prefix_mask - 1,
+                                     0,
+                                     1,
+                                     static_cast<uint32_t>(rng()),
+                                     static_cast<uint32_t>(rng()),
+                                     static_cast<uint32_t>(rng()),
+                                     static_cast<uint32_t>(rng())};
         for (uint32_t prefix : prefixes) {
           const uint32_t base = (prefix & prefix_mask) << d;
           const uint32_t half = 1u << (d - 1);
@@ -100,8 +103,8 @@ bool same_result(uint32_t a, uint32_t b, const core::FpFormat& format) {
   return is_nan(a) && is_nan(b);
 }
 
-CheckResult check_encode(const core::FpFormat& format, const Reference* reference,
-                         const std::vector<uint32_t>& inputs, const EncoderFactory& encoder) {
+CheckResult check_encode(const core::FpFormat& format, const Reference* reference, const std::vector<uint32_t>& inputs,
+                         const EncoderFactory& encoder) {
   const auto start = std::chrono::steady_clock::now();
   std::optional<FormatOracle> oracle;
   if (!reference) oracle.emplace(format);
@@ -112,8 +115,8 @@ CheckResult check_encode(const core::FpFormat& format, const Reference* referenc
     const uint32_t expected = reference ? reference->encode(inputs[i]) : oracle->encode(inputs[i]);
     if (!same_result(got[i], expected, format)) tally.add(inputs[i], got[i], expected);
   }
-  return {core::format_name(format), reference_name(reference), "encode", inputs.size(),
-          tally.mismatches, seconds_since(start), tally.examples};
+  return {core::format_name(format), reference_name(reference), "encode",      inputs.size(),
+          tally.mismatches,          seconds_since(start),      tally.examples};
 }
 
 CheckResult check_encode_exhaustive(const core::FpFormat& format, const Reference* reference,
@@ -153,8 +156,8 @@ CheckResult check_encode_exhaustive(const core::FpFormat& format, const Referenc
   if (progress) progress(done.load());
   std::sort(total.examples.begin(), total.examples.end(),
             [](const Mismatch& a, const Mismatch& b) { return a.input < b.input; });
-  return {core::format_name(format), reference_name(reference), "encode", uint64_t{1} << 32,
-          total.mismatches, seconds_since(start), total.examples};
+  return {core::format_name(format), reference_name(reference), "encode",      uint64_t{1} << 32,
+          total.mismatches,          seconds_since(start),      total.examples};
 }
 
 CheckResult check_decode(const core::FpFormat& format, const Reference* reference) {
@@ -179,15 +182,15 @@ CheckResult check_decode(const core::FpFormat& format, const Reference* referenc
       const float expected_f = static_cast<float>(expected);
       std::memcpy(&expected_bits, &expected_f, 4);
       // Exact means: same value, same sign of zero, NaN for NaN; and the double is an FP32 value.
-      ok = std::isnan(expected) ? std::isnan(got_value)
-                                : (static_cast<double>(got_value) == expected &&
-                                   std::signbit(got_value) == std::signbit(expected) &&
-                                   static_cast<double>(expected_f) == expected);
+      ok = std::isnan(expected)
+               ? std::isnan(got_value)
+               : (static_cast<double>(got_value) == expected && std::signbit(got_value) == std::signbit(expected) &&
+                  static_cast<double>(expected_f) == expected);
     }
     if (!ok) tally.add(code, got, expected_bits);
   }
-  return {core::format_name(format), reference_name(reference), "decode", codes,
-          tally.mismatches, seconds_since(start), tally.examples};
+  return {core::format_name(format), reference_name(reference), "decode",      codes,
+          tally.mismatches,          seconds_since(start),      tally.examples};
 }
 
 std::vector<VerifiedFormat> formats_to_verify() {

@@ -40,9 +40,7 @@ FormatOracle::FormatOracle(const core::FpFormat& format) : format_(format) {
   codes_.push_back(codes_[n - 1] + 1);
 }
 
-bool FormatOracle::is_nan_code(uint32_t code) const {
-  return std::isnan(decode(code));
-}
+bool FormatOracle::is_nan_code(uint32_t code) const { return std::isnan(decode(code)); }
 
 double FormatOracle::decode(uint32_t code) const {
   const int e_bits = format_.exp_bits;
@@ -59,8 +57,10 @@ double FormatOracle::decode(uint32_t code) const {
     value = std::numeric_limits<double>::quiet_NaN();
   } else {
     const int bias = (1 << (e_bits - 1)) - 1;
-    if (e == 0) value = std::ldexp(static_cast<double>(m), 1 - bias - m_bits);
-    else value = std::ldexp(static_cast<double>((1u << m_bits) + m), static_cast<int>(e) - bias - m_bits);
+    if (e == 0)
+      value = std::ldexp(static_cast<double>(m), 1 - bias - m_bits);
+    else
+      value = std::ldexp(static_cast<double>((1u << m_bits) + m), static_cast<int>(e) - bias - m_bits);
   }
   return negative ? -value : value;
 }
@@ -73,7 +73,7 @@ uint32_t FormatOracle::overflow_code() const {
   if (!to_special) return max_code;
   const uint32_t e_all_ones = (1u << format_.exp_bits) - 1;
   if (format_.specials == core::Specials::kIeee) return e_all_ones << format_.man_bits;  // Inf
-  return (1u << (format_.exp_bits + format_.man_bits)) - 1;                             // NaN
+  return (1u << (format_.exp_bits + format_.man_bits)) - 1;                              // NaN
 }
 
 uint32_t FormatOracle::finish(uint32_t magnitude_code, bool negative) const {
@@ -88,9 +88,12 @@ uint32_t FormatOracle::choose(size_t below, double x) const {
   if (x == values_[below] || format_.rounding == core::Rounding::kTowardZero) return codes_[below];
   const double mid = values_[below] + (values_[below + 1] - values_[below]) / 2;
   size_t pick;
-  if (x < mid) pick = below;
-  else if (x > mid) pick = below + 1;
-  else pick = (codes_[below] % 2 == 0) ? below : below + 1;
+  if (x < mid)
+    pick = below;
+  else if (x > mid)
+    pick = below + 1;
+  else
+    pick = (codes_[below] % 2 == 0) ? below : below + 1;
   return pick == last ? overflow_code() : codes_[pick];
 }
 
@@ -99,14 +102,16 @@ uint32_t FormatOracle::encode_nonfinite(uint32_t bits) const {
   const uint32_t sign = negative ? 1u << (format_.exp_bits + format_.man_bits) : 0u;
   const uint32_t max_code = codes_[codes_.size() - 2];
   const uint32_t e_all_ones = (1u << format_.exp_bits) - 1;
-  if ((bits & 0x7FFFFFu) != 0) {  // NaN
+  if ((bits & 0x7FFFFFu) != 0) {                                       // NaN
     if (format_.specials == core::Specials::kFinite) return max_code;  // +max
-    if (format_.specials == core::Specials::kIeee) return sign | (e_all_ones << format_.man_bits) | (1u << (format_.man_bits - 1));
+    if (format_.specials == core::Specials::kIeee)
+      return sign | (e_all_ones << format_.man_bits) | (1u << (format_.man_bits - 1));
     return sign | ((1u << (format_.exp_bits + format_.man_bits)) - 1);
   }
   const bool keep_inf = format_.overflow == core::Overflow::kInfOrNan;
   if (keep_inf && format_.specials == core::Specials::kIeee) return sign | (e_all_ones << format_.man_bits);
-  if (keep_inf && format_.specials == core::Specials::kNanOnly) return sign | ((1u << (format_.exp_bits + format_.man_bits)) - 1);
+  if (keep_inf && format_.specials == core::Specials::kNanOnly)
+    return sign | ((1u << (format_.exp_bits + format_.man_bits)) - 1);
   return sign | max_code;
 }
 
@@ -115,7 +120,7 @@ uint32_t FormatOracle::encode(uint32_t bits) const {
   if (((bits >> 23) & 0xFF) == 0xFF) return encode_nonfinite(bits);
   const double x = std::fabs(fp32_value(bits));
   const size_t below = static_cast<size_t>(std::upper_bound(values_.begin(), values_.end(), x) - values_.begin()) - 1;
-  return finish(choose(below, x) , bits >> 31);
+  return finish(choose(below, x), bits >> 31);
 }
 
 uint32_t FormatOracle::encode_monotone(uint32_t bits, size_t& cursor) const {

@@ -70,17 +70,13 @@ uint32_t cuda_fp4_encode(uint32_t bits) {
 uint32_t cuda_fp4_decode(uint32_t code) {
   return half_raw_to_fp32(__nv_cvt_fp4_to_halfraw(static_cast<__nv_fp4_storage_t>(code), __NV_E2M1));
 }
-uint32_t cuda_half_encode(uint32_t bits) {
-  return __half_raw(__float2half_rn(as_float(bits))).x;
-}
+uint32_t cuda_half_encode(uint32_t bits) { return __half_raw(__float2half_rn(as_float(bits))).x; }
 uint32_t cuda_half_decode(uint32_t code) {
   __half_raw raw;
   raw.x = static_cast<unsigned short>(code);
   return half_raw_to_fp32(raw);
 }
-uint32_t cuda_bf16_encode(uint32_t bits) {
-  return __nv_bfloat16_raw(__float2bfloat16_rn(as_float(bits))).x;
-}
+uint32_t cuda_bf16_encode(uint32_t bits) { return __nv_bfloat16_raw(__float2bfloat16_rn(as_float(bits))).x; }
 uint32_t cuda_bf16_decode(uint32_t code) {
   __nv_bfloat16_raw raw;
   raw.x = static_cast<unsigned short>(code);
@@ -113,23 +109,32 @@ std::vector<Reference> external_references(const core::FpFormat& f) {
 #endif
 #if VAPR_HAVE_CUDA_HEADERS
   if (same_format(f, core::kE4M3Fn))
-    refs.push_back({"cuda:__nv_cvt_float_to_fp8(SATFINITE,E4M3)", cuda_fp8_encode<__NV_SATFINITE, __NV_E4M3>, cuda_fp8_decode<__NV_E4M3>});
+    refs.push_back({"cuda:__nv_cvt_float_to_fp8(SATFINITE,E4M3)", cuda_fp8_encode<__NV_SATFINITE, __NV_E4M3>,
+                    cuda_fp8_decode<__NV_E4M3>});
   if (same_format(f, with(core::kE4M3Fn, Overflow::kInfOrNan)))
-    refs.push_back({"cuda:__nv_cvt_float_to_fp8(NOSAT,E4M3)", cuda_fp8_encode<__NV_NOSAT, __NV_E4M3>, cuda_fp8_decode<__NV_E4M3>});
+    refs.push_back(
+        {"cuda:__nv_cvt_float_to_fp8(NOSAT,E4M3)", cuda_fp8_encode<__NV_NOSAT, __NV_E4M3>, cuda_fp8_decode<__NV_E4M3>});
   if (same_format(f, core::kE5M2))
-    refs.push_back({"cuda:__nv_cvt_float_to_fp8(SATFINITE,E5M2)", cuda_fp8_encode<__NV_SATFINITE, __NV_E5M2>, cuda_fp8_decode<__NV_E5M2>});
+    refs.push_back({"cuda:__nv_cvt_float_to_fp8(SATFINITE,E5M2)", cuda_fp8_encode<__NV_SATFINITE, __NV_E5M2>,
+                    cuda_fp8_decode<__NV_E5M2>});
   if (same_format(f, with(core::kE5M2, Overflow::kInfOrNan)))
-    refs.push_back({"cuda:__nv_cvt_float_to_fp8(NOSAT,E5M2)", cuda_fp8_encode<__NV_NOSAT, __NV_E5M2>, cuda_fp8_decode<__NV_E5M2>});
+    refs.push_back(
+        {"cuda:__nv_cvt_float_to_fp8(NOSAT,E5M2)", cuda_fp8_encode<__NV_NOSAT, __NV_E5M2>, cuda_fp8_decode<__NV_E5M2>});
   if (same_format(f, core::kE2M3Fn))
-    refs.push_back({"cuda:__nv_cvt_float_to_fp6(E2M3,cudaRoundNearest)", cuda_fp6_encode<__NV_E2M3, cudaRoundNearest>, cuda_fp6_decode<__NV_E2M3>});
+    refs.push_back({"cuda:__nv_cvt_float_to_fp6(E2M3,cudaRoundNearest)", cuda_fp6_encode<__NV_E2M3, cudaRoundNearest>,
+                    cuda_fp6_decode<__NV_E2M3>});
   if (same_format(f, with(core::kE2M3Fn, Rounding::kTowardZero)))
-    refs.push_back({"cuda:__nv_cvt_float_to_fp6(E2M3,cudaRoundZero)", cuda_fp6_encode<__NV_E2M3, cudaRoundZero>, cuda_fp6_decode<__NV_E2M3>});
+    refs.push_back({"cuda:__nv_cvt_float_to_fp6(E2M3,cudaRoundZero)", cuda_fp6_encode<__NV_E2M3, cudaRoundZero>,
+                    cuda_fp6_decode<__NV_E2M3>});
   if (same_format(f, core::kE3M2Fn))
-    refs.push_back({"cuda:__nv_cvt_float_to_fp6(E3M2,cudaRoundNearest)", cuda_fp6_encode<__NV_E3M2, cudaRoundNearest>, cuda_fp6_decode<__NV_E3M2>});
+    refs.push_back({"cuda:__nv_cvt_float_to_fp6(E3M2,cudaRoundNearest)", cuda_fp6_encode<__NV_E3M2, cudaRoundNearest>,
+                    cuda_fp6_decode<__NV_E3M2>});
   if (same_format(f, with(core::kE3M2Fn, Rounding::kTowardZero)))
-    refs.push_back({"cuda:__nv_cvt_float_to_fp6(E3M2,cudaRoundZero)", cuda_fp6_encode<__NV_E3M2, cudaRoundZero>, cuda_fp6_decode<__NV_E3M2>});
+    refs.push_back({"cuda:__nv_cvt_float_to_fp6(E3M2,cudaRoundZero)", cuda_fp6_encode<__NV_E3M2, cudaRoundZero>,
+                    cuda_fp6_decode<__NV_E3M2>});
   if (same_format(f, core::kE2M1Fn))
-    refs.push_back({"cuda:__nv_cvt_float_to_fp4(E2M1,cudaRoundNearest)", cuda_fp4_encode<cudaRoundNearest>, cuda_fp4_decode});
+    refs.push_back(
+        {"cuda:__nv_cvt_float_to_fp4(E2M1,cudaRoundNearest)", cuda_fp4_encode<cudaRoundNearest>, cuda_fp4_decode});
   if (same_format(f, with(core::kE2M1Fn, Rounding::kTowardZero)))
     refs.push_back({"cuda:__nv_cvt_float_to_fp4(E2M1,cudaRoundZero)", cuda_fp4_encode<cudaRoundZero>, cuda_fp4_decode});
   if (same_format(f, core::kFp16)) refs.push_back({"cuda:__float2half_rn", cuda_half_encode, cuda_half_decode});

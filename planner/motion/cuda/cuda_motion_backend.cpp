@@ -80,14 +80,14 @@ class CudaMotionBackend final : public planner::cuda::StreamMemory<MotionBackend
     KernelScope t(profiler_, core::kernel_name(core::Kernel::kPoseCost), KernelCall::cost(ctx));
     t.launched(planner::cuda::pose_cost(ctx, poses, p, cost, grad, stream_));
   }
-  void limit_cost(const KernelContext& ctx, const float* q, const LimitParams& p, float* cost,
-                  float* grad_q) override {
+  void limit_cost(const KernelContext& ctx, const float* q, const LimitParams& p, float* cost, float* grad_q) override {
     KernelScope t(profiler_, core::kernel_name(core::Kernel::kLimitCost), KernelCall::cost(ctx));
     t.launched(planner::cuda::limit_cost(ctx, q, p, cost, grad_q, stream_));
   }
   void backward_kinematics(const KernelContext& ctx, const Transform* poses, const float* pose_grad, float* grad_q,
                            bool accumulate) override {
-    KernelScope t(profiler_, core::kernel_name(core::Kernel::kBackwardKinematics), KernelCall::cost(ctx, core::Tensor::kClosestPt, pose_grad != nullptr, accumulate));
+    KernelScope t(profiler_, core::kernel_name(core::Kernel::kBackwardKinematics),
+                  KernelCall::cost(ctx, core::Tensor::kClosestPt, pose_grad != nullptr, accumulate));
     t.launched(planner::cuda::backward_kinematics(ctx, poses, pose_grad, grad_q, accumulate, stream_));
   }
 

@@ -39,16 +39,15 @@ __global__ void candidates_kernel(LbfgsView v, LineSearch ls, float* __restrict_
   }
 }
 
-__global__ void __launch_bounds__(kBlock) smoothness_kernel(SmoothnessParams sp, int candidates,
-                                                            const float* __restrict__ q, float* grad, float* cost) {
+__global__ void __launch_bounds__(kBlock)
+    smoothness_kernel(SmoothnessParams sp, int candidates, const float* __restrict__ q, float* grad, float* cost) {
   const int c = blockIdx.x * kWarpsPerBlock + threadIdx.x / kLanes;
   if (c >= candidates) return;
   const size_t n = static_cast<size_t>(sp.horizon) * sp.dof;
   smoothness_body(sp, q + c * n, grad + c * n, cost + c, threadIdx.x % kLanes, kLanes, WarpReduce{});
 }
 
-__global__ void __launch_bounds__(kBlock) reduce_kernel(LbfgsView v, LineSearch ls, CandidateView cv,
-                                                        ReduceInputs in) {
+__global__ void __launch_bounds__(kBlock) reduce_kernel(LbfgsView v, LineSearch ls, CandidateView cv, ReduceInputs in) {
   const int c = blockIdx.x * kWarpsPerBlock + threadIdx.x / kLanes;
   if (c >= v.seeds * ls.count) return;
   candidate_reduce_body(v, ls, cv, in.cost[0], in.cost[1], in.cost[2], in.extra, in.items_per_candidate, c,
@@ -80,7 +79,8 @@ LaunchShape lbfgs_candidates(const LbfgsView& v, const LineSearch& ls, float* q,
   return shape;
 }
 
-LaunchShape smoothness(const SmoothnessParams& sp, int candidates, const float* q, float* grad, float* cost, Stream stream) {
+LaunchShape smoothness(const SmoothnessParams& sp, int candidates, const float* q, float* grad, float* cost,
+                       Stream stream) {
   if (candidates == 0) return {};
   const LaunchShape shape = warp_shape(candidates);
   smoothness_kernel<<<shape.grid, shape.block, 0, stream>>>(sp, candidates, q, grad, cost);
@@ -89,7 +89,7 @@ LaunchShape smoothness(const SmoothnessParams& sp, int candidates, const float* 
 }
 
 LaunchShape candidate_reduce(const LbfgsView& v, const LineSearch& ls, const CandidateView& cv, const ReduceInputs& in,
-                      Stream stream) {
+                             Stream stream) {
   if (v.seeds == 0) return {};
   const LaunchShape shape = warp_shape(v.seeds * ls.count);
   reduce_kernel<<<shape.grid, shape.block, 0, stream>>>(v, ls, cv, in);
@@ -98,7 +98,7 @@ LaunchShape candidate_reduce(const LbfgsView& v, const LineSearch& ls, const Can
 }
 
 LaunchShape line_search_select(const LbfgsView& v, const LineSearch& ls, const CandidateView& cv, bool first,
-                        Stream stream) {
+                               Stream stream) {
   if (v.seeds == 0) return {};
   const LaunchShape shape = warp_shape(v.seeds);
   select_kernel<<<shape.grid, shape.block, 0, stream>>>(v, ls, cv, first);

@@ -35,37 +35,37 @@ enum class ReduceOp { kSum, kMax };
 
 /// The optimiser state of B seeds in the backend's memory (row-major, seed first).
 struct LbfgsView {
-  int seeds = 0;    ///< B
-  int n = 0;        ///< variables per seed
-  int history = 0;  ///< m (1..kMaxHistory)
-  float* x = nullptr;    ///< [B, n] current point
-  float* g = nullptr;    ///< [B, n] gradient at x (masked)
-  float* f = nullptr;    ///< [B] cost at x
-  float* d = nullptr;    ///< [B, n] search direction
-  float* gd = nullptr;   ///< [B] g . d
-  float* s = nullptr;    ///< [B, m, n] x differences
-  float* y = nullptr;    ///< [B, m, n] gradient differences
-  float* rho = nullptr;  ///< [B, m] 1 / (s . y)
-  int* count = nullptr;  ///< [B] pairs held (0..m)
-  int* head = nullptr;   ///< [B] slot the next pair goes to
+  int seeds = 0;                ///< B
+  int n = 0;                    ///< variables per seed
+  int history = 0;              ///< m (1..kMaxHistory)
+  float* x = nullptr;           ///< [B, n] current point
+  float* g = nullptr;           ///< [B, n] gradient at x (masked)
+  float* f = nullptr;           ///< [B] cost at x
+  float* d = nullptr;           ///< [B, n] search direction
+  float* gd = nullptr;          ///< [B] g . d
+  float* s = nullptr;           ///< [B, m, n] x differences
+  float* y = nullptr;           ///< [B, m, n] gradient differences
+  float* rho = nullptr;         ///< [B, m] 1 / (s . y)
+  int* count = nullptr;         ///< [B] pairs held (0..m)
+  int* head = nullptr;          ///< [B] slot the next pair goes to
   const float* mask = nullptr;  ///< [n] 1 for free variables, 0 for fixed; nullptr: all free
 };
 
 /// The line search's step scales and conditions.
 struct LineSearch {
-  int count = 4;                                  ///< L
+  int count = 4;  ///< L
   float alpha[kMaxLineSearch] = {1.f, 0.5f, 0.2f, 0.05f};
-  float c1 = 1e-4f;                               ///< Armijo
-  float c2 = 0.9f;                                ///< curvature (strong Wolfe)
-  float max_step = 0.1f;                          ///< clamp of max_i |d_i|
+  float c1 = 1e-4f;       ///< Armijo
+  float c2 = 0.9f;        ///< curvature (strong Wolfe)
+  float max_step = 0.1f;  ///< clamp of max_i |d_i|
 };
 
 /// Candidate costs and slopes, L per seed, in the backend's memory.
 struct CandidateView {
-  const float* q = nullptr;       ///< [B*L, n] candidate points (the evaluation batch)
-  const float* grad = nullptr;    ///< [B*L, n] gradients at the candidates (unmasked)
-  float* cost = nullptr;          ///< [B*L] total cost
-  float* slope = nullptr;         ///< [B*L] grad . d (masked)
+  const float* q = nullptr;     ///< [B*L, n] candidate points (the evaluation batch)
+  const float* grad = nullptr;  ///< [B*L, n] gradients at the candidates (unmasked)
+  float* cost = nullptr;        ///< [B*L] total cost
+  float* slope = nullptr;       ///< [B*L] grad . d (masked)
 };
 
 VAPR_HD VAPR_FORCEINLINE float mask_of(const LbfgsView& v, int i) { return v.mask == nullptr ? 1.f : v.mask[i]; }
@@ -146,9 +146,8 @@ VAPR_HD VAPR_FORCEINLINE float candidate_value(const LbfgsView& v, const LineSea
 /// to three arrays, nullptr for none) plus extra[c] (nullptr for none).
 template <class Reduce>
 VAPR_HD void candidate_reduce_body(const LbfgsView& v, const LineSearch& ls, const CandidateView& cv,
-                                   const float* cost_a, const float* cost_b, const float* cost_c,
-                                   const float* extra, int items_per_candidate, int c, int lane, int lanes,
-                                   Reduce&& reduce) {
+                                   const float* cost_a, const float* cost_b, const float* cost_c, const float* extra,
+                                   int items_per_candidate, int c, int lane, int lanes, Reduce&& reduce) {
   const int b = c / ls.count;
   const size_t base = static_cast<size_t>(c) * items_per_candidate;
   float part = 0.f;

@@ -28,8 +28,7 @@ uint32_t bits_of(const uint32_t* words, int lsb, int width) {
   return static_cast<uint32_t>((v >> (lsb % 32)) & ((uint64_t{1} << width) - 1));
 }
 
-core::FpFormat format_from_fields(int e, int m, int specials, bool saturate, int rounding,
-                                  bool ftz) {
+core::FpFormat format_from_fields(int e, int m, int specials, bool saturate, int rounding, bool ftz) {
   core::FpFormat f;
   f.exp_bits = static_cast<int8_t>(e);
   f.man_bits = static_cast<int8_t>(m);
@@ -46,7 +45,7 @@ core::FpFormat format_from_fields(int e, int m, int specials, bool saturate, int
 
 struct FixedModel::Impl {
   VerilatedContext context;
-  Vvapr_verif_fixed_top top{&context, "fixed"};   // encoders
+  Vvapr_verif_fixed_top top{&context, "fixed"};    // encoders
   Vvapr_verif_codec_top codec{&context, "codec"};  // decoders, packers, unpackers
 };
 
@@ -56,8 +55,8 @@ FixedModel::FixedModel() : impl_(std::make_unique<Impl>()) {
   const int count = static_cast<int>(sizeof(impl_->top.slots_o) / 2);  // 16 bits per slot
   for (int s = 0; s < count; ++s) {
     const uint32_t d = bits_of(words, 16 * s, 16);
-    slots_.push_back(format_from_fields((d >> 11) & 0xF, (d >> 6) & 0x1F, (d >> 4) & 3,
-                                        (d >> 3) & 1, (d >> 1) & 3, d & 1));
+    slots_.push_back(
+        format_from_fields((d >> 11) & 0xF, (d >> 6) & 0x1F, (d >> 4) & 3, (d >> 3) & 1, (d >> 1) & 3, d & 1));
   }
 }
 FixedModel::~FixedModel() = default;
@@ -68,8 +67,7 @@ int FixedModel::slot_of(const core::FpFormat& format) const {
   return -1;
 }
 
-void FixedModel::encode(const uint32_t* in, const uint32_t* random, size_t n, uint32_t* out,
-                        size_t stride) {
+void FixedModel::encode(const uint32_t* in, const uint32_t* random, size_t n, uint32_t* out, size_t stride) {
   Vvapr_verif_fixed_top& top = impl_->top;
   const size_t slots = slots_.size();
   const uint32_t* results = top.enc_out_o.data();
@@ -135,7 +133,8 @@ static std::vector<core::FpFormat> read_format_table(const uint32_t* words, size
 }
 
 // The select that makes a vapr_cast_multi with `table` convert `format`, if any.
-static std::optional<MultiModel::Select> select_in(const std::vector<core::FpFormat>& table, const core::FpFormat& format) {
+static std::optional<MultiModel::Select> select_in(const std::vector<core::FpFormat>& table,
+                                                   const core::FpFormat& format) {
   for (size_t i = 0; i < table.size(); ++i) {
     core::FpFormat f = table[i];
     f.rounding = format.rounding;
@@ -158,8 +157,8 @@ std::optional<MultiModel::Select> MultiModel::select_for(const core::FpFormat& f
 }
 
 // Drives the configurable unit over n operands, kLanes per eval; `op` 0 encodes, 1 decodes.
-static void run_multi(Vvapr_verif_multi_top& top, const MultiModel::Select& select, uint8_t op,
-                      const uint32_t* in, const uint32_t* random, uint32_t* out, size_t n) {
+static void run_multi(Vvapr_verif_multi_top& top, const MultiModel::Select& select, uint8_t op, const uint32_t* in,
+                      const uint32_t* random, uint32_t* out, size_t n) {
   top.fmt_sel_i = static_cast<uint8_t>(select.fmt_sel);
   top.rnd_mode_i = static_cast<uint8_t>(select.rounding);
   top.ftz_i = select.ftz;
@@ -175,8 +174,7 @@ static void run_multi(Vvapr_verif_multi_top& top, const MultiModel::Select& sele
   }
 }
 
-void MultiModel::encode(const Select& select, const uint32_t* in, const uint32_t* random,
-                        uint32_t* out, size_t n) {
+void MultiModel::encode(const Select& select, const uint32_t* in, const uint32_t* random, uint32_t* out, size_t n) {
   run_multi(impl_->top, select, 0, in, random, out, n);
 }
 
@@ -434,8 +432,7 @@ namespace {
 // fills block b's inputs, `take(b, out)` stores result b; a unit that stops delivering is an
 // RTL fault, reported rather than waited on forever.
 template <class In, class Out, class Offer, class Set, class Get, class Take>
-void stream_blocks(size_t blocks, int latency, Offer offer, Set set, Get get, Take take,
-                   BlockModel& model) {
+void stream_blocks(size_t blocks, int latency, Offer offer, Set set, Get get, Take take, BlockModel& model) {
   In in;
   in.out_ready = true;
   size_t sent = 0, got = 0;
@@ -456,15 +453,11 @@ void stream_blocks(size_t blocks, int latency, Offer offer, Set set, Get get, Ta
 }
 }  // namespace
 
-void BlockModel::quantize(int unit, const uint32_t* values, size_t blocks, uint32_t* codes,
-                          uint32_t* scales) {
+void BlockModel::quantize(int unit, const uint32_t* values, size_t blocks, uint32_t* codes, uint32_t* scales) {
   stream_blocks<QuantInputs, QuantOutputs>(
       blocks, units()[unit].quant_regs,
-      [&](size_t b, QuantInputs& in) {
-        std::memcpy(in.values.data(), values + kBlockSize * b, sizeof(in.values));
-      },
-      [&](const QuantInputs& in) { set_quant_inputs(unit, in); },
-      [&] { return quant_outputs(unit); },
+      [&](size_t b, QuantInputs& in) { std::memcpy(in.values.data(), values + kBlockSize * b, sizeof(in.values)); },
+      [&](const QuantInputs& in) { set_quant_inputs(unit, in); }, [&] { return quant_outputs(unit); },
       [&](size_t b, const QuantOutputs& out) {
         std::memcpy(codes + kBlockSize * b, out.codes.data(), sizeof(out.codes));
         scales[b] = out.scale;
@@ -472,16 +465,14 @@ void BlockModel::quantize(int unit, const uint32_t* values, size_t blocks, uint3
       *this);
 }
 
-void BlockModel::dequantize(int unit, const uint32_t* codes, const uint32_t* scales,
-                            size_t blocks, uint32_t* values) {
+void BlockModel::dequantize(int unit, const uint32_t* codes, const uint32_t* scales, size_t blocks, uint32_t* values) {
   stream_blocks<DequantInputs, DequantOutputs>(
       blocks, units()[unit].dequant_regs,
       [&](size_t b, DequantInputs& in) {
         std::memcpy(in.codes.data(), codes + kBlockSize * b, sizeof(in.codes));
         in.scale = scales[b];
       },
-      [&](const DequantInputs& in) { set_dequant_inputs(unit, in); },
-      [&] { return dequant_outputs(unit); },
+      [&](const DequantInputs& in) { set_dequant_inputs(unit, in); }, [&] { return dequant_outputs(unit); },
       [&](size_t b, const DequantOutputs& out) {
         std::memcpy(values + kBlockSize * b, out.values.data(), sizeof(out.values));
       },
@@ -496,8 +487,7 @@ class FixedRtlEncoder final : public verify::BatchEncoder {
  public:
   explicit FixedRtlEncoder(const core::FpFormat& format) {
     slot_ = model_.slot_of(format);
-    if (slot_ < 0)
-      throw Error(fmt::format("the fixed-format RTL top has no unit for '{}'", core::format_name(format)));
+    if (slot_ < 0) throw Error(fmt::format("the fixed-format RTL top has no unit for '{}'", core::format_name(format)));
   }
   void encode(const uint32_t* in, uint32_t* out, size_t n) override {
     constexpr size_t kBlock = 4096;
@@ -520,13 +510,10 @@ class MultiRtlEncoder final : public verify::BatchEncoder {
  public:
   explicit MultiRtlEncoder(const core::FpFormat& format) {
     const auto select = model_.select_for(format);
-    if (!select)
-      throw Error(fmt::format("vapr_cast_multi's table has no entry for '{}'", core::format_name(format)));
+    if (!select) throw Error(fmt::format("vapr_cast_multi's table has no entry for '{}'", core::format_name(format)));
     select_ = *select;
   }
-  void encode(const uint32_t* in, uint32_t* out, size_t n) override {
-    model_.encode(select_, in, nullptr, out, n);
-  }
+  void encode(const uint32_t* in, uint32_t* out, size_t n) override { model_.encode(select_, in, nullptr, out, n); }
 
  private:
   MultiModel model_;

@@ -18,7 +18,8 @@ namespace {
 class AnalyticObjective : public BatchObjective {
  public:
   enum Kind { kRosenbrock, kQuadratic };
-  AnalyticObjective(Kind kind, int candidates, int n) : kind_(kind), n_(n), q_(candidates * n), grad_(candidates * n), cost_(candidates) {
+  AnalyticObjective(Kind kind, int candidates, int n)
+      : kind_(kind), n_(n), q_(candidates * n), grad_(candidates * n), cost_(candidates) {
     for (int i = 0; i < n; ++i) {
       a_.push_back(std::pow(1000.0, i / double(n > 1 ? n - 1 : 1)));  // condition number 1000
       c_.push_back(0.5 * std::sin(i + 1.0));

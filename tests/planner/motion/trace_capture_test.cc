@@ -126,9 +126,12 @@ std::pair<int, int> half_and_full_accesses(bool quantized_checks) {
   int half = 0, full = 0;
   for (const core::KernelInvocation& k : calls)
     for (const core::TensorAccess& a : k.tensors) {
-      if (a.bytes == a.elements * 2) ++half;
-      else if (a.bytes == a.elements * 4) ++full;
-      else ADD_FAILURE() << k.kernel << ": " << a.bytes << " bytes for " << a.elements << " values";
+      if (a.bytes == a.elements * 2)
+        ++half;
+      else if (a.bytes == a.elements * 4)
+        ++full;
+      else
+        ADD_FAILURE() << k.kernel << ": " << a.bytes << " bytes for " << a.elements << " values";
     }
   return {half, full};
 }

@@ -67,7 +67,8 @@ TEST(PlannerEvaluator, CountsWhatPlanBenchCountsWhateverTheWorkers) {
   ASSERT_EQ(parallel.size(), 2u);
   EXPECT_EQ(serial.at(fp32).successes, direct);
   EXPECT_EQ(serial.at(fp32).problems, 2);
-  for (const Genome& g : {fp32, destructive}) EXPECT_EQ(parallel.at(g).successes, serial.at(g).successes) << genome_key(g);
+  for (const Genome& g : {fp32, destructive})
+    EXPECT_EQ(parallel.at(g).successes, serial.at(g).successes) << genome_key(g);
   EXPECT_GT(serial.at(fp32).seconds, 0);
 
   // Through the cache and a state file: the second pass plans nothing.
@@ -91,7 +92,8 @@ TEST(PlannerEvaluator, StopsBeforeStartingWork) {
   const std::vector<const MbmProblem*> subset = motion::environment_problems(problems(), "bookshelf_small_panda", 1);
   PlannerEvaluator evaluator(panda(), validator(), subset, small_options(2));
   int reported = 0;
-  evaluator.evaluate({fp32_genome()}, [&](size_t, const Evaluation&) { ++reported; }, [] { return true; });
+  evaluator.evaluate(
+      {fp32_genome()}, [&](size_t, const Evaluation&) { ++reported; }, [] { return true; });
   EXPECT_EQ(reported, 0);
 }
 
@@ -140,7 +142,8 @@ TEST(Search, TinyCpuSearchEndToEndAndResume) {
     EXPECT_EQ(format_width(tw.format), tw.width);
     for (const WidthProbe& p : tw.probes) EXPECT_EQ(p.passed, p.width >= tw.width) << p.width;
     const Genome alone = single_tensor_genome(tw.tensor, tw.format);
-    const auto it = std::find_if(e.evaluations.begin(), e.evaluations.end(), [&](const auto& x) { return x.first == alone; });
+    const auto it =
+        std::find_if(e.evaluations.begin(), e.evaluations.end(), [&](const auto& x) { return x.first == alone; });
     ASSERT_NE(it, e.evaluations.end());
     EXPECT_GE(it->second.successes, e.baseline.successes);
     // Every block format was planned on the tensor, and a block format beats the plain answer

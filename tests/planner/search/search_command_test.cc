@@ -15,7 +15,9 @@ namespace {
 
 using vapr::test::CommandResult;
 
-CommandResult run(const std::string& args) { return vapr::test::run_command(std::string(VAPR_BINARY) + " search " + args + " 2>&1"); }
+CommandResult run(const std::string& args) {
+  return vapr::test::run_command(std::string(VAPR_BINARY) + " search " + args + " 2>&1");
+}
 
 struct BadCall {
   const char* args;
@@ -35,7 +37,8 @@ INSTANTIATE_TEST_SUITE_P(
     Table, SearchBadInput,
     ::testing::Values(BadCall{"--env nowhere_panda", "no environment \"nowhere_panda\""},
                       BadCall{"--env box_panda --problems 0", "--problems 0: expected a whole number in [1, 10000000]"},
-                      BadCall{"--env box_panda --problems=-3", "--problems -3: expected a whole number in [1, 10000000]"},
+                      BadCall{"--env box_panda --problems=-3",
+                              "--problems -3: expected a whole number in [1, 10000000]"},
                       BadCall{"--env box_panda --problems nan", "--problems nan: expected a whole number"},
                       BadCall{"--env box_panda --evals 0", "--evals 0: expected a whole number in [1, 10000000]"},
                       BadCall{"--env box_panda --evals 1.5", "--evals 1.5: expected a whole number"},

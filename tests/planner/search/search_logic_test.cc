@@ -156,7 +156,8 @@ TEST(WidthSearch, ABlockFormatBeatsThePlainAnswerOnlyWithFewerBitsAtEqualSuccess
   // closest_pt: the one passing block format has more bits than plain 4.
   const TensorWidth& closest = r.tensors[static_cast<int>(Tensor::kClosestPt)];
   EXPECT_EQ(closest.block_beats_plain, -1);
-  EXPECT_EQ(std::count_if(closest.blocks.begin(), closest.blocks.end(), [](const BlockProbe& b) { return b.passed; }), 1);
+  EXPECT_EQ(std::count_if(closest.blocks.begin(), closest.blocks.end(), [](const BlockProbe& b) { return b.passed; }),
+            1);
   // Without block candidates nothing is tried.
   FunctionEvaluator g(10, [](const Genome&) { return 10; });
   EvaluationCache cache2({}, {});
@@ -173,11 +174,11 @@ TEST(SearchSpace, BlockFormatsInGenomesConfigsAndTraffic) {
   ASSERT_TRUE(c.block(Tensor::kOutVec).has_value());
   EXPECT_EQ(c.format(Tensor::kOutVec), core::kE2M1Fn);
   const TensorTraffic tt = tensor_traffic(motion::PlannerOptions{}, 59);
-  const uint64_t v = tt.ik_values[static_cast<int>(Tensor::kOutVec)], w = tt.to_values[static_cast<int>(Tensor::kOutVec)];
+  const uint64_t v = tt.ik_values[static_cast<int>(Tensor::kOutVec)],
+                 w = tt.to_values[static_cast<int>(Tensor::kOutVec)];
   const double fp32 = traffic_bytes(fp32_genome(), tt);
-  EXPECT_DOUBLE_EQ(fp32 - traffic_bytes(g, tt),
-                   double(4 * v - core::kMxfp4.packed_bytes(v)) * tt.ik_iterations +
-                       double(4 * w - core::kMxfp4.packed_bytes(w)) * tt.to_iterations);
+  EXPECT_DOUBLE_EQ(fp32 - traffic_bytes(g, tt), double(4 * v - core::kMxfp4.packed_bytes(v)) * tt.ik_iterations +
+                                                    double(4 * w - core::kMxfp4.packed_bytes(w)) * tt.to_iterations);
 }
 
 TEST(WidthSearch, ReportsNonMonotonicSuccess) {
@@ -273,8 +274,8 @@ TEST(SearchLogic, ConfirmationOnMoreProblemsChoosesTheAnswer) {
   EXPECT_EQ(same.best, answer);
   EXPECT_EQ(same.best_evaluation.problems, 80);
   // The narrower front entry keeps all 80 (its screening drop was noise): it is the answer.
-  EnvSearch narrower_wins = confirm_with(
-      [&](const Genome& g) { return g == narrower ? 80 : 4 * interacting(g); }, fidelity_key("synthetic2", 80));
+  EnvSearch narrower_wins = confirm_with([&](const Genome& g) { return g == narrower ? 80 : 4 * interacting(g); },
+                                         fidelity_key("synthetic2", 80));
   EXPECT_EQ(narrower_wins.best, narrower) << genome_key(narrower_wins.best);
   EXPECT_LT(total_bits(narrower_wins.best), total_bits(answer));
   // The screening answer drops one of 80 and nothing else on the front keeps them: FP32.
@@ -375,8 +376,7 @@ TEST(FormatSearch, ALargerBudgetReplaysTheSmallerOneAndContinues) {
   // Every configuration of the smaller run is asked for again (the same generations), then more.
   EXPECT_EQ(second.cached_evaluations, first.new_evaluations);
   EXPECT_GT(second.new_evaluations, 0);
-  for (const auto& [genome, e] : first.evaluations)
-    EXPECT_TRUE(large.seen().count(genome)) << genome_key(genome);
+  for (const auto& [genome, e] : first.evaluations) EXPECT_TRUE(large.seen().count(genome)) << genome_key(genome);
 }
 
 TEST(FormatSearch, AStopLosesNoFinishedEvaluation) {

@@ -28,21 +28,30 @@ fs::path temp(const std::string& name) {
 }
 
 nlohmann::json evaluation(const std::string& config, int bits, int successes, int problems) {
-  return {{"config", config}, {"bits", bits}, {"successes", successes}, {"problems", problems},
-          {"traffic_reduction", 1.0 - bits / 160.0}, {"work_ratio", 1.01}};
+  return {{"config", config},
+          {"bits", bits},
+          {"successes", successes},
+          {"problems", problems},
+          {"traffic_reduction", 1.0 - bits / 160.0},
+          {"work_ratio", 1.01}};
 }
 
 fs::path repo() { return vapr::data_dir().parent_path(); }
 
 TEST(TradeReport, RowsJoinTheFrontTheConfirmationAndThePredictions) {
   const fs::path dir = temp("ok");
-  nlohmann::json j = {{"schema", "vapr.search/1"}, {"env", "box_panda"}, {"settings", {{"seeds", "default"}}},
-                      {"baseline", {{"successes", 20}, {"problems", 20}}},
-                      {"best", evaluation("E5M10,E5M10,E5M10,E5M10,E5M10", 80, 20, 20)},
-                      {"pareto", {evaluation("E2M1,E2M1,E2M1,E2M1,E2M1", 20, 3, 20),
-                                  evaluation("E5M10,E5M10,E5M10,E5M10,E5M10", 80, 20, 20)}},
-                      {"confirmation", {{"problems", 100}, {"baseline", {{"successes", 98}, {"work_us", 1.0}}},
-                                        {"front", {evaluation("E5M10,E5M10,E5M10,E5M10,E5M10", 80, 97, 100)}}}}};
+  nlohmann::json j = {
+      {"schema", "vapr.search/1"},
+      {"env", "box_panda"},
+      {"settings", {{"seeds", "default"}}},
+      {"baseline", {{"successes", 20}, {"problems", 20}}},
+      {"best", evaluation("E5M10,E5M10,E5M10,E5M10,E5M10", 80, 20, 20)},
+      {"pareto",
+       {evaluation("E2M1,E2M1,E2M1,E2M1,E2M1", 20, 3, 20), evaluation("E5M10,E5M10,E5M10,E5M10,E5M10", 80, 20, 20)}},
+      {"confirmation",
+       {{"problems", 100},
+        {"baseline", {{"successes", 98}, {"work_us", 1.0}}},
+        {"front", {evaluation("E5M10,E5M10,E5M10,E5M10,E5M10", 80, 97, 100)}}}}};
   std::ofstream(dir / "box_panda.json") << j.dump();
   std::ofstream(dir / "search_state.json") << R"({"schema": "vapr.search-state/1"})";  // not a result: skipped
   const std::vector<gpu_model::DeviceProfile> devices = {gpu_model::find_device_profile("h100_sxm5_80gb"),
@@ -95,8 +104,10 @@ TEST(TradeReport, FoldersWithoutResultsAndMissingTracesAreNamed) {
   EXPECT_THROW(build_trade_report(empty, repo() / "traces" / "h100", devices, timing), ConfigError);
   fs::remove(empty / "bad.json");
   // An environment without a trace is kept, unpredicted, with a note.
-  nlohmann::json j = {{"schema", "vapr.search/1"}, {"env", "no_such_env"},
-                      {"baseline", {{"successes", 1}}}, {"best", evaluation("E8M23,E8M23,E8M23,E8M23,E8M23", 160, 1, 1)}};
+  nlohmann::json j = {{"schema", "vapr.search/1"},
+                      {"env", "no_such_env"},
+                      {"baseline", {{"successes", 1}}},
+                      {"best", evaluation("E8M23,E8M23,E8M23,E8M23,E8M23", 160, 1, 1)}};
   std::ofstream(empty / "no_such_env.json") << j.dump();
   const TradeReport r = build_trade_report(empty, repo() / "traces" / "h100", devices, timing);
   ASSERT_EQ(r.rows.size(), 1u);

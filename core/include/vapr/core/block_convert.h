@@ -79,9 +79,7 @@ VAPR_HD constexpr int largest_normal_exponent(const FpFormat& element) {
 /// Parameterised (as TiesToEven in convert.h) only so that the tests can show they catch a
 /// different rule; production code uses this one.
 struct OcpFloorExponent {
-  VAPR_HD static constexpr int amax_exponent(uint32_t amax_bits) {
-    return floor_log2_fp32(amax_bits);
-  }
+  VAPR_HD static constexpr int amax_exponent(uint32_t amax_bits) { return floor_log2_fp32(amax_bits); }
 };
 
 /// The E8M0 scale code of a block whose largest magnitude has FP32 bits `amax_bits` (sign
@@ -91,8 +89,7 @@ VAPR_HD constexpr uint32_t mx_scale_code(uint32_t amax_bits, const FpFormat& ele
   amax_bits &= 0x7FFFFFFFu;
   if (amax_bits >= 0x7F800000u) return kE8M0Nan;
   if (amax_bits == 0) return e8m0_from_exponent(kE8M0MinExponent);
-  return e8m0_from_exponent(ExponentRule::amax_exponent(amax_bits) -
-                            largest_normal_exponent(element));
+  return e8m0_from_exponent(ExponentRule::amax_exponent(amax_bits) - largest_normal_exponent(element));
 }
 
 /// One element: FP32 bits V -> the element code of V / 2^scale_exp (nearest-even, then the
@@ -118,8 +115,7 @@ VAPR_HD constexpr uint32_t fp32_times_pow2(uint32_t bits, int e) {
 }
 
 /// One element of an MX block -> FP32 bits: X * P, NaN whenever the scale is NaN.
-VAPR_HD constexpr uint32_t mx_decode_element(uint32_t code, uint32_t scale_code,
-                                             const FpFormat& element) {
+VAPR_HD constexpr uint32_t mx_decode_element(uint32_t code, uint32_t scale_code, const FpFormat& element) {
   if (e8m0_is_nan(scale_code)) return 0x7FC00000u;
   return fp32_times_pow2(fpn_to_fp32(code, element), e8m0_exponent(scale_code));
 }
@@ -127,16 +123,17 @@ VAPR_HD constexpr uint32_t mx_decode_element(uint32_t code, uint32_t scale_code,
 /// Encodes one MX block values[0..n) (n <= 32; a partial block uses the same rule over its n
 /// values) into codes[0..n) and returns its E8M0 scale code (file comment: every rule).
 template <class TieRule = TiesToEven, class ExponentRule = OcpFloorExponent>
-VAPR_HD inline uint32_t mx_encode_block(const float* values, int n, const FpFormat& element,
-                                        uint32_t* codes) {
+VAPR_HD inline uint32_t mx_encode_block(const float* values, int n, const FpFormat& element, uint32_t* codes) {
   // Magnitudes of non-negative FP32 values order like their bit patterns, so the largest
   // magnitude is found on integers; anything at or above 0x7F800000 is Inf or NaN.
   uint32_t amax = 0;
   bool special = false;
   for (int i = 0; i < n; ++i) {
     const uint32_t magnitude = detail::bits_from_float(values[i]) & 0x7FFFFFFFu;
-    if (magnitude >= 0x7F800000u) special = true;
-    else if (magnitude > amax) amax = magnitude;
+    if (magnitude >= 0x7F800000u)
+      special = true;
+    else if (magnitude > amax)
+      amax = magnitude;
   }
   if (special) {
     for (int i = 0; i < n; ++i) codes[i] = 0;
@@ -150,10 +147,9 @@ VAPR_HD inline uint32_t mx_encode_block(const float* values, int n, const FpForm
 }
 
 /// Decodes one MX block: values[i] = X * P_i.
-VAPR_HD inline void mx_decode_block(uint32_t scale_code, const uint32_t* codes, int n,
-                                    const FpFormat& element, float* values) {
-  for (int i = 0; i < n; ++i)
-    values[i] = detail::float_from_bits(mx_decode_element(codes[i], scale_code, element));
+VAPR_HD inline void mx_decode_block(uint32_t scale_code, const uint32_t* codes, int n, const FpFormat& element,
+                                    float* values) {
+  for (int i = 0; i < n; ++i) values[i] = detail::float_from_bits(mx_decode_element(codes[i], scale_code, element));
 }
 
 /// NVFP4's per-tensor FP32 scale for a tensor whose largest finite magnitude is `amax`.
@@ -177,14 +173,15 @@ VAPR_HD inline float nvfp4_tensor_scale(const float* values, size_t count) {
 /// Encodes one NVFP4 block values[0..n) (n <= 16) under tensor scale `tensor_scale` into E2M1
 /// codes[0..n) and returns its E4M3 scale code (file comment: every rule).
 template <class TieRule = TiesToEven>
-VAPR_HD inline uint32_t nvfp4_encode_block(const float* values, int n, float tensor_scale,
-                                           uint32_t* codes) {
+VAPR_HD inline uint32_t nvfp4_encode_block(const float* values, int n, float tensor_scale, uint32_t* codes) {
   uint32_t amax_bits = 0;
   bool special = !(tensor_scale > 0.0f) || (detail::bits_from_float(tensor_scale) >= 0x7F800000u);
   for (int i = 0; i < n; ++i) {
     const uint32_t magnitude = detail::bits_from_float(values[i]) & 0x7FFFFFFFu;
-    if (magnitude >= 0x7F800000u) special = true;
-    else if (magnitude > amax_bits) amax_bits = magnitude;
+    if (magnitude >= 0x7F800000u)
+      special = true;
+    else if (magnitude > amax_bits)
+      amax_bits = magnitude;
   }
   if (special) {
     for (int i = 0; i < n; ++i) codes[i] = 0;
@@ -209,8 +206,8 @@ VAPR_HD inline uint32_t nvfp4_encode_block(const float* values, int n, float ten
 }
 
 /// Decodes one NVFP4 block: values[i] = (P_i * s_b) * s_t, NaN when s_b is a NaN code.
-VAPR_HD inline void nvfp4_decode_block(uint32_t scale_code, const uint32_t* codes, int n,
-                                       float tensor_scale, float* values) {
+VAPR_HD inline void nvfp4_decode_block(uint32_t scale_code, const uint32_t* codes, int n, float tensor_scale,
+                                       float* values) {
   const FpFormat scale_format = kE4M3Fn;
   const FpFormat element = kE2M1Fn;
   const float s_b = decode(scale_code, scale_format);  // NaN codes decode to NaN
@@ -219,23 +216,25 @@ VAPR_HD inline void nvfp4_decode_block(uint32_t scale_code, const uint32_t* code
 
 /// Encodes one block of either family; `tensor_scale` is used by NVFP4 only.
 template <class TieRule = TiesToEven>
-VAPR_HD inline uint32_t encode_block(const float* values, int n, const BlockFormat& format,
-                                     float tensor_scale, uint32_t* codes) {
+VAPR_HD inline uint32_t encode_block(const float* values, int n, const BlockFormat& format, float tensor_scale,
+                                     uint32_t* codes) {
   if (format.scale == ScaleType::kE4M3) return nvfp4_encode_block<TieRule>(values, n, tensor_scale, codes);
   return mx_encode_block<TieRule>(values, n, format.element, codes);
 }
 
 /// Decodes one block of either family; `tensor_scale` is used by NVFP4 only.
-VAPR_HD inline void decode_block(uint32_t scale_code, const uint32_t* codes, int n,
-                                 const BlockFormat& format, float tensor_scale, float* values) {
-  if (format.scale == ScaleType::kE4M3) nvfp4_decode_block(scale_code, codes, n, tensor_scale, values);
-  else mx_decode_block(scale_code, codes, n, format.element, values);
+VAPR_HD inline void decode_block(uint32_t scale_code, const uint32_t* codes, int n, const BlockFormat& format,
+                                 float tensor_scale, float* values) {
+  if (format.scale == ScaleType::kE4M3)
+    nvfp4_decode_block(scale_code, codes, n, tensor_scale, values);
+  else
+    mx_decode_block(scale_code, codes, n, format.element, values);
 }
 
 /// Writes codes[0..count) into the dense element bit stream starting at element `first`
 /// (element i at bits [i*w, (i+1)*w), little-endian). The bytes touched must start zeroed.
-VAPR_HD inline void pack_block_elements(const uint32_t* codes, size_t count, size_t first,
-                                        const FpFormat& element, uint8_t* bytes) {
+VAPR_HD inline void pack_block_elements(const uint32_t* codes, size_t count, size_t first, const FpFormat& element,
+                                        uint8_t* bytes) {
   const size_t w = static_cast<size_t>(element.width());
   for (size_t i = 0; i < count; ++i) {
     const size_t bit = (first + i) * w;
@@ -246,8 +245,8 @@ VAPR_HD inline void pack_block_elements(const uint32_t* codes, size_t count, siz
 }
 
 /// Reads codes[0..count) of the element bit stream starting at element `first`.
-VAPR_HD inline void unpack_block_elements(const uint8_t* bytes, size_t count, size_t first,
-                                          const FpFormat& element, uint32_t* codes) {
+VAPR_HD inline void unpack_block_elements(const uint8_t* bytes, size_t count, size_t first, const FpFormat& element,
+                                          uint32_t* codes) {
   const size_t w = static_cast<size_t>(element.width());
   for (size_t i = 0; i < count; ++i) {
     const size_t bit = (first + i) * w;
@@ -261,8 +260,8 @@ VAPR_HD inline void unpack_block_elements(const uint8_t* bytes, size_t count, si
 /// (count) of them, zero-filled here first) and one scale byte per block. For NVFP4 the caller
 /// stores `tensor_scale` beside them (nvfp4_tensor_scale gives the rule's choice).
 template <class TieRule = TiesToEven>
-VAPR_HD inline void encode_blocks(const float* values, size_t count, const BlockFormat& format,
-                                  float tensor_scale, uint8_t* elements, uint8_t* scales) {
+VAPR_HD inline void encode_blocks(const float* values, size_t count, const BlockFormat& format, float tensor_scale,
+                                  uint8_t* elements, uint8_t* scales) {
   for (size_t i = 0, n = format.element_bytes(count); i < n; ++i) elements[i] = 0;
   const size_t b = static_cast<size_t>(format.block_size);
   uint32_t codes[kMaxBlockSize];

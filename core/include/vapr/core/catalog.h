@@ -28,9 +28,7 @@ constexpr FpFormat make_format(int e, int m, Specials s, Overflow o) {
   f.overflow = o;
   return f;
 }
-constexpr FpFormat finite_sat(int e, int m) {
-  return make_format(e, m, Specials::kFinite, Overflow::kSaturate);
-}
+constexpr FpFormat finite_sat(int e, int m) { return make_format(e, m, Specials::kFinite, Overflow::kSaturate); }
 }  // namespace detail
 
 inline constexpr FpFormat kE4M3Fn = detail::make_format(4, 3, Specials::kNanOnly, Overflow::kSaturate);

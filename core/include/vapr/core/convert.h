@@ -80,8 +80,7 @@ struct RoundedFloat {
 
 /// Rounds a finite non-zero RawFloat to the quantum of `format` (see the file comment).
 template <class TieRule = TiesToEven>
-VAPR_HD constexpr RoundedFloat round_raw(const RawFloat& raw, const FpFormat& format,
-                                         uint32_t random_bits) {
+VAPR_HD constexpr RoundedFloat round_raw(const RawFloat& raw, const FpFormat& format, uint32_t random_bits) {
   RoundedFloat out;
   out.sign = raw.sign;
   const int lead = raw.exp + detail::msb_index(raw.sig);  // exponent of the leading bit
@@ -111,20 +110,15 @@ VAPR_HD constexpr RoundedFloat round_raw(const RawFloat& raw, const FpFormat& fo
   // The candidate below is kept * 2^quantum. With a mantissa, its code ends in kept's LSB.
   // With M = 0 every kept bit is the hidden bit (kept is 0 or 1), so the code's LSB is the
   // exponent field's, quantum + bias; kept == 0 is the code 0.
-  const bool lower_code_odd = format.man_bits > 0
-                                  ? (kept & 1u) != 0
-                                  : kept != 0 && ((quantum + format.bias()) & 1) != 0;
+  const bool lower_code_odd =
+      format.man_bits > 0 ? (kept & 1u) != 0 : kept != 0 && ((quantum + format.bias()) & 1) != 0;
   bool up = false;
   switch (format.rounding) {
     case Rounding::kNearestEven:
-      up = window > 0x80000000u ||
-           (window == 0x80000000u && (sticky || TieRule::round_up_on_tie(lower_code_odd)));
+      up = window > 0x80000000u || (window == 0x80000000u && (sticky || TieRule::round_up_on_tie(lower_code_odd)));
       break;
-    case Rounding::kTowardZero:
-      break;
-    case Rounding::kStochastic:
-      up = uint64_t{window} + random_bits >= (uint64_t{1} << 32);
-      break;
+    case Rounding::kTowardZero: break;
+    case Rounding::kStochastic: up = uint64_t{window} + random_bits >= (uint64_t{1} << 32); break;
   }
   out.sig = kept + (up ? 1u : 0u);
   return out;
@@ -148,12 +142,10 @@ VAPR_HD constexpr uint32_t fpn_from_rounded(RoundedFloat r, const FpFormat& form
     magnitude = (static_cast<uint64_t>(exp_field) << m) | (r.sig & format.man_mask());
   }
   if (magnitude > format.max_finite_magnitude()) {
-    const bool to_special = format.overflow == Overflow::kInfOrNan &&
-                            format.rounding != Rounding::kTowardZero &&
+    const bool to_special = format.overflow == Overflow::kInfOrNan && format.rounding != Rounding::kTowardZero &&
                             format.specials != Specials::kFinite;
     if (!to_special) return sign | format.max_finite_magnitude();
-    return sign | (format.specials == Specials::kIeee ? format.inf_magnitude()
-                                                       : format.nan_magnitude());
+    return sign | (format.specials == Specials::kIeee ? format.inf_magnitude() : format.nan_magnitude());
   }
   return sign | static_cast<uint32_t>(magnitude);
 }
@@ -176,15 +168,13 @@ VAPR_HD constexpr uint32_t fpn_from_special(const RawFloat& raw, const FpFormat&
   }
   // Inf
   if (format.overflow == Overflow::kInfOrNan && format.specials != Specials::kFinite)
-    return sign | (format.specials == Specials::kIeee ? format.inf_magnitude()
-                                                       : format.nan_magnitude());
+    return sign | (format.specials == Specials::kIeee ? format.inf_magnitude() : format.nan_magnitude());
   return sign | format.max_finite_magnitude();
 }
 
 /// FP32 bits -> FPn code (low width() bits). `random_bits` is used only by kStochastic.
 template <class TieRule = TiesToEven>
-VAPR_HD constexpr uint32_t fp32_to_fpn(uint32_t fp32_bits, const FpFormat& format,
-                                       uint32_t random_bits = 0) {
+VAPR_HD constexpr uint32_t fp32_to_fpn(uint32_t fp32_bits, const FpFormat& format, uint32_t random_bits = 0) {
   const RawFloat raw = raw_from_fp32(fp32_bits);
   if (raw.is_nan || raw.is_inf || raw.is_zero) return fpn_from_special(raw, format);
   return fpn_from_rounded(round_raw<TieRule>(raw, format, random_bits), format);
@@ -199,14 +189,12 @@ VAPR_HD constexpr uint32_t fpn_to_fp32(uint32_t code, const FpFormat& format) {
   const uint32_t man = magnitude & format.man_mask();
   if (format.specials == Specials::kIeee && exp_field == format.exp_field_max())
     return man == 0 ? sign | 0x7F800000u : sign | 0x7FC00000u | (man << (23 - m));
-  if (format.specials == Specials::kNanOnly && magnitude == format.magnitude_mask())
-    return sign | 0x7FC00000u;
+  if (format.specials == Specials::kNanOnly && magnitude == format.magnitude_mask()) return sign | 0x7FC00000u;
   if (exp_field == 0) {
     if (man == 0) return sign;
     if (format.exp_bits == 8) return sign | (man << (23 - m));  // an FP32 subnormal too
     const int lead = detail::msb_index(man);
-    const uint32_t fp32_exp =
-        static_cast<uint32_t>(format.min_normal_exponent() - m + lead + 127);
+    const uint32_t fp32_exp = static_cast<uint32_t>(format.min_normal_exponent() - m + lead + 127);
     return sign | (fp32_exp << 23) | ((man << (23 - lead)) & 0x7FFFFFu);
   }
   const uint32_t fp32_exp = static_cast<uint32_t>(static_cast<int>(exp_field) - format.bias() + 127);

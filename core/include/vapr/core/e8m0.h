@@ -41,15 +41,12 @@ VAPR_HD constexpr bool e8m0_is_nan(uint32_t code) { return (code & 0xFFu) == kE8
 
 /// The code of 2^e, with e clamped to [-127, 127] (the clamp of OCP MX v1.0 section 6.3).
 VAPR_HD constexpr uint32_t e8m0_from_exponent(int e) {
-  const int clamped = e < kE8M0MinExponent ? kE8M0MinExponent
-                                           : (e > kE8M0MaxExponent ? kE8M0MaxExponent : e);
+  const int clamped = e < kE8M0MinExponent ? kE8M0MinExponent : (e > kE8M0MaxExponent ? kE8M0MaxExponent : e);
   return static_cast<uint32_t>(clamped + kE8M0Bias);
 }
 
 /// The exponent of a non-NaN code: its value is 2^e8m0_exponent(code).
-VAPR_HD constexpr int e8m0_exponent(uint32_t code) {
-  return static_cast<int>(code & 0xFFu) - kE8M0Bias;
-}
+VAPR_HD constexpr int e8m0_exponent(uint32_t code) { return static_cast<int>(code & 0xFFu) - kE8M0Bias; }
 
 /// E8M0 code (low 8 bits) -> FP32 bits, exactly; NaN gives the quiet NaN 0x7FC00000.
 VAPR_HD constexpr uint32_t e8m0_to_fp32(uint32_t code) {
@@ -60,13 +57,12 @@ VAPR_HD constexpr uint32_t e8m0_to_fp32(uint32_t code) {
 }
 
 /// FP32 bits -> E8M0 code (see the file comment for every rule).
-VAPR_HD constexpr uint32_t fp32_to_e8m0(uint32_t bits, E8M0Rounding rounding,
-                                        bool saturate = false) {
+VAPR_HD constexpr uint32_t fp32_to_e8m0(uint32_t bits, E8M0Rounding rounding, bool saturate = false) {
   const uint32_t exp_field = (bits >> 23) & 0xFFu;
   const uint32_t frac = bits & 0x7FFFFFu;
-  if (exp_field == 0xFFu && frac != 0) return kE8M0Nan;  // NaN
+  if (exp_field == 0xFFu && frac != 0) return kE8M0Nan;                 // NaN
   if ((bits >> 31) != 0 || (bits & 0x7FFFFFFFu) == 0) return kE8M0Nan;  // negative or zero
-  if (exp_field == 0xFFu) return saturate ? 0xFEu : kE8M0Nan;          // +Inf
+  if (exp_field == 0xFFu) return saturate ? 0xFEu : kE8M0Nan;           // +Inf
   // x = sig * 2^(base - 23) with the leading bit of sig at `lead`: k = lead + base - 23.
   const uint32_t sig = exp_field == 0 ? frac : (frac | 0x800000u);
   const int lead = detail::msb_index(sig);

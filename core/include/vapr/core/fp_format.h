@@ -86,10 +86,8 @@ struct FpFormat {
   VAPR_HD constexpr const char* invalid_reason() const {
     if (exp_bits < 1 || exp_bits > 8) return "exponent bits E must be in 1..8";
     if (man_bits < 0 || man_bits > 23) return "mantissa bits M must be in 0..23";
-    if (specials == Specials::kIeee && (exp_bits < 2 || man_bits < 1))
-      return "ieee specials need E >= 2 and M >= 1";
-    if (specials == Specials::kNanOnly && exp_bits + man_bits < 2)
-      return "nanonly specials need E + M >= 2";
+    if (specials == Specials::kIeee && (exp_bits < 2 || man_bits < 1)) return "ieee specials need E >= 2 and M >= 1";
+    if (specials == Specials::kNanOnly && exp_bits + man_bits < 2) return "nanonly specials need E + M >= 2";
     if (exp_bits == 8 && specials != Specials::kIeee)
       return "E = 8 needs ieee specials (finite values >= 2^128 do not fit FP32)";
     if (specials == Specials::kFinite && overflow != Overflow::kSaturate)

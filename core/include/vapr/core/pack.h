@@ -39,8 +39,7 @@ VAPR_HD constexpr uint32_t unpack_lane(uint32_t word, int lane, const FpFormat& 
 }
 
 /// Packs codes[0..count) into words[0..packed_word_count(count)).
-VAPR_HD inline void pack_codes(const uint32_t* codes, size_t count, const FpFormat& format,
-                               uint32_t* words) {
+VAPR_HD inline void pack_codes(const uint32_t* codes, size_t count, const FpFormat& format, uint32_t* words) {
   const size_t k = static_cast<size_t>(format.values_per_word());
   for (size_t i = 0, word = 0; i < count; i += k, ++word) {
     const size_t n = count - i < k ? count - i : k;
@@ -49,11 +48,9 @@ VAPR_HD inline void pack_codes(const uint32_t* codes, size_t count, const FpForm
 }
 
 /// Unpacks codes[0..count) from words.
-VAPR_HD inline void unpack_codes(const uint32_t* words, size_t count, const FpFormat& format,
-                                 uint32_t* codes) {
+VAPR_HD inline void unpack_codes(const uint32_t* words, size_t count, const FpFormat& format, uint32_t* codes) {
   const size_t k = static_cast<size_t>(format.values_per_word());
-  for (size_t i = 0; i < count; ++i)
-    codes[i] = unpack_lane(words[i / k], static_cast<int>(i % k), format);
+  for (size_t i = 0; i < count; ++i) codes[i] = unpack_lane(words[i / k], static_cast<int>(i % k), format);
 }
 
 /// Encodes and packs values[0..count) (round to the format's rule; `random_words` may be
@@ -73,8 +70,7 @@ VAPR_HD inline void encode_packed(const float* values, size_t count, const FpFor
 }
 
 /// Unpacks and decodes values[0..count).
-VAPR_HD inline void decode_packed(const uint32_t* words, size_t count, const FpFormat& format,
-                                  float* values) {
+VAPR_HD inline void decode_packed(const uint32_t* words, size_t count, const FpFormat& format, float* values) {
   const size_t k = static_cast<size_t>(format.values_per_word());
   for (size_t i = 0; i < count; ++i)
     values[i] = decode(unpack_lane(words[i / k], static_cast<int>(i % k), format), format);

@@ -69,8 +69,7 @@ inline PrecisionConfig uniform_precision(const FpFormat& format, std::string nam
 enum class ConfigSyntax { kYaml, kJson };
 
 /// Parses configuration text; `source` names it in error messages.
-PrecisionConfig parse_precision_config(std::string_view text, ConfigSyntax syntax,
-                                       std::string_view source);
+PrecisionConfig parse_precision_config(std::string_view text, ConfigSyntax syntax, std::string_view source);
 
 /// Reads a .yaml/.yml/.json file; throws vapr::ConfigError.
 PrecisionConfig load_precision_config(const std::filesystem::path& path);

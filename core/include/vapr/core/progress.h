@@ -14,8 +14,8 @@ namespace vapr::core {
 inline std::string progress_text(uint64_t done, uint64_t total, double elapsed_s, const std::string& unit = "") {
   std::string text = fmt::format("{} of {}{}{}, {:.0f} s", done, total, unit.empty() ? "" : " ", unit, elapsed_s);
   if (done > 0 && total >= done)
-    text += fmt::format(", about {:.0f} s left",
-                        elapsed_s / static_cast<double>(done) * static_cast<double>(total - done));
+    text +=
+        fmt::format(", about {:.0f} s left", elapsed_s / static_cast<double>(done) * static_cast<double>(total - done));
   return text;
 }
 

@@ -8,11 +8,11 @@
 namespace vapr::core {
 
 enum class Tensor : int {
-  kOutSpheres = 0,     ///< forward kinematics -> collision, self-collision; [B,H,S,4]
-  kGradOutSpheres,     ///< sum of cost gradients -> backward kinematics; [B,H,S,4]
-  kOutVec,             ///< self-collision cost -> gradient sum; [B,H,S,4]
-  kClosestPt,          ///< sphere-OBB collision (IK) -> gradient sum; [B,S,4]
-  kClosestPtSwept,     ///< swept sphere-OBB collision (TO) -> gradient sum; [B,H,S,4]
+  kOutSpheres = 0,  ///< forward kinematics -> collision, self-collision; [B,H,S,4]
+  kGradOutSpheres,  ///< sum of cost gradients -> backward kinematics; [B,H,S,4]
+  kOutVec,          ///< self-collision cost -> gradient sum; [B,H,S,4]
+  kClosestPt,       ///< sphere-OBB collision (IK) -> gradient sum; [B,S,4]
+  kClosestPtSwept,  ///< swept sphere-OBB collision (TO) -> gradient sum; [B,H,S,4]
 };
 
 inline constexpr size_t kTensorCount = 5;

@@ -77,9 +77,9 @@ struct KernelInvocation {
   uint32_t attempt = 0;
   uint32_t iteration = 0;
   uint32_t repeat = 1;
-  uint32_t loop_id = 0;     ///< 0: not in a loop
-  uint32_t loop_count = 1;  ///< executions of the loop this record belongs to
-  std::array<uint32_t, 3> grid = {0, 0, 0};   ///< 0: not recorded
+  uint32_t loop_id = 0;                      ///< 0: not in a loop
+  uint32_t loop_count = 1;                   ///< executions of the loop this record belongs to
+  std::array<uint32_t, 3> grid = {0, 0, 0};  ///< 0: not recorded
   std::array<uint32_t, 3> block = {0, 0, 0};
   double time_us = 0;
   std::optional<double> time_us_min, time_us_max, start_us;
@@ -96,8 +96,8 @@ struct KernelInvocation {
 };
 
 struct Trace {
-  std::string source_json = "{}";     ///< the "source" object, kept as JSON text
-  std::string precision_json;         ///< the "precision" object, or empty
+  std::string source_json = "{}";  ///< the "source" object, kept as JSON text
+  std::string precision_json;      ///< the "precision" object, or empty
   std::vector<KernelInvocation> invocations;
 
   /// A string field of "source" ("gpu", "storage", ...), or "" when absent.

@@ -35,7 +35,8 @@ struct ConverterTimingEntry {
   int units_per_sm = 1;
   double pack_latency_cycles = 0, unpack_latency_cycles = 0;      ///< SM cycles
   double pack_values_per_cycle = 0, unpack_values_per_cycle = 0;  ///< per unit
-  int pack_lanes = 0, unpack_lanes = 0;  ///< FP32 values the unit's slices convert per cycle, at most (0: not in the table)
+  int pack_lanes = 0,
+      unpack_lanes = 0;         ///< FP32 values the unit's slices convert per cycle, at most (0: not in the table)
   double sm_ops_per_value = 0;  ///< SM placement: instructions per value (max of load, store)
 };
 

@@ -22,21 +22,21 @@ struct DeviceFact {
 
 /// A GPU as the models see it. Units are in the field names.
 struct DeviceProfile {
-  std::string file;         ///< where it was read from
-  std::string name;         ///< short identifier, e.g. "h100_sxm5_80gb"
-  std::string description;  ///< human-readable name
-  DeviceFact sms;                        ///< streaming multiprocessors in use
-  DeviceFact sm_clock_mhz;               ///< SM (graphics) clock
-  DeviceFact memory_clock_mhz;           ///< DRAM clock
-  DeviceFact l2_size_mib;                ///< L2 capacity, MiB
-  DeviceFact dram_bandwidth_gbps;        ///< peak DRAM bandwidth, 1e9 bytes/s
+  std::string file;                                        ///< where it was read from
+  std::string name;                                        ///< short identifier, e.g. "h100_sxm5_80gb"
+  std::string description;                                 ///< human-readable name
+  DeviceFact sms;                                          ///< streaming multiprocessors in use
+  DeviceFact sm_clock_mhz;                                 ///< SM (graphics) clock
+  DeviceFact memory_clock_mhz;                             ///< DRAM clock
+  DeviceFact l2_size_mib;                                  ///< L2 capacity, MiB
+  DeviceFact dram_bandwidth_gbps;                          ///< peak DRAM bandwidth, 1e9 bytes/s
   std::optional<DeviceFact> measured_copy_bandwidth_gbps;  ///< measured d2d copy, 1e9 B/s
-  DeviceFact lsu_lanes_per_sm;           ///< load/store lanes (32-bit accesses per cycle)
-  DeviceFact warp_schedulers_per_sm;     ///< instructions issued per SM cycle, at most
-  DeviceFact max_warps_per_sm;           ///< resident warps per SM
-  DeviceFact l2_bytes_per_cycle_per_sm;  ///< L2 bandwidth one SM sees, bytes per SM cycle
-  DeviceFact l2_hit_latency_cycles;      ///< L2 hit latency, SM cycles
-  DeviceFact dram_latency_ns;            ///< DRAM access latency beyond L2, ns
+  DeviceFact lsu_lanes_per_sm;                             ///< load/store lanes (32-bit accesses per cycle)
+  DeviceFact warp_schedulers_per_sm;                       ///< instructions issued per SM cycle, at most
+  DeviceFact max_warps_per_sm;                             ///< resident warps per SM
+  DeviceFact l2_bytes_per_cycle_per_sm;                    ///< L2 bandwidth one SM sees, bytes per SM cycle
+  DeviceFact l2_hit_latency_cycles;                        ///< L2 hit latency, SM cycles
+  DeviceFact dram_latency_ns;                              ///< DRAM access latency beyond L2, ns
   // The chip, for the converter-cost share of an SM and of the die (synth's share report);
   // optional, since not every vendor publishes them (Jetson Orin's die area is not).
   std::optional<DeviceFact> die_area_mm2;   ///< the whole die as published, mm^2

@@ -27,10 +27,10 @@
 namespace vapr::gpu_model {
 
 struct PricedSequence {
-  core::Trace trace;                 ///< the sequence, storage fp32, times from the FP32 measurement
-  uint64_t calls = 0;                ///< invocations in the sequence
-  uint64_t exact_calls = 0;          ///< priced by a measured call of the same work
-  uint64_t interpolated_calls = 0;   ///< priced from the same kernel at other sizes
+  core::Trace trace;                ///< the sequence, storage fp32, times from the FP32 measurement
+  uint64_t calls = 0;               ///< invocations in the sequence
+  uint64_t exact_calls = 0;         ///< priced by a measured call of the same work
+  uint64_t interpolated_calls = 0;  ///< priced from the same kernel at other sizes
 };
 
 /// Throws vapr::TraceError when the sequence calls a kernel the FP32 trace never measured, or
@@ -56,10 +56,10 @@ struct EmulatedEstimate {
   std::string fp32_file, config_file, measurement_file;
   bool native = false;
   Placement placement = Placement::kLoadStoreUnit;
-  uint64_t fp32_calls = 0, config_calls = 0;     ///< kernel calls of the two runs
+  uint64_t fp32_calls = 0, config_calls = 0;         ///< kernel calls of the two runs
   uint64_t exact_calls = 0, interpolated_calls = 0;  ///< how the configuration's calls were priced
-  double work_ratio = 0;       ///< FP32 time of the configuration's work / FP32 time of FP32's work
-  double speedup = 0;          ///< whole run, the configuration's own sequence at its formats
+  double work_ratio = 0;          ///< FP32 time of the configuration's work / FP32 time of FP32's work
+  double speedup = 0;             ///< whole run, the configuration's own sequence at its formats
   double bytes_only_speedup = 0;  ///< FP32's sequence at the configuration's formats (the old estimate)
   std::array<double, core::kPhaseNames.size()> phase_speedup{};  ///< 0 where the phase has no time
   std::array<double, core::kPhaseNames.size()> phase_work_ratio{};

@@ -35,11 +35,11 @@ struct KernelLaunchFit {
   double us_per_mb = 0;                 ///< fitted slope, us per 1e6 bytes
   double r2 = 0;                        ///< weighted coefficient of determination
   bool used = false;
-  std::string why;                      ///< why not used ("" when used)
+  std::string why;  ///< why not used ("" when used)
 };
 
 struct LaunchFit {
-  std::vector<std::string> traces;      ///< the files fitted on
+  std::vector<std::string> traces;  ///< the files fitted on
   double fallback_us = 0;
   std::vector<KernelLaunchFit> kernels;
   /// kernel -> fixed us per call, for the classes used.

@@ -30,11 +30,11 @@ namespace vapr::gpu_model {
 /// An FP32 trace with what its "source" says about it.
 struct SimulationTrace {
   std::string file;
-  std::string label;          ///< "<env>/<seeds>", or the file name without .trace.json
-  std::string env, seeds;     ///< source fields ("" when absent)
-  std::string gpu;            ///< source.gpu ("" when absent)
+  std::string label;               ///< "<env>/<seeds>", or the file name without .trace.json
+  std::string env, seeds;          ///< source fields ("" when absent)
+  std::string gpu;                 ///< source.gpu ("" when absent)
   int ik_seeds = 0, to_seeds = 0;  ///< source fields; 0 when absent
-  DeviceProfile measured_on;  ///< the profile the trace calibrates on
+  DeviceProfile measured_on;       ///< the profile the trace calibrates on
   core::Trace trace;
 };
 
@@ -58,8 +58,8 @@ struct SimulationInputs {
   std::vector<SimulationTrace> traces;
   std::vector<SimulationConfig> configs;
   std::vector<DeviceProfile> devices;
-  ModelOptions options;        ///< placement and model parameters; the converter is per config
-  std::string converter_file;  ///< where the converter costs came from
+  ModelOptions options;           ///< placement and model parameters; the converter is per config
+  std::string converter_file;     ///< where the converter costs came from
   std::string issue_demand_file;  ///< where options.issue_demand came from ("" : none, u = default for all)
   std::string launch_fit_file;    ///< where options.fixed_us_by_kernel came from ("" : none)
   /// FP32 traces of one environment at several batch sizes (IK / TO seeds), for the batch size
@@ -122,8 +122,8 @@ struct SimulationResult {
   SimulationInputs inputs;
   std::vector<SimulationRun> runs;  ///< every trace x device x config
   std::vector<TensorFootprint> footprints;
-  std::vector<SweepPoint> sweep;    ///< phases ik and trajopt, where the seeds are known
-  std::vector<SpeedupRow> speedups; ///< per device x config x seed setting
+  std::vector<SweepPoint> sweep;     ///< phases ik and trajopt, where the seeds are known
+  std::vector<SpeedupRow> speedups;  ///< per device x config x seed setting
   /// batch_traces (sorted by IK then TO seeds) x device x config x placement x item.
   std::vector<BatchGainPoint> batch_gain;
 

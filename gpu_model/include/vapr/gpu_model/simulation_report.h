@@ -31,8 +31,8 @@ inline constexpr std::string_view kSimulateSchema = "vapr.simulate/1";
 
 struct SimulationReportOptions {
   std::filesystem::path out_dir;
-  std::string gnuplot;  ///< gnuplot executable; "" skips the PNGs
-  std::string command;  ///< the command line, for the report's provenance
+  std::string gnuplot;              ///< gnuplot executable; "" skips the PNGs
+  std::string command;              ///< the command line, for the report's provenance
   std::filesystem::path path_base;  ///< files inside it are named relative to it (the repository root)
 };
 

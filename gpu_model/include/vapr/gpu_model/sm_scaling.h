@@ -43,8 +43,8 @@ struct SliceRun {
 std::vector<SliceRun> load_slice_runs(const std::filesystem::path& dir);
 
 struct SliceSplit {
-  std::set<int> test_sms;          ///< SM counts held out
-  std::set<std::string> test_envs; ///< environments held out
+  std::set<int> test_sms;           ///< SM counts held out
+  std::set<std::string> test_envs;  ///< environments held out
   bool is_test(int sms, const std::string& env) const { return test_sms.count(sms) || test_envs.count(env); }
 };
 
@@ -52,23 +52,23 @@ struct SlicePoint {
   std::string env, seeds, storage, kernel;
   int sms = 0;
   bool test = false;
-  double calls = 0;                     ///< per trial, of the storage's run
-  double measured_us = 0;               ///< per call, mean over trials (this storage)
-  double spread = 0;                    ///< (max - min) / mean over trials
+  double calls = 0;        ///< per trial, of the storage's run
+  double measured_us = 0;  ///< per call, mean over trials (this storage)
+  double spread = 0;       ///< (max - min) / mean over trials
   int trials = 0;
-  double measured_fp32_us = 0;          ///< per call, FP32 at this SM count
-  double whole_gpu_fp32_us = 0;         ///< per call, FP32 on the whole GPU (the no-change kernel time)
-  double predicted_fp32_us = 0;         ///< per call, the model's FP32 at this SM count
-  double predicted_us = 0;              ///< per call, the model's at this storage
-  double byte_ratio = 1;                ///< FP32 tensor bytes / stored bytes of the class
+  double measured_fp32_us = 0;   ///< per call, FP32 at this SM count
+  double whole_gpu_fp32_us = 0;  ///< per call, FP32 on the whole GPU (the no-change kernel time)
+  double predicted_fp32_us = 0;  ///< per call, the model's FP32 at this SM count
+  double predicted_us = 0;       ///< per call, the model's at this storage
+  double byte_ratio = 1;         ///< FP32 tensor bytes / stored bytes of the class
   double measured_speedup() const { return measured_fp32_us / measured_us; }
   double predicted_speedup() const { return predicted_fp32_us / predicted_us; }
 };
 
 struct SliceFit {
-  std::map<std::string, double> issue_demand;   ///< kernel -> u
-  std::map<std::string, double> training_error; ///< kernel -> RMS log error at the best u
-  std::map<std::string, int> training_points;   ///< kernel -> points fitted
+  std::map<std::string, double> issue_demand;    ///< kernel -> u
+  std::map<std::string, double> training_error;  ///< kernel -> RMS log error at the best u
+  std::map<std::string, int> training_points;    ///< kernel -> points fitted
 };
 
 struct SliceValidation {
@@ -76,13 +76,13 @@ struct SliceValidation {
   SliceFit fit;
   std::vector<SlicePoint> points;  ///< every storage (FP32 too) at every SM count below the whole GPU
   int whole_gpu_sms = 0;
-  std::string device;              ///< the profile the slices are cut from
+  std::string device;  ///< the profile the slices are cut from
 };
 
 /// Fits on the training points and predicts every point. `device` is the whole GPU's profile;
 /// a slice is that profile with its SM count.
-SliceValidation validate_slices(const std::vector<SliceRun>& runs, const DeviceProfile& device,
-                                const SliceSplit& split, const ModelOptions& options, const ConverterTiming& timing);
+SliceValidation validate_slices(const std::vector<SliceRun>& runs, const DeviceProfile& device, const SliceSplit& split,
+                                const ModelOptions& options, const ConverterTiming& timing);
 
 /// The fit as JSON (schema vapr.sm-scaling/1: issue_demand per kernel with its source), read
 /// back by read_issue_demand for `vapr simulate`.

@@ -74,8 +74,8 @@ inline constexpr std::array<const char*, 4> kTensorKernels = {
 
 /// What converting one value costs (from the SystemC model's measurements, or stated).
 struct ConverterCost {
-  double latency_cycles = 2;             ///< LSU placement: pipeline latency, SM cycles
-  double values_per_cycle_per_sm = 32;   ///< LSU placement: sustained conversions per SM cycle
+  double latency_cycles = 2;            ///< LSU placement: pipeline latency, SM cycles
+  double values_per_cycle_per_sm = 32;  ///< LSU placement: sustained conversions per SM cycle
   /// SM placement: thread instructions per converted value (sim/'s sm_ops_per_value); a warp
   /// scheduler issues 32 of them (one warp instruction) a cycle.
   double sm_issue_slots_per_value = 1;
@@ -103,7 +103,7 @@ struct ModelOptions {
   /// the latency a call pays whatever it moves. The part above launch_us is taken out of the
   /// calibration, does not change with the format, and scales with the clock across devices.
   std::map<std::string, double> fixed_us_by_kernel;
-  bool measured_bandwidth = true;    ///< use measured copy bandwidth where a profile has one
+  bool measured_bandwidth = true;  ///< use measured copy bandwidth where a profile has one
   SmScaling sm_scaling = SmScaling::kOccupancy;
   MemoryTerms memory_terms;
   std::map<std::string, double> issue_demand;  ///< kernel name -> u, 0..1 (fitted)
@@ -115,16 +115,16 @@ struct KernelPrediction {
   std::string kernel;
   core::Phase phase = core::Phase::kOther;
   uint64_t invocations = 0;
-  double measured_us = 0;         ///< the trace's FP32 time on the trace's device
-  double fp32_us = 0;             ///< model: FP32 on the target device
-  double predicted_us = 0;        ///< model: the configuration on the target device
-  double dram_bytes_fp32 = 0;     ///< model: DRAM bytes at FP32 (target device's L2)
-  double dram_bytes = 0;          ///< model: DRAM bytes under the configuration
-  double l2_bytes_fp32 = 0;       ///< every byte loaded or stored at FP32 (through L2)
-  double l2_bytes = 0;            ///< ... under the configuration
-  double tensor_bytes_fp32 = 0;   ///< the five tensors' bytes at FP32 (before L2)
-  double tensor_bytes = 0;        ///< ... under the configuration
-  double convert_us = 0;          ///< converter time inside predicted_us (exposed part)
+  double measured_us = 0;        ///< the trace's FP32 time on the trace's device
+  double fp32_us = 0;            ///< model: FP32 on the target device
+  double predicted_us = 0;       ///< model: the configuration on the target device
+  double dram_bytes_fp32 = 0;    ///< model: DRAM bytes at FP32 (target device's L2)
+  double dram_bytes = 0;         ///< model: DRAM bytes under the configuration
+  double l2_bytes_fp32 = 0;      ///< every byte loaded or stored at FP32 (through L2)
+  double l2_bytes = 0;           ///< ... under the configuration
+  double tensor_bytes_fp32 = 0;  ///< the five tensors' bytes at FP32 (before L2)
+  double tensor_bytes = 0;       ///< ... under the configuration
+  double convert_us = 0;         ///< converter time inside predicted_us (exposed part)
 };
 
 struct Prediction {

@@ -30,11 +30,11 @@ struct ShapeComparison {
   std::string kernel;
   core::Phase phase = core::Phase::kOther;
   uint32_t grid = 0;
-  uint64_t elements = 0;          ///< values of the first tensor it touches (0: none)
-  uint64_t fp32_calls = 0;        ///< calls in the FP32 trace (the weight)
-  double fp32_us = 0;             ///< measured FP32
-  double measured_us = 0;         ///< measured under the narrow storage
-  double predicted_us = 0;        ///< model
+  uint64_t elements = 0;    ///< values of the first tensor it touches (0: none)
+  uint64_t fp32_calls = 0;  ///< calls in the FP32 trace (the weight)
+  double fp32_us = 0;       ///< measured FP32
+  double measured_us = 0;   ///< measured under the narrow storage
+  double predicted_us = 0;  ///< model
   double measured_speedup() const { return measured_us > 0 ? fp32_us / measured_us : 0; }
   double predicted_speedup() const { return predicted_us > 0 ? fp32_us / predicted_us : 0; }
   /// predicted / measured - 1.
@@ -52,8 +52,8 @@ struct TimeTotals {
 };
 
 struct PathComparison {
-  std::string label;               ///< e.g. "box_panda/default fp16"
-  std::string storage;             ///< the narrow trace's source.storage
+  std::string label;    ///< e.g. "box_panda/default fp16"
+  std::string storage;  ///< the narrow trace's source.storage
   std::vector<ShapeComparison> shapes;
   std::array<TimeTotals, core::kPhaseNames.size()> phases{};
   TimeTotals total;
@@ -68,8 +68,8 @@ struct PathComparison {
   double byte_ratio_speedup() const { return tensor_bytes > 0 ? tensor_bytes_fp32 / tensor_bytes : 0; }
   /// (byte-ratio - measured tensor-kernel speedup) in percentage points.
   double byte_ratio_error_pp() const { return 100.0 * (byte_ratio_speedup() - tensor_kernels.measured_speedup()); }
-  size_t unmatched_shapes = 0;     ///< FP32 shapes the narrow trace does not have
-  size_t kernels_within_10pct = 0; ///< shapes whose time error is under 10 %
+  size_t unmatched_shapes = 0;      ///< FP32 shapes the narrow trace does not have
+  size_t kernels_within_10pct = 0;  ///< shapes whose time error is under 10 %
 };
 
 /// Compares one narrow trace with the model's prediction from the FP32 trace of the same run.
@@ -94,8 +94,8 @@ struct ProxyComparison {
 };
 
 struct ProxyValidation {
-  std::string device;  ///< the profile of the GPU the proxy ran on
-  int sms = 0;         ///< SMs the runtime reported (an MPS slice has fewer than the profile)
+  std::string device;                        ///< the profile of the GPU the proxy ran on
+  int sms = 0;                               ///< SMs the runtime reported (an MPS slice has fewer than the profile)
   std::string mps_active_thread_percentage;  ///< "" when the run was not under MPS
   double instructions_per_value = 0;
   std::vector<ProxyComparison> runs;
@@ -113,7 +113,7 @@ struct NcuShape {
   std::string kernel;  ///< the trace's name for it (fk_kernel -> forward_kinematics, ...)
   uint32_t grid = 0;
   uint64_t launches = 0;
-  double dram_bytes = 0;    ///< read + write
+  double dram_bytes = 0;  ///< read + write
   double l2_hit_pct = 0;
   double time_us = 0;
 };

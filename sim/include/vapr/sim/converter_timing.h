@@ -19,14 +19,14 @@ struct TimingSweep {
   std::vector<int> lanes_per_cycle = {32};
   std::vector<int> pipe_regs = {1};
   std::vector<int> units_per_sm = {1};
-  StreamConfig stream;          ///< direction is ignored: load and store both run
+  StreamConfig stream;  ///< direction is ignored: load and store both run
   bool measured_bandwidth = false;
 };
 
 /// One converter configuration's measurements.
 struct TimingRecord {
   ConverterConfig converter;
-  UnitTiming pack, unpack;      ///< the unit on its own
+  UnitTiming pack, unpack;        ///< the unit on its own
   SimResult lsu_load, lsu_store;  ///< the proposed placement in the memory path
   SimResult sm_load, sm_store;    ///< the same format converted by SM instructions
 };
@@ -39,8 +39,7 @@ struct TimingTable {
 };
 
 /// Runs the sweep (each run in its own process); `progress` is called after each record.
-TimingTable run_timing_sweep(const TimingSweep& sweep,
-                             void (*progress)(const TimingRecord&, void*) = nullptr,
+TimingTable run_timing_sweep(const TimingSweep& sweep, void (*progress)(const TimingRecord&, void*) = nullptr,
                              void* user = nullptr);
 
 /// The table as vapr.converter-timing/1 JSON (with machine, revision and command).

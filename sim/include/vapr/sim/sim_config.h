@@ -44,9 +44,9 @@ struct ConverterConfig {
 struct StreamConfig {
   uint64_t elements = 1u << 18;
   Direction direction = Direction::kLoad;
-  int warps = 0;                 ///< resident warps of the SM; 0 = the device's maximum
-  int loads_in_flight = 4;       ///< independent loads a warp issues before waiting (ILP)
-  uint64_t seed = 1;             ///< seed of the synthetic tensor values
+  int warps = 0;            ///< resident warps of the SM; 0 = the device's maximum
+  int loads_in_flight = 4;  ///< independent loads a warp issues before waiting (ILP)
+  uint64_t seed = 1;        ///< seed of the synthetic tensor values
 };
 
 /// Memory-path parameters of one SM, from a device profile (see from_device()).
@@ -55,15 +55,15 @@ struct PathParams {
   double dram_bytes_per_cycle = 0;  ///< this SM's share of DRAM bandwidth
   double l2_bytes_per_cycle = 0;
   int l2_latency_cycles = 0;
-  int dram_latency_cycles = 0;      ///< beyond the L2 latency
-  int lsu_lanes = 32;               ///< 32-bit values the LSU moves to/from registers per cycle
-  int issue_width = 4;              ///< warp instructions issued per cycle (schedulers)
+  int dram_latency_cycles = 0;  ///< beyond the L2 latency
+  int lsu_lanes = 32;           ///< 32-bit values the LSU moves to/from registers per cycle
+  int issue_width = 4;          ///< warp instructions issued per cycle (schedulers)
   int max_warps = 64;
-  int lsu_queue_depth = 8;          ///< memory instructions waiting for the LSU (assumption)
+  int lsu_queue_depth = 8;  ///< memory instructions waiting for the LSU (assumption)
   /// 32 B sectors in flight per SM. Assumption: 1024 (32 KB) is above what Little's law
   /// asks of an H100 SM (12.8 B/cycle x ~1200 cycles = 15 KB), so it does not bind.
   int max_outstanding_sectors = 1024;
-  bool l2_resident = false;         ///< the tensor is in L2 already (else it streams to/from DRAM)
+  bool l2_resident = false;  ///< the tensor is in L2 already (else it streams to/from DRAM)
   /// kSm placement: thread instructions per converted value; < 0: the default for the
   /// format (assumption, see sim_config.cpp).
   double sm_ops_per_value = -1;
@@ -84,31 +84,31 @@ struct SimConfig {
 
 /// Timing of one converter unit on its own, fed every cycle with its output always ready.
 struct UnitTiming {
-  int values_per_word = 0;  ///< k = floor(32 / width)
-  int slices = 0;           ///< word slices of the unit: max(1, floor(lanes / k))
-  int lanes = 0;            ///< values per cycle the unit can take: slices * k
-  int latency_cycles = 0;   ///< accept edge to result edge, measured on the first word
+  int values_per_word = 0;      ///< k = floor(32 / width)
+  int slices = 0;               ///< word slices of the unit: max(1, floor(lanes / k))
+  int lanes = 0;                ///< values per cycle the unit can take: slices * k
+  int latency_cycles = 0;       ///< accept edge to result edge, measured on the first word
   double values_per_cycle = 0;  ///< sustained, measured over the whole run
   uint64_t words = 0;
-  uint64_t cycles = 0;          ///< first accept to last result
-  uint64_t stall_cycles = 0;    ///< slice-cycles with an operation waiting at a stalled input
+  uint64_t cycles = 0;        ///< first accept to last result
+  uint64_t stall_cycles = 0;  ///< slice-cycles with an operation waiting at a stalled input
 };
 
 /// Results of one kernel (one direction) through the memory path.
 struct PhaseResult {
   std::string direction;
-  uint64_t cycles = 0;             ///< first issue to last byte written / value delivered
-  double values_per_cycle = 0;     ///< elements / cycles
+  uint64_t cycles = 0;          ///< first issue to last byte written / value delivered
+  double values_per_cycle = 0;  ///< elements / cycles
   uint64_t dram_bytes = 0;
   uint64_t l2_bytes = 0;
-  uint64_t fp32_bytes = 0;         ///< 4 * elements
-  double bytes_vs_fp32 = 0;        ///< dram_bytes / fp32_bytes (l2 bytes when resident)
+  uint64_t fp32_bytes = 0;   ///< 4 * elements
+  double bytes_vs_fp32 = 0;  ///< dram_bytes / fp32_bytes (l2 bytes when resident)
   uint64_t mem_instructions = 0;
-  uint64_t cvt_instructions = 0;   ///< kSm: warp instructions spent converting
-  uint64_t issue_stall_cycles = 0; ///< cycles a scheduler had a blocked warp and issued nothing
+  uint64_t cvt_instructions = 0;        ///< kSm: warp instructions spent converting
+  uint64_t issue_stall_cycles = 0;      ///< cycles a scheduler had a blocked warp and issued nothing
   uint64_t converter_stall_cycles = 0;  ///< slice-cycles an operation waited (input or output)
   uint64_t converter_busy_cycles = 0;   ///< cycles some slice held or accepted an operation
-  int converter_latency_min = -1;  ///< per-word converter latency, cycles (-1: no converter)
+  int converter_latency_min = -1;       ///< per-word converter latency, cycles (-1: no converter)
   int converter_latency_max = -1;
   double mean_load_latency_cycles = 0;  ///< ld issue to values in registers
 };
@@ -116,16 +116,16 @@ struct PhaseResult {
 /// Everything one run measured.
 struct SimResult {
   SimConfig config;
-  std::string format_name;       ///< canonical name
+  std::string format_name;  ///< canonical name
   int width_bits = 0;
-  UnitTiming unit;               ///< converter on its own (kLsu) or zeros
+  UnitTiming unit;  ///< converter on its own (kLsu) or zeros
   std::vector<PhaseResult> phases;
-  uint64_t values_checked = 0;   ///< kStoreLoad + kLsu: values compared with core::round_trip
-  uint64_t mismatches = 0;       ///< of those, bit patterns that differ
-  uint64_t simulated_cycles = 0; ///< every SystemC cycle of the run, reset included
-  double wall_seconds = 0;       ///< simulation time (elaboration excluded)
-  double cycles_per_second = 0;  ///< simulated cycles per wall second
-  double values_per_second = 0;  ///< tensor elements simulated per wall second
+  uint64_t values_checked = 0;    ///< kStoreLoad + kLsu: values compared with core::round_trip
+  uint64_t mismatches = 0;        ///< of those, bit patterns that differ
+  uint64_t simulated_cycles = 0;  ///< every SystemC cycle of the run, reset included
+  double wall_seconds = 0;        ///< simulation time (elaboration excluded)
+  double cycles_per_second = 0;   ///< simulated cycles per wall second
+  double values_per_second = 0;   ///< tensor elements simulated per wall second
 };
 
 /// Validates `config` (format name, pipeline registers among the built variants, positive
@@ -159,8 +159,7 @@ struct CastPipeRun {
   std::vector<uint32_t> inputs, results;
   uint64_t cycles = 0;  ///< first accept to last result
 };
-CastPipeRun run_cast_pipe(int num_pipe_regs, const std::vector<uint32_t>& inputs,
-                          bool output_stalls = false);
+CastPipeRun run_cast_pipe(int num_pipe_regs, const std::vector<uint32_t>& inputs, bool output_stalls = false);
 std::vector<int> available_cast_pipe_regs();
 
 /// `result` as JSON text (the same fields as SimResult).

@@ -13,8 +13,8 @@
 namespace vapr::synth {
 
 struct CellLibrary {
-  std::string name;         ///< short key: "osu018", "nangate45", "asap7"
-  std::string description;  ///< what the report prints, with process node and corner
+  std::string name;                ///< short key: "osu018", "nangate45", "asap7"
+  std::string description;         ///< what the report prints, with process node and corner
   std::filesystem::path comb_lib;  ///< Liberty file ABC maps logic to (.lib or .lib.gz)
   std::filesystem::path seq_lib;   ///< Liberty file dfflibmap maps flops to (.lib or .lib.gz)
   double node_nm = 0;              ///< drawn feature size, for labels only

@@ -14,8 +14,8 @@ namespace vapr::synth {
 
 struct EquivalenceResult {
   bool equivalent = false;
-  int cycles = 0;             ///< unrolled clock cycles
-  int compared_from = 0;      ///< first compared cycle
+  int cycles = 0;         ///< unrolled clock cycles
+  int compared_from = 0;  ///< first compared cycle
   bool from_cache = false;
   std::filesystem::path log;  ///< Yosys's log (the counterexample when not equivalent)
 };

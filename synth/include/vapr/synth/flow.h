@@ -36,13 +36,13 @@ FlowSettings default_flow_settings();
 struct SynthJob {
   std::string label;  ///< names the run folder, e.g. "asap7-encode-E4M3"
   std::string top;
-  std::vector<std::filesystem::path> sources;  ///< read in this order (package first)
+  std::vector<std::filesystem::path> sources;                   ///< read in this order (package first)
   std::vector<std::pair<std::string, std::string>> parameters;  ///< top-level overrides
   CellLibrary library;
-  double target_ps = 1000;       ///< ABC -D and the STA clock period, in ps
-  std::string clock_port;        ///< empty: combinational (a virtual clock times the ports)
-  double input_delay_ps = 0;     ///< launch overhead at the inputs (clock-to-Q)
-  double output_delay_ps = 0;    ///< capture overhead at the outputs (setup)
+  double target_ps = 1000;     ///< ABC -D and the STA clock period, in ps
+  std::string clock_port;      ///< empty: combinational (a virtual clock times the ports)
+  double input_delay_ps = 0;   ///< launch overhead at the inputs (clock-to-Q)
+  double output_delay_ps = 0;  ///< capture overhead at the outputs (setup)
   /// When set, ABC retimes the flip-flops clocked by clock_port and enabled by this net
   /// (synth_retime.ys.in: `abc -clk`), and no others: vapr_cast_pipe's PipeConfig RETIMED
   /// data registers, enabled by in_ready_o. Its valid bits (reset, flushed) stay where they are.
@@ -51,21 +51,21 @@ struct SynthJob {
 
 /// Figures from one run. Times are in ps, areas in um^2 (Liberty area unit of all three libs).
 struct SynthResult {
-  std::string hash;            ///< cache key (16 hex digits)
+  std::string hash;  ///< cache key (16 hex digits)
   std::filesystem::path run_dir;
   bool from_cache = false;
-  double area_um2 = 0;         ///< Yosys `stat -liberty` chip area
-  int cells = 0;               ///< mapped cell count
-  int flops = 0;               ///< sequential cells among them
-  double abc_delay_ps = 0;     ///< ABC's `stime` delay of the mapped logic (retimed: the datapath's)
-  double sta_arrival_ps = 0;   ///< OpenSTA: data arrival time of the worst path
-  double sta_slack_ps = 0;     ///< OpenSTA: its slack against target_ps
-  double sta_min_period_ps = 0;  ///< target_ps - slack: shortest period this netlist meets
-  std::optional<double> sta_reg2reg_ps;  ///< worst register-to-register requirement, if any
+  double area_um2 = 0;                           ///< Yosys `stat -liberty` chip area
+  int cells = 0;                                 ///< mapped cell count
+  int flops = 0;                                 ///< sequential cells among them
+  double abc_delay_ps = 0;                       ///< ABC's `stime` delay of the mapped logic (retimed: the datapath's)
+  double sta_arrival_ps = 0;                     ///< OpenSTA: data arrival time of the worst path
+  double sta_slack_ps = 0;                       ///< OpenSTA: its slack against target_ps
+  double sta_min_period_ps = 0;                  ///< target_ps - slack: shortest period this netlist meets
+  std::optional<double> sta_reg2reg_ps;          ///< worst register-to-register requirement, if any
   std::optional<double> sta_reg2reg_arrival_ps;  ///< that path's arrival (clock-to-Q + logic)
-  std::string sta_startpoint, sta_endpoint;  ///< of the worst path
-  double seconds = 0;          ///< wall time of the run (0 when cached)
-  int retime_mode = 0;         ///< ABC `retime -M` of a retimed run (5, or 4 as fallback); 0 otherwise
+  std::string sta_startpoint, sta_endpoint;      ///< of the worst path
+  double seconds = 0;                            ///< wall time of the run (0 when cached)
+  int retime_mode = 0;  ///< ABC `retime -M` of a retimed run (5, or 4 as fallback); 0 otherwise
 };
 
 /// Runs (or fetches from the cache) one job. Throws vapr::Error naming the log on failure.

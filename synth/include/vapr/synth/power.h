@@ -83,9 +83,7 @@ struct PowerResult {
   int values_per_cycle = 1;  ///< values the unit converts a cycle (a block unit: its block)
   double dynamic_w() const { return internal_w + switching_w; }
   /// Energy per converted value, pJ.
-  double pj_per_value() const {
-    return clock_ghz > 0 ? total_w / (clock_ghz * 1e9 * values_per_cycle) * 1e12 : 0;
-  }
+  double pj_per_value() const { return clock_ghz > 0 ? total_w / (clock_ghz * 1e9 * values_per_cycle) * 1e12 : 0; }
 };
 
 /// The "Total" row of `report_power`; throws vapr::Error naming `source` when it is absent.

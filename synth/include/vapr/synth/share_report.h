@@ -33,8 +33,8 @@ namespace vapr::synth {
 /// One device profile's chip facts (gpu_model/devices/*.yaml), copied by the caller.
 struct ShareDevice {
   std::string name, description, process;
-  int sms = 0;                          ///< in use
-  std::optional<int> die_sms;           ///< on the full die
+  int sms = 0;                 ///< in use
+  std::optional<int> die_sms;  ///< on the full die
   double sm_clock_ghz = 0;
   std::optional<double> die_area_mm2;   ///< absent where unpublished
   std::optional<double> board_power_w;  ///< TDP or power-mode budget
@@ -51,10 +51,10 @@ struct ShareUnit {
 /// A pipelined converter netlist from the sweep's depth table (area_latency.json).
 struct PipelinedNetlist {
   std::string library;
-  std::string format;   ///< canonical format name
-  bool decode = false;  ///< FPn -> FP32
-  int registers = 0;    ///< NumPipeRegs (0: the unpipelined unit met the period)
-  double area_um2 = 0;  ///< flops included
+  std::string format;        ///< canonical format name
+  bool decode = false;       ///< FPn -> FP32
+  int registers = 0;         ///< NumPipeRegs (0: the unpipelined unit met the period)
+  double area_um2 = 0;       ///< flops included
   double min_period_ps = 0;  ///< OpenSTA's shortest period, every path register to register
 };
 

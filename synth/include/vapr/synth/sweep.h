@@ -24,8 +24,8 @@ struct ClockTarget {
   double period_ps() const { return 1000.0 / ghz; }
 };
 /// Target clocks: Jetson AGX Orin GPU max, RTX 2080 Ti boost, H100 SXM boost.
-inline constexpr std::array<ClockTarget, 3> kClockTargets = {{
-    {"Jetson AGX Orin", 1.3}, {"RTX 2080 Ti", 1.545}, {"H100", 1.98}}};
+inline constexpr std::array<ClockTarget, 3> kClockTargets = {
+    {{"Jetson AGX Orin", 1.3}, {"RTX 2080 Ti", 1.545}, {"H100", 1.98}}};
 
 /// Published dies the GPU-scale table compares with.
 struct GpuDie {
@@ -33,22 +33,20 @@ struct GpuDie {
   const char* node;
   double node_nm;  ///< for the stated scaling rule only (4N counted as 5 nm)
   double die_mm2;
-  int sms;         ///< SMs on the full die
+  int sms;  ///< SMs on the full die
 };
-inline constexpr std::array<GpuDie, 2> kGpuDies = {{
-    {"TU102 (RTX 2080 Ti)", "TSMC 12 nm FFN", 12, 754, 72},
-    {"GH100 (H100)", "TSMC 4N", 5, 814, 144}}};
+inline constexpr std::array<GpuDie, 2> kGpuDies = {
+    {{"TU102 (RTX 2080 Ti)", "TSMC 12 nm FFN", 12, 754, 72}, {"GH100 (H100)", "TSMC 4N", 5, 814, 144}}};
 
 /// The representative formats: the OCP FP4/FP6/FP8 elements, E5M4 and the FP16/BF16 splits.
-inline constexpr std::array<const char*, 7> kRepresentative = {"E2M1", "E3M2", "E4M3", "E5M2",
-                                                               "E5M4", "E5M10", "E8M7"};
+inline constexpr std::array<const char*, 7> kRepresentative = {"E2M1", "E3M2", "E4M3", "E5M2", "E5M4", "E5M10", "E8M7"};
 
 struct SweepOptions {
   LibrarySettings libraries = default_library_settings();
   FlowSettings flow = default_flow_settings();
   std::filesystem::path rtl_dir = default_rtl_dir();
-  std::vector<std::string> only_libraries;  ///< empty: every available library
-  int max_pipe_regs = 6;                    ///< deepest pipeline the depth search tries
+  std::vector<std::string> only_libraries;           ///< empty: every available library
+  int max_pipe_regs = 6;                             ///< deepest pipeline the depth search tries
   std::function<void(const std::string&)> progress;  ///< one line per run
 };
 
@@ -56,9 +54,9 @@ struct SweepOptions {
 struct Measurement {
   std::string library;
   UnitKind unit;
-  std::string format;  ///< format_name of the format; for kMulti, the list of formats
-  std::string aliases; ///< other names with the same hardware ("e4m3fn")
-  int width = 0;       ///< code bits (0 for kMulti)
+  std::string format;   ///< format_name of the format; for kMulti, the list of formats
+  std::string aliases;  ///< other names with the same hardware ("e4m3fn")
+  int width = 0;        ///< code bits (0 for kMulti)
   int pipe_regs = 0;
   bool retimed = false;  ///< kPipe: PipeConfig RETIMED, registers moved by ABC's retiming
   double target_ps = 0;
@@ -88,13 +86,13 @@ struct DepthResult {
   UnitKind unit;
   std::string format;
   ClockTarget target;
-  double logic_ps = 0;             ///< measured datapath delay at this -D
-  std::optional<int> regs;         ///< the rule; nullopt: overhead alone leaves no time for logic
+  double logic_ps = 0;               ///< measured datapath delay at this -D
+  std::optional<int> regs;           ///< the rule; nullopt: overhead alone leaves no time for logic
   std::optional<int> measured_regs;  ///< fewest retimed registers that meet the period, if any did
   /// The retimed netlist at measured_regs, or the deepest one tried when none met (kPipe only;
   /// the unpipelined run when it meets the period by itself).
   std::optional<Measurement> at;
-  int deepest_tried = 0;           ///< registers of the last retimed run
+  int deepest_tried = 0;  ///< registers of the last retimed run
   /// `at`'s bounded equivalence check against the RTL (retimed netlists that met the period).
   std::optional<EquivalenceResult> equivalence;
 };
@@ -105,10 +103,10 @@ struct SweepResult {
   std::vector<Calibration> calibrations;
   std::vector<Measurement> measurements;  ///< unpipelined runs at kMapTargetPs
   std::vector<DepthResult> depths;
-  std::vector<std::string> notes;         ///< what could not be run, and why
+  std::vector<std::string> notes;  ///< what could not be run, and why
   double map_target_ps = 0;
   int runs = 0, cached_runs = 0;
-  int max_pipe_regs = 0;                  ///< the options' deepest retimed pipeline
+  int max_pipe_regs = 0;  ///< the options' deepest retimed pipeline
 };
 
 /// ABC's -D for unpipelined runs: the fastest target clock's period (H100, 1.98 GHz).

@@ -13,18 +13,18 @@
 namespace vapr::synth {
 
 enum class UnitKind {
-  kEncode,  ///< vapr_encode: FP32 -> FPn, combinational
-  kDecode,  ///< vapr_decode: FPn -> FP32, combinational
-  kPack,    ///< vapr_pack: lanes of FPn codes -> one 32-bit word
-  kUnpack,  ///< vapr_unpack: one 32-bit word -> lanes of FPn codes
-  kPipe,    ///< vapr_cast_pipe: encode or decode behind valid/ready, NumPipeRegs registers
-  kMulti,   ///< vapr_cast_multi: one runtime-configurable unit, every format, both directions
+  kEncode,        ///< vapr_encode: FP32 -> FPn, combinational
+  kDecode,        ///< vapr_decode: FPn -> FP32, combinational
+  kPack,          ///< vapr_pack: lanes of FPn codes -> one 32-bit word
+  kUnpack,        ///< vapr_unpack: one 32-bit word -> lanes of FPn codes
+  kPipe,          ///< vapr_cast_pipe: encode or decode behind valid/ready, NumPipeRegs registers
+  kMulti,         ///< vapr_cast_multi: one runtime-configurable unit, every format, both directions
   kBlockQuant,    ///< vapr_block_quant: an FP32 block of 32 -> OCP MX block (format = element)
   kBlockDequant,  ///< vapr_block_dequant: an OCP MX block of 32 -> FP32
 };
 
-inline constexpr std::string_view kUnitNames[] = {"encode", "decode",      "pack",         "unpack",
-                                                  "pipe",   "multi",       "block-quant",  "block-dequant"};
+inline constexpr std::string_view kUnitNames[] = {"encode", "decode", "pack",        "unpack",
+                                                  "pipe",   "multi",  "block-quant", "block-dequant"};
 /// The block size the block units are synthesised at (OCP MX fixes it).
 inline constexpr int kSynthBlockSize = 32;
 
@@ -34,9 +34,9 @@ UnitKind parse_unit(std::string_view text);
 
 struct UnitSpec {
   UnitKind kind = UnitKind::kEncode;
-  core::FpFormat format;             ///< the unit's format (not used by kMulti)
-  int num_pipe_regs = 0;             ///< kPipe, kBlockQuant, kBlockDequant
-  bool decode = false;               ///< kPipe: Direction 1 (FPn -> FP32) instead of encode
+  core::FpFormat format;  ///< the unit's format (not used by kMulti)
+  int num_pipe_regs = 0;  ///< kPipe, kBlockQuant, kBlockDequant
+  bool decode = false;    ///< kPipe: Direction 1 (FPn -> FP32) instead of encode
   /// kPipe: PipeConfig 3 (RETIMED, one shift register before the datapath) synthesised with
   /// register retiming, instead of PipeConfig 2 (DISTRIBUTED) left where the RTL puts it.
   bool retimed = false;

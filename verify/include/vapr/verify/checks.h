@@ -54,8 +54,8 @@ std::vector<uint32_t> boundary_inputs(uint64_t seed = 0x5EEDF00Dull);
 bool same_result(uint32_t a, uint32_t b, const core::FpFormat& format);
 
 /// Encoder vs the oracle (reference == nullptr) or an external reference, on `inputs`.
-CheckResult check_encode(const core::FpFormat& format, const Reference* reference,
-                         const std::vector<uint32_t>& inputs, const EncoderFactory& encoder);
+CheckResult check_encode(const core::FpFormat& format, const Reference* reference, const std::vector<uint32_t>& inputs,
+                         const EncoderFactory& encoder);
 
 /// Encoder vs oracle or reference over all 2^32 FP32 inputs, on `threads` threads;
 /// `progress(done_inputs)` is called now and then from one thread.

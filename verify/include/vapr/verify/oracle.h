@@ -47,8 +47,8 @@ class FormatOracle {
   uint32_t overflow_code() const;
 
   core::FpFormat format_;
-  std::vector<double> values_;     // ascending finite magnitudes, then the overflow sentinel
-  std::vector<uint32_t> codes_;    // magnitude code of each entry
+  std::vector<double> values_;   // ascending finite magnitudes, then the overflow sentinel
+  std::vector<uint32_t> codes_;  // magnitude code of each entry
 };
 
 }  // namespace vapr::verify

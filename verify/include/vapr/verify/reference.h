@@ -14,7 +14,7 @@ namespace vapr::verify {
 
 /// One reference implementation of a format's encode and decode.
 struct Reference {
-  std::string name;                      ///< e.g. "cuda:__nv_cvt_float_to_fp8(E4M3,SATFINITE)"
+  std::string name;                        ///< e.g. "cuda:__nv_cvt_float_to_fp8(E4M3,SATFINITE)"
   uint32_t (*encode)(uint32_t fp32_bits);  ///< FP32 bits -> code
   uint32_t (*decode)(uint32_t code);       ///< code -> FP32 bits (nullptr: none)
 };

@@ -18,11 +18,11 @@
 namespace vapr::rtl {
 
 struct BlockEncodeCheck {
-  int unit = 0;              ///< BlockModel unit (its block format)
-  uint32_t scale = 127;      ///< E8M0 scale code held by the anchors
-  uint32_t anchor = 0;       ///< the anchors' magnitude (FP32 bits)
-  uint64_t values = 0;       ///< values under test checked (anchors not counted)
-  uint64_t mismatches = 0;   ///< codes or block scales that differ from vapr::core
+  int unit = 0;                            ///< BlockModel unit (its block format)
+  uint32_t scale = 127;                    ///< E8M0 scale code held by the anchors
+  uint32_t anchor = 0;                     ///< the anchors' magnitude (FP32 bits)
+  uint64_t values = 0;                     ///< values under test checked (anchors not counted)
+  uint64_t mismatches = 0;                 ///< codes or block scales that differ from vapr::core
   std::vector<uint32_t> first_mismatches;  ///< up to 16 FP32 inputs whose code differed
   double seconds = 0;
 };

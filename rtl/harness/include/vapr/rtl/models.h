@@ -76,8 +76,7 @@ class MultiModel {
   /// The select that makes the unit convert `format` (first matching table entry), if any.
   std::optional<Select> select_for(const core::FpFormat& format) const;
 
-  void encode(const Select& select, const uint32_t* in, const uint32_t* random, uint32_t* out,
-              size_t n);
+  void encode(const Select& select, const uint32_t* in, const uint32_t* random, uint32_t* out, size_t n);
   void decode(const Select& select, const uint32_t* in, uint32_t* out, size_t n);
 
  private:
@@ -219,8 +218,7 @@ class BlockModel {
   /// scales[b] for b < blocks.
   void quantize(int unit, const uint32_t* values, size_t blocks, uint32_t* codes, uint32_t* scales);
   /// Streams blocks through unit `unit`'s dequantiser: values[32*b + i] (FP32 bits).
-  void dequantize(int unit, const uint32_t* codes, const uint32_t* scales, size_t blocks,
-                  uint32_t* values);
+  void dequantize(int unit, const uint32_t* codes, const uint32_t* scales, size_t blocks, uint32_t* values);
 
   /// Cycle-level access (clock low): set a unit's inputs, read its settled outputs, tick.
   /// The units share their data inputs, so drive one unit at a time.
