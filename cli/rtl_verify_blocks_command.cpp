@@ -29,7 +29,6 @@ struct Options {
   int threads = 1;
   uint32_t limit = 0xFFFFFFFFu;
   std::string report;
-  std::string command_line;
 };
 
 int unit_of(const std::string& name) {
@@ -71,7 +70,7 @@ void run(const Options& o) {
   if (!o.report.empty()) {
     nlohmann::json j;
     j["schema"] = "vapr.rtl-verify-blocks/1";
-    j["provenance"] = {{"command", o.command_line},
+    j["provenance"] = {{"command", command_line()},
                        {"revision", git_revision()},
                        {"time", utc_timestamp()},
                        {"machine", cpu_description()},
@@ -86,7 +85,7 @@ void run(const Options& o) {
         "scale with `core::mx_encode_element` (rtl/harness/include/vapr/rtl/block_exhaustive.h).\n\n"
         "| format | scale code | anchor | values | mismatches | seconds | first mismatching inputs |\n"
         "|---|---|---|---|---|---|---|\n",
-        o.command_line, git_revision(), utc_timestamp(), cpu_description(), o.threads);
+        command_line(), git_revision(), utc_timestamp(), cpu_description(), o.threads);
     for (const rtl::BlockEncodeCheck& r : results) {
       const std::string name = core::block_format_name(rtl::BlockModel::units()[static_cast<size_t>(r.unit)].format);
       std::vector<std::string> first;
@@ -121,11 +120,7 @@ void add_rtl_verify_blocks_command(CLI::App& app) {
   add_threads_option(cmd, &o->threads, "Worker threads (one Verilated model each)");
   cmd->add_option("--limit", o->limit, "Check magnitudes up to this FP32 bit pattern only (a quick run)");
   cmd->add_option("--report", o->report, "Write PREFIX.md and PREFIX.json (atomically)");
-  cmd->callback([o] {
-    Options copy = *o;
-    copy.command_line = command_line();
-    run(copy);
-  });
+  cmd->callback([o] { run(*o); });
 }
 
 }  // namespace vapr::cli

@@ -64,7 +64,6 @@ struct Options {
   double time_limit = 0;  // seconds; 0 = none
   std::string wave;       // FST file of the replayed conversions; "" = none
   int wave_values = 64;   // first inputs replayed per format
-  std::string command_line;
 };
 
 // Set by SIGINT/SIGTERM: workers finish their current chunk, then the state and report are
@@ -320,7 +319,7 @@ std::string markdown(const Options& o, const std::vector<Target>& targets, doubl
       "is worker time (model + comparison) spent on the row; the fixed model's pass is shared "
       "among the fixed rows.\n\n"
       "| unit | format | canonical | inputs | complete | mismatches | seconds |\n|---|---|---|---:|---:|---:|---:|\n",
-      o.exhaustive ? "exhaustive" : "sampled", o.command_line, git_revision(), cpu_description(), o.threads, shard,
+      o.exhaustive ? "exhaustive" : "sampled", command_line(), git_revision(), cpu_description(), o.threads, shard,
       shard_chunks, kChunks, kChunkBits, utc_timestamp(), seconds, run_conversions,
       run_seconds > 0 ? static_cast<double>(run_conversions) / run_seconds : 0.0);
   for (const Target& t : targets) {
@@ -351,7 +350,7 @@ nlohmann::ordered_json report_json(const Options& o, const std::vector<Target>& 
   nlohmann::ordered_json j;
   j["schema"] = "vapr.rtl-verify/1";
   j["mode"] = o.exhaustive ? "exhaustive" : "sampled";
-  j["command"] = o.command_line;
+  j["command"] = command_line();
   j["git_revision"] = git_revision();
   j["cpu"] = cpu_description();
   j["threads"] = o.threads;
@@ -622,11 +621,7 @@ void add_rtl_verify_command(CLI::App& app) {
   cmd->add_option("--wave-values", o->wave_values, "Inputs per format in the --wave waveform, 1..65536")
       ->check(CLI::Range(1, 65536))
       ->capture_default_str();
-  cmd->callback([o] {
-    Options copy = *o;
-    copy.command_line = command_line();
-    run(copy);
-  });
+  cmd->callback([o] { run(*o); });
 }
 
 }  // namespace vapr::cli

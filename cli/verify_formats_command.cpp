@@ -26,7 +26,6 @@ struct VerifyOptions {
   int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   std::string report;
   bool json = false;
-  std::string command_line;
   std::string revision;  ///< taken when the run starts, so it names the code that ran
 };
 
@@ -41,7 +40,7 @@ std::string markdown_report(const VerifyOptions& o, const std::vector<verify::Ch
       "host conversion functions compiled with g++; `gcc:_Float16` is GCC's conversion. NaN "
       "results count as equal when both are NaN codes.\n\n"
       "| format | check | reference | inputs | mismatches | seconds |\n|---|---|---|---:|---:|---:|\n",
-      o.exhaustive ? "exhaustive" : "sampled", o.command_line, o.revision, cpu_description(), o.threads,
+      o.exhaustive ? "exhaustive" : "sampled", command_line(), o.revision, cpu_description(), o.threads,
       utc_timestamp(), seconds, o.exhaustive ? "all 2^32 FP32 inputs" : "the 2^22-input boundary set");
   for (size_t i = 0; i < results.size(); ++i) {
     const verify::CheckResult& r = results[i];
@@ -56,7 +55,7 @@ nlohmann::ordered_json json_report(const VerifyOptions& o, const std::vector<ver
   nlohmann::ordered_json j;
   j["schema"] = "vapr.verify-formats/1";
   j["mode"] = o.exhaustive ? "exhaustive" : "sampled";
-  j["command"] = o.command_line;
+  j["command"] = command_line();
   j["git_revision"] = o.revision;
   j["cpu"] = cpu_description();
   j["threads"] = o.threads;
@@ -166,11 +165,7 @@ void add_verify_formats_command(CLI::App& app) {
   add_threads_option(cmd, &o->threads, "Worker threads for --exhaustive");
   cmd->add_option("--report", o->report, "Write PREFIX.md and PREFIX.json (atomically)");
   cmd->add_flag("--json", o->json, "Print the JSON report on stdout instead of the table");
-  cmd->callback([o] {
-    VerifyOptions copy = *o;
-    copy.command_line = command_line();
-    run(copy);
-  });
+  cmd->callback([o] { run(*o); });
 }
 
 }  // namespace vapr::cli

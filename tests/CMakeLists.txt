@@ -23,7 +23,8 @@ if(TARGET vapr_python)
                    $<TARGET_FILE_DIR:vapr_python> $<TARGET_FILE:vapr>)
 endif()
 
-# The repository stands alone: the data-reading commands never look into ../shared (strace).
+# The repository stands alone: the data-reading commands never look into the team folder beside
+# the clone (strace; the script names the path it checks).
 find_program(VAPR_STRACE strace)
 if(VAPR_STRACE AND NOT VAPR_SANITIZE)  # LeakSanitizer cannot run under ptrace
   add_test(NAME no_shared_reads

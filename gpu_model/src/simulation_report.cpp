@@ -361,7 +361,10 @@ void write_kernels(const SimulationResult& r, const SimulationReportOptions& o, 
         rows.back().fp32_ms += first.fp32_us / 1e3;
         for (size_t c = 0; c < n_config; ++c) rows.back().ms[c] += per_config[c][order[k]].us / 1e3;
       }
-      double smallest = 0;
+      double smallest = 0;  // the shortest positive bar of the panel
+      auto keep_smallest = [&smallest](double v) {
+        if (v > 0 && (smallest == 0 || v < smallest)) smallest = v;
+      };
       dat += fmt::format("# {} seeds {}\n", r.inputs.devices[d].name, g);
       std::string ytics, labels;
       for (size_t i = 0; i < rows.size(); ++i) {
@@ -372,8 +375,8 @@ void write_kernels(const SimulationResult& r, const SimulationReportOptions& o, 
           gains.push_back(times(rows[i].ms[c] > 0 ? rows[i].fp32_ms / rows[i].ms[c] : 0.0));
         }
         dat += "\n";
-        for (double v : rows[i].ms) smallest = v > 0 && (smallest == 0 || v < smallest) ? v : smallest;
-        if (rows[i].fp32_ms > 0 && (smallest == 0 || rows[i].fp32_ms < smallest)) smallest = rows[i].fp32_ms;
+        keep_smallest(rows[i].fp32_ms);
+        for (double v : rows[i].ms) keep_smallest(v);
         ytics += fmt::format("{}{} {}", ytics.empty() ? "" : ", ", gp_string(rows[i].label), i);
         labels += fmt::format("set label {} {} at graph 1.01, first {} left font ',8'\n", i + 1,
                               gp_string(fmt::format("{}", fmt::join(gains, " / "))), i);

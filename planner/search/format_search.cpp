@@ -588,6 +588,7 @@ std::string search_markdown(const SearchReport& report, const SearchOptions& o) 
 void write_search_outputs(const SearchReport& report, const SearchOptions& o) {
   if (o.out_dir.empty()) return;
   const std::filesystem::path config_dir = o.config_dir.empty() ? o.out_dir : o.config_dir;
+  const std::string gnuplot = find_gnuplot();  // once for every environment's plot
   for (const EnvSearch& e : report.envs) {
     if (!e.complete) continue;
     const std::string base = (o.out_dir / e.env).string();
@@ -709,8 +710,7 @@ void write_search_outputs(const SearchReport& report, const SearchOptions& o) {
        << "plot '" << e.env << "_pareto.dat' index 0 using 1:2 with points pt 7 ps 0.6 title 'evaluated', '" << e.env
        << "_pareto.dat' index 1 using 1:2 with linespoints lw 2 pt 5 title 'Pareto front'\n";
     write_file_atomically(base + "_pareto.gp", gp.str());
-    if (const std::string gnuplot = find_gnuplot();
-        !gnuplot.empty() && !run_gnuplot(o.out_dir, gnuplot, e.env + "_pareto", "png") && o.progress)
+    if (!gnuplot.empty() && !run_gnuplot(o.out_dir, gnuplot, e.env + "_pareto", "png") && o.progress)
       std::cerr << "[" << e.env << "] gnuplot failed; .gp, .dat and .gnuplot.log kept\n";
     write_file_atomically(
         config_dir / (e.env + ".yaml"),
