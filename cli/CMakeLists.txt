@@ -31,6 +31,10 @@ if(VAPR_HAVE_VERILATOR)
     ${PROJECT_SOURCE_DIR}/rtl/vapr_decode.sv ${PROJECT_SOURCE_DIR}/rtl/vapr_pack.sv
     ${PROJECT_SOURCE_DIR}/rtl/vapr_unpack.sv ${PROJECT_SOURCE_DIR}/rtl/vapr_cast_multi.sv
     ${PROJECT_SOURCE_DIR}/rtl/verif/vapr_verif_fixed_top.sv ${PROJECT_SOURCE_DIR}/rtl/verif/vapr_verif_multi_top.sv)
+  # The no-mantissa units (M = 0) are keyed apart, so each set's progress follows its own sources.
+  vapr_source_hash(vapr rtl_verify_m0_units kRtlVerifyM0UnitsHash
+    ${PROJECT_SOURCE_DIR}/rtl/vapr_pkg.sv ${PROJECT_SOURCE_DIR}/rtl/vapr_encode_m0.sv
+    ${PROJECT_SOURCE_DIR}/rtl/vapr_decode_m0.sv ${PROJECT_SOURCE_DIR}/rtl/verif/vapr_verif_m0_top.sv)
   target_compile_definitions(vapr PRIVATE VAPR_WITH_RTL=1)
 endif()
 if(TARGET vapr::planner_motion)

@@ -39,6 +39,7 @@
 #include "vapr/core/number.h"
 #include "vapr/core/progress.h"
 #include "vapr/core/provenance.h"
+#include "vapr/generated/rtl_verify_m0_units_hash.h"
 #include "vapr/generated/rtl_verify_units_hash.h"
 #include "vapr/rtl/models.h"
 #include "vapr/verify/checks.h"
@@ -76,7 +77,8 @@ struct Target {
   std::string unit;   // "fixed" or "multi"
   std::string label;  // every name the format is known by
   core::FpFormat format;
-  int slot = -1;                   // fixed: slot in the fixed model
+  bool no_mantissa = false;        // fixed with M = 0: a slot of the no-mantissa model
+  int slot = -1;                   // fixed: slot in the fixed (or no-mantissa) model
   rtl::MultiModel::Select select;  // multi: how to select it
   std::vector<uint8_t> done;       // exhaustive: per chunk
   uint64_t inputs = 0;
@@ -86,6 +88,11 @@ struct Target {
 };
 
 std::string key_of(const Target& t) { return t.unit + "|" + core::format_name(t.format); }
+
+// The hash of the RTL sources a target's results depend on: the M = 0 units have their own.
+const char* rtl_sources_of(const Target& t) {
+  return t.no_mantissa ? generated::kRtlVerifyM0UnitsHash : generated::kRtlVerifyUnitsHash;
+}
 
 void add_mismatch(Target& t, uint32_t in, uint32_t got, uint32_t want) {
   ++t.mismatches;
@@ -128,7 +135,7 @@ nlohmann::json state_json(const std::vector<Target>& targets, const nlohmann::js
   for (const Target& t : targets) {
     nlohmann::json e;
     e["key"] = key_of(t);
-    e["rtl_sources"] = generated::kRtlVerifyUnitsHash;
+    e["rtl_sources"] = rtl_sources_of(t);
     e["done_chunks"] = ranges_of(t.done);
     e["inputs"] = t.inputs;
     e["mismatches"] = t.mismatches;
@@ -169,11 +176,11 @@ nlohmann::json load_state(const std::string& path, std::vector<Target>& targets,
       }
       // Progress made on other RTL does not hold for this build's: start that entry again.
       if (const std::string made_with = e.value("rtl_sources", std::string("(not recorded)"));
-          made_with != generated::kRtlVerifyUnitsHash) {
+          made_with != rtl_sources_of(*target)) {
         fmt::print(stderr,
                    "rtl-verify: {}: entry '{}' was checked on RTL sources {}, this build's are {}: its "
                    "progress does not apply, starting it again\n",
-                   path, key, made_with, generated::kRtlVerifyUnitsHash);
+                   path, key, made_with, rtl_sources_of(*target));
         continue;
       }
       Target& t = *target;
@@ -212,10 +219,18 @@ double now_seconds() {
 // accumulated into `local` (one Target copy per target, merged by the caller).
 class Checker {
  public:
-  Checker(const std::vector<Target>& targets, bool need_fixed, bool need_multi) : targets_(targets) {
-    if (need_fixed) fixed_.emplace();
-    if (need_multi) multi_.emplace();
+  explicit Checker(const std::vector<Target>& targets) : targets_(targets) {
+    for (const Target& t : targets) {
+      if (t.unit != "fixed") {
+        if (!multi_) multi_.emplace();
+      } else if (t.no_mantissa) {
+        if (!m0_) m0_.emplace();
+      } else if (!fixed_) {
+        fixed_.emplace();
+      }
+    }
     if (fixed_) buffer_.resize(fixed_->slots().size() * kBlock);
+    if (m0_) m0_buffer_.resize(m0_->slots().size() * kBlock);
     multi_out_.resize(kBlock);
     // Targets of the same format (fixed and multi) share vapr::core's expected codes.
     group_.resize(targets.size());
@@ -232,25 +247,18 @@ class Checker {
   }
 
   void check(const uint32_t* in, size_t n, const std::vector<size_t>& which, std::vector<Target>& local) {
-    bool any_fixed = false;
-    for (size_t t : which) any_fixed |= targets_[t].unit == "fixed";
     for (size_t i = 0; i < n; i += kBlock) {
       const size_t m = std::min(kBlock, n - i);
       ++block_serial_;
-      if (any_fixed) {
-        const double start = now_seconds();
-        fixed_->encode(in + i, nullptr, m, buffer_.data(), kBlock);
-        // The one model pass serves every fixed target: share its time among them.
-        const double share = (now_seconds() - start) / static_cast<double>(count_fixed(which));
-        for (size_t t : which)
-          if (targets_[t].unit == "fixed") local[t].seconds += share;
-      }
+      // One pass of each fixed-format model serves all of its targets: share its time among them.
+      if (fixed_) pass(which, false, local, [&] { fixed_->encode(in + i, nullptr, m, buffer_.data(), kBlock); });
+      if (m0_) pass(which, true, local, [&] { m0_->encode(in + i, nullptr, m, m0_buffer_.data(), kBlock); });
       for (size_t t : which) {
         const Target& target = targets_[t];
         const double start = now_seconds();
         const uint32_t* got;
         if (target.unit == "fixed") {
-          got = buffer_.data() + static_cast<size_t>(target.slot) * kBlock;
+          got = (target.no_mantissa ? m0_buffer_ : buffer_).data() + static_cast<size_t>(target.slot) * kBlock;
         } else {
           multi_->encode(target.select, in + i, nullptr, multi_out_.data(), m);
           got = multi_out_.data();
@@ -273,15 +281,23 @@ class Checker {
   }
 
  private:
-  size_t count_fixed(const std::vector<size_t>& which) const {
-    size_t c = 0;
-    for (size_t t : which) c += targets_[t].unit == "fixed";
-    return c;
+  // Runs `encode` when a target in `which` reads that model and charges its time to them.
+  template <class Encode>
+  void pass(const std::vector<size_t>& which, bool no_mantissa, std::vector<Target>& local, Encode encode) {
+    std::vector<size_t> readers;
+    for (size_t t : which)
+      if (targets_[t].unit == "fixed" && targets_[t].no_mantissa == no_mantissa) readers.push_back(t);
+    if (readers.empty()) return;
+    const double start = now_seconds();
+    encode();
+    const double share = (now_seconds() - start) / static_cast<double>(readers.size());
+    for (size_t t : readers) local[t].seconds += share;
   }
   const std::vector<Target>& targets_;
   std::optional<rtl::FixedModel> fixed_;
+  std::optional<rtl::NoMantissaModel> m0_;
   std::optional<rtl::MultiModel> multi_;
-  std::vector<uint32_t> buffer_, multi_out_;
+  std::vector<uint32_t> buffer_, m0_buffer_, multi_out_;
   std::vector<size_t> group_;                    // first target with the same format
   std::vector<std::vector<uint32_t>> expected_;  // per group: core's codes for the block
   std::vector<size_t> expected_block_;           // block serial the codes belong to
@@ -312,7 +328,8 @@ std::string markdown(const Options& o, const std::vector<Target>& targets, doubl
       "- command: `{}`\n- git revision: {}\n- CPU: {}\n- threads: {}\n- shard: {} ({} of {} chunks of 2^{} inputs)\n"
       "- date: {}\n- this invocation: {:.1f} s wall, {} conversions checked, {:.3g} conversions/s\n\n"
       "Each row is one RTL unit: `fixed` = the vapr_encode instance of that format in "
-      "vapr_verif_fixed_top, `multi` = vapr_cast_multi selected for it. Every RTL code is "
+      "vapr_verif_fixed_top (vapr_encode_m0 in vapr_verif_m0_top for M = 0), `multi` = vapr_cast_multi selected for "
+      "it. Every RTL code is "
       "compared with vapr::core::fp32_to_fpn (NaN codes count as equal when both are NaN; the "
       "test suite checks them bit-exactly). `inputs` counts the inputs checked so far "
       "(accumulated over resumed runs); an exhaustive row is complete at 4294967296. `seconds` "
@@ -443,6 +460,7 @@ void run(const Options& o) {
     for (const std::string& name : o.formats) formats.push_back({name, core::parse_format(name)});
   }
   const rtl::FixedModel probe_fixed;
+  const rtl::NoMantissaModel probe_m0;
   const rtl::MultiModel probe_multi;
   std::vector<Target> targets;
   for (const char* unit : {"fixed", "multi"}) {
@@ -459,18 +477,21 @@ void run(const Options& o) {
       t.format = v.format;
       t.done.assign(kChunks, 0);
       if (t.unit == "fixed") {
-        t.slot = probe_fixed.slot_of(v.format);
-        if (t.slot < 0) throw ConfigError(fmt::format("format '{}': vapr_verif_fixed_top has no unit for it", v.label));
+        t.no_mantissa = v.format.man_bits == 0;
+        t.slot = t.no_mantissa ? probe_m0.slot_of(v.format) : probe_fixed.slot_of(v.format);
+        if (t.slot < 0)
+          throw ConfigError(fmt::format("format '{}': {} has no unit for it", v.label,
+                                        t.no_mantissa ? "vapr_verif_m0_top" : "vapr_verif_fixed_top"));
       } else {
         const auto select = probe_multi.select_for(v.format);
-        if (!select) throw ConfigError(fmt::format("format '{}': vapr_cast_multi's table cannot express it", v.label));
+        if (!select)
+          throw ConfigError(fmt::format("format '{}': vapr_cast_multi's table cannot express it{}", v.label,
+                                        v.format.man_bits == 0 ? " (it has no M = 0 format: use --unit fixed)" : ""));
         t.select = *select;
       }
       targets.push_back(std::move(t));
     }
   }
-  bool need_fixed = false, need_multi = false;
-  for (const Target& t : targets) (t.unit == "fixed" ? need_fixed : need_multi) = true;
   nlohmann::json other_entries = nlohmann::json::array();
   std::unique_ptr<FileLock> state_lock;  // one run per state file, held until the run ends
   if (!o.state.empty() && o.exhaustive) {
@@ -491,7 +512,7 @@ void run(const Options& o) {
     std::vector<std::thread> pool;
     for (int w = 0; w < o.threads; ++w) {
       pool.emplace_back([&, w] {
-        Checker checker(targets, need_fixed, need_multi);
+        Checker checker(targets);
         std::vector<Target> local = zero_copies(targets);
         const size_t a = inputs.size() * w / o.threads, b = inputs.size() * (w + 1) / o.threads;
         checker.check(inputs.data() + a, b - a, all, local);
@@ -528,7 +549,7 @@ void run(const Options& o) {
     std::vector<std::thread> pool;
     for (int w = 0; w < o.threads; ++w) {
       pool.emplace_back([&] {
-        Checker checker(targets, need_fixed, need_multi);
+        Checker checker(targets);
         std::vector<uint32_t> in(kChunk);
         for (size_t item; !g_stop && (o.time_limit <= 0 || now_seconds() - start < o.time_limit) &&
                           (item = next.fetch_add(1)) < work.size();) {

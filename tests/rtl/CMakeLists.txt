@@ -19,7 +19,7 @@ if(VAPR_HAVE_VERILATOR)
       COMMAND ${VAPR_VERILATOR_BIN} --lint-only -Wall ${_lint_sources} --top-module ${_top})
   endforeach()
 
-  vapr_add_test(rtl_test rtl_equivalence_test.cc cast_pipe_test.cc block_quant_test.cc)
+  vapr_add_test(rtl_test rtl_equivalence_test.cc no_mantissa_rtl_test.cc cast_pipe_test.cc block_quant_test.cc)
   target_link_libraries(rtl_test PRIVATE vapr::rtl_model vapr::verify)
 
   vapr_add_test(rtl_verify_command_test rtl_verify_command_test.cc)
@@ -56,6 +56,9 @@ if(VAPR_HAVE_YOSYS)
     "decode_fp16|vapr_decode|-set ExpBits 5 -set ManBits 10 -set Specials 0"
     "decode_e3m2fn|vapr_decode|-set ExpBits 3 -set ManBits 2 -set Specials 2"
     "decode_bf16|vapr_decode|-set ExpBits 8 -set ManBits 7 -set Specials 0"
+    "encode_e3m0|vapr_encode_m0|-set ExpBits 3"
+    "encode_e5m0_nanonly_nosat_sr|vapr_encode_m0|-set ExpBits 5 -set Specials 1 -set Saturate 0 -set Rounding 2"
+    "decode_e4m0_nanonly|vapr_decode_m0|-set ExpBits 4 -set Specials 1"
     "pack_e2m1fn|vapr_pack|-set ExpBits 2 -set ManBits 1 -set Specials 2"
     "pack_e5m2|vapr_pack|-set ExpBits 5 -set ManBits 2 -set Specials 0"
     "unpack_e3m2fn|vapr_unpack|-set ExpBits 3 -set ManBits 2 -set Specials 2"

@@ -9,6 +9,7 @@
 #include "Vvapr_verif_block_top.h"
 #include "Vvapr_verif_codec_top.h"
 #include "Vvapr_verif_fixed_top.h"
+#include "Vvapr_verif_m0_top.h"
 #include "Vvapr_verif_multi_top.h"
 #include "Vvapr_verif_pipe_top.h"
 #include "Vvapr_verif_wave_top.h"
@@ -39,6 +40,60 @@ core::FpFormat format_from_fields(int e, int m, int specials, bool saturate, int
   return f;
 }
 
+// The slot formats of a fixed-format top, from its slots_o port (16 bits per slot).
+template <class Top>
+std::vector<core::FpFormat> read_slots(Top& top) {
+  top.eval();
+  const uint32_t* words = top.slots_o.data();
+  const int count = static_cast<int>(sizeof(top.slots_o) / 2);
+  std::vector<core::FpFormat> slots;
+  for (int s = 0; s < count; ++s) {
+    const uint32_t d = bits_of(words, 16 * s, 16);
+    if (d == 0) break;  // the port's padding up to whole words (no slot has E = 0)
+    slots.push_back(
+        format_from_fields((d >> 11) & 0xF, (d >> 6) & 0x1F, (d >> 4) & 3, (d >> 3) & 1, (d >> 1) & 3, d & 1));
+  }
+  return slots;
+}
+
+int slot_in(const std::vector<core::FpFormat>& slots, const core::FpFormat& format) {
+  for (size_t s = 0; s < slots.size(); ++s)
+    if (slots[s] == format) return static_cast<int>(s);
+  return -1;
+}
+
+// Drives lanes_per_eval inputs per eval through a top whose enc_*/dec_* ports hold every slot's lanes.
+template <class Top>
+void encode_slots(Top& top, int lanes_per_eval, size_t slots, const uint32_t* in, const uint32_t* random, size_t n,
+                  uint32_t* out, size_t stride) {
+  const uint32_t* results = top.enc_out_o.data();
+  const size_t width = static_cast<size_t>(lanes_per_eval);
+  for (size_t i = 0; i < n; i += width) {
+    const size_t lanes = std::min(width, n - i);
+    for (size_t l = 0; l < width; ++l) {
+      top.enc_in_i[l] = l < lanes ? in[i + l] : 0u;
+      top.enc_rand_i[l] = (random && l < lanes) ? random[i + l] : 0u;
+    }
+    top.eval();
+    for (size_t s = 0; s < slots; ++s)
+      for (size_t l = 0; l < lanes; ++l) out[s * stride + i + l] = results[s * width + l];
+  }
+}
+
+template <class Top>
+void decode_slots(Top& top, int lanes_per_eval, size_t slots, const uint32_t* in, size_t n, uint32_t* out,
+                  size_t stride) {
+  const uint32_t* results = top.dec_out_o.data();
+  const size_t width = static_cast<size_t>(lanes_per_eval);
+  for (size_t i = 0; i < n; i += width) {
+    const size_t lanes = std::min(width, n - i);
+    for (size_t l = 0; l < width; ++l) top.dec_in_i[l] = l < lanes ? in[i + l] : 0u;
+    top.eval();
+    for (size_t s = 0; s < slots; ++s)
+      for (size_t l = 0; l < lanes; ++l) out[s * stride + i + l] = results[s * width + l];
+  }
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------- FixedModel
@@ -49,51 +104,17 @@ struct FixedModel::Impl {
   Vvapr_verif_codec_top codec{&context, "codec"};  // decoders, packers, unpackers
 };
 
-FixedModel::FixedModel() : impl_(std::make_unique<Impl>()) {
-  impl_->top.eval();
-  const uint32_t* words = impl_->top.slots_o.data();
-  const int count = static_cast<int>(sizeof(impl_->top.slots_o) / 2);  // 16 bits per slot
-  for (int s = 0; s < count; ++s) {
-    const uint32_t d = bits_of(words, 16 * s, 16);
-    slots_.push_back(
-        format_from_fields((d >> 11) & 0xF, (d >> 6) & 0x1F, (d >> 4) & 3, (d >> 3) & 1, (d >> 1) & 3, d & 1));
-  }
-}
+FixedModel::FixedModel() : impl_(std::make_unique<Impl>()) { slots_ = read_slots(impl_->top); }
 FixedModel::~FixedModel() = default;
 
-int FixedModel::slot_of(const core::FpFormat& format) const {
-  for (size_t s = 0; s < slots_.size(); ++s)
-    if (slots_[s] == format) return static_cast<int>(s);
-  return -1;
-}
+int FixedModel::slot_of(const core::FpFormat& format) const { return slot_in(slots_, format); }
 
 void FixedModel::encode(const uint32_t* in, const uint32_t* random, size_t n, uint32_t* out, size_t stride) {
-  Vvapr_verif_fixed_top& top = impl_->top;
-  const size_t slots = slots_.size();
-  const uint32_t* results = top.enc_out_o.data();
-  for (size_t i = 0; i < n; i += kLanes) {
-    const size_t lanes = std::min<size_t>(kLanes, n - i);
-    for (size_t l = 0; l < kLanes; ++l) {
-      top.enc_in_i[l] = l < lanes ? in[i + l] : 0u;
-      top.enc_rand_i[l] = (random && l < lanes) ? random[i + l] : 0u;
-    }
-    top.eval();
-    for (size_t s = 0; s < slots; ++s)
-      for (size_t l = 0; l < lanes; ++l) out[s * stride + i + l] = results[s * kLanes + l];
-  }
+  encode_slots(impl_->top, kLanes, slots_.size(), in, random, n, out, stride);
 }
 
 void FixedModel::decode(const uint32_t* in, size_t n, uint32_t* out, size_t stride) {
-  Vvapr_verif_codec_top& top = impl_->codec;
-  const size_t slots = slots_.size();
-  const uint32_t* results = top.dec_out_o.data();
-  for (size_t i = 0; i < n; i += kLanes) {
-    const size_t lanes = std::min<size_t>(kLanes, n - i);
-    for (size_t l = 0; l < kLanes; ++l) top.dec_in_i[l] = l < lanes ? in[i + l] : 0u;
-    top.eval();
-    for (size_t s = 0; s < slots; ++s)
-      for (size_t l = 0; l < lanes; ++l) out[s * stride + i + l] = results[s * kLanes + l];
-  }
+  decode_slots(impl_->codec, kLanes, slots_.size(), in, n, out, stride);
 }
 
 void FixedModel::pack(const uint32_t* values, const uint32_t* random, uint32_t* words) {
@@ -111,6 +132,26 @@ void FixedModel::unpack(uint32_t word, uint32_t* out) {
   top.unpack_in_i = word;
   top.eval();
   for (size_t i = 0; i < slots_.size() * kPackLanes; ++i) out[i] = top.unpack_out_o[i];
+}
+
+// ---------------------------------------------------------------- NoMantissaModel
+
+struct NoMantissaModel::Impl {
+  VerilatedContext context;
+  Vvapr_verif_m0_top top{&context, "m0"};
+};
+
+NoMantissaModel::NoMantissaModel() : impl_(std::make_unique<Impl>()) { slots_ = read_slots(impl_->top); }
+NoMantissaModel::~NoMantissaModel() = default;
+
+int NoMantissaModel::slot_of(const core::FpFormat& format) const { return slot_in(slots_, format); }
+
+void NoMantissaModel::encode(const uint32_t* in, const uint32_t* random, size_t n, uint32_t* out, size_t stride) {
+  encode_slots(impl_->top, kLanes, slots_.size(), in, random, n, out, stride);
+}
+
+void NoMantissaModel::decode(const uint32_t* in, size_t n, uint32_t* out, size_t stride) {
+  decode_slots(impl_->top, kLanes, slots_.size(), in, n, out, stride);
 }
 
 // ---------------------------------------------------------------- MultiModel
@@ -483,11 +524,14 @@ void BlockModel::dequantize(int unit, const uint32_t* codes, const uint32_t* sca
 
 namespace {
 
+// One slot of a fixed-format top (FixedModel or NoMantissaModel) as a BatchEncoder.
+template <class Model>
 class FixedRtlEncoder final : public verify::BatchEncoder {
  public:
   explicit FixedRtlEncoder(const core::FpFormat& format) {
     slot_ = model_.slot_of(format);
-    if (slot_ < 0) throw Error(fmt::format("the fixed-format RTL top has no unit for '{}'", core::format_name(format)));
+    if (slot_ < 0)
+      throw Error(fmt::format("the fixed-format RTL tops have no unit for '{}'", core::format_name(format)));
   }
   void encode(const uint32_t* in, uint32_t* out, size_t n) override {
     constexpr size_t kBlock = 4096;
@@ -501,7 +545,7 @@ class FixedRtlEncoder final : public verify::BatchEncoder {
   }
 
  private:
-  FixedModel model_;
+  Model model_;
   int slot_ = -1;
   std::vector<uint32_t> buffer_;
 };
@@ -523,7 +567,8 @@ class MultiRtlEncoder final : public verify::BatchEncoder {
 }  // namespace
 
 verify::EncoderFactory fixed_rtl_encoder(const core::FpFormat& format) {
-  return [format] { return std::make_unique<FixedRtlEncoder>(format); };
+  if (format.man_bits == 0) return [format] { return std::make_unique<FixedRtlEncoder<NoMantissaModel>>(format); };
+  return [format] { return std::make_unique<FixedRtlEncoder<FixedModel>>(format); };
 }
 
 verify::EncoderFactory multi_rtl_encoder(const core::FpFormat& format) {

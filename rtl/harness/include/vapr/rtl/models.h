@@ -55,6 +55,32 @@ class FixedModel {
   std::vector<core::FpFormat> slots_;
 };
 
+/// vapr_verif_m0_top: the no-mantissa formats (EkM0), kLanes vapr_encode_m0 and
+/// vapr_decode_m0 per slot. Shaped as FixedModel, without packers: M = 0 formats stay out of
+/// vapr_encode so that its verified and synthesised results are not disturbed.
+class NoMantissaModel {
+ public:
+  static constexpr int kLanes = 4;
+
+  NoMantissaModel();
+  ~NoMantissaModel();
+  NoMantissaModel(const NoMantissaModel&) = delete;
+  NoMantissaModel& operator=(const NoMantissaModel&) = delete;
+
+  /// The format of each slot, as the RTL's SLOTS table defines it.
+  const std::vector<core::FpFormat>& slots() const { return slots_; }
+  /// The slot implementing `format` exactly, or -1.
+  int slot_of(const core::FpFormat& format) const;
+  /// As FixedModel::encode / decode, for this top's slots.
+  void encode(const uint32_t* in, const uint32_t* random, size_t n, uint32_t* out, size_t stride);
+  void decode(const uint32_t* in, size_t n, uint32_t* out, size_t stride);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  std::vector<core::FpFormat> slots_;
+};
+
 /// vapr_verif_multi_top: kLanes vapr_cast_multi units sharing one select.
 class MultiModel {
  public:
@@ -234,8 +260,8 @@ class BlockModel {
   std::unique_ptr<Impl> impl_;
 };
 
-/// A verify::BatchEncoder that runs the fixed-format RTL slot of `format` (throws
-/// vapr::Error when the model has no such slot).
+/// A verify::BatchEncoder that runs the fixed-format RTL slot of `format` (NoMantissaModel's
+/// for M = 0, FixedModel's otherwise; throws vapr::Error when the top has no such slot).
 verify::EncoderFactory fixed_rtl_encoder(const core::FpFormat& format);
 /// A verify::BatchEncoder that runs vapr_cast_multi configured for `format` (throws when the
 /// table cannot express it).
