@@ -42,6 +42,34 @@ TEST(RtlVerifyCommand, RejectsBadOptionsWithAClearMessage) {
   EXPECT_NE(r.out.find("vapr_verif_fixed_top has no unit for it"), std::string::npos) << r.out;
 }
 
+TEST(RtlVerifyCommand, NoMantissaFormatsRunOnTheirOwnUnitsAndSourceHash) {
+  Result r = run_vapr("rtl-verify --unit fixed --format E3M0 --format E5M0:rtz");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find("2 targets, 0 mismatches"), std::string::npos) << r.out;
+  r = run_vapr("rtl-verify --format E3M0");  // --unit both: the configurable unit has no M = 0
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.out.find("it has no M = 0 format: use --unit fixed"), std::string::npos) << r.out;
+  r = run_vapr("rtl-verify --unit fixed --format E4M0:rtz");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.out.find("vapr_verif_m0_top has no unit for it"), std::string::npos) << r.out;
+
+  // One chunk of each: the M = 0 entry is keyed by other sources than the vapr_encode one's.
+  const std::filesystem::path state = temp_path("m0_state.json");
+  std::filesystem::remove(state);
+  r = run_vapr("rtl-verify --exhaustive --unit fixed --format E3M0 --format e2m1fn --shard 0/4096 --state " +
+               state.string());
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  nlohmann::json j;
+  std::ifstream(state) >> j;
+  ASSERT_EQ(j.at("entries").size(), 2u) << j.dump();
+  EXPECT_EQ(j["entries"][0]["key"], "fixed|E3M0");
+  EXPECT_EQ(j["entries"][0]["inputs"].get<uint64_t>(), uint64_t{1} << 20);
+  EXPECT_EQ(j["entries"][0]["mismatches"].get<uint64_t>(), 0u);
+  EXPECT_NE(j["entries"][0]["rtl_sources"], j["entries"][1]["rtl_sources"]) << j.dump();
+  std::filesystem::remove(state);
+  std::filesystem::remove(state.string() + ".lock");
+}
+
 // FST's header block (fstapi.c): type byte 0, section length, start time, end time, all
 // big-endian 64-bit.
 uint64_t fst_end_time(const std::filesystem::path& file) {
