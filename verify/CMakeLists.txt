@@ -1,5 +1,5 @@
 # vapr::verify: the independent oracle, external references and the checks that use them.
-add_library(vapr_verify STATIC src/oracle.cpp src/reference.cpp src/checks.cpp)
+add_library(vapr_verify STATIC src/oracle.cpp src/reference.cpp src/checks.cpp src/exhaustive.cpp)
 add_library(vapr::verify ALIAS vapr_verify)
 target_include_directories(vapr_verify PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(vapr_verify PUBLIC vapr::core Threads::Threads)

@@ -1,4 +1,4 @@
-vapr_add_test(verify_test oracle_test.cc format_suite_test.cc)
+vapr_add_test(verify_test oracle_test.cc format_suite_test.cc exhaustive_test.cc)
 target_link_libraries(verify_test PRIVATE vapr::verify)
 
 # ml_dtypes (PyPI) as one more independent reference, through `vapr encode-file`.

@@ -14,6 +14,7 @@
 #include "vapr/core/catalog.h"
 #include "vapr/core/convert.h"
 #include "vapr/core/format_name.h"
+#include "vapr/verify/exhaustive.h"
 #include "vapr/verify/oracle.h"
 
 namespace vapr::verify {
@@ -122,42 +123,25 @@ CheckResult check_encode(const core::FpFormat& format, const Reference* referenc
 CheckResult check_encode_exhaustive(const core::FpFormat& format, const Reference* reference,
                                     const EncoderFactory& encoder, int threads,
                                     const std::function<void(uint64_t)>& progress) {
-  constexpr uint64_t kChunk = uint64_t{1} << 20;  // aligned: one sign, ascending magnitude
-  constexpr uint64_t kChunks = (uint64_t{1} << 32) / kChunk;
-  const auto start = std::chrono::steady_clock::now();
-  std::optional<FormatOracle> oracle;
-  if (!reference) oracle.emplace(format);
-  std::atomic<uint64_t> next_chunk{0};
-  std::atomic<uint64_t> done{0};
-  std::mutex merge_mutex;
-  Tally total;
-  auto worker = [&](int index) {
-    std::unique_ptr<BatchEncoder> under_test = encoder();
-    std::vector<uint32_t> in(kChunk), out(kChunk);
-    Tally tally;
-    for (uint64_t c; (c = next_chunk.fetch_add(1)) < kChunks;) {
-      const uint32_t first = static_cast<uint32_t>(c * kChunk);
-      for (uint64_t i = 0; i < kChunk; ++i) in[i] = first + static_cast<uint32_t>(i);
-      under_test->encode(in.data(), out.data(), kChunk);
-      size_t cursor = 0;
-      for (uint64_t i = 0; i < kChunk; ++i) {
-        const uint32_t expected = reference ? reference->encode(in[i]) : oracle->encode_monotone(in[i], cursor);
-        if (out[i] != expected && !same_result(out[i], expected, format)) tally.add(in[i], out[i], expected);
-      }
-      const uint64_t finished = done.fetch_add(kChunk) + kChunk;
-      if (index == 0 && progress) progress(finished);
-    }
-    std::lock_guard<std::mutex> lock(merge_mutex);
-    total.merge(tally);
-  };
-  std::vector<std::thread> pool;
-  for (int t = 0; t < std::max(1, threads); ++t) pool.emplace_back(worker, t);
-  for (std::thread& t : pool) t.join();
-  if (progress) progress(done.load());
-  std::sort(total.examples.begin(), total.examples.end(),
+  ExhaustiveTarget target;
+  target.key = core::format_name(format);
+  target.format = format;
+  target.expected = reference ? reference_encoder(*reference) : oracle_encoder(format);
+  std::vector<ExhaustiveTarget> targets = {std::move(target)};
+  ExhaustiveSettings settings;
+  settings.threads = threads;
+  if (progress) settings.progress = [&](const Progress& p) { progress(p.pairs_done * kExhaustiveChunk); };
+  const RunSummary summary = run_exhaustive({single_output_group(encoder)}, targets, settings);
+  ExhaustiveTarget& t = targets.front();
+  std::sort(t.examples.begin(), t.examples.end(),
             [](const Mismatch& a, const Mismatch& b) { return a.input < b.input; });
-  return {core::format_name(format), reference_name(reference), "encode",      uint64_t{1} << 32,
-          total.mismatches,          seconds_since(start),      total.examples};
+  return {core::format_name(format),
+          reference_name(reference),
+          "encode",
+          t.inputs,
+          t.mismatches,
+          summary.wall_seconds,
+          t.examples};
 }
 
 CheckResult check_decode(const core::FpFormat& format, const Reference* reference) {

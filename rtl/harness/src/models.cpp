@@ -564,7 +564,46 @@ class MultiRtlEncoder final : public verify::BatchEncoder {
   MultiModel::Select select_;
 };
 
+// Every slot of a fixed-format top in one pass (the model evaluates all slots anyway).
+template <class Model>
+class FixedTopGroup final : public verify::GroupEncoder {
+ public:
+  size_t outputs() const override { return model_.slots().size(); }
+  void encode(const uint32_t* in, size_t n, const std::vector<uint8_t>&, uint32_t* out, size_t stride) override {
+    model_.encode(in, nullptr, n, out, stride);
+  }
+
+ private:
+  Model model_;
+};
+
+class MultiGroup final : public verify::GroupEncoder {
+ public:
+  explicit MultiGroup(std::vector<MultiModel::Select> selects) : selects_(std::move(selects)) {}
+  size_t outputs() const override { return selects_.size(); }
+  void encode(const uint32_t* in, size_t n, const std::vector<uint8_t>& wanted, uint32_t* out, size_t stride) override {
+    for (size_t i = 0; i < selects_.size() && i < wanted.size(); ++i)
+      if (wanted[i]) model_.encode(selects_[i], in, nullptr, out + i * stride, n);
+  }
+
+ private:
+  MultiModel model_;
+  std::vector<MultiModel::Select> selects_;
+};
+
 }  // namespace
+
+verify::GroupFactory fixed_rtl_group() {
+  return [] { return std::make_unique<FixedTopGroup<FixedModel>>(); };
+}
+
+verify::GroupFactory no_mantissa_rtl_group() {
+  return [] { return std::make_unique<FixedTopGroup<NoMantissaModel>>(); };
+}
+
+verify::GroupFactory multi_rtl_group(std::vector<MultiModel::Select> selects) {
+  return [selects = std::move(selects)] { return std::make_unique<MultiGroup>(selects); };
+}
 
 verify::EncoderFactory fixed_rtl_encoder(const core::FpFormat& format) {
   if (format.man_bits == 0) return [format] { return std::make_unique<FixedRtlEncoder<NoMantissaModel>>(format); };

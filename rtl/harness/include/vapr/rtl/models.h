@@ -18,6 +18,7 @@
 #include "vapr/core/block_format.h"
 #include "vapr/core/fp_format.h"
 #include "vapr/verify/checks.h"
+#include "vapr/verify/exhaustive.h"
 
 namespace vapr::rtl {
 
@@ -259,6 +260,14 @@ class BlockModel {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+/// The fixed-format top's encoders as one verify::GroupEncoder: output s is slot s.
+verify::GroupFactory fixed_rtl_group();
+/// The no-mantissa top's encoders as one verify::GroupEncoder: output s is slot s.
+verify::GroupFactory no_mantissa_rtl_group();
+/// vapr_cast_multi re-selected per output: output i converts as selects[i] (only the outputs
+/// a pass wants are converted).
+verify::GroupFactory multi_rtl_group(std::vector<MultiModel::Select> selects);
 
 /// A verify::BatchEncoder that runs the fixed-format RTL slot of `format` (NoMantissaModel's
 /// for M = 0, FixedModel's otherwise; throws vapr::Error when the top has no such slot).
