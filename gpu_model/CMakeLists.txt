@@ -10,7 +10,8 @@ add_library(vapr_gpu_model STATIC
   src/sm_scaling.cpp
   src/launch_fit.cpp
   src/simulation_report.cpp
-  src/validation.cpp)
+  src/validation.cpp
+  src/validation_report.cpp)
 add_library(vapr::gpu_model ALIAS vapr_gpu_model)
 target_include_directories(vapr_gpu_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(vapr_gpu_model PUBLIC vapr::core PRIVATE fmt::fmt nlohmann_json::nlohmann_json ${VAPR_YAML_TARGET})
