@@ -1,4 +1,4 @@
-// Each `vapr` subcommand registers itself on the CLI11 app through one of these functions.
+// What every `vapr` subcommand shares: its registration, the command line, the repository root.
 // A command's callback throws vapr::Error for anything the user got wrong; main() turns that
 // into one line on stderr and a non-zero exit.
 #pragma once
@@ -20,32 +20,19 @@ std::string shell_word(const std::string& word);
 /// source tree this binary was built from.
 std::filesystem::path repo_root();
 
-void add_formats_command(CLI::App& app);
-void add_convert_command(CLI::App& app);
-void add_verify_formats_command(CLI::App& app);
-#if VAPR_WITH_RTL
-void add_rtl_verify_command(CLI::App& app);
-void add_rtl_verify_blocks_command(CLI::App& app);
-void add_rtl_replay_command(CLI::App& app);
-#endif
-void add_encode_file_command(CLI::App& app);
-void add_trace_command(CLI::App& app);
-void add_simulate_command(CLI::App& app);
-void add_validate_model_command(CLI::App& app);
-void add_fit_launch_command(CLI::App& app);
-void add_validate_slices_command(CLI::App& app);
-#if VAPR_WITH_PLANNER
-void add_plan_bench_command(CLI::App& app);
-#endif
-#if VAPR_WITH_SEARCH
-void add_search_command(CLI::App& app);
-void add_trade_command(CLI::App& app);
-#endif
-#if VAPR_WITH_SYNTH
-void add_synth_command(CLI::App& app);
-#endif
-#if VAPR_WITH_SIM
-void add_sim_command(CLI::App& app);
-#endif
+/// The command registry: each *_command.cpp registers its add function (which adds the
+/// subcommand, its options and callback to the app) with VAPR_REGISTER_COMMAND at namespace
+/// scope. The build decides which commands exist by compiling their files (RTL, planner,
+/// search, synthesis and SystemC ones only when their tools are found); `order` fixes their
+/// place in `vapr --help`, since static registration runs in no fixed order.
+using AddCommand = void (*)(CLI::App& app);
+struct CommandRegistration {
+  CommandRegistration(int order, AddCommand add);
+};
+/// Adds every registered command to `app`, in ascending order.
+void add_registered_commands(CLI::App& app);
+
+#define VAPR_REGISTER_COMMAND(order, add) \
+  static const ::vapr::cli::CommandRegistration vapr_command_registration_##add { order, add }
 
 }  // namespace vapr::cli

@@ -120,5 +120,6 @@ void add_convert_command(CLI::App& app) {
   cmd->add_option("values", o->values, "Decimal values (1.5, -3e-5, inf, nan) or FP32 bits (0x3fc00000)")->required();
   cmd->callback([o] { run(*o); });
 }
+VAPR_REGISTER_COMMAND(20, add_convert_command);
 
 }  // namespace vapr::cli

@@ -94,5 +94,6 @@ void add_encode_file_command(CLI::App& app) {
   cmd->add_option("--random-file", o->random_file, "One uint32 random word per value, for :sr formats");
   cmd->callback([o] { run(*o); });
 }
+VAPR_REGISTER_COMMAND(70, add_encode_file_command);
 
 }  // namespace vapr::cli

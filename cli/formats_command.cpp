@@ -74,5 +74,6 @@ void add_formats_command(CLI::App& app) {
     fmt::print("\nNames: {}\n", core::format_grammar_help());
   });
 }
+VAPR_REGISTER_COMMAND(10, add_formats_command);
 
 }  // namespace vapr::cli

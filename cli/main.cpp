@@ -3,8 +3,11 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <algorithm>
 #include <exception>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "cli/commands.h"
 #include "cli/options.h"
@@ -33,6 +36,21 @@ std::filesystem::path repo_root() {
   return VAPR_SOURCE_DIR;
 }
 std::filesystem::path default_output_dir(const std::string& name) { return repo_root() / "build" / "reports" / name; }
+
+namespace {
+std::vector<std::pair<int, AddCommand>>& registry() {
+  static std::vector<std::pair<int, AddCommand>> commands;  // built before main, read after
+  return commands;
+}
+}  // namespace
+
+CommandRegistration::CommandRegistration(int order, AddCommand add) { registry().emplace_back(order, add); }
+
+void add_registered_commands(CLI::App& app) {
+  std::vector<std::pair<int, AddCommand>> commands = registry();
+  std::sort(commands.begin(), commands.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (const auto& [order, add] : commands) add(app);
+}
 }  // namespace vapr::cli
 
 int main(int argc, char** argv) {
@@ -45,33 +63,7 @@ int main(int argc, char** argv) {
       "and what would they cost?"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "vapr 0.1.0");
-  vapr::cli::add_formats_command(app);
-  vapr::cli::add_convert_command(app);
-  vapr::cli::add_verify_formats_command(app);
-#if VAPR_WITH_RTL
-  vapr::cli::add_rtl_verify_command(app);
-  vapr::cli::add_rtl_verify_blocks_command(app);
-  vapr::cli::add_rtl_replay_command(app);
-#endif
-  vapr::cli::add_encode_file_command(app);
-  vapr::cli::add_trace_command(app);
-  vapr::cli::add_simulate_command(app);
-  vapr::cli::add_validate_model_command(app);
-  vapr::cli::add_fit_launch_command(app);
-  vapr::cli::add_validate_slices_command(app);
-#if VAPR_WITH_PLANNER
-  vapr::cli::add_plan_bench_command(app);
-#endif
-#if VAPR_WITH_SEARCH
-  vapr::cli::add_search_command(app);
-  vapr::cli::add_trade_command(app);
-#endif
-#if VAPR_WITH_SYNTH
-  vapr::cli::add_synth_command(app);
-#endif
-#if VAPR_WITH_SIM
-  vapr::cli::add_sim_command(app);
-#endif
+  vapr::cli::add_registered_commands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

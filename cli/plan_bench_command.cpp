@@ -176,5 +176,6 @@ void add_plan_bench_command(CLI::App& app) {
     std::fputs(planner::motion::bench_markdown(report, *opts).c_str(), stdout);
   });
 }
+VAPR_REGISTER_COMMAND(130, add_plan_bench_command);
 
 }  // namespace vapr::cli

@@ -220,5 +220,6 @@ void add_rtl_replay_command(CLI::App& app) {
     if (mismatches > 0) throw Error(fmt::format("rtl-replay: {} of {} comparisons differ", mismatches, checked));
   });
 }
+VAPR_REGISTER_COMMAND(60, add_rtl_replay_command);
 
 }  // namespace vapr::cli

@@ -122,5 +122,6 @@ void add_rtl_verify_blocks_command(CLI::App& app) {
   cmd->add_option("--report", o->report, "Write PREFIX.md and PREFIX.json (atomically)");
   cmd->callback([o] { run(*o); });
 }
+VAPR_REGISTER_COMMAND(50, add_rtl_verify_blocks_command);
 
 }  // namespace vapr::cli

@@ -325,5 +325,6 @@ void add_rtl_verify_command(CLI::App& app) {
       ->capture_default_str();
   cmd->callback([o] { run(*o); });
 }
+VAPR_REGISTER_COMMAND(40, add_rtl_verify_command);
 
 }  // namespace vapr::cli

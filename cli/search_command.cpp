@@ -193,6 +193,7 @@ void add_search_command(CLI::App& app) {
           o.state.empty() ? std::string("nothing (no --state)") : o.state.string());
   });
 }
+VAPR_REGISTER_COMMAND(140, add_search_command);
 
 void add_trade_command(CLI::App& app) {
   struct TradeArgs {
@@ -240,5 +241,6 @@ void add_trade_command(CLI::App& app) {
     for (const std::string& n : report.notes) fmt::print(stderr, "vapr trade: note: {}\n", n);
   });
 }
+VAPR_REGISTER_COMMAND(150, add_trade_command);
 
 }  // namespace vapr::cli

@@ -165,5 +165,6 @@ void add_sim_command(CLI::App& app) {
     }
   });
 }
+VAPR_REGISTER_COMMAND(170, add_sim_command);
 
 }  // namespace vapr::cli

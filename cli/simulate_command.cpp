@@ -330,5 +330,6 @@ void add_simulate_command(CLI::App& app) {
   cmd->add_flag("--quiet", args->quiet, "no progress lines on stderr");
   cmd->callback([args] { run_simulate(*args, command_line()); });
 }
+VAPR_REGISTER_COMMAND(90, add_simulate_command);
 
 }  // namespace vapr::cli

@@ -265,5 +265,6 @@ void add_synth_command(CLI::App& app) {
   cmd->add_flag("--quiet", args->quiet, "No progress lines");
   cmd->callback([args] { run(*args); });
 }
+VAPR_REGISTER_COMMAND(160, add_synth_command);
 
 }  // namespace vapr::cli

@@ -105,5 +105,6 @@ void add_trace_command(CLI::App& app) {
     fmt::print("wrote {}\n", perfetto_args->out);
   });
 }
+VAPR_REGISTER_COMMAND(80, add_trace_command);
 
 }  // namespace vapr::cli

@@ -109,6 +109,7 @@ void add_validate_model_command(CLI::App& app) {
     std::fputs(md.c_str(), stdout);
   });
 }
+VAPR_REGISTER_COMMAND(100, add_validate_model_command);
 
 void add_fit_launch_command(CLI::App& app) {
   struct FitArgs {
@@ -146,5 +147,6 @@ void add_fit_launch_command(CLI::App& app) {
                  k.fixed_us, k.us_per_mb, k.r2, k.used ? "" : "  (" + k.why + ")");
   });
 }
+VAPR_REGISTER_COMMAND(110, add_fit_launch_command);
 
 }  // namespace vapr::cli

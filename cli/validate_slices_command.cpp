@@ -72,5 +72,6 @@ void add_validate_slices_command(CLI::App& app) {
     fmt::print(stderr, "validate-slices: wrote {}\n", out.string());
   });
 }
+VAPR_REGISTER_COMMAND(120, add_validate_slices_command);
 
 }  // namespace vapr::cli

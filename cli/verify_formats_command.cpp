@@ -167,5 +167,6 @@ void add_verify_formats_command(CLI::App& app) {
   cmd->add_flag("--json", o->json, "Print the JSON report on stdout instead of the table");
   cmd->callback([o] { run(*o); });
 }
+VAPR_REGISTER_COMMAND(30, add_verify_formats_command);
 
 }  // namespace vapr::cli
