@@ -103,13 +103,24 @@ SynthJob make_unit_job(const UnitSpec& spec, const CellLibrary& library, double 
   if (spec.kind != UnitKind::kMulti) {
     if (const char* why = spec.format.invalid_reason())
       throw ConfigError(fmt::format("format {}: {}", core::format_name(spec.format), why));
-    if (spec.format.man_bits < 1)  // vapr_encode/vapr_decode: 1 <= ManBits <= 23
-      throw ConfigError(
-          fmt::format("format {}: the RTL units need at least 1 mantissa bit", core::format_name(spec.format)));
+    // M = 0 has its own encoder and decoder (vapr_encode_m0 / vapr_decode_m0); the units built
+    // from vapr_encode / vapr_decode need 1 <= ManBits <= 23.
+    if (spec.format.man_bits < 1 && spec.kind != UnitKind::kEncode && spec.kind != UnitKind::kDecode)
+      throw ConfigError(fmt::format("format {}: an M = 0 format has an encode and a decode unit only",
+                                    core::format_name(spec.format)));
   }
   SynthJob job;
   job.top = top_of(spec.kind);
   job.sources = unit_sources(spec.kind, rtl_dir);
+  const bool no_mantissa = spec.kind != UnitKind::kMulti && spec.format.man_bits == 0;
+  if (no_mantissa) {
+    job.top = spec.kind == UnitKind::kEncode ? "vapr_encode_m0" : "vapr_decode_m0";
+    job.sources = {rtl_dir / "vapr_pkg.sv", rtl_dir / (job.top + ".sv")};
+    for (const fs::path& p : job.sources)
+      if (!fs::is_regular_file(p))
+        throw ConfigError(
+            fmt::format("unit {}: RTL file {} not found (set --rtl-dir)", unit_name(spec.kind), p.string()));
+  }
   job.library = library;
   job.target_ps = target_ps;
   std::string what;
@@ -147,6 +158,8 @@ SynthJob make_unit_job(const UnitSpec& spec, const CellLibrary& library, double 
       what = core::format_name(spec.format);
       break;
   }
+  if (no_mantissa)  // the M = 0 units have no ManBits parameter
+    std::erase_if(job.parameters, [](const auto& p) { return p.first == "ManBits"; });
   if (spec.kind == UnitKind::kPipe) {
     // PipeConfig 2 (DISTRIBUTED): half the registers before the datapath, the rest after;
     // PipeConfig 3 (RETIMED): all before it, for ABC to move into it.

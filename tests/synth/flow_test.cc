@@ -101,12 +101,22 @@ TEST(SynthUnit, NamesAndParameters) {
                                                                  {"Specials", "0"}, {"Saturate", "0"},
                                                                  {"Rounding", "0"}, {"FlushSubnormals", "0"}};
   EXPECT_EQ(job.parameters, want);
+  // M = 0: its own encoder (and decoder), without a ManBits parameter; no packers.
   spec.format = core::parse_format("E4M0");
+  const SynthJob m0 = make_unit_job(spec, lib, 2000, default_rtl_dir());
+  EXPECT_EQ(m0.top, "vapr_encode_m0");
+  EXPECT_EQ(m0.sources.back().filename(), "vapr_encode_m0.sv");
+  const std::vector<std::pair<std::string, std::string>> want_m0 = {
+      {"ExpBits", "4"}, {"Specials", "2"}, {"Saturate", "1"}, {"Rounding", "0"}, {"FlushSubnormals", "0"}};
+  EXPECT_EQ(m0.parameters, want_m0);
+  spec.kind = UnitKind::kDecode;
+  EXPECT_EQ(make_unit_job(spec, lib, 2000, default_rtl_dir()).top, "vapr_decode_m0");
+  spec.kind = UnitKind::kPack;
   try {
     make_unit_job(spec, lib, 2000, default_rtl_dir());
     FAIL() << "no throw";
   } catch (const ConfigError& e) {
-    EXPECT_STREQ(e.what(), "format E4M0: the RTL units need at least 1 mantissa bit");
+    EXPECT_STREQ(e.what(), "format E4M0: an M = 0 format has an encode and a decode unit only");
   }
   EXPECT_THROW(find_library(default_library_settings(), "tsmc3"), ConfigError);
   LibrarySettings nowhere{"/nonexistent/osu.lib", "/nonexistent"};
