@@ -57,6 +57,11 @@ void write_share(const SynthArgs& a) {
   in.power = synth::read_power_points(inputs / "power.json", &in.power_provenance);
   in.configurable_area_um2 = synth::read_configurable_area(inputs / "area_latency.json");
   in.pipelined = synth::read_pipelined_netlists(inputs / "area_latency.json");
+  // The block converters' costs, when scripts/synth/block_units.sh has written them.
+  if (const std::filesystem::path blocks = inputs / "synth" / "block_units.csv"; std::filesystem::exists(blocks)) {
+    in.blocks = synth::read_block_unit_costs(blocks);
+    in.blocks_file = path_for_report(blocks, repo_root());
+  }
   const gpu_model::ConverterTiming timing = gpu_model::load_converter_timing(timing_file);
   for (const char* name : synth::kRepresentative) {
     const gpu_model::ConverterTimingEntry& e = timing.entry_for(core::parse_format(name));
@@ -88,8 +93,9 @@ void write_share(const SynthArgs& a) {
   in.command = "vapr synth --share-report" + (a.report_dir.empty() ? "" : " --report-dir " + a.report_dir);
   synth::write_share_report(in, dir, dir / "synth");
   fmt::print(
-      "wrote {0}/share.{{md,csv,json}} and {0}/synth/share_*.svg ({1} devices x {2} formats x {3} power points read)\n",
-      dir.string(), in.devices.size(), in.units.size(), in.power.size());
+      "wrote {0}/share.{{md,csv,json}} and {0}/synth/share_*.svg ({1} devices x {2} formats x {3} power points read, "
+      "{4} block formats)\n",
+      dir.string(), in.devices.size(), in.units.size(), in.power.size(), in.blocks.size());
 }
 
 // --power: the committed tensor sample, uniform random words, or a .f32 file of FP32 values.

@@ -7,6 +7,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "tool_io.h"
@@ -104,6 +107,34 @@ Row make_row(const ShareInputs& in, const ShareDevice& d, const ShareUnit& u, co
   return r;
 }
 
+// One device's block converter pair (one quantiser, one dequantiser per SM).
+struct BlockRow {
+  std::string device;
+  const BlockUnitCost* cost = nullptr;
+  double bits_per_value = 0;  ///< element bits + the 8-bit scale over 32 values
+  double area_sm_um2 = 0, plain_sm_um2 = 0, store_w_sm = 0, store_w_die = 0, load_w_die = 0;
+  std::optional<double> die_mm2, die_share, board_share;
+};
+
+constexpr int kMxBlock = 32;
+
+BlockRow make_block_row(const ShareDevice& d, const BlockUnitCost& b) {
+  BlockRow r;
+  r.device = d.name;
+  r.cost = &b;
+  r.bits_per_value = core::parse_format(b.element).width() + 8.0 / kMxBlock;
+  r.area_sm_um2 = b.quant_um2 + b.dequant_um2;
+  r.plain_sm_um2 = b.encoders32_um2 + b.decoders32_um2;
+  const double values_per_s = kMxBlock * d.sm_clock_ghz * 1e9;
+  r.store_w_sm = values_per_s * b.quant_pj_per_value * 1e-12;
+  r.store_w_die = r.store_w_sm * d.sms;
+  r.load_w_die = values_per_s * b.dequant_pj_per_value * 1e-12 * d.sms;
+  if (d.die_sms) r.die_mm2 = r.area_sm_um2 * *d.die_sms * 1e-6;
+  if (r.die_mm2 && d.die_area_mm2) r.die_share = *r.die_mm2 / *d.die_area_mm2;
+  if (d.board_power_w) r.board_share = r.store_w_die / *d.board_power_w;
+  return r;
+}
+
 }  // namespace
 
 std::vector<PowerPoint> read_power_points(const fs::path& file, std::string* provenance) {
@@ -172,6 +203,64 @@ std::vector<PipelinedNetlist> read_pipelined_netlists(const fs::path& file) {
   return out;
 }
 
+std::vector<BlockUnitCost> read_block_unit_costs(const fs::path& file) {
+  std::ifstream in(file);
+  if (!in) throw ConfigError(fmt::format("{}: cannot be read", file.string()));
+  const auto split = [](const std::string& line) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    for (std::string cell; std::getline(ss, cell, ',');) cells.push_back(cell);
+    return cells;
+  };
+  std::string line;
+  if (!std::getline(in, line)) throw ConfigError(fmt::format("{}: empty, expected a header line", file.string()));
+  const std::vector<std::string> header = split(line);
+  const auto column = [&](const char* name) {
+    const auto it = std::find(header.begin(), header.end(), name);
+    if (it == header.end()) throw ConfigError(fmt::format("{}: line 1: no column '{}'", file.string(), name));
+    return static_cast<size_t>(it - header.begin());
+  };
+  const size_t c_format = column("format"), c_direction = column("direction"), c_area = column("block_area_um2"),
+               c_sta = column("block_sta_ps"), c_element = column("element"), c_pj = column("block_pj_per_value"),
+               c_plain = column("32x_element_area_um2");
+  std::vector<BlockUnitCost> out;
+  for (int number = 2; std::getline(in, line); ++number) {
+    if (line.empty()) continue;
+    const std::vector<std::string> cells = split(line);
+    if (cells.size() != header.size())
+      throw ConfigError(fmt::format("{}: line {}: {} cells where the header has {}", file.string(), number,
+                                    cells.size(), header.size()));
+    const auto value = [&](size_t c) {
+      char* end = nullptr;
+      const double v = std::strtod(cells[c].c_str(), &end);
+      if (cells[c].empty() || *end != '\0' || !std::isfinite(v) || v < 0)
+        throw ConfigError(fmt::format("{}: line {}: column '{}': '{}' is not a non-negative number", file.string(),
+                                      number, header[c], cells[c]));
+      return v;
+    };
+    const std::string& direction = cells[c_direction];
+    if (direction != "quant" && direction != "dequant")
+      throw ConfigError(fmt::format("{}: line {}: column 'direction': '{}' (expected quant or dequant)", file.string(),
+                                    number, direction));
+    auto it = std::find_if(out.begin(), out.end(), [&](const BlockUnitCost& b) { return b.format == cells[c_format]; });
+    if (it == out.end()) {
+      out.push_back({});
+      it = out.end() - 1;
+      it->format = cells[c_format];
+      it->element = cells[c_element];
+    }
+    (direction == "quant" ? it->quant_um2 : it->dequant_um2) = value(c_area);
+    (direction == "quant" ? it->quant_sta_ps : it->dequant_sta_ps) = value(c_sta);
+    (direction == "quant" ? it->quant_pj_per_value : it->dequant_pj_per_value) = value(c_pj);
+    (direction == "quant" ? it->encoders32_um2 : it->decoders32_um2) = value(c_plain);
+  }
+  for (const BlockUnitCost& b : out)
+    if (b.quant_um2 <= 0 || b.dequant_um2 <= 0)
+      throw ConfigError(
+          fmt::format("{}: {} lacks its {} row", file.string(), b.format, b.quant_um2 <= 0 ? "quant" : "dequant"));
+  return out;
+}
+
 std::optional<double> read_configurable_area(const fs::path& file) {
   const nlohmann::json j = read_json_file(file);
   if (!j.contains("configurable_vs_fixed")) return std::nullopt;
@@ -199,6 +288,9 @@ void write_share_report(const ShareInputs& in, const fs::path& dir, const fs::pa
         rows.push_back(make_row(in, d, u, lib, *enc, *dec));
       }
   }
+  std::vector<BlockRow> block_rows;
+  for (const ShareDevice& d : in.devices)
+    for (const BlockUnitCost& b : in.blocks) block_rows.push_back(make_block_row(d, b));
   const int configurable_lanes =
       in.units.empty() ? 0
                        : std::max_element(in.units.begin(), in.units.end(), [](const ShareUnit& a, const ShareUnit& b) {
@@ -260,6 +352,24 @@ void write_share_report(const ShareInputs& in, const fs::path& dir, const fs::pa
           "not measured | | | | | | |\n",
           configurable_lanes, sm_um2, opt(die_mm2), pct(die_share));
     }
+    if (!in.blocks.empty()) {
+      md += fmt::format(
+          "\nOCP MX block converters (ASAP7, unpipelined, `{}`): one quantiser and one dequantiser per SM, each a "
+          "block of 32 values a cycle; power = 32 values/cycle x SM clock x energy per value, at full rate. *STA* "
+          "against the {:.0f} ps period says how far each is from running unpipelined at this clock (no pipelined "
+          "block netlist has been built).\n\n"
+          "| format | bits/value | area/SM um^2 | 32 plain converters/SM um^2 | per die mm^2 | of the die | "
+          "quant / dequant STA ps | store W/SM | store W die | of the power budget | load W die |\n"
+          "|---|---|---|---|---|---|---|---|---|---|---|\n",
+          in.blocks_file, 1000 / d.sm_clock_ghz);
+      for (const BlockRow& b : block_rows)
+        if (b.device == d.name)
+          md += fmt::format(
+              "| {} | {:.4g} | {:.4g} | {:.4g} | {} | {} | {:.0f} / {:.0f} | {:.3g} | {:.3g} | {} | {:.3g} |\n",
+              b.cost->format, b.bits_per_value, b.area_sm_um2, b.plain_sm_um2, opt(b.die_mm2), pct(b.die_share),
+              b.cost->quant_sta_ps, b.cost->dequant_sta_ps, b.store_w_sm, b.store_w_die, pct(b.board_share),
+              b.load_w_die);
+    }
   }
 
   // CSV and JSON carry every row; the plots show ASAP7, the library nearest the dies' nodes.
@@ -317,6 +427,30 @@ void write_share_report(const ShareInputs& in, const fs::path& dir, const fs::pa
                          {"encoder_registers", r.encode_regs ? json(*r.encode_regs) : json(nullptr)},
                          {"decoder_registers", r.decode_regs ? json(*r.decode_regs) : json(nullptr)},
                          {"pipelined_share_of_die", jopt(r.pipelined_die_share)}});
+  }
+  std::string blocks_csv =
+      "device,format,element,bits_per_value,area_per_sm_um2,plain_32_per_sm_um2,area_per_die_mm2,share_of_die,"
+      "quant_sta_ps,dequant_sta_ps,store_w_per_sm,store_w_per_die,share_of_power_budget,load_w_per_die\n";
+  if (!in.blocks.empty()) j["blocks"] = {{"file", in.blocks_file}, {"rows", json::array()}};
+  for (const BlockRow& b : block_rows) {
+    blocks_csv += fmt::format("{},{},{},{:.6g},{:.6g},{:.6g},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{},{:.6g}\n", b.device,
+                              b.cost->format, b.cost->element, b.bits_per_value, b.area_sm_um2, b.plain_sm_um2,
+                              cnum(b.die_mm2), cnum(b.die_share), b.cost->quant_sta_ps, b.cost->dequant_sta_ps,
+                              b.store_w_sm, b.store_w_die, cnum(b.board_share), b.load_w_die);
+    j["blocks"]["rows"].push_back({{"device", b.device},
+                                   {"format", b.cost->format},
+                                   {"element", b.cost->element},
+                                   {"bits_per_value", b.bits_per_value},
+                                   {"area_per_sm_um2", b.area_sm_um2},
+                                   {"plain_32_per_sm_um2", b.plain_sm_um2},
+                                   {"area_per_die_mm2", jopt(b.die_mm2)},
+                                   {"share_of_die", jopt(b.die_share)},
+                                   {"quant_sta_ps", b.cost->quant_sta_ps},
+                                   {"dequant_sta_ps", b.cost->dequant_sta_ps},
+                                   {"store_w_per_sm", b.store_w_sm},
+                                   {"store_w_per_die", b.store_w_die},
+                                   {"share_of_power_budget", jopt(b.board_share)},
+                                   {"load_w_per_die", b.load_w_die}});
   }
   if (in.configurable_area_um2)
     j["configurable"] = {{"area_um2", *in.configurable_area_um2},
@@ -383,10 +517,14 @@ void write_share_report(const ShareInputs& in, const fs::path& dir, const fs::pa
            "ASAP7 encoders at full store rate as a share of the power budget", "% of board / module power");
   md += fmt::format(
       "\nPlots (ASAP7): {}, {} in `{}`. Every row, Nangate45 and OSU 0.18 um included: `share.csv`, "
-      "`share.json`.\n",
-      area_svg.empty() ? "-" : area_svg, power_svg.empty() ? "-" : power_svg, plot_dir.filename().string());
+      "`share.json`{}.\n",
+      area_svg.empty() ? "-" : area_svg, power_svg.empty() ? "-" : power_svg, plot_dir.filename().string(),
+      in.blocks.empty() ? "" : "; the block converters: `share_blocks.csv`");
   fs::create_directories(dir);
-  write_files_atomically({{dir / "share.md", md}, {dir / "share.csv", csv}, {dir / "share.json", j.dump(1) + "\n"}});
+  std::vector<std::pair<fs::path, std::string>> files = {
+      {dir / "share.md", md}, {dir / "share.csv", csv}, {dir / "share.json", j.dump(1) + "\n"}};
+  if (!in.blocks.empty()) files.emplace_back(dir / "share_blocks.csv", blocks_csv);
+  write_files_atomically(files);
 }
 
 }  // namespace vapr::synth

@@ -17,6 +17,9 @@
 //   pipelined area      = the same lanes of the cheapest retimed vapr_cast_pipe netlist in the
 //                         sweep's depth table (fewest registers, then least area) whose OpenSTA
 //                         period fits the device's SM clock, flops included (area_latency.json)
+//   block converters    = one vapr_block_quant and one vapr_block_dequant per SM (a block of 32
+//                         values a cycle each); power = 32 x f x their energy per value; beside
+//                         them the 32 plain element converters a path without a scale needs
 // The libraries are not the dies' processes (stated per row), so shares are an order of
 // magnitude. The configurable unit's power was not measured; it is compared on area only.
 #pragma once
@@ -58,14 +61,31 @@ struct PipelinedNetlist {
   double min_period_ps = 0;  ///< OpenSTA's shortest period, every path register to register
 };
 
+/// One OCP MX block converter pair on ASAP7, unpipelined (scripts/synth/block_units.sh's CSV):
+/// each unit takes a block of 32 values a cycle, the load/store path's rate, so an SM needs one
+/// quantiser (stores) and one dequantiser (loads).
+struct BlockUnitCost {
+  std::string format;   ///< e.g. "mxfp4"
+  std::string element;  ///< its element format, e.g. "e2m1fn"
+  double quant_um2 = 0, dequant_um2 = 0;
+  double quant_sta_ps = 0, dequant_sta_ps = 0;
+  double quant_pj_per_value = 0, dequant_pj_per_value = 0;  ///< OpenSTA total power / values a second
+  double encoders32_um2 = 0, decoders32_um2 = 0;            ///< 32 plain element converters
+};
+
 struct ShareInputs {
   std::vector<ShareDevice> devices;
   std::vector<ShareUnit> units;
   std::vector<PipelinedNetlist> pipelined;      ///< read_pipelined_netlists(); may be empty
   std::vector<PowerPoint> power;                ///< read_power_points()
   std::optional<double> configurable_area_um2;  ///< vapr_cast_multi on ASAP7
-  std::string power_file, area_file, timing_file, power_provenance, command;
+  std::vector<BlockUnitCost> blocks;            ///< read_block_unit_costs(); may be empty
+  std::string power_file, area_file, timing_file, power_provenance, command, blocks_file;
 };
+
+/// The rows of block_units.csv, quantiser and dequantiser paired per format; throws
+/// vapr::ConfigError naming the file, line and column of a bad row or a format missing a direction.
+std::vector<BlockUnitCost> read_block_unit_costs(const std::filesystem::path& file);
 
 /// The points of a power.json (schema vapr.power/1); throws vapr::ConfigError naming the file
 /// and the field when it is not one.
