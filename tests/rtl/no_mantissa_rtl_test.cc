@@ -13,6 +13,7 @@
 #include "vapr/core/convert.h"
 #include "vapr/core/error.h"
 #include "vapr/core/format_name.h"
+#include "tests/support/mismatch_tally.h"
 #include "vapr/rtl/models.h"
 #include "vapr/verify/checks.h"
 
@@ -34,13 +35,7 @@ std::vector<uint32_t> tie_inputs() {
   return out;
 }
 
-struct Tally {
-  uint64_t mismatches = 0;
-  std::string examples;
-  void add(uint32_t in, uint32_t got, uint32_t want) {
-    if (++mismatches <= 4) examples += fmt::format(" [in {:08x} got {:x} want {:x}]", in, got, want);
-  }
-};
+using Tally = test::MismatchTally;
 
 TEST(NoMantissaRtl, SlotsCoverE1M0ToE7M0AndTheOptions) {
   NoMantissaModel model;

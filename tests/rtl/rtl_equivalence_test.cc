@@ -16,6 +16,7 @@
 #include "vapr/core/error.h"
 #include "vapr/core/format_name.h"
 #include "vapr/core/pack.h"
+#include "tests/support/mismatch_tally.h"
 #include "vapr/rtl/models.h"
 #include "vapr/verify/checks.h"
 
@@ -62,14 +63,7 @@ const FixedEncodings& fixed_encodings() {
   return e;
 }
 
-// Counts mismatches and describes the first few.
-struct Tally {
-  uint64_t mismatches = 0;
-  std::string examples;
-  void add(uint32_t in, uint32_t got, uint32_t want) {
-    if (++mismatches <= 4) examples += fmt::format(" [in {:08x} got {:x} want {:x}]", in, got, want);
-  }
-};
+using Tally = test::MismatchTally;
 
 TEST(RtlTables, CoverEveryVerifiedFormat) {
   FixedModel fixed;

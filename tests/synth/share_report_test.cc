@@ -35,6 +35,19 @@ fs::path fresh_dir(const char* name) {
   return dir;
 }
 
+// 100 of 128 SMs at 1 GHz, a 500 mm^2 die, a 300 W budget.
+ShareDevice chip() {
+  ShareDevice d;
+  d.name = "chip";
+  d.description = "a chip";
+  d.sms = 100;
+  d.die_sms = 128;
+  d.sm_clock_ghz = 1.0;
+  d.die_area_mm2 = 500;
+  d.board_power_w = 300;
+  return d;
+}
+
 TEST(SynthShare, FiguresFollowTheStatedRules) {
   ShareInputs in;
   in.power = {point("encode", 20, 0.198, 1e-6), point("decode", 5, 0.0198, 2e-6)};
@@ -47,14 +60,7 @@ TEST(SynthShare, FiguresFollowTheStatedRules) {
                   {"asap7", "e4m3fn", false, 2, 35, 600},
                   {"asap7", "e4m3fn", true, 0, 10, 500},
                   {"nangate45", "e4m3fn", true, 0, 1, 500}};
-  ShareDevice d;
-  d.name = "chip";
-  d.description = "a chip";
-  d.sms = 100;
-  d.die_sms = 128;
-  d.sm_clock_ghz = 1.0;
-  d.die_area_mm2 = 500;
-  d.board_power_w = 300;
+  const ShareDevice d = chip();
   ShareDevice no_die = d;
   no_die.name = "module";
   no_die.die_area_mm2.reset();
@@ -170,14 +176,7 @@ TEST(SynthShare, BlockConvertersCostOnePairPerSmAtThirtyTwoValuesACycle) {
   in.blocks = read_block_unit_costs(good);
   in.blocks_file = "blocks.csv";
   ASSERT_EQ(in.blocks.size(), 1u);
-  ShareDevice d;
-  d.name = "chip";
-  d.sms = 100;
-  d.die_sms = 128;
-  d.sm_clock_ghz = 1.0;
-  d.die_area_mm2 = 500;
-  d.board_power_w = 300;
-  in.devices = {d};
+  in.devices = {chip()};
   write_share_report(in, dir, dir / "plots", "true");
   const nlohmann::json j = nlohmann::json::parse(read_text_file(dir / "share.json"));
   ASSERT_EQ(j["blocks"]["rows"].size(), 1u);
