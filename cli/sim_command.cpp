@@ -13,6 +13,7 @@
 #include "vapr/core/atomic_file.h"
 #include "vapr/core/catalog.h"
 #include "vapr/core/error.h"
+#include "vapr/sim/block_timing.h"
 #include "vapr/sim/converter_timing.h"
 #include "vapr/sim/sim_config.h"
 
@@ -32,7 +33,37 @@ struct SimOptions {
   std::string out;
   std::string wave;  // FST of the converter slices; "" = none
   uint64_t wave_cycles = 2000;
+  std::string block;  // "", an MX format or "all": the block converters instead of the memory path
+  uint64_t blocks = 4096;
+  bool sink_stalls = false;
 };
+
+// --block: the OCP MX block converters clocked by SystemC; a table (or JSON), or with --out
+// the files block_timing[_sink_stalls].{json,md}.
+void run_blocks(const SimOptions& o) {
+  std::string command = fmt::format("vapr sim --block {} --blocks {}", o.block, o.blocks);
+  if (o.sink_stalls) command += " --sink-stalls";
+  const std::vector<std::string> formats =
+      o.block == "all" ? sim::block_unit_formats() : std::vector<std::string>{o.block};
+  std::vector<sim::BlockUnitTiming> runs;
+  for (const std::string& f : formats) {
+    runs.push_back(sim::measure_block_unit(f, o.blocks, o.sink_stalls));
+    fmt::print(stderr, "  {}: quant {} / dequant {} cycles, {} mismatches\n", f, runs.back().quant.cycles,
+               runs.back().dequant.cycles, runs.back().mismatches);
+  }
+  const std::string json = sim::block_timing_json(runs, command);
+  const std::string md = sim::block_timing_markdown(runs, command);
+  if (o.out.empty()) {
+    std::fputs(o.json ? json.c_str() : md.c_str(), stdout);
+  } else {
+    const std::string stem = o.out + (o.sink_stalls ? "/block_timing_sink_stalls" : "/block_timing");
+    write_files_atomically({{stem + ".json", json}, {stem + ".md", md}});
+    fmt::print("wrote {0}.json and {0}.md\n", stem);
+  }
+  uint64_t mismatches = 0;
+  for (const sim::BlockUnitTiming& r : runs) mismatches += r.mismatches;
+  if (mismatches) throw Error(fmt::format("sim --block: {} values differ from vapr::core", mismatches));
+}
 
 void print_result(const sim::SimResult& r) {
   const auto& c = r.config;
@@ -129,8 +160,20 @@ void add_sim_command(CLI::App& app) {
                   "--wave-cycles cycles to this FST file (placement lsu; view with gtkwave FILE)");
   add_whole_option(cmd, "--wave-cycles", &opts->wave_cycles, 1, 100'000'000,
                    "--wave: SM clock cycles to record from the start, reset included (default 2000)");
+  cmd->add_option("--block", opts->block,
+                  "an OCP MX format (mxfp8e4m3, mxfp8e5m2, mxfp6e2m3, mxfp6e3m2, mxfp4) or 'all': time the block "
+                  "quantiser and dequantiser (Verilated RTL) instead of the memory path; --out writes "
+                  "block_timing[_sink_stalls].{json,md}");
+  add_whole_option(cmd, "--blocks", &opts->blocks, 1, int64_t{1} << 20, "--block: blocks of 32 values (default 4096)");
+  cmd->add_flag("--sink-stalls", opts->sink_stalls, "--block: the sink takes a result every other cycle only");
   cmd->callback([opts, cmd] {
     const SimOptions& o = *opts;
+    if (!o.block.empty()) {
+      if (!o.sweep.empty() || !o.wave.empty())
+        throw ConfigError("sim: --block does not combine with --sweep or --wave");
+      run_blocks(o);
+      return;
+    }
     if (!o.sweep.empty()) {
       if (!o.wave.empty()) throw ConfigError("sim: --wave records one run; it does not combine with --sweep");
       std::string command = "vapr sim";

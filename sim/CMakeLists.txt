@@ -23,7 +23,8 @@ add_library(vapr_sim STATIC
   src/memory_path.cpp
   src/model_run.cpp
   src/sim_config.cpp
-  src/converter_timing.cpp)
+  src/converter_timing.cpp
+  src/block_timing.cpp)
 add_library(vapr::sim ALIAS vapr_sim)
 target_include_directories(vapr_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
@@ -35,7 +36,7 @@ target_compile_definitions(vapr_sim PRIVATE SC_CPLUSPLUS=201703L
 set_source_files_properties(
   src/slice.cpp
   src/slice.cpp src/converter_unit.cpp src/memory_path.cpp src/model_run.cpp src/sim_config.cpp
-  src/converter_timing.cpp
+  src/converter_timing.cpp src/block_timing.cpp
   PROPERTIES COMPILE_OPTIONS "-Wall;-Wextra;-Wshadow")
 
 set(VAPR_SIM_VERILATOR_ARGS -O3 -Wall --x-assign fast --x-initial fast)

@@ -18,6 +18,7 @@
 #include <systemc>
 
 #include "converter_unit.h"
+#include "isolated_run.h"
 #include "json_io.h"
 #include "memory_path.h"
 #include "slice.h"
@@ -30,11 +31,8 @@
 int sc_main(int, char*[]) { return 1; }
 
 namespace vapr::sim {
-namespace {
 
-using Clock = std::chrono::steady_clock;
-
-nlohmann::json run_isolated(const std::function<nlohmann::json()>& body) {
+nlohmann::json detail::run_isolated(const std::function<nlohmann::json()>& body) {
   int fds[2];
   if (pipe(fds) != 0) throw Error("sim: cannot create a pipe for the simulation process");
   std::fflush(stdout);
@@ -78,6 +76,11 @@ nlohmann::json run_isolated(const std::function<nlohmann::json()>& body) {
   if (j.contains("error")) throw Error(fmt::format("sim: {}", j["error"].get<std::string>()));
   return j;
 }
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using detail::run_isolated;
 
 /// One converter unit fed every cycle, its output always drained.
 class UnitTop : public sc_core::sc_module {

@@ -1,5 +1,5 @@
 if(NOT TARGET vapr::sim)
   return()
 endif()
-vapr_add_test(sim_test sim_test.cc)
-target_link_libraries(sim_test PRIVATE vapr::sim)
+vapr_add_test(sim_test sim_test.cc block_timing_test.cc)
+target_link_libraries(sim_test PRIVATE vapr::sim vapr::rtl_model)

@@ -1,0 +1,278 @@
+// The OCP MX block converters clocked by SystemC; see vapr/sim/block_timing.h.
+#include "vapr/sim/block_timing.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <deque>
+#include <nlohmann/json.hpp>
+#include <systemc>
+
+#include "isolated_run.h"
+#include "memory_path.h"
+#include "vapr/core/block_convert.h"
+#include "vapr/core/block_format.h"
+#include "vapr/core/error.h"
+#include "vapr/core/format_name.h"
+#include "vapr/core/provenance.h"
+#include "vapr/rtl/models.h"
+
+namespace vapr::sim {
+namespace {
+
+using Block = rtl::BlockModel::Block;
+constexpr int kBlock = rtl::BlockModel::kBlockSize;
+
+int unit_of(const std::string& format) {
+  const auto& units = rtl::BlockModel::units();
+  for (size_t u = 0; u < units.size(); ++u)
+    if (core::block_format_name(units[u].format) == format) return static_cast<int>(u);
+  throw ConfigError(fmt::format("sim --block '{}': the block units are {}", format, [] {
+    std::string names;
+    for (const std::string& n : block_unit_formats()) names += (names.empty() ? "" : ", ") + n;
+    return names;
+  }()));
+}
+
+// One block unit driven cycle by cycle, the quantiser first, then the dequantiser on the
+// quantiser's codes and scales (SystemC elaborates once, so one module runs both phases): a
+// block offered whenever one is left, the result taken when the sink is ready. At each rising
+// edge the handshakes of the cycle that edge ends are sampled (the model's settled outputs),
+// the edge is applied, then the next cycle's inputs are driven.
+class BlockTop : public sc_core::sc_module {
+ public:
+  // One direction's stream and what was counted on it.
+  struct Phase {
+    std::vector<Block> inputs, results;  // FP32 bits -> codes (quant), codes -> FP32 bits (dequant)
+    std::vector<uint32_t> scales;        // quant: produced; dequant: consumed
+    std::vector<int> latencies;
+    uint64_t first_accept = 0, last_result = 0, stall_cycles = 0;
+    size_t next = 0;
+    std::deque<uint64_t> accept_edges;
+  };
+
+  SC_HAS_PROCESS(BlockTop);
+  BlockTop(sc_core::sc_module_name name, int unit, std::vector<Block> values, bool sink_stalls)
+      : sc_core::sc_module(name),
+        clock_("clock", sc_core::sc_time(1, sc_core::SC_NS)),
+        unit_(unit),
+        sink_stalls_(sink_stalls) {
+    quant.inputs = std::move(values);
+    model_.reset();
+    drive();
+    SC_METHOD(tick);
+    sensitive << clock_.posedge_event();
+    dont_initialize();
+  }
+
+  Phase quant, dequant;
+
+ private:
+  Phase& phase() { return dequant_phase_ ? dequant : quant; }
+
+  void tick() {
+    ++edge_;
+    Phase& p = phase();
+    bool accepted, delivered;
+    if (dequant_phase_) {
+      const rtl::BlockModel::DequantOutputs out = model_.dequant_outputs(unit_);
+      accepted = in_valid_ && out.in_ready;
+      delivered = out.out_valid && out_ready_;
+      if (delivered) p.results.push_back(out.values);
+    } else {
+      const rtl::BlockModel::QuantOutputs out = model_.quant_outputs(unit_);
+      accepted = in_valid_ && out.in_ready;
+      delivered = out.out_valid && out_ready_;
+      if (delivered) {
+        p.results.push_back(out.codes);
+        p.scales.push_back(out.scale);
+      }
+    }
+    if (in_valid_ && !accepted) ++p.stall_cycles;
+    if (accepted) {
+      if (p.first_accept == 0) p.first_accept = edge_;
+      p.accept_edges.push_back(edge_);
+      ++p.next;
+    }
+    if (delivered) {
+      p.latencies.push_back(static_cast<int>(edge_ - p.accept_edges.front()));
+      p.accept_edges.pop_front();
+      p.last_result = edge_;
+    }
+    model_.tick();
+    if (p.results.size() == p.inputs.size()) {
+      if (dequant_phase_) {
+        sc_core::sc_stop();
+        return;
+      }
+      dequant_phase_ = true;  // the dequantiser takes the quantiser's output, back to back
+      dequant.inputs = quant.results;
+      dequant.scales = quant.scales;
+    }
+    drive();
+    if (edge_ > 8 * (quant.inputs.size() + 16)) throw Error("sim --block: the block unit stopped delivering");
+  }
+
+  // The inputs of the cycle that starts now.
+  void drive() {
+    Phase& p = phase();
+    in_valid_ = p.next < p.inputs.size();
+    out_ready_ = !sink_stalls_ || edge_ % 2 == 0;
+    const size_t b = in_valid_ ? p.next : 0;
+    if (dequant_phase_) {
+      rtl::BlockModel::DequantInputs in;
+      in.codes = p.inputs[b];
+      in.scale = p.scales[b];
+      in.in_valid = in_valid_;
+      in.out_ready = out_ready_;
+      model_.set_dequant_inputs(unit_, in);
+      // The quantiser idles meanwhile.
+      model_.set_quant_inputs(unit_, {});
+    } else {
+      rtl::BlockModel::QuantInputs in;
+      in.values = p.inputs[b];
+      in.in_valid = in_valid_;
+      in.out_ready = out_ready_;
+      model_.set_quant_inputs(unit_, in);
+      model_.set_dequant_inputs(unit_, {});
+    }
+  }
+
+  sc_core::sc_clock clock_;
+  rtl::BlockModel model_;
+  int unit_;
+  bool sink_stalls_;
+  bool dequant_phase_ = false, in_valid_ = false, out_ready_ = false;
+  uint64_t edge_ = 0;
+};
+
+BlockDirectionTiming timing_of(const BlockTop::Phase& top, int pipe_regs, uint64_t blocks) {
+  BlockDirectionTiming t;
+  t.pipe_regs = pipe_regs;
+  t.latency_min = *std::min_element(top.latencies.begin(), top.latencies.end());
+  t.latency_max = *std::max_element(top.latencies.begin(), top.latencies.end());
+  t.cycles = top.last_result - top.first_accept + 1;
+  // Sustained: values over the accepting span (the pipeline fill is the latency, reported apart).
+  t.values_per_cycle = static_cast<double>(blocks * kBlock) / static_cast<double>(t.cycles - t.latency_max);
+  t.stall_cycles = top.stall_cycles;
+  return t;
+}
+
+nlohmann::json to_json(const BlockDirectionTiming& t) {
+  return {{"pipe_regs", t.pipe_regs},     {"latency_min", t.latency_min},
+          {"latency_max", t.latency_max}, {"values_per_cycle", t.values_per_cycle},
+          {"cycles", t.cycles},           {"stall_cycles", t.stall_cycles}};
+}
+
+BlockDirectionTiming direction_from_json(const nlohmann::json& j) {
+  BlockDirectionTiming t;
+  t.pipe_regs = j.at("pipe_regs");
+  t.latency_min = j.at("latency_min");
+  t.latency_max = j.at("latency_max");
+  t.values_per_cycle = j.at("values_per_cycle");
+  t.cycles = j.at("cycles");
+  t.stall_cycles = j.at("stall_cycles");
+  return t;
+}
+
+// In the child process: both directions, every block checked against vapr::core.
+nlohmann::json run_block_unit(int unit, uint64_t blocks, bool sink_stalls) {
+  const rtl::BlockModel::UnitConfig& config = rtl::BlockModel::units()[static_cast<size_t>(unit)];
+  const std::vector<uint32_t> tensor = detail::synthetic_tensor(blocks * kBlock, 11);
+  std::vector<Block> values(blocks);
+  for (uint64_t b = 0; b < blocks; ++b)
+    for (int i = 0; i < kBlock; ++i) values[b][static_cast<size_t>(i)] = tensor[b * kBlock + static_cast<uint64_t>(i)];
+  BlockTop top("block_top", unit, values, sink_stalls);
+  sc_core::sc_start();
+  uint64_t checked = 0, mismatches = 0;
+  for (uint64_t b = 0; b < blocks; ++b) {
+    std::array<float, kBlock> in{};
+    for (int i = 0; i < kBlock; ++i)
+      in[static_cast<size_t>(i)] = std::bit_cast<float>(values[b][static_cast<size_t>(i)]);
+    std::array<uint32_t, kBlock> codes{};
+    const uint32_t scale = core::mx_encode_block(in.data(), kBlock, config.format.element, codes.data());
+    std::array<float, kBlock> decoded{};
+    core::mx_decode_block(scale, codes.data(), kBlock, config.format.element, decoded.data());
+    mismatches += scale != top.quant.scales[b];
+    for (size_t i = 0; i < kBlock; ++i) {
+      mismatches += codes[i] != top.quant.results[b][i];
+      mismatches += std::bit_cast<uint32_t>(decoded[i]) != top.dequant.results[b][i];
+    }
+    checked += 2 * kBlock + 1;
+  }
+  nlohmann::json out;
+  out["quant"] = to_json(timing_of(top.quant, config.quant_regs, blocks));
+  out["dequant"] = to_json(timing_of(top.dequant, config.dequant_regs, blocks));
+  out["values_checked"] = checked;
+  out["mismatches"] = mismatches;
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::string> block_unit_formats() {
+  std::vector<std::string> names;
+  for (const auto& u : rtl::BlockModel::units()) names.push_back(core::block_format_name(u.format));
+  return names;
+}
+
+BlockUnitTiming measure_block_unit(const std::string& format, uint64_t blocks, bool sink_stalls) {
+  const int unit = unit_of(format);
+  if (blocks < 1 || blocks > (uint64_t{1} << 20))
+    throw ConfigError(fmt::format("sim --blocks {}: expected 1..1048576", blocks));
+  const nlohmann::json j = detail::run_isolated([&] { return run_block_unit(unit, blocks, sink_stalls); });
+  BlockUnitTiming t;
+  t.format = format;
+  t.blocks = blocks;
+  t.sink_stalls = sink_stalls;
+  t.quant = direction_from_json(j.at("quant"));
+  t.dequant = direction_from_json(j.at("dequant"));
+  t.values_checked = j.at("values_checked");
+  t.mismatches = j.at("mismatches");
+  return t;
+}
+
+std::string block_timing_json(const std::vector<BlockUnitTiming>& runs, const std::string& command) {
+  nlohmann::ordered_json j;
+  j["schema"] = kBlockTimingSchema;
+  j["block_size"] = kBlock;
+  j["runs"] = nlohmann::ordered_json::array();
+  for (const BlockUnitTiming& t : runs)
+    j["runs"].push_back({{"format", t.format},
+                         {"blocks", t.blocks},
+                         {"sink_stalls", t.sink_stalls},
+                         {"quant", to_json(t.quant)},
+                         {"dequant", to_json(t.dequant)},
+                         {"values_checked", t.values_checked},
+                         {"mismatches", t.mismatches}});
+  j["provenance"] = {
+      {"machine", cpu_description()}, {"revision", git_revision()}, {"time", utc_timestamp()}, {"command", command}};
+  return j.dump(1) + "\n";
+}
+
+std::string block_timing_markdown(const std::vector<BlockUnitTiming>& runs, const std::string& command) {
+  std::string md = fmt::format(
+      "# OCP MX block converters in the SystemC model\n\n"
+      "Machine: {}; revision {}; {}.\nCommand: `{}`\n\n"
+      "rtl/vapr_block_quant and vapr_block_dequant (Verilated, one unit per MX format with "
+      "vapr_verif_block_top's pipeline registers) clocked by SystemC, one block of {} values offered a "
+      "cycle, the sink ready every cycle or, with *sink stalls*, every other cycle. *latency*: accept edge to "
+      "result edge, min / max over the blocks; *values/cycle*: sustained over the accepting span; *stalls*: "
+      "cycles a block waited at the unit's input. Every block's codes, scale and decoded values are compared "
+      "with vapr::core.\n\n"
+      "| format | blocks | sink stalls | quant regs | quant latency | quant values/cycle | quant stalls | "
+      "dequant regs | dequant latency | dequant values/cycle | dequant stalls | values checked | mismatches "
+      "|\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+      cpu_description(), git_revision(), utc_timestamp(), command, kBlock);
+  for (const BlockUnitTiming& t : runs)
+    md += fmt::format("| {} | {} | {} | {} | {} / {} | {:.2f} | {} | {} | {} / {} | {:.2f} | {} | {} | {} |\n",
+                      t.format, t.blocks, t.sink_stalls ? "yes" : "no", t.quant.pipe_regs, t.quant.latency_min,
+                      t.quant.latency_max, t.quant.values_per_cycle, t.quant.stall_cycles, t.dequant.pipe_regs,
+                      t.dequant.latency_min, t.dequant.latency_max, t.dequant.values_per_cycle, t.dequant.stall_cycles,
+                      t.values_checked, t.mismatches);
+  return md;
+}
+
+}  // namespace vapr::sim
