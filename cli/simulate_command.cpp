@@ -224,6 +224,7 @@ void run_simulate(const SimulateArgs& a, const std::string& command) {
   in.converter_file =
       a.converter.empty() ? gpu_model::committed_converter_timing(root / "reports").string() : a.converter;
   const gpu_model::ConverterTiming timing = gpu_model::load_converter_timing(in.converter_file);
+  in.block_timing_file = timing.blocks_file;
   std::set<std::string> names;
   for (const std::string& p : a.precisions.empty() ? std::vector<std::string>{"vapr_default"} : a.precisions) {
     gpu_model::SimulationConfig c;

@@ -25,7 +25,48 @@ ConverterTiming load_converter_timing(const std::filesystem::path& path) {
         fmt::format("{}: cannot read converter timing (write one with `vapr sim --sweep catalog "
                     "--out reports/sim`, or pass --converter FILE)",
                     file));
-  return parse_converter_timing(vapr::read_text_file(path), file);
+  ConverterTiming timing = parse_converter_timing(vapr::read_text_file(path), file);
+  if (const std::filesystem::path blocks = path.parent_path() / "block_timing.json"; std::filesystem::exists(blocks))
+    load_block_timing(blocks, timing);
+  return timing;
+}
+
+void load_block_timing(const std::filesystem::path& path, ConverterTiming& timing) {
+  const std::string file = path.string();
+  const Json root = vapr::read_json_file(path);
+  const JsonFields r(file);
+  const std::string schema = r.string(root, "", "schema");
+  if (schema != "vapr.block-timing/1") r.fail("/schema", fmt::format("'{}' (expected 'vapr.block-timing/1')", schema));
+  const Json& runs = r.member(root, "", "runs");
+  if (!runs.is_array()) r.fail("/runs", "expected an array");
+  timing.blocks.clear();
+  for (size_t i = 0; i < runs.size(); ++i) {
+    const Json& run = runs[i];
+    const std::string at = fmt::format("/runs/{}", i);
+    BlockTimingEntry e;
+    e.format_name = r.string(run, at, "format");
+    try {
+      e.format = core::parse_block_format(e.format_name);
+    } catch (const ConfigError& err) {
+      r.fail(at + "/format", err.what());
+    }
+    if (const uint64_t bad = r.count(run, at, "mismatches", 0); bad > 0)
+      r.fail(at + "/mismatches", fmt::format("{} values differ from vapr::core: that unit's timing is not used", bad));
+    const Json& quant = r.member(run, at, "quant");
+    const Json& dequant = r.member(run, at, "dequant");
+    e.quant_latency_cycles = r.number(quant, at + "/quant", "latency_max", 0);
+    e.dequant_latency_cycles = r.number(dequant, at + "/dequant", "latency_max", 0);
+    e.quant_values_per_cycle = r.number(quant, at + "/quant", "values_per_cycle", 1e-9);
+    e.dequant_values_per_cycle = r.number(dequant, at + "/dequant", "values_per_cycle", 1e-9);
+    timing.blocks.push_back(std::move(e));
+  }
+  timing.blocks_file = file;
+}
+
+const BlockTimingEntry* ConverterTiming::block_entry_for(const core::BlockFormat& format) const {
+  for (const BlockTimingEntry& e : blocks)
+    if (e.format == format) return &e;
+  return nullptr;
 }
 
 ConverterTiming parse_converter_timing(std::string_view text, std::string_view source) {
@@ -87,11 +128,18 @@ const ConverterTimingEntry& ConverterTiming::entry_for(const core::FpFormat& for
 ConverterCost ConverterTiming::cost_for(const core::PrecisionConfig& config) const {
   ConverterCost cost;
   bool any = false;
-  for (const core::FpFormat& f : config.formats) {
+  for (size_t t = 0; t < config.formats.size(); ++t) {
+    const core::FpFormat& f = config.formats[t];
     if (f.is_fp32()) continue;
     const ConverterTimingEntry& e = entry_for(f);
-    const double latency = std::max(e.pack_latency_cycles, e.unpack_latency_cycles);
-    const double throughput = std::min(e.pack_values_per_cycle, e.unpack_values_per_cycle) * e.units_per_sm;
+    double latency = std::max(e.pack_latency_cycles, e.unpack_latency_cycles);
+    double throughput = std::min(e.pack_values_per_cycle, e.unpack_values_per_cycle) * e.units_per_sm;
+    // A block-format tensor goes through the block converters (one pair per SM) where measured.
+    if (const std::optional<core::BlockFormat>& block = config.blocks[t]; block)
+      if (const BlockTimingEntry* b = block_entry_for(*block)) {
+        latency = std::max(b->quant_latency_cycles, b->dequant_latency_cycles);
+        throughput = std::min(b->quant_values_per_cycle, b->dequant_values_per_cycle);
+      }
     if (!any) {
       cost.latency_cycles = latency;
       cost.values_per_cycle_per_sm = throughput;

@@ -538,6 +538,14 @@ std::string markdown(const SimulationResult& r, const SimulationReportOptions& o
       placement_name(mo.placement), mo.l2_usable_fraction, mo.overlap, mo.launch_us,
       mo.measured_bandwidth ? "measured copy (where a profile has one)" : "peak", memory_terms_name(mo.memory_terms),
       path_for_report(in.converter_file, o.path_base));
+  // Only where a configuration stores a tensor in a block format does that second table enter.
+  const bool any_block = std::any_of(in.configs.begin(), in.configs.end(),
+                                     [](const SimulationConfig& c) { return c.config.has_blocks(); });
+  if (any_block)
+    out("Block-format tensors are converted by the OCP MX block converters where `{}` times them (`vapr sim "
+        "--block`: one quantiser and one dequantiser per SM); others by their element format's unit.\n\n",
+        in.block_timing_file.empty() ? std::string("(no block timing table)")
+                                     : path_for_report(in.block_timing_file, o.path_base));
   if (mo.sm_scaling == SmScaling::kLinear)
     out("SM scaling: linear (the compute part scales with SMs x clock).\n\n");
   else

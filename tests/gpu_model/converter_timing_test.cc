@@ -8,6 +8,7 @@
 #include <string>
 
 #include "vapr/core/error.h"
+#include "vapr/core/block_format.h"
 #include "vapr/core/format_name.h"
 
 namespace vapr::gpu_model {
@@ -73,6 +74,38 @@ TEST(ConverterTiming, MixedConfigurationGetsTheWorstCase) {
   // All FP32: no converter runs; the model's defaults stand.
   const ConverterCost none = t.cost_for(core::PrecisionConfig{});
   EXPECT_DOUBLE_EQ(none.values_per_cycle_per_sm, ConverterCost{}.values_per_cycle_per_sm);
+}
+
+TEST(ConverterTiming, BlockTensorsTakeTheBlockConvertersTimingBesideTheTable) {
+  const ConverterTiming t = load_converter_timing(kCommitted);  // reads reports/sim/block_timing.json too
+  ASSERT_EQ(t.blocks.size(), 5u);
+  EXPECT_NE(t.blocks_file.find("block_timing.json"), std::string::npos);
+  const BlockTimingEntry* mxfp4 = t.block_entry_for(core::kMxfp4);
+  ASSERT_NE(mxfp4, nullptr);
+  EXPECT_EQ(t.block_entry_for(core::kNvfp4), nullptr);  // no NVFP4 unit: priced with its element
+  core::PrecisionConfig c;
+  c.format(core::Tensor::kGradOutSpheres) = core::kMxfp4.element;
+  c.blocks[static_cast<int>(core::Tensor::kGradOutSpheres)] = core::kMxfp4;
+  const ConverterCost block = t.cost_for(c);
+  EXPECT_DOUBLE_EQ(block.latency_cycles, std::max(mxfp4->quant_latency_cycles, mxfp4->dequant_latency_cycles));
+  EXPECT_DOUBLE_EQ(block.values_per_cycle_per_sm,
+                   std::min(mxfp4->quant_values_per_cycle, mxfp4->dequant_values_per_cycle));
+  c.blocks[static_cast<int>(core::Tensor::kGradOutSpheres)] = core::kNvfp4;
+  const ConverterTimingEntry& e2m1 = t.entry_for(core::kMxfp4.element);
+  EXPECT_DOUBLE_EQ(t.cost_for(c).latency_cycles, std::max(e2m1.pack_latency_cycles, e2m1.unpack_latency_cycles));
+
+  // A block unit that disagreed with vapr::core gives no timing.
+  ConverterTiming bad;
+  const std::string path = write_temp("block_timing_bad.json",
+                                      R"({"schema": "vapr.block-timing/1", "runs": [{"format": "mxfp4", "mismatches": 3,
+          "quant": {"latency_max": 2, "values_per_cycle": 32}, "dequant": {"latency_max": 1, "values_per_cycle": 32}}]})");
+  try {
+    load_block_timing(path, bad);
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("/runs/0/mismatches: 3 values differ from vapr::core"), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(ConverterTiming, UnitsPerSmMultiplyThroughputAndLoadStoreTakeTheMax) {

@@ -11,7 +11,8 @@
 // lowest throughput, most SM instructions per value): a kernel's converters must handle every
 // format it touches, and being pessimistic about the converter never inflates a speedup. In the
 // committed H100 table every format has the same latency and throughput within 8 %, so the
-// choice moves predictions little.
+// choice moves predictions little. A tensor stored in an OCP MX block format takes the block
+// converters' latency and rate (`vapr sim --block`) where they were measured.
 #pragma once
 
 #include <filesystem>
@@ -19,6 +20,7 @@
 #include <string_view>
 #include <vector>
 
+#include "vapr/core/block_format.h"
 #include "vapr/core/fp_format.h"
 #include "vapr/core/precision_config.h"
 #include "vapr/gpu_model/traffic_model.h"
@@ -40,10 +42,26 @@ struct ConverterTimingEntry {
   double sm_ops_per_value = 0;  ///< SM placement: instructions per value (max of load, store)
 };
 
+/// One OCP MX block converter pair as sim/ clocked it (`vapr sim --block`, vapr.block-timing/1):
+/// a block of 32 values a cycle per direction, one pair per SM.
+struct BlockTimingEntry {
+  std::string format_name;  ///< e.g. "mxfp4"
+  core::BlockFormat format;
+  double quant_latency_cycles = 0, dequant_latency_cycles = 0;      ///< SM cycles (the worst block)
+  double quant_values_per_cycle = 0, dequant_values_per_cycle = 0;  ///< sustained
+};
+
 struct ConverterTiming {
   std::string file;
   std::string device;  ///< the profile sim/ ran with
   std::vector<ConverterTimingEntry> entries;
+  /// The block converters, from block_timing.json beside the table when it is there (a sink
+  /// that keeps up); a block-format tensor without an entry is priced with its element format.
+  std::vector<BlockTimingEntry> blocks;
+  std::string blocks_file;  ///< "" when none was read
+
+  /// The block converters' entry for `format`, or null.
+  const BlockTimingEntry* block_entry_for(const core::BlockFormat& format) const;
 
   /// The entry for `format`: same exponent and mantissa bits (a converter's timing depends on
   /// its datapath, not on the overflow or specials choice), else the same storage width.
@@ -61,9 +79,12 @@ inline std::filesystem::path committed_converter_timing(const std::filesystem::p
   return reports_dir / "sim" / "converter_timing_catalog_h100_sxm5_80gb.json";
 }
 
-/// Reads and validates a table; throws vapr::ConfigError naming the file and the JSON pointer
-/// of the first missing or bad field.
+/// Reads and validates a table, and block_timing.json beside it when that exists; throws
+/// vapr::ConfigError naming the file and the JSON pointer of the first missing or bad field.
 ConverterTiming load_converter_timing(const std::filesystem::path& file);
+/// Reads sim/'s block converter timing (vapr.block-timing/1) into `timing.blocks`; a run that
+/// disagreed with vapr::core (mismatches > 0) is an error, not a timing.
+void load_block_timing(const std::filesystem::path& file, ConverterTiming& timing);
 /// The same from text; `source` names it in errors.
 ConverterTiming parse_converter_timing(std::string_view text, std::string_view source);
 

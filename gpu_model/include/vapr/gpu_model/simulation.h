@@ -60,6 +60,7 @@ struct SimulationInputs {
   std::vector<DeviceProfile> devices;
   ModelOptions options;           ///< placement and model parameters; the converter is per config
   std::string converter_file;     ///< where the converter costs came from
+  std::string block_timing_file;  ///< where block-format tensors' converter costs came from ("" : none)
   std::string issue_demand_file;  ///< where options.issue_demand came from ("" : none, u = default for all)
   std::string launch_fit_file;    ///< where options.fixed_us_by_kernel came from ("" : none)
   /// FP32 traces of one environment at several batch sizes (IK / TO seeds), for the batch size
