@@ -184,12 +184,10 @@ void write_wave(const Options& o, const std::vector<Target>& targets, const std:
              o.wave, replayed, formats.empty() ? "no format" : formats, differing, o.wave);
 }
 
-void run(const Options& o) {
-  if (o.threads < 1) throw ConfigError("--threads must be at least 1");
-  if (o.unit != "fixed" && o.unit != "multi" && o.unit != "both")
-    throw ConfigError(fmt::format("--unit '{}': expected fixed, multi or both", o.unit));
-  const verify::Shard shard = verify::Shard::parse(o.shard);
-
+// The run's targets, one per unit and format, each reading one output of the groups built in
+// run(): the fixed-format tops' slots, or the configurable unit re-selected (`selects` gets
+// the configurable unit's selects in output order).
+std::vector<Target> make_targets(const Options& o, std::vector<rtl::MultiModel::Select>& selects) {
   std::vector<verify::VerifiedFormat> formats;
   if (o.formats.empty()) {
     formats = verify::formats_to_verify();
@@ -200,7 +198,6 @@ void run(const Options& o) {
   const rtl::NoMantissaModel probe_m0;
   const rtl::MultiModel probe_multi;
   std::vector<Target> targets;
-  std::vector<rtl::MultiModel::Select> selects;  // output i of the configurable unit's group
   for (const char* unit : {"fixed", "multi"}) {
     if (o.unit != "both" && o.unit != unit) continue;
     for (const verify::VerifiedFormat& v : formats) {
@@ -240,6 +237,16 @@ void run(const Options& o) {
       targets.push_back(std::move(t));
     }
   }
+  return targets;
+}
+
+void run(const Options& o) {
+  if (o.threads < 1) throw ConfigError("--threads must be at least 1");
+  if (o.unit != "fixed" && o.unit != "multi" && o.unit != "both")
+    throw ConfigError(fmt::format("--unit '{}': expected fixed, multi or both", o.unit));
+  const verify::Shard shard = verify::Shard::parse(o.shard);
+  std::vector<rtl::MultiModel::Select> selects;  // output i of the configurable unit's group
+  std::vector<Target> targets = make_targets(o, selects);
   const std::vector<verify::GroupFactory> groups = {rtl::fixed_rtl_group(), rtl::no_mantissa_rtl_group(),
                                                     rtl::multi_rtl_group(selects)};
 
