@@ -20,6 +20,11 @@
 #include "vapr/rtl/models.h"
 
 namespace vapr::sim {
+
+// The JSON form of one direction's timing (the child's answer and the report's records).
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(BlockDirectionTiming, pipe_regs, latency_min, latency_max, values_per_cycle, cycles,
+                                   stall_cycles)
+
 namespace {
 
 using Block = rtl::BlockModel::Block;
@@ -160,23 +165,6 @@ BlockDirectionTiming timing_of(const BlockTop::Phase& top, int pipe_regs, uint64
   return t;
 }
 
-nlohmann::json to_json(const BlockDirectionTiming& t) {
-  return {{"pipe_regs", t.pipe_regs},     {"latency_min", t.latency_min},
-          {"latency_max", t.latency_max}, {"values_per_cycle", t.values_per_cycle},
-          {"cycles", t.cycles},           {"stall_cycles", t.stall_cycles}};
-}
-
-BlockDirectionTiming direction_from_json(const nlohmann::json& j) {
-  BlockDirectionTiming t;
-  t.pipe_regs = j.at("pipe_regs");
-  t.latency_min = j.at("latency_min");
-  t.latency_max = j.at("latency_max");
-  t.values_per_cycle = j.at("values_per_cycle");
-  t.cycles = j.at("cycles");
-  t.stall_cycles = j.at("stall_cycles");
-  return t;
-}
-
 // In the child process: both directions, every block checked against vapr::core.
 nlohmann::json run_block_unit(int unit, uint64_t blocks, bool sink_stalls) {
   const rtl::BlockModel::UnitConfig& config = rtl::BlockModel::units()[static_cast<size_t>(unit)];
@@ -203,8 +191,8 @@ nlohmann::json run_block_unit(int unit, uint64_t blocks, bool sink_stalls) {
     checked += 2 * kBlock + 1;
   }
   nlohmann::json out;
-  out["quant"] = to_json(timing_of(top.quant, config.quant_regs, blocks));
-  out["dequant"] = to_json(timing_of(top.dequant, config.dequant_regs, blocks));
+  out["quant"] = timing_of(top.quant, config.quant_regs, blocks);
+  out["dequant"] = timing_of(top.dequant, config.dequant_regs, blocks);
   out["values_checked"] = checked;
   out["mismatches"] = mismatches;
   return out;
@@ -227,8 +215,8 @@ BlockUnitTiming measure_block_unit(const std::string& format, uint64_t blocks, b
   t.format = format;
   t.blocks = blocks;
   t.sink_stalls = sink_stalls;
-  t.quant = direction_from_json(j.at("quant"));
-  t.dequant = direction_from_json(j.at("dequant"));
+  t.quant = j.at("quant").get<BlockDirectionTiming>();
+  t.dequant = j.at("dequant").get<BlockDirectionTiming>();
   t.values_checked = j.at("values_checked");
   t.mismatches = j.at("mismatches");
   return t;
@@ -243,8 +231,8 @@ std::string block_timing_json(const std::vector<BlockUnitTiming>& runs, const st
     j["runs"].push_back({{"format", t.format},
                          {"blocks", t.blocks},
                          {"sink_stalls", t.sink_stalls},
-                         {"quant", to_json(t.quant)},
-                         {"dequant", to_json(t.dequant)},
+                         {"quant", nlohmann::json(t.quant)},
+                         {"dequant", nlohmann::json(t.dequant)},
                          {"values_checked", t.values_checked},
                          {"mismatches", t.mismatches}});
   j["provenance"] = {
