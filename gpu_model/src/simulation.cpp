@@ -95,18 +95,11 @@ std::vector<int> sweep_seed_counts(const std::vector<SimulationTrace>& traces) {
   return {seeds.begin(), seeds.end()};
 }
 
-SimulationResult simulate(SimulationInputs inputs, const std::function<void(const std::string&)>& progress) {
-  auto say = [&](const std::string& line) {
-    if (progress) progress(line);
-  };
-  if (inputs.traces.empty()) throw ConfigError("simulate: no traces");
-  if (inputs.configs.empty()) throw ConfigError("simulate: no precision configurations");
-  if (inputs.devices.empty()) throw ConfigError("simulate: no device profiles");
+namespace {
 
-  SimulationResult result;
-  result.inputs = std::move(inputs);
+// Every trace on every device under every configuration.
+void predict_every_run(SimulationResult& result, const std::function<void(const std::string&)>& say) {
   const SimulationInputs& in = result.inputs;
-
   for (size_t t = 0; t < in.traces.size(); ++t) {
     const SimulationTrace& trace = in.traces[t];
     for (size_t c = 0; c < in.configs.size(); ++c) {
@@ -126,8 +119,11 @@ SimulationResult simulate(SimulationInputs inputs, const std::function<void(cons
     say(fmt::format("simulate: {} ({} records, measured on {}): {} devices x {} configurations", trace.label,
                     trace.trace.invocations.size(), trace.measured_on.name, in.devices.size(), in.configs.size()));
   }
+}
 
-  // Footprints: the largest access of each tensor in each phase.
+// The largest access of each tensor in each phase of each trace.
+void collect_footprints(SimulationResult& result) {
+  const SimulationInputs& in = result.inputs;
   for (size_t t = 0; t < in.traces.size(); ++t) {
     const SimulationTrace& trace = in.traces[t];
     std::map<std::pair<int, int>, uint64_t> largest;
@@ -146,9 +142,12 @@ SimulationResult simulate(SimulationInputs inputs, const std::function<void(cons
       result.footprints.push_back(f);
     }
   }
+}
 
-  // Sweep: values per seed (the largest any trace shows; every environment has the same
-  // shapes) times the seed count.
+// The tensor sizes at every seed count of the sweep: values per seed (the largest any trace shows;
+// every environment has the same shapes) times the seed count.
+void sweep_tensor_sizes(SimulationResult& result, const std::function<void(const std::string&)>& say) {
+  const SimulationInputs& in = result.inputs;
   std::map<std::pair<int, int>, double> per_seed;
   for (const TensorFootprint& f : result.footprints) {
     if (f.seeds <= 0) continue;
@@ -160,8 +159,11 @@ SimulationResult simulate(SimulationInputs inputs, const std::function<void(cons
       result.sweep.push_back({static_cast<core::Phase>(key.first), static_cast<core::Tensor>(key.second), seeds,
                               std::ceil(values * seeds)});
   if (per_seed.empty()) say("simulate: the traces carry no ik_seeds/to_seeds source fields: no tensor-size sweep");
+}
 
-  // Speedups per device x config x seed setting.
+// Predicted and FP32 times per device x configuration x seed setting, summed over the traces.
+void sum_speedups(SimulationResult& result) {
+  const SimulationInputs& in = result.inputs;
   std::vector<std::string> groups;
   for (const SimulationTrace& t : in.traces)
     if (std::find(groups.begin(), groups.end(), result.group_of(t)) == groups.end())
@@ -185,8 +187,11 @@ SimulationResult simulate(SimulationInputs inputs, const std::function<void(cons
         }
         result.speedups.push_back(row);
       }
+}
 
-  // Batch sizes: every batch trace under every placement, per item.
+// Every batch trace under both placements, per item (run, phase, tensor kernel).
+void predict_batch_sizes(SimulationResult& result, const std::function<void(const std::string&)>& say) {
+  const SimulationInputs& in = result.inputs;
   std::vector<SimulationTrace>& batch = result.inputs.batch_traces;
   std::stable_sort(batch.begin(), batch.end(), [](const SimulationTrace& a, const SimulationTrace& b) {
     return std::pair(a.ik_seeds, a.to_seeds) < std::pair(b.ik_seeds, b.to_seeds);
@@ -223,6 +228,25 @@ SimulationResult simulate(SimulationInputs inputs, const std::function<void(cons
   if (!batch.empty())
     say(fmt::format("simulate: {} batch sizes x {} devices x {} configurations x 2 placements", batch.size(),
                     in.devices.size(), in.configs.size()));
+}
+
+}  // namespace
+
+SimulationResult simulate(SimulationInputs inputs, const std::function<void(const std::string&)>& progress) {
+  auto say = [&](const std::string& line) {
+    if (progress) progress(line);
+  };
+  if (inputs.traces.empty()) throw ConfigError("simulate: no traces");
+  if (inputs.configs.empty()) throw ConfigError("simulate: no precision configurations");
+  if (inputs.devices.empty()) throw ConfigError("simulate: no device profiles");
+
+  SimulationResult result;
+  result.inputs = std::move(inputs);
+  predict_every_run(result, say);
+  collect_footprints(result);
+  sweep_tensor_sizes(result, say);
+  sum_speedups(result);
+  predict_batch_sizes(result, say);
   return result;
 }
 
