@@ -312,15 +312,13 @@ std::string split_concat_assigns(std::string_view netlist, std::string_view sour
   return out;
 }
 
-SynthResult run_synthesis(const SynthJob& job, const FlowSettings& settings) {
-  const CellLibrary& lib = job.library;
-  const fs::path ys_template = settings.script_dir / (job.retime_enable ? "synth_retime.ys.in" : "synth.ys.in");
-  const fs::path constr_template = settings.script_dir / "abc.constr.in";
-  const fs::path sta_template = settings.script_dir / "sta.tcl.in";
+namespace {
 
-  // Cache key: everything that can change a figure.
+// Everything that can change a figure of `job`, for its cache key.
+std::string cache_key(const SynthJob& job, const FlowSettings& settings, const std::vector<fs::path>& templates) {
+  const CellLibrary& lib = job.library;
   std::string key = yosys_version(settings) + "\n" + sta_version(settings) + "\n";
-  for (const fs::path& t : {ys_template, constr_template, sta_template}) key += content_hash(t) + "\n";
+  for (const fs::path& t : templates) key += content_hash(t) + "\n";
   for (const fs::path& src : job.sources) key += content_hash(src) + " " + src.filename().string() + "\n";
   key += "top " + job.top + "\n";
   for (const auto& [k, v] : job.parameters) key += "param " + k + "=" + v + "\n";
@@ -328,27 +326,33 @@ SynthResult run_synthesis(const SynthJob& job, const FlowSettings& settings) {
                      lib.driving_cell, num(lib.output_load), num(lib.time_unit_ps));
   key += fmt::format("timing {} {} {} {}\n", num(job.target_ps), job.clock_port, num(job.input_delay_ps),
                      num(job.output_delay_ps));
-  SynthResult r;
-  r.hash = fmt::format("{:016x}", fnv1a64(key));
-  const fs::path final_dir = settings.work_dir / "runs" / (job.label + "-" + r.hash);
-  r.run_dir = final_dir;
-  const auto cached = [&] {
-    SynthResult c = result_from_json(json::parse(read_text(final_dir / "result.json")));
-    c.run_dir = final_dir;
-    c.from_cache = true;
-    return c;
-  };
-  if (fs::exists(final_dir / "result.json")) return cached();
+  return key;
+}
 
-  // Each run works in a folder of its own process and call, so that two runs of one job (two
-  // tests, two sweeps sharing a work folder) never write into each other's; the first to finish
-  // provides the result.
-  static std::atomic<unsigned> serial{0};
-  const fs::path dir = fmt::format("{}.partial-{}-{}", final_dir.string(), static_cast<long>(::getpid()), serial++);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  const auto started = std::chrono::steady_clock::now();
+// The flip-flops of the mapped netlist in `dir` (cells of the library's sequential set).
+int count_flops(const CellLibrary& lib, const fs::path& dir) {
+  static std::mutex mutex;
+  static std::map<std::string, std::set<std::string>> seq_memo;
+  std::set<std::string>* seq = nullptr;
+  {
+    std::lock_guard lock(mutex);
+    auto& entry = seq_memo[lib.seq_lib.string()];
+    if (entry.empty())
+      for (auto& c : sequential_cells(lib.seq_lib)) entry.insert(c);
+    seq = &entry;
+  }
+  int flops = 0;
+  const json stat = json::parse(read_text(dir / "stat.json"));
+  const json& by_type = stat.at("design").at("num_cells_by_type");
+  for (auto it = by_type.begin(); it != by_type.end(); ++it)
+    if (seq->count(it.key())) flops += it.value().get<int>();
+  return flops;
+}
 
+// Yosys + ABC in `dir`: the mapped netlist, its area, cells, flops and ABC's delay into `r`.
+void run_yosys_step(const SynthJob& job, const FlowSettings& settings, const fs::path& dir, const fs::path& ys_template,
+                    const fs::path& constr_template, SynthResult& r) {
+  const CellLibrary& lib = job.library;
   std::string read_sources, chparams;
   for (const fs::path& src : job.sources) read_sources += "read_verilog -sv " + fs::absolute(src).string() + "\n";
   for (const auto& [k, v] : job.parameters) chparams += " -chparam " + k + " " + v;
@@ -392,22 +396,7 @@ SynthResult run_synthesis(const SynthJob& job, const FlowSettings& settings) {
   const auto [area, cells] = parse_yosys_stat(read_text(dir / "stat.txt"), (dir / "stat.txt").string());
   r.area_um2 = area;
   r.cells = cells;
-  {
-    static std::mutex mutex;
-    static std::map<std::string, std::set<std::string>> seq_memo;
-    std::set<std::string>* seq = nullptr;
-    {
-      std::lock_guard lock(mutex);
-      auto& entry = seq_memo[lib.seq_lib.string()];
-      if (entry.empty())
-        for (auto& c : sequential_cells(lib.seq_lib)) entry.insert(c);
-      seq = &entry;
-    }
-    const json stat = json::parse(read_text(dir / "stat.json"));
-    const json& by_type = stat.at("design").at("num_cells_by_type");
-    for (auto it = by_type.begin(); it != by_type.end(); ++it)
-      if (seq->count(it.key())) r.flops += it.value().get<int>();
-  }
+  r.flops = count_flops(lib, dir);
 
   {
     // A design with no logic between its ports and flops gives ABC nothing to map.
@@ -418,6 +407,13 @@ SynthResult run_synthesis(const SynthJob& job, const FlowSettings& settings) {
     r.abc_delay_ps =
         r.cells == r.flops ? 0 : parse_abc_delay(log.substr(0, datapath_end), (dir / "yosys.log").string());
   }
+}
+
+// OpenSTA on the netlist in `dir`: worst arrival, slack, period and the register-to-register path into `r`.
+void run_sta_step(const SynthJob& job, const FlowSettings& settings, const fs::path& dir, const fs::path& sta_template,
+                  SynthResult& r) {
+  const CellLibrary& lib = job.library;
+  const std::string load = num(lib.output_load);
   write_file_atomically(dir / "netlist_sta.v",
                         split_concat_assigns(read_text(dir / "netlist.v"), (dir / "netlist.v").string()));
   const double unit = lib.time_unit_ps;
@@ -461,6 +457,39 @@ SynthResult run_synthesis(const SynthJob& job, const FlowSettings& settings) {
     r.sta_reg2reg_ps = job.target_ps - reg->slack * unit;
     r.sta_reg2reg_arrival_ps = reg->arrival * unit;
   }
+}
+
+}  // namespace
+
+SynthResult run_synthesis(const SynthJob& job, const FlowSettings& settings) {
+  const fs::path ys_template = settings.script_dir / (job.retime_enable ? "synth_retime.ys.in" : "synth.ys.in");
+  const fs::path constr_template = settings.script_dir / "abc.constr.in";
+  const fs::path sta_template = settings.script_dir / "sta.tcl.in";
+
+  const std::string key = cache_key(job, settings, {ys_template, constr_template, sta_template});
+  SynthResult r;
+  r.hash = fmt::format("{:016x}", fnv1a64(key));
+  const fs::path final_dir = settings.work_dir / "runs" / (job.label + "-" + r.hash);
+  r.run_dir = final_dir;
+  const auto cached = [&] {
+    SynthResult c = result_from_json(json::parse(read_text(final_dir / "result.json")));
+    c.run_dir = final_dir;
+    c.from_cache = true;
+    return c;
+  };
+  if (fs::exists(final_dir / "result.json")) return cached();
+
+  // Each run works in a folder of its own process and call, so that two runs of one job (two
+  // tests, two sweeps sharing a work folder) never write into each other's; the first to finish
+  // provides the result.
+  static std::atomic<unsigned> serial{0};
+  const fs::path dir = fmt::format("{}.partial-{}-{}", final_dir.string(), static_cast<long>(::getpid()), serial++);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const auto started = std::chrono::steady_clock::now();
+
+  run_yosys_step(job, settings, dir, ys_template, constr_template, r);
+  run_sta_step(job, settings, dir, sta_template, r);
 
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   write_file_atomically(dir / "result.json", result_to_json(r, job).dump(2) + "\n");
