@@ -2,14 +2,11 @@
 #include "vapr/verify/checks.h"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstring>
-#include <mutex>
 #include <optional>
 #include <random>
-#include <thread>
 
 #include "vapr/core/catalog.h"
 #include "vapr/core/convert.h"
@@ -37,18 +34,13 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-// Counts and remembers mismatches; merged across threads under a mutex.
+// Counts and remembers the first few mismatches.
 struct Tally {
   uint64_t mismatches = 0;
   std::vector<Mismatch> examples;
   void add(uint32_t input, uint32_t got, uint32_t expected) {
     ++mismatches;
     if (examples.size() < kMaxExamples) examples.push_back({input, got, expected});
-  }
-  void merge(const Tally& other) {
-    mismatches += other.mismatches;
-    for (const Mismatch& m : other.examples)
-      if (examples.size() < kMaxExamples) examples.push_back(m);
   }
 };
 

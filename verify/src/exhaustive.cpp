@@ -9,7 +9,6 @@
 #include <filesystem>
 #include <mutex>
 #include <nlohmann/json.hpp>
-#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -126,18 +125,22 @@ class Checker {
   }
 
   void check(const uint32_t* in, size_t n, const std::vector<size_t>& which, std::vector<ExhaustiveTarget>& local) {
+    // Which targets read each group, and the outputs a pass of it must write: fixed for the call.
     std::vector<std::vector<size_t>> readers(groups_.size());
+    std::vector<std::vector<uint8_t>> wanted(groups_.size());
     for (size_t t : which) readers[targets_[t].group].push_back(t);
+    for (size_t g = 0; g < groups_.size(); ++g) {
+      wanted[g].assign(outputs_[g], 0);
+      for (size_t t : readers[g]) wanted[g][targets_[t].output] = 1;
+    }
     for (size_t i = 0; i < n; i += kBlock) {
       const size_t m = std::min(kBlock, n - i);
       ++block_serial_;
       // One pass of each group serves all of its targets: share its time among them.
       for (size_t g = 0; g < groups_.size(); ++g) {
         if (readers[g].empty()) continue;
-        std::vector<uint8_t> wanted(outputs_[g], 0);
-        for (size_t t : readers[g]) wanted[targets_[t].output] = 1;
         const double start = now_seconds();
-        groups_[g]->encode(in + i, m, wanted, buffers_[g].data(), kBlock);
+        groups_[g]->encode(in + i, m, wanted[g], buffers_[g].data(), kBlock);
         const double share = (now_seconds() - start) / static_cast<double>(readers[g].size());
         for (size_t t : readers[g]) local[t].seconds += share;
       }
