@@ -75,9 +75,10 @@ std::string rounding_code(core::Rounding r) {
 }
 
 std::vector<std::pair<std::string, std::string>> format_params(const core::FpFormat& f, bool full) {
-  std::vector<std::pair<std::string, std::string>> p = {{"ExpBits", std::to_string(f.exp_bits)},
-                                                        {"ManBits", std::to_string(f.man_bits)},
-                                                        {"Specials", specials_code(f.specials)}};
+  // The M = 0 units (vapr_encode_m0 / vapr_decode_m0) have no ManBits parameter.
+  std::vector<std::pair<std::string, std::string>> p = {{"ExpBits", std::to_string(f.exp_bits)}};
+  if (f.man_bits > 0) p.emplace_back("ManBits", std::to_string(f.man_bits));
+  p.emplace_back("Specials", specials_code(f.specials));
   if (full) {
     p.emplace_back("Saturate", f.overflow == core::Overflow::kSaturate ? "1" : "0");
     p.emplace_back("Rounding", rounding_code(f.rounding));
@@ -88,15 +89,24 @@ std::vector<std::pair<std::string, std::string>> format_params(const core::FpFor
 
 }  // namespace
 
-std::vector<fs::path> unit_sources(UnitKind kind, const fs::path& rtl_dir) {
+namespace {
+
+// `names` in `rtl_dir`, each checked to exist.
+std::vector<fs::path> existing_sources(UnitKind kind, const std::vector<std::string>& names, const fs::path& rtl_dir) {
   std::vector<fs::path> out;
-  for (const std::string& name : files_of(kind)) {
+  for (const std::string& name : names) {
     const fs::path p = rtl_dir / name;
     if (!fs::is_regular_file(p))
       throw ConfigError(fmt::format("unit {}: RTL file {} not found (set --rtl-dir)", unit_name(kind), p.string()));
     out.push_back(p);
   }
   return out;
+}
+
+}  // namespace
+
+std::vector<fs::path> unit_sources(UnitKind kind, const fs::path& rtl_dir) {
+  return existing_sources(kind, files_of(kind), rtl_dir);
 }
 
 SynthJob make_unit_job(const UnitSpec& spec, const CellLibrary& library, double target_ps, const fs::path& rtl_dir) {
@@ -110,16 +120,12 @@ SynthJob make_unit_job(const UnitSpec& spec, const CellLibrary& library, double 
                                     core::format_name(spec.format)));
   }
   SynthJob job;
-  job.top = top_of(spec.kind);
-  job.sources = unit_sources(spec.kind, rtl_dir);
-  const bool no_mantissa = spec.kind != UnitKind::kMulti && spec.format.man_bits == 0;
-  if (no_mantissa) {
+  if (spec.kind != UnitKind::kMulti && spec.format.man_bits == 0) {
     job.top = spec.kind == UnitKind::kEncode ? "vapr_encode_m0" : "vapr_decode_m0";
-    job.sources = {rtl_dir / "vapr_pkg.sv", rtl_dir / (job.top + ".sv")};
-    for (const fs::path& p : job.sources)
-      if (!fs::is_regular_file(p))
-        throw ConfigError(
-            fmt::format("unit {}: RTL file {} not found (set --rtl-dir)", unit_name(spec.kind), p.string()));
+    job.sources = existing_sources(spec.kind, {"vapr_pkg.sv", job.top + ".sv"}, rtl_dir);
+  } else {
+    job.top = top_of(spec.kind);
+    job.sources = unit_sources(spec.kind, rtl_dir);
   }
   job.library = library;
   job.target_ps = target_ps;
@@ -158,8 +164,6 @@ SynthJob make_unit_job(const UnitSpec& spec, const CellLibrary& library, double 
       what = core::format_name(spec.format);
       break;
   }
-  if (no_mantissa)  // the M = 0 units have no ManBits parameter
-    std::erase_if(job.parameters, [](const auto& p) { return p.first == "ManBits"; });
   if (spec.kind == UnitKind::kPipe) {
     // PipeConfig 2 (DISTRIBUTED): half the registers before the datapath, the rest after;
     // PipeConfig 3 (RETIMED): all before it, for ABC to move into it.
