@@ -14,8 +14,6 @@
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
-#include <algorithm>
-#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -28,10 +26,8 @@
 #include "cli/options.h"
 #include "vapr/core/atomic_file.h"
 #include "vapr/core/error.h"
-#include "vapr/core/format_name.h"
 #include "vapr/core/provenance.h"
 #include "vapr/gpu_model/converter_timing.h"
-#include "vapr/gpu_model/device_profile.h"
 #include "vapr/gpu_model/launch_fit.h"
 #include "vapr/gpu_model/simulation.h"
 #include "vapr/gpu_model/validation_report.h"
