@@ -9,6 +9,8 @@
 #   Vvapr_verif_wave_top   one vapr_cast_multi lane with FST tracing: `rtl-verify --wave`
 #   Vvapr_verif_block_top  the OCP MX block quantisers and dequantisers (no tracing)
 #   Vvapr_verif_m0_top     the no-mantissa (EkM0) encoders and decoders (no tracing)
+#   Vvapr_verif_nvfp4_top  the NVFP4 quantiser and dequantiser, and the FP32 divider and
+#                          multiplier they are built from (no tracing)
 set(VAPR_RTL_UNIT_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/vapr_pkg.sv
   ${CMAKE_CURRENT_SOURCE_DIR}/vapr_encode.sv
@@ -22,6 +24,12 @@ set(VAPR_RTL_UNIT_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/vapr_block_dequant.sv
   ${CMAKE_CURRENT_SOURCE_DIR}/vapr_encode_m0.sv
   ${CMAKE_CURRENT_SOURCE_DIR}/vapr_decode_m0.sv
+  ${CMAKE_CURRENT_SOURCE_DIR}/vapr_fp32_normalise.sv
+  ${CMAKE_CURRENT_SOURCE_DIR}/vapr_fp32_round.sv
+  ${CMAKE_CURRENT_SOURCE_DIR}/vapr_fp32_div.sv
+  ${CMAKE_CURRENT_SOURCE_DIR}/vapr_fp32_mul.sv
+  ${CMAKE_CURRENT_SOURCE_DIR}/vapr_nvfp4_quant.sv
+  ${CMAKE_CURRENT_SOURCE_DIR}/vapr_nvfp4_dequant.sv
   CACHE INTERNAL "vapr RTL units, package first")
 set(VAPR_RTL_VERIF_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/verif/vapr_verif_fixed_top.sv
@@ -29,6 +37,7 @@ set(VAPR_RTL_VERIF_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/verif/vapr_verif_pipe_top.sv
   ${CMAKE_CURRENT_SOURCE_DIR}/verif/vapr_verif_block_top.sv
   ${CMAKE_CURRENT_SOURCE_DIR}/verif/vapr_verif_m0_top.sv
+  ${CMAKE_CURRENT_SOURCE_DIR}/verif/vapr_verif_nvfp4_top.sv
   CACHE INTERNAL "vapr RTL verification tops")
 
 if(NOT VAPR_HAVE_VERILATOR)
@@ -72,6 +81,10 @@ verilate(vapr_rtl_model
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/vapr_pkg.sv ${CMAKE_CURRENT_SOURCE_DIR}/vapr_encode_m0.sv
     ${CMAKE_CURRENT_SOURCE_DIR}/vapr_decode_m0.sv ${CMAKE_CURRENT_SOURCE_DIR}/verif/vapr_verif_m0_top.sv
   TOP_MODULE vapr_verif_m0_top PREFIX Vvapr_verif_m0_top
+  VERILATOR_ARGS ${VAPR_VERILATOR_ARGS})
+verilate(vapr_rtl_model
+  SOURCES ${VAPR_RTL_UNIT_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/verif/vapr_verif_nvfp4_top.sv
+  TOP_MODULE vapr_verif_nvfp4_top PREFIX Vvapr_verif_nvfp4_top
   VERILATOR_ARGS ${VAPR_VERILATOR_ARGS})
 # Verilator's own headers are not held to vapr's warning flags.
 target_include_directories(vapr_rtl_model SYSTEM PUBLIC ${VERILATOR_ROOT}/include ${VERILATOR_ROOT}/include/vltstd)

@@ -19,7 +19,8 @@ if(VAPR_HAVE_VERILATOR)
       COMMAND ${VAPR_VERILATOR_BIN} --lint-only -Wall ${_lint_sources} --top-module ${_top})
   endforeach()
 
-  vapr_add_test(rtl_test rtl_equivalence_test.cc no_mantissa_rtl_test.cc cast_pipe_test.cc block_quant_test.cc)
+  vapr_add_test(rtl_test rtl_equivalence_test.cc no_mantissa_rtl_test.cc cast_pipe_test.cc block_quant_test.cc
+    nvfp4_rtl_test.cc)
   target_link_libraries(rtl_test PRIVATE vapr::rtl_model vapr::verify)
 
   vapr_add_test(rtl_verify_command_test rtl_verify_command_test.cc)
@@ -70,7 +71,11 @@ if(VAPR_HAVE_YOSYS)
     "cast_pipe_3_retimed|vapr_cast_pipe|-set NumPipeRegs 3 -set PipeConfig 3"
     "cast_multi|vapr_cast_multi|"
     "block_quant_mxfp8e4m3|vapr_block_quant|-set ExpBits 4 -set ManBits 3 -set Specials 1"
-    "block_dequant_mxfp6e3m2|vapr_block_dequant|-set ExpBits 3 -set ManBits 2 -set Specials 2")
+    "block_dequant_mxfp6e3m2|vapr_block_dequant|-set ExpBits 3 -set ManBits 2 -set Specials 2"
+    "fp32_div|vapr_fp32_div|"
+    "fp32_mul|vapr_fp32_mul|"
+    "nvfp4_quant_2|vapr_nvfp4_quant|-set BlockSize 2"
+    "nvfp4_dequant_2|vapr_nvfp4_dequant|-set BlockSize 2 -set NumPipeRegs 0")
   foreach(_config ${_configs})
     string(REPLACE "|" ";" _fields "${_config}")
     list(GET _fields 0 _name)

@@ -11,6 +11,7 @@
 #include "Vvapr_verif_fixed_top.h"
 #include "Vvapr_verif_m0_top.h"
 #include "Vvapr_verif_multi_top.h"
+#include "Vvapr_verif_nvfp4_top.h"
 #include "Vvapr_verif_pipe_top.h"
 #include "Vvapr_verif_wave_top.h"
 #include "verilated.h"
@@ -472,8 +473,8 @@ namespace {
 // Never-stalled streaming: one block offered a cycle, the sink always ready. `offer(b, in)`
 // fills block b's inputs, `take(b, out)` stores result b; a unit that stops delivering is an
 // RTL fault, reported rather than waited on forever.
-template <class In, class Out, class Offer, class Set, class Get, class Take>
-void stream_blocks(size_t blocks, int latency, Offer offer, Set set, Get get, Take take, BlockModel& model) {
+template <class In, class Out, class Offer, class Set, class Get, class Take, class Model>
+void stream_blocks(size_t blocks, int latency, Offer offer, Set set, Get get, Take take, Model& model) {
   In in;
   in.out_ready = true;
   size_t sent = 0, got = 0;
@@ -518,6 +519,138 @@ void BlockModel::dequantize(int unit, const uint32_t* codes, const uint32_t* sca
         std::memcpy(values + kBlockSize * b, out.values.data(), sizeof(out.values));
       },
       *this);
+}
+
+// ---------------------------------------------------------------- Nvfp4Model
+
+struct Nvfp4Model::Impl {
+  VerilatedContext context;
+  std::unique_ptr<Vvapr_verif_nvfp4_top> top;
+};
+
+Nvfp4Model::Nvfp4Model() : impl_(std::make_unique<Impl>()) {
+  impl_->top = std::make_unique<Vvapr_verif_nvfp4_top>(&impl_->context, "nvfp4");
+  Vvapr_verif_nvfp4_top& top = *impl_->top;
+  top.clk_i = 0;
+  top.rst_ni = 1;
+  top.flush_i = 0;
+  top.quant_valid_i = 0;
+  top.quant_out_ready_i = 0;
+  top.dequant_valid_i = 0;
+  top.dequant_out_ready_i = 0;
+  top.eval();
+}
+
+Nvfp4Model::~Nvfp4Model() = default;
+
+void Nvfp4Model::reset() {
+  Vvapr_verif_nvfp4_top& top = *impl_->top;
+  top.rst_ni = 0;
+  top.eval();
+  tick();
+  tick();
+  top.rst_ni = 1;
+  top.eval();
+}
+
+void Nvfp4Model::set_tensor_scale(uint32_t bits) { impl_->top->tensor_scale_i = bits; }
+
+void Nvfp4Model::tick() {
+  Vvapr_verif_nvfp4_top& top = *impl_->top;
+  top.eval();
+  top.clk_i = 1;
+  top.eval();
+  top.clk_i = 0;
+  top.eval();
+}
+
+void Nvfp4Model::set_quant_inputs(const QuantInputs& in) {
+  Vvapr_verif_nvfp4_top& top = *impl_->top;
+  for (int i = 0; i < kBlockSize; ++i) top.values_i[i] = in.values[i];
+  top.quant_valid_i = in.in_valid;
+  top.quant_out_ready_i = in.out_ready;
+}
+
+Nvfp4Model::QuantOutputs Nvfp4Model::quant_outputs() {
+  Vvapr_verif_nvfp4_top& top = *impl_->top;
+  top.eval();
+  QuantOutputs o;
+  o.in_ready = top.quant_ready_o;
+  o.out_valid = top.quant_out_valid_o;
+  o.busy = top.quant_busy_o;
+  for (int i = 0; i < kBlockSize; ++i) o.codes[i] = static_cast<uint32_t>((top.codes_o >> (4 * i)) & 0xFu);
+  o.scale = top.scale_o;
+  return o;
+}
+
+namespace {
+struct Nvfp4DequantInputs {
+  const uint32_t* codes = nullptr;
+  uint32_t scale = 0;
+  bool in_valid = false;
+  bool out_ready = false;
+};
+struct Nvfp4DequantOutputs {
+  bool in_ready = false;
+  bool out_valid = false;
+  const uint32_t* values = nullptr;  ///< the top's values_o words
+};
+}  // namespace
+
+void Nvfp4Model::quantize(const uint32_t* values, size_t blocks, uint32_t* codes, uint32_t* scales) {
+  stream_blocks<QuantInputs, QuantOutputs>(
+      blocks, kLatency,
+      [&](size_t b, QuantInputs& in) { std::memcpy(in.values.data(), values + kBlockSize * b, sizeof(in.values)); },
+      [&](const QuantInputs& in) { set_quant_inputs(in); }, [&] { return quant_outputs(); },
+      [&](size_t b, const QuantOutputs& out) {
+        std::memcpy(codes + kBlockSize * b, out.codes.data(), sizeof(out.codes));
+        scales[b] = out.scale;
+      },
+      *this);
+}
+
+void Nvfp4Model::dequantize(const uint32_t* codes, const uint32_t* scales, size_t blocks, uint32_t* values) {
+  Vvapr_verif_nvfp4_top& top = *impl_->top;
+  stream_blocks<Nvfp4DequantInputs, Nvfp4DequantOutputs>(
+      blocks, kLatency,
+      [&](size_t b, Nvfp4DequantInputs& in) {
+        in.codes = codes + kBlockSize * b;
+        in.scale = scales[b];
+      },
+      [&](const Nvfp4DequantInputs& in) {
+        uint64_t word = 0;
+        for (int i = 0; in.codes != nullptr && i < kBlockSize; ++i)
+          word |= static_cast<uint64_t>(in.codes[i] & 0xFu) << (4 * i);
+        top.codes_i = word;
+        top.scale_i = static_cast<uint8_t>(in.scale);
+        top.dequant_valid_i = in.in_valid;
+        top.dequant_out_ready_i = in.out_ready;
+      },
+      [&] {
+        top.eval();
+        return Nvfp4DequantOutputs{static_cast<bool>(top.dequant_ready_o), static_cast<bool>(top.dequant_out_valid_o),
+                                   top.values_o.data()};
+      },
+      [&](size_t b, const Nvfp4DequantOutputs& out) {
+        std::memcpy(values + kBlockSize * b, out.values, kBlockSize * sizeof(uint32_t));
+      },
+      *this);
+}
+
+uint32_t Nvfp4Model::divide(uint32_t a, uint32_t b) {
+  Vvapr_verif_nvfp4_top& top = *impl_->top;
+  top.a_i = a;
+  top.b_i = b;
+  top.eval();
+  return top.quotient_o;
+}
+
+uint32_t Nvfp4Model::multiply(uint32_t a, uint32_t b) {
+  Vvapr_verif_nvfp4_top& top = *impl_->top;
+  top.a_i = a;
+  top.b_i = b;
+  top.eval();
+  return top.product_o;
 }
 
 // ---------------------------------------------------------------- BatchEncoder adapters

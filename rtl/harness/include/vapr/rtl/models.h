@@ -261,6 +261,53 @@ class BlockModel {
   std::unique_ptr<Impl> impl_;
 };
 
+/// vapr_verif_nvfp4_top: the NVFP4 quantiser and dequantiser (16 elements a block, one
+/// pipeline register each) and the FP32 divider and multiplier they are built from.
+class Nvfp4Model {
+ public:
+  static constexpr int kBlockSize = 16;
+  static constexpr int kLatency = 1;  ///< each unit's NumPipeRegs in the top
+  using Block = std::array<uint32_t, kBlockSize>;
+  struct QuantInputs {
+    Block values{};  ///< FP32 bit patterns
+    bool in_valid = false;
+    bool out_ready = false;
+  };
+  struct QuantOutputs {
+    bool in_ready = false;
+    bool out_valid = false;
+    bool busy = false;
+    Block codes{};
+    uint32_t scale = 0;
+  };
+
+  Nvfp4Model();
+  ~Nvfp4Model();
+  Nvfp4Model(const Nvfp4Model&) = delete;
+  Nvfp4Model& operator=(const Nvfp4Model&) = delete;
+
+  /// Applies reset for two cycles.
+  void reset();
+  /// The tensor scale both units use (FP32 bits).
+  void set_tensor_scale(uint32_t bits);
+  /// Streams blocks values[16*b ..] through the quantiser: codes[16*b + i], scales[b].
+  void quantize(const uint32_t* values, size_t blocks, uint32_t* codes, uint32_t* scales);
+  /// Streams blocks through the dequantiser: values[16*b + i] (FP32 bits).
+  void dequantize(const uint32_t* codes, const uint32_t* scales, size_t blocks, uint32_t* values);
+  /// The bare vapr_fp32_div and vapr_fp32_mul: a / b and a * b as FP32 bits.
+  uint32_t divide(uint32_t a, uint32_t b);
+  uint32_t multiply(uint32_t a, uint32_t b);
+
+  /// Cycle-level access to the quantiser (clock low): set inputs, read settled outputs, tick.
+  void set_quant_inputs(const QuantInputs& in);
+  QuantOutputs quant_outputs();
+  void tick();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
 /// The fixed-format top's encoders as one verify::GroupEncoder: output s is slot s.
 verify::GroupFactory fixed_rtl_group();
 /// The no-mantissa top's encoders as one verify::GroupEncoder: output s is slot s.

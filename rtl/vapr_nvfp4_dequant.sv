@@ -1,0 +1,87 @@
+// vapr_nvfp4_dequant: NVFP4 block (E4M3 scale + E2M1 codes) -> FP32, valid/ready.
+//
+// Bit-exact with vapr::core::nvfp4_decode_block: V_i = fp32(fp32(P_i * s_b) * s_t), P_i the
+// E2M1 value, s_b the E4M3 scale's value and s_t the tensor's FP32 scale (tensor_scale_i,
+// taken with the block). The inner product is exact (at most 2 x 4 significant bits, inside
+// FP32's normal range), so its vapr_fp32_mul never rounds and synthesis folds away the zero
+// bits of its operands; the outer vapr_fp32_mul rounds to nearest even. A NaN scale code
+// (0x7F, 0xFF), a NaN s_t, or Inf * 0 gives the quiet NaN 0x7FC00000 (core computes these
+// with host floats, whose NaN payloads IEEE leaves open; the tests compare them as NaN).
+// Pipeline: NumPipeRegs vapr_pipe_stage registers on the result.
+//
+// Parameters
+//   BlockSize     elements per block (NVFP4: 16)
+//   NumPipeRegs   pipeline registers, 0..
+// Ports
+//   clk_i, rst_ni, flush_i   clock, async active-low reset, synchronous flush (drops all)
+//   codes_i          E2M1 codes, element i at [4*i +: 4]
+//   scale_i          the block's E4M3 scale code
+//   tensor_scale_i   the tensor's FP32 scale
+//   in_valid_i/in_ready_o, out_valid_o/out_ready_i   handshakes
+//   values_o         FP32 bit patterns, element i at [32*i +: 32]
+//   busy_o           some pipeline register holds a block
+module vapr_nvfp4_dequant #(
+  parameter int unsigned BlockSize = 16,
+  parameter int unsigned NumPipeRegs = 1
+) (
+  input  logic                    clk_i,
+  input  logic                    rst_ni,
+  input  logic                    flush_i,
+  input  logic [4*BlockSize-1:0]  codes_i,
+  input  logic [7:0]              scale_i,
+  input  logic [31:0]             tensor_scale_i,
+  input  logic                    in_valid_i,
+  output logic                    in_ready_o,
+  output logic [32*BlockSize-1:0] values_o,
+  output logic                    out_valid_o,
+  input  logic                    out_ready_i,
+  output logic                    busy_o
+);
+  localparam int unsigned OW = 32 * BlockSize;
+
+`ifndef SYNTHESIS
+  initial begin
+    if (BlockSize < 1) $fatal(1, "vapr_nvfp4_dequant: BlockSize must be at least 1");
+  end
+`endif
+
+  logic [31:0] scale_fp32;
+  vapr_decode #(.ExpBits(4), .ManBits(3), .Specials(vapr_pkg::SPECIALS_NANONLY)) i_decode_scale (
+    .code_i(scale_i), .fp32_o(scale_fp32));
+
+  logic [OW-1:0] values;
+  for (genvar i = 0; i < BlockSize; i++) begin : gen_lane
+    logic [31:0] element, scaled;
+    vapr_decode #(.ExpBits(2), .ManBits(1), .Specials(vapr_pkg::SPECIALS_FINITE)) i_decode (
+      .code_i(codes_i[4*i +: 4]), .fp32_o(element));
+    vapr_fp32_mul i_mul_block (.a_i(element), .b_i(scale_fp32), .p_o(scaled));
+    vapr_fp32_mul i_mul_tensor (.a_i(scaled), .b_i(tensor_scale_i), .p_o(values[32*i +: 32]));
+  end
+
+  logic [NumPipeRegs:0]          out_valid, out_ready;
+  logic [(NumPipeRegs+1)*OW-1:0] out_data;
+  assign out_valid[0] = in_valid_i;
+  assign in_ready_o = out_ready[0];
+  assign out_data[OW-1:0] = values;
+  for (genvar i = 0; i < NumPipeRegs; i++) begin : gen_out_regs
+    vapr_pipe_stage #(.Width(OW)) i_stage (
+      .clk_i, .rst_ni, .flush_i,
+      .in_valid_i(out_valid[i]), .in_ready_o(out_ready[i]), .in_data_i(out_data[OW*i +: OW]),
+      .out_valid_o(out_valid[i+1]), .out_ready_i(out_ready[i+1]),
+      .out_data_o(out_data[OW*(i+1) +: OW])
+    );
+  end
+  assign out_valid_o = out_valid[NumPipeRegs];
+  assign out_ready[NumPipeRegs] = out_ready_i;
+  assign values_o = out_data[OW*NumPipeRegs +: OW];
+
+  always_comb begin
+    busy_o = 1'b0;
+    for (int i = 1; i <= NumPipeRegs; i++) busy_o = busy_o || out_valid[i];
+  end
+
+  // verilator lint_off UNUSED
+  logic unused;
+  assign unused = ^{clk_i, rst_ni, flush_i};
+  // verilator lint_on UNUSED
+endmodule
