@@ -115,6 +115,8 @@ synth::Stimulus stimulus_named(const std::string& name) {
 // The block units take an MX block format name (mxfp4, ...) for their element, or the element
 // format itself.
 core::FpFormat unit_format(synth::UnitKind kind, const std::string& name) {
+  if (kind == synth::UnitKind::kNvfp4Quant || kind == synth::UnitKind::kNvfp4Dequant)
+    return core::kE2M1Fn;  // one format
   if (kind != synth::UnitKind::kBlockQuant && kind != synth::UnitKind::kBlockDequant) return core::parse_format(name);
   for (const core::NamedBlockFormat& f : core::kBlockFormats)
     if (name == f.name || (name == "mxfp4e2m1" && f.format == core::kMxfp4)) {
@@ -172,11 +174,11 @@ void run(const SynthArgs& a) {
   spec.decode = a.decode;
   spec.retimed = a.retime;
   if (!a.power.empty() && spec.kind != synth::UnitKind::kEncode && spec.kind != synth::UnitKind::kDecode &&
-      spec.kind != synth::UnitKind::kBlockQuant && spec.kind != synth::UnitKind::kBlockDequant)
-    throw ConfigError(
-        fmt::format("--power: --unit {} has no stimulus mapping; use encode, decode, block-quant or "
-                    "block-dequant",
-                    a.unit));
+      !synth::is_block_unit(spec.kind))
+    throw ConfigError(fmt::format(
+        "--power: --unit {} has no stimulus mapping; use encode, decode, block-quant, block-dequant, nvfp4-quant or "
+        "nvfp4-dequant",
+        a.unit));
   if (a.check_equivalence && !a.retime)
     throw ConfigError("--check-equivalence: only a --retime netlist is checked against its RTL");
   if (a.retime && spec.kind != synth::UnitKind::kPipe)
@@ -229,7 +231,7 @@ void add_synth_command(CLI::App& app) {
                 "Run the full sweep and write area_latency.{md,csv,json} and plots to --report-dir");
   cmd->add_option("--unit", args->unit,
                   "encode, decode, pack, unpack, pipe, multi (ignores --format), block-quant or block-dequant "
-                  "(OCP MX, 32 elements)")
+                  "(OCP MX, 32 elements), nvfp4-quant or nvfp4-dequant (16 elements; ignore --format)")
       ->capture_default_str();
   cmd->add_option("--format", args->format,
                   "Format name, e.g. e4m3fn, E5M10, bf16:rtz; block units: mxfp8e4m3 ... mxfp4 or the element")
@@ -237,7 +239,7 @@ void add_synth_command(CLI::App& app) {
   cmd->add_option("--library", args->library, "osu018, nangate45 or asap7")->capture_default_str();
   cmd->add_option("--libraries", args->libraries, "--all: only these libraries");
   cmd->add_option("--clock-ghz", args->clock_ghz, "Target clock (ABC -D and the STA period)")->capture_default_str();
-  cmd->add_option("--pipe-regs", args->pipe_regs, "--unit pipe, block-quant, block-dequant: NumPipeRegs")
+  cmd->add_option("--pipe-regs", args->pipe_regs, "--unit pipe and the block units: NumPipeRegs")
       ->capture_default_str();
   cmd->add_flag("--decode", args->decode, "--unit pipe: FPn -> FP32 direction");
   cmd->add_flag("--retime", args->retime,
@@ -255,7 +257,7 @@ void add_synth_command(CLI::App& app) {
   add_path_option(cmd, "--report-dir", &args->report_dir,
                   "--all: where area_latency.* go (default: build/reports/synth/)");
   cmd->add_option("--power", args->power,
-                  "--unit encode, decode, block-quant or block-dequant: also report power (OpenSTA report_power, "
+                  "--unit encode, decode or a block unit: also report power (OpenSTA report_power, "
                   "input activity measured on a stimulus): tensors (the committed tensor sample), random, or a .f32 "
                   "file of FP32 values");
   cmd->add_flag("--power-report", args->power_report,

@@ -44,7 +44,7 @@ if(NOT VAPR_HAVE_VERILATOR)
   return()
 endif()
 
-add_library(vapr_rtl_model STATIC harness/src/models.cpp harness/src/block_exhaustive.cpp)
+add_library(vapr_rtl_model STATIC harness/src/models.cpp harness/src/block_exhaustive.cpp harness/src/nvfp4_check.cpp)
 add_library(vapr::rtl_model ALIAS vapr_rtl_model)
 target_include_directories(vapr_rtl_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/harness/include)
 target_link_libraries(vapr_rtl_model PUBLIC vapr::core vapr::verify)

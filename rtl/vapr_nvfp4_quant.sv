@@ -167,17 +167,26 @@ module vapr_nvfp4_quant #(
       .fp32_i(enc_values[32*i +: 32]), .sign_o(v_sign), .exp_o(v_exp), .sig_o(v_sig),
       .zero_o(v_zero), .inf_o(v_inf), .nan_o(v_nan));
 
+    // sig_V * 2^(25 + s) against sig_D * K for s in -1 .. 1: three fixed placements of sig_V,
+    // shared by the seven edges (a shifter by s would be far larger).
+    logic signed [11:0] exp_diff;
+    logic [50:0]        placed[3];  // s = -1, 0, 1
+    assign exp_diff = v_exp - d_exp;
+    assign placed[0] = {3'd0, v_sig, 24'd0};
+    assign placed[1] = {2'd0, v_sig, 25'd0};
+    assign placed[2] = {1'd0, v_sig, 26'd0};
     logic [6:0] passed;
     always_comb begin
       for (int j = 0; j < 7; j++) begin
         logic signed [11:0] s;
-        logic [50:0] lhs, rhs;
-        s = v_exp - d_exp - edge_p(j);
-        lhs = {3'd0, v_sig, 24'd0} << (s + 12'sd1);  // used only for s in -1 .. 1
+        logic [50:0] rhs;
+        s = exp_diff - edge_p(j);
         rhs = {1'b0, edge_products[50*j +: 50]};
         if (s >= 12'sd2) passed[j] = 1'b1;
         else if (s <= -12'sd2) passed[j] = 1'b0;
-        else passed[j] = lhs > rhs;
+        else if (s == -12'sd1) passed[j] = placed[0] > rhs;
+        else if (s == 12'sd0) passed[j] = placed[1] > rhs;
+        else passed[j] = placed[2] > rhs;
       end
     end
     logic [2:0] magnitude;

@@ -78,12 +78,32 @@ double UnitInput::mean_data_activity() const {
 UnitInput unit_input(UnitKind kind, const core::FpFormat& format, const std::vector<uint32_t>& words) {
   if (kind == UnitKind::kEncode) return {{{"fp32_i", bit_activity(words, 32)}}, 1};
   if (kind == UnitKind::kDecode) return {{{"code_i", bit_activity(codes_of(words, format), format.width())}}, 1};
-  if (kind == UnitKind::kBlockQuant || kind == UnitKind::kBlockDequant) {
+  if (is_block_unit(kind)) {
     const std::vector<PortActivity> stream = {{"in_valid_i", {{0.0, 1.0}}, false},
                                               {"out_ready_i", {{0.0, 1.0}}, false},
                                               {"rst_ni", {{0.0, 1.0}}, false},
                                               {"flush_i", {{0.0, 0.0}}, false}};
-    UnitInput in{stream, kSynthBlockSize};
+    const int block = values_per_cycle(kind);
+    UnitInput in{stream, block};
+    if (kind == UnitKind::kNvfp4Quant || kind == UnitKind::kNvfp4Dequant) {
+      // One tensor: its scale is a constant register for the whole stimulus.
+      std::vector<float> values(words.size());
+      for (size_t i = 0; i < words.size(); ++i) values[i] = std::bit_cast<float>(words[i]);
+      const float tensor_scale = core::nvfp4_tensor_scale(values.data(), values.size());
+      const std::vector<uint32_t> scale_words(words.size() / block, std::bit_cast<uint32_t>(tensor_scale));
+      in.ports.push_back({"tensor_scale_i", lane_activity(scale_words, 1, 32)});
+      if (kind == UnitKind::kNvfp4Quant) {
+        in.ports.push_back({"values_i", lane_activity(words, block, 32)});
+        return in;
+      }
+      const size_t blocks = words.size() / block;
+      std::vector<uint32_t> codes(blocks * block), scales(blocks);
+      for (size_t b = 0; b < blocks; ++b)
+        scales[b] = core::nvfp4_encode_block(&values[b * block], block, tensor_scale, &codes[b * block]);
+      in.ports.push_back({"codes_i", lane_activity(codes, block, 4)});
+      in.ports.push_back({"scale_i", lane_activity(scales, 1, 8)});
+      return in;
+    }
     if (kind == UnitKind::kBlockQuant) {
       in.ports.push_back({"values_i", lane_activity(words, kSynthBlockSize, 32)});
       return in;
@@ -99,9 +119,8 @@ UnitInput unit_input(UnitKind kind, const core::FpFormat& format, const std::vec
     in.ports.push_back({"scale_i", lane_activity(scales, 1, 8)});
     return in;
   }
-  throw ConfigError(
-      fmt::format("power: unit '{}' has no measured stimulus mapping; use encode, decode, block-quant or block-dequant",
-                  unit_name(kind)));
+  throw ConfigError(fmt::format("power: unit '{}' has no measured stimulus mapping; use encode, decode or a block unit",
+                                unit_name(kind)));
 }
 
 std::vector<uint32_t> read_stimulus(const fs::path& file) {

@@ -107,25 +107,28 @@ Row make_row(const ShareInputs& in, const ShareDevice& d, const ShareUnit& u, co
   return r;
 }
 
-// One device's block converter pair (one quantiser, one dequantiser per SM).
+// One device's block converters: enough quantiser/dequantiser pairs per SM for 32 values a
+// cycle each way (one OCP MX pair, two NVFP4 pairs), beside 32 plain element converters.
 struct BlockRow {
   std::string device;
   const BlockUnitCost* cost = nullptr;
-  double bits_per_value = 0;  ///< element bits + the 8-bit scale over 32 values
+  int pairs_per_sm = 1;
+  double bits_per_value = 0;  ///< element bits + the 8-bit scale over the block (NVFP4's tensor scale left out)
   double area_sm_um2 = 0, plain_sm_um2 = 0, store_w_sm = 0, store_w_die = 0, load_w_die = 0;
   std::optional<double> die_mm2, die_share, board_share;
 };
 
-constexpr int kMxBlock = 32;
+constexpr int kValuesPerSmCycle = 32;
 
 BlockRow make_block_row(const ShareDevice& d, const BlockUnitCost& b) {
   BlockRow r;
   r.device = d.name;
   r.cost = &b;
-  r.bits_per_value = core::parse_format(b.element).width() + 8.0 / kMxBlock;
-  r.area_sm_um2 = b.quant_um2 + b.dequant_um2;
-  r.plain_sm_um2 = b.encoders32_um2 + b.decoders32_um2;
-  const double values_per_s = kMxBlock * d.sm_clock_ghz * 1e9;
+  r.pairs_per_sm = kValuesPerSmCycle / b.values_per_cycle;
+  r.bits_per_value = core::parse_format(b.element).width() + 8.0 / b.values_per_cycle;
+  r.area_sm_um2 = r.pairs_per_sm * (b.quant_um2 + b.dequant_um2);
+  r.plain_sm_um2 = r.pairs_per_sm * (b.plain_encoders_um2 + b.plain_decoders_um2);
+  const double values_per_s = kValuesPerSmCycle * d.sm_clock_ghz * 1e9;
   r.store_w_sm = values_per_s * b.quant_pj_per_value * 1e-12;
   r.store_w_die = r.store_w_sm * d.sms;
   r.load_w_die = values_per_s * b.dequant_pj_per_value * 1e-12 * d.sms;
@@ -222,7 +225,7 @@ std::vector<BlockUnitCost> read_block_unit_costs(const fs::path& file) {
   };
   const size_t c_format = column("format"), c_direction = column("direction"), c_area = column("block_area_um2"),
                c_sta = column("block_sta_ps"), c_element = column("element"), c_pj = column("block_pj_per_value"),
-               c_plain = column("32x_element_area_um2");
+               c_plain = column("plain_area_um2"), c_values = column("values_per_cycle");
   std::vector<BlockUnitCost> out;
   for (int number = 2; std::getline(in, line); ++number) {
     if (line.empty()) continue;
@@ -243,16 +246,25 @@ std::vector<BlockUnitCost> read_block_unit_costs(const fs::path& file) {
       throw ConfigError(fmt::format("{}: line {}: column 'direction': '{}' (expected quant or dequant)", file.string(),
                                     number, direction));
     auto it = std::find_if(out.begin(), out.end(), [&](const BlockUnitCost& b) { return b.format == cells[c_format]; });
+    const double values_per_cycle = value(c_values);
+    if (values_per_cycle < 1 || values_per_cycle > kValuesPerSmCycle ||
+        kValuesPerSmCycle % static_cast<int>(values_per_cycle) != 0 || values_per_cycle != std::floor(values_per_cycle))
+      throw ConfigError(fmt::format("{}: line {}: column 'values_per_cycle': {} does not divide {}", file.string(),
+                                    number, cells[c_values], kValuesPerSmCycle));
     if (it == out.end()) {
       out.push_back({});
       it = out.end() - 1;
       it->format = cells[c_format];
       it->element = cells[c_element];
+      it->values_per_cycle = static_cast<int>(values_per_cycle);
+    } else if (it->values_per_cycle != static_cast<int>(values_per_cycle)) {
+      throw ConfigError(fmt::format("{}: line {}: {} converts {} values a cycle one way and {} the other",
+                                    file.string(), number, it->format, it->values_per_cycle, cells[c_values]));
     }
     (direction == "quant" ? it->quant_um2 : it->dequant_um2) = value(c_area);
     (direction == "quant" ? it->quant_sta_ps : it->dequant_sta_ps) = value(c_sta);
     (direction == "quant" ? it->quant_pj_per_value : it->dequant_pj_per_value) = value(c_pj);
-    (direction == "quant" ? it->encoders32_um2 : it->decoders32_um2) = value(c_plain);
+    (direction == "quant" ? it->plain_encoders_um2 : it->plain_decoders_um2) = value(c_plain);
   }
   for (const BlockUnitCost& b : out)
     if (b.quant_um2 <= 0 || b.dequant_um2 <= 0)
@@ -354,21 +366,22 @@ void write_share_report(const ShareInputs& in, const fs::path& dir, const fs::pa
     }
     if (!in.blocks.empty()) {
       md += fmt::format(
-          "\nOCP MX block converters (ASAP7, unpipelined, `{}`): one quantiser and one dequantiser per SM, each a "
-          "block of 32 values a cycle; power = 32 values/cycle x SM clock x energy per value, at full rate. *STA* "
-          "against the {:.0f} ps period says how far each is from running unpipelined at this clock (no pipelined "
-          "block netlist has been built).\n\n"
-          "| format | bits/value | area/SM um^2 | 32 plain converters/SM um^2 | per die mm^2 | of the die | "
+          "\nBlock converters (ASAP7, unpipelined, `{}`): per SM, enough quantisers and dequantisers for 32 values "
+          "a cycle each way (*pairs/SM*: one OCP MX pair of 32-value blocks, two NVFP4 pairs of 16-value blocks), "
+          "beside the 32 plain element converters the same rate needs; power = 32 values/cycle x SM clock x energy "
+          "per value, at full rate. *STA* against the {:.0f} ps period says how far each is from running "
+          "unpipelined at this clock (no pipelined block netlist has been built).\n\n"
+          "| format | bits/value | pairs/SM | area/SM um^2 | 32 plain converters/SM um^2 | per die mm^2 | of the die | "
           "quant / dequant STA ps | store W/SM | store W die | of the power budget | load W die |\n"
-          "|---|---|---|---|---|---|---|---|---|---|---|\n",
+          "|---|---|---|---|---|---|---|---|---|---|---|---|\n",
           in.blocks_file, 1000 / d.sm_clock_ghz);
       for (const BlockRow& b : block_rows)
         if (b.device == d.name)
           md += fmt::format(
-              "| {} | {:.4g} | {:.4g} | {:.4g} | {} | {} | {:.0f} / {:.0f} | {:.3g} | {:.3g} | {} | {:.3g} |\n",
-              b.cost->format, b.bits_per_value, b.area_sm_um2, b.plain_sm_um2, opt(b.die_mm2), pct(b.die_share),
-              b.cost->quant_sta_ps, b.cost->dequant_sta_ps, b.store_w_sm, b.store_w_die, pct(b.board_share),
-              b.load_w_die);
+              "| {} | {:.4g} | {} | {:.4g} | {:.4g} | {} | {} | {:.0f} / {:.0f} | {:.3g} | {:.3g} | {} | {:.3g} |\n",
+              b.cost->format, b.bits_per_value, b.pairs_per_sm, b.area_sm_um2, b.plain_sm_um2, opt(b.die_mm2),
+              pct(b.die_share), b.cost->quant_sta_ps, b.cost->dequant_sta_ps, b.store_w_sm, b.store_w_die,
+              pct(b.board_share), b.load_w_die);
     }
   }
 
@@ -429,18 +442,19 @@ void write_share_report(const ShareInputs& in, const fs::path& dir, const fs::pa
                          {"pipelined_share_of_die", jopt(r.pipelined_die_share)}});
   }
   std::string blocks_csv =
-      "device,format,element,bits_per_value,area_per_sm_um2,plain_32_per_sm_um2,area_per_die_mm2,share_of_die,"
-      "quant_sta_ps,dequant_sta_ps,store_w_per_sm,store_w_per_die,share_of_power_budget,load_w_per_die\n";
+      "device,format,element,bits_per_value,pairs_per_sm,area_per_sm_um2,plain_32_per_sm_um2,area_per_die_mm2,"
+      "share_of_die,quant_sta_ps,dequant_sta_ps,store_w_per_sm,store_w_per_die,share_of_power_budget,load_w_per_die\n";
   if (!in.blocks.empty()) j["blocks"] = {{"file", in.blocks_file}, {"rows", json::array()}};
   for (const BlockRow& b : block_rows) {
-    blocks_csv += fmt::format("{},{},{},{:.6g},{:.6g},{:.6g},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{},{:.6g}\n", b.device,
-                              b.cost->format, b.cost->element, b.bits_per_value, b.area_sm_um2, b.plain_sm_um2,
-                              cnum(b.die_mm2), cnum(b.die_share), b.cost->quant_sta_ps, b.cost->dequant_sta_ps,
-                              b.store_w_sm, b.store_w_die, cnum(b.board_share), b.load_w_die);
+    blocks_csv += fmt::format("{},{},{},{:.6g},{},{:.6g},{:.6g},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{},{:.6g}\n",
+                              b.device, b.cost->format, b.cost->element, b.bits_per_value, b.pairs_per_sm,
+                              b.area_sm_um2, b.plain_sm_um2, cnum(b.die_mm2), cnum(b.die_share), b.cost->quant_sta_ps,
+                              b.cost->dequant_sta_ps, b.store_w_sm, b.store_w_die, cnum(b.board_share), b.load_w_die);
     j["blocks"]["rows"].push_back({{"device", b.device},
                                    {"format", b.cost->format},
                                    {"element", b.cost->element},
                                    {"bits_per_value", b.bits_per_value},
+                                   {"pairs_per_sm", b.pairs_per_sm},
                                    {"area_per_sm_um2", b.area_sm_um2},
                                    {"plain_32_per_sm_um2", b.plain_sm_um2},
                                    {"area_per_die_mm2", jopt(b.die_mm2)},

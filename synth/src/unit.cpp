@@ -19,7 +19,8 @@ UnitKind parse_unit(std::string_view text) {
   for (int i = 0; i < static_cast<int>(std::size(kUnitNames)); ++i)
     if (text == kUnitNames[i]) return static_cast<UnitKind>(i);
   throw ConfigError(fmt::format(
-      "unit '{}' is not known; expected encode, decode, pack, unpack, pipe, multi, block-quant or block-dequant",
+      "unit '{}' is not known; expected encode, decode, pack, unpack, pipe, multi, block-quant, block-dequant, "
+      "nvfp4-quant or nvfp4-dequant",
       text));
 }
 
@@ -39,6 +40,13 @@ std::vector<std::string> files_of(UnitKind kind) {
     case UnitKind::kBlockQuant: return {"vapr_pkg.sv", "vapr_encode.sv", "vapr_pipe_stage.sv", "vapr_block_quant.sv"};
     case UnitKind::kBlockDequant:
       return {"vapr_pkg.sv", "vapr_decode.sv", "vapr_pipe_stage.sv", "vapr_block_dequant.sv"};
+    case UnitKind::kNvfp4Quant:
+      return {"vapr_pkg.sv",        "vapr_encode.sv",         "vapr_decode.sv",
+              "vapr_pipe_stage.sv", "vapr_fp32_normalise.sv", "vapr_fp32_round.sv",
+              "vapr_fp32_div.sv",   "vapr_fp32_mul.sv",       "vapr_nvfp4_quant.sv"};
+    case UnitKind::kNvfp4Dequant:
+      return {"vapr_pkg.sv",        "vapr_decode.sv",   "vapr_pipe_stage.sv",   "vapr_fp32_normalise.sv",
+              "vapr_fp32_round.sv", "vapr_fp32_mul.sv", "vapr_nvfp4_dequant.sv"};
   }
   return {};
 }
@@ -53,6 +61,8 @@ const char* top_of(UnitKind kind) {
     case UnitKind::kMulti: return "vapr_cast_multi";
     case UnitKind::kBlockQuant: return "vapr_block_quant";
     case UnitKind::kBlockDequant: return "vapr_block_dequant";
+    case UnitKind::kNvfp4Quant: return "vapr_nvfp4_quant";
+    case UnitKind::kNvfp4Dequant: return "vapr_nvfp4_dequant";
   }
   return "";
 }
@@ -110,7 +120,8 @@ std::vector<fs::path> unit_sources(UnitKind kind, const fs::path& rtl_dir) {
 }
 
 SynthJob make_unit_job(const UnitSpec& spec, const CellLibrary& library, double target_ps, const fs::path& rtl_dir) {
-  if (spec.kind != UnitKind::kMulti) {
+  const bool nvfp4 = spec.kind == UnitKind::kNvfp4Quant || spec.kind == UnitKind::kNvfp4Dequant;
+  if (spec.kind != UnitKind::kMulti && !nvfp4) {
     if (const char* why = spec.format.invalid_reason())
       throw ConfigError(fmt::format("format {}: {}", core::format_name(spec.format), why));
     // M = 0 has its own encoder and decoder (vapr_encode_m0 / vapr_decode_m0); the units built
@@ -120,7 +131,7 @@ SynthJob make_unit_job(const UnitSpec& spec, const CellLibrary& library, double 
                                     core::format_name(spec.format)));
   }
   SynthJob job;
-  if (spec.kind != UnitKind::kMulti && spec.format.man_bits == 0) {
+  if (spec.kind != UnitKind::kMulti && !nvfp4 && spec.format.man_bits == 0) {
     job.top = spec.kind == UnitKind::kEncode ? "vapr_encode_m0" : "vapr_decode_m0";
     job.sources = existing_sources(spec.kind, {"vapr_pkg.sv", job.top + ".sv"}, rtl_dir);
   } else {
@@ -163,6 +174,12 @@ SynthJob make_unit_job(const UnitSpec& spec, const CellLibrary& library, double 
       job.parameters.emplace_back("NumPipeRegs", std::to_string(spec.num_pipe_regs));
       what = core::format_name(spec.format);
       break;
+    case UnitKind::kNvfp4Quant:
+    case UnitKind::kNvfp4Dequant:  // one format: E2M1 elements, E4M3 scales, an FP32 tensor scale
+      job.parameters = {{"BlockSize", std::to_string(kSynthNvfp4BlockSize)},
+                        {"NumPipeRegs", std::to_string(spec.num_pipe_regs)}};
+      what = "nvfp4";
+      break;
   }
   if (spec.kind == UnitKind::kPipe) {
     // PipeConfig 2 (DISTRIBUTED): half the registers before the datapath, the rest after;
@@ -173,7 +190,7 @@ SynthJob make_unit_job(const UnitSpec& spec, const CellLibrary& library, double 
     what += spec.decode ? "-dec" : "-enc";
     if (spec.retimed) what += "-rt";
   }
-  const bool block = spec.kind == UnitKind::kBlockQuant || spec.kind == UnitKind::kBlockDequant;
+  const bool block = is_block_unit(spec.kind);
   if (spec.kind == UnitKind::kPipe) job.parameters.emplace_back("NumPipeRegs", std::to_string(spec.num_pipe_regs));
   if (spec.kind == UnitKind::kPipe || (block && spec.num_pipe_regs > 0)) job.clock_port = "clk_i";
   for (char& c : what)

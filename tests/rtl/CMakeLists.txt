@@ -32,9 +32,15 @@ if(VAPR_HAVE_VERILATOR)
     COMMAND vapr rtl-verify-blocks --format mxfp4 --scales 127,0 --limit 65535 --threads 2)
   set_tests_properties(rtl_verify_blocks_quick PROPERTIES
     PASS_REGULAR_EXPRESSION "mxfp4 +scale 127 \\(anchor 0x40ffffff\\): +131072 values, 0 mismatches.*mxfp4 +scale +0 .*131072 values, 0 mismatches")
-  add_test(NAME rtl_verify_blocks_bad_format COMMAND vapr rtl-verify-blocks --format nvfp4 --limit 1)
+  add_test(NAME rtl_verify_blocks_nvfp4_quick COMMAND vapr rtl-verify-blocks --format nvfp4 --random-blocks 4000 --threads 2)
+  set_tests_properties(rtl_verify_blocks_nvfp4_quick PROPERTIES
+    PASS_REGULAR_EXPRESSION "nvfp4 +random blocks \\(seed 1\\): 4000 blocks, 0 mismatches")
+  add_test(NAME rtl_verify_blocks_bad_format COMMAND vapr rtl-verify-blocks --format mxfp4 --format nvfp4)
   set_tests_properties(rtl_verify_blocks_bad_format PROPERTIES
-    PASS_REGULAR_EXPRESSION "--format nvfp4: the block RTL has mxfp8e4m3, mxfp8e5m2, mxfp6e2m3, mxfp6e3m2 and mxfp4")
+    PASS_REGULAR_EXPRESSION "--format nvfp4: runs alone")
+  add_test(NAME rtl_verify_blocks_nvfp4_scales COMMAND vapr rtl-verify-blocks --format nvfp4 --scales 127)
+  set_tests_properties(rtl_verify_blocks_nvfp4_scales PROPERTIES
+    PASS_REGULAR_EXPRESSION "--scales: NVFP4's block scale follows the tensor scale")
   add_test(NAME rtl_verify_blocks_bad_scale COMMAND vapr rtl-verify-blocks --format mxfp4 --scales 253 --limit 1)
   set_tests_properties(rtl_verify_blocks_bad_scale PROPERTIES
     PASS_REGULAR_EXPRESSION "scale 253: FP32 input gives mxfp4 scale codes 0..252")

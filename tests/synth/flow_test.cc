@@ -88,8 +88,8 @@ TEST(SynthUnit, NamesAndParameters) {
     FAIL() << "no throw";
   } catch (const ConfigError& e) {
     EXPECT_STREQ(e.what(),
-                 "unit 'adder' is not known; expected encode, decode, pack, unpack, pipe, multi, block-quant or "
-                 "block-dequant");
+                 "unit 'adder' is not known; expected encode, decode, pack, unpack, pipe, multi, block-quant, "
+                 "block-dequant, nvfp4-quant or nvfp4-dequant");
   }
   const CellLibrary lib = find_library(default_library_settings(), "osu018");
   UnitSpec spec;
@@ -121,6 +121,36 @@ TEST(SynthUnit, NamesAndParameters) {
   EXPECT_THROW(find_library(default_library_settings(), "tsmc3"), ConfigError);
   LibrarySettings nowhere{"/nonexistent/osu.lib", "/nonexistent"};
   EXPECT_THROW(find_library(nowhere, "osu018"), ConfigError);
+}
+
+TEST(SynthUnit, Nvfp4UnitsTakeNoFormatAndABlockOf16) {
+  EXPECT_EQ(parse_unit("nvfp4-quant"), UnitKind::kNvfp4Quant);
+  EXPECT_EQ(parse_unit("nvfp4-dequant"), UnitKind::kNvfp4Dequant);
+  EXPECT_EQ(values_per_cycle(UnitKind::kNvfp4Quant), 16);
+  EXPECT_EQ(values_per_cycle(UnitKind::kBlockQuant), 32);
+  EXPECT_EQ(values_per_cycle(UnitKind::kEncode), 1);
+  const CellLibrary lib = find_library(default_library_settings(), "osu018");
+  UnitSpec spec;
+  spec.kind = UnitKind::kNvfp4Quant;
+  spec.num_pipe_regs = 1;
+  const SynthJob quant = make_unit_job(spec, lib, 2000, default_rtl_dir());
+  EXPECT_EQ(quant.top, "vapr_nvfp4_quant");
+  EXPECT_EQ(quant.label, "osu018-nvfp4-quant-nvfp4-p1-2000ps");
+  EXPECT_EQ(quant.clock_port, "clk_i");
+  const std::vector<std::pair<std::string, std::string>> want = {{"BlockSize", "16"}, {"NumPipeRegs", "1"}};
+  EXPECT_EQ(quant.parameters, want);
+  EXPECT_EQ(quant.sources.back().filename(), "vapr_nvfp4_quant.sv");
+  // Every module it instantiates is read (Yosys would stop on a missing one).
+  for (const char* file : {"vapr_fp32_div.sv", "vapr_fp32_mul.sv", "vapr_encode.sv", "vapr_decode.sv"})
+    EXPECT_NE(std::find_if(quant.sources.begin(), quant.sources.end(),
+                           [&](const std::filesystem::path& p) { return p.filename() == file; }),
+              quant.sources.end())
+        << file;
+  spec.kind = UnitKind::kNvfp4Dequant;
+  spec.num_pipe_regs = 0;
+  const SynthJob dequant = make_unit_job(spec, lib, 2000, default_rtl_dir());
+  EXPECT_EQ(dequant.top, "vapr_nvfp4_dequant");
+  EXPECT_TRUE(dequant.clock_port.empty());
 }
 
 TEST(SynthUnit, BlockUnitsTakeTheElementFormatAndABlockOf32) {

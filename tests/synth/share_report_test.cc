@@ -158,43 +158,58 @@ TEST(SynthShare, ReadersNameTheFileAndTheField) {
   fs::remove_all(dir);
 }
 
-TEST(SynthShare, BlockConvertersCostOnePairPerSmAtThirtyTwoValuesACycle) {
+TEST(SynthShare, BlockConvertersCostEnoughPairsPerSmForThirtyTwoValuesACycle) {
   const fs::path dir = fresh_dir("vapr_share_block_test");
   const std::string header =
-      "format,direction,block_area_um2,block_cells,block_sta_ps,element,element_area_um2,element_sta_ps,"
-      "32x_element_area_um2,block_over_32x,block_pj_per_value,element_pj_per_value\n";
+      "format,direction,values_per_cycle,block_area_um2,block_cells,block_sta_ps,element,element_area_um2,"
+      "element_sta_ps,plain_area_um2,block_over_plain,block_pj_per_value,element_pj_per_value\n";
   auto write = [&](const char* name, const std::string& text) {
     std::ofstream(dir / name) << text;
     return dir / name;
   };
   const fs::path good = write("blocks.csv", header +
-                                                "mxfp4,quant,1000,1,2000,e2m1fn,10,400,320,3.1,2,0.03\n"
-                                                "mxfp4,dequant,300,1,500,e2m1fn,1,100,32,9.4,0.5,0.001\n");
+                                                "mxfp4,quant,32,1000,1,2000,e2m1fn,10,400,320,3.1,2,0.03\n"
+                                                "mxfp4,dequant,32,300,1,500,e2m1fn,1,100,32,9.4,0.5,0.001\n"
+                                                "nvfp4,quant,16,700,1,3000,e2m1fn,10,400,160,4.4,3,0.03\n"
+                                                "nvfp4,dequant,16,200,1,900,e2m1fn,1,100,16,12.5,1,0.001\n");
   ShareInputs in;
   in.power = {point("encode", 20, 0.198, 1e-6), point("decode", 5, 0.0198, 2e-6)};
   in.units = {{"E4M3", 32, 30, 31}};
   in.blocks = read_block_unit_costs(good);
   in.blocks_file = "blocks.csv";
-  ASSERT_EQ(in.blocks.size(), 1u);
+  ASSERT_EQ(in.blocks.size(), 2u);
   in.devices = {chip()};
   write_share_report(in, dir, dir / "plots", "true");
   const nlohmann::json j = nlohmann::json::parse(read_text_file(dir / "share.json"));
-  ASSERT_EQ(j["blocks"]["rows"].size(), 1u);
+  ASSERT_EQ(j["blocks"]["rows"].size(), 2u);
   const nlohmann::json& b = j["blocks"]["rows"][0];
+  EXPECT_EQ(b["pairs_per_sm"].get<int>(), 1);
   EXPECT_DOUBLE_EQ(b["bits_per_value"].get<double>(), 4.25);  // 4-bit elements + an 8-bit scale per 32
   EXPECT_DOUBLE_EQ(b["area_per_sm_um2"].get<double>(), 1300);
   EXPECT_DOUBLE_EQ(b["plain_32_per_sm_um2"].get<double>(), 352);
   EXPECT_DOUBLE_EQ(b["share_of_die"].get<double>(), 1300 * 128 * 1e-6 / 500);
   EXPECT_NEAR(b["store_w_per_sm"].get<double>(), 32 * 1e9 * 2e-12, 1e-15);  // 32 values/cycle x 1 GHz x 2 pJ
   EXPECT_NEAR(b["load_w_per_die"].get<double>(), 100 * 32 * 1e9 * 0.5e-12, 1e-12);
+  // NVFP4 blocks hold 16 values: two pairs per SM, against 2 x 16 plain converters.
+  const nlohmann::json& nv = j["blocks"]["rows"][1];
+  EXPECT_EQ(nv["pairs_per_sm"].get<int>(), 2);
+  EXPECT_DOUBLE_EQ(nv["bits_per_value"].get<double>(), 4.5);
+  EXPECT_DOUBLE_EQ(nv["area_per_sm_um2"].get<double>(), 1800);
+  EXPECT_DOUBLE_EQ(nv["plain_32_per_sm_um2"].get<double>(), 352);
+  EXPECT_NEAR(nv["store_w_per_sm"].get<double>(), 32 * 1e9 * 3e-12, 1e-15);
   EXPECT_TRUE(fs::exists(dir / "share_blocks.csv"));
-  EXPECT_NE(read_text_file(dir / "share.md").find("| mxfp4 | 4.25 | 1300 | 352 |"), std::string::npos);
+  EXPECT_NE(read_text_file(dir / "share.md").find("| mxfp4 | 4.25 | 1 | 1300 | 352 |"), std::string::npos);
+  EXPECT_NE(read_text_file(dir / "share.md").find("| nvfp4 | 4.5 | 2 | 1800 | 352 |"), std::string::npos);
 
   for (const auto& [text, what] : std::vector<std::pair<std::string, std::string>>{
-           {header + "mxfp4,quant,big,1,2000,e2m1fn,10,400,320,3.1,2,0.03\n", "line 2: column 'block_area_um2': 'big'"},
-           {header + "mxfp4,sideways,1,1,1,e2m1fn,1,1,1,1,1,1\n", "column 'direction': 'sideways'"},
-           {header + "mxfp4,quant,1,1,1,e2m1fn,1,1,1,1,1,1\n", "mxfp4 lacks its dequant row"},
-           {header + "mxfp4,quant,1,1\n", "line 2: 4 cells where the header has 12"},
+           {header + "mxfp4,quant,32,big,1,2000,e2m1fn,10,400,320,3.1,2,0.03\n",
+            "line 2: column 'block_area_um2': 'big'"},
+           {header + "mxfp4,sideways,32,1,1,1,e2m1fn,1,1,1,1,1,1\n", "column 'direction': 'sideways'"},
+           {header + "mxfp4,quant,32,1,1,1,e2m1fn,1,1,1,1,1,1\n", "mxfp4 lacks its dequant row"},
+           {header + "mxfp4,quant,12,1,1,1,e2m1fn,1,1,1,1,1,1\n", "column 'values_per_cycle': 12 does not divide 32"},
+           {header + "mxfp4,quant,32,1,1,1,e2m1fn,1,1,1,1,1,1\nmxfp4,dequant,16,1,1,1,e2m1fn,1,1,1,1,1,1\n",
+            "line 3: mxfp4 converts 32 values a cycle one way and 16 the other"},
+           {header + "mxfp4,quant,1,1\n", "line 2: 4 cells where the header has 13"},
            {"format,direction\n", "line 1: no column 'block_area_um2'"}}) {
     try {
       read_block_unit_costs(write("bad.csv", text));

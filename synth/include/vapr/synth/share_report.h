@@ -61,16 +61,17 @@ struct PipelinedNetlist {
   double min_period_ps = 0;  ///< OpenSTA's shortest period, every path register to register
 };
 
-/// One OCP MX block converter pair on ASAP7, unpipelined (scripts/synth/block_units.sh's CSV):
-/// each unit takes a block of 32 values a cycle, the load/store path's rate, so an SM needs one
-/// quantiser (stores) and one dequantiser (loads).
+/// One block converter pair on ASAP7, unpipelined (scripts/synth/block_units.sh's CSV): each
+/// unit takes one block a cycle, 32 values (OCP MX, the load/store path's rate: one quantiser
+/// for stores and one dequantiser for loads per SM) or 16 (NVFP4: two of each per SM).
 struct BlockUnitCost {
-  std::string format;   ///< e.g. "mxfp4"
-  std::string element;  ///< its element format, e.g. "e2m1fn"
+  std::string format;        ///< e.g. "mxfp4", "nvfp4"
+  std::string element;       ///< its element format, e.g. "e2m1fn"
+  int values_per_cycle = 0;  ///< one block a cycle: 32 (OCP MX) or 16 (NVFP4)
   double quant_um2 = 0, dequant_um2 = 0;
   double quant_sta_ps = 0, dequant_sta_ps = 0;
   double quant_pj_per_value = 0, dequant_pj_per_value = 0;  ///< OpenSTA total power / values a second
-  double encoders32_um2 = 0, decoders32_um2 = 0;            ///< 32 plain element converters
+  double plain_encoders_um2 = 0, plain_decoders_um2 = 0;    ///< values_per_cycle plain element converters
 };
 
 struct ShareInputs {
