@@ -161,10 +161,11 @@ void add_sim_command(CLI::App& app) {
   add_whole_option(cmd, "--wave-cycles", &opts->wave_cycles, 1, 100'000'000,
                    "--wave: SM clock cycles to record from the start, reset included (default 2000)");
   cmd->add_option("--block", opts->block,
-                  "an OCP MX format (mxfp8e4m3, mxfp8e5m2, mxfp6e2m3, mxfp6e3m2, mxfp4) or 'all': time the block "
+                  "a block format (mxfp8e4m3, mxfp8e5m2, mxfp6e2m3, mxfp6e3m2, mxfp4, nvfp4) or 'all': time the block "
                   "quantiser and dequantiser (Verilated RTL) instead of the memory path; --out writes "
                   "block_timing[_sink_stalls].{json,md}");
-  add_whole_option(cmd, "--blocks", &opts->blocks, 1, int64_t{1} << 20, "--block: blocks of 32 values (default 4096)");
+  add_whole_option(cmd, "--blocks", &opts->blocks, 1, int64_t{1} << 20,
+                   "--block: blocks (32 values, NVFP4 16; default 4096)");
   cmd->add_flag("--sink-stalls", opts->sink_stalls, "--block: the sink takes a result every other cycle only");
   cmd->callback([opts, cmd] {
     const SimOptions& o = *opts;

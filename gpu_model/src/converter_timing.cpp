@@ -36,7 +36,7 @@ void load_block_timing(const std::filesystem::path& path, ConverterTiming& timin
   const Json root = vapr::read_json_file(path);
   const JsonFields r(file);
   const std::string schema = r.string(root, "", "schema");
-  if (schema != "vapr.block-timing/1") r.fail("/schema", fmt::format("'{}' (expected 'vapr.block-timing/1')", schema));
+  if (schema != "vapr.block-timing/2") r.fail("/schema", fmt::format("'{}' (expected 'vapr.block-timing/2')", schema));
   const Json& runs = r.member(root, "", "runs");
   if (!runs.is_array()) r.fail("/runs", "expected an array");
   timing.blocks.clear();
@@ -50,6 +50,13 @@ void load_block_timing(const std::filesystem::path& path, ConverterTiming& timin
     } catch (const ConfigError& err) {
       r.fail(at + "/format", err.what());
     }
+    const uint64_t block_size = r.count(run, at, "block_size", 1);
+    if (block_size != static_cast<uint64_t>(e.format.block_size))
+      r.fail(at + "/block_size",
+             fmt::format("{}, but {} blocks hold {}", block_size, e.format_name, e.format.block_size));
+    if (32 % e.format.block_size != 0)
+      r.fail(at + "/block_size", fmt::format("{} does not divide the 32 values an SM converts a cycle", block_size));
+    e.pairs_per_sm = 32 / e.format.block_size;
     if (const uint64_t bad = r.count(run, at, "mismatches", 0); bad > 0)
       r.fail(at + "/mismatches", fmt::format("{} values differ from vapr::core: that unit's timing is not used", bad));
     const Json& quant = r.member(run, at, "quant");
@@ -134,11 +141,11 @@ ConverterCost ConverterTiming::cost_for(const core::PrecisionConfig& config) con
     const ConverterTimingEntry& e = entry_for(f);
     double latency = std::max(e.pack_latency_cycles, e.unpack_latency_cycles);
     double throughput = std::min(e.pack_values_per_cycle, e.unpack_values_per_cycle) * e.units_per_sm;
-    // A block-format tensor goes through the block converters (one pair per SM) where measured.
+    // A block-format tensor goes through the block converters (pairs_per_sm per SM) where measured.
     if (const std::optional<core::BlockFormat>& block = config.blocks[t]; block)
       if (const BlockTimingEntry* b = block_entry_for(*block)) {
         latency = std::max(b->quant_latency_cycles, b->dequant_latency_cycles);
-        throughput = std::min(b->quant_values_per_cycle, b->dequant_values_per_cycle);
+        throughput = std::min(b->quant_values_per_cycle, b->dequant_values_per_cycle) * b->pairs_per_sm;
       }
     if (!any) {
       cost.latency_cycles = latency;

@@ -78,11 +78,11 @@ TEST(ConverterTiming, MixedConfigurationGetsTheWorstCase) {
 
 TEST(ConverterTiming, BlockTensorsTakeTheBlockConvertersTimingBesideTheTable) {
   const ConverterTiming t = load_converter_timing(kCommitted);  // reads reports/sim/block_timing.json too
-  ASSERT_EQ(t.blocks.size(), 5u);
+  ASSERT_EQ(t.blocks.size(), 6u);
   EXPECT_NE(t.blocks_file.find("block_timing.json"), std::string::npos);
   const BlockTimingEntry* mxfp4 = t.block_entry_for(core::kMxfp4);
   ASSERT_NE(mxfp4, nullptr);
-  EXPECT_EQ(t.block_entry_for(core::kNvfp4), nullptr);  // no NVFP4 unit: priced with its element
+  EXPECT_EQ(mxfp4->pairs_per_sm, 1);
   core::PrecisionConfig c;
   c.format(core::Tensor::kGradOutSpheres) = core::kMxfp4.element;
   c.blocks[static_cast<int>(core::Tensor::kGradOutSpheres)] = core::kMxfp4;
@@ -90,21 +90,33 @@ TEST(ConverterTiming, BlockTensorsTakeTheBlockConvertersTimingBesideTheTable) {
   EXPECT_DOUBLE_EQ(block.latency_cycles, std::max(mxfp4->quant_latency_cycles, mxfp4->dequant_latency_cycles));
   EXPECT_DOUBLE_EQ(block.values_per_cycle_per_sm,
                    std::min(mxfp4->quant_values_per_cycle, mxfp4->dequant_values_per_cycle));
+  // NVFP4's blocks hold 16 values: two pairs per SM carry the 32 values a cycle.
+  const BlockTimingEntry* nvfp4 = t.block_entry_for(core::kNvfp4);
+  ASSERT_NE(nvfp4, nullptr);
+  EXPECT_EQ(nvfp4->pairs_per_sm, 2);
   c.blocks[static_cast<int>(core::Tensor::kGradOutSpheres)] = core::kNvfp4;
-  const ConverterTimingEntry& e2m1 = t.entry_for(core::kMxfp4.element);
-  EXPECT_DOUBLE_EQ(t.cost_for(c).latency_cycles, std::max(e2m1.pack_latency_cycles, e2m1.unpack_latency_cycles));
+  EXPECT_DOUBLE_EQ(t.cost_for(c).latency_cycles, std::max(nvfp4->quant_latency_cycles, nvfp4->dequant_latency_cycles));
+  EXPECT_DOUBLE_EQ(t.cost_for(c).values_per_cycle_per_sm,
+                   2 * std::min(nvfp4->quant_values_per_cycle, nvfp4->dequant_values_per_cycle));
 
-  // A block unit that disagreed with vapr::core gives no timing.
-  ConverterTiming bad;
-  const std::string path = write_temp("block_timing_bad.json",
-                                      R"({"schema": "vapr.block-timing/1", "runs": [{"format": "mxfp4", "mismatches": 3,
-          "quant": {"latency_max": 2, "values_per_cycle": 32}, "dequant": {"latency_max": 1, "values_per_cycle": 32}}]})");
-  try {
-    load_block_timing(path, bad);
-    FAIL() << "no error";
-  } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("/runs/0/mismatches: 3 values differ from vapr::core"), std::string::npos)
-        << e.what();
+  // A block unit that disagreed with vapr::core gives no timing; a block size that is not the
+  // format's is named.
+  for (const auto& [text, what] : std::vector<std::pair<std::string, std::string>>{
+           {R"({"schema": "vapr.block-timing/2", "runs": [{"format": "mxfp4", "block_size": 32, "mismatches": 3,
+          "quant": {"latency_max": 2, "values_per_cycle": 32}, "dequant": {"latency_max": 1, "values_per_cycle": 32}}]})",
+            "/runs/0/mismatches: 3 values differ from vapr::core"},
+           {R"({"schema": "vapr.block-timing/2", "runs": [{"format": "nvfp4", "block_size": 32, "mismatches": 0,
+          "quant": {"latency_max": 2, "values_per_cycle": 16}, "dequant": {"latency_max": 1, "values_per_cycle": 16}}]})",
+            "/runs/0/block_size: 32, but nvfp4 blocks hold 16"},
+           {R"({"schema": "vapr.block-timing/1", "runs": []})", "expected 'vapr.block-timing/2'"}}) {
+    ConverterTiming bad;
+    const std::string path = write_temp("block_timing_bad.json", text);
+    try {
+      load_block_timing(path, bad);
+      ADD_FAILURE() << "no error: " << what;
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
   }
 }
 

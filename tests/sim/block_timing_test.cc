@@ -1,6 +1,6 @@
-// The OCP MX block converters clocked by SystemC (sim/block_timing.h): every block checked
-// against vapr::core, the latency the unit's pipeline registers, a block a cycle when the sink
-// keeps up and half that when it takes a result every other cycle; bad requests named.
+// The block converters (OCP MX, NVFP4) clocked by SystemC (sim/block_timing.h): every block
+// checked against vapr::core, the latency the unit's pipeline registers, a block a cycle when
+// the sink keeps up and half that when it takes a result every other cycle; bad requests named.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -14,8 +14,9 @@ namespace {
 
 TEST(BlockTiming, EveryUnitMatchesCoreAtOneBlockACycleWithItsRegistersAsLatency) {
   const std::vector<std::string> formats = block_unit_formats();
-  ASSERT_EQ(formats.size(), rtl::BlockModel::units().size());
-  for (size_t u = 0; u < formats.size(); ++u) {
+  ASSERT_EQ(formats.size(), rtl::BlockModel::units().size() + 1);
+  EXPECT_EQ(formats.back(), "nvfp4");
+  for (size_t u = 0; u + 1 < formats.size(); ++u) {
     const BlockUnitTiming t = measure_block_unit(formats[u], 256, false);
     EXPECT_EQ(t.mismatches, 0u) << formats[u];
     EXPECT_EQ(t.values_checked, 256u * (2 * 32 + 1)) << formats[u];
@@ -27,6 +28,14 @@ TEST(BlockTiming, EveryUnitMatchesCoreAtOneBlockACycleWithItsRegistersAsLatency)
     EXPECT_DOUBLE_EQ(t.dequant.values_per_cycle, 32.0) << formats[u];
     EXPECT_EQ(t.quant.stall_cycles, 0u);
   }
+  const BlockUnitTiming nv = measure_block_unit("nvfp4", 256, false);
+  EXPECT_EQ(nv.block_size, 16);
+  EXPECT_EQ(nv.mismatches, 0u);
+  EXPECT_EQ(nv.values_checked, 256u * (2 * 16 + 1));
+  EXPECT_EQ(nv.quant.latency_max, rtl::Nvfp4Model::kLatency);
+  EXPECT_EQ(nv.dequant.latency_max, rtl::Nvfp4Model::kLatency);
+  EXPECT_DOUBLE_EQ(nv.quant.values_per_cycle, 16.0);
+  EXPECT_DOUBLE_EQ(nv.dequant.values_per_cycle, 16.0);
 }
 
 TEST(BlockTiming, ASinkReadyEveryOtherCycleHalvesTheRateAndLosesNothing) {
@@ -39,8 +48,8 @@ TEST(BlockTiming, ASinkReadyEveryOtherCycleHalvesTheRateAndLosesNothing) {
 }
 
 TEST(BlockTiming, BadRequestsAreNamed) {
-  EXPECT_EQ(test::config_error_of([] { measure_block_unit("nvfp4", 1, false); }),
-            "sim --block 'nvfp4': the block units are mxfp8e4m3, mxfp8e5m2, mxfp6e2m3, mxfp6e3m2, mxfp4");
+  EXPECT_EQ(test::config_error_of([] { measure_block_unit("mxfp9", 1, false); }),
+            "sim --block 'mxfp9': the block units are mxfp8e4m3, mxfp8e5m2, mxfp6e2m3, mxfp6e3m2, mxfp4, nvfp4");
   EXPECT_EQ(test::config_error_of([] { measure_block_unit("mxfp4", 0, false); }),
             "sim --blocks 0: expected 1..1048576");
 }
@@ -53,7 +62,8 @@ TEST(BlockTiming, JsonCarriesEveryRunWithItsProvenance) {
   EXPECT_EQ(j["runs"][0]["format"], "mxfp6e3m2");
   EXPECT_EQ(j["runs"][0]["quant"]["cycles"].get<uint64_t>(), 16u + runs[0].quant.latency_max);
   EXPECT_EQ(j["provenance"]["command"], "vapr sim --block mxfp6e3m2");
-  EXPECT_NE(block_timing_markdown(runs, "c").find("| mxfp6e3m2 | 16 | no |"), std::string::npos);
+  EXPECT_EQ(j["runs"][0]["block_size"], 32);
+  EXPECT_NE(block_timing_markdown(runs, "c").find("| mxfp6e3m2 | 32 | 16 | no |"), std::string::npos);
 }
 
 }  // namespace

@@ -583,19 +583,26 @@ Nvfp4Model::QuantOutputs Nvfp4Model::quant_outputs() {
   return o;
 }
 
-namespace {
-struct Nvfp4DequantInputs {
-  const uint32_t* codes = nullptr;
-  uint32_t scale = 0;
-  bool in_valid = false;
-  bool out_ready = false;
-};
-struct Nvfp4DequantOutputs {
-  bool in_ready = false;
-  bool out_valid = false;
-  const uint32_t* values = nullptr;  ///< the top's values_o words
-};
-}  // namespace
+void Nvfp4Model::set_dequant_inputs(const DequantInputs& in) {
+  Vvapr_verif_nvfp4_top& top = *impl_->top;
+  uint64_t word = 0;
+  for (int i = 0; i < kBlockSize; ++i) word |= static_cast<uint64_t>(in.codes[i] & 0xFu) << (4 * i);
+  top.codes_i = word;
+  top.scale_i = static_cast<uint8_t>(in.scale);
+  top.dequant_valid_i = in.in_valid;
+  top.dequant_out_ready_i = in.out_ready;
+}
+
+Nvfp4Model::DequantOutputs Nvfp4Model::dequant_outputs() {
+  Vvapr_verif_nvfp4_top& top = *impl_->top;
+  top.eval();
+  DequantOutputs o;
+  o.in_ready = top.dequant_ready_o;
+  o.out_valid = top.dequant_out_valid_o;
+  o.busy = top.dequant_busy_o;
+  for (int i = 0; i < kBlockSize; ++i) o.values[i] = top.values_o[i];
+  return o;
+}
 
 void Nvfp4Model::quantize(const uint32_t* values, size_t blocks, uint32_t* codes, uint32_t* scales) {
   stream_blocks<QuantInputs, QuantOutputs>(
@@ -610,29 +617,15 @@ void Nvfp4Model::quantize(const uint32_t* values, size_t blocks, uint32_t* codes
 }
 
 void Nvfp4Model::dequantize(const uint32_t* codes, const uint32_t* scales, size_t blocks, uint32_t* values) {
-  Vvapr_verif_nvfp4_top& top = *impl_->top;
-  stream_blocks<Nvfp4DequantInputs, Nvfp4DequantOutputs>(
+  stream_blocks<DequantInputs, DequantOutputs>(
       blocks, kLatency,
-      [&](size_t b, Nvfp4DequantInputs& in) {
-        in.codes = codes + kBlockSize * b;
+      [&](size_t b, DequantInputs& in) {
+        std::memcpy(in.codes.data(), codes + kBlockSize * b, sizeof(in.codes));
         in.scale = scales[b];
       },
-      [&](const Nvfp4DequantInputs& in) {
-        uint64_t word = 0;
-        for (int i = 0; in.codes != nullptr && i < kBlockSize; ++i)
-          word |= static_cast<uint64_t>(in.codes[i] & 0xFu) << (4 * i);
-        top.codes_i = word;
-        top.scale_i = static_cast<uint8_t>(in.scale);
-        top.dequant_valid_i = in.in_valid;
-        top.dequant_out_ready_i = in.out_ready;
-      },
-      [&] {
-        top.eval();
-        return Nvfp4DequantOutputs{static_cast<bool>(top.dequant_ready_o), static_cast<bool>(top.dequant_out_valid_o),
-                                   top.values_o.data()};
-      },
-      [&](size_t b, const Nvfp4DequantOutputs& out) {
-        std::memcpy(values + kBlockSize * b, out.values, kBlockSize * sizeof(uint32_t));
+      [&](const DequantInputs& in) { set_dequant_inputs(in); }, [&] { return dequant_outputs(); },
+      [&](size_t b, const DequantOutputs& out) {
+        std::memcpy(values + kBlockSize * b, out.values.data(), sizeof(out.values));
       },
       *this);
 }

@@ -42,13 +42,15 @@ struct ConverterTimingEntry {
   double sm_ops_per_value = 0;  ///< SM placement: instructions per value (max of load, store)
 };
 
-/// One OCP MX block converter pair as sim/ clocked it (`vapr sim --block`, vapr.block-timing/1):
-/// a block of 32 values a cycle per direction, one pair per SM.
+/// One block converter pair as sim/ clocked it (`vapr sim --block`, vapr.block-timing/2): a
+/// block a cycle per direction (32 values for OCP MX, 16 for NVFP4). An SM gets as many pairs
+/// as 32 values a cycle need (one MX pair, two NVFP4 pairs), as the share report prices them.
 struct BlockTimingEntry {
-  std::string format_name;  ///< e.g. "mxfp4"
+  std::string format_name;  ///< e.g. "mxfp4", "nvfp4"
   core::BlockFormat format;
+  int pairs_per_sm = 1;                                             ///< 32 / the block size
   double quant_latency_cycles = 0, dequant_latency_cycles = 0;      ///< SM cycles (the worst block)
-  double quant_values_per_cycle = 0, dequant_values_per_cycle = 0;  ///< sustained
+  double quant_values_per_cycle = 0, dequant_values_per_cycle = 0;  ///< sustained, one pair
 };
 
 struct ConverterTiming {
@@ -82,7 +84,7 @@ inline std::filesystem::path committed_converter_timing(const std::filesystem::p
 /// Reads and validates a table, and block_timing.json beside it when that exists; throws
 /// vapr::ConfigError naming the file and the JSON pointer of the first missing or bad field.
 ConverterTiming load_converter_timing(const std::filesystem::path& file);
-/// Reads sim/'s block converter timing (vapr.block-timing/1) into `timing.blocks`; a run that
+/// Reads sim/'s block converter timing (vapr.block-timing/2) into `timing.blocks`; a run that
 /// disagreed with vapr::core (mismatches > 0) is an error, not a timing.
 void load_block_timing(const std::filesystem::path& file, ConverterTiming& timing);
 /// The same from text; `source` names it in errors.

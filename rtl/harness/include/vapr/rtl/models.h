@@ -280,6 +280,18 @@ class Nvfp4Model {
     Block codes{};
     uint32_t scale = 0;
   };
+  struct DequantInputs {
+    Block codes{};
+    uint32_t scale = 0;
+    bool in_valid = false;
+    bool out_ready = false;
+  };
+  struct DequantOutputs {
+    bool in_ready = false;
+    bool out_valid = false;
+    bool busy = false;
+    Block values{};  ///< FP32 bit patterns
+  };
 
   Nvfp4Model();
   ~Nvfp4Model();
@@ -298,9 +310,11 @@ class Nvfp4Model {
   uint32_t divide(uint32_t a, uint32_t b);
   uint32_t multiply(uint32_t a, uint32_t b);
 
-  /// Cycle-level access to the quantiser (clock low): set inputs, read settled outputs, tick.
+  /// Cycle-level access (clock low): set a unit's inputs, read its settled outputs, tick.
   void set_quant_inputs(const QuantInputs& in);
   QuantOutputs quant_outputs();
+  void set_dequant_inputs(const DequantInputs& in);
+  DequantOutputs dequant_outputs();
   void tick();
 
  private:
