@@ -27,14 +27,18 @@ module vapr_fp32_div (
   vapr_fp32_normalise i_norm_b (
     .fp32_i(b_i), .sign_o(sign_b), .exp_o(exp_b), .sig_o(sig_b), .zero_o(zero_b), .inf_o(inf_b), .nan_o(nan_b));
 
-  // Restoring division: the partial remainder stays below 2 * sig_b < 2^25.
+  // Restoring division: the partial remainder stays below 2 * sig_b < 2^25. Each row always
+  // subtracts and keeps the difference when it did not borrow (a mux on values, not a
+  // subtraction under a condition, which Yosys's resource sharing would search).
   logic [26:0] quot;
   logic [24:0] rem;
   always_comb begin
     rem = {1'b0, sig_a};
     for (int i = 26; i >= 0; i--) begin
-      quot[i] = rem >= {1'b0, sig_b};
-      if (quot[i]) rem = rem - {1'b0, sig_b};
+      logic [25:0] diff;
+      diff = {1'b0, rem} - {2'b0, sig_b};
+      quot[i] = !diff[25];
+      rem = quot[i] ? diff[24:0] : rem;
       if (i > 0) rem = rem << 1;
     end
   end

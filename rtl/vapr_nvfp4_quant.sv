@@ -175,24 +175,24 @@ module vapr_nvfp4_quant #(
     assign placed[0] = {3'd0, v_sig, 24'd0};
     assign placed[1] = {2'd0, v_sig, 25'd0};
     assign placed[2] = {1'd0, v_sig, 26'd0};
+    // No arithmetic under a condition (s = exp_diff - P is compared with constants, and one
+    // comparator per edge takes the placement the exponents select), which keeps Yosys's
+    // resource sharing from searching the lanes' muxes.
     logic [6:0] passed;
     always_comb begin
       for (int j = 0; j < 7; j++) begin
-        logic signed [11:0] s;
-        logic [50:0] rhs;
-        s = exp_diff - edge_p(j);
-        rhs = {1'b0, edge_products[50*j +: 50]};
-        if (s >= 12'sd2) passed[j] = 1'b1;
-        else if (s <= -12'sd2) passed[j] = 1'b0;
-        else if (s == -12'sd1) passed[j] = placed[0] > rhs;
-        else if (s == 12'sd0) passed[j] = placed[1] > rhs;
-        else passed[j] = placed[2] > rhs;
+        logic [50:0] lhs;
+        lhs = (exp_diff == edge_p(j) - 12'sd1) ? placed[0] : (exp_diff == edge_p(j)) ? placed[1] : placed[2];
+        passed[j] = (exp_diff >= edge_p(j) + 12'sd2) ||
+                    (exp_diff > edge_p(j) - 12'sd2 && lhs > {1'b0, edge_products[50*j +: 50]});
       end
     end
+    // The edges rise, so the passed ones are a run from edge 0: the magnitude is its length.
     logic [2:0] magnitude;
     always_comb begin
       magnitude = 3'd0;
-      for (int j = 0; j < 7; j++) magnitude = magnitude + 3'(passed[j]);
+      for (int j = 0; j < 7; j++)
+        if (passed[j]) magnitude = 3'(j + 1);
     end
     assign enc_codes[4*i +: 4] = enc_nan ? 4'd0 : {v_sign, (v_zero || only_zeros) ? 3'd0 : magnitude};
 
