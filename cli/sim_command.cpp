@@ -38,11 +38,10 @@ struct SimOptions {
   bool sink_stalls = false;
 };
 
-// --block: the OCP MX block converters clocked by SystemC; a table (or JSON), or with --out
+// --block: the block converters (OCP MX, NVFP4) clocked by SystemC; a table (or JSON), or with --out
 // the files block_timing[_sink_stalls].{json,md}.
 void run_blocks(const SimOptions& o) {
-  std::string command = fmt::format("vapr sim --block {} --blocks {}", o.block, o.blocks);
-  if (o.sink_stalls) command += " --sink-stalls";
+  const std::string& command = command_line();
   const std::vector<std::string> formats =
       o.block == "all" ? sim::block_unit_formats() : std::vector<std::string>{o.block};
   std::vector<sim::BlockUnitTiming> runs;

@@ -90,7 +90,7 @@ void write_share(const SynthArgs& a) {
   }
   const std::filesystem::path dir =
       a.report_dir.empty() ? default_output_dir("synth") : std::filesystem::path(a.report_dir);
-  in.command = "vapr synth --share-report" + (a.report_dir.empty() ? "" : " --report-dir " + a.report_dir);
+  in.command = command_line();
   synth::write_share_report(in, dir, dir / "synth");
   fmt::print(
       "wrote {0}/share.{{md,csv,json}} and {0}/synth/share_*.svg ({1} devices x {2} formats x {3} power points read, "

@@ -114,7 +114,8 @@ struct BlockRow {
   const BlockUnitCost* cost = nullptr;
   int pairs_per_sm = 1;
   double bits_per_value = 0;  ///< element bits + the 8-bit scale over the block (NVFP4's tensor scale left out)
-  double area_sm_um2 = 0, plain_sm_um2 = 0, store_w_sm = 0, store_w_die = 0, load_w_die = 0;
+  double area_sm_um2 = 0, plain_sm_um2 = 0;
+  std::optional<double> store_w_sm, store_w_die, load_w_die;  ///< none where the energy was not measured
   std::optional<double> die_mm2, die_share, board_share;
 };
 
@@ -129,12 +130,14 @@ BlockRow make_block_row(const ShareDevice& d, const BlockUnitCost& b) {
   r.area_sm_um2 = r.pairs_per_sm * (b.quant_um2 + b.dequant_um2);
   r.plain_sm_um2 = r.pairs_per_sm * (b.plain_encoders_um2 + b.plain_decoders_um2);
   const double values_per_s = kValuesPerSmCycle * d.sm_clock_ghz * 1e9;
-  r.store_w_sm = values_per_s * b.quant_pj_per_value * 1e-12;
-  r.store_w_die = r.store_w_sm * d.sms;
-  r.load_w_die = values_per_s * b.dequant_pj_per_value * 1e-12 * d.sms;
+  if (b.quant_pj_per_value) {
+    r.store_w_sm = values_per_s * *b.quant_pj_per_value * 1e-12;
+    r.store_w_die = *r.store_w_sm * d.sms;
+  }
+  if (b.dequant_pj_per_value) r.load_w_die = values_per_s * *b.dequant_pj_per_value * 1e-12 * d.sms;
   if (d.die_sms) r.die_mm2 = r.area_sm_um2 * *d.die_sms * 1e-6;
   if (r.die_mm2 && d.die_area_mm2) r.die_share = *r.die_mm2 / *d.die_area_mm2;
-  if (d.board_power_w) r.board_share = r.store_w_die / *d.board_power_w;
+  if (d.board_power_w && r.store_w_die) r.board_share = *r.store_w_die / *d.board_power_w;
   return r;
 }
 
@@ -263,7 +266,8 @@ std::vector<BlockUnitCost> read_block_unit_costs(const fs::path& file) {
     }
     (direction == "quant" ? it->quant_um2 : it->dequant_um2) = value(c_area);
     (direction == "quant" ? it->quant_sta_ps : it->dequant_sta_ps) = value(c_sta);
-    (direction == "quant" ? it->quant_pj_per_value : it->dequant_pj_per_value) = value(c_pj);
+    // An empty energy cell: not measured (block_units.sh says why in its Markdown).
+    if (!cells[c_pj].empty()) (direction == "quant" ? it->quant_pj_per_value : it->dequant_pj_per_value) = value(c_pj);
     (direction == "quant" ? it->plain_encoders_um2 : it->plain_decoders_um2) = value(c_plain);
   }
   for (const BlockUnitCost& b : out)
@@ -377,11 +381,10 @@ void write_share_report(const ShareInputs& in, const fs::path& dir, const fs::pa
           in.blocks_file, 1000 / d.sm_clock_ghz);
       for (const BlockRow& b : block_rows)
         if (b.device == d.name)
-          md += fmt::format(
-              "| {} | {:.4g} | {} | {:.4g} | {:.4g} | {} | {} | {:.0f} / {:.0f} | {:.3g} | {:.3g} | {} | {:.3g} |\n",
-              b.cost->format, b.bits_per_value, b.pairs_per_sm, b.area_sm_um2, b.plain_sm_um2, opt(b.die_mm2),
-              pct(b.die_share), b.cost->quant_sta_ps, b.cost->dequant_sta_ps, b.store_w_sm, b.store_w_die,
-              pct(b.board_share), b.load_w_die);
+          md += fmt::format("| {} | {:.4g} | {} | {:.4g} | {:.4g} | {} | {} | {:.0f} / {:.0f} | {} | {} | {} | {} |\n",
+                            b.cost->format, b.bits_per_value, b.pairs_per_sm, b.area_sm_um2, b.plain_sm_um2,
+                            opt(b.die_mm2), pct(b.die_share), b.cost->quant_sta_ps, b.cost->dequant_sta_ps,
+                            opt(b.store_w_sm), opt(b.store_w_die), pct(b.board_share), opt(b.load_w_die));
     }
   }
 
@@ -446,10 +449,11 @@ void write_share_report(const ShareInputs& in, const fs::path& dir, const fs::pa
       "share_of_die,quant_sta_ps,dequant_sta_ps,store_w_per_sm,store_w_per_die,share_of_power_budget,load_w_per_die\n";
   if (!in.blocks.empty()) j["blocks"] = {{"file", in.blocks_file}, {"rows", json::array()}};
   for (const BlockRow& b : block_rows) {
-    blocks_csv += fmt::format("{},{},{},{:.6g},{},{:.6g},{:.6g},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{},{:.6g}\n",
-                              b.device, b.cost->format, b.cost->element, b.bits_per_value, b.pairs_per_sm,
-                              b.area_sm_um2, b.plain_sm_um2, cnum(b.die_mm2), cnum(b.die_share), b.cost->quant_sta_ps,
-                              b.cost->dequant_sta_ps, b.store_w_sm, b.store_w_die, cnum(b.board_share), b.load_w_die);
+    blocks_csv +=
+        fmt::format("{},{},{},{:.6g},{},{:.6g},{:.6g},{},{},{:.6g},{:.6g},{},{},{},{}\n", b.device, b.cost->format,
+                    b.cost->element, b.bits_per_value, b.pairs_per_sm, b.area_sm_um2, b.plain_sm_um2, cnum(b.die_mm2),
+                    cnum(b.die_share), b.cost->quant_sta_ps, b.cost->dequant_sta_ps, cnum(b.store_w_sm),
+                    cnum(b.store_w_die), cnum(b.board_share), cnum(b.load_w_die));
     j["blocks"]["rows"].push_back({{"device", b.device},
                                    {"format", b.cost->format},
                                    {"element", b.cost->element},
@@ -461,10 +465,10 @@ void write_share_report(const ShareInputs& in, const fs::path& dir, const fs::pa
                                    {"share_of_die", jopt(b.die_share)},
                                    {"quant_sta_ps", b.cost->quant_sta_ps},
                                    {"dequant_sta_ps", b.cost->dequant_sta_ps},
-                                   {"store_w_per_sm", b.store_w_sm},
-                                   {"store_w_per_die", b.store_w_die},
+                                   {"store_w_per_sm", jopt(b.store_w_sm)},
+                                   {"store_w_per_die", jopt(b.store_w_die)},
                                    {"share_of_power_budget", jopt(b.board_share)},
-                                   {"load_w_per_die", b.load_w_die}});
+                                   {"load_w_per_die", jopt(b.load_w_die)}});
   }
   if (in.configurable_area_um2)
     j["configurable"] = {{"area_um2", *in.configurable_area_um2},

@@ -127,7 +127,7 @@ INSTANTIATE_TEST_SUITE_P(
                       BadCall{"sim --wave /tmp/vapr_zero.fst --wave-cycles 0",
                               "--wave-cycles 0: expected a whole number in [1, 100000000]"},
                       BadCall{"sim --elements 64 --wave /nonexistent/dir/x.fst", "cannot write the waveform"},
-                      BadCall{"sim --block nvfp4", "sim --block 'nvfp4': the block units are mxfp8e4m3"},
+                      BadCall{"sim --block nvfp5", "sim --block 'nvfp5': the block units are mxfp8e4m3"},
                       BadCall{"sim --block mxfp4 --blocks 0", "--blocks 0: expected a whole number in [1, 1048576]"},
                       BadCall{"sim --block mxfp4 --sweep catalog", "--block does not combine with --sweep"}));
 #endif

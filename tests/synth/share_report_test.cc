@@ -199,6 +199,17 @@ TEST(SynthShare, BlockConvertersCostEnoughPairsPerSmForThirtyTwoValuesACycle) {
   EXPECT_NEAR(nv["store_w_per_sm"].get<double>(), 32 * 1e9 * 3e-12, 1e-15);
   EXPECT_TRUE(fs::exists(dir / "share_blocks.csv"));
   EXPECT_NE(read_text_file(dir / "share.md").find("| mxfp4 | 4.25 | 1 | 1300 | 352 |"), std::string::npos);
+  // An empty energy cell is "not measured": no watts, no share of the budget.
+  const fs::path unmeasured = write("unmeasured.csv", header +
+                                                          "nvfp4,quant,16,700,1,3000,e2m1fn,10,400,160,4.4,,0.03\n"
+                                                          "nvfp4,dequant,16,200,1,900,e2m1fn,1,100,16,12.5,1,0.001\n");
+  in.blocks = read_block_unit_costs(unmeasured);
+  ASSERT_FALSE(in.blocks[0].quant_pj_per_value);
+  write_share_report(in, dir, dir / "plots", "true");
+  const nlohmann::json u = nlohmann::json::parse(read_text_file(dir / "share.json"))["blocks"]["rows"][0];
+  EXPECT_TRUE(u["store_w_per_sm"].is_null());
+  EXPECT_TRUE(u["share_of_power_budget"].is_null());
+  EXPECT_NEAR(u["load_w_per_die"].get<double>(), 100 * 32 * 1e9 * 1e-12, 1e-9);
   EXPECT_NE(read_text_file(dir / "share.md").find("| nvfp4 | 4.5 | 2 | 1800 | 352 |"), std::string::npos);
 
   for (const auto& [text, what] : std::vector<std::pair<std::string, std::string>>{

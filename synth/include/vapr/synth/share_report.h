@@ -70,8 +70,9 @@ struct BlockUnitCost {
   int values_per_cycle = 0;  ///< one block a cycle: 32 (OCP MX) or 16 (NVFP4)
   double quant_um2 = 0, dequant_um2 = 0;
   double quant_sta_ps = 0, dequant_sta_ps = 0;
-  double quant_pj_per_value = 0, dequant_pj_per_value = 0;  ///< OpenSTA total power / values a second
-  double plain_encoders_um2 = 0, plain_decoders_um2 = 0;    ///< values_per_cycle plain element converters
+  /// OpenSTA total power / values a second; none where the CSV leaves it empty (not measured).
+  std::optional<double> quant_pj_per_value, dequant_pj_per_value;
+  double plain_encoders_um2 = 0, plain_decoders_um2 = 0;  ///< values_per_cycle plain element converters
 };
 
 struct ShareInputs {
