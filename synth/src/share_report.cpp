@@ -370,11 +370,13 @@ void write_share_report(const ShareInputs& in, const fs::path& dir, const fs::pa
     }
     if (!in.blocks.empty()) {
       md += fmt::format(
-          "\nBlock converters (ASAP7, unpipelined, `{}`): per SM, enough quantisers and dequantisers for 32 values "
+          "\nBlock converters (ASAP7, unpipelined but for the NVFP4 quantiser's one register, `{}`): per SM, enough "
+          "quantisers and dequantisers for 32 values "
           "a cycle each way (*pairs/SM*: one OCP MX pair of 32-value blocks, two NVFP4 pairs of 16-value blocks), "
           "beside the 32 plain element converters the same rate needs; power = 32 values/cycle x SM clock x energy "
-          "per value, at full rate. *STA* against the {:.0f} ps period says how far each is from running "
-          "unpipelined at this clock (no pipelined block netlist has been built).\n\n"
+          "per value, at full rate (*-*: energy not measured, `block_units.md` says why). *STA* against the {:.0f} "
+          "ps period says how far each is from running at this clock (the NVFP4 quantiser's figure is its slower "
+          "stage, the scale; no further pipelined block netlist has been built).\n\n"
           "| format | bits/value | pairs/SM | area/SM um^2 | 32 plain converters/SM um^2 | per die mm^2 | of the die | "
           "quant / dequant STA ps | store W/SM | store W die | of the power budget | load W die |\n"
           "|---|---|---|---|---|---|---|---|---|---|---|---|\n",
