@@ -18,6 +18,7 @@ set(VAPR_RTL_UNIT_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/vapr_pack.sv
   ${CMAKE_CURRENT_SOURCE_DIR}/vapr_unpack.sv
   ${CMAKE_CURRENT_SOURCE_DIR}/vapr_pipe_stage.sv
+  ${CMAKE_CURRENT_SOURCE_DIR}/vapr_pipe_chain.sv
   ${CMAKE_CURRENT_SOURCE_DIR}/vapr_cast_pipe.sv
   ${CMAKE_CURRENT_SOURCE_DIR}/vapr_cast_multi.sv
   ${CMAKE_CURRENT_SOURCE_DIR}/vapr_block_quant.sv

@@ -9,7 +9,7 @@
 // the tool cannot see that those bits are zero, and a first netlist was 2203 um^2 on ASAP7. A NaN scale code
 // (0x7F, 0xFF), a NaN s_t, or Inf * 0 gives the quiet NaN 0x7FC00000 (core computes these
 // with host floats, whose NaN payloads IEEE leaves open; the tests compare them as NaN).
-// Pipeline: NumPipeRegs vapr_pipe_stage registers on the result.
+// Pipeline: NumPipeRegs vapr_pipe_stage registers on the result (vapr_pipe_chain).
 //
 // Parameters
 //   BlockSize     elements per block (NVFP4: 16)
@@ -67,30 +67,7 @@ module vapr_nvfp4_dequant #(
     vapr_fp32_mul i_mul_tensor (.a_i(scaled), .b_i(tensor_scale_i), .p_o(values[32*i +: 32]));
   end
 
-  logic [NumPipeRegs:0]          out_valid, out_ready;
-  logic [(NumPipeRegs+1)*OW-1:0] out_data;
-  assign out_valid[0] = in_valid_i;
-  assign in_ready_o = out_ready[0];
-  assign out_data[OW-1:0] = values;
-  for (genvar i = 0; i < NumPipeRegs; i++) begin : gen_out_regs
-    vapr_pipe_stage #(.Width(OW)) i_stage (
-      .clk_i, .rst_ni, .flush_i,
-      .in_valid_i(out_valid[i]), .in_ready_o(out_ready[i]), .in_data_i(out_data[OW*i +: OW]),
-      .out_valid_o(out_valid[i+1]), .out_ready_i(out_ready[i+1]),
-      .out_data_o(out_data[OW*(i+1) +: OW])
-    );
-  end
-  assign out_valid_o = out_valid[NumPipeRegs];
-  assign out_ready[NumPipeRegs] = out_ready_i;
-  assign values_o = out_data[OW*NumPipeRegs +: OW];
-
-  always_comb begin
-    busy_o = 1'b0;
-    for (int i = 1; i <= NumPipeRegs; i++) busy_o = busy_o || out_valid[i];
-  end
-
-  // verilator lint_off UNUSED
-  logic unused;
-  assign unused = ^{clk_i, rst_ni, flush_i};
-  // verilator lint_on UNUSED
+  vapr_pipe_chain #(.Width(OW), .NumRegs(NumPipeRegs)) i_out (
+    .clk_i, .rst_ni, .flush_i, .in_valid_i, .in_ready_o, .in_data_i(values),
+    .out_valid_o, .out_ready_i, .out_data_o(values_o), .busy_o);
 endmodule

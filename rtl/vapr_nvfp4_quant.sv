@@ -28,8 +28,8 @@
 //            constant: shifts and adds). A quotient that would overflow FP32 passes every
 //            edge and saturates at 6, as E2M1 (saturating) does with Inf. D = 0 or Inf leaves
 //            only signed zeros; zeros keep their sign.
-// Pipeline: NumPipeRegs vapr_pipe_stage registers; the first after the scale (between the
-// dividers and the comparisons), any further ones on the result, as in vapr_block_quant.
+// Pipeline: NumPipeRegs vapr_pipe_stage registers (two vapr_pipe_chain); the first after the
+// scale (between the dividers and the comparisons), any further ones on the result.
 //
 // Parameters
 //   BlockSize     elements per block (NVFP4: 16)
@@ -124,19 +124,12 @@ module vapr_nvfp4_quant #(
   vapr_fp32_mul i_decode_scale_mul (.a_i(scale_fp32), .b_i(tensor_scale_i), .p_o(decode_scale));
 
   // ---- register between scale and encoders ----
-  logic [NUM_MID:0]          mid_valid, mid_ready;
-  logic [(NUM_MID+1)*MW-1:0] mid_data;
-  assign mid_valid[0] = in_valid_i;
-  assign in_ready_o = mid_ready[0];
-  assign mid_data[MW-1:0] = {nan_block, nan_block ? 8'h7F : scale_code, decode_scale, values_i};
-  for (genvar i = 0; i < NUM_MID; i++) begin : gen_mid_regs
-    vapr_pipe_stage #(.Width(MW)) i_stage (
-      .clk_i, .rst_ni, .flush_i,
-      .in_valid_i(mid_valid[i]), .in_ready_o(mid_ready[i]), .in_data_i(mid_data[MW*i +: MW]),
-      .out_valid_o(mid_valid[i+1]), .out_ready_i(mid_ready[i+1]),
-      .out_data_o(mid_data[MW*(i+1) +: MW])
-    );
-  end
+  logic          mid_valid, mid_ready, mid_busy;
+  logic [MW-1:0] mid_data;
+  vapr_pipe_chain #(.Width(MW), .NumRegs(NUM_MID)) i_mid (
+    .clk_i, .rst_ni, .flush_i, .in_valid_i, .in_ready_o,
+    .in_data_i({nan_block, nan_block ? 8'h7F : scale_code, decode_scale, values_i}),
+    .out_valid_o(mid_valid), .out_ready_i(mid_ready), .out_data_o(mid_data), .busy_o(mid_busy));
 
   // ---- encode ----
   logic [32*BlockSize-1:0] enc_values;
@@ -144,7 +137,7 @@ module vapr_nvfp4_quant #(
   logic [7:0]              enc_scale;
   logic                    enc_nan;
   logic [4*BlockSize-1:0]  enc_codes;
-  assign {enc_nan, enc_scale, enc_d, enc_values} = mid_data[MW*NUM_MID +: MW];
+  assign {enc_nan, enc_scale, enc_d, enc_values} = mid_data;
 
   logic               d_sign, d_zero, d_inf, d_nan;
   logic signed [11:0] d_exp;
@@ -203,31 +196,14 @@ module vapr_nvfp4_quant #(
   end
 
   // ---- result registers ----
-  logic [NUM_OUT:0]          out_valid, out_ready;
-  logic [(NUM_OUT+1)*OW-1:0] out_data;
-  assign out_valid[0] = mid_valid[NUM_MID];
-  assign mid_ready[NUM_MID] = out_ready[0];
-  assign out_data[OW-1:0] = {enc_scale, enc_codes};
-  for (genvar i = 0; i < NUM_OUT; i++) begin : gen_out_regs
-    vapr_pipe_stage #(.Width(OW)) i_stage (
-      .clk_i, .rst_ni, .flush_i,
-      .in_valid_i(out_valid[i]), .in_ready_o(out_ready[i]), .in_data_i(out_data[OW*i +: OW]),
-      .out_valid_o(out_valid[i+1]), .out_ready_i(out_ready[i+1]),
-      .out_data_o(out_data[OW*(i+1) +: OW])
-    );
-  end
-  assign out_valid_o = out_valid[NUM_OUT];
-  assign out_ready[NUM_OUT] = out_ready_i;
-  assign {scale_o, codes_o} = out_data[OW*NUM_OUT +: OW];
-
-  always_comb begin
-    busy_o = 1'b0;
-    for (int i = 1; i <= NUM_MID; i++) busy_o = busy_o || mid_valid[i];
-    for (int i = 1; i <= NUM_OUT; i++) busy_o = busy_o || out_valid[i];
-  end
+  logic out_busy;
+  vapr_pipe_chain #(.Width(OW), .NumRegs(NUM_OUT)) i_out (
+    .clk_i, .rst_ni, .flush_i, .in_valid_i(mid_valid), .in_ready_o(mid_ready), .in_data_i({enc_scale, enc_codes}),
+    .out_valid_o, .out_ready_i, .out_data_o({scale_o, codes_o}), .busy_o(out_busy));
+  assign busy_o = mid_busy || out_busy;
 
   // verilator lint_off UNUSED
   logic unused;
-  assign unused = ^{clk_i, rst_ni, flush_i, d_sign, d_nan};  // D is never negative or NaN
+  assign unused = ^{d_sign, d_nan};  // D is never negative or NaN
   // verilator lint_on UNUSED
 endmodule

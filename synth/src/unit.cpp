@@ -41,12 +41,13 @@ std::vector<std::string> files_of(UnitKind kind) {
     case UnitKind::kBlockDequant:
       return {"vapr_pkg.sv", "vapr_decode.sv", "vapr_pipe_stage.sv", "vapr_block_dequant.sv"};
     case UnitKind::kNvfp4Quant:
-      return {"vapr_pkg.sv",        "vapr_encode.sv",         "vapr_decode.sv",
-              "vapr_pipe_stage.sv", "vapr_fp32_normalise.sv", "vapr_fp32_round.sv",
-              "vapr_fp32_div.sv",   "vapr_fp32_mul.sv",       "vapr_nvfp4_quant.sv"};
+      return {"vapr_pkg.sv",        "vapr_encode.sv",         "vapr_decode.sv",     "vapr_pipe_stage.sv",
+              "vapr_pipe_chain.sv", "vapr_fp32_normalise.sv", "vapr_fp32_round.sv", "vapr_fp32_div.sv",
+              "vapr_fp32_mul.sv",   "vapr_nvfp4_quant.sv"};
     case UnitKind::kNvfp4Dequant:
-      return {"vapr_pkg.sv",        "vapr_decode.sv",   "vapr_pipe_stage.sv",   "vapr_fp32_normalise.sv",
-              "vapr_fp32_round.sv", "vapr_fp32_mul.sv", "vapr_nvfp4_dequant.sv"};
+      return {"vapr_pkg.sv",        "vapr_decode.sv",         "vapr_pipe_stage.sv",
+              "vapr_pipe_chain.sv", "vapr_fp32_normalise.sv", "vapr_fp32_round.sv",
+              "vapr_fp32_mul.sv",   "vapr_nvfp4_dequant.sv"};
   }
   return {};
 }

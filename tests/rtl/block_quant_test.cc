@@ -28,6 +28,7 @@
 #include "vapr/core/error.h"
 #include "vapr/core/convert.h"
 #include "vapr/rtl/block_exhaustive.h"
+#include "tests/support/fp32_bits.h"
 #include "vapr/rtl/models.h"
 
 namespace vapr::rtl {
@@ -41,16 +42,8 @@ std::string unit_name(int unit) {
   return "unit" + std::to_string(unit);
 }
 
-uint32_t bits_of(float f) {
-  uint32_t b;
-  std::memcpy(&b, &f, 4);
-  return b;
-}
-float float_of(uint32_t b) {
-  float f;
-  std::memcpy(&f, &b, 4);
-  return f;
-}
+using test::bits_of;
+using test::float_of;
 
 struct Expected {
   std::vector<uint32_t> codes;

@@ -23,6 +23,7 @@
 
 #include "vapr/core/block_convert.h"
 #include "vapr/core/convert.h"
+#include "tests/support/fp32_bits.h"
 #include "vapr/rtl/models.h"
 #include "vapr/rtl/nvfp4_check.h"
 
@@ -31,16 +32,8 @@ namespace {
 
 constexpr int kB = Nvfp4Model::kBlockSize;
 
-uint32_t bits_of(float f) {
-  uint32_t b;
-  std::memcpy(&b, &f, 4);
-  return b;
-}
-float float_of(uint32_t b) {
-  float f;
-  std::memcpy(&f, &b, 4);
-  return f;
-}
+using test::bits_of;
+using test::float_of;
 // Bit-exact, except that any NaN equals any NaN (IEEE leaves payloads open).
 bool same_value(uint32_t rtl, float expected) {
   return std::isnan(expected) ? std::isnan(float_of(rtl)) : rtl == bits_of(expected);

@@ -363,6 +363,41 @@ void PipeModel::tick() {
   top.eval();
 }
 
+// ---------------------------------------------------------------- block tops
+
+namespace {
+// The block tops (vapr_verif_block_top, vapr_verif_nvfp4_top) share their clock, reset and
+// handshake port names: idle inputs, one clock cycle, and two cycles of reset.
+template <class Top>
+void idle_block_top(Top& top) {
+  top.clk_i = 0;
+  top.rst_ni = 1;
+  top.flush_i = 0;
+  top.quant_valid_i = 0;
+  top.quant_out_ready_i = 0;
+  top.dequant_valid_i = 0;
+  top.dequant_out_ready_i = 0;
+  top.eval();
+}
+template <class Top>
+void clock_block_top(Top& top) {
+  top.eval();
+  top.clk_i = 1;
+  top.eval();
+  top.clk_i = 0;
+  top.eval();
+}
+template <class Top>
+void reset_block_top(Top& top) {
+  top.rst_ni = 0;
+  top.eval();
+  clock_block_top(top);
+  clock_block_top(top);
+  top.rst_ni = 1;
+  top.eval();
+}
+}  // namespace
+
 // ---------------------------------------------------------------- BlockModel
 
 struct BlockModel::Impl {
@@ -383,28 +418,12 @@ const std::array<BlockModel::UnitConfig, BlockModel::kUnits>& BlockModel::units(
 
 BlockModel::BlockModel() : impl_(std::make_unique<Impl>()) {
   impl_->top = std::make_unique<Vvapr_verif_block_top>(&impl_->context, "block");
-  Vvapr_verif_block_top& top = *impl_->top;
-  top.clk_i = 0;
-  top.rst_ni = 1;
-  top.flush_i = 0;
-  top.quant_valid_i = 0;
-  top.quant_out_ready_i = 0;
-  top.dequant_valid_i = 0;
-  top.dequant_out_ready_i = 0;
-  top.eval();
+  idle_block_top(*impl_->top);
 }
 
 BlockModel::~BlockModel() = default;
 
-void BlockModel::reset() {
-  Vvapr_verif_block_top& top = *impl_->top;
-  top.rst_ni = 0;
-  top.eval();
-  tick();
-  tick();
-  top.rst_ni = 1;
-  top.eval();
-}
+void BlockModel::reset() { reset_block_top(*impl_->top); }
 
 namespace {
 uint8_t with_bit(uint8_t bits, int unit, bool on) {
@@ -460,14 +479,7 @@ BlockModel::DequantOutputs BlockModel::dequant_outputs(int unit) {
 
 void BlockModel::set_flush(bool flush) { impl_->top->flush_i = flush; }
 
-void BlockModel::tick() {
-  Vvapr_verif_block_top& top = *impl_->top;
-  top.eval();
-  top.clk_i = 1;
-  top.eval();
-  top.clk_i = 0;
-  top.eval();
-}
+void BlockModel::tick() { clock_block_top(*impl_->top); }
 
 namespace {
 // Never-stalled streaming: one block offered a cycle, the sink always ready. `offer(b, in)`
@@ -530,39 +542,16 @@ struct Nvfp4Model::Impl {
 
 Nvfp4Model::Nvfp4Model() : impl_(std::make_unique<Impl>()) {
   impl_->top = std::make_unique<Vvapr_verif_nvfp4_top>(&impl_->context, "nvfp4");
-  Vvapr_verif_nvfp4_top& top = *impl_->top;
-  top.clk_i = 0;
-  top.rst_ni = 1;
-  top.flush_i = 0;
-  top.quant_valid_i = 0;
-  top.quant_out_ready_i = 0;
-  top.dequant_valid_i = 0;
-  top.dequant_out_ready_i = 0;
-  top.eval();
+  idle_block_top(*impl_->top);
 }
 
 Nvfp4Model::~Nvfp4Model() = default;
 
-void Nvfp4Model::reset() {
-  Vvapr_verif_nvfp4_top& top = *impl_->top;
-  top.rst_ni = 0;
-  top.eval();
-  tick();
-  tick();
-  top.rst_ni = 1;
-  top.eval();
-}
+void Nvfp4Model::reset() { reset_block_top(*impl_->top); }
 
 void Nvfp4Model::set_tensor_scale(uint32_t bits) { impl_->top->tensor_scale_i = bits; }
 
-void Nvfp4Model::tick() {
-  Vvapr_verif_nvfp4_top& top = *impl_->top;
-  top.eval();
-  top.clk_i = 1;
-  top.eval();
-  top.clk_i = 0;
-  top.eval();
-}
+void Nvfp4Model::tick() { clock_block_top(*impl_->top); }
 
 void Nvfp4Model::set_quant_inputs(const QuantInputs& in) {
   Vvapr_verif_nvfp4_top& top = *impl_->top;
