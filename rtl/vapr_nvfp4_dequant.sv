@@ -2,11 +2,12 @@
 //
 // Bit-exact with vapr::core::nvfp4_decode_block: V_i = fp32(fp32(P_i * s_b) * s_t), P_i the
 // E2M1 value, s_b the E4M3 scale's value and s_t the tensor's FP32 scale (tensor_scale_i,
-// taken with the block). The inner product is exact (at most 2 x 4 significant bits, inside
-// FP32's normal range: 2^-10 .. 2688), so its vapr_fp32_mul never rounds, and its fraction
-// bits below the top 6 are zero. Stating that (the mask on `scaled`) lets synthesis reduce the
-// outer vapr_fp32_mul, which rounds to nearest even, from 24 x 24 to 7 x 24 bits: without it
-// the tool cannot see that those bits are zero, and a first netlist was 2203 um^2 on ASAP7. A NaN scale code
+// taken with the block). The inner product is exact: E2M1 and E4M3 values have 2 and 4
+// significant bits and their product lies in FP32's normal range (2^-10 .. 2688), so it is
+// formed directly (a 2 x 4-bit significand product and an exponent sum, no rounding) and only
+// the outer product goes through a vapr_fp32_mul, which rounds to nearest even; its operand's
+// fraction bits below the top 5 are constant zeros, which synthesis folds away. A first version
+// with a vapr_fp32_mul for the inner product too was 2240 um^2 on ASAP7. A NaN scale code
 // (0x7F, 0xFF), a NaN s_t, or Inf * 0 gives the quiet NaN 0x7FC00000 (core computes these
 // with host floats, whose NaN payloads IEEE leaves open; the tests compare them as NaN).
 // Pipeline: NumPipeRegs vapr_pipe_stage registers on the result (vapr_pipe_chain).
@@ -53,16 +54,28 @@ module vapr_nvfp4_dequant #(
 
   logic [OW-1:0] values;
   for (genvar i = 0; i < BlockSize; i++) begin : gen_lane
-    logic [31:0] element, scaled, product;
+    logic [31:0] element, scaled;
     vapr_decode #(.ExpBits(2), .ManBits(1), .Specials(vapr_pkg::SPECIALS_FINITE)) i_decode (
       .code_i(codes_i[4*i +: 4]), .fp32_o(element));
-    vapr_fp32_mul i_mul_block (.a_i(element), .b_i(scale_fp32), .p_o(product));
-    // NaN (a NaN scale) keeps a non-zero fraction bit above the mask: 0x7FC00000.
-    assign scaled = {product[31:17], 17'd0};
+
+    // P * s_b exactly: significands 1.a (E2M1) and 1.bbb (E4M3) multiply to a value in
+    // [16, 45] / 16, whose leading one is bit 5 or 4; the exponent fields add, less the bias.
+    logic [5:0] sig;
+    logic       high;
+    logic [8:0] exp_field;
+    assign sig = {4'd0, 1'b1, element[22]} * {2'd0, 1'b1, scale_fp32[22:20]};
+    assign high = sig[5];
+    assign exp_field = {1'b0, element[30:23]} + {1'b0, scale_fp32[30:23]} - 9'd127 + {8'd0, high};
+    always_comb begin
+      if (scale_fp32[30:23] == 8'hFF) scaled = 32'h7FC00000;  // a NaN scale code
+      else if (element[30:0] == 31'd0 || scale_fp32[30:0] == 31'd0) scaled = {element[31] ^ scale_fp32[31], 31'd0};
+      else if (high) scaled = {element[31] ^ scale_fp32[31], exp_field[7:0], sig[4:0], 18'd0};
+      else scaled = {element[31] ^ scale_fp32[31], exp_field[7:0], sig[3:0], 19'd0};
+    end
 
     // verilator lint_off UNUSED
-    logic unused_product;
-    assign unused_product = ^product[16:0];  // zero: the product is exact (header)
+    logic unused_bits;
+    assign unused_bits = ^{element[21:0], exp_field[8]};  // zero: 1 mantissa bit; in range
     // verilator lint_on UNUSED
     vapr_fp32_mul i_mul_tensor (.a_i(scaled), .b_i(tensor_scale_i), .p_o(values[32*i +: 32]));
   end
