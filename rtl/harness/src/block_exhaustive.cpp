@@ -6,9 +6,10 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <memory>
 #include <mutex>
-#include <thread>
 
+#include "chunk_pool.h"
 #include "vapr/core/block_convert.h"
 #include "vapr/core/error.h"
 #include "vapr/core/format_name.h"
@@ -46,70 +47,54 @@ BlockEncodeCheck check_block_encode_exhaustive(int unit, uint32_t scale, int thr
   constexpr uint64_t kChunkBlocks = 8192;
   const uint64_t chunk_values = kChunkBlocks * kTests;
   const uint64_t chunks = (total + chunk_values - 1) / chunk_values;
-  threads = std::max(1, threads);
 
-  std::atomic<uint64_t> next_chunk{0}, done{0}, mismatches{0};
-  std::atomic<bool> failed{false};
+  std::atomic<uint64_t> done{0}, mismatches{0};
   std::mutex mutex;
   std::vector<uint32_t> first;
-  std::exception_ptr failure;
-  auto worker = [&] {
-    try {
-      BlockModel model;
-      model.reset();
-      std::vector<uint32_t> values(kChunkBlocks * BlockModel::kBlockSize), codes(values.size()), scales(kChunkBlocks);
-      for (uint64_t c; (c = next_chunk.fetch_add(1)) < chunks;) {
-        const uint64_t begin = c * chunk_values, end = std::min(total, begin + chunk_values);
-        // Test value t: magnitude t / 2, sign t % 2.
-        uint64_t t = begin;
-        size_t blocks = 0;
-        for (; t < end; ++blocks) {
-          const int anchor_lane = static_cast<int>((c * kChunkBlocks + blocks) % BlockModel::kBlockSize);
-          for (int i = 0; i < BlockModel::kBlockSize; ++i) {
-            const size_t k = blocks * BlockModel::kBlockSize + static_cast<size_t>(i);
-            if (i == anchor_lane) {  // checked like the others, not counted
-              values[k] = result.anchor | (((c + blocks) & 1) ? 0x80000000u : 0u);
-            } else if (t < end) {
-              values[k] = static_cast<uint32_t>(t >> 1) | ((t & 1) ? 0x80000000u : 0u);
-              ++t;
-            } else {
-              values[k] = 0;  // padding of the chunk's last block
-            }
+  const auto make_worker = [&](int) {
+    auto model = std::make_unique<BlockModel>();
+    model->reset();
+    return [&, model = std::move(model), values = std::vector<uint32_t>(kChunkBlocks * BlockModel::kBlockSize),
+            codes = std::vector<uint32_t>(kChunkBlocks * BlockModel::kBlockSize),
+            scales = std::vector<uint32_t>(kChunkBlocks)](uint64_t c) mutable {
+      const uint64_t begin = c * chunk_values, end = std::min(total, begin + chunk_values);
+      // Test value t: magnitude t / 2, sign t % 2.
+      uint64_t t = begin;
+      size_t blocks = 0;
+      for (; t < end; ++blocks) {
+        const int anchor_lane = static_cast<int>((c * kChunkBlocks + blocks) % BlockModel::kBlockSize);
+        for (int i = 0; i < BlockModel::kBlockSize; ++i) {
+          const size_t k = blocks * BlockModel::kBlockSize + static_cast<size_t>(i);
+          if (i == anchor_lane) {  // checked like the others, not counted
+            values[k] = result.anchor | (((c + blocks) & 1) ? 0x80000000u : 0u);
+          } else if (t < end) {
+            values[k] = static_cast<uint32_t>(t >> 1) | ((t & 1) ? 0x80000000u : 0u);
+            ++t;
+          } else {
+            values[k] = 0;  // padding of the chunk's last block
           }
         }
-        model.quantize(unit, values.data(), blocks, codes.data(), scales.data());
-        uint64_t bad = 0;
-        for (size_t b = 0; b < blocks; ++b) {
-          if (scales[b] != scale) ++bad;
-          for (int i = 0; i < BlockModel::kBlockSize; ++i) {
-            const size_t k = b * BlockModel::kBlockSize + static_cast<size_t>(i);
-            if (codes[k] != core::mx_encode_element(values[k], scale_exp, element)) {
-              ++bad;
-              std::lock_guard lock(mutex);
-              if (first.size() < 16) first.push_back(values[k]);
-            }
-          }
-        }
-        mismatches += bad;
-        done += end - begin;
       }
-    } catch (...) {
-      std::lock_guard lock(mutex);
-      if (!failure) failure = std::current_exception();
-      failed = true;
-      next_chunk = chunks;
-    }
+      model->quantize(unit, values.data(), blocks, codes.data(), scales.data());
+      uint64_t bad = 0;
+      for (size_t b = 0; b < blocks; ++b) {
+        if (scales[b] != scale) ++bad;
+        for (int i = 0; i < BlockModel::kBlockSize; ++i) {
+          const size_t k = b * BlockModel::kBlockSize + static_cast<size_t>(i);
+          if (codes[k] != core::mx_encode_element(values[k], scale_exp, element)) {
+            ++bad;
+            std::lock_guard lock(mutex);
+            if (first.size() < 16) first.push_back(values[k]);
+          }
+        }
+      }
+      mismatches += bad;
+      done += end - begin;
+    };
   };
-  std::vector<std::thread> pool;
-  for (int i = 0; i < threads; ++i) pool.emplace_back(worker);
-  if (progress) {
-    while (done.load() < total && !failed.load()) {
-      std::this_thread::sleep_for(std::chrono::seconds(1));
-      progress(done.load(), total);
-    }
-  }
-  for (std::thread& th : pool) th.join();
-  if (failure) std::rethrow_exception(failure);
+  detail::for_each_chunk(chunks, threads, make_worker, [&] {
+    if (progress) progress(done.load(), total);
+  });
   result.values = done.load();
   result.mismatches = mismatches.load();
   std::sort(first.begin(), first.end());

@@ -8,10 +8,9 @@
 #include <bit>
 #include <chrono>
 #include <cmath>
-#include <exception>
-#include <mutex>
-#include <thread>
+#include <memory>
 
+#include "chunk_pool.h"
 #include "vapr/core/block_convert.h"
 #include "vapr/core/convert.h"
 #include "vapr/core/error.h"
@@ -114,58 +113,61 @@ Nvfp4RandomCheck check_nvfp4_random(uint64_t blocks, int threads, uint64_t seed,
   if (threads < 1) throw ConfigError(fmt::format("check_nvfp4_random: {} threads", threads));
   const auto started = std::chrono::steady_clock::now();
   const uint64_t batches = (blocks + kNvfp4BatchBlocks - 1) / kNvfp4BatchBlocks;
-  Nvfp4RandomCheck total;
-  std::mutex mutex;
-  std::atomic<uint64_t> next{0}, done{0};
-  std::atomic<int> running{threads};
-  std::exception_ptr failure;
-  auto check = [&] {
-    Nvfp4Model model;
-    model.reset();
-    Nvfp4RandomCheck mine;
-    std::vector<uint32_t> values(kNvfp4BatchBlocks * kB), codes(values.size()), scales(kNvfp4BatchBlocks);
-    for (uint64_t k; (k = next.fetch_add(1)) < batches;) {
-      std::mt19937_64 rng(batch_seed(seed, k));
-      const int family = static_cast<int>(k % kNvfp4Families.size());
-      float tensor_scale = 0;
-      for (int b = 0; b < kNvfp4BatchBlocks; ++b) {
-        const Nvfp4TestBlock t = nvfp4_test_block(rng, family, tensor_scale);
-        tensor_scale = t.tensor_scale;
-        std::copy(t.values.begin(), t.values.end(), values.begin() + b * kB);
-      }
-      model.set_tensor_scale(bits_of(tensor_scale));
-      model.quantize(values.data(), kNvfp4BatchBlocks, codes.data(), scales.data());
-      for (int b = 0; b < kNvfp4BatchBlocks; ++b) {
-        const std::vector<float> v = floats_of(&values[static_cast<size_t>(b * kB)], kB);
-        uint32_t expected[kB];
-        const uint32_t scale = core::nvfp4_encode_block(v.data(), kB, tensor_scale, expected);
-        bool same = scales[static_cast<size_t>(b)] == scale;
-        for (int i = 0; i < kB; ++i) same = same && codes[static_cast<size_t>(b * kB + i)] == expected[i];
-        if (!same) {
-          ++mine.mismatches;
-          if (mine.first_mismatches.size() < 8) {
-            std::string what =
-                fmt::format("tensor scale 0x{:08x}, scale rtl 0x{:02x} core 0x{:02x}:", bits_of(tensor_scale),
-                            scales[static_cast<size_t>(b)], scale);
-            for (int i = 0; i < kB; ++i)
-              what += fmt::format(" {:08x}->{:x}/{:x}", values[static_cast<size_t>(b * kB + i)],
-                                  codes[static_cast<size_t>(b * kB + i)], expected[i]);
-            mine.first_mismatches.push_back(std::move(what));
+  std::vector<Nvfp4RandomCheck> per_worker(static_cast<size_t>(threads));
+  std::atomic<uint64_t> done{0};
+  const auto make_worker = [&](int w) {
+    auto model = std::make_unique<Nvfp4Model>();
+    model->reset();
+    return
+        [&, model = std::move(model), &mine = per_worker[static_cast<size_t>(w)],
+         values = std::vector<uint32_t>(kNvfp4BatchBlocks * kB), codes = std::vector<uint32_t>(kNvfp4BatchBlocks * kB),
+         scales = std::vector<uint32_t>(kNvfp4BatchBlocks)](uint64_t k) mutable {
+          std::mt19937_64 rng(batch_seed(seed, k));
+          const int family = static_cast<int>(k % kNvfp4Families.size());
+          float tensor_scale = 0;
+          for (int b = 0; b < kNvfp4BatchBlocks; ++b) {
+            const Nvfp4TestBlock t = nvfp4_test_block(rng, family, tensor_scale);
+            tensor_scale = t.tensor_scale;
+            std::copy(t.values.begin(), t.values.end(), values.begin() + b * kB);
           }
-        }
-        if (family == 4) {
-          const float d = core::decode(scale, core::kE4M3Fn) * tensor_scale;
-          if (d > 0 && std::isfinite(d))
-            for (int i = 0; i < kB; ++i, ++mine.tie_elements)
-              mine.single_rounding_differs +=
-                  nvfp4_single_rounding_code(values[static_cast<size_t>(b * kB + i)], d) != expected[i];
-        }
-      }
-      mine.blocks += kNvfp4BatchBlocks;
-      mine.family_blocks[static_cast<size_t>(family)] += kNvfp4BatchBlocks;
-      done.fetch_add(kNvfp4BatchBlocks);
-    }
-    const std::lock_guard<std::mutex> lock(mutex);
+          model->set_tensor_scale(bits_of(tensor_scale));
+          model->quantize(values.data(), kNvfp4BatchBlocks, codes.data(), scales.data());
+          for (int b = 0; b < kNvfp4BatchBlocks; ++b) {
+            const std::vector<float> v = floats_of(&values[static_cast<size_t>(b * kB)], kB);
+            uint32_t expected[kB];
+            const uint32_t scale = core::nvfp4_encode_block(v.data(), kB, tensor_scale, expected);
+            bool same = scales[static_cast<size_t>(b)] == scale;
+            for (int i = 0; i < kB; ++i) same = same && codes[static_cast<size_t>(b * kB + i)] == expected[i];
+            if (!same) {
+              ++mine.mismatches;
+              if (mine.first_mismatches.size() < 8) {
+                std::string what =
+                    fmt::format("tensor scale 0x{:08x}, scale rtl 0x{:02x} core 0x{:02x}:", bits_of(tensor_scale),
+                                scales[static_cast<size_t>(b)], scale);
+                for (int i = 0; i < kB; ++i)
+                  what += fmt::format(" {:08x}->{:x}/{:x}", values[static_cast<size_t>(b * kB + i)],
+                                      codes[static_cast<size_t>(b * kB + i)], expected[i]);
+                mine.first_mismatches.push_back(std::move(what));
+              }
+            }
+            if (family == 4) {
+              const float d = core::decode(scale, core::kE4M3Fn) * tensor_scale;
+              if (d > 0 && std::isfinite(d))
+                for (int i = 0; i < kB; ++i, ++mine.tie_elements)
+                  mine.single_rounding_differs +=
+                      nvfp4_single_rounding_code(values[static_cast<size_t>(b * kB + i)], d) != expected[i];
+            }
+          }
+          mine.blocks += kNvfp4BatchBlocks;
+          mine.family_blocks[static_cast<size_t>(family)] += kNvfp4BatchBlocks;
+          done.fetch_add(kNvfp4BatchBlocks);
+        };
+  };
+  detail::for_each_chunk(batches, threads, make_worker, [&] {
+    if (progress) progress(done.load(), batches * kNvfp4BatchBlocks);
+  });
+  Nvfp4RandomCheck total;
+  for (Nvfp4RandomCheck& mine : per_worker) {
     total.blocks += mine.blocks;
     total.mismatches += mine.mismatches;
     for (size_t f = 0; f < total.family_blocks.size(); ++f) total.family_blocks[f] += mine.family_blocks[f];
@@ -173,28 +175,7 @@ Nvfp4RandomCheck check_nvfp4_random(uint64_t blocks, int threads, uint64_t seed,
     total.single_rounding_differs += mine.single_rounding_differs;
     for (std::string& m : mine.first_mismatches)
       if (total.first_mismatches.size() < 8) total.first_mismatches.push_back(std::move(m));
-  };
-  auto worker = [&] {
-    try {
-      check();
-    } catch (...) {  // a unit that stops delivering: every worker stops, the caller gets the error
-      const std::lock_guard<std::mutex> lock(mutex);
-      if (!failure) failure = std::current_exception();
-      next.store(batches);
-    }
-    running.fetch_sub(1);
-  };
-  std::vector<std::thread> pool;
-  for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
-  for (auto last = std::chrono::steady_clock::now(); running.load() > 0;) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    if (progress && std::chrono::steady_clock::now() - last > std::chrono::seconds(1)) {
-      progress(done.load(), batches * kNvfp4BatchBlocks);
-      last = std::chrono::steady_clock::now();
-    }
   }
-  for (std::thread& t : pool) t.join();
-  if (failure) std::rethrow_exception(failure);
   total.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return total;
 }

@@ -1,0 +1,53 @@
+// Numbered chunks of work on a few threads, for the harness's long checks (block_exhaustive.cpp,
+// nvfp4_check.cpp). Each worker builds its own state on its own thread (a Verilated model is
+// not thread-safe) and claims chunks in order; the calling thread reports progress about every
+// second; the first exception stops the other workers after their current chunk and is
+// rethrown to the caller.
+#pragma once
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <exception>
+#include <functional>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+namespace vapr::rtl::detail {
+
+/// make_worker(w) runs once on worker w's thread (w < max(1, threads)) and returns the
+/// function it calls with each chunk it claims; `progress()` runs on the calling thread.
+template <class MakeWorker>
+void for_each_chunk(uint64_t chunks, int threads, MakeWorker make_worker, const std::function<void()>& progress) {
+  const int workers = std::max(1, threads);
+  std::atomic<uint64_t> next{0};
+  std::atomic<int> running{workers};
+  std::mutex mutex;
+  std::exception_ptr failure;
+  std::vector<std::thread> pool;
+  for (int w = 0; w < workers; ++w)
+    pool.emplace_back([&, w] {
+      try {
+        auto work = make_worker(w);
+        for (uint64_t c; (c = next.fetch_add(1)) < chunks;) work(c);
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(mutex);
+        if (!failure) failure = std::current_exception();
+        next = chunks;  // the others stop after their current chunk
+      }
+      running.fetch_sub(1);
+    });
+  for (auto last = std::chrono::steady_clock::now(); running.load() > 0;) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    if (progress && std::chrono::steady_clock::now() - last >= std::chrono::seconds(1)) {
+      progress();
+      last = std::chrono::steady_clock::now();
+    }
+  }
+  for (std::thread& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+}
+
+}  // namespace vapr::rtl::detail
