@@ -5,11 +5,11 @@ vapr_warnings(format_bench)
 
 if(TARGET vapr::planner)
   add_executable(planner_kernels_bench planner_kernels_bench.cc)
-  target_link_libraries(planner_kernels_bench PRIVATE vapr::planner benchmark::benchmark)
+  target_link_libraries(planner_kernels_bench PRIVATE vapr::planner_motion benchmark::benchmark)
   vapr_warnings(planner_kernels_bench)
 endif()
 
-# The model's validation proxy (issue 8): kernels that move only a narrow format's bytes.
+# The model's validation proxy: kernels that move only a narrow format's bytes.
 if(VAPR_CUDA)
   find_package(CUDAToolkit REQUIRED)
   add_executable(traffic_proxy traffic_proxy.cu)

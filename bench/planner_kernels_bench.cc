@@ -13,6 +13,7 @@
 #include <memory>
 #include <random>
 
+#include "planner/motion/motion_backend.h"
 #include "planner/precision_plan.h"
 #include "planner/robot.h"
 #include "planner/workspace.h"
@@ -57,7 +58,12 @@ struct Shared {
       if (p.set == "bookshelf_small_panda" && p.index == 1) return p;
     throw std::runtime_error("problem not found");
   }();
-  std::unique_ptr<KernelBackend> backend = cuda_device_count() > 0 ? make_cuda_backend() : make_cpu_backend();
+  // The planner's own backend, its per-call timing off: the benchmark times the launches itself.
+  std::unique_ptr<motion::MotionBackend> backend = [] {
+    auto b = motion::make_motion_backend(cuda_device_count() > 0 ? "cuda" : "cpu");
+    b->profiler().set_kernel_timing(false);
+    return b;
+  }();
 };
 Shared& shared() {
   static Shared s;

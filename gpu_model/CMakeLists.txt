@@ -1,4 +1,4 @@
-# gpu_model/: the GPU memory-traffic model (issue 8): device profiles (devices/*.yaml, schema
+# gpu_model/: the GPU memory-traffic model: device profiles (devices/*.yaml, schema
 # vapr.device/1) and their loader, shared with sim/; the traffic model; and `vapr simulate`'s
 # engine (converter timing from sim/, traces x configurations x devices, its report files).
 add_library(vapr_gpu_model STATIC

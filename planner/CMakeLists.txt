@@ -1,5 +1,6 @@
 # vapr::planner_kernels: the __host__ __device__ kernel bodies (header-only).
-# vapr::planner: robot, world, precision plans, the CPU backend and, with CUDA, the CUDA backend.
+# vapr::planner: robot, world, precision plans, the CPU launchers and, with CUDA, the CUDA launchers
+# (the backend that runs them is planner/motion's).
 add_library(vapr_planner_kernels INTERFACE)
 add_library(vapr::planner_kernels ALIAS vapr_planner_kernels)
 target_include_directories(vapr_planner_kernels INTERFACE ${PROJECT_SOURCE_DIR})
@@ -11,8 +12,7 @@ add_library(vapr_planner STATIC
   world.cpp
   precision_plan.cpp
   workspace.cpp
-  cpu/cpu_kernels.cpp
-  cpu/cpu_backend.cpp)
+  cpu/cpu_kernels.cpp)
 add_library(vapr::planner ALIAS vapr_planner)
 target_link_libraries(vapr_planner
   PUBLIC vapr::planner_kernels vapr::core
@@ -29,7 +29,7 @@ if(VAPR_CUDA)
     set(CMAKE_CUDA20_EXTENSION_COMPILE_OPTION "-std=c++20")
   endif()
   find_package(CUDAToolkit REQUIRED)
-  target_sources(vapr_planner PRIVATE cuda/cuda_kernels.cu cuda/cuda_backend.cpp)
+  target_sources(vapr_planner PRIVATE cuda/cuda_kernels.cu cuda/device_count.cpp)
   target_link_libraries(vapr_planner PUBLIC CUDA::cudart)
   target_compile_options(vapr_planner PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr -lineinfo>)
   target_compile_definitions(vapr_planner PUBLIC VAPR_PLANNER_HAS_CUDA=1)

@@ -1,5 +1,6 @@
-// The kernel API the optimisers call: one interface, a CPU backend (tests, CI, small runs)
-// and a CUDA backend (the GPU), each running the same __host__ __device__ bodies.
+// The kernel API the optimisers call: one interface, implemented once for the CPU (tests, CI,
+// small runs) and the GPU by planner/motion's backend (motion/device_motion_backend.h), each
+// device running the same __host__ __device__ bodies.
 //
 // Buffers are allocated once through the backend and reused; every call is asynchronous on
 // the backend's stream (the CPU backend runs it at once) and synchronize() waits for all.
@@ -67,11 +68,7 @@ class KernelBackend {
                                    float* grad_q, bool accumulate) = 0;
 };
 
-std::unique_ptr<KernelBackend> make_cpu_backend();
-
 /// Number of usable CUDA devices; 0 when built without CUDA or when none is present.
 int cuda_device_count();
-/// The CUDA backend on `device`; throws vapr::Error when built without CUDA or no GPU exists.
-std::unique_ptr<KernelBackend> make_cuda_backend(int device = 0);
 
 }  // namespace vapr::planner

@@ -1,4 +1,4 @@
-# sim/: the SystemC cycle-level model of converter units in one SM's memory path (issue 6).
+# sim/: the SystemC cycle-level model of converter units in one SM's memory path.
 #
 # vapr::sim (only with SystemC and Verilator): Verilated SystemC models of the real RTL
 # units plus the memory path around them, behind a plain C++ API (vapr/sim/*.h) that

@@ -1,5 +1,5 @@
-// The memory half of a KernelBackend on plain host memory, shared by the plain CPU backend and
-// the motion planner's CPU backend so that both hand out buffers the same way.
+// The memory half of the CPU motion backend (planner/motion/device_motion_backend.h) on plain
+// host memory.
 #pragma once
 
 #include <cstddef>

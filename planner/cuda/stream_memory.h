@@ -1,6 +1,6 @@
-// The memory half of a KernelBackend on device memory and one CUDA stream, shared by the plain
-// CUDA backend and the motion planner's CUDA backend: every copy and fill is ordered on the
-// backend's stream, uploads and downloads wait for it.
+// The memory half of the CUDA motion backend (planner/motion/device_motion_backend.h) on
+// device memory and one CUDA stream: every copy and fill is ordered on the backend's stream,
+// uploads and downloads wait for it.
 #pragma once
 
 #include <cuda_runtime_api.h>
@@ -53,11 +53,11 @@ class StreamMemory : public Backend {
     fake_quantize_bits(in, out, count, format, stream_);
     synchronize();
   }
-
- protected:
-  cudaStream_t stream_;
+  /// The stream every launch of this backend goes on.
+  cudaStream_t stream() const { return stream_; }
 
  private:
+  cudaStream_t stream_;
   int stream_device_;
   static cudaStream_t create_stream(int device) {
     VAPR_CUDA_CHECK(cudaSetDevice(device), "cudaSetDevice");

@@ -1,4 +1,4 @@
-# vapr::planner_motion: the motion planner on part 1's kernels (L-BFGS, IK, trajectory
+# vapr::planner_motion: the motion planner on planner/'s kernels (L-BFGS, IK, trajectory
 # optimisation, seeding, attempts, the independent validator, the benchmark runner).
 find_package(Eigen3 REQUIRED NO_MODULE)
 add_library(vapr_planner_motion STATIC
@@ -8,7 +8,8 @@ add_library(vapr_planner_motion STATIC
   validator.cpp
   plan_bench.cpp
   tensor_dump.cpp
-  cpu/motion_kernels_cpu.cpp)
+  cpu/motion_kernels_cpu.cpp
+  cpu/cpu_motion_backend.cpp)
 add_library(vapr::planner_motion ALIAS vapr_planner_motion)
 target_link_libraries(vapr_planner_motion
   PUBLIC vapr::planner vapr::core Eigen3::Eigen ${VAPR_YAML_TARGET}
@@ -21,8 +22,8 @@ else()
   target_sources(vapr_planner_motion PRIVATE cuda/no_cuda_motion.cpp)
 endif()
 
-# The tests mirror this folder in tests/planner/motion. tests/planner/CMakeLists.txt belongs to
-# part 1 and tests/ is added after the source folders, so the motion tests are added from here
+# The tests mirror this folder in tests/planner/motion. tests/planner/CMakeLists.txt covers the
+# kernels and tests/ is added after the source folders, so the motion tests are added from here
 # (GTest is found by cmake/VaprOptions.cmake before any folder).
 # Testing is enabled only later at the top level, so this folder's test file is included from
 # the top level's explicitly.

@@ -1,15 +1,10 @@
-// Profiler and the CPU motion backend (motion_backend.h): the cost kernels' CPU launchers and
-// the CPU motion launchers on host memory, timed with steady_clock.
+// The profiler and the backend factory (motion_backend.h); the backend itself is
+// device_motion_backend.h, made for each device in cpu/ and cuda/.
 #include "planner/motion/motion_backend.h"
 
 #include <algorithm>
-#include <chrono>
-#include <string_view>
 
-#include "planner/cpu/cpu_kernels.h"
-#include "planner/cpu/host_memory.h"
 #include "vapr/core/error.h"
-#include "vapr/core/kernels.h"
 
 namespace vapr::planner::motion {
 
@@ -29,12 +24,13 @@ void Profiler::end_phase() {
 
 int Profiler::kernel_begin() { return kernel_timing_ ? clock_.record() : -1; }
 
-void Profiler::kernel_end(const char* kernel, int begin_marker, const KernelCall& call) {
+void Profiler::kernel_end(core::Kernel kernel, int begin_marker, const KernelCall& call) {
+  const char* name = core::kernel_name(kernel);
   if (begin_marker < 0) {
-    ++totals_[phase_].kernels[kernel].calls;
+    ++totals_[phase_].kernels[name].calls;
     return;
   }
-  pending_.push_back({phase_, kernel, begin_marker, clock_.record()});
+  pending_.push_back({phase_, name, begin_marker, clock_.record()});
   if (capture_ != nullptr) {
     pending_.back().record = static_cast<long>(records_.size());
     records_.push_back(describe(kernel, call));
@@ -60,20 +56,20 @@ struct TensorUse {
 };
 
 // The five tensors each cost kernel reads and writes (the kernel order of planner/backend.h).
-std::vector<TensorUse> tensor_uses(std::string_view kernel, core::Tensor world) {
+std::vector<TensorUse> tensor_uses(core::Kernel kernel, core::Tensor world) {
   using core::Access;
+  using K = core::Kernel;
   using T = core::Tensor;
-  if (kernel == core::kernel_name(core::Kernel::kForwardKinematics)) return {{T::kOutSpheres, Access::kWrite}};
-  if (kernel == core::kernel_name(core::Kernel::kWorldCollision))
-    return {{T::kOutSpheres, Access::kRead}, {T::kClosestPt, Access::kWrite}};
-  if (kernel == core::kernel_name(core::Kernel::kSweptCollision))
-    return {{T::kOutSpheres, Access::kRead}, {T::kClosestPtSwept, Access::kWrite}};
-  if (kernel == core::kernel_name(core::Kernel::kSelfCollision))
-    return {{T::kOutSpheres, Access::kRead}, {T::kOutVec, Access::kWrite}};
-  if (kernel == core::kernel_name(core::Kernel::kGradientSum))
-    return {{world, Access::kRead}, {T::kOutVec, Access::kRead}, {T::kGradOutSpheres, Access::kWrite}};
-  if (kernel == core::kernel_name(core::Kernel::kBackwardKinematics)) return {{T::kGradOutSpheres, Access::kRead}};
-  return {};
+  switch (kernel) {
+    case K::kForwardKinematics: return {{T::kOutSpheres, Access::kWrite}};
+    case K::kWorldCollision: return {{T::kOutSpheres, Access::kRead}, {T::kClosestPt, Access::kWrite}};
+    case K::kSweptCollision: return {{T::kOutSpheres, Access::kRead}, {T::kClosestPtSwept, Access::kWrite}};
+    case K::kSelfCollision: return {{T::kOutSpheres, Access::kRead}, {T::kOutVec, Access::kWrite}};
+    case K::kGradientSum:
+      return {{world, Access::kRead}, {T::kOutVec, Access::kRead}, {T::kGradOutSpheres, Access::kWrite}};
+    case K::kBackwardKinematics: return {{T::kGradOutSpheres, Access::kRead}};
+    default: return {};
+  }
 }
 
 }  // namespace
@@ -82,9 +78,9 @@ std::vector<TensorUse> tensor_uses(std::string_view kernel, core::Tensor world) 
 // plan (per batch slice), the non-zero fraction of what it writes (counted on the backend,
 // after the call's end marker so the count is not timed), and the other buffers' bytes from
 // their shapes (joint angles, frames, costs; the world's few boxes are left out).
-core::KernelInvocation Profiler::describe(const char* kernel, const KernelCall& call) {
+core::KernelInvocation Profiler::describe(core::Kernel kernel, const KernelCall& call) {
   core::KernelInvocation k;
-  k.kernel = kernel;
+  k.kernel = core::kernel_name(kernel);
   k.phase = core::phase_from_name(phase_).value_or(core::Phase::kOther);
   k.attempt = static_cast<uint32_t>(attempt_);
   k.iteration = static_cast<uint32_t>(iteration_);
@@ -98,23 +94,27 @@ core::KernelInvocation Profiler::describe(const char* kernel, const KernelCall& 
   const uint64_t items = static_cast<uint64_t>(ctx.items());
   const uint64_t dof = static_cast<uint64_t>(ctx.model.dof);
   const uint64_t frames = items * (dof + 1) * sizeof(Transform);
-  const std::string_view name(kernel);
-  if (name == core::kernel_name(core::Kernel::kForwardKinematics)) {
-    k.other_read_bytes = items * dof * 4;
-    k.other_write_bytes = frames;
-  } else if (name == core::kernel_name(core::Kernel::kGradientSum)) {
-    k.other_write_bytes = items * 4;
-  } else if (name == core::kernel_name(core::Kernel::kPoseCost)) {
-    k.other_read_bytes = items * sizeof(Transform);
-    k.other_write_bytes = items * (1 + 6) * 4;
-  } else if (name == core::kernel_name(core::Kernel::kLimitCost)) {
-    k.other_read_bytes = items * dof * 4;
-    k.other_write_bytes = items * (1 + dof) * 4;
-  } else if (name == core::kernel_name(core::Kernel::kBackwardKinematics)) {
-    k.other_read_bytes = frames + (call.pose_grad ? items * 6 * 4 : 0) + (call.accumulate ? items * dof * 4 : 0);
-    k.other_write_bytes = items * dof * 4;
+  switch (kernel) {
+    case core::Kernel::kForwardKinematics:
+      k.other_read_bytes = items * dof * 4;
+      k.other_write_bytes = frames;
+      break;
+    case core::Kernel::kGradientSum: k.other_write_bytes = items * 4; break;
+    case core::Kernel::kPoseCost:
+      k.other_read_bytes = items * sizeof(Transform);
+      k.other_write_bytes = items * (1 + 6) * 4;
+      break;
+    case core::Kernel::kLimitCost:
+      k.other_read_bytes = items * dof * 4;
+      k.other_write_bytes = items * (1 + dof) * 4;
+      break;
+    case core::Kernel::kBackwardKinematics:
+      k.other_read_bytes = frames + (call.pose_grad ? items * 6 * 4 : 0) + (call.accumulate ? items * dof * 4 : 0);
+      k.other_write_bytes = items * dof * 4;
+      break;
+    default: break;
   }
-  for (const TensorUse& use : tensor_uses(name, call.world)) {
+  for (const TensorUse& use : tensor_uses(kernel, call.world)) {
     const int t = static_cast<int>(use.tensor);
     const uint64_t rows_per_b = plan.rows_per_batch[t] > 0
                                     ? static_cast<uint64_t>(plan.rows_per_batch[t])
@@ -168,97 +168,6 @@ Profile Profiler::take() {
   out.swap(totals_);
   return out;
 }
-
-namespace {
-
-class SteadyClock final : public Clock {
- public:
-  int record() override {
-    marks_.push_back(std::chrono::steady_clock::now());
-    return static_cast<int>(marks_.size()) - 1;
-  }
-  void wait() override {}
-  double elapsed_ms(int from, int to) override {
-    return std::chrono::duration<double, std::milli>(marks_[to] - marks_[from]).count();
-  }
-  void reset() override { marks_.clear(); }
-
- private:
-  std::vector<std::chrono::steady_clock::time_point> marks_;
-};
-
-class CpuMotionBackend final : public planner::cpu::HostMemory<MotionBackend> {
- public:
-  CpuMotionBackend() : profiler_(clock_) {}
-  std::string name() const override { return "cpu"; }
-
-  void forward_kinematics(const KernelContext& ctx, const float* q, Transform* poses) override {
-    KernelScope t(profiler_, core::kernel_name(core::Kernel::kForwardKinematics), KernelCall::cost(ctx));
-    planner::cpu::forward_kinematics(ctx, q, poses);
-  }
-  void world_collision(const KernelContext& ctx, WorldView world, const CollisionParams& p) override {
-    KernelScope t(profiler_, core::kernel_name(core::Kernel::kWorldCollision), KernelCall::cost(ctx));
-    planner::cpu::world_collision(ctx, world, p);
-  }
-  void swept_collision(const KernelContext& ctx, WorldView world, const CollisionParams& p) override {
-    KernelScope t(profiler_, core::kernel_name(core::Kernel::kSweptCollision), KernelCall::cost(ctx));
-    planner::cpu::swept_collision(ctx, world, p);
-  }
-  void self_collision(const KernelContext& ctx, const SelfCollisionParams& p) override {
-    KernelScope t(profiler_, core::kernel_name(core::Kernel::kSelfCollision), KernelCall::cost(ctx));
-    planner::cpu::self_collision(ctx, p);
-  }
-  void gradient_sum(const KernelContext& ctx, core::Tensor world, float* sphere_cost) override {
-    KernelScope t(profiler_, core::kernel_name(core::Kernel::kGradientSum), KernelCall::cost(ctx, world));
-    planner::cpu::gradient_sum(ctx, world, sphere_cost);
-  }
-  void pose_cost(const KernelContext& ctx, const Transform* poses, const PoseParams& p, float* cost,
-                 float* grad) override {
-    KernelScope t(profiler_, core::kernel_name(core::Kernel::kPoseCost), KernelCall::cost(ctx));
-    planner::cpu::pose_cost(ctx, poses, p, cost, grad);
-  }
-  void limit_cost(const KernelContext& ctx, const float* q, const LimitParams& p, float* cost, float* grad_q) override {
-    KernelScope t(profiler_, core::kernel_name(core::Kernel::kLimitCost), KernelCall::cost(ctx));
-    planner::cpu::limit_cost(ctx, q, p, cost, grad_q);
-  }
-  void backward_kinematics(const KernelContext& ctx, const Transform* poses, const float* pose_grad, float* grad_q,
-                           bool accumulate) override {
-    KernelScope t(profiler_, core::kernel_name(core::Kernel::kBackwardKinematics),
-                  KernelCall::cost(ctx, core::Tensor::kClosestPt, pose_grad != nullptr, accumulate));
-    planner::cpu::backward_kinematics(ctx, poses, pose_grad, grad_q, accumulate);
-  }
-
-  void lbfgs_direction(const LbfgsView& v, const LineSearch& ls) override {
-    KernelScope t(profiler_, core::kernel_name(core::Kernel::kLbfgsDirection));
-    cpu::lbfgs_direction(v, ls);
-  }
-  void lbfgs_candidates(const LbfgsView& v, const LineSearch& ls, float* q) override {
-    KernelScope t(profiler_, core::kernel_name(core::Kernel::kLbfgsCandidates));
-    cpu::lbfgs_candidates(v, ls, q);
-  }
-  void smoothness(const SmoothnessParams& sp, int candidates, const float* q, float* grad, float* cost) override {
-    KernelScope t(profiler_, core::kernel_name(core::Kernel::kSmoothness));
-    cpu::smoothness(sp, candidates, q, grad, cost);
-  }
-  void candidate_reduce(const LbfgsView& v, const LineSearch& ls, const CandidateView& cv,
-                        const ReduceInputs& in) override {
-    KernelScope t(profiler_, core::kernel_name(core::Kernel::kCandidateReduce));
-    cpu::candidate_reduce(v, ls, cv, in);
-  }
-  void line_search_select(const LbfgsView& v, const LineSearch& ls, const CandidateView& cv, bool first) override {
-    KernelScope t(profiler_, core::kernel_name(core::Kernel::kLineSearchSelect));
-    cpu::line_search_select(v, ls, cv, first);
-  }
-  Profiler& profiler() override { return profiler_; }
-
- private:
-  SteadyClock clock_;
-  Profiler profiler_;
-};
-
-}  // namespace
-
-std::unique_ptr<MotionBackend> make_cpu_motion_backend() { return std::make_unique<CpuMotionBackend>(); }
 
 std::unique_ptr<MotionBackend> make_motion_backend(const std::string& name, int host_rank) {
   if (name == "cpu") return make_cpu_motion_backend();

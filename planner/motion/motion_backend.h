@@ -2,10 +2,11 @@
 // motion kernels (L-BFGS, line search, smoothness), all on one stream, with a profiler that
 // times every kernel call per phase.
 //
-// The CUDA variant owns its stream and calls the cost kernels' CUDA launchers (planner/cuda/
-// cuda_kernels.h) and the motion launchers on it, so the optimiser's kernels and the cost
-// kernels are ordered without host synchronisation. Timing: CUDA events around each call on
-// the GPU, steady_clock on the CPU; events are resolved only when the profile is taken.
+// One implementation serves both devices (device_motion_backend.h). On the GPU it owns its
+// stream and launches the cost kernels (planner/cuda/cuda_kernels.h) and the motion kernels
+// on it, so the optimiser's kernels and the cost kernels are ordered without host
+// synchronisation. Timing: CUDA events around each call on the GPU, steady_clock on the CPU;
+// events are resolved only when the profile is taken.
 #pragma once
 
 #include <functional>
@@ -16,6 +17,7 @@
 
 #include "planner/backend.h"
 #include "planner/motion/motion_launchers.h"
+#include "vapr/core/kernels.h"
 #include "vapr/core/trace.h"
 
 namespace vapr::planner::motion {
@@ -77,7 +79,7 @@ class Profiler {
   const std::string& phase() const { return phase_; }
   /// Brackets one kernel call; a no-op for the timing when kernel timing is off (counted still).
   int kernel_begin();
-  void kernel_end(const char* kernel, int begin_marker, const KernelCall& call = {});
+  void kernel_end(core::Kernel kernel, int begin_marker, const KernelCall& call = {});
   /// Waits for the markers, folds them into totals and returns and clears them.
   Profile take();
 
@@ -103,7 +105,7 @@ class Profiler {
     int from, to;
     long record = -1;  ///< index into records_ when captured
   };
-  core::KernelInvocation describe(const char* kernel, const KernelCall& call);
+  core::KernelInvocation describe(core::Kernel kernel, const KernelCall& call);
   Clock& clock_;
   bool kernel_timing_ = true;
   std::string phase_ = "other";
@@ -141,7 +143,7 @@ std::unique_ptr<MotionBackend> make_motion_backend(const std::string& name, int 
 /// RAII bracket of one timed kernel call.
 class KernelScope {
  public:
-  KernelScope(Profiler& p, const char* kernel, KernelCall call = {})
+  KernelScope(Profiler& p, core::Kernel kernel, KernelCall call = {})
       : p_(p), kernel_(kernel), call_(call), marker_(p.kernel_begin()) {}
   ~KernelScope() { p_.kernel_end(kernel_, marker_, call_); }
   KernelScope(const KernelScope&) = delete;
@@ -151,7 +153,7 @@ class KernelScope {
 
  private:
   Profiler& p_;
-  const char* kernel_;
+  core::Kernel kernel_;
   KernelCall call_;
   int marker_;
 };

@@ -18,7 +18,7 @@ endfunction()
 
 vapr_add_fuzzer(fuzz_format_name 50000 512 vapr::core)
 vapr_add_fuzzer(fuzz_precision_config 50000 512 vapr::core)
-# The file schemas (issue 15): larger inputs, fewer runs, to keep CI's ASan stage short.
+# The file schemas: larger inputs, fewer runs, to keep CI's ASan stage short.
 vapr_add_fuzzer(fuzz_trace 20000 8192 vapr::core)
 if(TARGET vapr::gpu_model)
   vapr_add_fuzzer(fuzz_device_profile 20000 4096 vapr::gpu_model)

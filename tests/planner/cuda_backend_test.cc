@@ -11,6 +11,7 @@
 #include "planner/kernels/quant_check.h"
 #include "vapr/core/block_convert.h"
 #include "planner/precision_plan.h"
+#include "planner/motion/motion_backend.h"
 #include "planner/workspace.h"
 #include "tests/planner/test_support.h"
 
@@ -70,8 +71,8 @@ double max_abs_diff(const std::vector<Row4>& a, const std::vector<Row4>& b) {
 
 TEST(CudaBackend, MatchesCpuBackendInFp32) {
   VAPR_REQUIRE_GPU();
-  auto cpu = make_cpu_backend();
-  auto gpu = make_cuda_backend();
+  auto cpu = motion::make_cpu_motion_backend();
+  auto gpu = motion::make_cuda_motion_backend();
   RecordProperty("device", gpu->name());
   for (const auto& [batch, horizon, swept] : {std::tuple{500, 1, false}, std::tuple{8, 32, true}}) {
     const PrecisionPlan plan =
@@ -105,8 +106,8 @@ TEST(CudaBackend, GradientSumIsBitExactWithCpu) {
   VAPR_REQUIRE_GPU();
   // Identical inputs (the CPU's closest_pt and out_vec uploaded) give identical bits: the sum is
   // plain FP32 additions in the same order on both.
-  auto cpu = make_cpu_backend();
-  auto gpu = make_cuda_backend();
+  auto cpu = motion::make_cpu_motion_backend();
+  auto gpu = motion::make_cuda_motion_backend();
   const Robot& robot = test::panda();
   constexpr int kBatch = 300;
   const PrecisionPlan plan =
@@ -128,7 +129,7 @@ TEST(CudaBackend, GradientSumIsBitExactWithCpu) {
 
 TEST(CudaBackend, NativeStorageEqualsFakeQuantThroughThePipeline) {
   VAPR_REQUIRE_GPU();
-  auto gpu = make_cuda_backend();
+  auto gpu = motion::make_cuda_motion_backend();
   const int spheres = test::panda().spheres();
   for (const core::FpFormat& f : {core::kFp16, core::kE4M3Fn, core::kE5M2}) {
     for (const auto& [batch, horizon, swept] : {std::tuple{400, 1, false}, std::tuple{6, 32, true}}) {
@@ -164,8 +165,8 @@ uint64_t env_count(const char* name, uint64_t fallback) {
 // rounding boundary.
 TEST(CudaBackend, BlockFormatsRoundEveryBlockAsTheCpuDoes) {
   VAPR_REQUIRE_GPU();
-  auto cpu = make_cpu_backend();
-  auto gpu = make_cuda_backend();
+  auto cpu = motion::make_cpu_motion_backend();
+  auto gpu = motion::make_cuda_motion_backend();
   const core::BlockFormat formats[kTensors] = {core::kMxfp8E4M3, core::kMxfp6E3M2, core::kMxfp6E2M3, core::kMxfp4,
                                                core::kNvfp4};
   core::PrecisionConfig config;
@@ -214,7 +215,7 @@ TEST(CudaBackend, FakeQuantEqualsFormatLibrary) {
   constexpr uint64_t kChunk = 1 << 16;
   const uint64_t chunks = (count + kChunk - 1) / kChunk;
   uint64_t* dev = nullptr;
-  auto gpu = make_cuda_backend();
+  auto gpu = motion::make_cuda_motion_backend();
   dev = static_cast<uint64_t*>(gpu->allocate(chunks * sizeof(uint64_t)));
   std::vector<core::NamedFormat> formats(core::kCatalog.begin(), core::kCatalog.end());
   formats.insert(formats.end(), core::kPresets.begin(), core::kPresets.end());
@@ -251,7 +252,7 @@ TEST(CudaBackend, FakeQuantEqualsFormatLibrary) {
 
 TEST(CudaBackend, StorageRoundTripEqualsFakeQuant) {
   VAPR_REQUIRE_GPU();
-  auto gpu = make_cuda_backend();
+  auto gpu = motion::make_cuda_motion_backend();
   constexpr int kRows = 1 << 22;
   std::mt19937 gen(9);
   std::vector<float> in(size_t(kRows) * 4);

@@ -6,6 +6,7 @@
 #include <array>
 
 #include "planner/precision_plan.h"
+#include "planner/motion/motion_backend.h"
 #include "planner/workspace.h"
 #include "tests/planner/test_support.h"
 
@@ -99,7 +100,7 @@ TEST_P(CostGradient, MatchesCentralDifferencesOfDoubleReference) {
   const MbmProblem& prob = test::problem("bookshelf_small_panda", 0);
   const std::vector<Obb> boxes = world_boxes(prob);
   const int batch = c.horizon == 1 ? 24 : 3;
-  auto backend = make_cpu_backend();
+  auto backend = motion::make_cpu_motion_backend();
   Workspace ws(*backend, robot.model, batch, c.horizon);
   ws.set_world(boxes);
   ws.set_shape(
@@ -186,7 +187,7 @@ double nonzero_fraction(const std::vector<Row4>& rows) {
 
 TEST(GradientTensors, SparsityMeasuredAndConsistent) {
   const Robot& robot = test::panda();
-  auto backend = make_cpu_backend();
+  auto backend = motion::make_cpu_motion_backend();
   // IK: 256 random seeds against a bookshelf, CuRobo-like activation (2 cm), no buffer.
   const MbmProblem& prob = test::problem("bookshelf_small_panda", 1);
   constexpr int kBatch = 256;
@@ -242,7 +243,7 @@ TEST(GradientTensors, SparsityMeasuredAndConsistent) {
 
 TEST(Kernels, NonFiniteJointRaisesStatus) {
   const Robot& robot = test::panda();
-  auto backend = make_cpu_backend();
+  auto backend = motion::make_cpu_motion_backend();
   Workspace ws(*backend, robot.model, 2, 1);
   ws.set_shape(2, 1, make_precision_plan(core::PrecisionConfig{}, StorageMode::kFakeQuant, 2, 1, robot.spheres()));
   std::vector<float> q = test::random_q(2, 1);

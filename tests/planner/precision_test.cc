@@ -10,6 +10,7 @@
 #include "planner/kernels/kinematics.h"
 #include "planner/kernels/rng.h"
 #include "planner/precision_plan.h"
+#include "planner/motion/motion_backend.h"
 #include "planner/workspace.h"
 #include "tests/planner/test_support.h"
 #include "vapr/core/block_convert.h"
@@ -101,7 +102,7 @@ TEST(Precision, SeveralConfigurationsInOneLaunch) {
   EXPECT_EQ(plan.batch_per_slice, 3);
   EXPECT_EQ(plan.slice_count, 4);
   EXPECT_LT(plan.bytes[0], uint64_t(kBatch) * 59 * 16);
-  auto backend = make_cpu_backend();
+  auto backend = motion::make_cpu_motion_backend();
   Workspace ws(*backend, robot.model, kBatch, 1);
   ws.set_shape(kBatch, 1, plan);
   ws.upload_q(test::random_q(kBatch, 3));
@@ -147,7 +148,7 @@ TEST(Precision, BlockFormatsRoundEveryBlockOfASliceAfterItsProducer) {
   EXPECT_EQ(slice_block_count(plan, Tensor::kOutSpheres, kBatch, 2), 45u);  // 708 / 16
   EXPECT_TRUE(plan.codec[2][0].tensor_scale);
   EXPECT_EQ(slice_block_count(plan, Tensor::kOutSpheres, kBatch, 3), 8u);  // 236 values
-  auto backend = make_cpu_backend();
+  auto backend = motion::make_cpu_motion_backend();
   Workspace ws(*backend, robot.model, kBatch, 1);
   ws.set_shape(kBatch, 1, plan);
   ws.upload_q(test::random_q(kBatch, 5));
