@@ -13,11 +13,11 @@
 #include <memory>
 #include <random>
 
-#include "planner/motion/motion_backend.h"
-#include "planner/precision_plan.h"
-#include "planner/robot.h"
-#include "planner/workspace.h"
-#include "planner/world.h"
+#include "vapr/planner/motion/motion_backend.h"
+#include "vapr/planner/precision_plan.h"
+#include "vapr/planner/robot.h"
+#include "vapr/planner/workspace.h"
+#include "vapr/planner/world.h"
 #include "vapr/core/data_dir.h"
 
 namespace vapr::planner {

@@ -13,7 +13,7 @@
 #include "cli/options.h"
 #include "parallel/communicator.h"
 #include "parallel/same_inputs.h"
-#include "planner/motion/plan_bench.h"
+#include "vapr/planner/motion/plan_bench.h"
 #include "vapr/core/data_dir.h"
 #include "vapr/core/error.h"
 #include "vapr/core/format_name.h"

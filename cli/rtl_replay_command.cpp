@@ -1,6 +1,6 @@
 // `vapr rtl-replay`: the GPU's emulation against the RTL on real planner data.
 //
-// Reads tensor dumps (planner/motion/tensor_dump.h: FP32 samples of the five tensors from a
+// Reads tensor dumps (vapr/planner/motion/tensor_dump.h: FP32 samples of the five tensors from a
 // planner run and the GPU's fake-quant output for every catalog format), converts every
 // sample through the Verilated RTL units (encode, then decode) — the fixed-format unit of
 // the format where the RTL has one and the configurable unit — and compares the result
@@ -25,7 +25,7 @@
 #include "vapr/core/error.h"
 #include "vapr/core/format_name.h"
 #include "vapr/core/provenance.h"
-#include "planner/motion/tensor_dump.h"
+#include "vapr/planner/motion/tensor_dump.h"
 #include "vapr/rtl/models.h"
 
 namespace vapr::cli {

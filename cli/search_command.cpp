@@ -1,5 +1,5 @@
 // `vapr search`: the narrowest storage format per tensor that keeps the planner's success rate
-// (planner/search/format_search.h): FP32 baseline, binary search over widths per tensor, then
+// (vapr/planner/search/format_search.h): FP32 baseline, binary search over widths per tensor, then
 // NSGA-II across tensors; prints the tables, writes md/json/csv/gnuplot reports and the best
 // configuration per environment as vapr.precision/1 YAML, resumable through a state file.
 #include <fmt/format.h>
@@ -20,10 +20,10 @@
 #include "cli/options.h"
 #include "parallel/communicator.h"
 #include "parallel/same_inputs.h"
-#include "planner/robot.h"
-#include "planner/search/distributed_evaluator.h"
-#include "planner/search/format_search.h"
-#include "planner/search/trade_report.h"
+#include "vapr/planner/robot.h"
+#include "vapr/planner/search/distributed_evaluator.h"
+#include "vapr/planner/search/format_search.h"
+#include "vapr/planner/search/trade_report.h"
 #include "vapr/gpu_model/converter_timing.h"
 #include "vapr/gpu_model/device_profile.h"
 #include "vapr/core/data_dir.h"
@@ -67,7 +67,7 @@ parallel::Inputs search_inputs(const SearchOptions& o) {
 }
 
 // The search over MPI ranks: rank 0 searches and keeps the state file, the others plan what it
-// sends (planner/search/distributed_evaluator.h). Rank 0 stops the others however it ends, so
+// sends (vapr/planner/search/distributed_evaluator.h). Rank 0 stops the others however it ends, so
 // none is left waiting; they exit with its status, and it alone prints the error.
 planner::search::SearchReport search_on_ranks(const SearchOptions& o, parallel::Communicator& ranks) {
   parallel::require_same_inputs(ranks, [&] { return search_inputs(o); });

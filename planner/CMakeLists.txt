@@ -3,7 +3,7 @@
 # (the backend that runs them is planner/motion's).
 add_library(vapr_planner_kernels INTERFACE)
 add_library(vapr::planner_kernels ALIAS vapr_planner_kernels)
-target_include_directories(vapr_planner_kernels INTERFACE ${PROJECT_SOURCE_DIR})
+target_include_directories(vapr_planner_kernels INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(vapr_planner_kernels INTERFACE vapr::core_headers)
 
 add_library(vapr_planner STATIC

@@ -1,5 +1,5 @@
 // Building PrecisionPlans (precision_plan.h).
-#include "planner/precision_plan.h"
+#include "vapr/planner/precision_plan.h"
 
 #include <fmt/format.h>
 

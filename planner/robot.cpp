@@ -1,6 +1,6 @@
 // Robot loading (robot.h): URDF joints through the small XML reader, spheres through yaml-cpp,
 // then the fold into a KinematicModel of actuated joints (in double, stored as float).
-#include "planner/robot.h"
+#include "vapr/planner/robot.h"
 
 #include "vapr/core/data_dir.h"
 
@@ -15,7 +15,7 @@
 #include <set>
 #include <sstream>
 
-#include "planner/xml_reader.h"
+#include "vapr/planner/xml_reader.h"
 #include "vapr/core/error.h"
 
 namespace vapr::planner {

@@ -1,11 +1,11 @@
 // Workspace (workspace.h): allocation once per shape, the kernel sequence, host read-back.
-#include "planner/workspace.h"
+#include "vapr/planner/workspace.h"
 
 #include <fmt/format.h>
 
 #include <cstring>
 
-#include "planner/precision_plan.h"
+#include "vapr/planner/precision_plan.h"
 #include "vapr/core/error.h"
 
 namespace vapr::planner {

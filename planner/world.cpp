@@ -1,5 +1,5 @@
 // MotionBenchMaker loader and world construction (world.h), with nlohmann/json.
-#include "planner/world.h"
+#include "vapr/planner/world.h"
 
 #include <fmt/format.h>
 
@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "planner/robot.h"
+#include "vapr/planner/robot.h"
 #include "vapr/core/document.h"
 #include "vapr/core/error.h"
 

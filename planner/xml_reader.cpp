@@ -1,5 +1,5 @@
 // The small XML reader of xml_reader.h: a recursive-descent parser over the text.
-#include "planner/xml_reader.h"
+#include "vapr/planner/xml_reader.h"
 
 #include <fmt/format.h>
 

@@ -1,11 +1,11 @@
 // CPU launchers of the planner kernels (see cpu_kernels.h): plain loops over (b, h, s).
-#include "planner/cpu/cpu_kernels.h"
+#include "vapr/planner/cpu/cpu_kernels.h"
 
 #include <cmath>
 
-#include "planner/kernels/collision.h"
-#include "planner/kernels/costs.h"
-#include "planner/kernels/kinematics.h"
+#include "vapr/planner/kernels/collision.h"
+#include "vapr/planner/kernels/costs.h"
+#include "vapr/planner/kernels/kinematics.h"
 
 namespace vapr::planner::cpu {
 

@@ -2,12 +2,12 @@
 // stage data and index threads; every computation is a body from planner/kernels/.
 #include <algorithm>
 
-#include "planner/cuda/cuda_check.h"
-#include "planner/cuda/cuda_kernels.h"
-#include "planner/kernels/collision.h"
-#include "planner/kernels/costs.h"
-#include "planner/kernels/kinematics.h"
-#include "planner/kernels/quant_check.h"
+#include "vapr/planner/cuda/cuda_check.h"
+#include "vapr/planner/cuda/cuda_kernels.h"
+#include "vapr/planner/kernels/collision.h"
+#include "vapr/planner/kernels/costs.h"
+#include "vapr/planner/kernels/kinematics.h"
+#include "vapr/planner/kernels/quant_check.h"
 
 namespace vapr::planner::cuda {
 namespace {

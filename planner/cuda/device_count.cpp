@@ -1,8 +1,8 @@
-// How many GPUs the CUDA runtime sees (planner/backend.h); the backend that runs on them is
+// How many GPUs the CUDA runtime sees (vapr/planner/backend.h); the backend that runs on them is
 // planner/motion's.
 #include <cuda_runtime_api.h>
 
-#include "planner/backend.h"
+#include "vapr/planner/backend.h"
 
 namespace vapr::planner {
 

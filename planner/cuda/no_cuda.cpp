@@ -1,6 +1,6 @@
 // Built instead of planner/cuda's host code when vapr is configured without CUDA
 // (-DVAPR_ENABLE_CUDA=OFF or no nvcc): no GPU is ever seen.
-#include "planner/backend.h"
+#include "vapr/planner/backend.h"
 
 namespace vapr::planner {
 

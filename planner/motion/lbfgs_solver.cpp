@@ -1,5 +1,5 @@
 // Batched L-BFGS driver (lbfgs_solver.h).
-#include "planner/motion/lbfgs_solver.h"
+#include "vapr/planner/motion/lbfgs_solver.h"
 
 #include <fmt/format.h>
 

@@ -1,6 +1,6 @@
 // The profiler and the backend factory (motion_backend.h); the backend itself is
 // device_motion_backend.h, made for each device in cpu/ and cuda/.
-#include "planner/motion/motion_backend.h"
+#include "vapr/planner/motion/motion_backend.h"
 
 #include <algorithm>
 
@@ -55,7 +55,7 @@ struct TensorUse {
   core::Access access;
 };
 
-// The five tensors each cost kernel reads and writes (the kernel order of planner/backend.h).
+// The five tensors each cost kernel reads and writes (the kernel order of vapr/planner/backend.h).
 std::vector<TensorUse> tensor_uses(core::Kernel kernel, core::Tensor world) {
   using core::Access;
   using K = core::Kernel;

@@ -1,5 +1,5 @@
 // Motion generation (motion_planner.h): IK, trajectory optimisation, graph seeding, attempts.
-#include "planner/motion/motion_planner.h"
+#include "vapr/planner/motion/motion_planner.h"
 
 #include <fmt/format.h>
 
@@ -10,7 +10,7 @@
 #include <numeric>
 #include <queue>
 
-#include "planner/kernels/rng.h"
+#include "vapr/planner/kernels/rng.h"
 #include "vapr/core/error.h"
 
 namespace vapr::planner::motion {

@@ -1,7 +1,7 @@
 // MotionBenchMaker benchmark runner (plan_bench.h).
-#include "planner/motion/plan_bench.h"
+#include "vapr/planner/motion/plan_bench.h"
 
-#include "planner/motion/tensor_dump.h"
+#include "vapr/planner/motion/tensor_dump.h"
 
 #include <fmt/format.h>
 

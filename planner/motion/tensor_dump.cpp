@@ -1,5 +1,5 @@
 // Tensor dumps for the RTL replay (tensor_dump.h).
-#include "planner/motion/tensor_dump.h"
+#include "vapr/planner/motion/tensor_dump.h"
 
 #include <fmt/format.h>
 

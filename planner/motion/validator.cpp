@@ -1,6 +1,6 @@
 // The independent validator (validator.h): Eigen FK in double, its own sphere-file reading,
 // brute-force sphere-box distances.
-#include "planner/motion/validator.h"
+#include "vapr/planner/motion/validator.h"
 
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>

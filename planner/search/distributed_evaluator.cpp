@@ -1,5 +1,5 @@
 // The format search's evaluations over MPI ranks (distributed_evaluator.h).
-#include "planner/search/distributed_evaluator.h"
+#include "vapr/planner/search/distributed_evaluator.h"
 
 #include <fmt/format.h>
 

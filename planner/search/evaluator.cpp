@@ -1,5 +1,5 @@
 // Synthetic evaluator, state file and cached front end of the format search (evaluator.h).
-#include "planner/search/evaluator.h"
+#include "vapr/planner/search/evaluator.h"
 
 #include <fmt/format.h>
 

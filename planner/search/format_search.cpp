@@ -1,5 +1,5 @@
 // The per-environment format search and its reports (format_search.h).
-#include "planner/search/format_search.h"
+#include "vapr/planner/search/format_search.h"
 
 #include <fmt/format.h>
 
@@ -12,8 +12,8 @@
 #include <sstream>
 
 #include "parallel/communicator.h"
-#include "planner/motion/plan_bench.h"
-#include "planner/search/distributed_evaluator.h"
+#include "vapr/planner/motion/plan_bench.h"
+#include "vapr/planner/search/distributed_evaluator.h"
 #include "vapr/core/atomic_file.h"
 #include "vapr/core/data_dir.h"
 #include "vapr/core/error.h"

@@ -1,5 +1,5 @@
 // Phase 2: NSGA-II from pagmo over the cut catalog (nsga_search.h).
-#include "planner/search/nsga_search.h"
+#include "vapr/planner/search/nsga_search.h"
 
 #include <fmt/format.h>
 

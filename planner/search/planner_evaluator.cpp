@@ -1,5 +1,5 @@
 // Planner-backed evaluation of configurations with a pool of workers (planner_evaluator.h).
-#include "planner/search/planner_evaluator.h"
+#include "vapr/planner/search/planner_evaluator.h"
 
 #include <fmt/format.h>
 
@@ -10,7 +10,7 @@
 #include <mutex>
 #include <thread>
 
-#include "planner/motion/plan_bench.h"
+#include "vapr/planner/motion/plan_bench.h"
 #include "vapr/core/error.h"
 
 namespace vapr::planner::search {

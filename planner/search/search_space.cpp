@@ -1,5 +1,5 @@
 // Catalog helpers, genome keys and the traffic model of the format search (search_space.h).
-#include "planner/search/search_space.h"
+#include "vapr/planner/search/search_space.h"
 
 #include <fmt/format.h>
 

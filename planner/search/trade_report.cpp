@@ -1,5 +1,5 @@
 // `vapr trade`; see trade_report.h.
-#include "planner/search/trade_report.h"
+#include "vapr/planner/search/trade_report.h"
 
 #include <fmt/format.h>
 
@@ -7,7 +7,7 @@
 #include <cstdlib>
 #include <nlohmann/json.hpp>
 
-#include "planner/search/search_space.h"
+#include "vapr/planner/search/search_space.h"
 #include "vapr/core/atomic_file.h"
 #include "vapr/core/error.h"
 #include "vapr/core/plot.h"

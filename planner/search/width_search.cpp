@@ -1,5 +1,5 @@
 // Phase 1: binary search (or scan) over the catalog's widths per tensor (width_search.h).
-#include "planner/search/width_search.h"
+#include "vapr/planner/search/width_search.h"
 
 #include <algorithm>
 #include <functional>

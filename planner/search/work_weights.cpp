@@ -1,5 +1,5 @@
 // FP32 per-call weights of the planner's kernels (work_weights.h).
-#include "planner/search/work_weights.h"
+#include "vapr/planner/search/work_weights.h"
 
 #include <fmt/format.h>
 

@@ -72,18 +72,18 @@ STAND_POSE = (-0.05, 0.0, -0.4, 1.0, 0.0, 0.0, 0.0)  # data/mbm/README.md
 
 # POLICY: the planner's constants this file mirrors (read from the C++ sources, not shared with
 # them):
-#   success tolerances 5 mm / 0.05 rad ......... planner/motion/motion_planner.h PlannerOptions
+#   success tolerances 5 mm / 0.05 rad ......... planner/include/vapr/planner/motion/motion_planner.h PlannerOptions
 #                                                 (position_tolerance, rotation_tolerance), used by
-#                                                 the validator (planner/motion/validator.h)
-#   sphere buffer 0 m ........................... planner/motion/plan_bench.h BenchOptions::
+#                                                 the validator (planner/include/vapr/planner/motion/validator.h)
+#   sphere buffer 0 m ........................... planner/include/vapr/planner/motion/plan_bench.h BenchOptions::
 #                                                 sphere_buffer (validator and checks), stated in
 #                                                 reports/plan_bench/h100/README.md
 #   grasp-target rule (extent 10 cm, distance 6 cm, tcp offset 10 cm along hand z) ...
-#                                                 planner/world.h GraspRule, planner/world.cpp
+#                                                 planner/include/vapr/planner/world.h GraspRule, planner/world.cpp
 #                                                 grasp_target(); on by default in the planner
 #                                                 (motion_planner.h grasp_rule) and in plan-bench's
 #                                                 reported success (plan_bench.cpp)
-#   base link spheres out of world collision .... planner/robot.h RobotOptions::
+#   base link spheres out of world collision .... planner/include/vapr/planner/robot.h RobotOptions::
 #                                                 exclude_base_spheres, planner/motion/validator.cpp
 #                                                 (spheres of links no actuated joint moves)
 #   world test r + buffer - d > 0 collides ...... planner/motion/validator.cpp penetration();
@@ -98,8 +98,8 @@ STAND_POSE = (-0.05, 0.0, -0.4, 1.0, 0.0, 0.0, 0.0)  # data/mbm/README.md
 #                                                 kernels/collision.h self_collision_row
 #   fingers held at finger_positions ............ planner/robot.cpp (prismatic joints held)
 #   joint limits: URDF lower/upper, inclusive ... planner/motion/validator.cpp check()
-#   goal frame panda_hand ....................... planner/robot.h RobotOptions::ee_link
-#   marked problems: collision_buffer_ik < 0 ... planner/world.h MbmProblem::marked_skip()
+#   goal frame panda_hand ....................... planner/include/vapr/planner/robot.h RobotOptions::ee_link
+#   marked problems: collision_buffer_ik < 0 ... planner/include/vapr/planner/world.h MbmProblem::marked_skip()
 SUCCESS_POSITION_TOL = 0.005
 SUCCESS_ROTATION_TOL = 0.05
 GRASP_MAX_EXTENT = 0.10

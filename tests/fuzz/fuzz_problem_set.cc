@@ -1,9 +1,9 @@
-// Fuzzes the MotionBenchMaker problem-set reader (mb_set.json schema, planner/world.h): any
+// Fuzzes the MotionBenchMaker problem-set reader (mb_set.json schema, vapr/planner/world.h): any
 // text is a list of problems or a vapr::ConfigError.
 #include <cstdint>
 #include <string_view>
 
-#include "planner/world.h"
+#include "vapr/planner/world.h"
 #include "vapr/core/error.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

@@ -1,4 +1,4 @@
-// Fuzzes the search state reader (schema vapr.search-state/1, planner/search/evaluator.h)
+// Fuzzes the search state reader (schema vapr.search-state/1, vapr/planner/search/evaluator.h)
 // through a file, as `vapr search --state` reads it: any bytes load as a state whose every
 // evaluation is consistent (successes within problems, finite times), or a vapr::ConfigError.
 #include <unistd.h>
@@ -9,7 +9,7 @@
 #include <fstream>
 #include <string>
 
-#include "planner/search/evaluator.h"
+#include "vapr/planner/search/evaluator.h"
 #include "vapr/core/error.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

@@ -1,10 +1,10 @@
-// Fuzzes the tensor-dump manifest reader (schema vapr.tensor-dump/1, planner/motion/tensor_dump.h)
+// Fuzzes the tensor-dump manifest reader (schema vapr.tensor-dump/1, vapr/planner/motion/tensor_dump.h)
 // as `vapr rtl-replay` reads it: any text is a manifest whose files are plain names in the dump's
 // folder and whose value count is positive, or a vapr::ConfigError.
 #include <cstdint>
 #include <string_view>
 
-#include "planner/motion/tensor_dump.h"
+#include "vapr/planner/motion/tensor_dump.h"
 #include "vapr/core/document.h"
 #include "vapr/core/error.h"
 

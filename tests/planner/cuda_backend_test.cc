@@ -8,17 +8,17 @@
 #include <random>
 #include <thread>
 
-#include "planner/kernels/quant_check.h"
+#include "vapr/planner/kernels/quant_check.h"
 #include "vapr/core/block_convert.h"
-#include "planner/precision_plan.h"
-#include "planner/motion/motion_backend.h"
-#include "planner/workspace.h"
+#include "vapr/planner/precision_plan.h"
+#include "vapr/planner/motion/motion_backend.h"
+#include "vapr/planner/workspace.h"
 #include "tests/planner/test_support.h"
 
 #if defined(VAPR_PLANNER_HAS_CUDA)
 #include <cuda_runtime_api.h>
 
-#include "planner/cuda/cuda_kernels.h"
+#include "vapr/planner/cuda/cuda_kernels.h"
 #endif
 
 namespace vapr::planner {

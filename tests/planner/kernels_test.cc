@@ -5,9 +5,9 @@
 
 #include <array>
 
-#include "planner/precision_plan.h"
-#include "planner/motion/motion_backend.h"
-#include "planner/workspace.h"
+#include "vapr/planner/precision_plan.h"
+#include "vapr/planner/motion/motion_backend.h"
+#include "vapr/planner/workspace.h"
 #include "tests/planner/test_support.h"
 
 namespace vapr::planner {

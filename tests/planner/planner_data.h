@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "planner/robot.h"
-#include "planner/world.h"
+#include "vapr/planner/robot.h"
+#include "vapr/planner/world.h"
 #include "vapr/core/data_dir.h"
 
 namespace vapr::planner::test {

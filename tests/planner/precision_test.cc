@@ -7,11 +7,11 @@
 #include <optional>
 #include <random>
 
-#include "planner/kernels/kinematics.h"
-#include "planner/kernels/rng.h"
-#include "planner/precision_plan.h"
-#include "planner/motion/motion_backend.h"
-#include "planner/workspace.h"
+#include "vapr/planner/kernels/kinematics.h"
+#include "vapr/planner/kernels/rng.h"
+#include "vapr/planner/precision_plan.h"
+#include "vapr/planner/motion/motion_backend.h"
+#include "vapr/planner/workspace.h"
 #include "tests/planner/test_support.h"
 #include "vapr/core/block_convert.h"
 #include "vapr/core/error.h"

@@ -5,8 +5,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include "planner/kernels/kinematics.h"
-#include "planner/xml_reader.h"
+#include "vapr/planner/kernels/kinematics.h"
+#include "vapr/planner/xml_reader.h"
 #include "tests/planner/test_support.h"
 #include "vapr/core/data_dir.h"
 #include "vapr/core/error.h"

@@ -14,8 +14,8 @@
 #include <string>
 #include <vector>
 
-#include "planner/robot.h"
-#include "planner/world.h"
+#include "vapr/planner/robot.h"
+#include "vapr/planner/world.h"
 #include "tests/planner/planner_data.h"
 #include "vapr/core/data_dir.h"
 

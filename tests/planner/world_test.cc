@@ -4,8 +4,8 @@
 
 #include <random>
 
-#include "planner/kernels/collision.h"
-#include "planner/kernels/kinematics.h"
+#include "vapr/planner/kernels/collision.h"
+#include "vapr/planner/kernels/kinematics.h"
 #include "tests/planner/test_support.h"
 #include "vapr/core/error.h"
 

@@ -3,9 +3,9 @@
 #include <chrono>
 #include <vector>
 
-#include "planner/cpu/cpu_kernels.h"
-#include "planner/cpu/host_memory.h"
-#include "planner/motion/device_motion_backend.h"
+#include "vapr/planner/cpu/cpu_kernels.h"
+#include "vapr/planner/cpu/host_memory.h"
+#include "vapr/planner/motion/device_motion_backend.h"
 
 namespace vapr::planner::motion {
 namespace {

@@ -1,6 +1,6 @@
 // CPU launchers of the motion kernels (motion_launchers.h): one worker per seed, so every
 // reduction is a plain sequential sum.
-#include "planner/motion/motion_launchers.h"
+#include "vapr/planner/motion/motion_launchers.h"
 
 namespace vapr::planner::motion::cpu {
 namespace {

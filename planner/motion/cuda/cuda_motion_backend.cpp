@@ -5,10 +5,10 @@
 
 #include <vector>
 
-#include "planner/cuda/cuda_check.h"
-#include "planner/cuda/cuda_kernels.h"
-#include "planner/cuda/stream_memory.h"
-#include "planner/motion/device_motion_backend.h"
+#include "vapr/planner/cuda/cuda_check.h"
+#include "vapr/planner/cuda/cuda_kernels.h"
+#include "vapr/planner/cuda/stream_memory.h"
+#include "vapr/planner/motion/device_motion_backend.h"
 
 namespace vapr::planner::motion {
 namespace {

@@ -1,8 +1,8 @@
 // CUDA launchers of the motion kernels (motion_launchers.h). One warp per seed (or per
 // candidate): the body's 32 lanes combine partial sums and maxima with butterfly shuffles,
 // so every lane gets the same total without shared memory or block barriers.
-#include "planner/cuda/cuda_check.h"
-#include "planner/motion/motion_launchers.h"
+#include "vapr/planner/cuda/cuda_check.h"
+#include "vapr/planner/motion/motion_launchers.h"
 
 namespace vapr::planner::motion::cuda {
 namespace {

@@ -1,5 +1,5 @@
 // Without CUDA: the CUDA motion backend cannot be made.
-#include "planner/motion/motion_backend.h"
+#include "vapr/planner/motion/motion_backend.h"
 #include "vapr/core/error.h"
 
 namespace vapr::planner::motion {

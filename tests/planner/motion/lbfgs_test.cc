@@ -7,7 +7,7 @@
 #include <random>
 #include <vector>
 
-#include "planner/motion/lbfgs_solver.h"
+#include "vapr/planner/motion/lbfgs_solver.h"
 #include "vapr/core/error.h"
 
 namespace vapr::planner::motion {

@@ -7,7 +7,7 @@
 
 #include <random>
 
-#include "planner/motion/motion_backend.h"
+#include "vapr/planner/motion/motion_backend.h"
 
 namespace vapr::planner::motion {
 namespace {

@@ -6,9 +6,9 @@
 
 #include <cmath>
 
-#include "planner/motion/motion_planner.h"
-#include "planner/motion/plan_bench.h"
-#include "planner/motion/validator.h"
+#include "vapr/planner/motion/motion_planner.h"
+#include "vapr/planner/motion/plan_bench.h"
+#include "vapr/planner/motion/validator.h"
 #include "tests/planner/planner_data.h"
 #include "vapr/core/data_dir.h"
 #include "vapr/core/error.h"

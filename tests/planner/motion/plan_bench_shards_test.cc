@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "planner/motion/plan_bench.h"
+#include "vapr/planner/motion/plan_bench.h"
 #include "vapr/core/data_dir.h"
 #include "vapr/core/error.h"
 #include "vapr/core/format_name.h"

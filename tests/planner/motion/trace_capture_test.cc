@@ -10,8 +10,8 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
-#include "planner/motion/motion_planner.h"
-#include "planner/motion/plan_bench.h"
+#include "vapr/planner/motion/motion_planner.h"
+#include "vapr/planner/motion/plan_bench.h"
 #include "tests/planner/planner_data.h"
 #include "vapr/core/catalog.h"
 #include "vapr/core/data_dir.h"

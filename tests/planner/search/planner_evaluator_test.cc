@@ -11,9 +11,9 @@
 #include <iterator>
 #include <nlohmann/json.hpp>
 
-#include "planner/motion/plan_bench.h"
-#include "planner/search/format_search.h"
-#include "planner/search/planner_evaluator.h"
+#include "vapr/planner/motion/plan_bench.h"
+#include "vapr/planner/search/format_search.h"
+#include "vapr/planner/search/planner_evaluator.h"
 #include "tests/planner/planner_data.h"
 #include "vapr/core/data_dir.h"
 #include "vapr/core/precision_config.h"

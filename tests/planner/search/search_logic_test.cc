@@ -9,7 +9,7 @@
 #include <fstream>
 #include <map>
 
-#include "planner/search/format_search.h"
+#include "vapr/planner/search/format_search.h"
 #include "vapr/core/error.h"
 #include "vapr/core/precision_config.h"
 

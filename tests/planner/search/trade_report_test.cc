@@ -2,7 +2,7 @@
 // the front, the confirmation joined by configuration, a prediction per device from the FP32
 // trace (narrower formats never predict slower on a trace whose tensors stream), and clear
 // errors for folders without results.
-#include "planner/search/trade_report.h"
+#include "vapr/planner/search/trade_report.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
