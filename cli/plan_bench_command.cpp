@@ -11,8 +11,8 @@
 
 #include "cli/commands.h"
 #include "cli/options.h"
-#include "parallel/communicator.h"
-#include "parallel/same_inputs.h"
+#include "vapr/parallel/communicator.h"
+#include "vapr/parallel/same_inputs.h"
 #include "vapr/planner/motion/plan_bench.h"
 #include "vapr/core/data_dir.h"
 #include "vapr/core/error.h"

@@ -3,7 +3,7 @@
 # without MPI has the same interface with one process behind it.
 add_library(vapr_parallel STATIC same_inputs.cpp single_world.cpp)
 add_library(vapr::parallel ALIAS vapr_parallel)
-target_include_directories(vapr_parallel PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(vapr_parallel PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(vapr_parallel PUBLIC vapr::core PRIVATE fmt::fmt nlohmann_json::nlohmann_json)
 vapr_warnings(vapr_parallel)
 if(VAPR_MPI)

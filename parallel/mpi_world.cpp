@@ -7,8 +7,8 @@
 #include <cstdlib>
 #include <memory>
 
-#include "parallel/communicator.h"
-#include "parallel/single_world.h"
+#include "vapr/parallel/communicator.h"
+#include "vapr/parallel/single_world.h"
 #include "vapr/core/error.h"
 
 namespace vapr::parallel {

@@ -1,6 +1,6 @@
 // world() of a build without MPI: always one process (communicator.h).
-#include "parallel/communicator.h"
-#include "parallel/single_world.h"
+#include "vapr/parallel/communicator.h"
+#include "vapr/parallel/single_world.h"
 
 namespace vapr::parallel {
 

@@ -1,5 +1,5 @@
 // The ranks' check that they agree on their inputs (same_inputs.h).
-#include "parallel/same_inputs.h"
+#include "vapr/parallel/same_inputs.h"
 
 #include <fmt/format.h>
 

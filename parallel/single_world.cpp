@@ -1,5 +1,5 @@
 // Without MPI (or outside an MPI launcher): the world is this process alone (communicator.h).
-#include "parallel/single_world.h"
+#include "vapr/parallel/single_world.h"
 
 #include "vapr/core/error.h"
 

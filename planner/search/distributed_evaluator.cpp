@@ -14,7 +14,7 @@
 #include <optional>
 #include <thread>
 
-#include "parallel/communicator.h"
+#include "vapr/parallel/communicator.h"
 #include "vapr/core/error.h"
 
 namespace vapr::planner::search {

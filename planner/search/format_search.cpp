@@ -11,7 +11,7 @@
 #include <optional>
 #include <sstream>
 
-#include "parallel/communicator.h"
+#include "vapr/parallel/communicator.h"
 #include "vapr/planner/motion/plan_bench.h"
 #include "vapr/planner/search/distributed_evaluator.h"
 #include "vapr/core/atomic_file.h"

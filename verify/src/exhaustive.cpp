@@ -5,17 +5,16 @@
 
 #include <algorithm>
 #include <chrono>
-#include <condition_variable>
 #include <filesystem>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <sstream>
-#include <thread>
 
 #include "vapr/core/atomic_file.h"
 #include "vapr/core/document.h"
 #include "vapr/core/error.h"
 #include "vapr/core/number.h"
+#include "vapr/verify/chunk_pool.h"
 #include "vapr/verify/oracle.h"
 
 namespace vapr::verify {
@@ -331,61 +330,55 @@ RunSummary run_exhaustive(const std::vector<GroupFactory>& groups, std::vector<E
   Progress progress;
   for (const auto& w : work) progress.pairs_todo += w.second.size();
 
+  // Workers merge their tallies under `mutex`; the state is written under it too.
   std::mutex mutex;
-  std::atomic<size_t> next{0};
   std::atomic<uint64_t> pairs_done{0}, conversions{0};
-  std::atomic<int> running{std::max(1, settings.threads)};
-  std::condition_variable wake;
-  std::exception_ptr failure;
   const auto stopping = [&] {
     return (settings.stop && settings.stop->load()) ||
            (settings.time_limit > 0 && now_seconds() - start >= settings.time_limit);
   };
-  std::vector<std::thread> pool;
-  for (int w = 0; w < running.load(); ++w) {
-    pool.emplace_back([&] {
-      try {
-        Checker checker(groups, targets);
-        std::vector<uint32_t> in(kExhaustiveChunk);
-        for (size_t item; !stopping() && (item = next.fetch_add(1)) < work.size();) {
+  const auto save_state = [&] {
+    if (settings.state.empty()) return;
+    const std::lock_guard<std::mutex> lock(mutex);
+    write_file_atomically(settings.state, state_json(targets, other_entries, settings).dump() + "\n");
+  };
+  double last_save = now_seconds();
+  const auto report = [&] {
+    progress.pairs_done = pairs_done.load();
+    progress.elapsed = now_seconds() - start;
+    progress.conversions = conversions.load();
+    if (settings.progress) settings.progress(progress);
+    if (now_seconds() - last_save > kSaveEverySeconds) {
+      save_state();
+      last_save = now_seconds();
+    }
+  };
+  const auto make_worker = [&](int) {
+    return
+        [&, checker = Checker(groups, targets), in = std::vector<uint32_t>(kExhaustiveChunk)](uint64_t item) mutable {
           const auto& [chunk, which] = work[item];
           const uint32_t base = chunk << kExhaustiveChunkBits;
           for (uint32_t i = 0; i < kExhaustiveChunk; ++i) in[i] = base + i;
           std::vector<ExhaustiveTarget> local = zero_tallies(targets.size());
           checker.check(in.data(), kExhaustiveChunk, which, local);
-          std::lock_guard<std::mutex> lock(mutex);
+          const std::lock_guard<std::mutex> lock(mutex);
           for (size_t t : which) {
             merge(targets[t], local[t]);
             targets[t].done[chunk] = 1;
             conversions += local[t].inputs;
           }
           pairs_done += which.size();
-        }
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (!failure) failure = std::current_exception();
-        next = work.size();  // the others stop after their current chunk
-      }
-      std::lock_guard<std::mutex> lock(mutex);
-      if (--running == 0) wake.notify_all();
-    });
+        };
+  };
+  // A failed run still saves what its finished chunks proved, then fails.
+  std::exception_ptr failure;
+  try {
+    for_each_chunk(work.size(), settings.threads, make_worker, report, stopping);
+  } catch (...) {
+    failure = std::current_exception();
   }
-  // Progress and periodic state saves from this thread.
-  double last_save = now_seconds();
-  for (;;) {
-    std::unique_lock<std::mutex> lock(mutex);
-    const bool finished = wake.wait_for(lock, std::chrono::seconds(2), [&] { return running.load() == 0; });
-    progress.pairs_done = pairs_done.load();
-    progress.elapsed = now_seconds() - start;
-    progress.conversions = conversions.load();
-    if (settings.progress) settings.progress(progress);
-    if (!settings.state.empty() && (finished || now_seconds() - last_save > kSaveEverySeconds)) {
-      write_file_atomically(settings.state, state_json(targets, other_entries, settings).dump() + "\n");
-      last_save = now_seconds();
-    }
-    if (finished) break;
-  }
-  for (std::thread& t : pool) t.join();
+  last_save = -kSaveEverySeconds;  // the last report saves
+  report();
   if (failure) std::rethrow_exception(failure);
   return {now_seconds() - start, conversions.load()};
 }
@@ -398,28 +391,20 @@ RunSummary run_sampled(const std::vector<GroupFactory>& groups, std::vector<Exha
   for (size_t t = 0; t < targets.size(); ++t) all[t] = t;
   std::mutex mutex;
   uint64_t conversions = 0;
-  std::exception_ptr failure;
-  std::vector<std::thread> pool;
-  for (int w = 0; w < workers; ++w) {
-    pool.emplace_back([&, w] {
-      try {
-        Checker checker(groups, targets);
-        std::vector<ExhaustiveTarget> local = zero_tallies(targets.size());
-        const size_t a = inputs.size() * w / workers, b = inputs.size() * (w + 1) / workers;
-        checker.check(inputs.data() + a, b - a, all, local);
-        std::lock_guard<std::mutex> lock(mutex);
-        for (size_t t = 0; t < targets.size(); ++t) {
-          merge(targets[t], local[t]);
-          conversions += local[t].inputs;
-        }
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (!failure) failure = std::current_exception();
+  // One chunk per worker: an equal share of the inputs.
+  const auto make_worker = [&](int) {
+    return [&, checker = Checker(groups, targets)](uint64_t w) mutable {
+      std::vector<ExhaustiveTarget> local = zero_tallies(targets.size());
+      const size_t a = inputs.size() * w / workers, b = inputs.size() * (w + 1) / workers;
+      checker.check(inputs.data() + a, b - a, all, local);
+      const std::lock_guard<std::mutex> lock(mutex);
+      for (size_t t = 0; t < targets.size(); ++t) {
+        merge(targets[t], local[t]);
+        conversions += local[t].inputs;
       }
-    });
-  }
-  for (std::thread& t : pool) t.join();
-  if (failure) std::rethrow_exception(failure);
+    };
+  };
+  for_each_chunk(static_cast<uint64_t>(workers), workers, make_worker, {});
   return {now_seconds() - start, conversions};
 }
 

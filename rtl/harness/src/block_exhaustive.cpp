@@ -9,11 +9,11 @@
 #include <memory>
 #include <mutex>
 
-#include "chunk_pool.h"
 #include "vapr/core/block_convert.h"
 #include "vapr/core/error.h"
 #include "vapr/core/format_name.h"
 #include "vapr/rtl/models.h"
+#include "vapr/verify/chunk_pool.h"
 
 namespace vapr::rtl {
 
@@ -92,7 +92,7 @@ BlockEncodeCheck check_block_encode_exhaustive(int unit, uint32_t scale, int thr
       done += end - begin;
     };
   };
-  detail::for_each_chunk(chunks, threads, make_worker, [&] {
+  verify::for_each_chunk(chunks, threads, make_worker, [&] {
     if (progress) progress(done.load(), total);
   });
   result.values = done.load();

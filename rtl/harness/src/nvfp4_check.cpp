@@ -10,11 +10,11 @@
 #include <cmath>
 #include <memory>
 
-#include "chunk_pool.h"
 #include "vapr/core/block_convert.h"
 #include "vapr/core/convert.h"
 #include "vapr/core/error.h"
 #include "vapr/rtl/models.h"
+#include "vapr/verify/chunk_pool.h"
 
 namespace vapr::rtl {
 namespace {
@@ -163,7 +163,7 @@ Nvfp4RandomCheck check_nvfp4_random(uint64_t blocks, int threads, uint64_t seed,
           done.fetch_add(kNvfp4BatchBlocks);
         };
   };
-  detail::for_each_chunk(batches, threads, make_worker, [&] {
+  verify::for_each_chunk(batches, threads, make_worker, [&] {
     if (progress) progress(done.load(), batches * kNvfp4BatchBlocks);
   });
   Nvfp4RandomCheck total;

@@ -135,7 +135,7 @@ std::unique_ptr<MotionBackend> make_cpu_motion_backend();
 /// Throws vapr::Error when built without CUDA or when no GPU is present.
 std::unique_ptr<MotionBackend> make_cuda_motion_backend(int device = 0);
 /// "cpu" or "cuda"; throws ConfigError naming the value otherwise. `host_rank` is the
-/// process's rank among the processes on its host (parallel/communicator.h; 0 for one
+/// process's rank among the processes on its host (vapr/parallel/communicator.h; 0 for one
 /// process): the CUDA backend takes device host_rank % (devices present), so the MPI ranks of
 /// a host spread over its GPUs; the CPU backend ignores it.
 std::unique_ptr<MotionBackend> make_motion_backend(const std::string& name, int host_rank = 0);

@@ -1,4 +1,4 @@
-// The format search over MPI ranks (parallel/communicator.h): rank 0 runs the search itself
+// The format search over MPI ranks (vapr/parallel/communicator.h): rank 0 runs the search itself
 // (phases, NSGA-II, the state file) and hands the plans of each batch, (configuration,
 // problem) items, to every rank, itself included; the other ranks serve them until rank 0
 // says stop. The search logic is unchanged: on rank 0 a DistributedEvaluator stands where a

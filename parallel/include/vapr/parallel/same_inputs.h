@@ -10,7 +10,7 @@
 #include <utility>
 #include <vector>
 
-#include "parallel/communicator.h"
+#include "vapr/parallel/communicator.h"
 
 namespace vapr::parallel {
 

@@ -1,7 +1,7 @@
 // The communicator of a process that runs alone (communicator.h): rank 0 of 1.
 #pragma once
 
-#include "parallel/communicator.h"
+#include "vapr/parallel/communicator.h"
 
 namespace vapr::parallel {
 

@@ -1,8 +1,9 @@
-// Numbered chunks of work on a few threads, for the harness's long checks (block_exhaustive.cpp,
+// Numbered chunks of work on a few threads, for the long checks: the exhaustive and sampled
+// format checks (exhaustive.cpp) and rtl/harness's block checks (block_exhaustive.cpp,
 // nvfp4_check.cpp). Each worker builds its own state on its own thread (a Verilated model is
 // not thread-safe) and claims chunks in order; the calling thread reports progress about every
-// second; the first exception stops the other workers after their current chunk and is
-// rethrown to the caller.
+// second; the first exception, or `stop()` turning true, stops the other workers after their
+// current chunk; the exception is rethrown to the caller once all have stopped.
 #pragma once
 
 #include <algorithm>
@@ -15,12 +16,14 @@
 #include <thread>
 #include <vector>
 
-namespace vapr::rtl::detail {
+namespace vapr::verify {
 
 /// make_worker(w) runs once on worker w's thread (w < max(1, threads)) and returns the
-/// function it calls with each chunk it claims; `progress()` runs on the calling thread.
+/// function it calls with each chunk it claims; `progress()` runs on the calling thread;
+/// `stop()` (thread-safe) is asked before each claim.
 template <class MakeWorker>
-void for_each_chunk(uint64_t chunks, int threads, MakeWorker make_worker, const std::function<void()>& progress) {
+void for_each_chunk(uint64_t chunks, int threads, MakeWorker make_worker, const std::function<void()>& progress,
+                    const std::function<bool()>& stop = {}) {
   const int workers = std::max(1, threads);
   std::atomic<uint64_t> next{0};
   std::atomic<int> running{workers};
@@ -31,7 +34,7 @@ void for_each_chunk(uint64_t chunks, int threads, MakeWorker make_worker, const 
     pool.emplace_back([&, w] {
       try {
         auto work = make_worker(w);
-        for (uint64_t c; (c = next.fetch_add(1)) < chunks;) work(c);
+        for (uint64_t c; !(stop && stop()) && (c = next.fetch_add(1)) < chunks;) work(c);
       } catch (...) {
         const std::lock_guard<std::mutex> lock(mutex);
         if (!failure) failure = std::current_exception();
@@ -50,4 +53,4 @@ void for_each_chunk(uint64_t chunks, int threads, MakeWorker make_worker, const 
   if (failure) std::rethrow_exception(failure);
 }
 
-}  // namespace vapr::rtl::detail
+}  // namespace vapr::verify
