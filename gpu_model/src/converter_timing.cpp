@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "vapr/core/converter_path.h"
 #include "vapr/core/document.h"
 #include "vapr/core/error.h"
 #include "vapr/core/format_name.h"
@@ -54,9 +55,10 @@ void load_block_timing(const std::filesystem::path& path, ConverterTiming& timin
     if (block_size != static_cast<uint64_t>(e.format.block_size))
       r.fail(at + "/block_size",
              fmt::format("{}, but {} blocks hold {}", block_size, e.format_name, e.format.block_size));
-    if (32 % e.format.block_size != 0)
-      r.fail(at + "/block_size", fmt::format("{} does not divide the 32 values an SM converts a cycle", block_size));
-    e.pairs_per_sm = 32 / e.format.block_size;
+    if (core::kConverterValuesPerSmCycle % e.format.block_size != 0)
+      r.fail(at + "/block_size", fmt::format("{} does not divide the {} values an SM converts a cycle", block_size,
+                                             core::kConverterValuesPerSmCycle));
+    e.pairs_per_sm = core::kConverterValuesPerSmCycle / e.format.block_size;
     if (const uint64_t bad = r.count(run, at, "mismatches", 0); bad > 0)
       r.fail(at + "/mismatches", fmt::format("{} values differ from vapr::core: that unit's timing is not used", bad));
     const Json& quant = r.member(run, at, "quant");

@@ -14,6 +14,7 @@
 
 #include "tool_io.h"
 #include "vapr/core/atomic_file.h"
+#include "vapr/core/converter_path.h"
 #include "vapr/core/document.h"
 #include "vapr/core/error.h"
 #include "vapr/core/format_name.h"
@@ -119,17 +120,15 @@ struct BlockRow {
   std::optional<double> die_mm2, die_share, board_share;
 };
 
-constexpr int kValuesPerSmCycle = 32;
-
 BlockRow make_block_row(const ShareDevice& d, const BlockUnitCost& b) {
   BlockRow r;
   r.device = d.name;
   r.cost = &b;
-  r.pairs_per_sm = kValuesPerSmCycle / b.values_per_cycle;
+  r.pairs_per_sm = core::kConverterValuesPerSmCycle / b.values_per_cycle;
   r.bits_per_value = core::parse_format(b.element).width() + 8.0 / b.values_per_cycle;
   r.area_sm_um2 = r.pairs_per_sm * (b.quant_um2 + b.dequant_um2);
   r.plain_sm_um2 = r.pairs_per_sm * (b.plain_encoders_um2 + b.plain_decoders_um2);
-  const double values_per_s = kValuesPerSmCycle * d.sm_clock_ghz * 1e9;
+  const double values_per_s = core::kConverterValuesPerSmCycle * d.sm_clock_ghz * 1e9;
   if (b.quant_pj_per_value) {
     r.store_w_sm = values_per_s * *b.quant_pj_per_value * 1e-12;
     r.store_w_die = *r.store_w_sm * d.sms;
@@ -250,10 +249,11 @@ std::vector<BlockUnitCost> read_block_unit_costs(const fs::path& file) {
                                     number, direction));
     auto it = std::find_if(out.begin(), out.end(), [&](const BlockUnitCost& b) { return b.format == cells[c_format]; });
     const double values_per_cycle = value(c_values);
-    if (values_per_cycle < 1 || values_per_cycle > kValuesPerSmCycle ||
-        kValuesPerSmCycle % static_cast<int>(values_per_cycle) != 0 || values_per_cycle != std::floor(values_per_cycle))
+    if (values_per_cycle < 1 || values_per_cycle > core::kConverterValuesPerSmCycle ||
+        core::kConverterValuesPerSmCycle % static_cast<int>(values_per_cycle) != 0 ||
+        values_per_cycle != std::floor(values_per_cycle))
       throw ConfigError(fmt::format("{}: line {}: column 'values_per_cycle': {} does not divide {}", file.string(),
-                                    number, cells[c_values], kValuesPerSmCycle));
+                                    number, cells[c_values], core::kConverterValuesPerSmCycle));
     if (it == out.end()) {
       out.push_back({});
       it = out.end() - 1;

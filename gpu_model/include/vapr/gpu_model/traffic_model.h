@@ -57,6 +57,7 @@
 #include <string_view>
 #include <vector>
 
+#include "vapr/core/converter_path.h"
 #include "vapr/core/kernels.h"
 #include "vapr/core/precision_config.h"
 #include "vapr/core/trace.h"
@@ -74,8 +75,8 @@ inline constexpr std::array<const char*, 4> kTensorKernels = {
 
 /// What converting one value costs (from the SystemC model's measurements, or stated).
 struct ConverterCost {
-  double latency_cycles = 2;            ///< LSU placement: pipeline latency, SM cycles
-  double values_per_cycle_per_sm = 32;  ///< LSU placement: sustained conversions per SM cycle
+  double latency_cycles = 2;                                          ///< LSU placement: pipeline latency, SM cycles
+  double values_per_cycle_per_sm = core::kConverterValuesPerSmCycle;  ///< LSU placement: conversions per SM cycle
   /// SM placement: thread instructions per converted value (sim/'s sm_ops_per_value); a warp
   /// scheduler issues 32 of them (one warp instruction) a cycle.
   double sm_issue_slots_per_value = 1;

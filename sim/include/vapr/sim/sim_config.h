@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "vapr/core/converter_path.h"
 #include "vapr/gpu_model/device_profile.h"
 
 namespace vapr::sim {
@@ -32,10 +33,10 @@ enum class Direction {
 
 /// A converter configuration: the unit the proposal would add to each SM.
 struct ConverterConfig {
-  std::string format = "e4m3fn";  ///< any vapr format name (core/format_name.h)
-  int lanes_per_cycle = 32;       ///< FP32 values one unit converts per cycle (requested)
-  int pipe_regs = 1;              ///< pipeline registers (NumPipeRegs) of each slice
-  int units_per_sm = 1;           ///< units per SM
+  std::string format = "e4m3fn";                           ///< any vapr format name (core/format_name.h)
+  int lanes_per_cycle = core::kConverterValuesPerSmCycle;  ///< FP32 values one unit converts per cycle (requested)
+  int pipe_regs = 1;                                       ///< pipeline registers (NumPipeRegs) of each slice
+  int units_per_sm = 1;                                    ///< units per SM
 };
 
 /// The synthetic stream driver: a tensor of `elements` FP32 values walked sequentially,
