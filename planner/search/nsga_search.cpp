@@ -56,7 +56,11 @@ struct FormatProblem {
   pagmo::vector_double fitness(const pagmo::vector_double& x) const { return context->objectives(x); }
   std::pair<pagmo::vector_double, pagmo::vector_double> get_bounds() const {
     pagmo::vector_double lo(core::kTensorCount, 0.0), hi;
-    for (const std::vector<int>& a : context->allowed) hi.push_back(static_cast<double>(a.size() - 1));
+    // A tensor that phase 1 left one format (FP32: no narrow width kept the rate) is a fixed
+    // gene, but pagmo's NSGA-II refuses a bound range of zero; give it [0, 1], which genome()
+    // clamps back to that one format (the cache serves the repeat).
+    for (const std::vector<int>& a : context->allowed)
+      hi.push_back(static_cast<double>(std::max<size_t>(a.size(), 2) - 1));
     return {lo, hi};
   }
   pagmo::vector_double::size_type get_nobj() const { return 2; }

@@ -332,6 +332,26 @@ TEST_P(NsgaSeeds, FindsTheFewestBitsConfigurationWithNoDrop) {
 
 INSTANTIATE_TEST_SUITE_P(Seeds, NsgaSeeds, ::testing::Values(1u, 2u, 3u, 4u, 5u));
 
+// A tensor no narrow width serves leaves phase 1 one format, FP32: NSGA-II keeps it fixed
+// instead of failing on a bound range of zero (pagmo refuses one).
+TEST(FormatSearch, ATensorThatNeedsFp32StaysFixedThroughNsga) {
+  FunctionEvaluator f(20, [](const Genome& g) {
+    return width_of(g, Tensor::kOutSpheres) == 32 && width_of(g, Tensor::kOutVec) >= 6 ? 20 : 10;
+  });
+  EvaluationCache cache({}, {});
+  CachedEvaluator ev(f, cache, "synthetic");
+  NsgaOptions nsga;
+  nsga.evaluations = 40;
+  nsga.population = 8;
+  const EnvSearch r = search_environment(ev, nsga, false, tensor_traffic(motion::PlannerOptions{}, 59));
+  ASSERT_TRUE(r.complete);
+  EXPECT_EQ(r.phase1.tensors[static_cast<int>(Tensor::kOutSpheres)].width, 32);
+  EXPECT_EQ(r.phase2.allowed[static_cast<int>(Tensor::kOutSpheres)].size(), 1u);
+  EXPECT_EQ(width_of(r.best, Tensor::kOutSpheres), 32);
+  for (const Genome& g : r.phase2.final_population) EXPECT_EQ(width_of(g, Tensor::kOutSpheres), 32);
+  EXPECT_EQ(success_drop(ev.evaluate(r.best), r.baseline), 0);
+}
+
 TEST(FormatSearch, ResumesFromTheStateFileWithZeroNewEvaluations) {
   const auto state = temp_file("resume.json");
   const nlohmann::json settings = {{"problems", 20}};
