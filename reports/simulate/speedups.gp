@@ -7,7 +7,7 @@ set style data histograms
 set style histogram clustered gap 1
 set style fill solid 0.8 border -1
 set ylabel 'predicted gain over FP32 (%, speedup - 1)'
-set yrange [-0.259642:2.42332]
+set yrange [-0.266652:2.48875]
 set grid ytics
 set key outside right top
 set xtics rotate by -25 scale 0
