@@ -27,7 +27,11 @@ class StreamMemory : public Backend {
   void* allocate(size_t bytes) override {
     void* p = nullptr;
     VAPR_CUDA_CHECK(cudaMalloc(&p, bytes == 0 ? 1 : bytes), "cudaMalloc");
-    VAPR_CUDA_CHECK(cudaMemset(p, 0, bytes == 0 ? 1 : bytes), "cudaMemset");
+    // The zero fill goes on this backend's stream, ahead of every later use of the buffer. A
+    // plain cudaMemset runs on the legacy default stream, which does not wait for or order with
+    // a non-blocking stream: on a busy GPU (several MPI ranks, or workers, sharing it) it could
+    // land after the first kernel wrote the buffer and zero its results.
+    VAPR_CUDA_CHECK(cudaMemsetAsync(p, 0, bytes == 0 ? 1 : bytes, stream_), "cudaMemsetAsync");
     return p;
   }
   void release(void* ptr) override { cudaFree(ptr); }
