@@ -34,3 +34,10 @@ plan_bench_step() {  # label plan-bench-args... : one uninstrumented CUDA run to
   step "$label" "$vapr" plan-bench --backend cuda --quiet --no-kernel-timing --formats json,csv \
     --out "$work/$label" "$@"
 }
+
+use_carried_openmpi() {  # mpirun and its libraries from .gpu_openmpi (scripts/gpu/bundle_openmpi.sh), as root
+  export OPAL_PREFIX=$PWD/.gpu_openmpi/prefix
+  export PATH=$OPAL_PREFIX/bin:$PATH
+  export LD_LIBRARY_PATH=$PWD/.gpu_openmpi/deps:$OPAL_PREFIX/lib/x86_64-linux-gnu/openmpi/lib:${LD_LIBRARY_PATH:-}
+  export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+}

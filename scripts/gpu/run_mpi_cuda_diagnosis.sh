@@ -13,10 +13,7 @@ source "$(dirname "$0")/common.sh"
 work=$(mktemp -d)/${tag}_mpi_cuda_diagnosis
 mkdir -p "$work"
 start_summary run_mpi_cuda_diagnosis.sh
-export OPAL_PREFIX=$PWD/.gpu_openmpi/prefix
-export PATH=$OPAL_PREFIX/bin:$PATH
-export LD_LIBRARY_PATH=$PWD/.gpu_openmpi/deps:$OPAL_PREFIX/lib/x86_64-linux-gnu/openmpi/lib:${LD_LIBRARY_PATH:-}
-export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+use_carried_openmpi
 bench=(plan-bench --quiet --no-kernel-timing --formats csv --dataset data/mbm/mb_set.json --precision fp32
        --problems 1 --envs box_panda cage_panda)
 run() {  # label backend launcher... : one plan-bench, its successes to the summary

@@ -15,10 +15,7 @@ source "$(dirname "$0")/common.sh"
 work=$(mktemp -d)/${tag}_mpi_one_gpu
 mkdir -p "$work"
 start_summary run_mpi_one_gpu.sh
-export OPAL_PREFIX=$PWD/.gpu_openmpi/prefix
-export PATH=$OPAL_PREFIX/bin:$PATH
-export LD_LIBRARY_PATH=$PWD/.gpu_openmpi/deps:$OPAL_PREFIX/lib/x86_64-linux-gnu/openmpi/lib:${LD_LIBRARY_PATH:-}
-export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+use_carried_openmpi
 dataset=data/mbm/mb_set.json
 
 timed() {  # label command... : step with its wall time in the summary
