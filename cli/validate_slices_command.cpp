@@ -18,8 +18,10 @@
 #include "cli/commands.h"
 #include "cli/options.h"
 #include "vapr/core/atomic_file.h"
+#include "vapr/core/error.h"
 #include "vapr/gpu_model/converter_timing.h"
 #include "vapr/gpu_model/device_profile.h"
+#include "vapr/gpu_model/simulation.h"
 #include "vapr/gpu_model/sm_scaling.h"
 
 namespace vapr::cli {
@@ -28,10 +30,27 @@ namespace {
 namespace fs = std::filesystem;
 
 struct SliceArgs {
-  std::string dir, device = "h100_sxm5_80gb", converter, out;
+  std::string dir, device, converter, out;
   std::vector<int> test_sms = {66, 14};
   std::vector<std::string> test_envs = {"bookshelf_small_panda"};
 };
+
+/// The profile of the whole GPU the slices were cut from: the one every trace names in
+/// /source/gpu (a default profile would mislabel another GPU's slices).
+std::string traced_device(const std::vector<gpu_model::SliceRun>& runs) {
+  std::string device;
+  for (const gpu_model::SliceRun& r : runs) {
+    const std::string gpu = r.trace.source_text("gpu");
+    const std::string name = gpu_model::infer_trace_device(gpu, r.file);
+    if (name.empty())
+      throw ConfigError(
+          fmt::format("{}: /source/gpu '{}' names no shipped device profile; give --device", r.file, gpu));
+    if (!device.empty() && name != device)
+      throw ConfigError(fmt::format("{}: measured on {}, earlier slices on {}; give --device", r.file, name, device));
+    device = name;
+  }
+  return device;
+}
 
 }  // namespace
 
@@ -43,7 +62,8 @@ void add_validate_slices_command(CLI::App& app) {
       "environments; writes slices.md, points.csv, fit.json (default build/reports/validation/slices/)");
   cmd->add_option("dir", a->dir, "folder of mps<P>/trial<k>/*.trace.json[.gz] (scripts/gpu/run_model_measurements.sh)")
       ->required();
-  cmd->add_option("--device", a->device, "profile of the whole GPU the slices are cut from");
+  cmd->add_option("--device", a->device,
+                  "profile of the whole GPU the slices are cut from (default: the one the traces name)");
   cmd->add_option("--test-sms", a->test_sms, "SM counts held out of the fit (default 66 14)");
   cmd->add_option("--test-env", a->test_envs, "environments held out of the fit (default bookshelf_small_panda)");
   cmd->add_option("--converter", a->converter,
@@ -58,8 +78,8 @@ void add_validate_slices_command(CLI::App& app) {
     split.test_sms.insert(a->test_sms.begin(), a->test_sms.end());
     split.test_envs.insert(a->test_envs.begin(), a->test_envs.end());
     fmt::print(stderr, "validate-slices: {} traces from {}\n", runs.size(), a->dir);
-    const gpu_model::SliceValidation v =
-        gpu_model::validate_slices(runs, gpu_model::find_device_profile(a->device), split, {}, timing);
+    const gpu_model::SliceValidation v = gpu_model::validate_slices(
+        runs, gpu_model::find_device_profile(a->device.empty() ? traced_device(runs) : a->device), split, {}, timing);
     const std::string command = command_line();
     const fs::path out = a->out.empty() ? default_output_dir("validation/slices") : fs::path(a->out);
     const std::string report = gpu_model::slice_report_markdown(v, command);

@@ -27,9 +27,7 @@ mkdir -p reports/emulated/"$tag"
 } > reports/emulated/"$tag"/sequence_compare.md
 $vapr simulate --emulated "$model/sequence" --quiet --out /tmp/vapr_emulated_"$tag" > /dev/null
 cp /tmp/vapr_emulated_"$tag"/emulated.* reports/emulated/"$tag"/
-# The device profile of the GPU the slices were cut from (the traces name it).
-case "$tag" in h200) profile=h200 ;; *) profile=h100_sxm5_80gb ;; esac
-$vapr validate-slices "$model" --device "$profile" --out reports/validation/slices > /dev/null
+$vapr validate-slices "$model" --out reports/validation/slices > /dev/null  # the profile the traces name
 $vapr simulate --quiet --out reports/simulate > /dev/null
 [[ -d $model/sweep ]] && $vapr validate-model --traces "$model/sweep" --proxy none --ncu none \
   --out reports/validation/sweep/model > /dev/null || true

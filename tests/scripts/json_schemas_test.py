@@ -58,7 +58,8 @@ for sms in (132, 66, 32, 8):
     for env in ("a", "b"):
         d = os.path.join(work, "slices", f"mps{sms}", "trial1")
         os.makedirs(d, exist_ok=True)
-        trace = {"schema": "vapr.trace/1", "source": {"storage": "fp32", "env": env, "seeds": "default", "sms": str(sms)},
+        trace = {"schema": "vapr.trace/1", "source": {"storage": "fp32", "env": env, "seeds": "default", "sms": str(sms),
+                                                      "gpu": "NVIDIA H100 80GB HBM3"},
                  "invocations": [{"kernel": "k", "phase": "ik", "attempt": 0, "iteration": 0, "grid": [200, 1, 1],
                                   "block": [128, 1, 1], "time_us": 2 + 10 * max(1, 0.5 * 132 / min(200, sms)), "tensors": []}]}
         json.dump(trace, open(os.path.join(d, f"{env}_default_fp32.trace.json"), "w"))
