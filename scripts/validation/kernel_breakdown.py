@@ -16,6 +16,9 @@ import os
 import re
 import sys
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "gpu"))
+from atomic_write import write_atomically  # noqa: E402  (the report scripts' shared writer)
+
 
 def group_of(run):
     # "trial1 box_panda ik1000/to50 fp8 (e4m3)" -> "ik1000/to50 fp8 (e4m3)"
@@ -69,10 +72,7 @@ def main():
     if not a.out:
         sys.stdout.write(text)
         return
-    tmp = a.out + ".tmp"
-    with open(tmp, "w") as f:
-        f.write(text)
-    os.replace(tmp, a.out)
+    write_atomically(a.out, text)
 
 
 if __name__ == "__main__":
