@@ -342,12 +342,15 @@ RunSummary run_exhaustive(const std::vector<GroupFactory>& groups, std::vector<E
     const std::lock_guard<std::mutex> lock(mutex);
     write_file_atomically(settings.state, state_json(targets, other_entries, settings).dump() + "\n");
   };
-  double last_save = now_seconds();
-  const auto report = [&] {
+  const auto show_progress = [&] {
     progress.pairs_done = pairs_done.load();
     progress.elapsed = now_seconds() - start;
     progress.conversions = conversions.load();
     if (settings.progress) settings.progress(progress);
+  };
+  double last_save = now_seconds();
+  const auto progress_and_periodic_save = [&] {
+    show_progress();
     if (now_seconds() - last_save > kSaveEverySeconds) {
       save_state();
       last_save = now_seconds();
@@ -373,12 +376,12 @@ RunSummary run_exhaustive(const std::vector<GroupFactory>& groups, std::vector<E
   // A failed run still saves what its finished chunks proved, then fails.
   std::exception_ptr failure;
   try {
-    for_each_chunk(work.size(), settings.threads, make_worker, report, stopping);
+    for_each_chunk(work.size(), settings.threads, make_worker, progress_and_periodic_save, stopping);
   } catch (...) {
     failure = std::current_exception();
   }
-  last_save = -kSaveEverySeconds;  // the last report saves
-  report();
+  show_progress();
+  save_state();
   if (failure) std::rethrow_exception(failure);
   return {now_seconds() - start, conversions.load()};
 }
