@@ -14,6 +14,8 @@
 #      large setting (2000 / 100), FP32 / native FP16 / native E4M3, TRIALS trials (default 3);
 #   4. batch sweep (whole GPU): traces of box_panda and cage_panda (1 problem) at IK / TO seeds
 #      100/2, 1000/50, 4000/200, 10000/500, 30000/1500, 100000/4000, FP32 / FP16 / E4M3, TRIALS trials.
+# STEPS (default "1 2 3 4") picks the steps to run; SWEEP (default the six sizes above) the batch
+# sweep's IK:TO sizes.
 # Traces are instrumented (events around every call); a trial repeats the same run, so the
 # kernel sequence is identical and only the times spread. No device setting is changed; the MPS
 # daemon (pipe and log folders under /tmp) is stopped before the call ends.
@@ -24,6 +26,8 @@ OUT=${OUT:-$PWD/model_out}
 vapr=${VAPR_BIN:-.gpu_bundle/bin/vapr}
 budget=${BUDGET:-520}
 trials=${TRIALS:-3}
+steps=" ${STEPS:-1 2 3 4} "
+want() { [[ $steps == *" $1 "* ]]; }  # step-number : whether STEPS asks for it
 dataset=data/mbm/mb_set.json
 source "$(dirname "$0")/common.sh"
 work=$(mktemp -d)/${tag}_model
@@ -39,14 +43,14 @@ capture() {  # label dir plan-bench-args... : one instrumented capture run into 
 }
 
 # 1. The kernel sequence under the shipped configuration, to compare with the CPU backend.
-capture sequence "$work/sequence" --precision fp32 configs/precision/vapr_default.yaml \
+want 1 && capture sequence "$work/sequence" --precision fp32 configs/precision/vapr_default.yaml \
   configs/precision/search/box_panda.yaml --envs box_panda cage_panda --problems 2
-capture sequence_thin "$work/sequence" --precision fp32 configs/precision/search/bookshelf_thin_panda.yaml \
+want 1 && capture sequence_thin "$work/sequence" --precision fp32 configs/precision/search/bookshelf_thin_panda.yaml \
   --envs bookshelf_thin_panda --problems 10
 
 # 2. More seeds must not plan fewer problems.
 mkdir -p "$work/large_seeds"
-for size in default 20000:400 100000:2000 2000:1000; do
+want 2 && for size in default 20000:400 100000:2000 2000:1000; do
   args=(); name=default
   if [[ $size != default ]]; then args=(--ik-seeds "${size%:*}" --to-seeds "${size#*:}"); name="ik${size%:*}_to${size#*:}"; fi
   plan_bench_step "large_seeds_$name" --dataset "$dataset" --precision fp32 --problems 3 \
@@ -57,7 +61,9 @@ done
 # 3. SM slices through CUDA MPS.
 export CUDA_MPS_PIPE_DIRECTORY=/tmp/vapr-mps-pipe CUDA_MPS_LOG_DIRECTORY=/tmp/vapr-mps-log
 mkdir -p "$CUDA_MPS_PIPE_DIRECTORY" "$CUDA_MPS_LOG_DIRECTORY"
-if nvidia-cuda-mps-control -d; then
+if ! want 3; then
+  :
+elif nvidia-cuda-mps-control -d; then
   for pct in 100 50 25 12 6; do
     for k in $(seq 1 "$trials"); do
       d="$work/mps$pct/trial$k"
@@ -74,7 +80,7 @@ else
 fi
 
 # 4. Batch sweep on the whole GPU, small sizes first.
-for size in 100:2 1000:50 4000:200 10000:500 30000:1500 100000:4000; do
+want 4 && for size in ${SWEEP:-100:2 1000:50 4000:200 10000:500 30000:1500 100000:4000}; do
   ik=${size%:*}; to=${size#*:}
   for k in $(seq 1 "$trials"); do
     capture "sweep_ik${ik}_t$k" "$work/sweep/ik${ik}_to${to}/trial$k" --precision fp32 fp16 e4m3 \
