@@ -17,6 +17,7 @@ void print_summary(const std::string& path, const core::Trace& trace) {
     uint64_t calls = 0;
     double time_us = 0;
     uint64_t tensor_bytes = 0;
+    double pairs = 0, pair_calls = 0;  // L-BFGS pairs held, where the records carry them
   };
   std::map<std::pair<int, std::string>, Row> rows;
   uint64_t calls = 0;
@@ -27,6 +28,10 @@ void print_summary(const std::string& path, const core::Trace& trace) {
     row.calls += k.count();
     row.time_us += k.time_us * n;
     row.tensor_bytes += k.tensor_bytes() * k.count();
+    if (k.lbfgs_pairs) {
+      row.pairs += *k.lbfgs_pairs * n;
+      row.pair_calls += n;
+    }
     calls += k.count();
     total_us += k.time_us * n;
   }
@@ -34,9 +39,10 @@ void print_summary(const std::string& path, const core::Trace& trace) {
              trace.invocations.size(), calls, total_us, trace.source_field("gpu"), trace.source_field("storage"));
   fmt::print("  {:<9} {:<24} {:>9} {:>12} {:>7} {:>14}\n", "phase", "kernel", "calls", "time us", "share", "tensor MB");
   for (const auto& [key, row] : rows)
-    fmt::print("  {:<9} {:<24} {:>9} {:>12.1f} {:>6.1f}% {:>14.3f}\n", core::kPhaseNames[key.first], key.second,
-               row.calls, row.time_us, total_us > 0 ? 100.0 * row.time_us / total_us : 0.0,
-               static_cast<double>(row.tensor_bytes) / 1e6);
+    fmt::print(
+        "  {:<9} {:<24} {:>9} {:>12.1f} {:>6.1f}% {:>14.3f}{}\n", core::kPhaseNames[key.first], key.second, row.calls,
+        row.time_us, total_us > 0 ? 100.0 * row.time_us / total_us : 0.0, static_cast<double>(row.tensor_bytes) / 1e6,
+        row.pair_calls > 0 ? fmt::format("  (L-BFGS pairs held per seed: {:.2f})", row.pairs / row.pair_calls) : "");
 }
 
 }  // namespace

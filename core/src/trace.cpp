@@ -105,10 +105,10 @@ std::array<uint32_t, 3> read_shape(const Json& j, const std::string& where, cons
 
 KernelInvocation read_invocation(const Json& j, const std::string& where, const Reader& r) {
   if (!j.is_object()) r.fail(where, "expected an object");
-  r.only_keys(
-      j, where,
-      {"kernel", "phase", "attempt", "iteration", "repeat", "grid", "block", "time_us", "time_us_min", "time_us_max",
-       "start_us", "other_read_bytes", "other_write_bytes", "dram_bytes", "l2_hit_rate", "tensors", "loop"});
+  r.only_keys(j, where,
+              {"kernel", "phase", "attempt", "iteration", "repeat", "grid", "block", "time_us", "time_us_min",
+               "time_us_max", "start_us", "other_read_bytes", "other_write_bytes", "dram_bytes", "l2_hit_rate",
+               "lbfgs_pairs", "tensors", "loop"});
   KernelInvocation k;
   k.kernel = r.string(r.required(j, where, "kernel"), where + "/kernel");
   const std::string phase = r.string(r.required(j, where, "phase"), where + "/phase");
@@ -141,6 +141,7 @@ KernelInvocation read_invocation(const Json& j, const std::string& where, const 
     k.other_write_bytes = r.unsigned_int(j["other_write_bytes"], where + "/other_write_bytes");
   if (j.contains("dram_bytes")) k.dram_bytes = r.unsigned_int(j["dram_bytes"], where + "/dram_bytes");
   if (j.contains("l2_hit_rate")) k.l2_hit_rate = r.number(j["l2_hit_rate"], where + "/l2_hit_rate", 0.0, 1.0);
+  if (j.contains("lbfgs_pairs")) k.lbfgs_pairs = r.number(j["lbfgs_pairs"], where + "/lbfgs_pairs", 0.0, kHuge);
   if (j.contains("tensors")) {
     const Json& tensors = j["tensors"];
     if (!tensors.is_array()) r.fail(where + "/tensors", "expected an array");
@@ -174,6 +175,7 @@ OrderedJson invocation_json(const KernelInvocation& k) {
   if (k.other_write_bytes) j["other_write_bytes"] = k.other_write_bytes;
   if (k.dram_bytes) j["dram_bytes"] = *k.dram_bytes;
   if (k.l2_hit_rate) j["l2_hit_rate"] = *k.l2_hit_rate;
+  if (k.lbfgs_pairs) j["lbfgs_pairs"] = *k.lbfgs_pairs;
   j["tensors"] = OrderedJson::array();
   for (const TensorAccess& t : k.tensors)
     j["tensors"].push_back({{"name", tensor_name(t.tensor)},
@@ -184,12 +186,14 @@ OrderedJson invocation_json(const KernelInvocation& k) {
   return j;
 }
 
-// Same kernel, launch shape and bytes: only iteration and timing may differ. Records with
-// measured DRAM bytes stay apart (each measurement is its own sample).
+// Same kernel, launch shape and bytes: only iteration, timing and the L-BFGS pairs held may
+// differ (folding keeps their mean, as for the time). Records with measured DRAM bytes stay
+// apart (each measurement is its own sample).
 bool same_kernel_work(const KernelInvocation& a, const KernelInvocation& b) {
   if (a.kernel != b.kernel || a.phase != b.phase || a.attempt != b.attempt || a.grid != b.grid || a.block != b.block ||
       a.other_read_bytes != b.other_read_bytes || a.other_write_bytes != b.other_write_bytes ||
-      a.tensors.size() != b.tensors.size() || a.dram_bytes || b.dram_bytes)
+      a.tensors.size() != b.tensors.size() || a.dram_bytes || b.dram_bytes ||
+      a.lbfgs_pairs.has_value() != b.lbfgs_pairs.has_value())
     return false;
   for (size_t i = 0; i < a.tensors.size(); ++i) {
     const TensorAccess& x = a.tensors[i];
@@ -200,12 +204,13 @@ bool same_kernel_work(const KernelInvocation& a, const KernelInvocation& b) {
   return true;
 }
 
-// Folds `k` (standing for k.repeat invocations) into `into`: times and the tensors' non-zero
-// fractions become the mean.
+// Folds `k` (standing for k.repeat invocations) into `into`: times, the tensors' non-zero
+// fractions and the L-BFGS pairs held become the mean.
 void merge_timing(KernelInvocation& into, const KernelInvocation& k, uint64_t into_weight, uint64_t k_weight) {
   const double wi = static_cast<double>(into_weight), wk = static_cast<double>(k_weight);
   for (size_t i = 0; i < into.tensors.size() && i < k.tensors.size(); ++i)
     into.tensors[i].nonzero = (into.tensors[i].nonzero * wi + k.tensors[i].nonzero * wk) / (wi + wk);
+  if (into.lbfgs_pairs && k.lbfgs_pairs) into.lbfgs_pairs = (*into.lbfgs_pairs * wi + *k.lbfgs_pairs * wk) / (wi + wk);
   const double total = into.time_us * static_cast<double>(into_weight) + k.time_us * static_cast<double>(k_weight);
   into.time_us_min = std::min(into.time_us_min.value_or(into.time_us), k.time_us_min.value_or(k.time_us));
   into.time_us_max = std::max(into.time_us_max.value_or(into.time_us), k.time_us_max.value_or(k.time_us));

@@ -68,6 +68,34 @@ class SizeCurve {
   std::map<double, Mean> points_;
 };
 
+// Per-call time against the L-BFGS pairs held, for one work key of lbfgs_direction: a least
+// squares line over the measured calls (weighted by their count), read inside the measured range
+// of pairs (clamped at its ends). Fitted only where the measurement held at least two different
+// pair counts.
+class PairsLine {
+ public:
+  void add(double pairs, double us, double calls) {
+    w_ += calls;
+    p_ += calls * pairs;
+    t_ += calls * us;
+    pp_ += calls * pairs * pairs;
+    pt_ += calls * pairs * us;
+    lo_ = std::min(lo_, pairs);
+    hi_ = std::max(hi_, pairs);
+  }
+  bool fitted() const { return w_ > 0 && hi_ - lo_ > 1e-9 && variance() > 0; }
+  double at(double pairs) const {
+    const double p = std::clamp(pairs, lo_, hi_);
+    const double slope = (pt_ / w_ - (p_ / w_) * (t_ / w_)) / variance();
+    return std::max(0.0, t_ / w_ + slope * (p - p_ / w_));
+  }
+
+ private:
+  double variance() const { return pp_ / w_ - (p_ / w_) * (p_ / w_); }
+  double w_ = 0, p_ = 0, t_ = 0, pp_ = 0, pt_ = 0;
+  double lo_ = 1e300, hi_ = -1e300;
+};
+
 }  // namespace
 
 PricedSequence price_sequence(const core::Trace& fp32_measured, const core::Trace& sequence) {
@@ -77,12 +105,14 @@ PricedSequence price_sequence(const core::Trace& fp32_measured, const core::Trac
   std::map<WorkKey, Mean> exact;
   std::map<std::pair<int, std::string>, SizeCurve> by_phase;
   std::map<std::string, SizeCurve> by_kernel;  // a phase the FP32 run never entered (e.g. geometric)
+  std::map<WorkKey, PairsLine> by_pairs;       // lbfgs_direction calls that recorded their pairs
   for (const KernelInvocation& k : fp32_measured.invocations) {
     if (!(k.time_us >= 0)) throw TraceError(fmt::format("FP32 measurement: {} has no valid time", k.kernel));
     const double n = static_cast<double>(k.count());
     Mean& m = exact[work_key(k)];
     m.total_us += k.time_us * n;
     m.calls += n;
+    if (k.lbfgs_pairs) by_pairs[work_key(k)].add(*k.lbfgs_pairs, k.time_us, n);
     by_phase[{static_cast<int>(k.phase), k.kernel}].add(call_size(k), k.time_us, n);
     by_kernel[k.kernel].add(call_size(k), k.time_us, n);
   }
@@ -100,7 +130,13 @@ PricedSequence price_sequence(const core::Trace& fp32_measured, const core::Trac
     k.time_us_max.reset();
     k.start_us.reset();
     if (const auto it = exact.find(work_key(k)); it != exact.end()) {
-      k.time_us = it->second.per_call();
+      const auto line = k.lbfgs_pairs ? by_pairs.find(work_key(k)) : by_pairs.end();
+      if (line != by_pairs.end() && line->second.fitted()) {
+        k.time_us = line->second.at(*k.lbfgs_pairs);
+        out.pairs_priced_calls += n;
+      } else {
+        k.time_us = it->second.per_call();
+      }
       out.exact_calls += n;
       continue;
     }
@@ -133,6 +169,18 @@ double kernel_us(const Prediction& p, const std::string& kernel, bool fp32) {
   double us = 0;
   for (const KernelPrediction& k : p.kernels) us += k.kernel == kernel ? (fp32 ? k.fp32_us : k.predicted_us) : 0.0;
   return us;
+}
+
+// The curvature pairs lbfgs_direction held per seed, averaged over its calls; -1 when the
+// trace records none.
+double mean_lbfgs_pairs(const core::Trace& t) {
+  double total = 0, calls = 0;
+  for (const KernelInvocation& k : t.invocations)
+    if (k.lbfgs_pairs) {
+      total += *k.lbfgs_pairs * static_cast<double>(k.count());
+      calls += static_cast<double>(k.count());
+    }
+  return calls > 0 ? total / calls : -1.0;
 }
 
 bool same_problems(const EmulatedRun& a, const EmulatedRun& b) {
@@ -237,6 +285,9 @@ std::vector<EmulatedEstimate> estimate_emulated(const EmulatedInputs& in) {
       e.config_calls = config.calls;
       e.exact_calls = config.exact_calls;
       e.interpolated_calls = config.interpolated_calls;
+      e.pairs_priced_calls = config.pairs_priced_calls;
+      e.fp32_lbfgs_pairs = mean_lbfgs_pairs(fp32->trace);
+      e.config_lbfgs_pairs = mean_lbfgs_pairs(run.trace);
       e.work_ratio = config_run.total_fp32_us() / fp32_run.total_fp32_us();
       e.speedup = fp32_run.total_fp32_us() / config_run.total_us();
       e.bytes_only_speedup = fp32_run.total_fp32_us() / fp32_run.total_us();
@@ -318,6 +369,12 @@ std::string emulated_json(const std::vector<EmulatedEstimate>& estimates, const 
                                 {"bytes_only_speedup", e.bytes_only_speedup}};
     r["measured_speedup"] =
         e.measured_speedup > 0 ? nlohmann::ordered_json(e.measured_speedup) : nlohmann::ordered_json();
+    if (e.fp32_lbfgs_pairs >= 0 || e.config_lbfgs_pairs >= 0) {  // traces that record the pairs
+      const auto pairs = [](double p) { return p >= 0 ? nlohmann::ordered_json(p) : nlohmann::ordered_json(); };
+      r["lbfgs_pairs"] = {{"fp32", pairs(e.fp32_lbfgs_pairs)},
+                          {"config", pairs(e.config_lbfgs_pairs)},
+                          {"pairs_priced_calls", e.pairs_priced_calls}};
+    }
     for (size_t p = 0; p < core::kPhaseNames.size(); ++p)
       if (e.phase_speedup[p] > 0)
         r["phases"][std::string(core::kPhaseNames[p])] = {{"speedup", e.phase_speedup[p]},
@@ -365,7 +422,23 @@ std::string emulated_markdown(const std::vector<EmulatedEstimate>& estimates, co
   }
   md +=
       "\nTensor-kernel cells: speedup (calls under the configuration / calls at FP32). Phases: speedup of the "
-      "phase's time (a phase FP32 never entered shows -).\n\nTraces:\n\n";
+      "phase's time (a phase FP32 never entered shows -).\n\n";
+  std::string pairs_rows;  // one row per run: the pairs are its traces', whatever the device
+  std::set<std::string> runs_with_pairs;
+  for (const EmulatedEstimate& e : estimates)
+    if ((e.fp32_lbfgs_pairs >= 0 || e.config_lbfgs_pairs >= 0) && runs_with_pairs.insert(e.config_file).second)
+      pairs_rows +=
+          fmt::format("| {}/{} | {} | {} | {} | {} |\n", e.env, e.seeds, e.config,
+                      e.config_lbfgs_pairs >= 0 ? fmt::format("{:.2f}", e.config_lbfgs_pairs) : "-",
+                      e.fp32_lbfgs_pairs >= 0 ? fmt::format("{:.2f}", e.fp32_lbfgs_pairs) : "-", e.pairs_priced_calls);
+  if (!pairs_rows.empty())
+    md +=
+        "L-BFGS curvature pairs held per seed at a direction call (call-weighted mean of each trace's "
+        "`lbfgs_pairs`); *priced by pairs*: the configuration's direction calls timed by the FP32 "
+        "measurement's line of time against pairs for the same work:\n\n"
+        "| env | config | pairs (cfg) | pairs (fp32) | priced by pairs |\n|---|---|---|---|---|\n" +
+        pairs_rows + "\n";
+  md += "Traces:\n\n";
   std::set<std::string> listed;
   for (const EmulatedEstimate& e : estimates)
     for (const std::string& f : {e.fp32_file, e.config_file})

@@ -1,6 +1,8 @@
 // Batched L-BFGS driver (lbfgs_solver.h).
 #include "vapr/planner/motion/lbfgs_solver.h"
 
+#include <optional>
+
 #include <fmt/format.h>
 
 #include "vapr/core/error.h"
@@ -67,8 +69,15 @@ void LbfgsSolver::reset(int seeds, const std::vector<float>& x0, const std::vect
 
 void LbfgsSolver::step(BatchObjective& objective, bool first) {
   const LineSearch& ls = options_.line_search;
-  backend_.profiler().next_iteration();
-  if (!first) backend_.lbfgs_direction(view_, ls);
+  Profiler& profiler = backend_.profiler();
+  profiler.next_iteration();
+  if (!first) {
+    // A capture records the pairs each seed holds for the two-loop recursion: the direction's
+    // cost follows them, and noisier narrow gradients keep fewer (s.y > 0 fails more often).
+    const std::optional<double> pairs = profiler.capturing() ? std::optional(mean_pairs_held()) : std::nullopt;
+    backend_.lbfgs_direction(view_, ls);
+    if (pairs) profiler.annotate_lbfgs_pairs(*pairs);
+  }
   float* q = objective.candidates();
   backend_.lbfgs_candidates(view_, ls, q);
   const float* grad = nullptr;
@@ -96,6 +105,15 @@ std::vector<float> LbfgsSolver::x() {
   backend_.synchronize();
   backend_.download(out.data(), view_.x, out.size() * sizeof(float));
   return out;
+}
+
+double LbfgsSolver::mean_pairs_held() {
+  std::vector<int> count(static_cast<size_t>(view_.seeds));
+  backend_.synchronize();
+  backend_.download(count.data(), view_.count, count.size() * sizeof(int));
+  double total = 0;
+  for (int c : count) total += c;
+  return count.empty() ? 0.0 : total / static_cast<double>(count.size());
 }
 
 std::vector<float> LbfgsSolver::f() {

@@ -42,6 +42,10 @@ void Profiler::set_capture(KernelBackend* backend) {
   if (backend != nullptr) kernel_timing_ = true;
 }
 
+void Profiler::annotate_lbfgs_pairs(double mean_pairs) {
+  if (capture_ != nullptr && !records_.empty()) records_.back().lbfgs_pairs = mean_pairs;
+}
+
 std::vector<core::KernelInvocation> Profiler::take_trace() {
   std::vector<core::KernelInvocation> out;
   out.swap(records_);

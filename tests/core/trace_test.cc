@@ -129,6 +129,25 @@ TEST(Trace, IterationFoldingMakesLoops) {
   EXPECT_EQ(complete, 8);
 }
 
+// The L-BFGS pairs held differ from iteration to iteration with the same work: folding keeps
+// their mean, as for the time, and still makes loops (recording them as bytes broke that).
+TEST(Trace, FoldingAveragesTheLbfgsPairs) {
+  Trace t = iterations_trace();
+  for (size_t i = 0; i < t.invocations.size(); ++i) t.invocations[i].lbfgs_pairs = static_cast<double>(i / 2);
+  const Trace folded = fold_iterations(t);
+  ASSERT_EQ(folded.invocations.size(), 4u);
+  EXPECT_EQ(folded.invocations[0].loop_count, 3u);
+  EXPECT_DOUBLE_EQ(*folded.invocations[0].lbfgs_pairs, 1.0);  // mean of 0, 1, 2
+  EXPECT_DOUBLE_EQ(*folded.invocations[2].lbfgs_pairs, 3.0);
+  const Trace back = parse_trace(trace_to_json(folded), "pairs");
+  EXPECT_DOUBLE_EQ(*back.invocations[0].lbfgs_pairs, 1.0);
+  // A record without pairs is other work: it does not fold with one that has them.
+  Trace mixed;
+  mixed.invocations = {t.invocations[0], t.invocations[0]};
+  mixed.invocations[1].lbfgs_pairs.reset();
+  EXPECT_EQ(fold_repeats(mixed).invocations.size(), 2u);
+}
+
 // The work sequence ignores how a trace is folded and what each call cost: the same plan traced
 // by the CPU backend (unfolded, no launch shapes) and a GPU (folded, timed) compares equal.
 TEST(Trace, WorkSequenceIgnoresFoldingTimesAndShapes) {
@@ -226,6 +245,9 @@ INSTANTIATE_TEST_SUITE_P(
         BadTrace{
             INV(R"({"kernel": "fk", "phase": "ik", "attempt": 0, "iteration": 0, "time_us": 1, "l2_hit_rate": 1.5})"),
             "/invocations/0/l2_hit_rate: 1.5 is outside"},
+        BadTrace{
+            INV(R"({"kernel": "fk", "phase": "ik", "attempt": 0, "iteration": 0, "time_us": 1, "lbfgs_pairs": -2})"),
+            "/invocations/0/lbfgs_pairs: -2 is outside"},
         BadTrace{
             INV(R"({"kernel": "fk", "phase": "ik", "attempt": 0, "iteration": 0, "time_us": 1, "tensors": [{"name": "spheres", "access": "read", "elements": 4, "bytes": 16}]})"),
             "/invocations/0/tensors/0/name: unknown tensor 'spheres'"},

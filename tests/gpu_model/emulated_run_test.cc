@@ -7,6 +7,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <optional>
 
 #include "vapr/core/error.h"
 #include "vapr/core/format_name.h"
@@ -61,6 +62,44 @@ TEST(EmulatedRun, SequencesArePricedExactlyOrBySize) {
   core::Trace unknown;
   unknown.invocations.push_back(call("smoothness", core::Phase::kTrajopt, 1.0, 10));
   EXPECT_THROW(price_sequence(fp32_gpu_trace(), unknown), TraceError);
+}
+
+core::KernelInvocation direction(double time_us, std::optional<double> pairs, uint32_t repeat = 1) {
+  core::KernelInvocation k;
+  k.kernel = "lbfgs_direction";
+  k.phase = core::Phase::kTrajopt;
+  k.time_us = time_us;
+  k.repeat = repeat;
+  k.other_read_bytes = 4096;
+  k.lbfgs_pairs = pairs;
+  return k;
+}
+
+// The FP8 gain measured on the GPU sits in lbfgs_direction: the same calls, cheaper because
+// fewer curvature pairs survive. A sequence that records its pairs is priced by them.
+TEST(EmulatedRun, DirectionCallsArePricedByThePairsTheyHeld) {
+  core::Trace fp32 = fp32_gpu_trace();
+  fp32.invocations.push_back(direction(10.0, 0.0, 2));  // time = 10 + 5 * pairs over pairs 0..4
+  fp32.invocations.push_back(direction(20.0, 2.0, 2));
+  fp32.invocations.push_back(direction(30.0, 4.0, 2));
+  core::Trace sequence;
+  sequence.source_json = R"({"storage": "fake-x"})";
+  sequence.invocations.push_back(direction(999.0, 1.0, 3));        // on the line
+  sequence.invocations.push_back(direction(999.0, 7.0));           // past the measured range: clamped to 4
+  sequence.invocations.push_back(direction(999.0, std::nullopt));  // no pairs: the mean per call
+  const PricedSequence p = price_sequence(fp32, sequence);
+  EXPECT_NEAR(p.trace.invocations[0].time_us, 15.0, 1e-9);
+  EXPECT_NEAR(p.trace.invocations[1].time_us, 30.0, 1e-9);
+  EXPECT_NEAR(p.trace.invocations[2].time_us, 20.0, 1e-9);
+  EXPECT_EQ(p.pairs_priced_calls, 4u);
+  EXPECT_EQ(p.exact_calls, 5u);
+
+  // One pair count measured: no line to read, the mean per call.
+  core::Trace flat = fp32_gpu_trace();
+  flat.invocations.push_back(direction(12.0, 3.0, 5));
+  const PricedSequence q = price_sequence(flat, sequence);
+  EXPECT_NEAR(q.trace.invocations[0].time_us, 12.0, 1e-9);
+  EXPECT_EQ(q.pairs_priced_calls, 0u);
 }
 
 void write(const std::filesystem::path& path, const core::Trace& t) { std::ofstream(path) << core::trace_to_json(t); }

@@ -4,12 +4,14 @@
 // environment; and the backends' non-zero count ignores the sign of zero.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "vapr/planner/motion/lbfgs_solver.h"
 #include "vapr/planner/motion/motion_planner.h"
 #include "vapr/planner/motion/plan_bench.h"
 #include "tests/planner/planner_data.h"
@@ -69,6 +71,7 @@ TEST(TraceCapture, RecordsEveryCallWithItsTensorsAndDoesNotChangeThePlan) {
   ASSERT_GT(S, 0);
   std::set<uint32_t> ik_iterations;
   bool saw_ik_fk = false, saw_swept = false;
+  double max_pairs = 0;
   for (const core::KernelInvocation& k : calls) {
     EXPECT_EQ(k.attempt, 0u);
     EXPECT_GE(k.time_us, 0.0);
@@ -97,9 +100,17 @@ TEST(TraceCapture, RecordsEveryCallWithItsTensorsAndDoesNotChangeThePlan) {
       EXPECT_NE(find_tensor(k, core::Tensor::kGradOutSpheres), nullptr);
       EXPECT_NE(find_tensor(k, core::Tensor::kOutVec), nullptr);
     }
+    // Only the direction records the curvature pairs its seeds held, within the largest history.
+    EXPECT_EQ(k.lbfgs_pairs.has_value(), k.kernel == "lbfgs_direction") << k.kernel;
+    if (k.lbfgs_pairs) {
+      EXPECT_GE(*k.lbfgs_pairs, 0.0);
+      EXPECT_LE(*k.lbfgs_pairs, static_cast<double>(kMaxHistory));
+      max_pairs = std::max(max_pairs, *k.lbfgs_pairs);
+    }
   }
   EXPECT_TRUE(saw_ik_fk);
   EXPECT_TRUE(saw_swept);
+  EXPECT_GT(max_pairs, 1.0);             // the history fills as the optimiser runs
   EXPECT_GE(ik_iterations.size(), 41u);  // one per L-BFGS step (start + 40 iterations)
 
   // Folding keeps every invocation.

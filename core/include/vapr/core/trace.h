@@ -23,6 +23,8 @@
 //      "start_us": 1234.5,                  // optional start of the first repeat
 //      "other_read_bytes": 4096, "other_write_bytes": 0,   // optional: non-tensor buffers
 //      "dram_bytes": 123456, "l2_hit_rate": 0.71,          // optional: measured by ncu
+//      "lbfgs_pairs": 3.4,                  // optional, lbfgs_direction: mean curvature
+//                                           //   pairs held per seed (>= 0)
 //      "tensors": [                          // the five tensors it touches (may be empty)
 //        {"name": "out_spheres", "access": "read|write", "elements": 23600,
 //         "bytes": 94400, "nonzero": 0.98}]}
@@ -30,8 +32,8 @@
 // }
 //
 // Folding is lossless for what the model reads: the kernel order, shapes, tensors and bytes of
-// every folded invocation are identical, and time_us (and each tensor's nonzero, which the
-// model does not read) is their mean. A record stands for
+// every folded invocation are identical, and time_us (and each tensor's nonzero and the
+// lbfgs_pairs, which the byte model does not read) is their mean. A record stands for
 // repeat * loop count invocations; in a loop, `iteration` is that of the loop's first pass.
 // read_trace() rejects malformed, truncated or inconsistent traces with vapr::TraceError naming
 // the file and the JSON position (byte offset for syntax, JSON pointer for content).
@@ -87,6 +89,10 @@ struct KernelInvocation {
   uint64_t other_write_bytes = 0;
   std::optional<uint64_t> dram_bytes;
   std::optional<double> l2_hit_rate;
+  /// lbfgs_direction only, in captured traces: the curvature pairs each seed held for the
+  /// two-loop recursion, averaged over the seeds (0..history; over the repeats when folded).
+  /// The call's cost follows it, and a narrow configuration changes it.
+  std::optional<double> lbfgs_pairs;
   std::vector<TensorAccess> tensors;
 
   /// Bytes of the five tensors one invocation reads and writes.

@@ -8,8 +8,11 @@
 // phase, kernel, tensor sizes and other bytes (exact), or else the same kernel's measured
 // per-call times interpolated linearly in the call's size (tensor values plus other bytes),
 // clamped to the smallest measured time below the measured range and scaled in proportion
-// above it. The result is an FP32 trace of the configuration's work, which the traffic model
-// then prices at the configuration's formats.
+// above it. An L-BFGS direction call's time follows the curvature pairs its seeds hold, which a
+// narrow configuration changes with the same shapes: where both traces record them, that call
+// is priced by the pairs it held (PricedSequence::pairs_priced_calls). The result is an FP32
+// trace of the configuration's work, which the traffic model then prices at the
+// configuration's formats.
 #pragma once
 
 #include <array>
@@ -31,6 +34,11 @@ struct PricedSequence {
   uint64_t calls = 0;               ///< invocations in the sequence
   uint64_t exact_calls = 0;         ///< priced by a measured call of the same work
   uint64_t interpolated_calls = 0;  ///< priced from the same kernel at other sizes
+  /// Of the exact calls, lbfgs_direction calls priced by the pairs they held: where both traces
+  /// record `lbfgs_pairs` and the measurement held at least two pair counts for that work, the
+  /// time is the measurement's least-squares line of time against pairs, read at the call's
+  /// pairs (clamped to the measured range).
+  uint64_t pairs_priced_calls = 0;
 };
 
 /// Throws vapr::TraceError when the sequence calls a kernel the FP32 trace never measured, or
@@ -67,6 +75,10 @@ struct EmulatedEstimate {
   std::array<double, 4> tensor_kernel_speedup{};
   std::array<double, 4> tensor_kernel_call_ratio{};
   double measured_speedup = 0;  ///< native runs measured on this device: FP32 kernel time / native; else 0
+  /// lbfgs_direction calls priced by their pairs, and the pairs held per seed (call-weighted
+  /// mean) in the two runs' traces; 0 / negative where a trace does not record them.
+  uint64_t pairs_priced_calls = 0;
+  double fp32_lbfgs_pairs = -1, config_lbfgs_pairs = -1;
 };
 
 struct EmulatedInputs {

@@ -47,6 +47,8 @@ class LbfgsSolver {
 
  private:
   void step(BatchObjective& objective, bool first);
+  /// Curvature pairs held, averaged over the seeds (synchronising; for trace capture).
+  double mean_pairs_held();
 
   MotionBackend& backend_;
   LbfgsOptions options_;

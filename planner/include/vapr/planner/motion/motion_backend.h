@@ -94,6 +94,8 @@ class Profiler {
   void next_iteration() { ++iteration_; }
   /// The records captured so far, times resolved by the last take(); clears them.
   std::vector<core::KernelInvocation> take_trace();
+  /// While capturing: the L-BFGS pairs held per seed (mean) for the record of the last call.
+  void annotate_lbfgs_pairs(double mean_pairs);
   /// Called, while capturing, for each tensor a cost kernel writes, after the call finished
   /// (so the tensor may be read back): the record so far, the call's context, the tensor.
   using TensorSampler = std::function<void(const core::KernelInvocation&, const KernelContext&, core::Tensor)>;
