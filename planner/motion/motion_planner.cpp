@@ -144,6 +144,19 @@ void MotionPlanner::set_seeds(int ik_seeds, int to_seeds) {
 }
 
 namespace {
+// The optimisers hold the joint limits by a soft penalty, which the pose cost (IK) or the
+// collision cost (trajectories) outweighs where a goal needs a joint at its limit
+// (bookshelf_small_panda 88 has joint 2 at 1.7628, its upper limit): their results end a little
+// past it, and the exact checks rejected every one. Projecting them onto the limits first keeps
+// the robot inside them; the checks then judge the projected configurations.
+void project_onto_limits(const Robot& robot, std::vector<float>& configs) {
+  const size_t dof = static_cast<size_t>(robot.dof());
+  for (size_t i = 0; i < configs.size(); ++i) {
+    const size_t j = i % dof;
+    configs[i] = std::clamp(configs[i], static_cast<float>(robot.lower[j]), static_cast<float>(robot.upper[j]));
+  }
+}
+
 const PrecisionPlan& plan_for(std::map<std::pair<int, int>, PrecisionPlan>& cache, const core::PrecisionConfig& cfg,
                               StorageMode mode, int batch, int horizon, int spheres, uint64_t seed) {
   const auto k = std::make_pair(batch, horizon);
@@ -213,7 +226,8 @@ std::vector<std::vector<float>> MotionPlanner::solve_ik(const Transform& goal, c
   IkObjective objective(impl_->ik_ws, p);
   impl_->ik_solver.reset(B, x0);
   impl_->ik_solver.run(objective, options_.ik_iterations);
-  const std::vector<float> x = impl_->ik_solver.x();
+  std::vector<float> x = impl_->ik_solver.x();
+  project_onto_limits(robot_, x);  // the pose check below judges the projected candidates
 
   // Acceptance: collision-free and within limits (FP32 check) and the pose within tolerance.
   const std::vector<uint8_t> free = check_configs(x);
@@ -337,7 +351,9 @@ std::vector<float> MotionPlanner::optimise_trajectories(const std::vector<float>
   TrajectoryObjective objective(backend_, impl_->to_ws, p, sp, impl_->to_extra);
   impl_->to_solver.reset(count, seeds, mask);
   impl_->to_solver.run(objective, options_.to_iterations);
-  return impl_->to_solver.x();
+  std::vector<float> trajectories = impl_->to_solver.x();
+  project_onto_limits(robot_, trajectories);  // waypoints: H x dof per trajectory
+  return trajectories;
 }
 
 std::vector<std::vector<float>> MotionPlanner::graph_path(const std::vector<float>& start,

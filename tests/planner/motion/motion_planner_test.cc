@@ -4,6 +4,7 @@
 // validator's own checks (FK against the data set's goal poses, limits, timing, collisions).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "vapr/planner/motion/motion_planner.h"
@@ -124,6 +125,30 @@ TEST(MotionPlanner, PlansEasyProblemsThatTheValidatorAccepts) {
     EXPECT_GT(r.profile.at("trajopt").kernels.at("swept_collision").calls, 10);
     EXPECT_GT(r.profile.at("trajopt").kernels.at("lbfgs_direction").calls, 10);
   }
+}
+
+// A goal that needs a joint at its limit: the perturbed copy s2's bookshelf_small_panda 20 (before
+// the optimisers' results were projected onto the limits, IK reached the pose 60 times and every
+// candidate was rejected, a little past a limit: "no IK solution").
+TEST(MotionPlanner, PlansAGoalThatNeedsAJointAtItsLimit) {
+  const std::vector<MbmProblem> copy = load_mbm(vapr::data_dir() / "mbm" / "perturbed" / "mb_set_perturbed_s2.json");
+  const auto p = std::find_if(copy.begin(), copy.end(),
+                              [](const MbmProblem& q) { return q.set == "bookshelf_small_panda" && q.index == 20; });
+  ASSERT_NE(p, copy.end());
+  auto backend = make_cpu_motion_backend();
+  PlannerOptions o;  // the benchmark's default seeds (100 / 2), one attempt
+  o.max_attempts = 1;
+  MotionPlanner planner(*backend, panda(), o);
+  const PlanResult r = planner.plan(*p);
+  EXPECT_GT(r.ik.accepted, 0);
+  ASSERT_TRUE(r.success);
+  const Verdict v = validator().check(*p, r.trajectory, r.dt, validator_options(true));
+  EXPECT_TRUE(v.success) << v.reason;
+  for (const std::vector<double>& q : r.trajectory)  // inside the limits as the planner's floats hold them
+    for (int j = 0; j < panda().dof(); ++j) {
+      EXPECT_GE(q[j], static_cast<float>(panda().lower[j]));
+      EXPECT_LE(q[j], static_cast<float>(panda().upper[j]));
+    }
 }
 
 TEST(MotionPlanner, GoalInsideAnObstacleFails) {
