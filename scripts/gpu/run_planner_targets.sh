@@ -11,14 +11,16 @@
 # planning time, and the failures by reason.
 # RUNS (default: all) names the runs to make (mbm s1 s2 s3 subset_default subset_ik20000_to400
 # subset_ik100000_to2000 subset_ik2000_to1000 subset_ik2000_to4000 mbm_large).
-# Binary: VAPR_BIN (a bundle). $OUT gets <tag>_planner_targets/ (one JSON + CSV + log per run,
-# written there as each run ends, so a call cut short keeps the finished runs) and summary.txt.
+# Binary: VAPR_BIN (a bundle). $OUT gets planner_targets.tar.gz (<tag>_planner_targets/: one
+# JSON + CSV + log per run), packed again as each run ends so that a call cut short keeps the
+# finished runs (the device call returns at most 8 files, so not the files themselves), and
+# summary.txt.
 set -uo pipefail
 OUT=${OUT:-$PWD/targets_out}
 vapr=${VAPR_BIN:-.gpu_bundle/bin/vapr}
 budget=${BUDGET:-520}
 source "$(dirname "$0")/common.sh"
-work=$OUT/${tag}_planner_targets
+work=$(mktemp -d)/${tag}_planner_targets
 mkdir -p "$work"
 start_summary run_planner_targets.sh
 
@@ -42,6 +44,8 @@ print(f"{sys.argv[2]}: {len(ok)} of {len(rows)} succeeded ({len(rows) - len(trie
       f"over successes median {statistics.median(times) if times else float('nan'):.1f} ms, p98 {p98:.1f} ms; "
       f"failures {dict(reasons)}")
 PY
+  tar -C "$(dirname "$work")" -czf "$OUT/planner_targets.tar.gz.tmp" "$(basename "$work")" &&
+    mv "$OUT/planner_targets.tar.gz.tmp" "$OUT/planner_targets.tar.gz"
 }
 
 # 1. Default seeds, every problem.
