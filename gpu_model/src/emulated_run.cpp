@@ -109,10 +109,11 @@ PricedSequence price_sequence(const core::Trace& fp32_measured, const core::Trac
   for (const KernelInvocation& k : fp32_measured.invocations) {
     if (!(k.time_us >= 0)) throw TraceError(fmt::format("FP32 measurement: {} has no valid time", k.kernel));
     const double n = static_cast<double>(k.count());
-    Mean& m = exact[work_key(k)];
+    const WorkKey key = work_key(k);
+    Mean& m = exact[key];
     m.total_us += k.time_us * n;
     m.calls += n;
-    if (k.lbfgs_pairs) by_pairs[work_key(k)].add(*k.lbfgs_pairs, k.time_us, n);
+    if (k.lbfgs_pairs) by_pairs[key].add(*k.lbfgs_pairs, k.time_us, n);
     by_phase[{static_cast<int>(k.phase), k.kernel}].add(call_size(k), k.time_us, n);
     by_kernel[k.kernel].add(call_size(k), k.time_us, n);
   }
@@ -129,8 +130,9 @@ PricedSequence price_sequence(const core::Trace& fp32_measured, const core::Trac
     k.time_us_min.reset();
     k.time_us_max.reset();
     k.start_us.reset();
-    if (const auto it = exact.find(work_key(k)); it != exact.end()) {
-      const auto line = k.lbfgs_pairs ? by_pairs.find(work_key(k)) : by_pairs.end();
+    const WorkKey key = work_key(k);
+    if (const auto it = exact.find(key); it != exact.end()) {
+      const auto line = k.lbfgs_pairs ? by_pairs.find(key) : by_pairs.end();
       if (line != by_pairs.end() && line->second.fitted()) {
         k.time_us = line->second.at(*k.lbfgs_pairs);
         out.pairs_priced_calls += n;
@@ -262,6 +264,7 @@ std::vector<EmulatedEstimate> estimate_emulated(const EmulatedInputs& in) {
     }
     const PricedSequence base = price_sequence(*measurement, fp32->trace);
     const PricedSequence config = price_sequence(*measurement, run.trace);
+    const double fp32_pairs = mean_lbfgs_pairs(fp32->trace), config_pairs = mean_lbfgs_pairs(run.trace);
     for (const DeviceProfile& device : in.devices) {
       ModelOptions options = in.options;
       options.converter = in.timing->cost_for(run.config);
@@ -286,8 +289,8 @@ std::vector<EmulatedEstimate> estimate_emulated(const EmulatedInputs& in) {
       e.exact_calls = config.exact_calls;
       e.interpolated_calls = config.interpolated_calls;
       e.pairs_priced_calls = config.pairs_priced_calls;
-      e.fp32_lbfgs_pairs = mean_lbfgs_pairs(fp32->trace);
-      e.config_lbfgs_pairs = mean_lbfgs_pairs(run.trace);
+      e.fp32_lbfgs_pairs = fp32_pairs;
+      e.config_lbfgs_pairs = config_pairs;
       e.work_ratio = config_run.total_fp32_us() / fp32_run.total_fp32_us();
       e.speedup = fp32_run.total_fp32_us() / config_run.total_us();
       e.bytes_only_speedup = fp32_run.total_fp32_us() / fp32_run.total_us();
